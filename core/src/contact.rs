@@ -1,0 +1,64 @@
+//! A point contact with its inward normal.
+
+use nalgebra::{Point2, Vector2};
+
+use crate::ContactError;
+
+/// A point finger touching the object: where, and which way is into the object.
+///
+/// `normal` is a unit vector pointing **into** the object. Build one with
+/// [`Contact::new`] (any non-zero normal, normalised for you) or take it from a polygon
+/// with [`crate::Polygon::contact_at_point`] or [`crate::Polygon::contact_at_arc`].
+///
+/// ```
+/// use nalgebra::{Point2, Vector2};
+/// use trigrasp_core::Contact;
+/// let c = Contact::new(Point2::new(1.5, 0.0), Vector2::new(0.0, 2.0))?;
+/// assert_eq!(c.normal, Vector2::new(0.0, 1.0));
+/// assert!(Contact::new(Point2::new(0.0, 0.0), Vector2::zeros()).is_err());
+/// # Ok::<(), trigrasp_core::ContactError>(())
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Contact {
+    /// The contact point.
+    pub point: Point2<f64>,
+    /// The unit inward normal.
+    pub normal: Vector2<f64>,
+}
+
+impl Contact {
+    /// A contact at `point` with inward normal along `normal` (any length but zero).
+    ///
+    /// Edge cases: a non-finite coordinate gives [`ContactError::NonFinite`], a zero
+    /// normal [`ContactError::ZeroNormal`]. Normals with huge or tiny components are
+    /// normalised without overflow.
+    pub fn new(point: Point2<f64>, normal: Vector2<f64>) -> Result<Self, ContactError> {
+        let finite = point.x.is_finite()
+            && point.y.is_finite()
+            && normal.x.is_finite()
+            && normal.y.is_finite();
+        if !finite {
+            return Err(ContactError::NonFinite);
+        }
+        Ok(Self {
+            point,
+            normal: unit(normal).ok_or(ContactError::ZeroNormal)?,
+        })
+    }
+}
+
+/// `v / |v|`, computed without overflow or underflow; `None` for the zero vector. A vector
+/// whose norm is already exactly 1 is returned unchanged, so that unit normals written
+/// out and read back give bit-identical cones.
+pub(crate) fn unit(v: Vector2<f64>) -> Option<Vector2<f64>> {
+    if v.norm() == 1.0 {
+        return Some(v);
+    }
+    let m = v.x.abs().max(v.y.abs());
+    if m == 0.0 || !m.is_finite() {
+        return None;
+    }
+    let s = v / m;
+    Some(s / s.norm())
+}

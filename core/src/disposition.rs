@@ -1,0 +1,222 @@
+//! Disposition H: trimming the friction cones to the parts that can take part in an
+//! equilibrium (the paper's formula (3) and Fig. 4, as read in `ALGORITHM.md`).
+
+use nalgebra::Point2;
+
+use crate::contact::unit;
+use crate::predicate::Sign;
+use crate::{ConeEdge, FrictionCone};
+
+/// The ordered pairs `(i, j)` with `k` the third contact, in the order they are applied.
+const PAIRS: [(usize, usize, usize); 6] = [
+    (0, 1, 2),
+    (0, 2, 1),
+    (1, 0, 2),
+    (1, 2, 0),
+    (2, 0, 1),
+    (2, 1, 0),
+];
+
+/// An upper bound on the passes the fixpoint needs (see [`dispose`]); reaching it without
+/// settling is reported through [`Disposition::converged`], never by a panic.
+pub const MAX_PASSES: u8 = 16;
+
+/// The three cones after disposition H.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Disposition {
+    /// The trimmed cones, in finger order.
+    pub cones: [FrictionCone; 3],
+    /// `Some(j)` when both edges of cone `j` were wrong: no equilibrium is possible.
+    pub emptied: Option<usize>,
+    /// How many edges were moved.
+    pub trims: u8,
+    /// How many passes over the six pairs were made.
+    pub passes: u8,
+    /// Whether a pass ended with nothing to change (always, unless [`MAX_PASSES`] was hit).
+    pub converged: bool,
+}
+
+/// Applies disposition H to the three cones until nothing changes.
+///
+/// For each ordered pair `(i, j)` with `k` the third contact: only `f_i` and `f_j` have a
+/// moment about `C_k`, so by equation (1) those moments must have opposite signs.
+///
+/// ```text
+/// if  Sgn(C_kC_i × n_i1) · Sgn(C_kC_i × n_i2) ≥ 0        (cone i on one side of C_kC_i)
+///     σ = the non-zero one of the two signs
+///     edge n_jb of cone j is wrong  ⇔  Sgn(C_kC_j × n_jb) · σ > 0
+///     both wrong  → cone j is empty: no equilibrium
+///     one wrong   → replace it by ±(C_k − C_j)/|C_k − C_j|, the sign that lies in cone j
+///                   (the paper's "positive" or "negative" cone)
+/// ```
+///
+/// One trim can make another cone one-sided, so the six pairs are applied in a fixed
+/// order until a whole pass changes nothing. Every trim strictly shrinks a cone and the
+/// possible edge directions are finitely many (the two original edges and the four
+/// directions to the other contacts), so this terminates; [`MAX_PASSES`] is a safety
+/// bound far above what that argument allows. Moved edges are tagged with the contact
+/// they point at, so their moment about it is exactly zero.
+///
+/// Edge cases: a cone with both edges on the line `C_kC_i` (a ray through `C_k`) gives no
+/// sign σ and trims nothing; coincident contacts give zero moments and trim nothing. When
+/// the other edge of cone `j` already lies on the line, the cone becomes that ray.
+///
+/// ```
+/// use nalgebra::{Point2, Vector2};
+/// use trigrasp_core::{dispose, Contact, Friction, Grasp};
+/// let c = |x, y, nx, ny| Contact::new(Point2::new(x, y), Vector2::new(nx, ny)).unwrap();
+/// // Three contacts on one edge, pushing the same way: no equilibrium.
+/// let g = Grasp::new(
+///     [c(0.0, 0.0, 0.0, 1.0), c(1.0, 0.0, 0.0, 1.0), c(2.0, 0.0, 0.0, 1.0)],
+///     Friction::from_half_angle_deg(10.0).unwrap(),
+/// );
+/// assert!(dispose(g.cones()).emptied.is_some());
+/// ```
+pub fn dispose(mut cones: [FrictionCone; 3]) -> Disposition {
+    let mut trims = 0u8;
+    let mut passes = 0u8;
+    let mut converged = false;
+    while passes < MAX_PASSES {
+        passes += 1;
+        let mut changed = false;
+        for (i, j, k) in PAIRS {
+            let ck = cones[k].apex;
+            let Some(sigma) = one_sided_sign(&cones[i], ck, k) else {
+                continue;
+            };
+            let m = [0, 1].map(|b| cones[j].moment_sign(b, ck, k));
+            match (m[0] == sigma, m[1] == sigma) {
+                (true, true) => {
+                    return Disposition {
+                        cones,
+                        emptied: Some(j),
+                        trims,
+                        passes,
+                        converged: true,
+                    }
+                }
+                (false, false) => {}
+                (w0, _) => {
+                    let wrong = if w0 { 0 } else { 1 };
+                    trim(&mut cones[j], wrong, m, ck, k);
+                    trims = trims.saturating_add(1);
+                    changed = true;
+                }
+            }
+        }
+        if !changed {
+            converged = true;
+            break;
+        }
+    }
+    Disposition {
+        cones,
+        emptied: None,
+        trims,
+        passes,
+        converged,
+    }
+}
+
+/// `Some(σ)` when every force of `cone` has a moment of sign σ (or zero) about `pivot`.
+fn one_sided_sign(cone: &FrictionCone, pivot: Point2<f64>, pivot_index: usize) -> Option<Sign> {
+    match (
+        cone.moment_sign(0, pivot, pivot_index),
+        cone.moment_sign(1, pivot, pivot_index),
+    ) {
+        (Sign::Zero, Sign::Zero) => None,
+        (s, Sign::Zero) | (Sign::Zero, s) => Some(s),
+        (s, t) if s == t => Some(s),
+        _ => None,
+    }
+}
+
+/// Moves edge `wrong` of `cone` onto the line from its apex to `ck`, given the moment
+/// signs `m` of its two edges about `ck`.
+fn trim(cone: &mut FrictionCone, wrong: usize, m: [Sign; 2], ck: Point2<f64>, k: usize) {
+    let other = 1 - wrong;
+    if m[other] == Sign::Zero {
+        // The other edge already lies on the line: the cone shrinks to that ray.
+        let ray = ConeEdge {
+            dir: cone.edges[other].dir,
+            along: Some(k),
+        };
+        cone.edges = [ray, ray];
+        return;
+    }
+    // u = C_k − C_j. Since (C_j − C_k) × e = −(u × e), u lies in the cone [e1, e2]
+    // (u×e1 ≤ 0 ≤ u×e2) exactly when m = (+, −); otherwise −u does.
+    let Some(u) = unit(ck - cone.apex) else {
+        return;
+    };
+    let dir = if m == [Sign::Positive, Sign::Negative] {
+        u
+    } else {
+        -u
+    };
+    cone.edges[wrong] = ConeEdge {
+        dir,
+        along: Some(k),
+    };
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Contact, Friction, Grasp};
+    use nalgebra::Vector2;
+
+    fn contact(x: f64, y: f64, nx: f64, ny: f64) -> Contact {
+        Contact::new(Point2::new(x, y), Vector2::new(nx, ny)).unwrap()
+    }
+
+    #[test]
+    fn fig8a_needs_no_trim() {
+        // Every cone lies on the side its partner needs, about every third contact.
+        let h = 3.0 * 3f64.sqrt() / 2.0;
+        let g = Grasp::new(
+            [
+                contact(1.5, 0.0, 0.0, 1.0),
+                contact(4.5, 0.0, 0.0, 1.0),
+                contact(3.0, h, 0.0, -1.0),
+            ],
+            Friction::from_half_angle_deg(10.0).unwrap(),
+        );
+        let d = dispose(g.cones());
+        assert!(d.converged);
+        assert_eq!((d.emptied, d.trims, d.passes), (None, 0, 1));
+        assert_eq!(d.cones, g.cones());
+    }
+
+    #[test]
+    fn a_trimmed_edge_points_at_the_third_contact_and_stays_in_its_cone() {
+        // C1 pushes up at (0,0); C2 at (1,0) pushes up-left with a wide cone; about C3 the
+        // cone at C1 is one-sided, so the part of cone 2 with the same moment goes.
+        let g = Grasp::new(
+            [
+                contact(0.0, 0.0, 0.0, 1.0),
+                contact(1.0, 0.0, -1.0, 1.0),
+                contact(0.5, 1.0, 0.0, -1.0),
+            ],
+            Friction::from_half_angle_deg(40.0).unwrap(),
+        );
+        let before = g.cones();
+        let d = dispose(before);
+        assert!(d.converged);
+        assert!(d.trims > 0, "{d:?}");
+        for (cone, orig) in d.cones.iter().zip(before) {
+            for e in cone.edges {
+                assert!(
+                    orig.edges[0].dir.perp(&e.dir) >= -1e-15
+                        && e.dir.perp(&orig.edges[1].dir) >= -1e-15,
+                    "trimmed edge {e:?} left its cone {orig:?}"
+                );
+                if let Some(k) = e.along {
+                    let to_k = (d.cones[k].apex - cone.apex).normalize();
+                    assert!(to_k.perp(&e.dir).abs() < 1e-15);
+                }
+            }
+        }
+    }
+}

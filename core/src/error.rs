@@ -1,0 +1,105 @@
+//! Typed errors for everything that enters the core from a user.
+
+use thiserror::Error;
+
+/// Why a list of vertices is not a valid polygon.
+///
+/// Vertex and edge indices are 0-based positions in the list as given. Edge `i` runs from
+/// vertex `i` to vertex `i + 1` (cyclically).
+#[derive(Clone, Debug, Error, PartialEq)]
+#[non_exhaustive]
+pub enum PolygonError {
+    /// Fewer than three vertices.
+    #[error("a polygon needs at least 3 vertices, got {count}")]
+    TooFewVertices {
+        /// How many were given.
+        count: usize,
+    },
+    /// More vertices than [`crate::Polygon::MAX_VERTICES`].
+    #[error("a polygon may have at most {max} vertices, got {count}")]
+    TooManyVertices {
+        /// How many were given.
+        count: usize,
+        /// The limit.
+        max: usize,
+    },
+    /// A coordinate is NaN or infinite.
+    #[error("vertex {index} has a non-finite coordinate")]
+    NonFiniteVertex {
+        /// The vertex.
+        index: usize,
+    },
+    /// Two consecutive vertices (cyclically, so also the last and the first) coincide.
+    #[error("vertices {index} and {next} coincide (do not repeat the first vertex at the end)")]
+    RepeatedVertex {
+        /// The first of the two.
+        index: usize,
+        /// The one after it.
+        next: usize,
+    },
+    /// Two edges cross, touch or overlap.
+    #[error("the polygon is not simple: edges {first} and {second} intersect")]
+    SelfIntersecting {
+        /// The lower edge index.
+        first: usize,
+        /// The higher edge index.
+        second: usize,
+    },
+    /// The vertices are all collinear.
+    #[error("the polygon has zero area")]
+    ZeroArea,
+}
+
+/// Why a contact is not valid.
+#[derive(Clone, Debug, Error, PartialEq)]
+#[non_exhaustive]
+pub enum ContactError {
+    /// A coordinate of the point or of the normal is NaN or infinite.
+    #[error("the contact has a non-finite coordinate")]
+    NonFinite,
+    /// The normal has zero length.
+    #[error("the contact normal is zero")]
+    ZeroNormal,
+    /// The point is (within [`crate::BOUNDARY_TOLERANCE`]) a vertex of the polygon, where
+    /// the normal is not defined.
+    #[error("the contact is at vertex {vertex}, where the normal is undefined")]
+    AtVertex {
+        /// The vertex index.
+        vertex: usize,
+    },
+    /// The point is not on the polygon's boundary.
+    #[error("the contact is not on the polygon boundary (distance {distance:e})")]
+    OffBoundary {
+        /// The distance to the nearest edge.
+        distance: f64,
+    },
+    /// An arc-length parameter is outside `[0, perimeter)` or not finite.
+    #[error("arc length {arc} is outside [0, {perimeter})")]
+    ArcOutOfRange {
+        /// The parameter given.
+        arc: f64,
+        /// The polygon's perimeter.
+        perimeter: f64,
+    },
+}
+
+/// Why a friction specification is not valid.
+#[derive(Clone, Debug, Error, PartialEq)]
+#[non_exhaustive]
+pub enum FrictionError {
+    /// The value is NaN or infinite.
+    #[error("the friction value is not a finite number")]
+    NonFinite,
+    /// The half-angle is not strictly between 0° and 90°.
+    #[error("the friction half-angle must be strictly between 0 and 90 degrees, got {degrees}")]
+    HalfAngleOutOfRange {
+        /// The half-angle given, in degrees.
+        degrees: f64,
+    },
+    /// The coefficient is not strictly positive.
+    #[error("the friction coefficient mu must be positive, got {mu}")]
+    MuOutOfRange {
+        /// The coefficient given.
+        mu: f64,
+    },
+}

@@ -1,0 +1,57 @@
+//! # trigrasp-core
+//!
+//! Three point fingers with Coulomb friction on a planar polygon: is the grasp in force
+//! closure?
+//!
+//! - [`paper_test`]: the algorithm of Li, Jin & Liu, "A New Algorithm for Three-finger
+//!   Force-closure Grasp of Polygonal Objects" (ICRA 2003) — disposition H, the 12
+//!   candidate points, inequalities (4) and (6).
+//! - [`wrench_test`]: the exact wrench-space reference (origin strictly inside the hull
+//!   of the six primitive wrenches), to cross-check every verdict.
+//! - [`Polygon`], [`Contact`], [`Friction`]: validated inputs, with typed errors.
+//!
+//! Every sign decision goes through one predicate kernel ([`side`], [`orient`],
+//! [`cross_sign`], [`det3_sign`]), exact on its floating-point inputs.
+//!
+//! **Friction convention.** Inputs are the cone *half-angle* `a` (or `mu = tan a`). The
+//! paper's "friction cone of 20°" is the apex angle: half-angle 10°.
+//!
+//! ```
+//! use nalgebra::Point2;
+//! use trigrasp_core::{paper_test, wrench_test, Friction, Grasp, Polygon, Verdict};
+//! let h = 3.0 * 3f64.sqrt() / 2.0;
+//! let trapezoid = Polygon::new(vec![
+//!     Point2::new(0.0, 0.0), Point2::new(6.0, 0.0), Point2::new(4.5, h), Point2::new(1.5, h),
+//! ])?;
+//! let at = |x, y| trapezoid.contact_at_point(Point2::new(x, y)).unwrap();
+//! let g = Grasp::new([at(1.5, 0.0), at(4.5, 0.0), at(3.0, h)], Friction::from_half_angle_deg(10.0).unwrap());
+//! assert_eq!(paper_test(&g).verdict, Verdict::ForceClosure);
+//! assert_eq!(wrench_test(&g).verdict, Verdict::ForceClosure);
+//! # Ok::<(), trigrasp_core::PolygonError>(())
+//! ```
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+mod cone;
+mod contact;
+mod disposition;
+mod error;
+mod friction;
+mod grasp;
+mod paper;
+mod polygon;
+mod predicate;
+mod verdict;
+mod wrench;
+
+pub use cone::{ConeEdge, FrictionCone};
+pub use contact::Contact;
+pub use disposition::{dispose, Disposition, MAX_PASSES};
+pub use error::{ContactError, FrictionError, PolygonError};
+pub use friction::Friction;
+pub use grasp::Grasp;
+pub use paper::{paper_test, Candidate, CandidatePoint, PaperOutcome, PaperTrace};
+pub use polygon::Polygon;
+pub use predicate::{cross_sign, det3_sign, orient, orient4_sign, side, Sign, BOUNDARY_TOLERANCE};
+pub use verdict::{ParseVerdictError, Verdict};
+pub use wrench::{grasp_frame, primitive_wrenches, wrench_test, WrenchOutcome};

@@ -1,0 +1,106 @@
+//! `trigrasp analyze`: verdicts for every row of a grasp CSV, streamed in order.
+
+use std::io::{Read, Write};
+
+use rayon::prelude::*;
+
+use crate::csvrow::Columns;
+use crate::{Error, Evaluation, Progress};
+
+/// Rows read, evaluated in parallel and written per batch: memory stays bounded by the
+/// batch, whatever the file's length.
+pub const BATCH_ROWS: usize = 16_384;
+
+/// The output columns of `analyze`.
+pub const ANALYZE_OUTPUT_COLUMNS: [&str; 4] = ["id", "paper", "wrench", "wrench_margin"];
+
+/// Reads grasp rows from `input` and writes one output row per input row, in input order.
+///
+/// Stops at the first bad row with an error naming `file`, the line and the field;
+/// returns the number of rows written otherwise.
+pub fn analyze(
+    input: impl Read,
+    file: &str,
+    output: impl Write,
+    progress: &Progress,
+) -> Result<u64, Error> {
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(true)
+        .flexible(true)
+        .from_reader(input);
+    let header = reader.headers().map_err(|e| csv_error(file, &e))?.clone();
+    let columns = Columns::from_header(&header, file)?;
+    let mut writer = csv::Writer::from_writer(output);
+    let out_label = "<output>";
+    writer
+        .write_record(ANALYZE_OUTPUT_COLUMNS)
+        .map_err(|e| Error::io(out_label, e.into()))?;
+    let mut batch: Vec<(u64, csv::StringRecord)> = Vec::with_capacity(BATCH_ROWS);
+    let mut written = 0u64;
+    let mut done = false;
+    while !done {
+        batch.clear();
+        while batch.len() < BATCH_ROWS {
+            let mut record = csv::StringRecord::new();
+            match reader.read_record(&mut record) {
+                Ok(true) => {
+                    let line = record.position().map_or(0, |p| p.line());
+                    batch.push((line, record));
+                }
+                Ok(false) => {
+                    done = true;
+                    break;
+                }
+                Err(e) => return Err(csv_error(file, &e)),
+            }
+        }
+        let results: Vec<Result<[String; 4], Error>> = batch
+            .par_iter()
+            .map(|(line, record)| {
+                if record.len() != header.len() {
+                    return Err(Error::Line {
+                        file: file.to_string(),
+                        line: *line,
+                        problem: format!(
+                            "{} fields, the header has {}",
+                            record.len(),
+                            header.len()
+                        ),
+                    });
+                }
+                let row = columns.parse(record, file, *line)?;
+                let e = Evaluation::of(&row.grasp);
+                Ok([
+                    row.id,
+                    e.paper.to_string(),
+                    e.wrench.to_string(),
+                    e.wrench_margin.to_string(),
+                ])
+            })
+            .collect();
+        for r in results {
+            writer
+                .write_record(&r?)
+                .map_err(|e| Error::io(out_label, e.into()))?;
+            written += 1;
+        }
+        progress.inc(batch.len() as u64);
+    }
+    writer.flush().map_err(|e| Error::io(out_label, e))?;
+    Ok(written)
+}
+
+/// One line from a CSV reader error.
+pub(crate) fn csv_error(file: &str, e: &csv::Error) -> Error {
+    let line = e.position().map_or(0, |p| p.line());
+    let problem = match e.kind() {
+        csv::ErrorKind::Utf8 { .. } => "invalid UTF-8".to_string(),
+        csv::ErrorKind::Io(io) => io.to_string(),
+        _ => e.to_string(),
+    };
+    Error::Line {
+        file: file.to_string(),
+        line,
+        problem,
+    }
+}

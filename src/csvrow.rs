@@ -1,0 +1,153 @@
+//! The grasp CSV format shared by `analyze` (input) and `sample` (output).
+
+use nalgebra::{Point2, Vector2};
+use trigrasp_core::{Contact, Friction, Grasp};
+
+use crate::Error;
+
+/// The required input columns of `trigrasp analyze`, in the order `sample` writes them.
+pub const GRASP_COLUMNS: [&str; 14] = [
+    "id",
+    "x1",
+    "y1",
+    "nx1",
+    "ny1",
+    "x2",
+    "y2",
+    "nx2",
+    "ny2",
+    "x3",
+    "y3",
+    "nx3",
+    "ny3",
+    "half_angle_deg",
+];
+
+/// The optional input columns: torque reference point and divisor for the measures.
+pub const OPTIONAL_COLUMNS: [&str; 3] = ["ref_x", "ref_y", "torque_scale"];
+
+/// One parsed input row.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GraspRow {
+    /// The row's id, copied to the output.
+    pub id: String,
+    /// The grasp.
+    pub grasp: Grasp,
+    /// Torque reference point (default the origin).
+    pub reference: Point2<f64>,
+    /// Torque divisor (default 1).
+    pub torque_scale: f64,
+}
+
+/// Where each column is in the header.
+#[derive(Clone, Debug)]
+pub struct Columns {
+    required: [usize; 14],
+    optional: [Option<usize>; 3],
+}
+
+impl Columns {
+    /// Finds the columns by name; extra columns are ignored.
+    pub fn from_header(header: &csv::StringRecord, file: &str) -> Result<Self, Error> {
+        let find = |name: &str| header.iter().position(|h| h.trim() == name);
+        let mut required = [0; 14];
+        let mut missing = Vec::new();
+        for (slot, name) in required.iter_mut().zip(GRASP_COLUMNS) {
+            match find(name) {
+                Some(i) => *slot = i,
+                None => missing.push(name),
+            }
+        }
+        if !missing.is_empty() {
+            return Err(Error::Line {
+                file: file.to_string(),
+                line: 1,
+                problem: format!("header lacks column(s) {}", missing.join(", ")),
+            });
+        }
+        Ok(Self {
+            required,
+            optional: OPTIONAL_COLUMNS.map(find),
+        })
+    }
+
+    /// Parses and validates one record (`line` is its 1-based line number).
+    pub fn parse(
+        &self,
+        record: &csv::StringRecord,
+        file: &str,
+        line: u64,
+    ) -> Result<GraspRow, Error> {
+        let bad = |field: &str, problem: String| Error::Field {
+            file: file.to_string(),
+            line,
+            field: field.to_string(),
+            problem,
+        };
+        let text = |i: usize| record.get(i).unwrap_or("").trim();
+        let parse = |name: &str, s: &str| -> Result<f64, Error> {
+            let x: f64 = s
+                .parse()
+                .map_err(|_| bad(name, format!("{s:?} is not a number")))?;
+            if x.is_finite() {
+                Ok(x)
+            } else {
+                Err(bad(name, format!("{s} is not a finite number")))
+            }
+        };
+        let number = |k: usize| parse(GRASP_COLUMNS[k], text(self.required[k]));
+        let contact = |f: usize| -> Result<Contact, Error> {
+            let b = 1 + 4 * f;
+            let p = Point2::new(number(b)?, number(b + 1)?);
+            let n = Vector2::new(number(b + 2)?, number(b + 3)?);
+            Contact::new(p, n).map_err(|e| {
+                bad(
+                    &format!("{},{}", GRASP_COLUMNS[b + 2], GRASP_COLUMNS[b + 3]),
+                    e.to_string(),
+                )
+            })
+        };
+        let contacts = [contact(0)?, contact(1)?, contact(2)?];
+        let friction = Friction::from_half_angle_deg(number(13)?)
+            .map_err(|e| bad("half_angle_deg", e.to_string()))?;
+        let optional = |k: usize, default: f64| match self.optional[k].map(text) {
+            None | Some("") => Ok(default),
+            Some(s) => parse(OPTIONAL_COLUMNS[k], s),
+        };
+        let reference = Point2::new(optional(0, 0.0)?, optional(1, 0.0)?);
+        let torque_scale = optional(2, 1.0)?;
+        if torque_scale <= 0.0 {
+            return Err(bad(
+                "torque_scale",
+                format!("must be positive, got {torque_scale}"),
+            ));
+        }
+        Ok(GraspRow {
+            id: text(self.required[0]).to_string(),
+            grasp: Grasp::new(contacts, friction),
+            reference,
+            torque_scale,
+        })
+    }
+}
+
+/// The 13 numbers of a grasp in column order, as text that reads back bit for bit.
+pub fn grasp_fields(g: &Grasp) -> [String; 13] {
+    let c = &g.contacts;
+    [
+        c[0].point.x,
+        c[0].point.y,
+        c[0].normal.x,
+        c[0].normal.y,
+        c[1].point.x,
+        c[1].point.y,
+        c[1].normal.x,
+        c[1].normal.y,
+        c[2].point.x,
+        c[2].point.y,
+        c[2].normal.x,
+        c[2].normal.y,
+        g.friction.half_angle_deg(),
+    ]
+    .map(|x| x.to_string())
+}

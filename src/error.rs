@@ -1,0 +1,71 @@
+//! Errors of the `trigrasp` library: every one names where the problem is.
+
+use std::path::PathBuf;
+
+use thiserror::Error;
+
+/// A problem with the user's input or with reading and writing files.
+///
+/// Each is one line that names the file, the line or key, and the problem. All of them
+/// map to exit code 2 in the binary.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// A field of a CSV row is missing or invalid.
+    #[error("{file}:{line}: field {field}: {problem}")]
+    Field {
+        /// The file (`<stdin>` for standard input).
+        file: String,
+        /// The 1-based line number.
+        line: u64,
+        /// The column name.
+        field: String,
+        /// What is wrong.
+        problem: String,
+    },
+    /// A CSV row or the header is malformed as a whole.
+    #[error("{file}:{line}: {problem}")]
+    Line {
+        /// The file.
+        file: String,
+        /// The 1-based line number.
+        line: u64,
+        /// What is wrong.
+        problem: String,
+    },
+    /// A key of a scenario file is invalid.
+    #[error("{file}: {key}: {problem}")]
+    Key {
+        /// The file.
+        file: String,
+        /// The key, as a TOML path (`[friction] half_angle_deg`).
+        key: String,
+        /// What is wrong.
+        problem: String,
+    },
+    /// A file could not be read or written.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The path.
+        path: PathBuf,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// A command-line value is invalid.
+    #[error("{option}: {problem}")]
+    Usage {
+        /// The option.
+        option: String,
+        /// What is wrong.
+        problem: String,
+    },
+}
+
+impl Error {
+    pub(crate) fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
+        Error::Io {
+            path: path.into(),
+            source,
+        }
+    }
+}

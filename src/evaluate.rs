@@ -1,0 +1,45 @@
+//! Both force-closure methods on one grasp.
+
+use serde::Serialize;
+use trigrasp_core::{paper_test, wrench_test, Grasp, Verdict};
+
+/// The verdicts of the paper's method and of the exact wrench test on one grasp.
+///
+/// ```
+/// use nalgebra::{Point2, Vector2};
+/// use trigrasp_core::{Contact, Friction, Grasp, Verdict};
+/// let c = |x, y, nx, ny| Contact::new(Point2::new(x, y), Vector2::new(nx, ny)).unwrap();
+/// let g = Grasp::new(
+///     [c(1.0, 0.0, 0.0, 1.0), c(2.0, 0.0, 0.0, 1.0), c(3.0, 0.0, 0.0, 1.0)],
+///     Friction::from_half_angle_deg(10.0).unwrap(),
+/// );
+/// let e = trigrasp::Evaluation::of(&g);
+/// assert_eq!((e.paper, e.wrench), (Verdict::None, Verdict::None));
+/// assert!(e.agrees());
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Evaluation {
+    /// The paper's verdict.
+    pub paper: Verdict,
+    /// The exact wrench-space verdict.
+    pub wrench: Verdict,
+    /// The wrench test's signed margin.
+    pub wrench_margin: f64,
+}
+
+impl Evaluation {
+    /// Runs both methods.
+    pub fn of(grasp: &Grasp) -> Self {
+        let w = wrench_test(grasp);
+        Self {
+            paper: paper_test(grasp).verdict,
+            wrench: w.verdict,
+            wrench_margin: w.margin,
+        }
+    }
+
+    /// Whether the two verdicts are the same.
+    pub fn agrees(&self) -> bool {
+        self.paper == self.wrench
+    }
+}

@@ -1,0 +1,127 @@
+//! File plumbing: bounded reads, `-` for standard streams, and atomic writes.
+
+use std::fs::File;
+use std::io::{self, BufReader, BufWriter, Read, Write};
+use std::path::{Path, PathBuf};
+
+use tempfile::NamedTempFile;
+
+use crate::Error;
+
+/// Reads a whole text file, refusing one larger than `max` bytes or not UTF-8.
+pub fn read_bounded(path: &Path, max: u64) -> Result<String, Error> {
+    let file = File::open(path).map_err(|e| Error::io(path, e))?;
+    let mut bytes = Vec::new();
+    file.take(max + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| Error::io(path, e))?;
+    if bytes.len() as u64 > max {
+        return Err(Error::Key {
+            file: path.display().to_string(),
+            key: "file".into(),
+            problem: format!("larger than {max} bytes"),
+        });
+    }
+    String::from_utf8(bytes).map_err(|e| Error::Key {
+        file: path.display().to_string(),
+        key: "file".into(),
+        problem: format!("not UTF-8 ({e})"),
+    })
+}
+
+/// An input: a file, or standard input for `-`.
+pub fn open_input(path: &str) -> Result<(Box<dyn Read + Send>, String), Error> {
+    if path == "-" {
+        Ok((Box::new(io::stdin()), "<stdin>".into()))
+    } else {
+        let f = File::open(path).map_err(|e| Error::io(path, e))?;
+        Ok((Box::new(BufReader::with_capacity(1 << 16, f)), path.into()))
+    }
+}
+
+/// An output that appears only when finished: standard output for `-`, otherwise a
+/// temporary file beside the target, renamed over it by [`Output::commit`]. Dropped
+/// without a commit, it leaves nothing behind.
+pub struct Output {
+    target: Option<PathBuf>,
+    temp: Option<BufWriter<NamedTempFile>>,
+    stdout: Option<BufWriter<io::Stdout>>,
+}
+
+impl Output {
+    /// Opens `path` (`-` for standard output) for writing.
+    pub fn create(path: &str) -> Result<Self, Error> {
+        if path == "-" {
+            return Ok(Self {
+                target: None,
+                temp: None,
+                stdout: Some(BufWriter::with_capacity(1 << 16, io::stdout())),
+            });
+        }
+        let target = PathBuf::from(path);
+        let dir = match target.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+            _ => PathBuf::from("."),
+        };
+        let temp = tempfile::Builder::new()
+            .prefix(".trigrasp-")
+            .suffix(".tmp")
+            .tempfile_in(&dir)
+            .map_err(|e| Error::io(&dir, e))?;
+        // A temporary file is private (0600); the finished output is an ordinary file.
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            std::fs::set_permissions(temp.path(), std::fs::Permissions::from_mode(0o644))
+                .map_err(|e| Error::io(temp.path(), e))?;
+        }
+        Ok(Self {
+            target: Some(target),
+            temp: Some(BufWriter::with_capacity(1 << 16, temp)),
+            stdout: None,
+        })
+    }
+
+    /// Where it goes, for messages.
+    pub fn label(&self) -> String {
+        self.target
+            .as_ref()
+            .map_or_else(|| "<stdout>".into(), |p| p.display().to_string())
+    }
+
+    /// Flushes and moves the file into place.
+    pub fn commit(self) -> Result<(), Error> {
+        let label = self.label();
+        if let Some(mut out) = self.stdout {
+            return out.flush().map_err(|e| Error::io(label, e));
+        }
+        if let (Some(temp), Some(target)) = (self.temp, self.target) {
+            let temp = temp
+                .into_inner()
+                .map_err(|e| Error::io(&target, e.into_error()))?;
+            temp.as_file()
+                .sync_all()
+                .map_err(|e| Error::io(&target, e))?;
+            temp.persist(&target)
+                .map_err(|e| Error::io(&target, e.error))?;
+        }
+        Ok(())
+    }
+}
+
+impl Write for Output {
+    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+        match (&mut self.temp, &mut self.stdout) {
+            (Some(t), _) => t.write(buf),
+            (_, Some(s)) => s.write(buf),
+            _ => Ok(buf.len()),
+        }
+    }
+    fn flush(&mut self) -> io::Result<()> {
+        match (&mut self.temp, &mut self.stdout) {
+            (Some(t), _) => t.flush(),
+            (_, Some(s)) => s.flush(),
+            _ => Ok(()),
+        }
+    }
+}

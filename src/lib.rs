@@ -1,0 +1,37 @@
+//! # trigrasp
+//!
+//! The command-line tool around [`trigrasp_core`]: scenario files, streaming CSV
+//! analysis, random sampling campaigns, and the agreement study between the paper's
+//! method and the exact wrench test.
+//!
+//! The library never prints; the binary (`src/main.rs`) does the talking.
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+mod agree;
+mod analyze;
+mod csvrow;
+mod error;
+mod evaluate;
+mod families;
+pub mod io;
+mod progress;
+mod rng;
+mod sample;
+mod scenario;
+mod tally;
+
+pub use agree::{agree, AgreeConfig, AgreeReport, Example, FamilyReport};
+pub use analyze::{analyze, ANALYZE_OUTPUT_COLUMNS, BATCH_ROWS};
+pub use csvrow::{grasp_fields, Columns, GraspRow, GRASP_COLUMNS, OPTIONAL_COLUMNS};
+pub use error::Error;
+pub use evaluate::Evaluation;
+pub use families::{trapezoid, Family};
+pub use progress::Progress;
+pub use rng::GraspRng;
+pub use sample::{
+    check_expect, random_contact, random_grasp, sample, sample_columns, GateCheck, GateReport,
+    SampleSummary, BATCH_GRASPS,
+};
+pub use scenario::{Expect, ExplicitGrasp, Sampling, Scenario, MAX_SCENARIO_BYTES};
+pub use tally::{fraction, Tally};

@@ -1,0 +1,246 @@
+//! The `trigrasp` command line.
+
+use std::io::Write;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::Context;
+use clap::{Parser, Subcommand};
+use trigrasp::io::{open_input, Output};
+use trigrasp::{AgreeConfig, Error, Progress, Scenario};
+use trigrasp_core::Friction;
+
+const CONVENTION: &str =
+    "Friction is given as the cone HALF-angle in degrees (mu = tan(half-angle)); \
+the paper's \"friction cone of 20°\" is the apex angle, i.e. half-angle 10.";
+
+#[derive(Parser)]
+#[command(name = "trigrasp", version, about = "Three-finger force closure of planar polygons: \
+the Li-Jin-Liu (ICRA 2003) test, cross-checked by an exact wrench-space test", after_help = CONVENTION)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Verdicts for every grasp of a CSV file (streamed, in input order, on all cores).
+    ///
+    /// Input columns (by name, header required, extra columns ignored):
+    /// id,x1,y1,nx1,ny1,x2,y2,nx2,ny2,x3,y3,nx3,ny3,half_angle_deg and optionally
+    /// ref_x,ref_y,torque_scale. Normals point into the object, any non-zero length.
+    /// Output columns: id,paper,wrench,wrench_margin; verdicts are force_closure, marginal
+    /// or none.
+    #[command(after_help = CONVENTION)]
+    Analyze {
+        /// Input CSV (`-` for standard input).
+        #[arg(long, short, default_value = "-")]
+        input: String,
+        /// Output CSV (`-` for standard output); written atomically.
+        #[arg(long, short, default_value = "-")]
+        output: String,
+    },
+    /// Random grasps on a scenario's polygon (uniform by arc length), both verdicts, and a
+    /// summary. Exit code 1 when the scenario's [expect] gate fails.
+    #[command(after_help = CONVENTION)]
+    Sample {
+        /// The scenario file (TOML).
+        scenario: PathBuf,
+        /// How many grasps (default: the scenario's [sampling] grasps).
+        #[arg(long)]
+        grasps: Option<u64>,
+        /// The seed (default: the scenario's [sampling] seed).
+        #[arg(long)]
+        seed: Option<u64>,
+        /// Friction half-angle in degrees, overriding the scenario's [friction].
+        #[arg(long, value_name = "DEG")]
+        half_angle: Option<f64>,
+        /// Write the grasps with their verdicts to this CSV (`-` for standard output, in
+        /// which case the summary goes to standard error).
+        #[arg(long, short)]
+        output: Option<String>,
+        /// Print the summary as one JSON object.
+        #[arg(long)]
+        json: bool,
+    },
+    /// The agreement study: paper vs exact verdicts on the trapezoid, random convex and
+    /// star-shaped polygons, and free contacts.
+    #[command(after_help = CONVENTION)]
+    Agree {
+        /// Grasps per family.
+        #[arg(long, default_value_t = AgreeConfig::default().grasps)]
+        grasps: u64,
+        /// The seed.
+        #[arg(long, default_value_t = AgreeConfig::default().seed)]
+        seed: u64,
+        /// Smallest half-angle drawn, degrees.
+        #[arg(long, default_value_t = AgreeConfig::default().min_half_angle_deg)]
+        min_half_angle: f64,
+        /// Largest half-angle drawn, degrees.
+        #[arg(long, default_value_t = AgreeConfig::default().max_half_angle_deg)]
+        max_half_angle: f64,
+        /// Write the kept disagreeing grasps to this CSV, in `analyze` input format.
+        #[arg(long, value_name = "FILE")]
+        examples: Option<String>,
+        /// Print the report as one JSON object.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+/// How a run ended.
+enum Outcome {
+    Ok,
+    GateFailed,
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli) {
+        Ok(Outcome::Ok) => ExitCode::SUCCESS,
+        Ok(Outcome::GateFailed) => ExitCode::from(1),
+        Err(e) => {
+            // One line: the cause chain joined.
+            let msg: Vec<String> = e.chain().map(|c| c.to_string()).collect();
+            eprintln!("error: {}", msg.join(": "));
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn run(cli: Cli) -> anyhow::Result<Outcome> {
+    match cli.command {
+        Command::Analyze { input, output } => {
+            let (reader, label) = open_input(&input)?;
+            let mut out = Output::create(&output)?;
+            let progress = Progress::new(None, "analyze");
+            trigrasp::analyze(reader, &label, &mut out, &progress)?;
+            progress.finish();
+            out.commit()?;
+            Ok(Outcome::Ok)
+        }
+        Command::Sample {
+            scenario,
+            grasps,
+            seed,
+            half_angle,
+            output,
+            json,
+        } => {
+            let sc = Scenario::load(&scenario)?;
+            let friction = match half_angle {
+                Some(d) => Friction::from_half_angle_deg(d).map_err(|e| Error::Usage {
+                    option: "--half-angle".into(),
+                    problem: e.to_string(),
+                })?,
+                None => sc.friction,
+            };
+            let grasps = grasps.unwrap_or(sc.sampling.grasps);
+            let seed = seed.unwrap_or(sc.sampling.seed);
+            let mut out = output.as_deref().map(Output::create).transpose()?;
+            let to_stdout = output.as_deref() == Some("-");
+            let progress = Progress::new(Some(grasps), "sample");
+            let mut summary = trigrasp::sample(
+                &sc.name,
+                &sc.polygon,
+                friction,
+                grasps,
+                seed,
+                out.as_mut().map(|o| o as &mut dyn Write),
+                &progress,
+            )?;
+            progress.finish();
+            if let Some(o) = out {
+                o.commit()?;
+            }
+            summary.expect = trigrasp::check_expect(&sc.expect, &summary);
+            let text = if json {
+                serde_json::to_string_pretty(&summary)? + "\n"
+            } else {
+                summary.to_text()
+            };
+            if to_stdout {
+                eprint!("{text}");
+            } else {
+                print!("{text}");
+            }
+            Ok(match &summary.expect {
+                Some(g) if !g.passed => {
+                    eprintln!("error: the [expect] gate of {} failed", scenario.display());
+                    Outcome::GateFailed
+                }
+                _ => Outcome::Ok,
+            })
+        }
+        Command::Agree {
+            grasps,
+            seed,
+            min_half_angle,
+            max_half_angle,
+            examples,
+            json,
+        } => {
+            for (option, d) in [
+                ("--min-half-angle", min_half_angle),
+                ("--max-half-angle", max_half_angle),
+            ] {
+                Friction::from_half_angle_deg(d).map_err(|e| Error::Usage {
+                    option: option.into(),
+                    problem: e.to_string(),
+                })?;
+            }
+            if min_half_angle >= max_half_angle {
+                return Err(Error::Usage {
+                    option: "--min-half-angle".into(),
+                    problem: "must be below --max-half-angle".into(),
+                }
+                .into());
+            }
+            let config = AgreeConfig {
+                grasps,
+                seed,
+                min_half_angle_deg: min_half_angle,
+                max_half_angle_deg: max_half_angle,
+                ..AgreeConfig::default()
+            };
+            let mut out = examples.as_deref().map(Output::create).transpose()?;
+            let progress = Progress::new(Some(4 * grasps), "agree");
+            let report = trigrasp::agree(&config, &progress);
+            progress.finish();
+            if let Some(o) = out.as_mut() {
+                write_examples(o, &report).context("writing the examples")?;
+            }
+            if let Some(o) = out {
+                o.commit()?;
+            }
+            if json {
+                println!("{}", serde_json::to_string_pretty(&report)?);
+            } else {
+                print!("{}", report.to_text());
+            }
+            Ok(Outcome::Ok)
+        }
+    }
+}
+
+fn write_examples(out: &mut Output, report: &trigrasp::AgreeReport) -> anyhow::Result<()> {
+    let mut w = csv::Writer::from_writer(out);
+    let mut header = trigrasp::GRASP_COLUMNS.to_vec();
+    header.extend(["family", "paper", "wrench", "wrench_margin"]);
+    w.write_record(&header)?;
+    for f in &report.families {
+        for e in &f.examples {
+            let mut row = vec![format!("{}-{}", f.family.name(), e.index)];
+            row.extend(trigrasp::grasp_fields(&e.grasp));
+            row.extend([
+                f.family.name().to_string(),
+                e.evaluation.paper.to_string(),
+                e.evaluation.wrench.to_string(),
+                e.evaluation.wrench_margin.to_string(),
+            ]);
+            w.write_record(&row)?;
+        }
+    }
+    w.flush()?;
+    Ok(())
+}

@@ -1,0 +1,275 @@
+//! `trigrasp sample`: random grasps on a polygon, both verdicts, and a summary.
+
+use std::collections::BTreeMap;
+use std::io::Write;
+
+use rayon::prelude::*;
+use serde::Serialize;
+use trigrasp_core::{Contact, Friction, Grasp, Polygon, Verdict};
+
+use crate::csvrow::{grasp_fields, GRASP_COLUMNS};
+use crate::{fraction, Error, Evaluation, Expect, GraspRng, Progress, Tally};
+
+/// Grasps evaluated in parallel and written per batch.
+pub const BATCH_GRASPS: u64 = 65_536;
+
+/// The output columns of `sample`: the `analyze` input columns, then the verdicts.
+pub fn sample_columns() -> Vec<&'static str> {
+    let mut c = GRASP_COLUMNS.to_vec();
+    c.extend(["paper", "wrench", "wrench_margin"]);
+    c
+}
+
+/// A contact drawn uniformly by arc length on the polygon's boundary. Vertices (where
+/// the normal is undefined) are never returned: a draw that lands exactly on one is
+/// drawn again.
+///
+/// ```
+/// use nalgebra::Point2;
+/// use trigrasp::{random_contact, GraspRng};
+/// use trigrasp_core::Polygon;
+/// let sq = Polygon::new(vec![
+///     Point2::new(0.0, 0.0), Point2::new(1.0, 0.0), Point2::new(1.0, 1.0), Point2::new(0.0, 1.0),
+/// ]).unwrap();
+/// let c = random_contact(&sq, &mut GraspRng::new(1, 0));
+/// assert!(sq.contact_at_point(c.point).is_ok());
+/// ```
+pub fn random_contact(polygon: &Polygon, rng: &mut GraspRng) -> Contact {
+    loop {
+        if let Ok(c) = polygon.contact_at_arc(rng.uniform() * polygon.perimeter()) {
+            return c;
+        }
+    }
+}
+
+/// Grasp number `index` of a campaign: three independent uniform contacts, from the
+/// grasp's own random stream.
+pub fn random_grasp(polygon: &Polygon, friction: Friction, seed: u64, index: u64) -> Grasp {
+    let mut rng = GraspRng::new(seed, index);
+    let contacts = [(); 3].map(|_| random_contact(polygon, &mut rng));
+    Grasp::new(contacts, friction)
+}
+
+/// What `sample` reports; `--json` prints it as one object.
+#[derive(Clone, Debug, Serialize)]
+pub struct SampleSummary {
+    /// The scenario's name.
+    pub scenario: String,
+    /// Grasps drawn.
+    pub grasps: u64,
+    /// The campaign seed.
+    pub seed: u64,
+    /// The friction half-angle in degrees (the paper's "20° cone" is half-angle 10°).
+    pub half_angle_deg: f64,
+    /// Force-closure grasps by the paper's method.
+    pub force_closure: u64,
+    /// Marginal grasps by the paper's method.
+    pub marginal: u64,
+    /// `force_closure / grasps`.
+    pub fc_fraction: f64,
+    /// Its binomial standard error.
+    pub fc_stderr: f64,
+    /// Force-closure grasps by the exact wrench test.
+    pub wrench_force_closure: u64,
+    /// Marginal grasps by the exact wrench test.
+    pub wrench_marginal: u64,
+    /// `wrench_force_closure / grasps`.
+    pub wrench_fc_fraction: f64,
+    /// Its binomial standard error.
+    pub wrench_fc_stderr: f64,
+    /// Grasps where the two verdicts differ.
+    pub disagreements: u64,
+    /// The disagreements by kind, `paper=…,wrench=…`.
+    pub disagreement_kinds: BTreeMap<String, u64>,
+    /// The gate's result, when the scenario has an `[expect]` table.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub expect: Option<GateReport>,
+}
+
+impl SampleSummary {
+    fn new(scenario: &str, seed: u64, friction: Friction, t: &Tally) -> Self {
+        let n = t.grasps();
+        let fc = t.paper(Verdict::ForceClosure);
+        let wfc = t.wrench(Verdict::ForceClosure);
+        let (fc_fraction, fc_stderr) = fraction(fc, n);
+        let (wrench_fc_fraction, wrench_fc_stderr) = fraction(wfc, n);
+        Self {
+            scenario: scenario.to_string(),
+            grasps: n,
+            seed,
+            half_angle_deg: friction.half_angle_deg(),
+            force_closure: fc,
+            marginal: t.paper(Verdict::Marginal),
+            fc_fraction,
+            fc_stderr,
+            wrench_force_closure: wfc,
+            wrench_marginal: t.wrench(Verdict::Marginal),
+            wrench_fc_fraction,
+            wrench_fc_stderr,
+            disagreements: t.disagreements(),
+            disagreement_kinds: t.kinds(),
+            expect: None,
+        }
+    }
+
+    /// A few readable lines.
+    pub fn to_text(&self) -> String {
+        let mut s = format!(
+            "{}: {} grasps, seed {}, friction half-angle {}° (apex {}°)\n",
+            self.scenario,
+            self.grasps,
+            self.seed,
+            self.half_angle_deg,
+            2.0 * self.half_angle_deg
+        );
+        s += &format!(
+            "  paper:  {} force closure ({:.4} ± {:.4}), {} marginal\n",
+            self.force_closure, self.fc_fraction, self.fc_stderr, self.marginal
+        );
+        s += &format!(
+            "  wrench: {} force closure ({:.4} ± {:.4}), {} marginal\n",
+            self.wrench_force_closure,
+            self.wrench_fc_fraction,
+            self.wrench_fc_stderr,
+            self.wrench_marginal
+        );
+        s += &format!("  disagreements: {}", self.disagreements);
+        for (k, n) in &self.disagreement_kinds {
+            s += &format!("  [{k}: {n}]");
+        }
+        s.push('\n');
+        if let Some(g) = &self.expect {
+            s += &g.to_text();
+        }
+        s
+    }
+}
+
+/// One `[expect]` bound and whether it held.
+#[derive(Clone, Debug, Serialize)]
+pub struct GateCheck {
+    /// The key.
+    pub key: String,
+    /// The bound, as written.
+    pub bound: String,
+    /// The measured value.
+    pub value: f64,
+    /// Whether the bound held.
+    pub passed: bool,
+}
+
+/// The result of a scenario's `[expect]` table.
+#[derive(Clone, Debug, Serialize)]
+pub struct GateReport {
+    /// Whether every check passed.
+    pub passed: bool,
+    /// The checks.
+    pub checks: Vec<GateCheck>,
+}
+
+impl GateReport {
+    /// One line per check.
+    pub fn to_text(&self) -> String {
+        let mut s = String::new();
+        for c in &self.checks {
+            s += &format!(
+                "  expect {} {}: {} ({})\n",
+                c.key,
+                c.bound,
+                c.value,
+                if c.passed { "ok" } else { "FAILED" }
+            );
+        }
+        s
+    }
+}
+
+/// Checks the summary against `[expect]`; `None` when the table sets nothing.
+pub fn check_expect(expect: &Expect, s: &SampleSummary) -> Option<GateReport> {
+    let mut checks = Vec::new();
+    let mut interval = |key: &str, b: Option<[f64; 2]>, v: f64| {
+        if let Some([lo, hi]) = b {
+            checks.push(GateCheck {
+                key: key.into(),
+                bound: format!("in [{lo}, {hi}]"),
+                value: v,
+                passed: v >= lo && v <= hi,
+            });
+        }
+    };
+    interval("fc_fraction", expect.fc_fraction, s.fc_fraction);
+    interval(
+        "wrench_fc_fraction",
+        expect.wrench_fc_fraction,
+        s.wrench_fc_fraction,
+    );
+    if let Some(max) = expect.max_disagreements {
+        checks.push(GateCheck {
+            key: "max_disagreements".into(),
+            bound: format!("<= {max}"),
+            value: s.disagreements as f64,
+            passed: s.disagreements <= max,
+        });
+    }
+    if checks.is_empty() {
+        return None;
+    }
+    Some(GateReport {
+        passed: checks.iter().all(|c| c.passed),
+        checks,
+    })
+}
+
+/// Draws `grasps` grasps, evaluates both methods on all cores, writes one CSV row per
+/// grasp to `out` (in index order) when given, and returns the summary.
+///
+/// The output is byte-identical for the same inputs whatever the thread count: each
+/// grasp has its own random stream, and rows are written in index order.
+pub fn sample(
+    scenario: &str,
+    polygon: &Polygon,
+    friction: Friction,
+    grasps: u64,
+    seed: u64,
+    mut out: Option<&mut dyn Write>,
+    progress: &Progress,
+) -> Result<SampleSummary, Error> {
+    let label = "<output>";
+    let mut writer = out.as_mut().map(csv::Writer::from_writer);
+    if let Some(w) = writer.as_mut() {
+        w.write_record(sample_columns())
+            .map_err(|e| Error::io(label, e.into()))?;
+    }
+    let mut tally = Tally::default();
+    let mut start = 0;
+    while start < grasps {
+        let end = (start + BATCH_GRASPS).min(grasps);
+        let batch: Vec<(Grasp, Evaluation)> = (start..end)
+            .into_par_iter()
+            .map(|i| {
+                let g = random_grasp(polygon, friction, seed, i);
+                (g, Evaluation::of(&g))
+            })
+            .collect();
+        for (i, (g, e)) in (start..end).zip(&batch) {
+            tally.add(e);
+            if let Some(w) = writer.as_mut() {
+                let mut row = vec![i.to_string()];
+                row.extend(grasp_fields(g));
+                row.extend([
+                    e.paper.to_string(),
+                    e.wrench.to_string(),
+                    e.wrench_margin.to_string(),
+                ]);
+                w.write_record(&row)
+                    .map_err(|e| Error::io(label, e.into()))?;
+            }
+        }
+        progress.inc(end - start);
+        start = end;
+    }
+    if let Some(mut w) = writer {
+        w.flush().map_err(|e| Error::io(label, e))?;
+    }
+    Ok(SampleSummary::new(scenario, seed, friction, &tally))
+}

@@ -1,0 +1,235 @@
+//! TOML scenario files: an object, its friction, how to sample grasps, explicit grasps,
+//! and the expectations that make a run a CI gate.
+
+use std::path::Path;
+
+use nalgebra::Point2;
+use serde::{Deserialize, Serialize};
+use trigrasp_core::{Contact, Friction, Polygon};
+
+use crate::Error;
+
+/// The largest scenario file read, in bytes.
+pub const MAX_SCENARIO_BYTES: u64 = 16 << 20;
+
+/// `[sampling]`: how many random grasps to draw, and from which seed.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Sampling {
+    /// How many grasps (default 10,000, the paper's count).
+    pub grasps: u64,
+    /// The campaign seed (default 1).
+    pub seed: u64,
+}
+
+impl Default for Sampling {
+    fn default() -> Self {
+        Self {
+            grasps: 10_000,
+            seed: 1,
+        }
+    }
+}
+
+/// `[expect]`: bounds that turn a run into a CI gate (exit 1 when one fails).
+///
+/// Fractions are closed intervals `[lo, hi]`; absent keys are not checked.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Expect {
+    /// Bounds on the paper method's force-closure fraction.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fc_fraction: Option<[f64; 2]>,
+    /// Bounds on the wrench method's force-closure fraction.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wrench_fc_fraction: Option<[f64; 2]>,
+    /// The most grasps on which the two methods may disagree.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_disagreements: Option<u64>,
+}
+
+/// An explicit grasp of the scenario, with normals taken from the polygon.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ExplicitGrasp {
+    /// Its id (`grasp-1`, … unless given).
+    pub id: String,
+    /// The three contacts.
+    pub contacts: [Contact; 3],
+}
+
+/// A validated scenario.
+#[derive(Clone, Debug)]
+pub struct Scenario {
+    /// Its name.
+    pub name: String,
+    /// Free text.
+    pub description: Option<String>,
+    /// The object.
+    pub polygon: Polygon,
+    /// The friction at every contact.
+    pub friction: Friction,
+    /// Random sampling settings.
+    pub sampling: Sampling,
+    /// Explicit grasps (`[[grasps]]`).
+    pub grasps: Vec<ExplicitGrasp>,
+    /// The CI gate.
+    pub expect: Expect,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct File {
+    name: String,
+    description: Option<String>,
+    object: ObjectTable,
+    friction: FrictionTable,
+    #[serde(default)]
+    sampling: Sampling,
+    #[serde(default)]
+    grasps: Vec<GraspTable>,
+    #[serde(default)]
+    expect: Expect,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ObjectTable {
+    vertices: Vec<[f64; 2]>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FrictionTable {
+    half_angle_deg: Option<f64>,
+    mu: Option<f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct GraspTable {
+    id: Option<String>,
+    contacts: [[f64; 2]; 3],
+}
+
+impl Scenario {
+    /// Reads and validates a scenario file.
+    ///
+    /// Errors name the file and the key (or line and column for TOML syntax): unknown
+    /// keys, a polygon that is not simple, friction out of range, a contact off the
+    /// boundary or at a vertex, inverted bounds in `[expect]`.
+    pub fn load(path: &Path) -> Result<Self, Error> {
+        let text = crate::io::read_bounded(path, MAX_SCENARIO_BYTES)?;
+        Self::parse(&text, &path.display().to_string())
+    }
+
+    /// Parses and validates scenario text; `file` names it in errors.
+    ///
+    /// ```
+    /// let s = trigrasp::Scenario::parse(r#"
+    ///     name = "square"
+    ///     [object]
+    ///     vertices = [[0, 0], [1, 0], [1, 1], [0, 1]]
+    ///     [friction]
+    ///     half_angle_deg = 10
+    ///     [[grasps]]
+    ///     contacts = [[0.5, 0], [1, 0.5], [0.5, 1]]
+    /// "#, "square.toml")?;
+    /// assert_eq!(s.grasps[0].contacts[2].normal.y, -1.0);
+    /// # Ok::<(), trigrasp::Error>(())
+    /// ```
+    pub fn parse(text: &str, file: &str) -> Result<Self, Error> {
+        let raw: File = toml::from_str(text).map_err(|e| toml_error(file, text, &e))?;
+        let key = |key: &str, problem: String| Error::Key {
+            file: file.to_string(),
+            key: key.to_string(),
+            problem,
+        };
+        if raw.name.trim().is_empty() {
+            return Err(key("name", "must not be empty".into()));
+        }
+        let vertices = raw
+            .object
+            .vertices
+            .iter()
+            .map(|v| Point2::new(v[0], v[1]))
+            .collect();
+        let polygon =
+            Polygon::new(vertices).map_err(|e| key("[object] vertices", e.to_string()))?;
+        let friction = match (raw.friction.half_angle_deg, raw.friction.mu) {
+            (Some(d), None) => Friction::from_half_angle_deg(d)
+                .map_err(|e| key("[friction] half_angle_deg", e.to_string()))?,
+            (None, Some(mu)) => {
+                Friction::from_mu(mu).map_err(|e| key("[friction] mu", e.to_string()))?
+            }
+            _ => {
+                return Err(key(
+                    "[friction]",
+                    "give exactly one of half_angle_deg and mu".into(),
+                ))
+            }
+        };
+        let mut grasps = Vec::with_capacity(raw.grasps.len());
+        for (n, g) in raw.grasps.iter().enumerate() {
+            let contacts = g
+                .contacts
+                .iter()
+                .enumerate()
+                .map(|(c, p)| {
+                    polygon
+                        .contact_at_point(Point2::new(p[0], p[1]))
+                        .map_err(|e| {
+                            key(
+                                &format!("[[grasps]] #{} contact {}", n + 1, c + 1),
+                                format!("{e} (point ({}, {}))", p[0], p[1]),
+                            )
+                        })
+                })
+                .collect::<Result<Vec<Contact>, Error>>()?;
+            let contacts = [contacts[0], contacts[1], contacts[2]];
+            grasps.push(ExplicitGrasp {
+                id: g.id.clone().unwrap_or_else(|| format!("grasp-{}", n + 1)),
+                contacts,
+            });
+        }
+        for (name, bounds) in [
+            ("fc_fraction", raw.expect.fc_fraction),
+            ("wrench_fc_fraction", raw.expect.wrench_fc_fraction),
+        ] {
+            if let Some([lo, hi]) = bounds {
+                if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
+                    return Err(key(
+                        &format!("[expect] {name}"),
+                        format!("[{lo}, {hi}] is not an interval"),
+                    ));
+                }
+            }
+        }
+        Ok(Self {
+            name: raw.name,
+            description: raw.description,
+            polygon,
+            friction,
+            sampling: raw.sampling,
+            grasps,
+            expect: raw.expect,
+        })
+    }
+}
+
+/// One line from a TOML error: file, line and column, and the message.
+fn toml_error(file: &str, text: &str, e: &toml::de::Error) -> Error {
+    let (line, col) = match e.span() {
+        Some(span) => {
+            let before = &text[..span.start.min(text.len())];
+            let line = before.matches('\n').count() + 1;
+            let col = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
+            (line, col)
+        }
+        None => (0, 0),
+    };
+    Error::Key {
+        file: file.to_string(),
+        key: format!("line {line}, column {col}"),
+        problem: e.message().replace('\n', " "),
+    }
+}

@@ -1,0 +1,98 @@
+//! Counting verdicts of the two methods side by side.
+
+use std::collections::BTreeMap;
+
+use serde::Serialize;
+use trigrasp_core::Verdict;
+
+use crate::Evaluation;
+
+fn slot(v: Verdict) -> usize {
+    match v {
+        Verdict::ForceClosure => 0,
+        Verdict::Marginal => 1,
+        Verdict::None => 2,
+    }
+}
+
+/// The 3×3 confusion matrix of paper verdicts (rows) against wrench verdicts (columns),
+/// in the order force closure, marginal, none.
+///
+/// ```
+/// use trigrasp::{Evaluation, Tally};
+/// use trigrasp_core::Verdict;
+/// let mut t = Tally::default();
+/// t.add(&Evaluation { paper: Verdict::ForceClosure, wrench: Verdict::None, wrench_margin: -0.1 });
+/// assert_eq!((t.grasps(), t.disagreements()), (1, 1));
+/// assert_eq!(t.kinds()["paper=force_closure,wrench=none"], 1);
+/// ```
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+pub struct Tally {
+    /// `matrix[paper][wrench]`.
+    pub matrix: [[u64; 3]; 3],
+}
+
+impl Tally {
+    /// Counts one grasp.
+    pub fn add(&mut self, e: &Evaluation) {
+        self.matrix[slot(e.paper)][slot(e.wrench)] += 1;
+    }
+
+    /// Adds another tally.
+    pub fn merge(&mut self, other: &Tally) {
+        for (r, o) in self.matrix.iter_mut().zip(other.matrix) {
+            for (x, y) in r.iter_mut().zip(o) {
+                *x += y;
+            }
+        }
+    }
+
+    /// All grasps counted.
+    pub fn grasps(&self) -> u64 {
+        self.matrix.iter().flatten().sum()
+    }
+
+    /// Grasps with this paper verdict.
+    pub fn paper(&self, v: Verdict) -> u64 {
+        self.matrix[slot(v)].iter().sum()
+    }
+
+    /// Grasps with this wrench verdict.
+    pub fn wrench(&self, v: Verdict) -> u64 {
+        self.matrix.iter().map(|r| r[slot(v)]).sum()
+    }
+
+    /// Grasps where the verdicts differ.
+    pub fn disagreements(&self) -> u64 {
+        self.grasps() - (0..3).map(|i| self.matrix[i][i]).sum::<u64>()
+    }
+
+    /// The non-zero disagreement cells, keyed `paper=…,wrench=…`.
+    pub fn kinds(&self) -> BTreeMap<String, u64> {
+        let mut out = BTreeMap::new();
+        for p in Verdict::ALL {
+            for w in Verdict::ALL {
+                let n = self.matrix[slot(p)][slot(w)];
+                if p != w && n > 0 {
+                    out.insert(format!("paper={p},wrench={w}"), n);
+                }
+            }
+        }
+        out
+    }
+}
+
+/// A fraction with its binomial standard error, `sqrt(p (1 − p) / n)`.
+///
+/// ```
+/// let (p, se) = trigrasp::fraction(1394, 10_000);
+/// assert_eq!(p, 0.1394);
+/// assert!((se - 0.003464).abs() < 1e-6);
+/// ```
+pub fn fraction(count: u64, n: u64) -> (f64, f64) {
+    if n == 0 {
+        return (0.0, 0.0);
+    }
+    let p = count as f64 / n as f64;
+    (p, (p * (1.0 - p) / n as f64).sqrt())
+}
