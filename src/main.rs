@@ -82,6 +82,9 @@ enum Command {
         /// Write the kept disagreeing grasps to this CSV, in `analyze` input format.
         #[arg(long, value_name = "FILE")]
         examples: Option<String>,
+        /// How many disagreeing grasps to keep per family and kind (lowest indices).
+        #[arg(long, default_value_t = AgreeConfig::default().examples)]
+        keep: usize,
         /// Print the report as one JSON object.
         #[arg(long)]
         json: bool,
@@ -178,6 +181,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             min_half_angle,
             max_half_angle,
             examples,
+            keep,
             json,
         } => {
             for (option, d) in [
@@ -201,6 +205,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
                 seed,
                 min_half_angle_deg: min_half_angle,
                 max_half_angle_deg: max_half_angle,
+                examples: keep,
                 ..AgreeConfig::default()
             };
             let mut out = examples.as_deref().map(Output::create).transpose()?;
