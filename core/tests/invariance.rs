@@ -24,9 +24,12 @@ fn map(
     Grasp::new(c, g.friction)
 }
 
+/// A grasp whose verdicts changed: the grasp, (paper, wrench) before, and after.
+type Change = (Grasp, (Verdict, Verdict), (Verdict, Verdict));
+
 /// Counts grasps whose verdicts change under `t`; near-boundary grasps (wrench margin
 /// below 1e-9) may legitimately change with the rounding of the moved inputs.
-fn changed(t: impl Fn(&Grasp) -> Grasp) -> Vec<(Grasp, (Verdict, Verdict), (Verdict, Verdict))> {
+fn changed(t: impl Fn(&Grasp) -> Grasp) -> Vec<Change> {
     mixed(42, GRASPS)
         .into_iter()
         .filter(|g| wrench_test(g).margin.abs() > 1e-9)
