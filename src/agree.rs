@@ -81,8 +81,10 @@ pub struct FamilyReport {
     pub wrench_force_closure: u64,
     /// Disagreements in all.
     pub disagreements: u64,
-    /// By kind.
+    /// By kind (`paper=…,wrench=…`).
     pub kinds: BTreeMap<String, u64>,
+    /// By geometric cause ([`cause`]).
+    pub causes: BTreeMap<String, u64>,
     /// The confusion matrix, `[paper][wrench]` in the order force closure, marginal, none.
     pub matrix: [[u64; 3]; 3],
     /// By half-angle band.
@@ -109,11 +111,16 @@ impl AgreeReport {
             c.grasps, c.min_half_angle_deg, c.max_half_angle_deg, c.seed
         );
         s += &format!(
-            "{:<10} {:>10} {:>10} {:>10} {:>8}  kinds\n",
+            "{:<10} {:>10} {:>10} {:>10} {:>8}  kinds; causes\n",
             "family", "grasps", "paper_fc", "wrench_fc", "disagree"
         );
         for f in &self.families {
-            let kinds: Vec<String> = f.kinds.iter().map(|(k, n)| format!("{k}: {n}")).collect();
+            let kinds: Vec<String> = f
+                .kinds
+                .iter()
+                .chain(&f.causes)
+                .map(|(k, n)| format!("{k}: {n}"))
+                .collect();
             s += &format!(
                 "{:<10} {:>10} {:>10} {:>10} {:>8}  {}\n",
                 f.family.name(),
@@ -124,7 +131,7 @@ impl AgreeReport {
                 if kinds.is_empty() {
                     "-".into()
                 } else {
-                    kinds.join(", ")
+                    kinds[..f.kinds.len()].join(", ") + "; " + &kinds[f.kinds.len()..].join(", ")
                 }
             );
         }
@@ -144,6 +151,21 @@ pub fn agree(config: &AgreeConfig, progress: &Progress) -> AgreeReport {
     }
 }
 
+/// The geometric cause of a disagreement, as one of two names:
+///
+/// - `edges_in_half_plane`: the six cone edges lie in one closed half-plane, so no
+///   positive contact forces can balance (Proposition 2 fails) although three lines of
+///   action meet (the paper's double-cone reading of Proposition 3);
+/// - `edges_span_plane`: the edges do span the plane, but no three forces whose lines
+///   meet in a point balance with positive magnitudes.
+pub fn cause(grasp: &Grasp) -> &'static str {
+    if grasp.edges_span_plane() {
+        "edges_span_plane"
+    } else {
+        "edges_in_half_plane"
+    }
+}
+
 fn run_family(family: Family, c: &AgreeConfig, progress: &Progress) -> FamilyReport {
     let band_count =
         (((c.max_half_angle_deg - c.min_half_angle_deg) / c.band_deg).ceil() as usize).max(1);
@@ -158,6 +180,7 @@ fn run_family(family: Family, c: &AgreeConfig, progress: &Progress) -> FamilyRep
         .collect();
     let mut examples: Vec<Example> = Vec::new();
     let mut per_kind: BTreeMap<(Verdict, Verdict), usize> = BTreeMap::new();
+    let mut causes: BTreeMap<String, u64> = BTreeMap::new();
     let chunk = 1 << 16;
     let mut start = 0;
     while start < c.grasps {
@@ -176,6 +199,7 @@ fn run_family(family: Family, c: &AgreeConfig, progress: &Progress) -> FamilyRep
             band.wrench_force_closure += u64::from(e.wrench == Verdict::ForceClosure);
             if !e.agrees() {
                 band.disagreements += 1;
+                *causes.entry(cause(&grasp).to_string()).or_default() += 1;
                 let kept = per_kind.entry((e.paper, e.wrench)).or_default();
                 if *kept < c.examples {
                     *kept += 1;
@@ -198,6 +222,7 @@ fn run_family(family: Family, c: &AgreeConfig, progress: &Progress) -> FamilyRep
         wrench_force_closure: tally.wrench(Verdict::ForceClosure),
         disagreements: tally.disagreements(),
         kinds: tally.kinds(),
+        causes,
         matrix: tally.matrix,
         bands,
         examples,

@@ -88,6 +88,8 @@ fn check(v: [f64; 13], kind_a: bool) {
         best_separation(&g)
     );
     assert_eq!(edges_in_open_half_plane(&g), kind_a);
+    // The exact predicate `agree` classifies by says the same.
+    assert_eq!(!g.edges_span_plane(), kind_a);
 }
 
 #[test]
