@@ -124,12 +124,5 @@ fn ring(
 /// assert!((t.perimeter() - 15.0).abs() < 1e-12);
 /// ```
 pub fn trapezoid() -> Polygon {
-    let h = 3.0 * 3f64.sqrt() / 2.0;
-    Polygon::new(vec![
-        Point2::new(0.0, 0.0),
-        Point2::new(6.0, 0.0),
-        Point2::new(4.5, h),
-        Point2::new(1.5, h),
-    ])
-    .unwrap_or_else(|e| unreachable!("the trapezoid is valid: {e}"))
+    trigrasp_core::paper_trapezoid()
 }

@@ -21,14 +21,7 @@ impl Stream {
 }
 
 pub fn trapezoid() -> Polygon {
-    let h = 3.0 * 3f64.sqrt() / 2.0;
-    Polygon::new(vec![
-        Point2::new(0.0, 0.0),
-        Point2::new(6.0, 0.0),
-        Point2::new(4.5, h),
-        Point2::new(1.5, h),
-    ])
-    .unwrap()
+    trigrasp_core::paper_trapezoid()
 }
 
 pub fn contact(x: f64, y: f64, nx: f64, ny: f64) -> Contact {
