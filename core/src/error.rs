@@ -103,3 +103,18 @@ pub enum FrictionError {
         mu: f64,
     },
 }
+
+/// Why a torque frame (reference point and torque scale) is not valid.
+#[derive(Clone, Debug, Error, PartialEq)]
+#[non_exhaustive]
+pub enum TorqueFrameError {
+    /// The reference point has a NaN or infinite coordinate.
+    #[error("the torque reference point has a non-finite coordinate")]
+    NonFiniteReference,
+    /// The scale is not a positive finite number.
+    #[error("the torque scale must be positive and finite, got {scale}")]
+    BadScale {
+        /// The scale given.
+        scale: f64,
+    },
+}

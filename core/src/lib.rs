@@ -34,26 +34,39 @@
 
 mod cone;
 mod contact;
+mod critical;
 mod disposition;
+mod epsilon;
 mod error;
 mod friction;
 mod grasp;
+mod measure;
 mod paper;
 mod polygon;
 mod predicate;
+mod region;
 mod trapezoid;
 mod verdict;
 mod wrench;
 
 pub use cone::{ConeEdge, FrictionCone};
 pub use contact::Contact;
+pub use critical::{
+    critical_half_angle_by_bisection, critical_half_angle_deg, MAX_PROBED_HALF_ANGLE_DEG,
+};
 pub use disposition::{dispose, Disposition, MAX_PASSES};
-pub use error::{ContactError, FrictionError, PolygonError};
+pub use epsilon::{ferrari_canny, Epsilon, TorqueFrame};
+pub use error::{ContactError, FrictionError, PolygonError, TorqueFrameError};
 pub use friction::Friction;
 pub use grasp::Grasp;
+pub use measure::{
+    paper_measure, AngularSpans, ContactMeasure, PaperMeasure, MAX_SPANS, MEASURE_LENGTH_TOLERANCE,
+    SPAN_MERGE_DEG,
+};
 pub use paper::{paper_test, Candidate, CandidatePoint, PaperOutcome, PaperTrace};
 pub use polygon::Polygon;
 pub use predicate::{cross_sign, det3_sign, orient, orient4_sign, side, Sign, BOUNDARY_TOLERANCE};
+pub use region::{region_pieces, RegionPiece};
 pub use trapezoid::paper_trapezoid;
 pub use verdict::{ParseVerdictError, Verdict};
 pub use wrench::{grasp_frame, primitive_wrenches, wrench_test, WrenchOutcome};

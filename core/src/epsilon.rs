@@ -1,0 +1,155 @@
+//! Ferrari–Canny ε: the largest origin-centred ball in the grasp wrench space, L1 and L∞.
+
+use nalgebra::{Point2, Vector3};
+
+use crate::{primitive_wrenches, wrench_test, Grasp, TorqueFrameError, Verdict};
+
+/// Where torques are taken and what divides them: `τ = ((C − reference) × f) / scale`.
+///
+/// `scale` is a length: with scale 1 (the paper's Fig. 9, "1:1") a unit torque weighs as
+/// much as a unit force.
+///
+/// ```
+/// use nalgebra::Point2;
+/// use trigrasp_core::TorqueFrame;
+/// assert!(TorqueFrame::new(Point2::new(3.0, 1.0), 2.0).is_ok());
+/// assert!(TorqueFrame::new(Point2::origin(), 0.0).is_err());
+/// assert_eq!(TorqueFrame::default().scale, 1.0);
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct TorqueFrame {
+    /// The torque reference point.
+    pub reference: Point2<f64>,
+    /// The torque divisor, a positive length.
+    pub scale: f64,
+}
+
+impl Default for TorqueFrame {
+    /// The origin, scale 1.
+    fn default() -> Self {
+        Self {
+            reference: Point2::origin(),
+            scale: 1.0,
+        }
+    }
+}
+
+impl TorqueFrame {
+    /// A validated frame: finite reference, finite positive scale.
+    pub fn new(reference: Point2<f64>, scale: f64) -> Result<Self, TorqueFrameError> {
+        if !(reference.x.is_finite() && reference.y.is_finite()) {
+            return Err(TorqueFrameError::NonFiniteReference);
+        }
+        if !(scale.is_finite() && scale > 0.0) {
+            return Err(TorqueFrameError::BadScale { scale });
+        }
+        Ok(Self { reference, scale })
+    }
+}
+
+/// Both Ferrari–Canny measures of a grasp.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Epsilon {
+    /// L1: the finger forces' edge components sum to at most 1, `conv{w_ib}`.
+    pub l1: f64,
+    /// L∞: each finger's edge components sum to at most 1,
+    /// `conv{0, w_11, w_12} ⊕ … ⊕ conv{0, w_31, w_32}`.
+    pub linf: f64,
+}
+
+/// The Ferrari–Canny measures: the radius of the largest origin-centred ball inside the
+/// grasp wrench space, built from unit cone-edge forces, with torques in `torque`.
+///
+/// ```text
+/// ε = min over unit u of h(u),  h the support function of the wrench space P:
+///   L1:  P = conv{w_ib}                      h(u) = max_ib u·w_ib
+///   L∞:  P = ⊕_i conv{0, w_i1, w_i2}         h(u) = Σ_i max(0, u·w_i1, u·w_i2)
+/// ```
+///
+/// When the origin is inside P the minimum of h over the unit sphere is attained at the
+/// outer normal of a facet of P, and h(u) ≥ ε for every other u. So ε is the minimum of h
+/// over a finite set of candidate normals that contains every facet normal:
+/// - L1: ±(w_b − w_a) × (w_c − w_a) for the 20 triples of wrenches;
+/// - L∞ (facets of a Minkowski sum of triangles): ±(w_i1 × w_i2) for each finger, and
+///   ±(g × g') for an edge g of one finger's triangle and g' of another's, the edges
+///   being w_i1, w_i2 and w_i2 − w_i1.
+///
+/// No side test is needed; a wrongly rounded candidate can only raise its h(u), never
+/// lower the minimum below ε.
+///
+/// Edge cases: both are 0 unless the exact test says force closure (ε is then positive);
+/// ε depends on the reference point and the scale, while the verdict does not. ε is
+/// invariant under rigid motion when the reference moves with the grasp.
+///
+/// ```
+/// use nalgebra::{Point2, Vector2};
+/// use trigrasp_core::{ferrari_canny, Contact, Friction, Grasp, TorqueFrame};
+/// let h = 3.0 * 3f64.sqrt() / 2.0;
+/// let c = |x, y, nx, ny| Contact::new(Point2::new(x, y), Vector2::new(nx, ny)).unwrap();
+/// let g = Grasp::new(
+///     [c(1.5, 0.0, 0.0, 1.0), c(4.5, 0.0, 0.0, 1.0), c(3.0, h, 0.0, -1.0)],
+///     Friction::from_half_angle_deg(10.0).unwrap(),
+/// );
+/// // The paper's Fig. 8(a), torque about the trapezoid's centroid, 1:1: ε = sin 10°.
+/// let frame = TorqueFrame::new(Point2::new(3.0, 4.0 * h / 9.0), 1.0).unwrap();
+/// let e = ferrari_canny(&g, &frame);
+/// assert!((e.l1 - 10f64.to_radians().sin()).abs() < 1e-12);
+/// ```
+pub fn ferrari_canny(grasp: &Grasp, torque: &TorqueFrame) -> Epsilon {
+    if wrench_test(grasp).verdict != Verdict::ForceClosure {
+        return Epsilon::default();
+    }
+    let w = primitive_wrenches(grasp, torque.reference, torque.scale);
+    Epsilon {
+        l1: epsilon_l1(&w).max(0.0),
+        linf: epsilon_linf(&w).max(0.0),
+    }
+}
+
+/// min over candidate normals of the L1 support function.
+fn epsilon_l1(w: &[Vector3<f64>; 6]) -> f64 {
+    let h = |u: Vector3<f64>| w.iter().map(|x| u.dot(x)).fold(f64::NEG_INFINITY, f64::max);
+    let mut best = f64::INFINITY;
+    for a in 0..6 {
+        for b in a + 1..6 {
+            for c in b + 1..6 {
+                best = best.min(min_support((w[b] - w[a]).cross(&(w[c] - w[a])), h));
+            }
+        }
+    }
+    best
+}
+
+/// min over candidate normals of the L∞ support function.
+fn epsilon_linf(w: &[Vector3<f64>; 6]) -> f64 {
+    let h = |u: Vector3<f64>| {
+        (0..3)
+            .map(|i| 0f64.max(u.dot(&w[2 * i])).max(u.dot(&w[2 * i + 1])))
+            .sum::<f64>()
+    };
+    let edges = |i: usize| [w[2 * i], w[2 * i + 1], w[2 * i + 1] - w[2 * i]];
+    let mut best = f64::INFINITY;
+    for i in 0..3 {
+        best = best.min(min_support(w[2 * i].cross(&w[2 * i + 1]), h));
+        for j in i + 1..3 {
+            for g in edges(i) {
+                for g2 in edges(j) {
+                    best = best.min(min_support(g.cross(&g2), h));
+                }
+            }
+        }
+    }
+    best
+}
+
+/// `min(h(n̂), h(−n̂))`, or +∞ for a zero (or non-finite) normal.
+fn min_support(n: Vector3<f64>, h: impl Fn(Vector3<f64>) -> f64) -> f64 {
+    let len = n.norm();
+    if !(len.is_finite() && len > 0.0) {
+        return f64::INFINITY;
+    }
+    let u = n / len;
+    h(u).min(h(-u))
+}
