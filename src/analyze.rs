@@ -11,8 +11,18 @@ use crate::{Error, Evaluation, Progress};
 /// batch, whatever the file's length.
 pub const BATCH_ROWS: usize = 16_384;
 
-/// The output columns of `analyze`.
-pub const ANALYZE_OUTPUT_COLUMNS: [&str; 4] = ["id", "paper", "wrench", "wrench_margin"];
+/// The output columns of `analyze`: the id, both verdicts, the exact test's margin, then
+/// [`crate::MEASURE_COLUMNS`].
+pub const ANALYZE_OUTPUT_COLUMNS: [&str; 8] = [
+    "id",
+    "paper",
+    "wrench",
+    "wrench_margin",
+    "measure_deg",
+    "epsilon",
+    "epsilon_linf",
+    "critical_half_angle_deg",
+];
 
 /// Reads grasp rows from `input` and writes one output row per input row, in input order.
 ///
@@ -54,7 +64,7 @@ pub fn analyze(
                 Err(e) => return Err(csv_error(file, &e)),
             }
         }
-        let results: Vec<Result<[String; 4], Error>> = batch
+        let results: Vec<Result<Vec<String>, Error>> = batch
             .par_iter()
             .map(|(line, record)| {
                 if record.len() != header.len() {
@@ -69,13 +79,15 @@ pub fn analyze(
                     });
                 }
                 let row = columns.parse(record, file, *line)?;
-                let e = Evaluation::of(&row.grasp);
-                Ok([
+                let (e, m) = Evaluation::measured(&row.grasp, &row.torque);
+                let mut out = vec![
                     row.id,
                     e.paper.to_string(),
                     e.wrench.to_string(),
                     e.wrench_margin.to_string(),
-                ])
+                ];
+                out.extend(m.fields());
+                Ok(out)
             })
             .collect();
         for r in results {

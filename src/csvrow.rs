@@ -1,7 +1,7 @@
 //! The grasp CSV format shared by `analyze` (input) and `sample` (output).
 
 use nalgebra::{Point2, Vector2};
-use trigrasp_core::{Contact, Friction, Grasp};
+use trigrasp_core::{Contact, Friction, Grasp, TorqueFrame};
 
 use crate::Error;
 
@@ -33,10 +33,8 @@ pub struct GraspRow {
     pub id: String,
     /// The grasp.
     pub grasp: Grasp,
-    /// Torque reference point (default the origin).
-    pub reference: Point2<f64>,
-    /// Torque divisor (default 1).
-    pub torque_scale: f64,
+    /// Torque reference point and divisor for the measures (default the origin and 1).
+    pub torque: TorqueFrame,
 }
 
 /// Where each column is in the header.
@@ -116,17 +114,16 @@ impl Columns {
         };
         let reference = Point2::new(optional(0, 0.0)?, optional(1, 0.0)?);
         let torque_scale = optional(2, 1.0)?;
-        if torque_scale <= 0.0 {
-            return Err(bad(
+        let torque = TorqueFrame::new(reference, torque_scale).map_err(|_| {
+            bad(
                 "torque_scale",
                 format!("must be positive, got {torque_scale}"),
-            ));
-        }
+            )
+        })?;
         Ok(GraspRow {
             id: text(self.required[0]).to_string(),
             grasp: Grasp::new(contacts, friction),
-            reference,
-            torque_scale,
+            torque,
         })
     }
 }

@@ -1,7 +1,9 @@
 //! Both force-closure methods on one grasp.
 
 use serde::Serialize;
-use trigrasp_core::{paper_test, wrench_test, Grasp, Verdict};
+use trigrasp_core::{paper_test, wrench_test, Grasp, TorqueFrame, Verdict};
+
+use crate::Measures;
 
 /// The verdicts of the paper's method and of the exact wrench test on one grasp.
 ///
@@ -18,6 +20,7 @@ use trigrasp_core::{paper_test, wrench_test, Grasp, Verdict};
 /// assert!(e.agrees());
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
 pub struct Evaluation {
     /// The paper's verdict.
     pub paper: Verdict,
@@ -36,6 +39,18 @@ impl Evaluation {
             wrench: w.verdict,
             wrench_margin: w.margin,
         }
+    }
+
+    /// Runs both methods and the four measures (torques in `frame`).
+    pub fn measured(grasp: &Grasp, frame: &TorqueFrame) -> (Self, Measures) {
+        let p = paper_test(grasp);
+        let w = wrench_test(grasp);
+        let e = Self {
+            paper: p.verdict,
+            wrench: w.verdict,
+            wrench_margin: w.margin,
+        };
+        (e, Measures::of(grasp, &p, frame))
     }
 
     /// Whether the two verdicts are the same.

@@ -10,11 +10,13 @@
 
 mod agree;
 mod analyze;
+mod check;
 mod csvrow;
 mod error;
 mod evaluate;
 mod families;
 pub mod io;
+mod measures;
 mod progress;
 mod rng;
 mod sample;
@@ -23,10 +25,12 @@ mod tally;
 
 pub use agree::{agree, AgreeConfig, AgreeReport, Example, FamilyReport};
 pub use analyze::{analyze, ANALYZE_OUTPUT_COLUMNS, BATCH_ROWS};
+pub use check::{check, CheckReport, CheckedGrasp};
 pub use csvrow::{grasp_fields, Columns, GraspRow, GRASP_COLUMNS, OPTIONAL_COLUMNS};
 pub use error::Error;
 pub use evaluate::Evaluation;
 pub use families::{trapezoid, Family};
+pub use measures::{Distribution, MeasureCollector, MeasureSummary, Measures, MEASURE_COLUMNS};
 pub use progress::Progress;
 pub use rng::GraspRng;
 pub use sample::{

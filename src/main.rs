@@ -29,8 +29,9 @@ enum Command {
     /// Input columns (by name, header required, extra columns ignored):
     /// id,x1,y1,nx1,ny1,x2,y2,nx2,ny2,x3,y3,nx3,ny3,half_angle_deg and optionally
     /// ref_x,ref_y,torque_scale. Normals point into the object, any non-zero length.
-    /// Output columns: id,paper,wrench,wrench_margin; verdicts are force_closure, marginal
-    /// or none.
+    /// Output columns: id,paper,wrench,wrench_margin,measure_deg,epsilon,epsilon_linf,
+    /// critical_half_angle_deg; verdicts are force_closure, marginal or none. The torque of
+    /// epsilon is taken about (ref_x, ref_y) and divided by torque_scale (defaults 0, 0, 1).
     #[command(after_help = CONVENTION)]
     Analyze {
         /// Input CSV (`-` for standard input).
@@ -60,6 +61,21 @@ enum Command {
         #[arg(long, short)]
         output: Option<String>,
         /// Print the summary as one JSON object.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Verdicts and measures of a scenario's explicit [[grasps]]: a table, or CSV/JSON.
+    #[command(after_help = CONVENTION)]
+    Check {
+        /// The scenario file (TOML), with [[grasps]].
+        scenario: PathBuf,
+        /// Friction half-angle in degrees, overriding the scenario's [friction].
+        #[arg(long, value_name = "DEG")]
+        half_angle: Option<f64>,
+        /// Print CSV (the `analyze` input columns, verdicts and measures).
+        #[arg(long, conflicts_with = "json")]
+        csv: bool,
+        /// Print one JSON object.
         #[arg(long)]
         json: bool,
     },
@@ -131,21 +147,14 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             json,
         } => {
             let sc = Scenario::load(&scenario)?;
-            let friction = match half_angle {
-                Some(d) => Friction::from_half_angle_deg(d).map_err(|e| Error::Usage {
-                    option: "--half-angle".into(),
-                    problem: e.to_string(),
-                })?,
-                None => sc.friction,
-            };
+            let friction = friction_or(half_angle, sc.friction)?;
             let grasps = grasps.unwrap_or(sc.sampling.grasps);
             let seed = seed.unwrap_or(sc.sampling.seed);
             let mut out = output.as_deref().map(Output::create).transpose()?;
             let to_stdout = output.as_deref() == Some("-");
             let progress = Progress::new(Some(grasps), "sample");
             let mut summary = trigrasp::sample(
-                &sc.name,
-                &sc.polygon,
+                &sc,
                 friction,
                 grasps,
                 seed,
@@ -174,6 +183,29 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
                 }
                 _ => Outcome::Ok,
             })
+        }
+        Command::Check {
+            scenario,
+            half_angle,
+            csv,
+            json,
+        } => {
+            let sc = Scenario::load(&scenario)?;
+            let friction = friction_or(half_angle, sc.friction)?;
+            let report = trigrasp::check(&sc, friction, &scenario.display().to_string())?;
+            if json {
+                println!("{}", serde_json::to_string_pretty(&report)?);
+            } else if csv {
+                let mut w = csv::Writer::from_writer(std::io::stdout().lock());
+                w.write_record(trigrasp::CheckReport::csv_columns())?;
+                for row in report.csv_rows() {
+                    w.write_record(&row)?;
+                }
+                w.flush()?;
+            } else {
+                print!("{}", report.to_text());
+            }
+            Ok(Outcome::Ok)
         }
         Command::Agree {
             grasps,
@@ -225,6 +257,17 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             }
             Ok(Outcome::Ok)
         }
+    }
+}
+
+/// The `--half-angle` override, validated, or the scenario's friction.
+fn friction_or(half_angle: Option<f64>, default: Friction) -> Result<Friction, Error> {
+    match half_angle {
+        Some(d) => Friction::from_half_angle_deg(d).map_err(|e| Error::Usage {
+            option: "--half-angle".into(),
+            problem: e.to_string(),
+        }),
+        None => Ok(default),
     }
 }
 

@@ -5,10 +5,13 @@ use std::io::Write;
 
 use rayon::prelude::*;
 use serde::Serialize;
-use trigrasp_core::{Contact, Friction, Grasp, Polygon, Verdict};
+use trigrasp_core::{Contact, Friction, Grasp, Polygon, TorqueFrame, Verdict};
 
 use crate::csvrow::{grasp_fields, GRASP_COLUMNS};
-use crate::{fraction, Error, Evaluation, Expect, GraspRng, Progress, Tally};
+use crate::{
+    fraction, Error, Evaluation, Expect, GraspRng, MeasureCollector, MeasureSummary, Measures,
+    Progress, Scenario, Tally, MEASURE_COLUMNS,
+};
 
 /// Grasps evaluated in parallel and written per batch.
 pub const BATCH_GRASPS: u64 = 65_536;
@@ -17,6 +20,7 @@ pub const BATCH_GRASPS: u64 = 65_536;
 pub fn sample_columns() -> Vec<&'static str> {
     let mut c = GRASP_COLUMNS.to_vec();
     c.extend(["paper", "wrench", "wrench_margin"]);
+    c.extend(MEASURE_COLUMNS);
     c
 }
 
@@ -81,13 +85,27 @@ pub struct SampleSummary {
     pub disagreements: u64,
     /// The disagreements by kind, `paper=…,wrench=…`.
     pub disagreement_kinds: BTreeMap<String, u64>,
+    /// The torque reference point of ε, `[x, y]`.
+    pub torque_reference: [f64; 2],
+    /// The torque scale of ε.
+    pub torque_scale: f64,
+    /// Mean and quartiles of each measure over the force-closure grasps (α over the
+    /// paper's, the others over the exact test's).
+    pub measures: MeasureSummary,
     /// The gate's result, when the scenario has an `[expect]` table.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub expect: Option<GateReport>,
 }
 
 impl SampleSummary {
-    fn new(scenario: &str, seed: u64, friction: Friction, t: &Tally) -> Self {
+    fn new(
+        scenario: &str,
+        seed: u64,
+        friction: Friction,
+        t: &Tally,
+        torque: &TorqueFrame,
+        measures: MeasureSummary,
+    ) -> Self {
         let n = t.grasps();
         let fc = t.paper(Verdict::ForceClosure);
         let wfc = t.wrench(Verdict::ForceClosure);
@@ -108,6 +126,9 @@ impl SampleSummary {
             wrench_fc_stderr,
             disagreements: t.disagreements(),
             disagreement_kinds: t.kinds(),
+            torque_reference: [torque.reference.x, torque.reference.y],
+            torque_scale: torque.scale,
+            measures,
             expect: None,
         }
     }
@@ -138,6 +159,19 @@ impl SampleSummary {
             s += &format!("  [{k}: {n}]");
         }
         s.push('\n');
+        let m = &self.measures;
+        s += "  over force-closure grasps      mean       q1   median       q3\n";
+        for (name, d) in [
+            ("alpha (deg, paper)", &m.measure_deg),
+            ("epsilon L1", &m.epsilon),
+            ("epsilon Linf", &m.epsilon_linf),
+            ("critical half-angle (deg)", &m.critical_half_angle_deg),
+        ] {
+            s += &format!(
+                "    {name:<26} {:>8.4} {:>8.4} {:>8.4} {:>8.4}\n",
+                d.mean, d.q1, d.median, d.q3
+            );
+        }
         if let Some(g) = &self.expect {
             s += &g.to_text();
         }
@@ -220,14 +254,14 @@ pub fn check_expect(expect: &Expect, s: &SampleSummary) -> Option<GateReport> {
     })
 }
 
-/// Draws `grasps` grasps, evaluates both methods on all cores, writes one CSV row per
+/// Draws `grasps` grasps on the scenario's polygon (with `friction`, the scenario's or an
+/// override), evaluates both methods and the measures on all cores, writes one CSV row per
 /// grasp to `out` (in index order) when given, and returns the summary.
 ///
 /// The output is byte-identical for the same inputs whatever the thread count: each
 /// grasp has its own random stream, and rows are written in index order.
 pub fn sample(
-    scenario: &str,
-    polygon: &Polygon,
+    scenario: &Scenario,
     friction: Friction,
     grasps: u64,
     seed: u64,
@@ -241,18 +275,25 @@ pub fn sample(
             .map_err(|e| Error::io(label, e.into()))?;
     }
     let mut tally = Tally::default();
+    let mut collector = MeasureCollector::default();
     let mut start = 0;
     while start < grasps {
         let end = (start + BATCH_GRASPS).min(grasps);
-        let batch: Vec<(Grasp, Evaluation)> = (start..end)
+        let batch: Vec<(Grasp, Evaluation, Measures)> = (start..end)
             .into_par_iter()
             .map(|i| {
-                let g = random_grasp(polygon, friction, seed, i);
-                (g, Evaluation::of(&g))
+                let g = random_grasp(&scenario.polygon, friction, seed, i);
+                let (e, m) = Evaluation::measured(&g, &scenario.torque);
+                (g, e, m)
             })
             .collect();
-        for (i, (g, e)) in (start..end).zip(&batch) {
+        for (i, (g, e, m)) in (start..end).zip(&batch) {
             tally.add(e);
+            collector.add(
+                m,
+                e.paper == Verdict::ForceClosure,
+                e.wrench == Verdict::ForceClosure,
+            );
             if let Some(w) = writer.as_mut() {
                 let mut row = vec![i.to_string()];
                 row.extend(grasp_fields(g));
@@ -261,6 +302,7 @@ pub fn sample(
                     e.wrench.to_string(),
                     e.wrench_margin.to_string(),
                 ]);
+                row.extend(m.fields());
                 w.write_record(&row)
                     .map_err(|e| Error::io(label, e.into()))?;
             }
@@ -271,5 +313,12 @@ pub fn sample(
     if let Some(mut w) = writer {
         w.flush().map_err(|e| Error::io(label, e))?;
     }
-    Ok(SampleSummary::new(scenario, seed, friction, &tally))
+    Ok(SampleSummary::new(
+        &scenario.name,
+        seed,
+        friction,
+        &tally,
+        &scenario.torque,
+        collector.finish(),
+    ))
 }

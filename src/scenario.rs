@@ -5,7 +5,7 @@ use std::path::Path;
 
 use nalgebra::Point2;
 use serde::{Deserialize, Serialize};
-use trigrasp_core::{Contact, Friction, Polygon};
+use trigrasp_core::{Contact, Friction, Polygon, TorqueFrame};
 
 use crate::Error;
 
@@ -74,6 +74,9 @@ pub struct Scenario {
     pub grasps: Vec<ExplicitGrasp>,
     /// The CI gate.
     pub expect: Expect,
+    /// Torque reference and scale for ε (`[measures]`; default the polygon's centroid
+    /// and 1).
+    pub torque: TorqueFrame,
 }
 
 #[derive(Deserialize)]
@@ -89,6 +92,15 @@ struct File {
     grasps: Vec<GraspTable>,
     #[serde(default)]
     expect: Expect,
+    #[serde(default)]
+    measures: MeasuresTable,
+}
+
+#[derive(Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MeasuresTable {
+    torque_reference: Option<[f64; 2]>,
+    torque_scale: Option<f64>,
 }
 
 #[derive(Deserialize)]
@@ -204,6 +216,19 @@ impl Scenario {
                 }
             }
         }
+        let reference = raw
+            .measures
+            .torque_reference
+            .map_or(polygon.centroid(), |[x, y]| Point2::new(x, y));
+        let torque = TorqueFrame::new(reference, raw.measures.torque_scale.unwrap_or(1.0))
+            .map_err(|e| {
+                let k = if matches!(e, trigrasp_core::TorqueFrameError::NonFiniteReference) {
+                    "[measures] torque_reference"
+                } else {
+                    "[measures] torque_scale"
+                };
+                key(k, e.to_string())
+            })?;
         Ok(Self {
             name: raw.name,
             description: raw.description,
@@ -212,6 +237,7 @@ impl Scenario {
             sampling: raw.sampling,
             grasps,
             expect: raw.expect,
+            torque,
         })
     }
 }

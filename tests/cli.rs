@@ -352,6 +352,53 @@ fn sample_rejects_unknown_key() {
 }
 
 #[test]
+fn sample_rejects_a_non_positive_torque_scale() {
+    sample_fails(
+        &scenario(
+            TRAPEZOID,
+            "half_angle_deg = 10",
+            "\n[measures]\ntorque_scale = 0.0\n",
+        ),
+        &["[measures] torque_scale", "positive"],
+    );
+}
+
+#[test]
+fn sample_json_summarises_each_measure_over_force_closure_grasps() {
+    let out = run(&[
+        "sample",
+        s(&paper_trapezoid()),
+        "--grasps",
+        "2000",
+        "--json",
+    ]);
+    assert_eq!(code(&out), 0);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    let fc = v["force_closure"].as_u64().unwrap();
+    for m in [
+        "measure_deg",
+        "epsilon",
+        "epsilon_linf",
+        "critical_half_angle_deg",
+    ] {
+        let d = &v["measures"][m];
+        assert_eq!(d["count"].as_u64(), Some(fc), "{m}: the methods agree here");
+        let (q1, med, q3) = (
+            d["q1"].as_f64().unwrap(),
+            d["median"].as_f64().unwrap(),
+            d["q3"].as_f64().unwrap(),
+        );
+        assert!(q1 <= med && med <= q3, "{m}");
+        assert!(d["mean"].as_f64().unwrap() >= 0.0, "{m}");
+    }
+    // α never exceeds the apex angle (20°); the centroid is the default reference.
+    assert!(v["measures"]["measure_deg"]["q3"].as_f64().unwrap() <= 20.0 + 1e-9);
+    assert!(
+        (v["torque_reference"][1].as_f64().unwrap() - 4.0 * 2.598076211353316 / 9.0).abs() < 1e-12
+    );
+}
+
+#[test]
 fn sample_rejects_half_angle_ninety() {
     sample_fails(
         &scenario(TRAPEZOID, "half_angle_deg = 90", ""),
@@ -559,13 +606,33 @@ fn sample_csv_verdicts_round_trip_through_analyze() {
 
     let mut sampled = csv::Reader::from_reader(csv.as_slice());
     let mut again = csv::Reader::from_reader(analyzed.as_slice());
+    let names = [
+        "id",
+        "paper",
+        "wrench",
+        "wrench_margin",
+        "measure_deg",
+        "epsilon",
+        "epsilon_linf",
+        "critical_half_angle_deg",
+    ];
     assert_eq!(
         again.headers().expect("header").iter().collect::<Vec<_>>(),
-        ["id", "paper", "wrench", "wrench_margin"]
+        names
     );
     let h = sampled.headers().expect("header").clone();
     let col = |name: &str| h.iter().position(|c| c == name).expect(name);
-    let cols = [col("id"), col("paper"), col("wrench"), col("wrench_margin")];
+    // The measures differ where the torque reference does: sample takes the polygon's
+    // centroid, analyze the origin (no ref columns here). Only α and the critical angle
+    // are frame-free.
+    let cols = [
+        col("id"),
+        col("paper"),
+        col("wrench"),
+        col("wrench_margin"),
+        col("measure_deg"),
+        col("critical_half_angle_deg"),
+    ];
     let a: Vec<csv::StringRecord> = sampled.records().map(|r| r.expect("row")).collect();
     let b: Vec<csv::StringRecord> = again.records().map(|r| r.expect("row")).collect();
     assert_eq!(a.len(), 20_000);
@@ -574,7 +641,7 @@ fn sample_csv_verdicts_round_trip_through_analyze() {
         // id, paper, wrench must match exactly; the numbers read back bit for bit, so
         // the margin does too.
         let xs: Vec<&str> = cols.iter().map(|&c| &x[c]).collect();
-        let ys: Vec<&str> = y.iter().collect();
+        let ys: Vec<&str> = [0, 1, 2, 3, 4, 7].iter().map(|&c| &y[c]).collect();
         assert_eq!(xs, ys, "sample and analyze disagree");
     }
 }
@@ -683,14 +750,17 @@ fn analyze_ok(csv: &str) -> String {
     fs::read_to_string(&output).expect("output")
 }
 
+const OUTPUT_HEADER: &str =
+    "id,paper,wrench,wrench_margin,measure_deg,epsilon,epsilon_linf,critical_half_angle_deg";
+
 /// The (id, paper, wrench, wrench_margin) rows of an `analyze` output.
 fn verdicts(out: &str) -> Vec<(String, String, String, f64)> {
     let mut lines = out.lines();
-    assert_eq!(lines.next(), Some("id,paper,wrench,wrench_margin"));
+    assert_eq!(lines.next(), Some(OUTPUT_HEADER));
     lines
         .map(|l| {
             let f: Vec<&str> = l.split(',').collect();
-            assert_eq!(f.len(), 4, "{l}");
+            assert_eq!(f.len(), 8, "{l}");
             let m: f64 = f[3].parse().expect("margin");
             (f[0].into(), f[1].into(), f[2].into(), m)
         })
@@ -773,7 +843,136 @@ fn analyze_stdin_stdout_matches_files() {
 #[test]
 fn analyze_header_only_gives_header_only() {
     let out = analyze_ok(&format!("{HEADER}\n"));
-    assert_eq!(out, "id,paper,wrench,wrench_margin\n");
+    assert_eq!(out, format!("{OUTPUT_HEADER}\n"));
+}
+
+/// The measure columns of an `analyze` output row, by name.
+fn measures(out: &str) -> Vec<[f64; 4]> {
+    out.lines()
+        .skip(1)
+        .map(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            [4, 5, 6, 7].map(|k| f[k].parse().expect("a number"))
+        })
+        .collect()
+}
+
+#[test]
+fn analyze_fig8a_measures_match_the_paper() {
+    // Torque about the trapezoid's centroid (3, 4h/9), 1:1 as in the paper's Fig. 9.
+    let centroid_y = 4.0 * H.parse::<f64>().unwrap() / 9.0;
+    let csv = format!(
+        "{HEADER},ref_x,ref_y,torque_scale\nfig8a,{},3,{centroid_y},1\n",
+        fig8a_fields()
+    );
+    let m = measures(&analyze_ok(&csv));
+    let [alpha, eps, eps_inf, critical] = m[0];
+    assert!((alpha - 20.0).abs() < 1e-9, "{alpha}");
+    assert!((eps - 10f64.to_radians().sin()).abs() < 1e-12, "{eps}");
+    assert!((eps - 0.1736).abs() < 5e-5);
+    assert!(eps_inf >= eps);
+    assert_eq!(critical, 0.0);
+}
+
+#[test]
+fn analyze_no_force_closure_has_zero_measures_and_infinite_critical_angle() {
+    // Three parallel normals on a line: no friction below 90° closes it.
+    let csv = format!("{HEADER}\nline,1,0,0,1,2,0,0,1,3,0,0,1,10\n");
+    let out = analyze_ok(&csv);
+    assert!(out.lines().nth(1).unwrap().ends_with(",0,0,0,inf"), "{out}");
+}
+
+#[test]
+fn analyze_torque_scale_changes_epsilon_but_no_verdict() {
+    let base = format!("{HEADER},ref_x,ref_y,torque_scale\n");
+    let one = analyze_ok(&format!("{base}g,{},3,1,1\n", fig8a_fields()));
+    let ten = analyze_ok(&format!("{base}g,{},3,1,10\n", fig8a_fields()));
+    assert_eq!(verdicts(&one)[0].1, verdicts(&ten)[0].1);
+    let (a, b) = (measures(&one)[0], measures(&ten)[0]);
+    assert_eq!(a[0], b[0], "alpha is frame-free");
+    assert_eq!(a[3], b[3], "the critical angle is frame-free");
+    assert_ne!(a[1], b[1], "epsilon depends on the torque scale");
+}
+
+#[test]
+fn check_prints_the_paper_fig8a_table() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/paper-fig8a.toml");
+    let out = run(&["check", s(&path)]);
+    assert_eq!(code(&out), 0, "{}", text(&out.stderr));
+    let t = text(&out.stdout);
+    let row = t
+        .lines()
+        .find(|l| l.starts_with("fig8a "))
+        .expect("the fig8a row");
+    let f: Vec<&str> = row.split_whitespace().collect();
+    assert_eq!(
+        &f[..6],
+        [
+            "fig8a",
+            "force_closure",
+            "force_closure",
+            "20.0000",
+            "0.1736",
+            "0.3420"
+        ]
+    );
+
+    let out = run(&["check", s(&path), "--json"]);
+    assert_eq!(code(&out), 0);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    let g = &v["grasps"][0];
+    assert_eq!(g["id"], "fig8a");
+    assert_eq!(g["paper"], "force_closure");
+    assert!((g["measure_deg"].as_f64().unwrap() - 20.0).abs() < 1e-9);
+    assert!((g["epsilon"].as_f64().unwrap() - 0.173648).abs() < 1e-6);
+
+    let out = run(&["check", s(&path), "--csv"]);
+    assert_eq!(code(&out), 0);
+    let t = text(&out.stdout);
+    assert!(t.starts_with("id,x1,y1,"), "{t}");
+    assert!(t
+        .lines()
+        .next()
+        .unwrap()
+        .ends_with(",measure_deg,epsilon,epsilon_linf,critical_half_angle_deg"));
+    assert_eq!(t.lines().count(), 1 + v["grasps"].as_array().unwrap().len());
+}
+
+#[test]
+fn check_without_explicit_grasps_fails_with_exit_2() {
+    let out = run(&["check", s(&paper_trapezoid())]);
+    assert_one_line_error(&out, &["paper-trapezoid.toml", "[[grasps]]"]);
+}
+
+#[test]
+fn check_half_angle_override_moves_the_verdict_across_the_critical_angle() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/paper-fig8a.toml");
+    let out = run(&["check", s(&path), "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    let g = v["grasps"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|g| g["critical_half_angle_deg"].as_f64().unwrap() > 1.0)
+        .expect("a grasp with a positive critical angle");
+    let c = g["critical_half_angle_deg"].as_f64().unwrap();
+    for (deg, fc) in [(c - 0.01, false), (c + 0.01, true)] {
+        let out = run(&[
+            "check",
+            s(&path),
+            "--json",
+            "--half-angle",
+            &deg.to_string(),
+        ]);
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+        let h = v["grasps"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|h| h["id"] == g["id"])
+            .unwrap();
+        assert_eq!(h["wrench"] == "force_closure", fc, "at {deg}°");
+    }
 }
 
 // ---------------------------------------------------------------------------------------

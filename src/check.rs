@@ -1,0 +1,132 @@
+//! `trigrasp check`: the verdicts and measures of a scenario's explicit grasps.
+
+use serde::Serialize;
+use trigrasp_core::{Friction, Grasp};
+
+use crate::csvrow::grasp_fields;
+use crate::{Error, Evaluation, Measures, Scenario, GRASP_COLUMNS, MEASURE_COLUMNS};
+
+/// One explicit grasp, evaluated.
+#[derive(Clone, Debug, Serialize)]
+pub struct CheckedGrasp {
+    /// The grasp's id from the scenario.
+    pub id: String,
+    /// The grasp (contacts with the polygon's normals, and the friction used).
+    #[serde(skip)]
+    pub grasp: Grasp,
+    /// Both verdicts and the exact test's margin.
+    #[serde(flatten)]
+    pub evaluation: Evaluation,
+    /// The four measures.
+    #[serde(flatten)]
+    pub measures: Measures,
+}
+
+/// What `check` reports.
+#[derive(Clone, Debug, Serialize)]
+pub struct CheckReport {
+    /// The scenario's name.
+    pub scenario: String,
+    /// The friction half-angle used, degrees.
+    pub half_angle_deg: f64,
+    /// The torque reference point of ε.
+    pub torque_reference: [f64; 2],
+    /// The torque scale of ε.
+    pub torque_scale: f64,
+    /// The grasps, in scenario order.
+    pub grasps: Vec<CheckedGrasp>,
+}
+
+/// Evaluates every `[[grasps]]` entry of the scenario with `friction`.
+///
+/// Errors when the scenario has no explicit grasps.
+pub fn check(scenario: &Scenario, friction: Friction, file: &str) -> Result<CheckReport, Error> {
+    if scenario.grasps.is_empty() {
+        return Err(Error::Key {
+            file: file.to_string(),
+            key: "[[grasps]]".into(),
+            problem: "the scenario has no explicit grasps to check".into(),
+        });
+    }
+    let grasps = scenario
+        .grasps
+        .iter()
+        .map(|g| {
+            let grasp = Grasp::new(g.contacts, friction);
+            let (evaluation, measures) = Evaluation::measured(&grasp, &scenario.torque);
+            CheckedGrasp {
+                id: g.id.clone(),
+                grasp,
+                evaluation,
+                measures,
+            }
+        })
+        .collect();
+    Ok(CheckReport {
+        scenario: scenario.name.clone(),
+        half_angle_deg: friction.half_angle_deg(),
+        torque_reference: [scenario.torque.reference.x, scenario.torque.reference.y],
+        torque_scale: scenario.torque.scale,
+        grasps,
+    })
+}
+
+impl CheckReport {
+    /// The CSV columns: the `analyze` input columns, the verdicts, the measures.
+    pub fn csv_columns() -> Vec<&'static str> {
+        let mut c = GRASP_COLUMNS.to_vec();
+        c.extend(["paper", "wrench", "wrench_margin"]);
+        c.extend(MEASURE_COLUMNS);
+        c
+    }
+
+    /// The rows for [`CheckReport::csv_columns`].
+    pub fn csv_rows(&self) -> Vec<Vec<String>> {
+        self.grasps
+            .iter()
+            .map(|g| {
+                let mut row = vec![g.id.clone()];
+                row.extend(grasp_fields(&g.grasp));
+                let e = &g.evaluation;
+                row.extend([
+                    e.paper.to_string(),
+                    e.wrench.to_string(),
+                    e.wrench_margin.to_string(),
+                ]);
+                row.extend(g.measures.fields());
+                row
+            })
+            .collect()
+    }
+
+    /// A readable table.
+    pub fn to_text(&self) -> String {
+        let [rx, ry] = self.torque_reference;
+        let mut s = format!(
+            "{}: friction half-angle {}° (apex {}°); ε with torque about ({rx:.4}, {ry:.4}) / {}\n",
+            self.scenario,
+            self.half_angle_deg,
+            2.0 * self.half_angle_deg,
+            self.torque_scale
+        );
+        let w = self.grasps.iter().map(|g| g.id.len()).fold(2, usize::max);
+        s += &format!(
+            "{:<w$}  {:<13}  {:<13}  {:>9}  {:>8}  {:>8}  {:>12}\n",
+            "id", "paper", "wrench", "alpha_deg", "epsilon", "eps_linf", "critical_deg"
+        );
+        for g in &self.grasps {
+            let (e, m) = (&g.evaluation, &g.measures);
+            s += &format!(
+                "{:<w$}  {:<13}  {:<13}  {:>9.4}  {:>8.4}  {:>8.4}  {:>12.6}\n",
+                g.id,
+                e.paper.to_string(),
+                e.wrench.to_string(),
+                m.measure_deg,
+                m.epsilon,
+                m.epsilon_linf,
+                m.critical_half_angle_deg
+            );
+        }
+        s
+    }
+}

@@ -1,0 +1,162 @@
+//! The four measures of one grasp, as output columns, and their distribution over many.
+
+use serde::Serialize;
+use trigrasp_core::{
+    critical_half_angle_deg, ferrari_canny, paper_measure, Grasp, PaperOutcome, TorqueFrame,
+};
+
+/// The measure columns, in output order.
+pub const MEASURE_COLUMNS: [&str; 4] = [
+    "measure_deg",
+    "epsilon",
+    "epsilon_linf",
+    "critical_half_angle_deg",
+];
+
+/// The measures of one grasp.
+///
+/// ```
+/// use nalgebra::{Point2, Vector2};
+/// use trigrasp_core::{paper_test, Contact, Friction, Grasp, TorqueFrame};
+/// let h = 3.0 * 3f64.sqrt() / 2.0;
+/// let c = |x, y, nx, ny| Contact::new(Point2::new(x, y), Vector2::new(nx, ny)).unwrap();
+/// let g = Grasp::new(
+///     [c(1.5, 0.0, 0.0, 1.0), c(4.5, 0.0, 0.0, 1.0), c(3.0, h, 0.0, -1.0)],
+///     Friction::from_half_angle_deg(10.0).unwrap(),
+/// );
+/// let frame = TorqueFrame::new(Point2::new(3.0, 4.0 * h / 9.0), 1.0).unwrap();
+/// let m = trigrasp::Measures::of(&g, &paper_test(&g), &frame);
+/// assert!((m.measure_deg - 20.0).abs() < 1e-9);
+/// assert_eq!(m.fields()[3], "0");
+/// ```
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct Measures {
+    /// The paper's α, degrees, apex convention (0 unless the paper says force closure).
+    pub measure_deg: f64,
+    /// Ferrari–Canny ε, L1 (0 unless the exact test says force closure).
+    pub epsilon: f64,
+    /// Ferrari–Canny ε, L∞.
+    pub epsilon_linf: f64,
+    /// The critical half-angle, degrees (`inf` when none below 90° closes the grasp).
+    pub critical_half_angle_deg: f64,
+}
+
+impl Measures {
+    /// All four, from the grasp, its paper outcome and the torque frame.
+    pub fn of(grasp: &Grasp, paper: &PaperOutcome, frame: &TorqueFrame) -> Self {
+        let e = ferrari_canny(grasp, frame);
+        Self {
+            measure_deg: paper_measure(grasp, paper).alpha_deg,
+            epsilon: e.l1,
+            epsilon_linf: e.linf,
+            critical_half_angle_deg: critical_half_angle_deg(grasp),
+        }
+    }
+
+    /// The values in [`MEASURE_COLUMNS`] order, as text that reads back bit for bit.
+    pub fn fields(&self) -> [String; 4] {
+        [
+            self.measure_deg,
+            self.epsilon,
+            self.epsilon_linf,
+            self.critical_half_angle_deg,
+        ]
+        .map(|x| x.to_string())
+    }
+}
+
+/// Mean and quartiles of one measure over a set of grasps.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct Distribution {
+    /// How many values.
+    pub count: u64,
+    /// Their mean (0 when there are none).
+    pub mean: f64,
+    /// First quartile.
+    pub q1: f64,
+    /// Median.
+    pub median: f64,
+    /// Third quartile.
+    pub q3: f64,
+}
+
+impl Distribution {
+    /// From the values, sorted here; quantiles interpolate linearly between order
+    /// statistics (type 7, the default of R and NumPy). Infinite values count in the
+    /// quantiles but make the mean infinite.
+    ///
+    /// ```
+    /// let d = trigrasp::Distribution::of(vec![4.0, 1.0, 3.0, 2.0]);
+    /// assert_eq!((d.count, d.mean, d.q1, d.median, d.q3), (4, 2.5, 1.75, 2.5, 3.25));
+    /// ```
+    pub fn of(mut values: Vec<f64>) -> Self {
+        if values.is_empty() {
+            return Self::default();
+        }
+        values.sort_by(f64::total_cmp);
+        let n = values.len();
+        let q = |p: f64| {
+            let h = p * (n - 1) as f64;
+            let (lo, frac) = (h.floor() as usize, h - h.floor());
+            if lo + 1 < n && frac > 0.0 {
+                values[lo] + frac * (values[lo + 1] - values[lo])
+            } else {
+                values[lo]
+            }
+        };
+        Self {
+            count: n as u64,
+            mean: values.iter().sum::<f64>() / n as f64,
+            q1: q(0.25),
+            median: q(0.5),
+            q3: q(0.75),
+        }
+    }
+}
+
+/// The distribution of each measure over the force-closure grasps of a run: α over the
+/// paper's, the others over the exact test's.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct MeasureSummary {
+    /// α over the paper's force-closure grasps.
+    pub measure_deg: Distribution,
+    /// ε (L1) over the exact test's force-closure grasps.
+    pub epsilon: Distribution,
+    /// ε (L∞) over the exact test's force-closure grasps.
+    pub epsilon_linf: Distribution,
+    /// The critical half-angle over the exact test's force-closure grasps.
+    pub critical_half_angle_deg: Distribution,
+}
+
+/// Collects the measures of force-closure grasps for a [`MeasureSummary`].
+#[derive(Clone, Debug, Default)]
+pub struct MeasureCollector {
+    alpha: Vec<f64>,
+    epsilon: Vec<f64>,
+    epsilon_linf: Vec<f64>,
+    critical: Vec<f64>,
+}
+
+impl MeasureCollector {
+    /// Records one grasp's measures, given which method called it force closure.
+    pub fn add(&mut self, m: &Measures, paper_fc: bool, wrench_fc: bool) {
+        if paper_fc {
+            self.alpha.push(m.measure_deg);
+        }
+        if wrench_fc {
+            self.epsilon.push(m.epsilon);
+            self.epsilon_linf.push(m.epsilon_linf);
+            self.critical.push(m.critical_half_angle_deg);
+        }
+    }
+
+    /// The summary.
+    pub fn finish(self) -> MeasureSummary {
+        MeasureSummary {
+            measure_deg: Distribution::of(self.alpha),
+            epsilon: Distribution::of(self.epsilon),
+            epsilon_linf: Distribution::of(self.epsilon_linf),
+            critical_half_angle_deg: Distribution::of(self.critical),
+        }
+    }
+}
