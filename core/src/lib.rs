@@ -41,6 +41,7 @@ mod grasp;
 mod paper;
 mod polygon;
 mod predicate;
+mod resist;
 mod verdict;
 mod wrench;
 
@@ -53,5 +54,6 @@ pub use grasp::Grasp;
 pub use paper::{paper_test, Candidate, CandidatePoint, PaperOutcome, PaperTrace};
 pub use polygon::Polygon;
 pub use predicate::{cross_sign, det3_sign, orient, orient4_sign, side, Sign, BOUNDARY_TOLERANCE};
+pub use resist::{escape_wrench, resists};
 pub use verdict::{ParseVerdictError, Verdict};
 pub use wrench::{grasp_frame, primitive_wrenches, wrench_test, WrenchOutcome};
