@@ -19,7 +19,9 @@ mod progress;
 mod rng;
 mod sample;
 mod scenario;
+pub mod sim;
 mod tally;
+mod validate;
 
 pub use agree::{agree, AgreeConfig, AgreeReport, Example, FamilyReport};
 pub use analyze::{analyze, ANALYZE_OUTPUT_COLUMNS, BATCH_ROWS};
@@ -34,4 +36,11 @@ pub use sample::{
     SampleSummary, BATCH_GRASPS,
 };
 pub use scenario::{Expect, ExplicitGrasp, Sampling, Scenario, MAX_SCENARIO_BYTES};
+pub use sim::{characteristic_length, convex_pieces, SimConfig, SimConfigError};
 pub use tally::{fraction, Tally};
+pub use validate::{
+    check_validate_expect, disagreement_file_name, disagreement_scenario, grasp_csv_columns,
+    grasp_margin, id_stream, plan_wrenches, validate, GraspMatrix, GraspRecord, MarginBin,
+    MethodReport, PlannedWrench, ValidateConfig, ValidateOutput, ValidateSummary, WrenchKind,
+    WrenchMatrix, TRIAL_COLUMNS, VALIDATE_BATCH, WRENCH_SEED_SALT,
+};

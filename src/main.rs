@@ -89,6 +89,39 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Checks both methods against rapier2d: three kinematic finger balls press on the
+    /// object, it settles, then each grasp is loaded by K random external wrenches (and,
+    /// when it is not force closure by the exact test, one escape wrench). Uses the
+    /// scenario's [[grasps]] if any, else samples as `sample` does; physics from its
+    /// [simulation] table. Exit code 1 when the scenario's [expect] validate keys
+    /// (max_disagreement_rate, max_wrench_disagreement_rate) fail.
+    #[command(after_help = CONVENTION)]
+    Validate {
+        /// The scenario file (TOML).
+        scenario: PathBuf,
+        /// How many grasps (default: all explicit grasps, else the scenario's [sampling]
+        /// grasps).
+        #[arg(long)]
+        grasps: Option<u64>,
+        /// Random wrenches per grasp.
+        #[arg(long, default_value_t = 16)]
+        wrenches: usize,
+        /// The seed of the sampling and of the wrench streams (default: the scenario's
+        /// [sampling] seed).
+        #[arg(long)]
+        seed: Option<u64>,
+        /// The load as a fraction of the mean settled normal force, overriding
+        /// [simulation] load_ratio.
+        #[arg(long, value_name = "RATIO")]
+        load_ratio: Option<f64>,
+        /// Write grasps.csv, trials.csv and disagreements/*.toml into this directory
+        /// (all at once, when the run finishes).
+        #[arg(long, short, value_name = "DIR")]
+        output: Option<PathBuf>,
+        /// Print the summary as one JSON object.
+        #[arg(long)]
+        json: bool,
+    },
 }
 
 /// How a run ended.
@@ -225,7 +258,83 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             }
             Ok(Outcome::Ok)
         }
+        Command::Validate {
+            scenario,
+            grasps,
+            wrenches,
+            seed,
+            load_ratio,
+            output,
+            json,
+        } => run_validate(scenario, grasps, wrenches, seed, load_ratio, output, json),
     }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn run_validate(
+    scenario: PathBuf,
+    grasps: Option<u64>,
+    wrenches: usize,
+    seed: Option<u64>,
+    load_ratio: Option<f64>,
+    output: Option<PathBuf>,
+    json: bool,
+) -> anyhow::Result<Outcome> {
+    let sc = Scenario::load(&scenario)?;
+    let mut sim = sc.simulation.clone();
+    if let Some(r) = load_ratio {
+        sim.load_ratio = r;
+        sim.validate().map_err(|e| Error::Usage {
+            option: "--load-ratio".into(),
+            problem: e.problem,
+        })?;
+    }
+    if wrenches > 1 << 16 {
+        return Err(Error::Usage {
+            option: "--wrenches".into(),
+            problem: format!("at most 65536, got {wrenches}"),
+        }
+        .into());
+    }
+    let default_grasps = if sc.grasps.is_empty() {
+        sc.sampling.grasps
+    } else {
+        sc.grasps.len() as u64
+    };
+    let config = trigrasp::ValidateConfig {
+        grasps: grasps.unwrap_or(default_grasps),
+        wrenches,
+        seed: seed.unwrap_or(sc.sampling.seed),
+        sim,
+    };
+    let mut out = output
+        .as_deref()
+        .map(trigrasp::ValidateOutput::create)
+        .transpose()?;
+    let total = if sc.grasps.is_empty() {
+        config.grasps
+    } else {
+        config.grasps.min(sc.grasps.len() as u64)
+    };
+    let progress = Progress::new(Some(total), "validate");
+    let mut summary = trigrasp::validate(&sc, &config, out.as_mut(), &progress)?;
+    progress.finish();
+    if let Some(o) = out {
+        o.commit()?;
+    }
+    summary.expect = trigrasp::check_validate_expect(&sc.expect, &summary);
+    if json {
+        println!("{}", serde_json::to_string_pretty(&summary)?);
+    } else {
+        print!("{}", summary.to_text());
+    }
+    Ok(match &summary.expect {
+        Some(g) if !g.passed => {
+            eprintln!("error: the [expect] gate of {} failed", scenario.display());
+            Outcome::GateFailed
+        }
+        _ => Outcome::Ok,
+    })
 }
 
 fn write_examples(out: &mut Output, report: &trigrasp::AgreeReport) -> anyhow::Result<()> {

@@ -7,7 +7,7 @@ use nalgebra::Point2;
 use serde::{Deserialize, Serialize};
 use trigrasp_core::{Contact, Friction, Polygon};
 
-use crate::Error;
+use crate::{Error, SimConfig};
 
 /// The largest scenario file read, in bytes.
 pub const MAX_SCENARIO_BYTES: u64 = 16 << 20;
@@ -46,6 +46,13 @@ pub struct Expect {
     /// The most grasps on which the two methods may disagree.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub max_disagreements: Option<u64>,
+    /// `validate`: the most the exact method's per-grasp disagreement rate with the
+    /// simulation may be.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_disagreement_rate: Option<f64>,
+    /// `validate`: the most the exact per-wrench disagreement rate may be.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_wrench_disagreement_rate: Option<f64>,
 }
 
 /// An explicit grasp of the scenario, with normals taken from the polygon.
@@ -74,6 +81,8 @@ pub struct Scenario {
     pub grasps: Vec<ExplicitGrasp>,
     /// The CI gate.
     pub expect: Expect,
+    /// The physics of `validate` (`[simulation]`, optional; defaults otherwise).
+    pub simulation: SimConfig,
 }
 
 #[derive(Deserialize)]
@@ -89,6 +98,8 @@ struct File {
     grasps: Vec<GraspTable>,
     #[serde(default)]
     expect: Expect,
+    #[serde(default)]
+    simulation: SimConfig,
 }
 
 #[derive(Deserialize)]
@@ -204,6 +215,27 @@ impl Scenario {
                 }
             }
         }
+        for (name, bound) in [
+            ("max_disagreement_rate", raw.expect.max_disagreement_rate),
+            (
+                "max_wrench_disagreement_rate",
+                raw.expect.max_wrench_disagreement_rate,
+            ),
+        ] {
+            if let Some(r) = bound {
+                if !(0.0..=1.0).contains(&r) {
+                    return Err(key(
+                        &format!("[expect] {name}"),
+                        format!("must be a rate in [0, 1], got {r}"),
+                    ));
+                }
+            }
+        }
+        raw.simulation.validate().map_err(|e| Error::Key {
+            file: file.to_string(),
+            key: e.key.to_string(),
+            problem: e.problem,
+        })?;
         Ok(Self {
             name: raw.name,
             description: raw.description,
@@ -212,6 +244,7 @@ impl Scenario {
             sampling: raw.sampling,
             grasps,
             expect: raw.expect,
+            simulation: raw.simulation,
         })
     }
 }

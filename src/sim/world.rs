@@ -1,0 +1,321 @@
+//! One simulated grasp: the polygon as a dynamic rapier2d body and three kinematic
+//! finger balls pressing on it.
+
+use nalgebra::{Point2, Vector2};
+use rapier2d_f64::prelude::{
+    CCDSolver, CoefficientCombineRule, ColliderBuilder, ColliderHandle, ColliderSet,
+    DefaultBroadPhase, ImpulseJointSet, IntegrationParameters, IslandManager, MultibodyJointSet,
+    NarrowPhase, PhysicsPipeline, Pose, RigidBodyBuilder, RigidBodyHandle, RigidBodySet,
+    SharedShape, SoftBodySet, SpringCoefficients, Vector,
+};
+use trigrasp_core::{Grasp, Polygon};
+
+use super::{convex_pieces, SimConfig};
+
+/// Two contact normals more than this apart (radians) are different contacts: a finger
+/// whose solver contact normal differs this much from its intended normal (rotated with
+/// the object) touches another feature, an *extra contact*.
+pub const EXTRA_CONTACT_ANGLE: f64 = 0.05;
+
+/// The characteristic length `ρ` of a polygon: the largest distance from its area
+/// centroid to a vertex. Every length of [`SimConfig`] is relative to it, and torques are
+/// divided by it to compare them with forces.
+///
+/// ```
+/// use nalgebra::Point2;
+/// use trigrasp_core::Polygon;
+/// let sq = Polygon::new(vec![
+///     Point2::new(0.0, 0.0), Point2::new(2.0, 0.0), Point2::new(2.0, 2.0), Point2::new(0.0, 2.0),
+/// ]).unwrap();
+/// assert!((trigrasp::characteristic_length(&sq) - 2f64.sqrt()).abs() < 1e-15);
+/// ```
+pub fn characteristic_length(polygon: &Polygon) -> f64 {
+    let c = polygon.centroid();
+    polygon
+        .vertices()
+        .iter()
+        .map(|v| (v - c).norm())
+        .fold(0.0, f64::max)
+}
+
+/// Where a finger ball sits, and how close it comes to any other feature of the object.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FingerPlacement {
+    /// The ball's centre (world frame): `C − (r − d)·n`.
+    pub centre: Point2<f64>,
+    /// The intended inward normal.
+    pub normal: Vector2<f64>,
+    /// The smallest gap between the ball and any other edge, or between its overlap chord
+    /// and the ends of its own edge, relative to `ρ`; at most 0 means an extra contact is
+    /// possible.
+    pub clearance: f64,
+}
+
+/// Places the three finger balls of a grasp and measures their clearance.
+///
+/// ```text
+/// centre_i = C_i − (r − d)·n_i,    chord half-width  h = sqrt(r² − (r − d)²)
+/// clearance_i = min( min over other edges e of dist(centre_i, e) − r,
+///                    dist(C_i, ends of its own edge) − h ) / ρ
+/// ```
+///
+/// The own edge is the edge nearest to the contact whose inward normal is the contact's.
+pub fn place_fingers(polygon: &Polygon, grasp: &Grasp, config: &SimConfig) -> [FingerPlacement; 3] {
+    let rho = characteristic_length(polygon);
+    let r = config.finger_radius * rho;
+    let d = config.preload_depth * rho;
+    let chord = (r * r - (r - d) * (r - d)).max(0.0).sqrt();
+    grasp.contacts.map(|c| {
+        let centre = c.point - c.normal * (r - d);
+        let own = (0..polygon.len())
+            .filter(|&i| polygon.inward_normal(i).dot(&c.normal) > 1.0 - 1e-9)
+            .min_by(|&i, &j| {
+                let (a, b) = polygon.edge(i);
+                let (p, q) = polygon.edge(j);
+                segment_distance(c.point, a, b).total_cmp(&segment_distance(c.point, p, q))
+            });
+        let mut clearance = f64::INFINITY;
+        for i in 0..polygon.len() {
+            let (a, b) = polygon.edge(i);
+            if Some(i) == own {
+                clearance = clearance.min((c.point - a).norm() - chord);
+                clearance = clearance.min((c.point - b).norm() - chord);
+            } else {
+                clearance = clearance.min(segment_distance(centre, a, b) - r);
+            }
+        }
+        FingerPlacement {
+            centre,
+            normal: c.normal,
+            clearance: clearance / rho,
+        }
+    })
+}
+
+fn segment_distance(p: Point2<f64>, a: Point2<f64>, b: Point2<f64>) -> f64 {
+    let d = b - a;
+    let t = ((p - a).dot(&d) / d.norm_squared()).clamp(0.0, 1.0);
+    (p - (a + d * t)).norm()
+}
+
+/// The force one finger exerts on the object during the last step, read back from the
+/// solver's impulses: `force = impulse / dt`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FingerForce {
+    /// Normal force (along the solver's contact normal, into the object), ≥ 0.
+    pub normal: f64,
+    /// Tangential (friction) force, signed along the normal turned by +90°.
+    pub tangent: f64,
+    /// Solver contact manifolds of this finger whose normal is more than
+    /// [`EXTRA_CONTACT_ANGLE`] from the intended one.
+    pub extra_contacts: u32,
+}
+
+impl FingerForce {
+    /// `|tangent| / (mu · normal)`: at most 1 inside the friction cone; 0 for no force.
+    pub fn cone_ratio(&self, mu: f64) -> f64 {
+        if self.normal > 0.0 {
+            self.tangent.abs() / (mu * self.normal)
+        } else if self.tangent == 0.0 {
+            0.0
+        } else {
+            f64::INFINITY
+        }
+    }
+}
+
+/// The state of one simulated grasp: a rapier2d world with the object and three fingers.
+///
+/// Cloning it snapshots the whole simulation state (bodies, colliders, contacts with
+/// their warm-start impulses), so one settled grasp can be loaded K times.
+#[derive(Clone)]
+pub struct GraspWorld {
+    params: IntegrationParameters,
+    islands: IslandManager,
+    broad_phase: DefaultBroadPhase,
+    narrow_phase: NarrowPhase,
+    bodies: RigidBodySet,
+    colliders: ColliderSet,
+    impulse_joints: ImpulseJointSet,
+    multibody_joints: MultibodyJointSet,
+    soft_bodies: SoftBodySet,
+    ccd_solver: CCDSolver,
+    object: RigidBodyHandle,
+    object_collider: ColliderHandle,
+    fingers: [ColliderHandle; 3],
+    normals: [Vector2<f64>; 3],
+    origin: Point2<f64>,
+    mu: f64,
+}
+
+impl GraspWorld {
+    /// Builds the world: gravity off; the object one dynamic body with its area centroid
+    /// at its origin, `can_sleep(false)`, mass [`SimConfig::mass`], shape the polygon (a
+    /// compound of its exact convex pieces when it is not convex); three kinematic
+    /// position-based balls at `fingers`; friction exactly `mu` and restitution 0 on
+    /// every collider with the `Max` combine rule on both sides (so the combined
+    /// coefficient is `max(mu, mu) = mu`, bit for bit); both soft-contact settings
+    /// (dynamic and static) from the configuration; contact recycling off, so contact
+    /// points are recomputed every step; `length_unit = ρ`.
+    ///
+    /// Edge cases: a piece that parry rejects (it cannot, for a valid polygon with exact
+    /// pieces) is skipped.
+    pub fn new(
+        polygon: &Polygon,
+        grasp: &Grasp,
+        fingers: &[FingerPlacement; 3],
+        config: &SimConfig,
+    ) -> Self {
+        let rho = characteristic_length(polygon);
+        let origin = polygon.centroid();
+        let mu = grasp.friction.mu();
+        let soft =
+            SpringCoefficients::new(config.contact_frequency_hz, config.contact_damping_ratio);
+        let params = IntegrationParameters {
+            dt: config.dt,
+            num_solver_iterations: config.substeps,
+            contact_softness: soft,
+            static_contact_softness: soft,
+            length_unit: rho,
+            contact_recycling: false,
+            ..IntegrationParameters::default()
+        };
+        let mut bodies = RigidBodySet::new();
+        let mut colliders = ColliderSet::new();
+        let object = bodies.insert(
+            RigidBodyBuilder::dynamic()
+                .translation(vec(origin.coords))
+                .can_sleep(false),
+        );
+        let local = |i: usize| vec(polygon.vertices()[i] - origin);
+        let shape = if polygon.is_convex() {
+            SharedShape::convex_polyline((0..polygon.len()).map(local).collect())
+        } else {
+            let parts: Vec<(Pose, SharedShape)> = convex_pieces(polygon)
+                .iter()
+                .filter_map(|p| SharedShape::convex_polyline(p.iter().map(|&i| local(i)).collect()))
+                .map(|s| (Pose::IDENTITY, s))
+                .collect();
+            Some(SharedShape::compound(parts))
+        };
+        let material = |b: ColliderBuilder| {
+            b.friction(mu)
+                .friction_combine_rule(CoefficientCombineRule::Max)
+                .restitution(0.0)
+                .restitution_combine_rule(CoefficientCombineRule::Max)
+        };
+        let shape = shape.unwrap_or_else(|| SharedShape::ball(rho));
+        let object_collider = colliders.insert_with_parent(
+            material(ColliderBuilder::new(shape)).mass(config.mass),
+            object,
+            &mut bodies,
+        );
+        let radius = config.finger_radius * rho;
+        let fingers = fingers.map(|f| {
+            let body = bodies.insert(
+                RigidBodyBuilder::kinematic_position_based().translation(vec(f.centre.coords)),
+            );
+            colliders.insert_with_parent(material(ColliderBuilder::ball(radius)), body, &mut bodies)
+        });
+        Self {
+            params,
+            islands: IslandManager::new(),
+            broad_phase: DefaultBroadPhase::default(),
+            narrow_phase: NarrowPhase::new(),
+            bodies,
+            colliders,
+            impulse_joints: ImpulseJointSet::new(),
+            multibody_joints: MultibodyJointSet::new(),
+            soft_bodies: SoftBodySet::new(),
+            ccd_solver: CCDSolver::new(),
+            object,
+            object_collider,
+            fingers,
+            normals: grasp.contacts.map(|c| c.normal),
+            origin,
+            mu,
+        }
+    }
+
+    /// Advances one step of `dt` (zero gravity).
+    pub fn step(&mut self, pipeline: &mut PhysicsPipeline) {
+        pipeline.step(
+            Vector::ZERO,
+            &self.params,
+            &mut self.islands,
+            &mut self.broad_phase,
+            &mut self.narrow_phase,
+            &mut self.bodies,
+            &mut self.colliders,
+            &mut self.impulse_joints,
+            &mut self.multibody_joints,
+            &mut self.soft_bodies,
+            &mut self.ccd_solver,
+            &(),
+            &(),
+        );
+    }
+
+    /// The object's displacement from its initial pose: `(translation of the centroid,
+    /// rotation in radians)`.
+    pub fn displacement(&self) -> (Vector2<f64>, f64) {
+        let b = &self.bodies[self.object];
+        let t = b.translation();
+        (
+            Vector2::new(t.x - self.origin.x, t.y - self.origin.y),
+            b.rotation().angle(),
+        )
+    }
+
+    /// Sets the external wrench, persistent until changed: `force` through the centroid
+    /// and `torque` (counter-clockwise positive).
+    pub fn set_load(&mut self, force: Vector2<f64>, torque: f64) {
+        let b = &mut self.bodies[self.object];
+        b.reset_forces(true);
+        b.reset_torques(true);
+        b.add_force(vec(force), true);
+        b.add_torque(torque, true);
+    }
+
+    /// The friction coefficient on every contact.
+    pub fn mu(&self) -> f64 {
+        self.mu
+    }
+
+    /// The force of each finger during the last step, from the solver impulses divided by
+    /// `dt`, with its extra contacts counted (see [`EXTRA_CONTACT_ANGLE`]).
+    pub fn finger_forces(&self) -> [FingerForce; 3] {
+        let angle = self.bodies[self.object].rotation().angle();
+        let (s, c) = angle.sin_cos();
+        let dt = self.params.dt;
+        let mut out = [FingerForce::default(); 3];
+        for (k, &finger) in self.fingers.iter().enumerate() {
+            let Some(pair) = self.narrow_phase.contact_pair(finger, self.object_collider) else {
+                continue;
+            };
+            // The manifold normal points from collider1 out to collider2.
+            let sign = if pair.collider1 == finger { 1.0 } else { -1.0 };
+            let n0 = self.normals[k];
+            let want = Vector2::new(c * n0.x - s * n0.y, s * n0.x + c * n0.y);
+            for m in pair.manifolds() {
+                if m.data.solver_contacts.is_empty() {
+                    continue;
+                }
+                let n = Vector2::new(m.data.normal.x, m.data.normal.y) * sign;
+                if n.dot(&want) < EXTRA_CONTACT_ANGLE.cos() {
+                    out[k].extra_contacts += 1;
+                }
+                for p in &m.points {
+                    out[k].normal += p.data.impulse / dt;
+                    // Checked against equilibrium: under a load f the read-back forces sum to −f.
+                    out[k].tangent -= sign * p.data.tangent_impulse[0] / dt;
+                }
+            }
+        }
+        out
+    }
+}
+
+fn vec(v: Vector2<f64>) -> Vector {
+    Vector::new(v.x, v.y)
+}

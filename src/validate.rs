@@ -1,0 +1,314 @@
+//! `trigrasp validate`: both analytic methods against rapier2d hold trials, grasp by
+//! grasp and wrench by wrench.
+
+mod files;
+mod margin;
+mod report;
+mod wrenches;
+
+use std::time::Instant;
+
+use rayon::prelude::*;
+use trigrasp_core::{Grasp, Verdict};
+
+use crate::csvrow::{grasp_fields, GRASP_COLUMNS};
+use crate::sim::{simulate, GraspSimulation, SimConfig, TrialOutcome};
+use crate::{random_grasp, Error, Evaluation, Progress, Scenario};
+
+pub use files::{disagreement_file_name, disagreement_scenario, ValidateOutput};
+pub use margin::grasp_margin;
+pub use report::{
+    check_validate_expect, GraspMatrix, MarginBin, MethodReport, ValidateSummary, WrenchMatrix,
+};
+pub use wrenches::{id_stream, plan_wrenches, PlannedWrench, WrenchKind, WRENCH_SEED_SALT};
+
+/// Grasps simulated in parallel per batch (rows are written in order after each batch).
+pub const VALIDATE_BATCH: usize = 256;
+
+/// What to run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ValidateConfig {
+    /// How many grasps (the first ones of the explicit list, or sampled).
+    pub grasps: u64,
+    /// Random wrenches per grasp.
+    pub wrenches: usize,
+    /// Seed of the sampling and of the wrench streams.
+    pub seed: u64,
+    /// The physics.
+    pub sim: SimConfig,
+}
+
+/// One validated grasp.
+#[derive(Clone, Debug)]
+pub struct GraspRecord {
+    /// Its id (the explicit id, or the sample index).
+    pub id: String,
+    /// The grasp.
+    pub grasp: Grasp,
+    /// Both analytic verdicts.
+    pub evaluation: Evaluation,
+    /// [`grasp_margin`].
+    pub margin: f64,
+    /// The wrenches, with their predictions.
+    pub wrenches: Vec<PlannedWrench>,
+    /// The simulation (one trial per wrench).
+    pub sim: GraspSimulation,
+}
+
+impl GraspRecord {
+    /// The grasp's simulated outcome: `slipped_settling` when it did not settle, `held`
+    /// when it held under every wrench, else `slipped`.
+    pub fn outcome(&self) -> TrialOutcome {
+        if !self.sim.settled {
+            TrialOutcome::SlippedSettling
+        } else if self.sim.trials.iter().all(|(o, _)| o.held()) {
+            TrialOutcome::Held
+        } else {
+            TrialOutcome::Slipped
+        }
+    }
+
+    /// Whether a method's verdict disagrees with the simulation: force closure that
+    /// slipped, or not force closure that held.
+    pub fn disagrees(&self, verdict: Verdict) -> bool {
+        verdict.is_force_closure() != self.outcome().held()
+    }
+
+    /// Simulated trials whose exact prediction disagrees with their outcome (none when the
+    /// grasp did not settle: its trials were never run).
+    pub fn wrench_disagreements(&self) -> usize {
+        if !self.sim.settled {
+            return 0;
+        }
+        self.wrenches
+            .iter()
+            .zip(&self.sim.trials)
+            .filter(|(w, (o, _))| w.resistible != o.held())
+            .count()
+    }
+
+    /// What disagreed, as `paper`, `wrench`, `per_wrench` joined by `+`; `none` if nothing.
+    pub fn disagreement(&self) -> String {
+        let mut parts = Vec::new();
+        if self.disagrees(self.evaluation.paper) {
+            parts.push("paper");
+        }
+        if self.disagrees(self.evaluation.wrench) {
+            parts.push("wrench");
+        }
+        if self.wrench_disagreements() > 0 {
+            parts.push("per_wrench");
+        }
+        if parts.is_empty() {
+            "none".into()
+        } else {
+            parts.join("+")
+        }
+    }
+}
+
+/// The columns of `grasps.csv`.
+pub fn grasp_csv_columns() -> Vec<&'static str> {
+    let mut c = GRASP_COLUMNS.to_vec();
+    c.extend([
+        "paper",
+        "wrench",
+        "margin",
+        "sim",
+        "trials",
+        "held_trials",
+        "worst_displacement",
+        "worst_rotation",
+        "mean_normal_force",
+        "finger_clearance",
+        "extra_contacts",
+        "disagreement",
+    ]);
+    c
+}
+
+/// The columns of `trials.csv`.
+pub const TRIAL_COLUMNS: [&str; 26] = [
+    "grasp_id",
+    "trial",
+    "kind",
+    "dir_fx",
+    "dir_fy",
+    "dir_torque",
+    "force_x",
+    "force_y",
+    "torque",
+    "predicted",
+    "outcome",
+    "agrees",
+    "displacement",
+    "rotation",
+    "steps",
+    "normal1",
+    "tangent1",
+    "normal2",
+    "tangent2",
+    "normal3",
+    "tangent3",
+    "cone_ratio",
+    "in_cones",
+    "extra_contacts",
+    "margin",
+    "paper",
+];
+
+/// Runs the validation: for each grasp (explicit, else sampled as `sample` does), both
+/// verdicts, the wrenches, and the simulation, on all cores; writes one row per grasp and
+/// per trial in grasp order when `out` is given, and returns the summary.
+///
+/// Byte-identical output for the same inputs whatever the thread count: every grasp has
+/// its own streams and its own single-threaded worlds, and rows are written in order.
+pub fn validate(
+    scenario: &Scenario,
+    config: &ValidateConfig,
+    mut out: Option<&mut ValidateOutput>,
+    progress: &Progress,
+) -> Result<ValidateSummary, Error> {
+    let started = Instant::now();
+    let polygon = &scenario.polygon;
+    let centroid = polygon.centroid();
+    let rho = crate::sim::characteristic_length(polygon);
+    let total = if scenario.grasps.is_empty() {
+        config.grasps
+    } else {
+        config.grasps.min(scenario.grasps.len() as u64)
+    };
+    let grasp_at = |i: u64| -> (String, Grasp) {
+        match scenario.grasps.get(i as usize) {
+            Some(g) => (g.id.clone(), Grasp::new(g.contacts, scenario.friction)),
+            None => (
+                i.to_string(),
+                random_grasp(polygon, scenario.friction, config.seed, i),
+            ),
+        }
+    };
+    let mut summary = ValidateSummary::new(scenario, config);
+    let mut start = 0;
+    while start < total {
+        let end = (start + VALIDATE_BATCH as u64).min(total);
+        let batch: Vec<GraspRecord> = (start..end)
+            .into_par_iter()
+            .map(|i| {
+                let (id, grasp) = grasp_at(i);
+                let evaluation = Evaluation::of(&grasp);
+                let fc = evaluation.wrench.is_force_closure();
+                let wrenches =
+                    plan_wrenches(&grasp, &id, config.seed, config.wrenches, fc, centroid, rho);
+                let dirs: Vec<_> = wrenches.iter().map(|w| w.dir).collect();
+                let sim = simulate(polygon, &grasp, &config.sim, &dirs);
+                GraspRecord {
+                    id,
+                    grasp,
+                    evaluation,
+                    margin: grasp_margin(&grasp),
+                    wrenches,
+                    sim,
+                }
+            })
+            .collect();
+        for r in &batch {
+            summary.add(r);
+            if let Some(o) = out.as_deref_mut() {
+                write_rows(o, r, &config.sim)?;
+                if r.disagreement() != "none" {
+                    o.add_disagreement(r, scenario, config)?;
+                }
+            }
+        }
+        progress.inc(end - start);
+        start = end;
+    }
+    if let Some(o) = out {
+        summary.disagreement_files = o.disagreement_count();
+    }
+    summary.finish(started.elapsed().as_secs_f64());
+    Ok(summary)
+}
+
+fn write_rows(out: &mut ValidateOutput, r: &GraspRecord, sim: &SimConfig) -> Result<(), Error> {
+    let outcome = r.outcome();
+    let worst = |f: fn(&crate::sim::Motion) -> f64| {
+        r.sim
+            .trials
+            .iter()
+            .map(|(_, m)| f(m))
+            .fold(f(&r.sim.settle), f64::max)
+    };
+    let mut row = vec![r.id.clone()];
+    row.extend(grasp_fields(&r.grasp));
+    row.extend([
+        r.evaluation.paper.to_string(),
+        r.evaluation.wrench.to_string(),
+        r.margin.to_string(),
+        outcome.as_str().to_string(),
+        r.sim.trials.len().to_string(),
+        r.sim
+            .trials
+            .iter()
+            .filter(|(o, _)| o.held())
+            .count()
+            .to_string(),
+        worst(|m| m.displacement).to_string(),
+        worst(|m| m.rotation).to_string(),
+        r.sim.mean_normal.to_string(),
+        r.sim
+            .fingers
+            .iter()
+            .map(|f| f.clearance)
+            .fold(f64::INFINITY, f64::min)
+            .to_string(),
+        r.sim
+            .trials
+            .iter()
+            .map(|(_, m)| m.extra_contacts())
+            .fold(r.sim.settle.extra_contacts(), u32::max)
+            .to_string(),
+        r.disagreement(),
+    ]);
+    out.grasp_row(&row)?;
+    let mu = r.grasp.friction.mu();
+    let scale = sim.load_ratio * r.sim.mean_normal;
+    for (k, (w, (o, m))) in r.wrenches.iter().zip(&r.sim.trials).enumerate() {
+        let f = &m.forces;
+        let row = [
+            r.id.clone(),
+            k.to_string(),
+            w.kind.as_str().to_string(),
+            w.dir.x.to_string(),
+            w.dir.y.to_string(),
+            w.dir.z.to_string(),
+            (w.dir.x * scale).to_string(),
+            (w.dir.y * scale).to_string(),
+            (w.dir.z * scale * r.sim.rho).to_string(),
+            if w.resistible {
+                "resistible"
+            } else {
+                "unresistible"
+            }
+            .to_string(),
+            o.as_str().to_string(),
+            (w.resistible == o.held()).to_string(),
+            m.displacement.to_string(),
+            m.rotation.to_string(),
+            m.steps.to_string(),
+            f[0].normal.to_string(),
+            f[0].tangent.to_string(),
+            f[1].normal.to_string(),
+            f[1].tangent.to_string(),
+            f[2].normal.to_string(),
+            f[2].tangent.to_string(),
+            m.cone_ratio(mu).to_string(),
+            m.in_cones(mu).to_string(),
+            m.extra_contacts().to_string(),
+            r.margin.to_string(),
+            r.evaluation.paper.to_string(),
+        ];
+        out.trial_row(&row)?;
+    }
+    Ok(())
+}

@@ -1,0 +1,449 @@
+//! The validation summary: confusion matrices, disagreement rates, the breakdown by
+//! margin, and the `[expect]` gate.
+
+use serde::Serialize;
+use trigrasp_core::Verdict;
+
+use super::{GraspRecord, ValidateConfig};
+use crate::sim::{SimConfig, TrialOutcome};
+use crate::{GateCheck, GateReport, Scenario};
+
+/// How many margin quantile bins the summary has (deciles), fewer when there are fewer
+/// grasps.
+pub const MARGIN_BINS: usize = 10;
+
+/// A method's per-grasp confusion matrix against the simulation (a grasp is "held" when
+/// it held under every wrench; marginal verdicts count as not force closure).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+pub struct GraspMatrix {
+    /// Force closure, held.
+    pub fc_held: u64,
+    /// Force closure, slipped (under a load or while settling).
+    pub fc_slipped: u64,
+    /// Not force closure, held.
+    pub nonfc_held: u64,
+    /// Not force closure, slipped.
+    pub nonfc_slipped: u64,
+}
+
+impl GraspMatrix {
+    fn add(&mut self, fc: bool, held: bool) {
+        match (fc, held) {
+            (true, true) => self.fc_held += 1,
+            (true, false) => self.fc_slipped += 1,
+            (false, true) => self.nonfc_held += 1,
+            (false, false) => self.nonfc_slipped += 1,
+        }
+    }
+
+    /// `fc_slipped + nonfc_held`.
+    pub fn disagreements(&self) -> u64 {
+        self.fc_slipped + self.nonfc_held
+    }
+}
+
+/// The per-wrench confusion matrix of the exact prediction (resistible ⇔ −w in the cone
+/// of the primitive wrenches) against the simulated trials: those of grasps that settled.
+/// A grasp that slips while settling never gets a load; its trials are counted apart
+/// ([`SettlingReport`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+pub struct WrenchMatrix {
+    /// Predicted resistible, held.
+    pub resistible_held: u64,
+    /// Predicted resistible, slipped.
+    pub resistible_slipped: u64,
+    /// Predicted unresistible, held.
+    pub unresistible_held: u64,
+    /// Predicted unresistible, slipped.
+    pub unresistible_slipped: u64,
+}
+
+impl WrenchMatrix {
+    fn add(&mut self, resistible: bool, outcome: TrialOutcome) {
+        match (resistible, outcome.held()) {
+            (true, true) => self.resistible_held += 1,
+            (true, false) => self.resistible_slipped += 1,
+            (false, true) => self.unresistible_held += 1,
+            (false, false) => self.unresistible_slipped += 1,
+        }
+    }
+
+    /// All trials.
+    pub fn trials(&self) -> u64 {
+        self.resistible_held
+            + self.resistible_slipped
+            + self.unresistible_held
+            + self.unresistible_slipped
+    }
+
+    /// `resistible_slipped + unresistible_held`.
+    pub fn disagreements(&self) -> u64 {
+        self.resistible_slipped + self.unresistible_held
+    }
+}
+
+/// The grasps that slipped while settling (the squeeze alone pushed them out), with the
+/// trials that were therefore never run.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+pub struct SettlingReport {
+    /// Grasps that slipped while settling.
+    pub grasps: u64,
+    /// Of them, force closure by the exact test.
+    pub force_closure: u64,
+    /// Their trials, never run.
+    pub trials: u64,
+    /// Of those, predicted resistible.
+    pub resistible: u64,
+}
+
+/// One analytic method against the simulation.
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct MethodReport {
+    /// Per-grasp confusion matrix.
+    pub per_grasp: GraspMatrix,
+    /// `fc_slipped + nonfc_held`.
+    pub disagreements: u64,
+    /// `disagreements / grasps`.
+    pub disagreement_rate: f64,
+}
+
+/// One bin of grasps by margin (see [`super::grasp_margin`]): a quantile bin of the
+/// force-closure grasps (by the exact test), or all the others together.
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct MarginBin {
+    /// Smallest |margin| in the bin.
+    pub lo: f64,
+    /// Largest |margin| in the bin.
+    pub hi: f64,
+    /// Grasps in the bin.
+    pub grasps: u64,
+    /// Of them, force closure by the exact test.
+    pub force_closure: u64,
+    /// Grasps where the exact method disagrees with the simulation.
+    pub wrench_disagreements: u64,
+    /// Grasps where the paper's method disagrees with the simulation.
+    pub paper_disagreements: u64,
+    /// Simulated trials in the bin.
+    pub trials: u64,
+    /// Trials whose exact prediction disagrees with the outcome.
+    pub trial_disagreements: u64,
+    /// `wrench_disagreements / grasps`.
+    pub disagreement_rate: f64,
+    /// `trial_disagreements / trials`.
+    pub trial_disagreement_rate: f64,
+}
+
+/// What a grasp contributes to the margin bins.
+#[derive(Clone, Copy, Debug)]
+struct BinEntry {
+    margin: f64,
+    fc: bool,
+    paper: bool,
+    wrench: bool,
+    trials: u64,
+    trial_disagreements: u64,
+}
+
+/// Timing of the run (not reproducible; never in the CSVs).
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct Timing {
+    /// Wall time of the simulation, s.
+    pub elapsed_s: f64,
+    /// All trials per second (those decided by a failed settle included).
+    pub trials_per_s: f64,
+    /// Simulated hold trials per second.
+    pub simulated_trials_per_s: f64,
+}
+
+/// What `validate` reports; `--json` prints it as one object.
+#[derive(Clone, Debug, Serialize)]
+pub struct ValidateSummary {
+    /// The scenario's name.
+    pub scenario: String,
+    /// Grasps validated.
+    pub grasps: u64,
+    /// Random wrenches per grasp (plus one escape wrench per grasp that is not force
+    /// closure by the exact test).
+    pub wrenches_per_grasp: usize,
+    /// The seed.
+    pub seed: u64,
+    /// The friction half-angle, degrees.
+    pub half_angle_deg: f64,
+    /// The physics used.
+    pub simulation: SimConfig,
+    /// Trials in all.
+    pub trials: u64,
+    /// Trials actually simulated (the others were decided by a failed settle).
+    pub simulated_trials: u64,
+    /// Grasps that slipped while settling, and their unrun trials.
+    pub slipped_settling: SettlingReport,
+    /// Grasps with a finger whose clearance is at most 0 (an extra contact is possible).
+    pub clearance_flagged_grasps: u64,
+    /// Trials in which the solver made an extra contact.
+    pub extra_contact_trials: u64,
+    /// Held trials whose read-back forces were outside a friction cone.
+    pub held_outside_cones: u64,
+    /// Both methods against the simulation.
+    pub methods: Methods,
+    /// The exact per-wrench prediction against the trials.
+    pub per_wrench: WrenchMatrix,
+    /// The exact method's per-grasp disagreement rate.
+    pub disagreement_rate: f64,
+    /// The exact per-wrench disagreement rate.
+    pub wrench_disagreement_rate: f64,
+    /// The force-closure grasps (exact test) in equal-count quantile bins of margin
+    /// (deciles), lowest first.
+    pub by_margin: Vec<MarginBin>,
+    /// The grasps that are not force closure, as one bin (their margin is ≤ 0).
+    pub nonfc: MarginBin,
+    /// Disagreeing grasps written as scenarios.
+    pub disagreement_files: u64,
+    /// Timing.
+    pub timing: Timing,
+    /// The gate's result, when the scenario has validate keys in `[expect]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub expect: Option<GateReport>,
+    #[serde(skip)]
+    entries: Vec<BinEntry>,
+}
+
+/// The two methods.
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct Methods {
+    /// Li, Jin & Liu.
+    pub paper: MethodReport,
+    /// The exact wrench test.
+    pub wrench: MethodReport,
+}
+
+impl ValidateSummary {
+    pub(super) fn new(scenario: &Scenario, config: &ValidateConfig) -> Self {
+        Self {
+            scenario: scenario.name.clone(),
+            grasps: 0,
+            wrenches_per_grasp: config.wrenches,
+            seed: config.seed,
+            half_angle_deg: scenario.friction.half_angle_deg(),
+            simulation: config.sim.clone(),
+            trials: 0,
+            simulated_trials: 0,
+            slipped_settling: SettlingReport::default(),
+            clearance_flagged_grasps: 0,
+            extra_contact_trials: 0,
+            held_outside_cones: 0,
+            methods: Methods::default(),
+            per_wrench: WrenchMatrix::default(),
+            disagreement_rate: 0.0,
+            wrench_disagreement_rate: 0.0,
+            by_margin: Vec::new(),
+            nonfc: MarginBin::default(),
+            disagreement_files: 0,
+            timing: Timing::default(),
+            expect: None,
+            entries: Vec::new(),
+        }
+    }
+
+    pub(super) fn add(&mut self, r: &GraspRecord) {
+        self.grasps += 1;
+        let held = r.outcome().held();
+        self.methods
+            .paper
+            .per_grasp
+            .add(r.evaluation.paper == Verdict::ForceClosure, held);
+        self.methods
+            .wrench
+            .per_grasp
+            .add(r.evaluation.wrench == Verdict::ForceClosure, held);
+        if !r.sim.settled {
+            let s = &mut self.slipped_settling;
+            s.grasps += 1;
+            s.force_closure += u64::from(r.evaluation.wrench.is_force_closure());
+            s.trials += r.wrenches.len() as u64;
+            s.resistible += r.wrenches.iter().filter(|w| w.resistible).count() as u64;
+        }
+        self.clearance_flagged_grasps +=
+            u64::from(r.sim.fingers.iter().any(|f| f.clearance <= 0.0));
+        let mu = r.grasp.friction.mu();
+        for (w, (o, m)) in r.wrenches.iter().zip(&r.sim.trials) {
+            self.trials += 1;
+            if *o != TrialOutcome::SlippedSettling {
+                self.per_wrench.add(w.resistible, *o);
+                self.simulated_trials += 1;
+                self.extra_contact_trials += u64::from(m.extra_contacts() > 0);
+                self.held_outside_cones += u64::from(o.held() && !m.in_cones(mu));
+            }
+        }
+        self.entries.push(BinEntry {
+            margin: r.margin,
+            fc: r.evaluation.wrench.is_force_closure(),
+            paper: r.disagrees(r.evaluation.paper),
+            wrench: r.disagrees(r.evaluation.wrench),
+            trials: if r.sim.settled {
+                r.sim.trials.len() as u64
+            } else {
+                0
+            },
+            trial_disagreements: r.wrench_disagreements() as u64,
+        });
+    }
+
+    pub(super) fn finish(&mut self, elapsed_s: f64) {
+        let rate = |n: u64, d: u64| if d == 0 { 0.0 } else { n as f64 / d as f64 };
+        for m in [&mut self.methods.paper, &mut self.methods.wrench] {
+            m.disagreements = m.per_grasp.disagreements();
+            m.disagreement_rate = rate(m.disagreements, self.grasps);
+        }
+        self.disagreement_rate = self.methods.wrench.disagreement_rate;
+        self.wrench_disagreement_rate =
+            rate(self.per_wrench.disagreements(), self.per_wrench.trials());
+        let (fc, other): (Vec<BinEntry>, Vec<BinEntry>) = self.entries.iter().partition(|e| e.fc);
+        self.by_margin = margin_bins(&fc, MARGIN_BINS);
+        self.nonfc = margin_bins(&other, 1).pop().unwrap_or_default();
+        self.timing = Timing {
+            elapsed_s,
+            trials_per_s: self.trials as f64 / elapsed_s.max(1e-9),
+            simulated_trials_per_s: self.simulated_trials as f64 / elapsed_s.max(1e-9),
+        };
+    }
+
+    /// A few readable lines.
+    pub fn to_text(&self) -> String {
+        let g = |m: &MethodReport| {
+            let p = &m.per_grasp;
+            format!(
+                "fc held {} / fc slipped {} / nonfc held {} / nonfc slipped {}  (disagreement {:.4})",
+                p.fc_held, p.fc_slipped, p.nonfc_held, p.nonfc_slipped, m.disagreement_rate
+            )
+        };
+        let w = &self.per_wrench;
+        let mut s = format!(
+            "{}: {} grasps x {} wrenches (+ escapes), seed {}, half-angle {}°, load ratio {}\n",
+            self.scenario,
+            self.grasps,
+            self.wrenches_per_grasp,
+            self.seed,
+            self.half_angle_deg,
+            self.simulation.load_ratio
+        );
+        s += &format!("  paper  per grasp: {}\n", g(&self.methods.paper));
+        s += &format!("  wrench per grasp: {}\n", g(&self.methods.wrench));
+        s += &format!(
+            "  per wrench (settled grasps): resistible held {} / slipped {}; unresistible held {} / slipped {}  (disagreement {:.4})\n",
+            w.resistible_held,
+            w.resistible_slipped,
+            w.unresistible_held,
+            w.unresistible_slipped,
+            self.wrench_disagreement_rate,
+        );
+        s += &format!(
+            "  slipped settling: {} grasps ({} force closure), {} trials not run\n",
+            self.slipped_settling.grasps,
+            self.slipped_settling.force_closure,
+            self.slipped_settling.trials
+        );
+        s += "  force closure by margin decile [lo..hi: disagreeing grasps/grasps, trials]:\n   ";
+        for b in &self.by_margin {
+            s += &format!(
+                " [{:.3}..{:.3}: {}/{}, {}/{}]",
+                b.lo, b.hi, b.wrench_disagreements, b.grasps, b.trial_disagreements, b.trials
+            );
+        }
+        s += &format!(
+            "\n  not force closure: {}/{} grasps disagree, {}/{} trials",
+            self.nonfc.wrench_disagreements,
+            self.nonfc.grasps,
+            self.nonfc.trial_disagreements,
+            self.nonfc.trials
+        );
+        s += &format!(
+            "\n  {} trials ({} simulated) in {:.2} s: {:.0} trials/s, {:.0} simulated/s\n",
+            self.trials,
+            self.simulated_trials,
+            self.timing.elapsed_s,
+            self.timing.trials_per_s,
+            self.timing.simulated_trials_per_s
+        );
+        if let Some(e) = &self.expect {
+            s += &e.to_text();
+        }
+        s
+    }
+}
+
+/// `bins` equal-count bins of margin (ties broken by grasp order), lowest first; fewer
+/// when there are fewer entries.
+fn margin_bins(entries: &[BinEntry], bins: usize) -> Vec<MarginBin> {
+    if entries.is_empty() {
+        return Vec::new();
+    }
+    let mut order: Vec<usize> = (0..entries.len()).collect();
+    order.sort_by(|&a, &b| {
+        entries[a]
+            .margin
+            .total_cmp(&entries[b].margin)
+            .then(a.cmp(&b))
+    });
+    let bins = bins.min(entries.len());
+    (0..bins)
+        .map(|b| {
+            let lo = b * entries.len() / bins;
+            let hi = (b + 1) * entries.len() / bins;
+            let mut bin = MarginBin {
+                lo: entries[order[lo]].margin,
+                hi: entries[order[hi - 1]].margin,
+                ..MarginBin::default()
+            };
+            for &i in &order[lo..hi] {
+                let e = &entries[i];
+                bin.grasps += 1;
+                bin.force_closure += u64::from(e.fc);
+                bin.wrench_disagreements += u64::from(e.wrench);
+                bin.paper_disagreements += u64::from(e.paper);
+                bin.trials += e.trials;
+                bin.trial_disagreements += e.trial_disagreements;
+            }
+            bin.disagreement_rate = bin.wrench_disagreements as f64 / bin.grasps as f64;
+            bin.trial_disagreement_rate = if bin.trials == 0 {
+                0.0
+            } else {
+                bin.trial_disagreements as f64 / bin.trials as f64
+            };
+            bin
+        })
+        .collect()
+}
+
+/// Checks the summary against the validate keys of `[expect]`
+/// (`max_disagreement_rate`, `max_wrench_disagreement_rate`); `None` when neither is set.
+pub fn check_validate_expect(expect: &crate::Expect, s: &ValidateSummary) -> Option<GateReport> {
+    let mut checks = Vec::new();
+    for (key, bound, value) in [
+        (
+            "max_disagreement_rate",
+            expect.max_disagreement_rate,
+            s.disagreement_rate,
+        ),
+        (
+            "max_wrench_disagreement_rate",
+            expect.max_wrench_disagreement_rate,
+            s.wrench_disagreement_rate,
+        ),
+    ] {
+        if let Some(max) = bound {
+            checks.push(GateCheck {
+                key: key.into(),
+                bound: format!("<= {max}"),
+                value,
+                passed: value <= max,
+            });
+        }
+    }
+    if checks.is_empty() {
+        return None;
+    }
+    Some(GateReport {
+        passed: checks.iter().all(|c| c.passed),
+        checks,
+    })
+}
