@@ -80,6 +80,21 @@ impl Family {
         Grasp::new(contacts, friction)
     }
 
+    /// The polygon that [`Family::grasp`] draws its contacts on for grasp `index` (the
+    /// same stream, replayed); `None` for [`Family::Free`], which has no polygon. Lets a
+    /// disagreeing grasp of the study be simulated on its object.
+    pub fn polygon_of(self, seed: u64, index: u64, lo_deg: f64, hi_deg: f64) -> Option<Polygon> {
+        if self == Family::Free {
+            return None;
+        }
+        let mut rng = GraspRng::new(
+            seed ^ (0x9e37_79b9_7f4a_7c15u64.wrapping_mul(self as u64 + 1)),
+            index,
+        );
+        while Friction::from_half_angle_deg(rng.range(lo_deg, hi_deg)).is_err() {}
+        Some(self.polygon(&mut rng))
+    }
+
     fn polygon(self, rng: &mut GraspRng) -> Polygon {
         loop {
             let v = match self {

@@ -295,3 +295,27 @@ fn the_validate_gate_fails_with_exit_1() {
         String::from_utf8_lossy(&out.stdout)
     );
 }
+
+#[test]
+fn every_shipped_scenario_passes_its_validate_gate_on_a_small_run() {
+    for name in ["trapezoid-validate", "triangle", "hexagon", "l-shape"] {
+        let file = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("scenarios/{name}.toml"));
+        let out = run(
+            &[
+                "validate",
+                file.to_str().unwrap(),
+                "--grasps",
+                "100",
+                "--wrenches",
+                "4",
+            ],
+            &[],
+        );
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{name}: {}",
+            String::from_utf8_lossy(&out.stdout)
+        );
+    }
+}
