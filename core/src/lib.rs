@@ -45,6 +45,7 @@ mod paper;
 mod polygon;
 mod predicate;
 mod region;
+mod resist;
 mod trapezoid;
 mod verdict;
 mod wrench;
@@ -67,6 +68,7 @@ pub use paper::{paper_test, Candidate, CandidatePoint, PaperOutcome, PaperTrace}
 pub use polygon::Polygon;
 pub use predicate::{cross_sign, det3_sign, orient, orient4_sign, side, Sign, BOUNDARY_TOLERANCE};
 pub use region::{region_pieces, RegionPiece};
+pub use resist::{escape_wrench, resists};
 pub use trapezoid::paper_trapezoid;
 pub use verdict::{ParseVerdictError, Verdict};
 pub use wrench::{grasp_frame, primitive_wrenches, wrench_test, WrenchOutcome};
