@@ -11,9 +11,7 @@
 //! writes each as a replayable scenario (`trigrasp validate FILE --wrenches 16`).
 
 use trigrasp::sim::SimConfig;
-use trigrasp::{
-    grasp_margin, plan_wrenches, AgreeConfig, Evaluation, ExplicitGrasp, Family, Scenario,
-};
+use trigrasp::{plan_wrenches, AgreeConfig, Evaluation, ExplicitGrasp, Family, Scenario};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -53,7 +51,7 @@ fn main() {
                 g.friction.half_angle_deg(),
                 e.paper,
                 e.wrench,
-                grasp_margin(&g),
+                e.wrench_margin,
                 s.settled,
                 s.trials.len()
             );

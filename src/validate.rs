@@ -13,7 +13,7 @@ use trigrasp_core::{Grasp, Verdict};
 
 use crate::csvrow::{grasp_fields, GRASP_COLUMNS};
 use crate::sim::{simulate, GraspSimulation, SimConfig, TrialOutcome};
-use crate::{random_grasp, Error, Evaluation, Progress, Scenario};
+use crate::{random_grasp, Error, Evaluation, Measures, Progress, Scenario, MEASURE_COLUMNS};
 
 pub use files::{disagreement_file_name, disagreement_scenario, ValidateOutput};
 pub use margin::grasp_margin;
@@ -47,7 +47,9 @@ pub struct GraspRecord {
     pub grasp: Grasp,
     /// Both analytic verdicts.
     pub evaluation: Evaluation,
-    /// [`grasp_margin`].
+    /// The four measures (ε in the scenario's `[measures]` frame).
+    pub measures: Measures,
+    /// [`grasp_margin`]: ε for force closure, the exact margin otherwise.
     pub margin: f64,
     /// The wrenches, with their predictions.
     pub wrenches: Vec<PlannedWrench>,
@@ -110,10 +112,9 @@ impl GraspRecord {
 /// The columns of `grasps.csv`.
 pub fn grasp_csv_columns() -> Vec<&'static str> {
     let mut c = GRASP_COLUMNS.to_vec();
+    c.extend(["paper", "wrench", "margin"]);
+    c.extend(MEASURE_COLUMNS);
     c.extend([
-        "paper",
-        "wrench",
-        "margin",
         "sim",
         "trials",
         "held_trials",
@@ -195,7 +196,7 @@ pub fn validate(
             .into_par_iter()
             .map(|i| {
                 let (id, grasp) = grasp_at(i);
-                let evaluation = Evaluation::of(&grasp);
+                let (evaluation, measures) = Evaluation::measured(&grasp, &scenario.torque);
                 let fc = evaluation.wrench.is_force_closure();
                 let wrenches =
                     plan_wrenches(&grasp, &id, config.seed, config.wrenches, fc, centroid, rho);
@@ -205,7 +206,8 @@ pub fn validate(
                     id,
                     grasp,
                     evaluation,
-                    margin: grasp_margin(&grasp),
+                    margin: grasp_margin(&evaluation, &measures),
+                    measures,
                     wrenches,
                     sim,
                 }
@@ -245,6 +247,9 @@ fn write_rows(out: &mut ValidateOutput, r: &GraspRecord, sim: &SimConfig) -> Res
         r.evaluation.paper.to_string(),
         r.evaluation.wrench.to_string(),
         r.margin.to_string(),
+    ]);
+    row.extend(r.measures.fields());
+    row.extend([
         outcome.as_str().to_string(),
         r.sim.trials.len().to_string(),
         r.sim

@@ -191,8 +191,8 @@ pub struct ValidateSummary {
     pub disagreement_rate: f64,
     /// The exact per-wrench disagreement rate.
     pub wrench_disagreement_rate: f64,
-    /// The force-closure grasps (exact test) in equal-count quantile bins of margin
-    /// (deciles), lowest first.
+    /// The force-closure grasps (exact test) in equal-count quantile bins of ε, the
+    /// Ferrari–Canny measure (deciles), lowest first.
     pub by_margin: Vec<MarginBin>,
     /// The grasps that are not force closure, as one bin (their margin is ≤ 0).
     pub nonfc: MarginBin,
