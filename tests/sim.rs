@@ -320,3 +320,34 @@ fn every_shipped_scenario_passes_its_validate_gate_on_a_small_run() {
         );
     }
 }
+
+/// The two trapezoid force-closure grasps above the lowest ε decile that slipped at load
+/// ratio 0.02 (seed 1, 2,000 grasps × 16 wrenches): replayed from their saved scenarios,
+/// they slip again at 0.02 and hold at 0.01, so the disagreement is the finite load near a
+/// thin margin, not a wrong verdict.
+#[test]
+fn low_epsilon_force_closure_regressions_slip_at_2_percent_and_hold_at_1_percent() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/regressions");
+    for name in ["trapezoid-852.toml", "trapezoid-1799.toml"] {
+        let path = dir.join(name);
+        for (load, held) in [("0.02", 0), ("0.01", 1)] {
+            let out = run(
+                &[
+                    "validate",
+                    path.to_str().unwrap(),
+                    "--wrenches",
+                    "16",
+                    "--load-ratio",
+                    load,
+                    "--json",
+                ],
+                &[],
+            );
+            assert_eq!(out.status.code(), Some(0), "{name} at {load}");
+            let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+            let g = &v["methods"]["wrench"]["per_grasp"];
+            assert_eq!(g["fc_held"].as_u64(), Some(held), "{name} at {load}: {g}");
+            assert_eq!(g["fc_slipped"].as_u64(), Some(1 - held), "{name} at {load}");
+        }
+    }
+}
