@@ -10,12 +10,14 @@
 
 mod agree;
 mod analyze;
+mod bench;
 mod check;
 mod csvrow;
 mod error;
 mod evaluate;
 mod families;
 pub mod io;
+mod lp;
 mod measures;
 mod progress;
 mod rng;
@@ -27,11 +29,13 @@ mod validate;
 
 pub use agree::{agree, AgreeConfig, AgreeReport, Example, FamilyReport};
 pub use analyze::{analyze, ANALYZE_OUTPUT_COLUMNS, BATCH_ROWS};
+pub use bench::{bench, BenchConfig, BenchReport, NsPerGrasp};
 pub use check::{check, CheckReport, CheckedGrasp};
 pub use csvrow::{grasp_fields, Columns, GraspRow, GRASP_COLUMNS, OPTIONAL_COLUMNS};
 pub use error::Error;
 pub use evaluate::Evaluation;
 pub use families::{trapezoid, Family};
+pub use lp::{lp_test, LP_TOLERANCE};
 pub use measures::{Distribution, MeasureCollector, MeasureSummary, Measures, MEASURE_COLUMNS};
 pub use progress::Progress;
 pub use rng::GraspRng;

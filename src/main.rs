@@ -79,6 +79,19 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// A quick measurement of what each test and measure costs per grasp here, and of
+    /// the simulation's throughput (a few seconds).
+    Bench {
+        /// Pre-generated trapezoid grasps to time each method on.
+        #[arg(long, default_value_t = trigrasp::BenchConfig::default().grasps)]
+        grasps: u64,
+        /// The LP test runs on at most this many of them.
+        #[arg(long, default_value_t = trigrasp::BenchConfig::default().lp_grasps)]
+        lp_grasps: u64,
+        /// Print the report as one JSON object.
+        #[arg(long)]
+        json: bool,
+    },
     /// The agreement study: paper vs exact verdicts on the trapezoid, random convex and
     /// star-shaped polygons, and free contacts.
     #[command(after_help = CONVENTION)]
@@ -235,6 +248,31 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
                     w.write_record(&row)?;
                 }
                 w.flush()?;
+            } else {
+                print!("{}", report.to_text());
+            }
+            Ok(Outcome::Ok)
+        }
+        Command::Bench {
+            grasps,
+            lp_grasps,
+            json,
+        } => {
+            if grasps == 0 || grasps > 10_000_000 {
+                return Err(Error::Usage {
+                    option: "--grasps".into(),
+                    problem: format!("must be in 1..=10000000, got {grasps}"),
+                }
+                .into());
+            }
+            let config = trigrasp::BenchConfig {
+                grasps,
+                lp_grasps,
+                ..trigrasp::BenchConfig::default()
+            };
+            let report = trigrasp::bench(&config);
+            if json {
+                println!("{}", serde_json::to_string_pretty(&report)?);
             } else {
                 print!("{}", report.to_text());
             }

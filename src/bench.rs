@@ -1,0 +1,223 @@
+//! `trigrasp bench`: a quick, user-facing measurement of what each test and measure costs
+//! per grasp on this machine, and of the simulation's throughput.
+
+use std::hint::black_box;
+use std::time::{Duration, Instant};
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use trigrasp_core::{
+    critical_half_angle_deg, ferrari_canny, paper_measure, paper_test, wrench_test, Friction,
+    Grasp, TorqueFrame, Verdict,
+};
+
+use crate::sim::{characteristic_length, simulate, SimConfig};
+use crate::{lp_test, plan_wrenches, random_grasp, trapezoid};
+
+/// What to measure.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct BenchConfig {
+    /// Pre-generated grasps on the paper's trapezoid at half-angle 10°.
+    pub grasps: u64,
+    /// Their seed.
+    pub seed: u64,
+    /// Each method is repeated over the grasps until it has run this long, seconds.
+    pub min_time_s: f64,
+    /// The LP test runs on at most this many of the grasps (it is slow).
+    pub lp_grasps: u64,
+    /// Force-closure grasps simulated for the trial throughput.
+    pub sim_grasps: u64,
+    /// Wrenches per simulated grasp.
+    pub sim_wrenches: usize,
+}
+
+impl Default for BenchConfig {
+    fn default() -> Self {
+        Self {
+            grasps: 20_000,
+            seed: 1,
+            min_time_s: 0.25,
+            lp_grasps: 2_000,
+            sim_grasps: 64,
+            sim_wrenches: 16,
+        }
+    }
+}
+
+/// Nanoseconds per grasp, single-threaded, each method on the same grasps.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct NsPerGrasp {
+    /// The paper's test (disposition H, 12 candidates).
+    pub paper: f64,
+    /// The exact wrench-space test.
+    pub wrench: f64,
+    /// The LP test ([`crate::lp_test`]).
+    pub lp: f64,
+    /// The paper's measure α, given the paper test's outcome.
+    pub measure: f64,
+    /// Ferrari–Canny ε, L1 and L∞ (including its exact test).
+    pub epsilon: f64,
+    /// The exact critical half-angle.
+    pub critical: f64,
+}
+
+/// What `bench` reports; `--json` prints it as one object.
+#[derive(Clone, Debug, Serialize)]
+pub struct BenchReport {
+    /// What was measured.
+    pub config: BenchConfig,
+    /// Grasps timed per method (the LP's count is `lp_grasps`).
+    pub grasps: u64,
+    /// Per-grasp cost, single-threaded.
+    pub ns_per_grasp: NsPerGrasp,
+    /// `lp / paper` and `wrench / paper`: how many times faster the paper's test is.
+    pub speedup_over_lp: f64,
+    /// `wrench / paper`.
+    pub speedup_over_wrench: f64,
+    /// Grasps on which the LP and the exact test disagree (LP tolerance, rounding).
+    pub lp_disagreements: u64,
+    /// Force closure by the exact test, out of `grasps`.
+    pub force_closure: u64,
+    /// Simulated hold trials per second, on all cores.
+    pub sim_trials_per_s: f64,
+    /// Threads used for the simulation.
+    pub sim_threads: usize,
+}
+
+impl BenchReport {
+    /// A readable table.
+    pub fn to_text(&self) -> String {
+        let n = &self.ns_per_grasp;
+        let mut s = format!(
+            "{} trapezoid grasps at half-angle 10° (seed {}), single-threaded, ns per grasp:\n",
+            self.grasps, self.config.seed
+        );
+        for (name, v) in [
+            ("paper", n.paper),
+            ("wrench (exact)", n.wrench),
+            ("lp (microlp)", n.lp),
+            ("measure (alpha)", n.measure),
+            ("epsilon (L1 + Linf)", n.epsilon),
+            ("critical half-angle", n.critical),
+        ] {
+            s += &format!("  {name:<22} {v:>12.1}\n");
+        }
+        s += &format!(
+            "  paper is {:.0}x faster than the LP and {:.2}x the exact test's speed\n",
+            self.speedup_over_lp, self.speedup_over_wrench
+        );
+        s += &format!(
+            "  LP vs exact disagreements: {} of {}\n",
+            self.lp_disagreements,
+            self.config.lp_grasps.min(self.grasps)
+        );
+        s += &format!(
+            "simulation: {:.0} hold trials/s on {} threads\n",
+            self.sim_trials_per_s, self.sim_threads
+        );
+        s
+    }
+}
+
+/// Runs the measurement. Deterministic inputs; the timings are this machine's.
+pub fn bench(config: &BenchConfig) -> BenchReport {
+    let polygon = trapezoid();
+    let friction = Friction::from_half_angle_deg(10.0)
+        .unwrap_or_else(|e| unreachable!("10° is a valid half-angle: {e}"));
+    let grasps: Vec<Grasp> = (0..config.grasps)
+        .map(|i| random_grasp(&polygon, friction, config.seed, i))
+        .collect();
+    let frame = TorqueFrame::new(polygon.centroid(), 1.0)
+        .unwrap_or_else(|e| unreachable!("the centroid is finite: {e}"));
+    let min = Duration::from_secs_f64(config.min_time_s.max(0.0));
+    let outcomes: Vec<_> = grasps.iter().map(|g| (*g, paper_test(g))).collect();
+    let lp_count = (config.lp_grasps as usize).min(grasps.len());
+    let lp_set = &grasps[..lp_count];
+    let ns = NsPerGrasp {
+        paper: time_per(&grasps, min, |g| paper_test(g).verdict as u8 as f64),
+        wrench: time_per(&grasps, min, |g| wrench_test(g).verdict as u8 as f64),
+        lp: time_per(lp_set, min, |g| lp_test(g) as u8 as f64),
+        measure: time_per(&outcomes, min, |(g, o)| paper_measure(g, o).alpha_deg),
+        epsilon: time_per(&grasps, min, |g| ferrari_canny(g, &frame).l1),
+        critical: time_per(&grasps, min, critical_half_angle_deg),
+    };
+    let lp_disagreements = lp_set
+        .iter()
+        .filter(|g| lp_test(g) != wrench_test(g).verdict)
+        .count() as u64;
+    let force_closure = grasps
+        .iter()
+        .filter(|g| wrench_test(g).verdict == Verdict::ForceClosure)
+        .count() as u64;
+    BenchReport {
+        config: config.clone(),
+        grasps: config.grasps,
+        ns_per_grasp: ns,
+        speedup_over_lp: ns.lp / ns.paper,
+        speedup_over_wrench: ns.wrench / ns.paper,
+        lp_disagreements,
+        force_closure,
+        sim_trials_per_s: sim_throughput(&grasps, config),
+        sim_threads: rayon::current_num_threads(),
+    }
+}
+
+/// Mean nanoseconds per item of `f`, repeating the pass until `min` has elapsed.
+fn time_per<T>(items: &[T], min: Duration, f: impl Fn(&T) -> f64) -> f64 {
+    if items.is_empty() {
+        return 0.0;
+    }
+    let start = Instant::now();
+    let mut passes = 0u64;
+    let mut sink = 0.0;
+    while passes == 0 || start.elapsed() < min {
+        for x in items {
+            sink += f(black_box(x));
+        }
+        passes += 1;
+    }
+    black_box(sink);
+    start.elapsed().as_nanos() as f64 / (passes * items.len() as u64) as f64
+}
+
+/// Hold trials per second over force-closure grasps (so that every trial is simulated),
+/// one grasp per task on all cores.
+fn sim_throughput(grasps: &[Grasp], config: &BenchConfig) -> f64 {
+    let polygon = trapezoid();
+    let sim = SimConfig::default();
+    let rho = characteristic_length(&polygon);
+    let centroid = polygon.centroid();
+    let chosen: Vec<&Grasp> = grasps
+        .iter()
+        .filter(|g| wrench_test(g).verdict == Verdict::ForceClosure)
+        .take(config.sim_grasps as usize)
+        .collect();
+    let start = Instant::now();
+    let trials: usize = chosen
+        .par_iter()
+        .enumerate()
+        .map(|(i, g)| {
+            let id = i.to_string();
+            let dirs: Vec<_> = plan_wrenches(
+                g,
+                &id,
+                config.seed,
+                config.sim_wrenches,
+                true,
+                centroid,
+                rho,
+            )
+            .iter()
+            .map(|w| w.dir)
+            .collect();
+            let s = simulate(&polygon, g, &sim, &dirs);
+            if s.settled {
+                s.trials.len()
+            } else {
+                0
+            }
+        })
+        .sum();
+    trials as f64 / start.elapsed().as_secs_f64().max(1e-9)
+}
