@@ -7,8 +7,8 @@ use std::time::{Duration, Instant};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use trigrasp_core::{
-    critical_half_angle_deg, ferrari_canny, paper_measure, paper_test, wrench_test, Friction,
-    Grasp, TorqueFrame, Verdict,
+    critical_half_angle_deg, ferrari_canny, paper_measure, paper_test, paper_verdict, wrench_test,
+    wrench_verdict, Friction, Grasp, TorqueFrame, Verdict,
 };
 
 use crate::sim::{characteristic_length, simulate, SimConfig};
@@ -48,10 +48,14 @@ impl Default for BenchConfig {
 /// Nanoseconds per grasp, single-threaded, each method on the same grasps.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct NsPerGrasp {
-    /// The paper's test (disposition H, 12 candidates).
+    /// The paper's test, verdict only ([`trigrasp_core::paper_verdict`]).
     pub paper: f64,
-    /// The exact wrench-space test.
+    /// The paper's test with its trace ([`trigrasp_core::paper_test`]).
+    pub paper_with_trace: f64,
+    /// The exact wrench-space test, verdict only ([`trigrasp_core::wrench_verdict`]).
     pub wrench: f64,
+    /// The exact test with its margin ([`trigrasp_core::wrench_test`]).
+    pub wrench_with_margin: f64,
     /// The LP test ([`crate::lp_test`]).
     pub lp: f64,
     /// The paper's measure α, given the paper test's outcome.
@@ -95,7 +99,9 @@ impl BenchReport {
         );
         for (name, v) in [
             ("paper", n.paper),
+            ("paper with trace", n.paper_with_trace),
             ("wrench (exact)", n.wrench),
+            ("wrench with margin", n.wrench_with_margin),
             ("lp (microlp)", n.lp),
             ("measure (alpha)", n.measure),
             ("epsilon (L1 + Linf)", n.epsilon),
@@ -135,8 +141,10 @@ pub fn bench(config: &BenchConfig) -> BenchReport {
     let lp_count = (config.lp_grasps as usize).min(grasps.len());
     let lp_set = &grasps[..lp_count];
     let ns = NsPerGrasp {
-        paper: time_per(&grasps, min, |g| paper_test(g).verdict as u8 as f64),
-        wrench: time_per(&grasps, min, |g| wrench_test(g).verdict as u8 as f64),
+        paper: time_per(&grasps, min, |g| paper_verdict(g) as u8 as f64),
+        paper_with_trace: time_per(&grasps, min, |g| paper_test(g).verdict as u8 as f64),
+        wrench: time_per(&grasps, min, |g| wrench_verdict(g) as u8 as f64),
+        wrench_with_margin: time_per(&grasps, min, |g| wrench_test(g).margin),
         lp: time_per(lp_set, min, |g| lp_test(g) as u8 as f64),
         measure: time_per(&outcomes, min, |(g, o)| paper_measure(g, o).alpha_deg),
         epsilon: time_per(&grasps, min, |g| ferrari_canny(g, &frame).l1),

@@ -2,7 +2,7 @@
 
 use nalgebra::{Vector2, Vector3};
 
-use crate::{grasp_frame, wrench_test, Friction, Grasp, Verdict};
+use crate::{grasp_frame, wrench_verdict, Friction, Grasp, Verdict};
 
 /// The largest half-angle the bisection fallback probes, degrees: force closure is decided
 /// there to tell "some friction below 90° closes it" from "none does".
@@ -137,7 +137,7 @@ pub fn critical_half_angle_by_bisection(grasp: &Grasp, tolerance_deg: f64) -> f6
 
 fn force_closure_at(grasp: &Grasp, half_angle_deg: f64) -> bool {
     Friction::from_half_angle_deg(half_angle_deg)
-        .is_ok_and(|f| wrench_test(&grasp.with_friction(f)).verdict == Verdict::ForceClosure)
+        .is_ok_and(|f| wrench_verdict(&grasp.with_friction(f)) == Verdict::ForceClosure)
 }
 
 /// Writes the sign-changing roots τ > 0 of the 20 triple cubics into `out`; returns how

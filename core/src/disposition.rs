@@ -77,15 +77,20 @@ pub fn dispose(mut cones: [FrictionCone; 3]) -> Disposition {
     let mut trims = 0u8;
     let mut passes = 0u8;
     let mut converged = false;
+    // moments[i][k]: the moment signs of cone i's two edges about C_k (k ≠ i), kept up to
+    // date as cones are trimmed: each is computed once per edge, not once per pass.
+    let mut moments = [[[Sign::Zero; 2]; 3]; 3];
+    for (i, m) in moments.iter_mut().enumerate() {
+        refresh(m, &cones, i);
+    }
     while passes < MAX_PASSES {
         passes += 1;
         let mut changed = false;
         for (i, j, k) in PAIRS {
-            let ck = cones[k].apex;
-            let Some(sigma) = one_sided_sign(&cones[i], ck, k) else {
+            let Some(sigma) = one_sided_sign(moments[i][k]) else {
                 continue;
             };
-            let m = [0, 1].map(|b| cones[j].moment_sign(b, ck, k));
+            let m = moments[j][k];
             match (m[0] == sigma, m[1] == sigma) {
                 (true, true) => {
                     return Disposition {
@@ -99,7 +104,9 @@ pub fn dispose(mut cones: [FrictionCone; 3]) -> Disposition {
                 (false, false) => {}
                 (w0, _) => {
                     let wrong = if w0 { 0 } else { 1 };
+                    let ck = cones[k].apex;
                     trim(&mut cones[j], wrong, m, ck, k);
+                    refresh(&mut moments[j], &cones, j);
                     trims = trims.saturating_add(1);
                     changed = true;
                 }
@@ -119,12 +126,23 @@ pub fn dispose(mut cones: [FrictionCone; 3]) -> Disposition {
     }
 }
 
-/// `Some(σ)` when every force of `cone` has a moment of sign σ (or zero) about `pivot`.
-fn one_sided_sign(cone: &FrictionCone, pivot: Point2<f64>, pivot_index: usize) -> Option<Sign> {
-    match (
-        cone.moment_sign(0, pivot, pivot_index),
-        cone.moment_sign(1, pivot, pivot_index),
-    ) {
+/// Recomputes the moment signs of cone `i`'s edges about the other two contacts.
+fn refresh(moments: &mut [[Sign; 2]; 3], cones: &[FrictionCone; 3], i: usize) {
+    for (k, m) in moments.iter_mut().enumerate() {
+        if k != i {
+            let pivot = cones[k].apex;
+            *m = [
+                cones[i].moment_sign(0, pivot, k),
+                cones[i].moment_sign(1, pivot, k),
+            ];
+        }
+    }
+}
+
+/// `Some(σ)` when every force of a cone, whose edges have these moment signs about a
+/// pivot, has a moment of sign σ (or zero).
+fn one_sided_sign(moments: [Sign; 2]) -> Option<Sign> {
+    match (moments[0], moments[1]) {
         (Sign::Zero, Sign::Zero) => None,
         (s, Sign::Zero) | (Sign::Zero, s) => Some(s),
         (s, t) if s == t => Some(s),

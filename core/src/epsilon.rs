@@ -2,7 +2,7 @@
 
 use nalgebra::{Point2, Vector3};
 
-use crate::{primitive_wrenches, wrench_test, Grasp, TorqueFrameError, Verdict};
+use crate::{primitive_wrenches, wrench_verdict, Grasp, TorqueFrameError, Verdict};
 
 /// Where torques are taken and what divides them: `τ = ((C − reference) × f) / scale`.
 ///
@@ -98,7 +98,7 @@ pub struct Epsilon {
 /// assert!((e.l1 - 10f64.to_radians().sin()).abs() < 1e-12);
 /// ```
 pub fn ferrari_canny(grasp: &Grasp, torque: &TorqueFrame) -> Epsilon {
-    if wrench_test(grasp).verdict != Verdict::ForceClosure {
+    if wrench_verdict(grasp) != Verdict::ForceClosure {
         return Epsilon::default();
     }
     let w = primitive_wrenches(grasp, torque.reference, torque.scale);

@@ -34,7 +34,13 @@ impl Grasp {
 
     /// The three untrimmed friction cones.
     pub fn cones(&self) -> [FrictionCone; 3] {
-        self.contacts.map(|c| FrictionCone::new(&c, &self.friction))
+        let [a, b, c] = &self.contacts;
+        let f = &self.friction;
+        [
+            FrictionCone::new(a, f),
+            FrictionCone::new(b, f),
+            FrictionCone::new(c, f),
+        ]
     }
 
     /// The same grasp with another friction.

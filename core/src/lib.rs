@@ -64,11 +64,11 @@ pub use measure::{
     paper_measure, AngularSpans, ContactMeasure, PaperMeasure, MAX_SPANS, MEASURE_LENGTH_TOLERANCE,
     SPAN_MERGE_DEG,
 };
-pub use paper::{paper_test, Candidate, CandidatePoint, PaperOutcome, PaperTrace};
+pub use paper::{paper_test, paper_verdict, Candidate, CandidatePoint, PaperOutcome, PaperTrace};
 pub use polygon::Polygon;
 pub use predicate::{cross_sign, det3_sign, orient, orient4_sign, side, Sign, BOUNDARY_TOLERANCE};
 pub use region::{region_pieces, RegionPiece};
 pub use resist::{escape_wrench, resists};
 pub use trapezoid::paper_trapezoid;
 pub use verdict::{ParseVerdictError, Verdict};
-pub use wrench::{grasp_frame, primitive_wrenches, wrench_test, WrenchOutcome};
+pub use wrench::{grasp_frame, primitive_wrenches, wrench_test, wrench_verdict, WrenchOutcome};

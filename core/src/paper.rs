@@ -131,7 +131,10 @@ pub fn paper_test(grasp: &Grasp) -> PaperOutcome {
                 let point = crossing(cones, (j, bj), (k, bk), i);
                 let signs = match point {
                     CandidatePoint::Parallel => [Sign::Zero; 2],
-                    _ => [0, 1].map(|b| sign_in_cone(cones, i, b, point)),
+                    _ => [
+                        sign_in_cone(cones, i, 0, point),
+                        sign_in_cone(cones, i, 1, point),
+                    ],
                 };
                 candidates[n] = Candidate {
                     pair: (j, k),
@@ -159,6 +162,50 @@ pub fn paper_test(grasp: &Grasp) -> PaperOutcome {
             candidates: Some(candidates),
             certificate,
         },
+    }
+}
+
+/// The paper's verdict alone: the same answer as [`paper_test`], without the trace,
+/// stopping at the first candidate point that satisfies (6).
+///
+/// ```
+/// use nalgebra::{Point2, Vector2};
+/// use trigrasp_core::{paper_test, paper_verdict, Contact, Friction, Grasp};
+/// let h = 3.0 * 3f64.sqrt() / 2.0;
+/// let c = |x, y, nx, ny| Contact::new(Point2::new(x, y), Vector2::new(nx, ny)).unwrap();
+/// let g = Grasp::new(
+///     [c(1.5, 0.0, 0.0, 1.0), c(4.5, 0.0, 0.0, 1.0), c(3.0, h, 0.0, -1.0)],
+///     Friction::from_half_angle_deg(10.0).unwrap(),
+/// );
+/// assert_eq!(paper_verdict(&g), paper_test(&g).verdict);
+/// ```
+pub fn paper_verdict(grasp: &Grasp) -> Verdict {
+    let disposition = dispose(grasp.cones());
+    if disposition.emptied.is_some() {
+        return Verdict::None;
+    }
+    let cones = &disposition.cones;
+    let mut marginal = false;
+    for (j, k, i) in PAIRS {
+        for bj in 0..2 {
+            for bk in 0..2 {
+                let point = crossing(cones, (j, bj), (k, bk), i);
+                if point == CandidatePoint::Parallel {
+                    continue;
+                }
+                let product = sign_in_cone(cones, i, 0, point).as_i8()
+                    * sign_in_cone(cones, i, 1, point).as_i8();
+                if product < 0 {
+                    return Verdict::ForceClosure;
+                }
+                marginal |= product == 0;
+            }
+        }
+    }
+    if marginal {
+        Verdict::Marginal
+    } else {
+        Verdict::None
     }
 }
 

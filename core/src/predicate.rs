@@ -95,6 +95,36 @@ fn c3(p: Vector3<f64>) -> Coord3D<f64> {
     }
 }
 
+/// Machine epsilon as Shewchuk defines it: half an ulp of 1, `2^-53`.
+const EPSILON: f64 = f64::EPSILON / 2.0;
+
+/// Shewchuk's error bound for the floating-point 2×2 determinant `p·q − r·s` (his
+/// `ccwerrboundA`): if `|det| > ORIENT2_BOUND · (|p·q| + |r·s|)` its sign is exact.
+const ORIENT2_BOUND: f64 = (3.0 + 16.0 * EPSILON) * EPSILON;
+
+/// Shewchuk's error bound for the floating-point 3×3 determinant (his `o3derrboundA`),
+/// relative to its permanent.
+const ORIENT3_BOUND: f64 = (7.0 + 56.0 * EPSILON) * EPSILON;
+
+/// The filter in front of the exact predicates: the sign of a determinant computed in
+/// floating point when its magnitude exceeds the rounding error bound, else `None` (and
+/// the caller asks `robust`, which is exact). Shewchuk's bounds are proved for his
+/// predicates, which round more than ours (they subtract a fourth point): they hold here.
+///
+/// ```text
+/// det > bound  → +,   −det > bound → −,   otherwise undecided
+/// ```
+#[inline(always)]
+fn filtered(det: f64, bound: f64) -> Option<Sign> {
+    if det > bound {
+        Some(Sign::Positive)
+    } else if -det > bound {
+        Some(Sign::Negative)
+    } else {
+        None
+    }
+}
+
 /// Exact sign of the 2D cross product `u × v`.
 ///
 /// ```text
@@ -109,8 +139,11 @@ fn c3(p: Vector3<f64>) -> Coord3D<f64> {
 /// assert_eq!(cross_sign(Vector2::x(), Vector2::y()), Sign::Positive);
 /// assert_eq!(cross_sign(Vector2::new(1.0, 2.0), Vector2::new(2.0, 4.0)), Sign::Zero);
 /// ```
+#[inline]
 pub fn cross_sign(u: Vector2<f64>, v: Vector2<f64>) -> Sign {
-    Sign::of(orient2d(c2(u), c2(v), Coord { x: 0.0, y: 0.0 }))
+    let (l, r) = (u.x * v.y, u.y * v.x);
+    filtered(l - r, ORIENT2_BOUND * (l.abs() + r.abs()))
+        .unwrap_or_else(|| Sign::of(orient2d(c2(u), c2(v), Coord { x: 0.0, y: 0.0 })))
 }
 
 /// Exact sign of `(p − q) × v`: on which side of the line through `q` along `v` the point
@@ -133,7 +166,18 @@ pub fn cross_sign(u: Vector2<f64>, v: Vector2<f64>) -> Sign {
 /// assert_eq!(side(Point2::new(1.0, 0.0), q, Vector2::y()), Sign::Positive);
 /// assert_eq!(side(Point2::new(0.0, 5.0), q, Vector2::y()), Sign::Zero);
 /// ```
+#[inline]
 pub fn side(p: Point2<f64>, q: Point2<f64>, v: Vector2<f64>) -> Sign {
+    let (dx, dy) = (p.x - q.x, p.y - q.y);
+    let (l, r) = (dx * v.y, dy * v.x);
+    if let Some(s) = filtered(l - r, ORIENT2_BOUND * (l.abs() + r.abs())) {
+        return s;
+    }
+    side_exact(p, q, v)
+}
+
+#[cold]
+fn side_exact(p: Point2<f64>, q: Point2<f64>, v: Vector2<f64>) -> Sign {
     // Expanding along the last column, det[[q,1],[p,1],[v,0]] = (p − q) × v.
     Sign::of(orient3d(
         c3(Vector3::new(q.x, q.y, 1.0)),
@@ -184,7 +228,23 @@ pub fn det3_sign(a: Vector3<f64>, b: Vector3<f64>, c: Vector3<f64>) -> Sign {
 /// let o = Vector3::zeros();
 /// assert_eq!(orient4_sign(Vector3::x(), Vector3::y(), Vector3::z(), o), Sign::Positive);
 /// ```
+#[inline]
 pub fn orient4_sign(a: Vector3<f64>, b: Vector3<f64>, c: Vector3<f64>, d: Vector3<f64>) -> Sign {
+    // Shewchuk's orient3d expanded along the rows of a − d (the transpose of his
+    // column expansion: the same rounded entries, the same error analysis).
+    let (ad, bd, cd) = (a - d, b - d, c - d);
+    let (bc_x, cb_x) = (bd.y * cd.z, bd.z * cd.y);
+    let (bc_y, cb_y) = (bd.z * cd.x, bd.x * cd.z);
+    let (bc_z, cb_z) = (bd.x * cd.y, bd.y * cd.x);
+    let det = ad.x * (bc_x - cb_x) + ad.y * (bc_y - cb_y) + ad.z * (bc_z - cb_z);
+    let permanent = (bc_x.abs() + cb_x.abs()) * ad.x.abs()
+        + (bc_y.abs() + cb_y.abs()) * ad.y.abs()
+        + (bc_z.abs() + cb_z.abs()) * ad.z.abs();
+    filtered(det, ORIENT3_BOUND * permanent).unwrap_or_else(|| orient4_exact(a, b, c, d))
+}
+
+#[cold]
+fn orient4_exact(a: Vector3<f64>, b: Vector3<f64>, c: Vector3<f64>, d: Vector3<f64>) -> Sign {
     Sign::of(orient3d(c3(a), c3(b), c3(c), c3(d)))
 }
 
@@ -212,6 +272,39 @@ mod tests {
         assert_eq!(rounded, 0.0);
         // (p − q) × v = (1 − 1e-17)·1 − 1·1 = −1e-17.
         assert_eq!(side(p, q, v), Sign::Negative);
+    }
+
+    /// Random inputs, many of them nearly degenerate (a third vector built from the first
+    /// two, a point nudged onto a line), where the filter must defer to the exact answer.
+    #[test]
+    fn the_filter_never_changes_an_exact_sign() {
+        let mut x: u64 = 0x9e37_79b9_7f4a_7c15;
+        let mut next = || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        for _ in 0..200_000 {
+            let v3 = |n: &mut dyn FnMut() -> f64| Vector3::new(n(), n(), n());
+            let (a, b) = (v3(&mut next), v3(&mut next));
+            let (s, t) = (next(), next());
+            let c = a * s + b * t + v3(&mut next) * 1e-17 * next();
+            let d = v3(&mut next) * next();
+            let exact = Sign::of(orient3d(c3(a), c3(b), c3(c), c3(d)));
+            assert_eq!(orient4_sign(a, b, c, d), exact);
+            let exact0 = Sign::of(orient3d(c3(a), c3(b), c3(c), c3(Vector3::zeros())));
+            assert_eq!(det3_sign(a, b, c), exact0);
+            let (u, w) = (Vector2::new(a.x, a.y), Vector2::new(b.x, b.y));
+            let near = u * s + Vector2::new(next(), next()) * 1e-17;
+            let z = Coord { x: 0.0, y: 0.0 };
+            assert_eq!(cross_sign(u, near), Sign::of(orient2d(c2(u), c2(near), z)));
+            assert_eq!(cross_sign(u, w), Sign::of(orient2d(c2(u), c2(w), z)));
+            let (p, q) = (Point2::from(u * 1e3), Point2::from(w));
+            let v = (p - q) * (1.0 + 1e-16 * next());
+            assert_eq!(side(p, q, v), side_exact(p, q, v));
+            assert_eq!(side(p, q, near), side_exact(p, q, near));
+        }
     }
 
     #[test]

@@ -132,17 +132,52 @@ pub fn grasp_frame(grasp: &Grasp) -> (Point2<f64>, f64) {
 /// assert!(out.margin > 0.0);
 /// ```
 pub fn wrench_test(grasp: &Grasp) -> WrenchOutcome {
+    let w = frame_wrenches(grasp);
+    let verdict = classify(&w, false);
+    let inv = w.map(|x| 1.0 / x.norm());
+    let margin = PAIRS
+        .iter()
+        .filter(|&&(a, b)| !parallel(w[a], w[b]))
+        .map(|&(a, b)| plane_margin(&w, &inv, a, b))
+        .fold(f64::INFINITY, f64::min);
+    WrenchOutcome {
+        verdict,
+        margin: if margin.is_finite() { margin } else { 0.0 },
+    }
+}
+
+/// The exact test's verdict alone: the same answer as [`wrench_test`], without the
+/// margin, and stopping at the first plane that proves the answer `None`.
+///
+/// ```
+/// use nalgebra::{Point2, Vector2};
+/// use trigrasp_core::{wrench_test, wrench_verdict, Contact, Friction, Grasp};
+/// let c = |x, y, nx, ny| Contact::new(Point2::new(x, y), Vector2::new(nx, ny)).unwrap();
+/// let g = Grasp::new(
+///     [c(1.0, 0.0, 0.0, 1.0), c(2.0, 0.0, 0.0, 1.0), c(3.0, 0.0, 0.0, 1.0)],
+///     Friction::from_half_angle_deg(10.0).unwrap(),
+/// );
+/// assert_eq!(wrench_verdict(&g), wrench_test(&g).verdict);
+/// ```
+pub fn wrench_verdict(grasp: &Grasp) -> Verdict {
+    classify(&frame_wrenches(grasp), true)
+}
+
+fn frame_wrenches(grasp: &Grasp) -> [Vector3<f64>; 6] {
     let (o, l) = grasp_frame(grasp);
-    let w = primitive_wrenches(grasp, o, l);
+    primitive_wrenches(grasp, o, l)
+}
+
+/// The verdict from the pair planes; with `early`, returns `None` at the first plane that
+/// has the other four wrenches strictly on one side.
+fn classify(w: &[Vector3<f64>; 6], early: bool) -> Verdict {
     let mut force_closure = true;
     let mut strictly_supported = false;
-    let mut margin = f64::INFINITY;
     for (a, b) in PAIRS {
         if parallel(w[a], w[b]) {
             continue;
         }
-        let (mut pos, mut neg) = (false, false);
-        let mut zero = false;
+        let (mut pos, mut neg, mut zero) = (false, false, false);
         for (c, wc) in w.iter().enumerate() {
             if c == a || c == b {
                 continue;
@@ -152,23 +187,24 @@ pub fn wrench_test(grasp: &Grasp) -> WrenchOutcome {
                 Sign::Negative => neg = true,
                 Sign::Zero => zero = true,
             }
+            if pos && neg {
+                break;
+            }
         }
         if !(pos && neg) {
             force_closure = false;
             strictly_supported |= !zero;
+            if early && strictly_supported {
+                return Verdict::None;
+            }
         }
-        margin = margin.min(plane_margin(&w, a, b));
     }
-    let verdict = if force_closure {
+    if force_closure {
         Verdict::ForceClosure
-    } else if !strictly_supported && origin_in_hull(&w) {
+    } else if !strictly_supported && origin_in_hull(w) {
         Verdict::Marginal
     } else {
         Verdict::None
-    };
-    WrenchOutcome {
-        verdict,
-        margin: if margin.is_finite() { margin } else { 0.0 },
     }
 }
 
@@ -178,7 +214,7 @@ fn parallel(a: Vector3<f64>, b: Vector3<f64>) -> bool {
     minor(0, 1) == Sign::Zero && minor(1, 2) == Sign::Zero && minor(0, 2) == Sign::Zero
 }
 
-fn plane_margin(w: &[Vector3<f64>; 6], a: usize, b: usize) -> f64 {
+fn plane_margin(w: &[Vector3<f64>; 6], inv_norm: &[f64; 6], a: usize, b: usize) -> f64 {
     let n = w[a].cross(&w[b]);
     let len = n.norm();
     if len.is_nan() || len <= 0.0 {
@@ -188,7 +224,7 @@ fn plane_margin(w: &[Vector3<f64>; 6], a: usize, b: usize) -> f64 {
     let (mut hi, mut lo) = (f64::NEG_INFINITY, f64::INFINITY);
     for (c, wc) in w.iter().enumerate() {
         if c != a && c != b {
-            let v = u.dot(wc) / wc.norm();
+            let v = u.dot(wc) * inv_norm[c];
             hi = hi.max(v);
             lo = lo.min(v);
         }
