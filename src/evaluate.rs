@@ -1,7 +1,9 @@
 //! Both force-closure methods on one grasp.
 
 use serde::Serialize;
-use trigrasp_core::{paper_test, wrench_test, Grasp, TorqueFrame, Verdict};
+use trigrasp_core::{
+    paper_test, paper_verdict, wrench_test, wrench_verdict, Grasp, TorqueFrame, Verdict,
+};
 
 use crate::Measures;
 
@@ -38,6 +40,16 @@ impl Evaluation {
             paper: paper_test(grasp).verdict,
             wrench: w.verdict,
             wrench_margin: w.margin,
+        }
+    }
+
+    /// Both verdicts only, by the verdict-only fast paths ([`paper_verdict`],
+    /// [`wrench_verdict`]); `wrench_margin` is NaN (not computed).
+    pub fn verdicts(grasp: &Grasp) -> Self {
+        Self {
+            paper: paper_verdict(grasp),
+            wrench: wrench_verdict(grasp),
+            wrench_margin: f64::NAN,
         }
     }
 

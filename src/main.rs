@@ -63,6 +63,9 @@ enum Command {
         /// Print the summary as one JSON object.
         #[arg(long)]
         json: bool,
+        /// Compute the two verdicts only (no margin, no measures): the fastest mode.
+        #[arg(long)]
+        verdicts_only: bool,
     },
     /// Verdicts and measures of a scenario's explicit [[grasps]]: a table, or CSV/JSON.
     #[command(after_help = CONVENTION)]
@@ -191,6 +194,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             half_angle,
             output,
             json,
+            verdicts_only,
         } => {
             let sc = Scenario::load(&scenario)?;
             let friction = friction_or(half_angle, sc.friction)?;
@@ -204,6 +208,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
                 friction,
                 grasps,
                 seed,
+                verdicts_only,
                 out.as_mut().map(|o| o as &mut dyn Write),
                 &progress,
             )?;

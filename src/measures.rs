@@ -165,6 +165,16 @@ impl MeasureCollector {
         }
     }
 
+    /// Adds another collector's values (the summary sorts them, so the order of merging
+    /// does not change it).
+    pub fn merge(&mut self, other: MeasureCollector) {
+        self.alpha.extend(other.alpha);
+        self.epsilon.extend(other.epsilon);
+        self.epsilon_linf.extend(other.epsilon_linf);
+        self.critical.extend(other.critical);
+        self.both.extend(other.both);
+    }
+
     /// The summary.
     pub fn finish(self) -> MeasureSummary {
         let ranks: Vec<Vec<f64>> = (0..4)

@@ -16,11 +16,15 @@ use crate::{
 /// Grasps evaluated in parallel and written per batch.
 pub const BATCH_GRASPS: u64 = 65_536;
 
-/// The output columns of `sample`: the `analyze` input columns, then the verdicts.
-pub fn sample_columns() -> Vec<&'static str> {
+/// The output columns of `sample`: the `analyze` input columns, then the verdicts, then
+/// (unless `verdicts_only`) the exact test's margin and the measures.
+pub fn sample_columns(verdicts_only: bool) -> Vec<&'static str> {
     let mut c = GRASP_COLUMNS.to_vec();
-    c.extend(["paper", "wrench", "wrench_margin"]);
-    c.extend(MEASURE_COLUMNS);
+    c.extend(["paper", "wrench"]);
+    if !verdicts_only {
+        c.push("wrench_margin");
+        c.extend(MEASURE_COLUMNS);
+    }
     c
 }
 
@@ -90,8 +94,9 @@ pub struct SampleSummary {
     /// The torque scale of ε.
     pub torque_scale: f64,
     /// Mean and quartiles of each measure over the force-closure grasps (α over the
-    /// paper's, the others over the exact test's).
-    pub measures: MeasureSummary,
+    /// paper's, the others over the exact test's); absent with `--verdicts-only`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub measures: Option<MeasureSummary>,
     /// The gate's result, when the scenario has an `[expect]` table.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub expect: Option<GateReport>,
@@ -104,7 +109,7 @@ impl SampleSummary {
         friction: Friction,
         t: &Tally,
         torque: &TorqueFrame,
-        measures: MeasureSummary,
+        measures: Option<MeasureSummary>,
     ) -> Self {
         let n = t.grasps();
         let fc = t.paper(Verdict::ForceClosure);
@@ -159,18 +164,19 @@ impl SampleSummary {
             s += &format!("  [{k}: {n}]");
         }
         s.push('\n');
-        let m = &self.measures;
-        s += "  over force-closure grasps      mean       q1   median       q3\n";
-        for (name, d) in [
-            ("alpha (deg, paper)", &m.measure_deg),
-            ("epsilon L1", &m.epsilon),
-            ("epsilon Linf", &m.epsilon_linf),
-            ("critical half-angle (deg)", &m.critical_half_angle_deg),
-        ] {
-            s += &format!(
-                "    {name:<26} {:>8.4} {:>8.4} {:>8.4} {:>8.4}\n",
-                d.mean, d.q1, d.median, d.q3
-            );
+        if let Some(m) = &self.measures {
+            s += "  over force-closure grasps      mean       q1   median       q3\n";
+            for (name, d) in [
+                ("alpha (deg, paper)", &m.measure_deg),
+                ("epsilon L1", &m.epsilon),
+                ("epsilon Linf", &m.epsilon_linf),
+                ("critical half-angle (deg)", &m.critical_half_angle_deg),
+            ] {
+                s += &format!(
+                    "    {name:<26} {:>8.4} {:>8.4} {:>8.4} {:>8.4}\n",
+                    d.mean, d.q1, d.median, d.q3
+                );
+            }
         }
         if let Some(g) = &self.expect {
             s += &g.to_text();
@@ -256,7 +262,9 @@ pub fn check_expect(expect: &Expect, s: &SampleSummary) -> Option<GateReport> {
 
 /// Draws `grasps` grasps on the scenario's polygon (with `friction`, the scenario's or an
 /// override), evaluates both methods and the measures on all cores, writes one CSV row per
-/// grasp to `out` (in index order) when given, and returns the summary.
+/// grasp to `out` (in index order) when given, and returns the summary. With
+/// `verdicts_only`, only the two verdicts are computed (the verdict-only fast paths, no
+/// margin, no measures): the mode for very large campaigns.
 ///
 /// The output is byte-identical for the same inputs whatever the thread count: each
 /// grasp has its own random stream, and rows are written in index order.
@@ -265,51 +273,83 @@ pub fn sample(
     friction: Friction,
     grasps: u64,
     seed: u64,
+    verdicts_only: bool,
     mut out: Option<&mut dyn Write>,
     progress: &Progress,
 ) -> Result<SampleSummary, Error> {
     let label = "<output>";
     let mut writer = out.as_mut().map(csv::Writer::from_writer);
     if let Some(w) = writer.as_mut() {
-        w.write_record(sample_columns())
+        w.write_record(sample_columns(verdicts_only))
             .map_err(|e| Error::io(label, e.into()))?;
     }
-    let mut tally = Tally::default();
-    let mut collector = MeasureCollector::default();
     let mut start = 0;
-    while start < grasps {
-        let end = (start + BATCH_GRASPS).min(grasps);
-        let batch: Vec<(Grasp, Evaluation, Measures)> = (start..end)
-            .into_par_iter()
-            .map(|i| {
-                let g = random_grasp(&scenario.polygon, friction, seed, i);
-                let (e, m) = Evaluation::measured(&g, &scenario.torque);
-                (g, e, m)
-            })
-            .collect();
-        for (i, (g, e, m)) in (start..end).zip(&batch) {
-            tally.add(e);
-            collector.add(
+    let evaluate = |i: u64| {
+        let g = random_grasp(&scenario.polygon, friction, seed, i);
+        if verdicts_only {
+            (g, Evaluation::verdicts(&g), Measures::default())
+        } else {
+            let (e, m) = Evaluation::measured(&g, &scenario.torque);
+            (g, e, m)
+        }
+    };
+    let record = |(t, c): &mut (Tally, MeasureCollector), e: &Evaluation, m: &Measures| {
+        t.add(e);
+        if !verdicts_only {
+            c.add(
                 m,
                 e.paper == Verdict::ForceClosure,
                 e.wrench == Verdict::ForceClosure,
             );
-            if let Some(w) = writer.as_mut() {
+        }
+    };
+    let mut acc = (Tally::default(), MeasureCollector::default());
+    while start < grasps {
+        let end = (start + BATCH_GRASPS).min(grasps);
+        if let Some(w) = writer.as_mut() {
+            // Rows in index order: evaluate the batch in parallel, then write it.
+            let batch: Vec<(Grasp, Evaluation, Measures)> =
+                (start..end).into_par_iter().map(evaluate).collect();
+            for (i, (g, e, m)) in (start..end).zip(&batch) {
+                record(&mut acc, e, m);
                 let mut row = vec![i.to_string()];
                 row.extend(grasp_fields(g));
-                row.extend([
-                    e.paper.to_string(),
-                    e.wrench.to_string(),
-                    e.wrench_margin.to_string(),
-                ]);
-                row.extend(m.fields());
+                row.extend([e.paper.to_string(), e.wrench.to_string()]);
+                if !verdicts_only {
+                    row.push(e.wrench_margin.to_string());
+                    row.extend(m.fields());
+                }
                 w.write_record(&row)
                     .map_err(|e| Error::io(label, e.into()))?;
             }
+        } else {
+            // Nothing to write: reduce in parallel (counts add up and the measure
+            // summary sorts its values, so the result does not depend on the threads).
+            let part = (start..end)
+                .into_par_iter()
+                .fold(
+                    || (Tally::default(), MeasureCollector::default()),
+                    |mut a, i| {
+                        let (_, e, m) = evaluate(i);
+                        record(&mut a, &e, &m);
+                        a
+                    },
+                )
+                .reduce(
+                    || (Tally::default(), MeasureCollector::default()),
+                    |mut a, b| {
+                        a.0.merge(&b.0);
+                        a.1.merge(b.1);
+                        a
+                    },
+                );
+            acc.0.merge(&part.0);
+            acc.1.merge(part.1);
         }
         progress.inc(end - start);
         start = end;
     }
+    let (tally, collector) = acc;
     if let Some(mut w) = writer {
         w.flush().map_err(|e| Error::io(label, e))?;
     }
@@ -319,6 +359,6 @@ pub fn sample(
         friction,
         &tally,
         &scenario.torque,
-        collector.finish(),
+        (!verdicts_only).then(|| collector.finish()),
     ))
 }

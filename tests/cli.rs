@@ -975,6 +975,32 @@ fn check_half_angle_override_moves_the_verdict_across_the_critical_angle() {
     }
 }
 
+#[test]
+fn sample_verdicts_only_gives_the_same_verdicts_and_fewer_columns() {
+    let dir = TempDir::new().expect("temp dir");
+    let args = ["--grasps", "5000", "--seed", "9"];
+    let (full, _) = sample_csv(dir.path(), "full.csv", &args, &[]);
+    let mut fast_args = args.to_vec();
+    fast_args.push("--verdicts-only");
+    let (fast, summary) = sample_csv(dir.path(), "fast.csv", &fast_args, &[]);
+    let (full, fast) = (text(&full), text(&fast));
+    assert!(
+        fast.starts_with(&format!("{HEADER},paper,wrench\n")),
+        "{}",
+        &fast[..200]
+    );
+    for (a, b) in full.lines().zip(fast.lines()).skip(1) {
+        let a: Vec<&str> = a.split(',').collect();
+        let b: Vec<&str> = b.split(',').collect();
+        assert_eq!(&a[..16], &b[..], "same grasp, same verdicts");
+    }
+    assert_eq!(full.lines().count(), fast.lines().count());
+    assert!(
+        !summary.contains("epsilon"),
+        "no measures in this mode: {summary}"
+    );
+}
+
 // ---------------------------------------------------------------------------------------
 // 6. Usage errors.
 // ---------------------------------------------------------------------------------------

@@ -66,7 +66,9 @@ pub use measure::{
 };
 pub use paper::{paper_test, paper_verdict, Candidate, CandidatePoint, PaperOutcome, PaperTrace};
 pub use polygon::Polygon;
-pub use predicate::{cross_sign, det3_sign, orient, orient4_sign, side, Sign, BOUNDARY_TOLERANCE};
+pub use predicate::{
+    cross_sign, det3_sign, orient, orient4_sign, side, Sign, SpanPlane, BOUNDARY_TOLERANCE,
+};
 pub use region::{region_pieces, RegionPiece};
 pub use resist::{escape_wrench, resists};
 pub use trapezoid::paper_trapezoid;

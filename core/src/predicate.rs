@@ -216,8 +216,66 @@ pub fn orient(a: Point2<f64>, b: Point2<f64>, c: Point2<f64>) -> Sign {
 /// assert_eq!(det3_sign(Vector3::x(), Vector3::y(), Vector3::z()), Sign::Positive);
 /// assert_eq!(det3_sign(Vector3::x(), Vector3::x(), Vector3::z()), Sign::Zero);
 /// ```
+#[inline]
 pub fn det3_sign(a: Vector3<f64>, b: Vector3<f64>, c: Vector3<f64>) -> Sign {
-    orient4_sign(a, b, c, Vector3::zeros())
+    SpanPlane::new(a, b).side(c)
+}
+
+/// The plane through the origin spanned by `a` and `b`, for exact signs of
+/// `det[a; b; c] = (a × b) · c` for many `c` at the cost of one dot product each.
+///
+/// ```text
+/// n = a × b (rounded),   P = the per-component sums |a_y b_z| + |a_z b_y|, …
+/// det = n · c,  exact sign when |det| > ORIENT3_BOUND · (P · |c|), else `robust`
+/// ```
+///
+/// `P · |c|` is the permanent of the matrix, the quantity Shewchuk's orient3d bound is
+/// relative to. Error analysis (ε = 2⁻⁵³): each component of `n` is off by at most
+/// `2ε·P_i`, the three-term dot product adds at most `3ε·Σ|n_i c_i|`, so the computed
+/// `det` is within `(5ε + O(ε²))·(P · |c|)` of the exact one, below the bound's
+/// `(7ε + 56ε²)` times the computed permanent (itself within `5ε` relative).
+///
+/// ```
+/// use nalgebra::Vector3;
+/// use trigrasp_core::{det3_sign, SpanPlane};
+/// let (a, b, c) = (Vector3::new(1.0, 2.0, 0.5), Vector3::new(-0.3, 1.0, 2.0), Vector3::z());
+/// assert_eq!(SpanPlane::new(a, b).side(c), det3_sign(a, b, c));
+/// ```
+#[derive(Clone, Copy, Debug)]
+pub struct SpanPlane {
+    a: Vector3<f64>,
+    b: Vector3<f64>,
+    n: Vector3<f64>,
+    p: Vector3<f64>,
+}
+
+impl SpanPlane {
+    /// The plane spanned by `a` and `b`.
+    #[inline]
+    pub fn new(a: Vector3<f64>, b: Vector3<f64>) -> Self {
+        let (yz, zy) = (a.y * b.z, a.z * b.y);
+        let (zx, xz) = (a.z * b.x, a.x * b.z);
+        let (xy, yx) = (a.x * b.y, a.y * b.x);
+        Self {
+            a,
+            b,
+            n: Vector3::new(yz - zy, zx - xz, xy - yx),
+            p: Vector3::new(
+                yz.abs() + zy.abs(),
+                zx.abs() + xz.abs(),
+                xy.abs() + yx.abs(),
+            ),
+        }
+    }
+
+    /// The exact sign of `det[a; b; c]`.
+    #[inline]
+    pub fn side(&self, c: Vector3<f64>) -> Sign {
+        let det = self.n.dot(&c);
+        let permanent = self.p.dot(&c.abs());
+        filtered(det, ORIENT3_BOUND * permanent)
+            .unwrap_or_else(|| orient4_exact(self.a, self.b, c, Vector3::zeros()))
+    }
 }
 
 /// Exact sign of `det[a − d; b − d; c − d]`: the orientation of the tetrahedron `abcd`.
@@ -295,6 +353,7 @@ mod tests {
             assert_eq!(orient4_sign(a, b, c, d), exact);
             let exact0 = Sign::of(orient3d(c3(a), c3(b), c3(c), c3(Vector3::zeros())));
             assert_eq!(det3_sign(a, b, c), exact0);
+            assert_eq!(SpanPlane::new(b, c).side(a), exact0, "a cyclic permutation");
             let (u, w) = (Vector2::new(a.x, a.y), Vector2::new(b.x, b.y));
             let near = u * s + Vector2::new(next(), next()) * 1e-17;
             let z = Coord { x: 0.0, y: 0.0 };

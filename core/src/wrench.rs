@@ -2,12 +2,17 @@
 
 use nalgebra::{Point2, Vector2, Vector3};
 
-use crate::predicate::{cross_sign, det3_sign, orient4_sign, Sign};
+use crate::predicate::{cross_sign, det3_sign, orient4_sign, Sign, SpanPlane};
 use crate::{Grasp, Verdict};
 
-/// The 15 unordered pairs of the six primitive wrenches.
+/// The 15 unordered pairs of the six primitive wrenches. The three same-finger pairs come
+/// first: their plane holds every wrench of a force at that finger, and the other fingers'
+/// wrenches all on one side of it (all moments about the finger of one sign) is the most
+/// common way to fail, so the verdict-only test usually stops at once.
 const PAIRS: [(usize, usize); 15] = [
     (0, 1),
+    (2, 3),
+    (4, 5),
     (0, 2),
     (0, 3),
     (0, 4),
@@ -16,14 +21,11 @@ const PAIRS: [(usize, usize); 15] = [
     (1, 3),
     (1, 4),
     (1, 5),
-    (2, 3),
     (2, 4),
     (2, 5),
     (3, 4),
     (3, 5),
-    (4, 5),
 ];
-
 /// The exact test's verdict and a signed margin.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -178,11 +180,12 @@ fn classify(w: &[Vector3<f64>; 6], early: bool) -> Verdict {
             continue;
         }
         let (mut pos, mut neg, mut zero) = (false, false, false);
+        let plane = SpanPlane::new(w[a], w[b]);
         for (c, wc) in w.iter().enumerate() {
             if c == a || c == b {
                 continue;
             }
-            match det3_sign(w[a], w[b], *wc) {
+            match plane.side(*wc) {
                 Sign::Positive => pos = true,
                 Sign::Negative => neg = true,
                 Sign::Zero => zero = true,
