@@ -77,20 +77,18 @@ pub fn dispose(mut cones: [FrictionCone; 3]) -> Disposition {
     let mut trims = 0u8;
     let mut passes = 0u8;
     let mut converged = false;
-    // moments[i][k]: the moment signs of cone i's two edges about C_k (k ≠ i), kept up to
-    // date as cones are trimmed: each is computed once per edge, not once per pass.
-    let mut moments = [[[Sign::Zero; 2]; 3]; 3];
-    for (i, m) in moments.iter_mut().enumerate() {
-        refresh(m, &cones, i);
-    }
+    // moments[i][k]: the moment signs of cone i's two edges about C_k (k ≠ i), computed
+    // when first needed and forgotten when cone i is trimmed: most grasps are emptied
+    // after a few pairs, and no sign is computed twice.
+    let mut moments: [[Option<[Sign; 2]>; 3]; 3] = [[None; 3]; 3];
     while passes < MAX_PASSES {
         passes += 1;
         let mut changed = false;
         for (i, j, k) in PAIRS {
-            let Some(sigma) = one_sided_sign(moments[i][k]) else {
+            let Some(sigma) = one_sided_sign(moment(&mut moments, &cones, i, k)) else {
                 continue;
             };
-            let m = moments[j][k];
+            let m = moment(&mut moments, &cones, j, k);
             match (m[0] == sigma, m[1] == sigma) {
                 (true, true) => {
                     return Disposition {
@@ -106,7 +104,7 @@ pub fn dispose(mut cones: [FrictionCone; 3]) -> Disposition {
                     let wrong = if w0 { 0 } else { 1 };
                     let ck = cones[k].apex;
                     trim(&mut cones[j], wrong, m, ck, k);
-                    refresh(&mut moments[j], &cones, j);
+                    moments[j] = [None; 3];
                     trims = trims.saturating_add(1);
                     changed = true;
                 }
@@ -126,17 +124,20 @@ pub fn dispose(mut cones: [FrictionCone; 3]) -> Disposition {
     }
 }
 
-/// Recomputes the moment signs of cone `i`'s edges about the other two contacts.
-fn refresh(moments: &mut [[Sign; 2]; 3], cones: &[FrictionCone; 3], i: usize) {
-    for (k, m) in moments.iter_mut().enumerate() {
-        if k != i {
-            let pivot = cones[k].apex;
-            *m = [
-                cones[i].moment_sign(0, pivot, k),
-                cones[i].moment_sign(1, pivot, k),
-            ];
-        }
-    }
+/// The moment signs of cone `i`'s edges about `C_k`, from the cache or computed into it.
+fn moment(
+    moments: &mut [[Option<[Sign; 2]>; 3]; 3],
+    cones: &[FrictionCone; 3],
+    i: usize,
+    k: usize,
+) -> [Sign; 2] {
+    *moments[i][k].get_or_insert_with(|| {
+        let pivot = cones[k].apex;
+        [
+            cones[i].moment_sign(0, pivot, k),
+            cones[i].moment_sign(1, pivot, k),
+        ]
+    })
 }
 
 /// `Some(σ)` when every force of a cone, whose edges have these moment signs about a
