@@ -438,3 +438,62 @@ fn critical_angle_decides_force_closure_at_the_grasps_own_friction() {
         }
     }
 }
+
+/// Regression: roots of the triple cubics whose angle rounds to 90° made empty intervals
+/// at the top whose probe could not close the grasp, so the binary search over intervals
+/// (which needs monotone answers) returned `inf` for grasps that close near 71° and 78°.
+#[test]
+fn critical_angle_ignores_roots_that_round_to_90_degrees() {
+    let cases = [
+        (
+            [
+                contact(
+                    0.759729711102065,
+                    0.10822639808539647,
+                    -0.7599213708519104,
+                    0.650015007613327,
+                ),
+                contact(
+                    0.4903671687488991,
+                    0.9922302414818768,
+                    -0.1894925736735608,
+                    0.9818821540910957,
+                ),
+                contact(
+                    0.6964160882959838,
+                    0.7054675114648529,
+                    0.24255054536905993,
+                    0.9701387699402451,
+                ),
+            ],
+            71.46381769,
+        ),
+        (
+            [
+                contact(
+                    0.13498507486962041,
+                    0.8486268699875814,
+                    0.9983830990026961,
+                    -0.05684353635878732,
+                ),
+                contact(
+                    0.06311963760432349,
+                    0.6934991577897847,
+                    -0.42500144310374255,
+                    0.9051926719542841,
+                ),
+                contact(
+                    0.07212043090121989,
+                    0.7118618479579634,
+                    -0.6952182886269329,
+                    0.7187986722014994,
+                ),
+            ],
+            77.67285923,
+        ),
+    ];
+    for (c, expected) in cases {
+        let g = Grasp::new(c, friction(10.0));
+        assert_abs_diff_eq!(critical_half_angle_deg(&g), expected, epsilon = 1e-6);
+    }
+}
