@@ -1,0 +1,52 @@
+//! The analytic paths allocate nothing per grasp: a counting global allocator sees no
+//! allocation while every test and measure runs on prepared grasps.
+
+mod common;
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use common::*;
+use nalgebra::Point2;
+use trigrasp_core::*;
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        // SAFETY: forwarded unchanged to the system allocator.
+        unsafe { System.alloc(layout) }
+    }
+
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: forwarded unchanged to the system allocator.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn no_test_or_measure_allocates() {
+    let grasps = mixed(3, 5000);
+    let frame = TorqueFrame::new(Point2::new(3.0, 1.0), 1.0).unwrap();
+    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    let mut sink = 0.0;
+    for g in &grasps {
+        let p = paper_test(g);
+        sink += paper_verdict(g) as u8 as f64;
+        sink += wrench_verdict(g) as u8 as f64;
+        sink += wrench_test(g).margin;
+        sink += paper_measure(g, &p).alpha_deg;
+        sink += ferrari_canny(g, &frame).l1;
+        sink += critical_half_angle_deg(g).min(90.0);
+        sink += g.edges_span_plane() as u8 as f64;
+    }
+    let after = ALLOCATIONS.load(Ordering::Relaxed);
+    assert!(sink.is_finite());
+    assert_eq!(after - before, 0, "allocations on the analytic paths");
+}
