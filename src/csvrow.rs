@@ -108,21 +108,24 @@ impl Columns {
         let contacts = [contact(0)?, contact(1)?, contact(2)?];
         let friction = Friction::from_half_angle_deg(number(13)?)
             .map_err(|e| bad("half_angle_deg", e.to_string()))?;
+        let grasp = Grasp::new(contacts, friction);
+        trigrasp_core::check_grasp_range(&grasp).map_err(|e| bad("x1..y3", e.to_string()))?;
         let optional = |k: usize, default: f64| match self.optional[k].map(text) {
             None | Some("") => Ok(default),
             Some(s) => parse(OPTIONAL_COLUMNS[k], s),
         };
         let reference = Point2::new(optional(0, 0.0)?, optional(1, 0.0)?);
         let torque_scale = optional(2, 1.0)?;
-        let torque = TorqueFrame::new(reference, torque_scale).map_err(|_| {
-            bad(
-                "torque_scale",
-                format!("must be positive, got {torque_scale}"),
-            )
+        let torque = TorqueFrame::new(reference, torque_scale).map_err(|e| {
+            let field = match e {
+                trigrasp_core::TorqueFrameError::BadScale { .. } => "torque_scale",
+                _ => "ref_x,ref_y",
+            };
+            bad(field, e.to_string())
         })?;
         Ok(GraspRow {
             id: text(self.required[0]).to_string(),
-            grasp: Grasp::new(contacts, friction),
+            grasp,
             torque,
         })
     }

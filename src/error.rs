@@ -51,6 +51,15 @@ pub enum Error {
         /// The cause.
         source: std::io::Error,
     },
+    /// The run was stopped (Ctrl-C) after committing `done` of `total` units; it can be
+    /// continued with `--resume`.
+    #[error("interrupted after {done} of {total} grasps")]
+    Interrupted {
+        /// Units committed.
+        done: u64,
+        /// Units in the whole run.
+        total: u64,
+    },
     /// A command-line value is invalid.
     #[error("{option}: {problem}")]
     Usage {

@@ -17,6 +17,7 @@ mod error;
 mod evaluate;
 mod families;
 pub mod io;
+pub mod journal;
 mod lp;
 mod measures;
 mod progress;
@@ -44,11 +45,14 @@ pub use sample::{
     SampleSummary, BATCH_GRASPS,
 };
 pub use scenario::{Expect, ExplicitGrasp, Sampling, Scenario, MAX_SCENARIO_BYTES};
-pub use sim::{characteristic_length, convex_pieces, SimConfig, SimConfigError};
+pub use sim::{
+    characteristic_length, convex_pieces, FaultKind, InjectedFault, SimConfig, SimConfigError,
+};
 pub use tally::{fraction, Tally};
 pub use validate::{
     check_validate_expect, disagreement_file_name, disagreement_scenario, grasp_csv_columns,
-    grasp_margin, id_stream, plan_wrenches, validate, GraspMatrix, GraspRecord, MarginBin,
+    grasp_margin, id_stream, plan_wrenches, validate, validate_identity, validate_total,
+    GraspMatrix, SummaryEntry, GraspRecord, MarginBin,
     MethodReport, PlannedWrench, ValidateConfig, ValidateOutput, ValidateSummary, WrenchKind,
     WrenchMatrix, TRIAL_COLUMNS, VALIDATE_BATCH, WRENCH_SEED_SALT,
 };

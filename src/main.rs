@@ -143,27 +143,45 @@ enum Command {
         /// [simulation] load_ratio.
         #[arg(long, value_name = "RATIO")]
         load_ratio: Option<f64>,
-        /// Write grasps.csv, trials.csv and disagreements/*.toml into this directory
-        /// (all at once, when the run finishes).
+        /// Write grasps.csv, trials.csv and disagreements/*.toml into this directory,
+        /// batch by batch as grasps finish (committed in .trigrasp-run/manifest.json).
         #[arg(long, short, value_name = "DIR")]
         output: Option<PathBuf>,
+        /// Continue the interrupted run in --output DIR (same command, same scenario
+        /// file): completed grasps are skipped, and the result is byte for byte that of
+        /// an uninterrupted run.
+        #[arg(long, requires = "output")]
+        resume: bool,
         /// Print the summary as one JSON object.
         #[arg(long)]
         json: bool,
     },
 }
 
+/// Exit code of a run stopped by Ctrl-C (128 + SIGINT, the shell convention).
+const EXIT_INTERRUPTED: u8 = 130;
+
 /// How a run ended.
 enum Outcome {
     Ok,
     GateFailed,
+    Interrupted,
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    // A panic inside a simulated trial is caught and recorded as sim_error; say nothing
+    // about it here. Any other panic is reported as usual.
+    let default_hook = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        if !trigrasp::sim::in_trial() {
+            default_hook(info);
+        }
+    }));
     match run(cli) {
         Ok(Outcome::Ok) => ExitCode::SUCCESS,
         Ok(Outcome::GateFailed) => ExitCode::from(1),
+        Ok(Outcome::Interrupted) => ExitCode::from(EXIT_INTERRUPTED),
         Err(e) => {
             // One line: the cause chain joined.
             let msg: Vec<String> = e.chain().map(|c| c.to_string()).collect();
@@ -335,8 +353,11 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             seed,
             load_ratio,
             output,
+            resume,
             json,
-        } => run_validate(scenario, grasps, wrenches, seed, load_ratio, output, json),
+        } => run_validate(
+            scenario, grasps, wrenches, seed, load_ratio, output, resume, json,
+        ),
     }
 }
 
@@ -359,9 +380,11 @@ fn run_validate(
     seed: Option<u64>,
     load_ratio: Option<f64>,
     output: Option<PathBuf>,
+    resume: bool,
     json: bool,
 ) -> anyhow::Result<Outcome> {
-    let sc = Scenario::load(&scenario)?;
+    let source = trigrasp::io::read_bounded(&scenario, trigrasp::MAX_SCENARIO_BYTES)?;
+    let sc = Scenario::parse(&source, &scenario.display().to_string())?;
     let mut sim = sc.simulation.clone();
     if let Some(r) = load_ratio {
         sim.load_ratio = r;
@@ -388,20 +411,45 @@ fn run_validate(
         seed: seed.unwrap_or(sc.sampling.seed),
         sim,
     };
+    let identity = trigrasp::validate_identity(source.as_bytes(), &config);
+    let mode = if resume {
+        trigrasp::journal::Mode::Resume
+    } else {
+        trigrasp::journal::Mode::Fresh
+    };
     let mut out = output
         .as_deref()
-        .map(trigrasp::ValidateOutput::create)
+        .map(|dir| trigrasp::ValidateOutput::open(dir, &identity, mode))
         .transpose()?;
-    let total = if sc.grasps.is_empty() {
-        config.grasps
-    } else {
-        config.grasps.min(sc.grasps.len() as u64)
-    };
+    let total = trigrasp::validate_total(&sc, &config);
+    // Ctrl-C asks the run to stop after the batch under way, which is then committed.
+    let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let flag = stop.clone();
+    ctrlc::set_handler(move || flag.store(true, std::sync::atomic::Ordering::SeqCst))
+        .context("installing the Ctrl-C handler")?;
     let progress = Progress::new(Some(total), "validate");
-    let mut summary = trigrasp::validate(&sc, &config, out.as_mut(), &progress)?;
+    let result = trigrasp::validate(&sc, &config, out.as_mut(), &progress, &stop);
     progress.finish();
+    let mut summary = match result {
+        Err(Error::Interrupted { done, total }) => {
+            let mut again: Vec<String> = std::env::args().collect();
+            if !resume {
+                again.push("--resume".into());
+            }
+            if out.is_some() {
+                eprintln!(
+                    "interrupted: {done} of {total} grasps are committed; to continue, run\n  {}",
+                    again.join(" ")
+                );
+            } else {
+                eprintln!("interrupted after {done} of {total} grasps (no --output: nothing kept)");
+            }
+            return Ok(Outcome::Interrupted);
+        }
+        r => r?,
+    };
     if let Some(o) = out {
-        o.commit()?;
+        o.finish(total)?;
     }
     summary.expect = trigrasp::check_validate_expect(&sc.expect, &summary);
     if json {

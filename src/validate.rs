@@ -2,10 +2,12 @@
 //! grasp and wrench by wrench.
 
 mod files;
+mod identity;
 mod margin;
 mod report;
 mod wrenches;
 
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use rayon::prelude::*;
@@ -16,9 +18,10 @@ use crate::sim::{simulate, GraspSimulation, SimConfig, TrialOutcome};
 use crate::{random_grasp, Error, Evaluation, Measures, Progress, Scenario, MEASURE_COLUMNS};
 
 pub use files::{disagreement_file_name, disagreement_scenario, ValidateOutput};
+pub use identity::validate_identity;
 pub use margin::grasp_margin;
 pub use report::{
-    check_validate_expect, GraspMatrix, MarginBin, MethodReport, ValidateSummary, WrenchMatrix,
+    check_validate_expect, SummaryEntry, GraspMatrix, MarginBin, MethodReport, ValidateSummary, WrenchMatrix,
 };
 pub use wrenches::{id_stream, plan_wrenches, PlannedWrench, WrenchKind, WRENCH_SEED_SALT};
 
@@ -61,7 +64,9 @@ impl GraspRecord {
     /// The grasp's simulated outcome: `slipped_settling` when it did not settle, `held`
     /// when it held under every wrench, else `slipped`.
     pub fn outcome(&self) -> TrialOutcome {
-        if !self.sim.settled {
+        if self.sim.error().is_some() {
+            TrialOutcome::SimError
+        } else if !self.sim.settled {
             TrialOutcome::SlippedSettling
         } else if self.sim.trials.iter().all(|(o, _)| o.held()) {
             TrialOutcome::Held
@@ -71,9 +76,10 @@ impl GraspRecord {
     }
 
     /// Whether a method's verdict disagrees with the simulation: force closure that
-    /// slipped, or not force closure that held.
+    /// slipped, or not force closure that held (never when the simulation failed).
     pub fn disagrees(&self, verdict: Verdict) -> bool {
-        verdict.is_force_closure() != self.outcome().held()
+        self.outcome() != TrialOutcome::SimError
+            && verdict.is_force_closure() != self.outcome().held()
     }
 
     /// Simulated trials whose exact prediction disagrees with their outcome (none when the
@@ -85,7 +91,7 @@ impl GraspRecord {
         self.wrenches
             .iter()
             .zip(&self.sim.trials)
-            .filter(|(w, (o, _))| w.resistible != o.held())
+            .filter(|(w, (o, _))| *o != TrialOutcome::SimError && w.resistible != o.held())
             .count()
     }
 
@@ -124,12 +130,13 @@ pub fn grasp_csv_columns() -> Vec<&'static str> {
         "finger_clearance",
         "extra_contacts",
         "disagreement",
+        "error",
     ]);
     c
 }
 
 /// The columns of `trials.csv`.
-pub const TRIAL_COLUMNS: [&str; 26] = [
+pub const TRIAL_COLUMNS: [&str; 27] = [
     "grasp_id",
     "trial",
     "kind",
@@ -156,29 +163,34 @@ pub const TRIAL_COLUMNS: [&str; 26] = [
     "extra_contacts",
     "margin",
     "paper",
+    "error",
 ];
 
 /// Runs the validation: for each grasp (explicit, else sampled as `sample` does), both
 /// verdicts, the wrenches, and the simulation, on all cores; writes one row per grasp and
-/// per trial in grasp order when `out` is given, and returns the summary.
+/// per trial in grasp order when `out` is given, committing after each batch of
+/// [`VALIDATE_BATCH`] grasps, and returns the summary.
 ///
 /// Byte-identical output for the same inputs whatever the thread count: every grasp has
 /// its own streams and its own single-threaded worlds, and rows are written in order.
+/// When `out` was opened with [`crate::journal::Mode::Resume`], the committed grasps are
+/// skipped (their summary contributions are read back from the journal) and the run goes
+/// on from there, to the same bytes.
+///
+/// Edge cases: when `stop` becomes true (Ctrl-C), the batch under way is finished and
+/// committed and the run returns [`Error::Interrupted`] with the grasps done.
 pub fn validate(
     scenario: &Scenario,
     config: &ValidateConfig,
     mut out: Option<&mut ValidateOutput>,
     progress: &Progress,
+    stop: &AtomicBool,
 ) -> Result<ValidateSummary, Error> {
     let started = Instant::now();
     let polygon = &scenario.polygon;
     let centroid = polygon.centroid();
     let rho = crate::sim::characteristic_length(polygon);
-    let total = if scenario.grasps.is_empty() {
-        config.grasps
-    } else {
-        config.grasps.min(scenario.grasps.len() as u64)
-    };
+    let total = validate_total(scenario, config);
     let grasp_at = |i: u64| -> (String, Grasp) {
         match scenario.grasps.get(i as usize) {
             Some(g) => (g.id.clone(), Grasp::new(g.contacts, scenario.friction)),
@@ -190,6 +202,13 @@ pub fn validate(
     };
     let mut summary = ValidateSummary::new(scenario, config);
     let mut start = 0;
+    if let Some(o) = out.as_deref() {
+        for e in o.entries()? {
+            summary.add_entry(&e);
+        }
+        start = o.grasps_done().min(total);
+        progress.inc(start);
+    }
     while start < total {
         let end = (start + VALIDATE_BATCH as u64).min(total);
         let batch: Vec<GraspRecord> = (start..end)
@@ -217,19 +236,36 @@ pub fn validate(
             summary.add(r);
             if let Some(o) = out.as_deref_mut() {
                 write_rows(o, r, &config.sim)?;
+                o.entry(&SummaryEntry::of(r))?;
                 if r.disagreement() != "none" {
                     o.add_disagreement(r, scenario, config)?;
                 }
             }
         }
+        if let Some(o) = out.as_deref_mut() {
+            o.commit(end)?;
+        }
         progress.inc(end - start);
         start = end;
+        if start < total && stop.load(Ordering::SeqCst) {
+            return Err(Error::Interrupted { done: start, total });
+        }
     }
     if let Some(o) = out {
         summary.disagreement_files = o.disagreement_count();
     }
     summary.finish(started.elapsed().as_secs_f64());
     Ok(summary)
+}
+
+/// How many grasps a run validates: `config.grasps`, at most the explicit grasps when the
+/// scenario has some.
+pub fn validate_total(scenario: &Scenario, config: &ValidateConfig) -> u64 {
+    if scenario.grasps.is_empty() {
+        config.grasps
+    } else {
+        config.grasps.min(scenario.grasps.len() as u64)
+    }
 }
 
 fn write_rows(out: &mut ValidateOutput, r: &GraspRecord, sim: &SimConfig) -> Result<(), Error> {
@@ -274,6 +310,7 @@ fn write_rows(out: &mut ValidateOutput, r: &GraspRecord, sim: &SimConfig) -> Res
             .fold(r.sim.settle.extra_contacts(), u32::max)
             .to_string(),
         r.disagreement(),
+        r.sim.error().unwrap_or("").to_string(),
     ]);
     out.grasp_row(&row)?;
     let mu = r.grasp.friction.mu();
@@ -312,6 +349,7 @@ fn write_rows(out: &mut ValidateOutput, r: &GraspRecord, sim: &SimConfig) -> Res
             m.extra_contacts().to_string(),
             r.margin.to_string(),
             r.evaluation.paper.to_string(),
+            r.sim.errors.get(k).cloned().flatten().unwrap_or_default(),
         ];
         out.trial_row(&row)?;
     }

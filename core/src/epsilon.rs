@@ -36,12 +36,16 @@ impl Default for TorqueFrame {
 }
 
 impl TorqueFrame {
-    /// A validated frame: finite reference, finite positive scale.
+    /// A validated frame: reference within [`crate::MAX_COORDINATE`], scale in
+    /// [[`crate::MIN_EXTENT`], [`crate::MAX_COORDINATE`]].
     pub fn new(reference: Point2<f64>, scale: f64) -> Result<Self, TorqueFrameError> {
         if !(reference.x.is_finite() && reference.y.is_finite()) {
             return Err(TorqueFrameError::NonFiniteReference);
         }
-        if !(scale.is_finite() && scale > 0.0) {
+        if !(crate::coordinate_in_range(reference.x) && crate::coordinate_in_range(reference.y)) {
+            return Err(TorqueFrameError::ReferenceOutOfRange);
+        }
+        if !(scale.is_finite() && (crate::MIN_EXTENT..=crate::MAX_COORDINATE).contains(&scale)) {
             return Err(TorqueFrameError::BadScale { scale });
         }
         Ok(Self { reference, scale })

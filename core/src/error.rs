@@ -48,6 +48,37 @@ pub enum PolygonError {
     /// The vertices are all collinear.
     #[error("the polygon has zero area")]
     ZeroArea,
+    /// A coordinate's magnitude exceeds [`crate::MAX_COORDINATE`].
+    #[error("vertex {index} has a coordinate beyond ±{max:e}, outside the exact range (rescale the units)", max = crate::MAX_COORDINATE)]
+    CoordinateOutOfRange {
+        /// The vertex.
+        index: usize,
+    },
+    /// The bounding-box diagonal is below [`crate::MIN_EXTENT`].
+    #[error("the polygon's size {extent:e} is below {min:e}, outside the exact range (rescale the units)", min = crate::MIN_EXTENT)]
+    TooSmall {
+        /// The bounding-box diagonal.
+        extent: f64,
+    },
+}
+
+/// Why a grasp lies outside the range where the verdicts are exact (see
+/// [`crate::check_grasp_range`]).
+#[derive(Clone, Debug, Error, PartialEq)]
+#[non_exhaustive]
+pub enum GraspRangeError {
+    /// A contact coordinate's magnitude exceeds [`crate::MAX_COORDINATE`].
+    #[error("contact {} has a coordinate beyond ±{max:e}, outside the exact range (rescale the units)", finger + 1, max = crate::MAX_COORDINATE)]
+    CoordinateOutOfRange {
+        /// The finger (0-based).
+        finger: usize,
+    },
+    /// The contacts are closer together than [`crate::MIN_EXTENT`] (but not coincident).
+    #[error("the contacts span only {spread:e}, below {min:e}, outside the exact range (rescale the units)", min = crate::MIN_EXTENT)]
+    TooSmall {
+        /// The contacts' spread.
+        spread: f64,
+    },
 }
 
 /// Why a contact is not valid.
@@ -111,8 +142,11 @@ pub enum TorqueFrameError {
     /// The reference point has a NaN or infinite coordinate.
     #[error("the torque reference point has a non-finite coordinate")]
     NonFiniteReference,
-    /// The scale is not a positive finite number.
-    #[error("the torque scale must be positive and finite, got {scale}")]
+    /// The reference point has a coordinate beyond [`crate::MAX_COORDINATE`].
+    #[error("the torque reference point has a coordinate beyond ±{max:e}", max = crate::MAX_COORDINATE)]
+    ReferenceOutOfRange,
+    /// The scale is not a finite number in [`crate::MIN_EXTENT`, `crate::MAX_COORDINATE`].
+    #[error("the torque scale must be positive and finite, within [1e-100, 1e100], got {scale}")]
     BadScale {
         /// The scale given.
         scale: f64,

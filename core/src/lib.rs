@@ -44,6 +44,7 @@ mod measure;
 mod paper;
 mod polygon;
 mod predicate;
+mod range;
 mod region;
 mod resist;
 mod trapezoid;
@@ -57,7 +58,7 @@ pub use critical::{
 };
 pub use disposition::{dispose, Disposition, MAX_PASSES};
 pub use epsilon::{ferrari_canny, Epsilon, TorqueFrame};
-pub use error::{ContactError, FrictionError, PolygonError, TorqueFrameError};
+pub use error::{ContactError, FrictionError, GraspRangeError, PolygonError, TorqueFrameError};
 pub use friction::Friction;
 pub use grasp::Grasp;
 pub use measure::{
@@ -67,6 +68,9 @@ pub use measure::{
 pub use paper::{paper_test, Candidate, CandidatePoint, PaperOutcome, PaperTrace};
 pub use polygon::Polygon;
 pub use predicate::{cross_sign, det3_sign, orient, orient4_sign, side, Sign, BOUNDARY_TOLERANCE};
+pub use range::{
+    check_grasp_range, coordinate_in_range, MAX_CANDIDATE_COORDINATE, MAX_COORDINATE, MIN_EXTENT,
+};
 pub use region::{region_pieces, RegionPiece};
 pub use resist::{escape_wrench, resists};
 pub use trapezoid::paper_trapezoid;

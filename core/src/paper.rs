@@ -199,11 +199,12 @@ fn crossing(
         return CandidatePoint::Parallel;
     }
     // C_j + t·e_j with t = ((C_k − C_j) × e_k) / (e_j × e_k).
-    // Nearly parallel lines can put the point beyond the range of f64: it is then a
-    // point at infinity, as for parallel lines.
+    // Nearly parallel lines can put the point beyond MAX_CANDIDATE_COORDINATE (or the
+    // range of f64, or give NaN): it is then a point at infinity, as for parallel lines.
     let t = (ck.apex - cj.apex).perp(&ek.dir) / ej.dir.perp(&ek.dir);
     let p = cj.apex + ej.dir * t;
-    if p.x.is_finite() && p.y.is_finite() {
+    let far = crate::MAX_CANDIDATE_COORDINATE;
+    if p.x.abs() <= far && p.y.abs() <= far {
         CandidatePoint::At(p)
     } else {
         CandidatePoint::Parallel

@@ -9,7 +9,8 @@ use crate::{Contact, ContactError, PolygonError};
 /// A simple polygon, stored counter-clockwise.
 ///
 /// Validation (at [`Polygon::new`]): at least 3 and at most [`Polygon::MAX_VERTICES`]
-/// vertices, all finite, no two consecutive vertices equal (cyclically: do not repeat the
+/// vertices, all finite and within [`crate::MAX_COORDINATE`], a bounding-box diagonal of
+/// at least [`crate::MIN_EXTENT`] (the exact range, see [`crate::check_grasp_range`]), no two consecutive vertices equal (cyclically: do not repeat the
 /// first vertex at the end), no two edges crossing, touching or overlapping (exact
 /// predicates), non-zero area. Clockwise input is reversed; convex and non-convex
 /// polygons are both accepted.
@@ -76,6 +77,21 @@ impl Polygon {
         {
             return Err(PolygonError::NonFiniteVertex { index });
         }
+        if let Some(index) = vertices
+            .iter()
+            .position(|v| !(crate::coordinate_in_range(v.x) && crate::coordinate_in_range(v.y)))
+        {
+            return Err(PolygonError::CoordinateOutOfRange { index });
+        }
+        let (mut lo, mut hi) = (vertices[0], vertices[0]);
+        for v in &vertices {
+            lo = lo.inf(v);
+            hi = hi.sup(v);
+        }
+        let extent = (hi - lo).norm();
+        if extent < crate::MIN_EXTENT {
+            return Err(PolygonError::TooSmall { extent });
+        }
         for i in 0..n {
             if vertices[i] == vertices[(i + 1) % n] {
                 return Err(PolygonError::RepeatedVertex {
@@ -108,17 +124,12 @@ impl Polygon {
                 vertices[(i + 1) % n],
             ) != Sign::Negative
         });
-        let (mut lo, mut hi) = (vertices[0], vertices[0]);
-        for v in &vertices {
-            lo = lo.inf(v);
-            hi = hi.sup(v);
-        }
         Ok(Self {
             vertices,
             arc_starts,
             area,
             convex,
-            extent: (hi - lo).norm(),
+            extent,
         })
     }
 

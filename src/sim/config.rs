@@ -59,6 +59,36 @@ pub struct SimConfig {
     pub settle_tolerance: f64,
     /// Largest motion under load, as a fraction of `ρ`. Default 0.01 (two preload depths).
     pub hold_tolerance: f64,
+    /// The most steps one phase (settle, or one hold trial) may take; a phase that needs
+    /// more stops there and is recorded as `sim_error`. Default
+    /// [`SimConfig::MAX_STEPS`] (never reached by a valid configuration: it bounds the
+    /// work of a trial, whatever happens inside the engine).
+    pub step_budget: u64,
+    /// A fault forced into one trial of every grasp, to test that faults are recorded
+    /// and the run goes on. For tests only; absent in real scenarios.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inject_fault: Option<InjectedFault>,
+}
+
+/// A fault forced into hold trial number `trial` (0-based) of every grasp: `[simulation]
+/// inject_fault = { kind = "panic", trial = 1 }`. Testing only.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InjectedFault {
+    /// What happens.
+    pub kind: FaultKind,
+    /// Which trial of each grasp.
+    pub trial: usize,
+}
+
+/// The kinds of [`InjectedFault`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FaultKind {
+    /// The trial panics.
+    Panic,
+    /// The trial's load is NaN, so the object's state becomes non-finite.
+    NonFinite,
 }
 
 impl Default for SimConfig {
@@ -76,6 +106,8 @@ impl Default for SimConfig {
             load_ratio: 0.1,
             settle_tolerance: 0.02,
             hold_tolerance: 0.01,
+            step_budget: Self::MAX_STEPS as u64,
+            inject_fault: None,
         }
     }
 }
@@ -140,6 +172,9 @@ impl SimConfig {
                     self.finger_radius, self.preload_depth
                 ),
             );
+        }
+        if self.step_budget == 0 {
+            return err("simulation.step_budget", "must be at least 1".into());
         }
         if !(1..=64).contains(&self.substeps) {
             return err(

@@ -25,6 +25,10 @@ pub enum TrialOutcome {
     /// It moved beyond the settle tolerance under the preload alone, before any load: the
     /// trial was never run.
     SlippedSettling,
+    /// The simulation failed: its state became non-finite, it exceeded
+    /// [`SimConfig::step_budget`], or it panicked. Neither held nor slipped; the reason
+    /// is in [`super::GraspSimulation::errors`].
+    SimError,
 }
 
 impl TrialOutcome {
@@ -34,6 +38,7 @@ impl TrialOutcome {
             TrialOutcome::Held => "held",
             TrialOutcome::Slipped => "slipped",
             TrialOutcome::SlippedSettling => "slipped_settling",
+            TrialOutcome::SimError => "sim_error",
         }
     }
 
@@ -90,6 +95,8 @@ pub struct Settled {
     pub mean_normal: f64,
     /// The object's characteristic length `ρ`.
     pub rho: f64,
+    /// Why the settle phase failed (non-finite state, step budget), if it did.
+    pub error: Option<String>,
 }
 
 /// Runs the settle phase: the fingers squeeze for [`SimConfig::settle_time`]; stops early
@@ -104,13 +111,14 @@ pub fn settle(
     pipeline: &mut PhysicsPipeline,
 ) -> Settled {
     let limit = config.settle_tolerance * rho;
-    let mut m = run(
+    let (mut m, error) = run(
         &mut world,
         config.settle_steps(),
         limit,
         rho,
         pipeline,
         None,
+        config.step_budget,
     );
     m.forces = world.finger_forces();
     let mean_normal = m.forces.iter().map(|f| f.normal).sum::<f64>() / 3.0;
@@ -118,13 +126,14 @@ pub fn settle(
         && m.forces
             .iter()
             .all(|f| f.normal >= MIN_SETTLED_FORCE_FRACTION * mean_normal);
-    let ok = touching && m.displacement <= limit && m.rotation * rho <= limit;
+    let ok = error.is_none() && touching && m.displacement <= limit && m.rotation * rho <= limit;
     Settled {
         world,
         ok,
         motion: m,
         mean_normal,
         rho,
+        error,
     }
 }
 
@@ -139,15 +148,20 @@ pub fn settle(
 /// ```
 ///
 /// Edge cases: a grasp that did not settle gives [`TrialOutcome::SlippedSettling`]
-/// without simulating.
+/// without simulating (or [`TrialOutcome::SimError`] when the settle phase failed); a
+/// non-finite state or more than [`SimConfig::step_budget`] steps gives
+/// [`TrialOutcome::SimError`] with the reason.
 pub fn hold(
     settled: &Settled,
     dir: Vector3<f64>,
     config: &SimConfig,
     pipeline: &mut PhysicsPipeline,
-) -> (TrialOutcome, Motion) {
+) -> (TrialOutcome, Motion, Option<String>) {
+    if let Some(e) = &settled.error {
+        return (TrialOutcome::SimError, settled.motion, Some(e.clone()));
+    }
     if !settled.ok {
-        return (TrialOutcome::SlippedSettling, settled.motion);
+        return (TrialOutcome::SlippedSettling, settled.motion, None);
     }
     let mut world = settled.world.clone();
     let scale = config.load_ratio * settled.mean_normal;
@@ -157,26 +171,32 @@ pub fn hold(
     );
     let limit = config.hold_tolerance * settled.rho;
     let start = world.displacement();
-    let mut m = run(
+    let (mut m, error) = run(
         &mut world,
         config.hold_steps(),
         limit,
         settled.rho,
         pipeline,
         Some(start),
+        config.step_budget,
     );
     m.forces = world.finger_forces();
     let held = m.displacement <= limit && m.rotation * settled.rho <= limit;
-    let outcome = if held {
+    let outcome = if error.is_some() {
+        TrialOutcome::SimError
+    } else if held {
         TrialOutcome::Held
     } else {
         TrialOutcome::Slipped
     };
-    (outcome, m)
+    (outcome, m, error)
 }
 
 /// Steps up to `steps` times, tracking the largest motion from `from` (the initial pose
 /// when `None`); stops right after the step that exceeds `limit`.
+///
+/// Edge cases: stops with a reason when the pose becomes non-finite, or before a step
+/// beyond `budget`.
 fn run(
     world: &mut GraspWorld,
     steps: u64,
@@ -184,7 +204,8 @@ fn run(
     rho: f64,
     pipeline: &mut PhysicsPipeline,
     from: Option<(Vector2<f64>, f64)>,
-) -> Motion {
+    budget: u64,
+) -> (Motion, Option<String>) {
     let (t0, r0) = from.unwrap_or((Vector2::zeros(), 0.0));
     let mut m = Motion {
         displacement: 0.0,
@@ -193,15 +214,22 @@ fn run(
         forces: [FingerForce::default(); 3],
     };
     for _ in 0..steps {
+        if m.steps >= budget {
+            let e = format!("exceeded the step budget of {budget} steps ({steps} planned)");
+            return (m, Some(e));
+        }
         world.step(pipeline);
         m.steps += 1;
         let (t, r) = world.displacement();
+        if !(t.x.is_finite() && t.y.is_finite() && r.is_finite()) {
+            let e = format!("the object's pose became non-finite at step {}", m.steps);
+            return (m, Some(e));
+        }
         m.displacement = m.displacement.max((t - t0).norm());
         m.rotation = m.rotation.max((r - r0).abs());
-        let moving = m.displacement > limit || m.rotation * rho > limit;
-        if moving || !(m.displacement.is_finite() && m.rotation.is_finite()) {
+        if m.displacement > limit || m.rotation * rho > limit {
             break;
         }
     }
-    m
+    (m, None)
 }

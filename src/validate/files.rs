@@ -1,82 +1,107 @@
 //! The output directory of `validate`: `grasps.csv`, `trials.csv` and
-//! `disagreements/*.toml`, all appearing at once when the run finishes.
+//! `disagreements/*.toml`, written batch by batch through a [`Journal`], so that a killed
+//! run can be resumed (`--resume`) to exactly the bytes of an uninterrupted one.
 
-use std::fs::{self, File};
-use std::io::BufWriter;
-use std::path::{Path, PathBuf};
+use std::fs;
+use std::io::Write;
+use std::path::Path;
 
-use tempfile::TempDir;
-
-use super::{GraspRecord, ValidateConfig};
+use super::{GraspRecord, SummaryEntry, ValidateConfig};
+use crate::journal::{write_file_atomic, Journal, Mode, RunIdentity};
 use crate::{Error, Scenario};
 
-/// Writes the output directory: everything goes to a temporary directory beside the
-/// target, moved into place by [`ValidateOutput::commit`]; dropped without a commit, it
-/// leaves nothing behind.
+/// The result files, in the output directory.
+const FILES: [&str; 2] = ["grasps.csv", "trials.csv"];
+
+/// The directory of the disagreement scenarios, in the output directory.
+const DISAGREEMENTS: &str = "disagreements";
+
+/// The output directory of a `validate` run (see the module docs and
+/// [`crate::journal`]): rows are appended as grasps finish, in grasp order, and made
+/// durable by [`ValidateOutput::commit`] after each batch; each disagreement file
+/// appears whole (written atomically).
 pub struct ValidateOutput {
-    target: PathBuf,
-    temp: TempDir,
-    grasps: csv::Writer<BufWriter<File>>,
-    trials: csv::Writer<BufWriter<File>>,
+    journal: Journal,
     disagreements: u64,
+    row: Vec<u8>,
 }
 
 impl ValidateOutput {
-    /// Opens the output directory `dir` (created if absent; an existing one keeps its
-    /// other files, and its `grasps.csv`, `trials.csv` and `disagreements/` are
-    /// replaced at commit).
-    pub fn create(dir: &Path) -> Result<Self, Error> {
-        if dir.exists() && !dir.is_dir() {
-            return Err(Error::Usage {
-                option: "--output".into(),
-                problem: format!("{} exists and is not a directory", dir.display()),
-            });
+    /// Opens `dir` for the run `identity`: [`Mode::Fresh`] starts it (creating `dir` if
+    /// absent, replacing its `grasps.csv`, `trials.csv` and `disagreements/`, keeping
+    /// other files), [`Mode::Resume`] continues the run left there.
+    ///
+    /// Edge cases: see [`Journal::open`]; on resume, disagreement files of the batch
+    /// that was being written when the run stopped are removed.
+    pub fn open(dir: &Path, identity: &RunIdentity, mode: Mode) -> Result<Self, Error> {
+        let journal = Journal::open(dir, identity, &FILES, mode)?;
+        let ddir = dir.join(DISAGREEMENTS);
+        let mut out = match mode {
+            Mode::Fresh => {
+                if ddir.is_dir() {
+                    fs::remove_dir_all(&ddir).map_err(|e| Error::io(&ddir, e))?;
+                }
+                fs::create_dir_all(&ddir).map_err(|e| Error::io(&ddir, e))?;
+                let mut out = Self {
+                    journal,
+                    disagreements: 0,
+                    row: Vec::new(),
+                };
+                out.write_row(0, &super::grasp_csv_columns())?;
+                out.write_row(1, &super::TRIAL_COLUMNS)?;
+                out
+            }
+            Mode::Resume => {
+                let n = journal.extra()["disagreements"].as_u64().unwrap_or(0);
+                fs::create_dir_all(&ddir).map_err(|e| Error::io(&ddir, e))?;
+                prune_disagreements(&ddir, n)?;
+                Self {
+                    journal,
+                    disagreements: n,
+                    row: Vec::new(),
+                }
+            }
+        };
+        if out.journal.units_done() == 0 {
+            out.commit(0)?;
         }
-        let parent = match dir.parent() {
-            Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-            _ => PathBuf::from("."),
-        };
-        let temp = tempfile::Builder::new()
-            .prefix(".trigrasp-validate-")
-            .tempdir_in(&parent)
-            .map_err(|e| Error::io(&parent, e))?;
-        let open = |name: &str| -> Result<csv::Writer<BufWriter<File>>, Error> {
-            let p = temp.path().join(name);
-            let f = File::create(&p).map_err(|e| Error::io(&p, e))?;
-            Ok(csv::Writer::from_writer(BufWriter::with_capacity(
-                1 << 16,
-                f,
-            )))
-        };
-        let mut out = Self {
-            target: dir.to_path_buf(),
-            grasps: open("grasps.csv")?,
-            trials: open("trials.csv")?,
-            temp,
-            disagreements: 0,
-        };
-        let header = super::grasp_csv_columns();
-        out.grasps
-            .write_record(&header)
-            .map_err(|e| Error::io(&out.target, e.into()))?;
-        out.trials
-            .write_record(super::TRIAL_COLUMNS)
-            .map_err(|e| Error::io(&out.target, e.into()))?;
-        fs::create_dir(out.temp.path().join("disagreements"))
-            .map_err(|e| Error::io(out.temp.path(), e))?;
         Ok(out)
     }
 
+    /// Grasps already committed (where a resumed run continues).
+    pub fn grasps_done(&self) -> u64 {
+        self.journal.units_done()
+    }
+
+    /// The summary contributions of the committed grasps, in order.
+    pub(super) fn entries(&self) -> Result<Vec<SummaryEntry>, Error> {
+        self.journal.records()
+    }
+
+    fn write_row<S: AsRef<[u8]>>(&mut self, file: usize, row: &[S]) -> Result<(), Error> {
+        self.row.clear();
+        {
+            let mut w = csv::Writer::from_writer(&mut self.row);
+            w.write_record(row)
+                .map_err(|e| Error::io(FILES[file], e.into()))?;
+            w.flush().map_err(|e| Error::io(FILES[file], e))?;
+        }
+        let bytes = std::mem::take(&mut self.row);
+        let r = self.journal.writer(FILES[file])?.write_all(&bytes);
+        self.row = bytes;
+        r.map_err(|e| Error::io(self.journal.dir().join(FILES[file]), e))
+    }
+
     pub(super) fn grasp_row(&mut self, row: &[String]) -> Result<(), Error> {
-        self.grasps
-            .write_record(row)
-            .map_err(|e| Error::io(self.target.join("grasps.csv"), e.into()))
+        self.write_row(0, row)
     }
 
     pub(super) fn trial_row(&mut self, row: &[String]) -> Result<(), Error> {
-        self.trials
-            .write_record(row)
-            .map_err(|e| Error::io(self.target.join("trials.csv"), e.into()))
+        self.write_row(1, row)
+    }
+
+    pub(super) fn entry(&mut self, e: &SummaryEntry) -> Result<(), Error> {
+        self.journal.record(e)
     }
 
     pub(super) fn add_disagreement(
@@ -86,8 +111,8 @@ impl ValidateOutput {
         config: &ValidateConfig,
     ) -> Result<(), Error> {
         let name = disagreement_file_name(self.disagreements, &r.id);
-        let p = self.temp.path().join("disagreements").join(name);
-        fs::write(&p, disagreement_scenario(r, scenario, config)).map_err(|e| Error::io(&p, e))?;
+        let p = self.journal.dir().join(DISAGREEMENTS).join(name);
+        write_file_atomic(&p, disagreement_scenario(r, scenario, config).as_bytes())?;
         self.disagreements += 1;
         Ok(())
     }
@@ -97,37 +122,36 @@ impl ValidateOutput {
         self.disagreements
     }
 
-    /// Flushes everything and moves it into the target directory.
-    pub fn commit(self) -> Result<(), Error> {
-        let Self {
-            target,
-            temp,
-            grasps,
-            trials,
-            ..
-        } = self;
-        for w in [grasps, trials] {
-            let f = w
-                .into_inner()
-                .map_err(|e| Error::io(&target, std::io::Error::other(e.to_string())))?
-                .into_inner()
-                .map_err(|e| Error::io(&target, e.into_error()))?;
-            f.sync_all().map_err(|e| Error::io(&target, e))?;
-        }
-        if !target.exists() {
-            let path = temp.keep();
-            return fs::rename(&path, &target).map_err(|e| Error::io(&target, e));
-        }
-        let old = target.join("disagreements");
-        if old.is_dir() {
-            fs::remove_dir_all(&old).map_err(|e| Error::io(&old, e))?;
-        }
-        for name in ["grasps.csv", "trials.csv", "disagreements"] {
-            fs::rename(temp.path().join(name), target.join(name))
-                .map_err(|e| Error::io(target.join(name), e))?;
-        }
-        Ok(())
+    /// Makes the rows of the first `grasps_done` grasps durable.
+    pub(super) fn commit(&mut self, grasps_done: u64) -> Result<(), Error> {
+        let extra = serde_json::json!({ "disagreements": self.disagreements });
+        self.journal.commit(grasps_done, extra)
     }
+
+    /// The last commit: the run is complete.
+    pub fn finish(self, grasps_done: u64) -> Result<(), Error> {
+        let extra = serde_json::json!({ "disagreements": self.disagreements });
+        self.journal.finish(grasps_done, extra)
+    }
+}
+
+/// Removes disagreement files numbered `keep` or more (written by a batch that was never
+/// committed) and stray temporary files.
+fn prune_disagreements(dir: &Path, keep: u64) -> Result<(), Error> {
+    for entry in fs::read_dir(dir).map_err(|e| Error::io(dir, e))? {
+        let entry = entry.map_err(|e| Error::io(dir, e))?;
+        let name = entry.file_name().to_string_lossy().into_owned();
+        let index = name.get(..6).and_then(|n| n.parse::<u64>().ok());
+        let stale = match index {
+            Some(i) => i >= keep,
+            None => name.starts_with(".trigrasp-"),
+        };
+        if stale {
+            let p = entry.path();
+            fs::remove_file(&p).map_err(|e| Error::io(&p, e))?;
+        }
+    }
+    Ok(())
 }
 
 /// The file name of the `n`-th disagreement: `NNNNNN-<id>.toml`, the id reduced to

@@ -1,7 +1,7 @@
 //! The validation summary: confusion matrices, disagreement rates, the breakdown by
 //! margin, and the `[expect]` gate.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use trigrasp_core::Verdict;
 
 use super::{GraspRecord, ValidateConfig};
@@ -46,7 +46,7 @@ impl GraspMatrix {
 /// of the primitive wrenches) against the simulated trials: those of grasps that settled.
 /// A grasp that slips while settling never gets a load; its trials are counted apart
 /// ([`SettlingReport`]).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct WrenchMatrix {
     /// Predicted resistible, held.
     pub resistible_held: u64,
@@ -133,6 +133,86 @@ pub struct MarginBin {
     pub trial_disagreement_rate: f64,
 }
 
+/// Everything one grasp contributes to the summary: what `validate` journals per grasp
+/// (one JSON line in `.trigrasp-run/records.jsonl`) so that a resumed run's summary
+/// covers the grasps done before the interruption.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct SummaryEntry {
+    /// Paper verdict is force closure.
+    pub paper_fc: bool,
+    /// Exact verdict is force closure.
+    pub wrench_fc: bool,
+    /// Held under every wrench.
+    pub held: bool,
+    /// Settled.
+    pub settled: bool,
+    /// Some trial (or the settle phase) failed with `sim_error`.
+    pub sim_error: bool,
+    /// Trials that are `sim_error`.
+    pub sim_error_trials: u64,
+    /// Wrenches (trials, run or not).
+    pub wrenches: u64,
+    /// Of them, predicted resistible.
+    pub resistible: u64,
+    /// A finger has clearance at most 0.
+    pub clearance_flagged: bool,
+    /// The simulated trials' confusion matrix (sim errors left out).
+    pub per_wrench: WrenchMatrix,
+    /// Simulated trials with an extra contact.
+    pub extra_contact_trials: u64,
+    /// Held trials with forces outside a cone.
+    pub held_outside_cones: u64,
+    /// The margin's bits (exact round trip through JSON).
+    pub margin_bits: u64,
+    /// The paper's verdict disagrees with the simulation.
+    pub paper_disagrees: bool,
+    /// The exact verdict disagrees with the simulation.
+    pub wrench_disagrees: bool,
+    /// Trials counted in the margin bins.
+    pub binned_trials: u64,
+    /// Of them, disagreeing with their prediction.
+    pub trial_disagreements: u64,
+}
+
+impl SummaryEntry {
+    /// The contribution of a finished grasp.
+    pub fn of(r: &GraspRecord) -> Self {
+        let mu = r.grasp.friction.mu();
+        let mut e = SummaryEntry {
+            paper_fc: r.evaluation.paper == Verdict::ForceClosure,
+            wrench_fc: r.evaluation.wrench == Verdict::ForceClosure,
+            held: r.outcome().held(),
+            settled: r.sim.settled,
+            sim_error: r.outcome() == TrialOutcome::SimError,
+            wrenches: r.wrenches.len() as u64,
+            resistible: r.wrenches.iter().filter(|w| w.resistible).count() as u64,
+            clearance_flagged: r.sim.fingers.iter().any(|f| f.clearance <= 0.0),
+            margin_bits: r.margin.to_bits(),
+            paper_disagrees: r.disagrees(r.evaluation.paper),
+            wrench_disagrees: r.disagrees(r.evaluation.wrench),
+            binned_trials: if r.sim.settled {
+                r.sim.trials.len() as u64
+            } else {
+                0
+            },
+            trial_disagreements: r.wrench_disagreements() as u64,
+            ..SummaryEntry::default()
+        };
+        for (w, (o, m)) in r.wrenches.iter().zip(&r.sim.trials) {
+            match o {
+                TrialOutcome::SimError => e.sim_error_trials += 1,
+                TrialOutcome::SlippedSettling => {}
+                _ => {
+                    e.per_wrench.add(w.resistible, *o);
+                    e.extra_contact_trials += u64::from(m.extra_contacts() > 0);
+                    e.held_outside_cones += u64::from(o.held() && !m.in_cones(mu));
+                }
+            }
+        }
+        e
+    }
+}
+
 /// What a grasp contributes to the margin bins.
 #[derive(Clone, Copy, Debug)]
 struct BinEntry {
@@ -183,6 +263,10 @@ pub struct ValidateSummary {
     pub extra_contact_trials: u64,
     /// Held trials whose read-back forces were outside a friction cone.
     pub held_outside_cones: u64,
+    /// Grasps whose simulation failed (`sim_error`): left out of the confusion matrices.
+    pub sim_error_grasps: u64,
+    /// Trials that failed (`sim_error`): left out of the per-wrench matrix.
+    pub sim_error_trials: u64,
     /// Both methods against the simulation.
     pub methods: Methods,
     /// The exact per-wrench prediction against the trials.
@@ -231,6 +315,8 @@ impl ValidateSummary {
             clearance_flagged_grasps: 0,
             extra_contact_trials: 0,
             held_outside_cones: 0,
+            sim_error_grasps: 0,
+            sim_error_trials: 0,
             methods: Methods::default(),
             per_wrench: WrenchMatrix::default(),
             disagreement_rate: 0.0,
@@ -245,47 +331,47 @@ impl ValidateSummary {
     }
 
     pub(super) fn add(&mut self, r: &GraspRecord) {
+        self.add_entry(&SummaryEntry::of(r));
+    }
+
+    /// Adds one grasp's contribution (from a finished grasp, or replayed from the journal
+    /// of a resumed run).
+    pub(super) fn add_entry(&mut self, e: &SummaryEntry) {
         self.grasps += 1;
-        let held = r.outcome().held();
-        self.methods
-            .paper
-            .per_grasp
-            .add(r.evaluation.paper == Verdict::ForceClosure, held);
-        self.methods
-            .wrench
-            .per_grasp
-            .add(r.evaluation.wrench == Verdict::ForceClosure, held);
-        if !r.sim.settled {
+        if e.sim_error {
+            self.sim_error_grasps += 1;
+        } else {
+            self.methods.paper.per_grasp.add(e.paper_fc, e.held);
+            self.methods.wrench.per_grasp.add(e.wrench_fc, e.held);
+        }
+        self.sim_error_trials += e.sim_error_trials;
+        if !e.settled && !e.sim_error {
             let s = &mut self.slipped_settling;
             s.grasps += 1;
-            s.force_closure += u64::from(r.evaluation.wrench.is_force_closure());
-            s.trials += r.wrenches.len() as u64;
-            s.resistible += r.wrenches.iter().filter(|w| w.resistible).count() as u64;
+            s.force_closure += u64::from(e.wrench_fc);
+            s.trials += e.wrenches;
+            s.resistible += e.resistible;
         }
-        self.clearance_flagged_grasps +=
-            u64::from(r.sim.fingers.iter().any(|f| f.clearance <= 0.0));
-        let mu = r.grasp.friction.mu();
-        for (w, (o, m)) in r.wrenches.iter().zip(&r.sim.trials) {
-            self.trials += 1;
-            if *o != TrialOutcome::SlippedSettling {
-                self.per_wrench.add(w.resistible, *o);
-                self.simulated_trials += 1;
-                self.extra_contact_trials += u64::from(m.extra_contacts() > 0);
-                self.held_outside_cones += u64::from(o.held() && !m.in_cones(mu));
-            }
+        self.clearance_flagged_grasps += u64::from(e.clearance_flagged);
+        self.trials += e.wrenches;
+        let w = &mut self.per_wrench;
+        w.resistible_held += e.per_wrench.resistible_held;
+        w.resistible_slipped += e.per_wrench.resistible_slipped;
+        w.unresistible_held += e.per_wrench.unresistible_held;
+        w.unresistible_slipped += e.per_wrench.unresistible_slipped;
+        self.simulated_trials += e.per_wrench.trials();
+        self.extra_contact_trials += e.extra_contact_trials;
+        self.held_outside_cones += e.held_outside_cones;
+        if !e.sim_error {
+            self.entries.push(BinEntry {
+                margin: f64::from_bits(e.margin_bits),
+                fc: e.wrench_fc,
+                paper: e.paper_disagrees,
+                wrench: e.wrench_disagrees,
+                trials: e.binned_trials,
+                trial_disagreements: e.trial_disagreements,
+            });
         }
-        self.entries.push(BinEntry {
-            margin: r.margin,
-            fc: r.evaluation.wrench.is_force_closure(),
-            paper: r.disagrees(r.evaluation.paper),
-            wrench: r.disagrees(r.evaluation.wrench),
-            trials: if r.sim.settled {
-                r.sim.trials.len() as u64
-            } else {
-                0
-            },
-            trial_disagreements: r.wrench_disagreements() as u64,
-        });
     }
 
     pub(super) fn finish(&mut self, elapsed_s: f64) {
@@ -336,6 +422,12 @@ impl ValidateSummary {
             w.unresistible_slipped,
             self.wrench_disagreement_rate,
         );
+        if self.sim_error_grasps > 0 {
+            s += &format!(
+                "  sim_error: {} grasps, {} trials (left out of the matrices)\n",
+                self.sim_error_grasps, self.sim_error_trials
+            );
+        }
         s += &format!(
             "  slipped settling: {} grasps ({} force closure), {} trials not run\n",
             self.slipped_settling.grasps,

@@ -1,0 +1,450 @@
+//! Crash-safe incremental output for long runs, and `--resume`.
+//!
+//! A command that writes a directory of results over hours (`validate`, `sweep`) opens a
+//! [`Journal`] on the directory the user named. Its result files grow batch by batch,
+//! and after each batch [`Journal::commit`] makes the batch durable:
+//!
+//! ```text
+//! 1. flush every result file and fsync it            (the batch's bytes are on disk)
+//! 2. write .trigrasp-run/manifest.json atomically     (temp file, fsync, rename, fsync dir)
+//!    recording: units done, each file's committed length, the command's `extra` state
+//! ```
+//!
+//! A run killed at any instant (SIGKILL, power loss) therefore leaves files whose first
+//! `committed` bytes are exactly what an uninterrupted run writes first, plus perhaps a
+//! torn tail. Opening the same directory with [`Mode::Resume`] checks that the run's
+//! [`RunIdentity`] is the same, truncates every file to its committed length, and tells
+//! the command how many units are done, so it continues from there; the finished
+//! directory is byte for byte that of an uninterrupted run (the manifest included: it
+//! holds no time stamps).
+//!
+//! **Atomic output and incremental writing.** While a run is going, or after it was
+//! killed, the manifest says `"complete": false` and only the committed prefix of each
+//! file is meaningful. [`Journal::finish`] sets `"complete": true`. A fresh run refuses a
+//! directory that holds an unfinished run (it would destroy resumable work) unless told
+//! to resume it.
+//!
+//! **State for summaries.** Besides the result files, each journal has a records file
+//! (`.trigrasp-run/records.jsonl`): one JSON value per finished unit, written with
+//! [`Journal::record`] and read back on resume with [`Journal::records`], so that a
+//! summary over the whole run can be rebuilt without redoing the work.
+//!
+//! How a command adopts it (this is what `validate` does):
+//!
+//! ```no_run
+//! use std::io::Write;
+//! use trigrasp::journal::{Journal, Mode, RunIdentity};
+//! # fn main() -> Result<(), trigrasp::Error> {
+//! let id = RunIdentity::new("sweep", serde_json::json!({"seed": 1, "grasps": 500}));
+//! let mut j = Journal::open("out".as_ref(), &id, &["sweep.csv"], Mode::Fresh)?;
+//! if j.units_done() == 0 {
+//!     j.writer("sweep.csv")?.write_all(b"half_angle_deg,fc\n")?; // the header
+//!     j.commit(0, serde_json::Value::Null)?;
+//! }
+//! let rows: Vec<u64> = j.records()?; // state of the units already done (after a resume)
+//! for unit in j.units_done()..10 {
+//!     writeln!(j.writer("sweep.csv")?, "{unit},0.1")?;
+//!     j.record(&unit)?;
+//!     j.commit(unit + 1, serde_json::Value::Null)?; // per batch, not necessarily per unit
+//! }
+//! j.finish(10, serde_json::Value::Null)?;
+//! # let _ = rows; Ok(()) }
+//! ```
+
+use std::collections::BTreeMap;
+use std::fs::{self, File, OpenOptions};
+use std::io::{BufRead, BufReader, BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+use serde::de::DeserializeOwned;
+use serde::{Deserialize, Serialize};
+
+use crate::Error;
+
+/// The hidden directory, inside the output directory, that holds the journal.
+pub const JOURNAL_DIR: &str = ".trigrasp-run";
+
+/// The manifest's file name inside [`JOURNAL_DIR`].
+pub const MANIFEST_FILE: &str = "manifest.json";
+
+/// The records file's name inside [`JOURNAL_DIR`].
+pub const RECORDS_FILE: &str = "records.jsonl";
+
+/// The manifest format written by this version; another format is refused on resume.
+pub const MANIFEST_FORMAT: u32 = 1;
+
+/// The largest manifest read back, in bytes.
+pub const MAX_MANIFEST_BYTES: u64 = 16 << 20;
+
+/// What makes two runs the same run: the tool version, the command, and every input that
+/// changes what is written (a hash of the scenario file's bytes, the seed, the counts,
+/// the physics). A run can only be resumed by the same identity.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RunIdentity {
+    /// `trigrasp`'s version.
+    pub version: String,
+    /// The command (`validate`, `sweep`).
+    pub command: String,
+    /// The command's parameters (any JSON; object keys are sorted, so it is canonical).
+    pub params: serde_json::Value,
+}
+
+impl RunIdentity {
+    /// The identity of `command` with `params`, for this version of the tool.
+    ///
+    /// ```
+    /// let a = trigrasp::journal::RunIdentity::new("validate", serde_json::json!({"seed": 1}));
+    /// let b = trigrasp::journal::RunIdentity::new("validate", serde_json::json!({"seed": 2}));
+    /// assert_ne!(a.hash(), b.hash());
+    /// ```
+    pub fn new(command: &str, params: serde_json::Value) -> Self {
+        Self {
+            version: env!("CARGO_PKG_VERSION").to_string(),
+            command: command.to_string(),
+            params,
+        }
+    }
+
+    /// FNV-1a (64 bit) of the canonical JSON of the identity, as 16 hex digits.
+    pub fn hash(&self) -> String {
+        let text = serde_json::to_string(self).unwrap_or_default();
+        format!("{:016x}", fnv1a64(text.as_bytes()))
+    }
+
+    /// The first thing that differs from `other`, for an error message.
+    fn difference(&self, other: &RunIdentity) -> String {
+        if self.version != other.version {
+            return format!("trigrasp version {} vs {}", other.version, self.version);
+        }
+        if self.command != other.command {
+            return format!("command {} vs {}", other.command, self.command);
+        }
+        if let (Some(a), Some(b)) = (self.params.as_object(), other.params.as_object()) {
+            for (k, v) in a {
+                if b.get(k) != Some(v) {
+                    return format!("{k}");
+                }
+            }
+            for k in b.keys() {
+                if !a.contains_key(k) {
+                    return k.to_string();
+                }
+            }
+        }
+        "parameters".into()
+    }
+}
+
+/// FNV-1a, 64 bit: a stable, dependency-free hash for identities (not for security).
+///
+/// ```text
+/// h = 0xcbf29ce484222325;  for each byte b:  h = (h ^ b) · 0x100000001b3  (mod 2^64)
+/// ```
+///
+/// ```
+/// assert_eq!(trigrasp::journal::fnv1a64(b""), 0xcbf29ce484222325);
+/// assert_eq!(trigrasp::journal::fnv1a64(b"a"), 0xaf63dc4c8601ec8c);
+/// ```
+pub fn fnv1a64(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+    })
+}
+
+/// The manifest: `.trigrasp-run/manifest.json`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Manifest {
+    /// [`MANIFEST_FORMAT`].
+    pub format: u32,
+    /// [`RunIdentity::hash`] of `identity`.
+    pub identity_hash: String,
+    /// The run's identity.
+    pub identity: RunIdentity,
+    /// Units (grasps, half-angles…) whose output is committed.
+    pub units_done: u64,
+    /// Whether the run finished.
+    pub complete: bool,
+    /// Committed length in bytes of each result file (paths relative to the output
+    /// directory) and of the records file.
+    pub files: BTreeMap<String, u64>,
+    /// The command's own committed state (e.g. how many side files it has written).
+    pub extra: serde_json::Value,
+}
+
+/// Whether to start a run or continue one.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Mode {
+    /// Start: the directory must not hold an unfinished run.
+    Fresh,
+    /// Continue the run in the directory, which must have the same identity.
+    Resume,
+}
+
+/// An open run directory (see the module docs).
+pub struct Journal {
+    dir: PathBuf,
+    manifest: Manifest,
+    writers: Vec<(String, BufWriter<File>)>,
+}
+
+impl Journal {
+    /// Opens the run directory `dir` for a run of `identity` writing the result files
+    /// `files` (relative paths, directly in `dir`).
+    ///
+    /// Edge cases: [`Mode::Fresh`] on a directory holding an unfinished run, and
+    /// [`Mode::Resume`] on one with no manifest, another format, another identity, or a
+    /// file shorter than its committed length, are [`Error::Usage`] errors naming
+    /// `--output` / `--resume` (exit code 2), and change nothing.
+    pub fn open(
+        dir: &Path,
+        identity: &RunIdentity,
+        files: &[&str],
+        mode: Mode,
+    ) -> Result<Self, Error> {
+        if dir.exists() && !dir.is_dir() {
+            return Err(usage(
+                "--output",
+                format!("{} exists and is not a directory", dir.display()),
+            ));
+        }
+        let old = read_manifest(dir)?;
+        let mut names: Vec<String> = files.iter().map(|s| s.to_string()).collect();
+        names.push(format!("{JOURNAL_DIR}/{RECORDS_FILE}"));
+        match mode {
+            Mode::Fresh => {
+                if let Some(m) = old.filter(|m| !m.complete) {
+                    return Err(usage(
+                        "--output",
+                        format!(
+                            "{} holds an unfinished {} run ({} units done); add --resume to \
+                             continue it, or remove the directory",
+                            dir.display(),
+                            m.identity.command,
+                            m.units_done
+                        ),
+                    ));
+                }
+                fs::create_dir_all(dir.join(JOURNAL_DIR)).map_err(|e| Error::io(dir, e))?;
+                let manifest = Manifest {
+                    format: MANIFEST_FORMAT,
+                    identity_hash: identity.hash(),
+                    identity: identity.clone(),
+                    units_done: 0,
+                    complete: false,
+                    files: names.iter().map(|n| (n.clone(), 0)).collect(),
+                    extra: serde_json::Value::Null,
+                };
+                // The manifest first: a crash between it and the truncation leaves a
+                // resumable empty run, never a "complete" one with truncated files.
+                write_manifest(dir, &manifest)?;
+                let mut writers = Vec::new();
+                for n in &names {
+                    let p = dir.join(n);
+                    let f = File::create(&p).map_err(|e| Error::io(&p, e))?;
+                    writers.push((n.clone(), BufWriter::with_capacity(1 << 16, f)));
+                }
+                Ok(Self {
+                    dir: dir.to_path_buf(),
+                    manifest,
+                    writers,
+                })
+            }
+            Mode::Resume => {
+                let Some(manifest) = old else {
+                    return Err(usage(
+                        "--resume",
+                        format!(
+                            "{} holds no run to resume (no {JOURNAL_DIR}/{MANIFEST_FILE})",
+                            dir.display()
+                        ),
+                    ));
+                };
+                if manifest.format != MANIFEST_FORMAT {
+                    return Err(usage(
+                        "--resume",
+                        format!(
+                            "{} was written in journal format {}, this trigrasp writes {}",
+                            dir.display(),
+                            manifest.format,
+                            MANIFEST_FORMAT
+                        ),
+                    ));
+                }
+                if manifest.identity != *identity || manifest.identity_hash != identity.hash() {
+                    return Err(usage(
+                        "--resume",
+                        format!(
+                            "{} was made by a different run ({} differs); rerun it without \
+                             --resume into another directory",
+                            dir.display(),
+                            identity.difference(&manifest.identity)
+                        ),
+                    ));
+                }
+                let mut writers = Vec::new();
+                for n in &names {
+                    let committed = manifest.files.get(n).copied().ok_or_else(|| {
+                        usage("--resume", format!("the manifest does not list {n}"))
+                    })?;
+                    let p = dir.join(n);
+                    let f = OpenOptions::new()
+                        .append(true)
+                        .open(&p)
+                        .map_err(|e| Error::io(&p, e))?;
+                    let len = f.metadata().map_err(|e| Error::io(&p, e))?.len();
+                    if len < committed {
+                        return Err(usage(
+                            "--resume",
+                            format!(
+                                "{} is shorter ({len} bytes) than its committed {committed} \
+                                 bytes: the directory was changed by hand",
+                                p.display()
+                            ),
+                        ));
+                    }
+                    // Drop the torn tail of the batch that was being written.
+                    f.set_len(committed).map_err(|e| Error::io(&p, e))?;
+                    writers.push((n.clone(), BufWriter::with_capacity(1 << 16, f)));
+                }
+                Ok(Self {
+                    dir: dir.to_path_buf(),
+                    manifest,
+                    writers,
+                })
+            }
+        }
+    }
+
+    /// The output directory.
+    pub fn dir(&self) -> &Path {
+        &self.dir
+    }
+
+    /// Units whose output is committed: where a resumed run continues.
+    pub fn units_done(&self) -> u64 {
+        self.manifest.units_done
+    }
+
+    /// The command's state as of the last commit (`null` before the first).
+    pub fn extra(&self) -> &serde_json::Value {
+        &self.manifest.extra
+    }
+
+    /// The appending writer of result file `name` (one of those given to
+    /// [`Journal::open`]).
+    pub fn writer(&mut self, name: &str) -> Result<&mut BufWriter<File>, Error> {
+        let dir = self.dir.clone();
+        self.writers
+            .iter_mut()
+            .find(|(n, _)| n == name)
+            .map(|(_, w)| w)
+            .ok_or_else(|| Error::io(dir.join(name), std::io::Error::other("not a result file")))
+    }
+
+    /// Appends one state record (one JSON line) for a finished unit.
+    pub fn record<T: Serialize>(&mut self, value: &T) -> Result<(), Error> {
+        let name = format!("{JOURNAL_DIR}/{RECORDS_FILE}");
+        let path = self.dir.join(&name);
+        let w = self.writer(&name)?;
+        serde_json::to_writer(&mut *w, value)
+            .map_err(|e| Error::io(&path, std::io::Error::other(e)))?;
+        w.write_all(b"\n").map_err(|e| Error::io(&path, e))
+    }
+
+    /// The committed state records, in order (call before writing new ones).
+    pub fn records<T: DeserializeOwned>(&self) -> Result<Vec<T>, Error> {
+        let path = self.dir.join(JOURNAL_DIR).join(RECORDS_FILE);
+        let f = File::open(&path).map_err(|e| Error::io(&path, e))?;
+        let mut out = Vec::new();
+        for (i, line) in BufReader::new(f).lines().enumerate() {
+            let line = line.map_err(|e| Error::io(&path, e))?;
+            out.push(serde_json::from_str(&line).map_err(|e| Error::Line {
+                file: path.display().to_string(),
+                line: i as u64 + 1,
+                problem: format!("damaged journal record ({e})"),
+            })?);
+        }
+        Ok(out)
+    }
+
+    /// Makes everything written so far durable and records `units_done` and `extra` in
+    /// the manifest (see the module docs for the order of operations).
+    pub fn commit(&mut self, units_done: u64, extra: serde_json::Value) -> Result<(), Error> {
+        for (name, w) in &mut self.writers {
+            let p = self.dir.join(&*name);
+            w.flush().map_err(|e| Error::io(&p, e))?;
+            let f = w.get_ref();
+            f.sync_data().map_err(|e| Error::io(&p, e))?;
+            let len = f.metadata().map_err(|e| Error::io(&p, e))?.len();
+            self.manifest.files.insert(name.clone(), len);
+        }
+        self.manifest.units_done = units_done;
+        self.manifest.extra = extra;
+        write_manifest(&self.dir, &self.manifest)
+    }
+
+    /// The last commit: as [`Journal::commit`], and marks the run complete.
+    pub fn finish(mut self, units_done: u64, extra: serde_json::Value) -> Result<(), Error> {
+        self.manifest.complete = true;
+        self.commit(units_done, extra)
+    }
+}
+
+/// Writes `bytes` to `path` atomically: a temporary file in the same directory, fsynced,
+/// then renamed over `path`. For side files (one per disagreement, a plot…) that must
+/// appear whole or not at all.
+pub fn write_file_atomic(path: &Path, bytes: &[u8]) -> Result<(), Error> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let mut tmp = tempfile::Builder::new()
+        .prefix(".trigrasp-")
+        .suffix(".tmp")
+        .tempfile_in(&dir)
+        .map_err(|e| Error::io(&dir, e))?;
+    tmp.write_all(bytes).map_err(|e| Error::io(path, e))?;
+    tmp.as_file().sync_data().map_err(|e| Error::io(path, e))?;
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        fs::set_permissions(tmp.path(), fs::Permissions::from_mode(0o644))
+            .map_err(|e| Error::io(path, e))?;
+    }
+    tmp.persist(path).map_err(|e| Error::io(path, e.error))?;
+    Ok(())
+}
+
+fn usage(option: &str, problem: String) -> Error {
+    Error::Usage {
+        option: option.into(),
+        problem,
+    }
+}
+
+fn read_manifest(dir: &Path) -> Result<Option<Manifest>, Error> {
+    let path = dir.join(JOURNAL_DIR).join(MANIFEST_FILE);
+    if !path.exists() {
+        return Ok(None);
+    }
+    let text = crate::io::read_bounded(&path, MAX_MANIFEST_BYTES)?;
+    serde_json::from_str(&text).map(Some).map_err(|e| Error::Key {
+        file: path.display().to_string(),
+        key: "manifest".into(),
+        problem: format!("damaged ({e}); remove the directory and start again"),
+    })
+}
+
+fn write_manifest(dir: &Path, m: &Manifest) -> Result<(), Error> {
+    let path = dir.join(JOURNAL_DIR).join(MANIFEST_FILE);
+    let mut text = serde_json::to_string_pretty(m)
+        .map_err(|e| Error::io(&path, std::io::Error::other(e)))?;
+    text.push('\n');
+    write_file_atomic(&path, text.as_bytes())?;
+    // The rename is durable once the directory is.
+    #[cfg(unix)]
+    if let Ok(d) = File::open(dir.join(JOURNAL_DIR)) {
+        d.sync_all().map_err(|e| Error::io(dir, e))?;
+    }
+    Ok(())
+}
