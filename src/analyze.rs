@@ -37,7 +37,7 @@ pub fn analyze(
     let mut reader = csv::ReaderBuilder::new()
         .has_headers(true)
         .flexible(true)
-        .from_reader(input);
+        .from_reader(crate::RecordBound::new(input, crate::MAX_RECORD_BYTES));
     let header = reader.headers().map_err(|e| csv_error(file, &e))?.clone();
     let columns = Columns::from_header(&header, file)?;
     let mut writer = csv::Writer::from_writer(output);
@@ -104,6 +104,18 @@ pub fn analyze(
 
 /// One line from a CSV reader error.
 pub(crate) fn csv_error(file: &str, e: &csv::Error) -> Error {
+    if let csv::ErrorKind::Io(io) = e.kind() {
+        if let Some(t) = io
+            .get_ref()
+            .and_then(|x| x.downcast_ref::<crate::RecordTooLong>())
+        {
+            return Error::Line {
+                file: file.to_string(),
+                line: t.line,
+                problem: format!("a record longer than {} bytes", t.max),
+            };
+        }
+    }
     let line = e.position().map_or(0, |p| p.line());
     let problem = match e.kind() {
         csv::ErrorKind::Utf8 { .. } => "invalid UTF-8".to_string(),

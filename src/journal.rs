@@ -122,7 +122,7 @@ impl RunIdentity {
         if let (Some(a), Some(b)) = (self.params.as_object(), other.params.as_object()) {
             for (k, v) in a {
                 if b.get(k) != Some(v) {
-                    return format!("{k}");
+                    return k.to_string();
                 }
             }
             for k in b.keys() {
@@ -428,17 +428,19 @@ fn read_manifest(dir: &Path) -> Result<Option<Manifest>, Error> {
         return Ok(None);
     }
     let text = crate::io::read_bounded(&path, MAX_MANIFEST_BYTES)?;
-    serde_json::from_str(&text).map(Some).map_err(|e| Error::Key {
-        file: path.display().to_string(),
-        key: "manifest".into(),
-        problem: format!("damaged ({e}); remove the directory and start again"),
-    })
+    serde_json::from_str(&text)
+        .map(Some)
+        .map_err(|e| Error::Key {
+            file: path.display().to_string(),
+            key: "manifest".into(),
+            problem: format!("damaged ({e}); remove the directory and start again"),
+        })
 }
 
 fn write_manifest(dir: &Path, m: &Manifest) -> Result<(), Error> {
     let path = dir.join(JOURNAL_DIR).join(MANIFEST_FILE);
-    let mut text = serde_json::to_string_pretty(m)
-        .map_err(|e| Error::io(&path, std::io::Error::other(e)))?;
+    let mut text =
+        serde_json::to_string_pretty(m).map_err(|e| Error::io(&path, std::io::Error::other(e)))?;
     text.push('\n');
     write_file_atomic(&path, text.as_bytes())?;
     // The rename is durable once the directory is.

@@ -11,6 +11,7 @@
 mod agree;
 mod analyze;
 mod bench;
+mod bounded;
 mod check;
 mod csvrow;
 mod error;
@@ -31,6 +32,7 @@ mod validate;
 pub use agree::{agree, AgreeConfig, AgreeReport, Example, FamilyReport};
 pub use analyze::{analyze, ANALYZE_OUTPUT_COLUMNS, BATCH_ROWS};
 pub use bench::{bench, BenchConfig, BenchReport, NsPerGrasp};
+pub use bounded::{RecordBound, RecordTooLong, MAX_RECORD_BYTES};
 pub use check::{check, CheckReport, CheckedGrasp};
 pub use csvrow::{grasp_fields, Columns, GraspRow, GRASP_COLUMNS, OPTIONAL_COLUMNS};
 pub use error::Error;
@@ -52,7 +54,7 @@ pub use tally::{fraction, Tally};
 pub use validate::{
     check_validate_expect, disagreement_file_name, disagreement_scenario, grasp_csv_columns,
     grasp_margin, id_stream, plan_wrenches, validate, validate_identity, validate_total,
-    GraspMatrix, SummaryEntry, GraspRecord, MarginBin,
-    MethodReport, PlannedWrench, ValidateConfig, ValidateOutput, ValidateSummary, WrenchKind,
-    WrenchMatrix, TRIAL_COLUMNS, VALIDATE_BATCH, WRENCH_SEED_SALT,
+    GraspMatrix, GraspRecord, MarginBin, MethodReport, PlannedWrench, SummaryEntry, ValidateConfig,
+    ValidateOutput, ValidateSummary, WrenchKind, WrenchMatrix, TRIAL_COLUMNS, VALIDATE_BATCH,
+    WRENCH_SEED_SALT,
 };

@@ -21,7 +21,8 @@ pub use files::{disagreement_file_name, disagreement_scenario, ValidateOutput};
 pub use identity::validate_identity;
 pub use margin::grasp_margin;
 pub use report::{
-    check_validate_expect, SummaryEntry, GraspMatrix, MarginBin, MethodReport, ValidateSummary, WrenchMatrix,
+    check_validate_expect, GraspMatrix, MarginBin, MethodReport, SummaryEntry, ValidateSummary,
+    WrenchMatrix,
 };
 pub use wrenches::{id_stream, plan_wrenches, PlannedWrench, WrenchKind, WRENCH_SEED_SALT};
 

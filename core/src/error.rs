@@ -79,6 +79,18 @@ pub enum GraspRangeError {
         /// The contacts' spread.
         spread: f64,
     },
+    /// Two distinct contacts are closer than the spread over [`crate::MAX_ASPECT_RATIO`].
+    #[error("contacts {} and {} are {distance:e} apart, below the grasp's spread {spread:e} / {ratio:e}: nearly coincident (make them coincide or move them apart)", first + 1, second + 1, ratio = crate::MAX_ASPECT_RATIO)]
+    NearlyCoincident {
+        /// One contact (0-based).
+        first: usize,
+        /// The other.
+        second: usize,
+        /// Their distance (largest coordinate difference).
+        distance: f64,
+        /// The grasp's spread.
+        spread: f64,
+    },
 }
 
 /// Why a contact is not valid.

@@ -69,7 +69,8 @@ pub use paper::{paper_test, Candidate, CandidatePoint, PaperOutcome, PaperTrace}
 pub use polygon::Polygon;
 pub use predicate::{cross_sign, det3_sign, orient, orient4_sign, side, Sign, BOUNDARY_TOLERANCE};
 pub use range::{
-    check_grasp_range, coordinate_in_range, MAX_CANDIDATE_COORDINATE, MAX_COORDINATE, MIN_EXTENT,
+    check_grasp_range, coordinate_in_range, MAX_ASPECT_RATIO, MAX_CANDIDATE_COORDINATE,
+    MAX_COORDINATE, MIN_EXTENT,
 };
 pub use region::{region_pieces, RegionPiece};
 pub use resist::{escape_wrench, resists};

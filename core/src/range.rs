@@ -12,6 +12,8 @@
 //! |B|    ≤ MAX_CANDIDATE_COORDINATE = 1e200  a candidate point of the paper's test farther
 //!                                          out is a point at infinity (as for parallel lines)
 //! torque scale ∈ [MIN_EXTENT, MAX_COORDINATE]
+//! closest distinct contacts ≥ spread / MAX_ASPECT_RATIO (1e8)   (wrench torques are
+//!                                          rounded relative to the spread)
 //! ```
 //!
 //! With these bounds a product of two coordinate differences is at most ≈ 4e200 (no
@@ -33,6 +35,12 @@ pub const MAX_COORDINATE: f64 = 1e100;
 /// distance between two contacts of a grasp (unless it is exactly 0).
 pub const MIN_EXTENT: f64 = 1e-100;
 
+/// The largest ratio of a grasp's spread to the distance between its two closest
+/// distinct contacts. Torques are rounded relative to the spread, so contacts closer than
+/// about `1e-16 × spread` are indistinguishable in the wrench test; at `1e-8 × spread`
+/// the geometry is still eight digits above the rounding.
+pub const MAX_ASPECT_RATIO: f64 = 1e8;
+
 /// A candidate point of the paper's test with a coordinate beyond this magnitude is
 /// treated as a point at infinity, exactly as the crossing of two parallel lines is.
 /// Such a point only arises from edge lines within about `1e-100` rad of parallel, far
@@ -50,9 +58,10 @@ pub fn coordinate_in_range(x: f64) -> bool {
     x.is_finite() && x.abs() <= MAX_COORDINATE
 }
 
-/// Checks that a grasp lies in the exact range (see the module docs): every contact
-/// coordinate within [`MAX_COORDINATE`], and the contacts' spread either 0 or at least
-/// [`MIN_EXTENT`]. Grasps built from a valid [`crate::Polygon`] always pass.
+/// Checks that a grasp lies in the range where its verdicts are trustworthy (see the
+/// module docs): every contact coordinate within [`MAX_COORDINATE`], the contacts' spread
+/// either 0 or at least [`MIN_EXTENT`], and no two distinct contacts closer than
+/// `spread / MAX_ASPECT_RATIO` (coincident contacts are allowed).
 ///
 /// ```text
 /// spread = max over i < j of  max(|x_i − x_j|, |y_i − y_j|)
@@ -82,6 +91,19 @@ pub fn check_grasp_range(grasp: &Grasp) -> Result<(), GraspRangeError> {
     }
     if spread != 0.0 && spread < MIN_EXTENT {
         return Err(GraspRangeError::TooSmall { spread });
+    }
+    for i in 0..3 {
+        for j in i + 1..3 {
+            let d = (p[i].x - p[j].x).abs().max((p[i].y - p[j].y).abs());
+            if d != 0.0 && d * MAX_ASPECT_RATIO < spread {
+                return Err(GraspRangeError::NearlyCoincident {
+                    first: i,
+                    second: j,
+                    distance: d,
+                    spread,
+                });
+            }
+        }
     }
     Ok(())
 }

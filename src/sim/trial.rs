@@ -163,8 +163,18 @@ pub fn hold(
     if !settled.ok {
         return (TrialOutcome::SlippedSettling, settled.motion, None);
     }
-    let mut world = settled.world.clone();
     let scale = config.load_ratio * settled.mean_normal;
+    let load = [dir.x * scale, dir.y * scale, dir.z * scale * settled.rho];
+    if !load.iter().all(|x| x.is_finite()) {
+        // rapier does not propagate a NaN force into the pose: the trial would "hold"
+        // with zero contact forces. A non-finite load is never simulated.
+        let e = format!(
+            "the load ({}, {}, {}) is not finite",
+            load[0], load[1], load[2]
+        );
+        return (TrialOutcome::SimError, settled.motion, Some(e));
+    }
+    let mut world = settled.world.clone();
     world.set_load(
         Vector2::new(dir.x, dir.y) * scale,
         dir.z * scale * settled.rho,
@@ -181,6 +191,13 @@ pub fn hold(
         config.step_budget,
     );
     m.forces = world.finger_forces();
+    let error = error.or_else(|| {
+        let finite = m
+            .forces
+            .iter()
+            .all(|f| f.normal.is_finite() && f.tangent.is_finite());
+        (!finite).then(|| "the contact forces read back are not finite".to_string())
+    });
     let held = m.displacement <= limit && m.rotation * settled.rho <= limit;
     let outcome = if error.is_some() {
         TrialOutcome::SimError
@@ -221,8 +238,8 @@ fn run(
         world.step(pipeline);
         m.steps += 1;
         let (t, r) = world.displacement();
-        if !(t.x.is_finite() && t.y.is_finite() && r.is_finite()) {
-            let e = format!("the object's pose became non-finite at step {}", m.steps);
+        if !world.state_is_finite() {
+            let e = format!("the object's state became non-finite at step {}", m.steps);
             return (m, Some(e));
         }
         m.displacement = m.displacement.max((t - t0).norm());

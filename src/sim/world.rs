@@ -267,6 +267,25 @@ impl GraspWorld {
         )
     }
 
+    /// Whether the object's pose, velocities and applied load are all finite.
+    pub fn state_is_finite(&self) -> bool {
+        let b = &self.bodies[self.object];
+        let (t, v, f) = (b.translation(), b.linvel(), b.user_force());
+        [
+            t.x,
+            t.y,
+            b.rotation().angle(),
+            v.x,
+            v.y,
+            b.angvel(),
+            f.x,
+            f.y,
+            b.user_torque(),
+        ]
+        .iter()
+        .all(|x| x.is_finite())
+    }
+
     /// Sets the external wrench, persistent until changed: `force` through the centroid
     /// and `torque` (counter-clockwise positive).
     pub fn set_load(&mut self, force: Vector2<f64>, torque: f64) {

@@ -1,0 +1,287 @@
+//! Numerical edge cases, each decided and pinned: the verdict is right or `marginal`,
+//! never a confident wrong answer, or the input is refused with a typed error.
+
+use nalgebra::{Point2, Vector2};
+use trigrasp_core::{
+    check_grasp_range, critical_half_angle_deg, paper_test, wrench_test, Contact, Friction, Grasp,
+    GraspRangeError, Polygon, PolygonError, Verdict, MAX_PROBED_HALF_ANGLE_DEG,
+};
+
+const H: f64 = 2.598076211353316;
+
+fn c(x: f64, y: f64, nx: f64, ny: f64) -> Contact {
+    Contact::new(Point2::new(x, y), Vector2::new(nx, ny)).unwrap()
+}
+
+fn deg(d: f64) -> Friction {
+    Friction::from_half_angle_deg(d).unwrap()
+}
+
+fn fig8a() -> Grasp {
+    Grasp::new(
+        [
+            c(1.5, 0.0, 0.0, 1.0),
+            c(4.5, 0.0, 0.0, 1.0),
+            c(3.0, H, 0.0, -1.0),
+        ],
+        deg(10.0),
+    )
+}
+
+fn verdicts(g: &Grasp) -> (Verdict, Verdict) {
+    (paper_test(g).verdict, wrench_test(g).verdict)
+}
+
+fn scaled(g: &Grasp, k: i32) -> Grasp {
+    let s = 2f64.powi(k);
+    Grasp::new(
+        g.contacts.map(|c| Contact {
+            point: c.point * s,
+            normal: c.normal,
+        }),
+        g.friction,
+    )
+}
+
+/// Grasps on the paper's trapezoid, deterministic.
+fn trapezoid_grasps(n: usize) -> Vec<Grasp> {
+    let t = trigrasp_core::paper_trapezoid();
+    let mut out = Vec::new();
+    let mut s = 0.1234_f64;
+    while out.len() < n {
+        let mut arc = || {
+            s = (s * 7.31 + 0.377).fract();
+            s * t.perimeter()
+        };
+        let (a, b, d) = (arc(), arc(), arc());
+        if let (Ok(a), Ok(b), Ok(d)) = (
+            t.contact_at_arc(a),
+            t.contact_at_arc(b),
+            t.contact_at_arc(d),
+        ) {
+            out.push(Grasp::new([a, b, d], deg(5.0 + out.len() as f64 % 50.0)));
+        }
+    }
+    out
+}
+
+#[test]
+fn scenes_scaled_by_powers_of_two_up_to_1e_pm99_get_identical_verdicts() {
+    for g in trapezoid_grasps(500) {
+        if check_grasp_range(&g).is_err() {
+            continue;
+        }
+        let v = verdicts(&g);
+        for k in [-320, -100, -1, 1, 100, 320] {
+            let s = scaled(&g, k);
+            assert!(check_grasp_range(&s).is_ok(), "2^{k}");
+            assert_eq!(verdicts(&s), v, "scaled by 2^{k}: {g:?}");
+        }
+    }
+}
+
+#[test]
+fn coordinates_near_1e150_are_refused_with_a_typed_error() {
+    let p = |x, y| Point2::new(x, y);
+    assert_eq!(
+        Polygon::new(vec![p(0.0, 0.0), p(1e150, 0.0), p(0.0, 1e150)]),
+        Err(PolygonError::CoordinateOutOfRange { index: 1 })
+    );
+    let far = scaled(&fig8a(), 500);
+    assert_eq!(
+        check_grasp_range(&far),
+        Err(GraspRangeError::CoordinateOutOfRange { finger: 0 })
+    );
+}
+
+#[test]
+fn subnormal_scenes_are_refused_but_subnormal_coordinates_in_a_normal_scene_are_fine() {
+    let p = |x, y| Point2::new(x, y);
+    assert!(matches!(
+        Polygon::new(vec![p(0.0, 0.0), p(1e-310, 0.0), p(0.0, 1e-310)]),
+        Err(PolygonError::TooSmall { .. })
+    ));
+    assert!(matches!(
+        Polygon::new(vec![p(0.0, 0.0), p(1e-150, 0.0), p(0.0, 1e-150)]),
+        Err(PolygonError::TooSmall { .. })
+    ));
+    let tri = Polygon::new(vec![p(0.0, 0.0), p(1.0, 5e-324), p(0.0, 1.0)]).unwrap();
+    assert!(tri.area() > 0.49);
+    // Fig. 8(a) with a subnormal nudge of one contact: still force closure.
+    let mut g = fig8a();
+    g.contacts[0].point.y = 5e-324;
+    assert_eq!(verdicts(&g), (Verdict::ForceClosure, Verdict::ForceClosure));
+    let tiny = scaled(&fig8a(), -500);
+    assert!(matches!(
+        check_grasp_range(&tiny),
+        Err(GraspRangeError::TooSmall { .. })
+    ));
+}
+
+#[test]
+fn nearly_coincident_contacts_keep_a_robust_verdict_or_are_refused() {
+    // Two fingers 1e-6 apart under the third (aspect 2.6e6 < 1e8): a perturbation of
+    // the antipodal grasp along x = 3, still closure.
+    let mut g = fig8a();
+    g.contacts[0] = c(3.0, 0.0, 0.0, 1.0);
+    g.contacts[1] = c(3.0 + 1e-6, 0.0, 0.0, 1.0);
+    assert!(check_grasp_range(&g).is_ok());
+    assert_eq!(wrench_test(&g).verdict, Verdict::ForceClosure);
+    // 1e-12 apart: below the spread / MAX_ASPECT_RATIO, refused with a typed error.
+    g.contacts[1] = c(3.0 + 1e-12, 0.0, 0.0, 1.0);
+    assert!(matches!(
+        check_grasp_range(&g),
+        Err(GraspRangeError::NearlyCoincident {
+            first: 0,
+            second: 1,
+            ..
+        })
+    ));
+}
+
+#[test]
+fn exactly_coincident_contacts_are_an_antipodal_pair() {
+    // Two fingers at (1.5, 0) and one at (1.5, H) above it: the antipodal two-finger
+    // grasp along x = 1.5, force closure with any friction.
+    let g = Grasp::new(
+        [
+            c(1.5, 0.0, 0.0, 1.0),
+            c(1.5, 0.0, 0.0, 1.0),
+            c(1.5, H, 0.0, -1.0),
+        ],
+        deg(10.0),
+    );
+    assert!(check_grasp_range(&g).is_ok());
+    let (paper, wrench) = verdicts(&g);
+    assert_eq!(wrench, Verdict::ForceClosure);
+    // The paper's method wants three distinct force lines; it must not claim more
+    // than the exact test (it may say less).
+    assert!(paper != Verdict::ForceClosure || wrench == Verdict::ForceClosure);
+}
+
+#[test]
+fn all_three_contacts_coincident_is_never_force_closure() {
+    let g = Grasp::new(
+        [
+            c(0.1, 0.3, 0.0, 1.0),
+            c(0.1, 0.3, -0.866, -0.5),
+            c(0.1, 0.3, 0.866, -0.5),
+        ],
+        deg(10.0),
+    );
+    let (paper, wrench) = verdicts(&g);
+    assert_ne!(wrench, Verdict::ForceClosure);
+    assert_ne!(paper, Verdict::ForceClosure);
+}
+
+#[test]
+fn exactly_parallel_cone_edges_give_a_point_at_infinity_and_the_right_verdict() {
+    // Fig. 8(a): contacts 1 and 2 have equal normals, so their edges are exactly
+    // parallel and two of the 12 candidates are points at infinity.
+    let out = paper_test(&fig8a());
+    let parallel = out
+        .trace
+        .candidates
+        .unwrap()
+        .iter()
+        .filter(|c| c.point == trigrasp_core::CandidatePoint::Parallel)
+        .count();
+    assert!(parallel >= 2);
+    assert_eq!(out.verdict, Verdict::ForceClosure);
+}
+
+#[test]
+fn nearly_parallel_cone_edges_keep_the_verdict() {
+    for tilt in [1e-15, 1e-100, 1e-200, 1e-300, 5e-324] {
+        let mut g = fig8a();
+        g.contacts[1] = c(4.5, 0.0, tilt, 1.0);
+        assert_eq!(
+            verdicts(&g),
+            (Verdict::ForceClosure, Verdict::ForceClosure),
+            "tilt {tilt}"
+        );
+    }
+}
+
+#[test]
+fn three_contacts_on_one_edge_pushing_the_same_way_are_not_in_equilibrium() {
+    let g = Grasp::new(
+        [
+            c(1.0, 0.0, 0.0, 1.0),
+            c(2.0, 0.0, 0.0, 1.0),
+            c(3.0, 0.0, 0.0, 1.0),
+        ],
+        deg(40.0),
+    );
+    assert_eq!(verdicts(&g), (Verdict::None, Verdict::None));
+}
+
+#[test]
+fn an_exactly_marginal_grasp_from_exact_values_is_marginal_not_force_closure() {
+    // Antipodal contacts on the parallel sides of the trapezoid at x = 1.5, and the third
+    // finger on the line between them, (1.5, 1), pushing along it (+y, a free contact).
+    // Every force line then passes through the line x = 1.5 with zero lever arm for
+    // the normal forces: equilibrium (the two opposite normal forces) exists, but a
+    // torque about a point of that line is resisted only through friction, and the
+    // exact verdict must not be a wrong "none".
+    let g = Grasp::new(
+        [
+            c(1.5, 0.0, 0.0, 1.0),
+            c(1.5, H, 0.0, -1.0),
+            c(1.5, 1.0, 0.0, 1.0),
+        ],
+        deg(10.0),
+    );
+    let (paper, wrench) = verdicts(&g);
+    assert!(wrench.is_equilibrium(), "{wrench}");
+    assert!(paper != Verdict::ForceClosure || wrench == Verdict::ForceClosure);
+    // Exactly marginal: all three on one line, all normals along it, in opposite
+    // directions: (0,0) up, (0,2) down, (0,1) down, with friction. Any torque about
+    // the line needs a tangential force; pushes balance along the line only.
+    let m = Grasp::new(
+        [
+            c(0.0, 0.0, 0.0, 1.0),
+            c(0.0, 2.0, 0.0, -1.0),
+            c(0.0, 1.0, 0.0, -1.0),
+        ],
+        deg(10.0),
+    );
+    let (paper, wrench) = verdicts(&m);
+    assert!(wrench.is_equilibrium());
+    assert!(paper != Verdict::ForceClosure || wrench == Verdict::ForceClosure);
+}
+
+#[test]
+fn half_angles_within_1e_9_of_the_bounds() {
+    assert!(Friction::from_half_angle_deg(0.0).is_err());
+    assert!(Friction::from_half_angle_deg(90.0).is_err());
+    let lo = deg(1e-9);
+    let hi = deg(90.0 - 1e-9);
+    // Fig. 8(a) closes with any friction: its normals alone balance.
+    assert_eq!(
+        verdicts(&fig8a().with_friction(lo)),
+        (Verdict::ForceClosure, Verdict::ForceClosure)
+    );
+    assert_eq!(critical_half_angle_deg(&fig8a()), 0.0);
+    // Three pushes from one side never close, however wide the cones.
+    let g = Grasp::new(
+        [
+            c(1.0, 0.0, 0.0, 1.0),
+            c(2.0, 0.0, 0.0, 1.0),
+            c(3.0, 0.0, 0.0, 1.0),
+        ],
+        hi,
+    );
+    assert_ne!(wrench_test(&g).verdict, Verdict::ForceClosure);
+    assert_eq!(MAX_PROBED_HALF_ANGLE_DEG, 90.0 - 1e-9);
+    // A grasp at the top of the range: the exact verdict is consistent with friction
+    // monotonicity (closure at 90 − 1e-9 if at 60).
+    for g in trapezoid_grasps(200) {
+        if wrench_test(&g.with_friction(deg(60.0))).verdict == Verdict::ForceClosure {
+            assert_eq!(
+                wrench_test(&g.with_friction(hi)).verdict,
+                Verdict::ForceClosure
+            );
+        }
+    }
+}

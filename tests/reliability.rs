@@ -1,0 +1,455 @@
+//! Reliability end to end: kill-and-resume gives the bytes of an uninterrupted run,
+//! `--resume` refuses another run's directory, Ctrl-C stops cleanly, simulation faults
+//! are recorded as `sim_error`, file names never escape the output directory, and
+//! oversized or malformed inputs fail fast with exit code 2.
+
+use std::collections::BTreeMap;
+use std::fs;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use std::time::Duration;
+
+use tempfile::TempDir;
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_trigrasp"))
+}
+
+fn scenario(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenarios")
+        .join(name)
+}
+
+fn run(args: &[&str]) -> Output {
+    bin().args(args).stdin(Stdio::null()).output().unwrap()
+}
+
+/// Every file under `dir`, by relative path, with its bytes.
+fn tree(dir: &Path) -> BTreeMap<String, Vec<u8>> {
+    let mut out = BTreeMap::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                stack.push(p);
+            } else {
+                let rel = p.strip_prefix(dir).unwrap().display().to_string();
+                out.insert(rel, fs::read(&p).unwrap());
+            }
+        }
+    }
+    out
+}
+
+fn units_done(dir: &Path) -> u64 {
+    let m = fs::read_to_string(dir.join(".trigrasp-run/manifest.json")).unwrap_or_default();
+    let v: serde_json::Value = serde_json::from_str(&m).unwrap_or_default();
+    v["units_done"].as_u64().unwrap_or(0)
+}
+
+/// The run that is interrupted: long enough (8 batches) to be killed part-way.
+fn long_args(out: &Path) -> Vec<String> {
+    let s = scenario("paper-trapezoid.toml");
+    [
+        "validate",
+        s.to_str().unwrap(),
+        "--grasps",
+        "2048",
+        "--wrenches",
+        "4",
+        "--load-ratio",
+        "0.05",
+        "--output",
+        out.to_str().unwrap(),
+    ]
+    .map(String::from)
+    .to_vec()
+}
+
+/// Starts the long run and waits until its first batch is committed (polling, no timed
+/// assertion), then a pseudo-random further delay from `seed`.
+fn start_and_wait(out: &Path, seed: u64) -> std::process::Child {
+    let child = bin()
+        .args(long_args(out))
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    while units_done(out) == 0 {
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    // A seeded "random point" after some progress.
+    let delay = (seed.wrapping_mul(6_364_136_223_846_793_005) >> 33) % 150;
+    std::thread::sleep(Duration::from_millis(delay));
+    child
+}
+
+#[test]
+fn sigkill_then_resume_gives_the_bytes_of_an_uninterrupted_run() {
+    let t = TempDir::new().unwrap();
+    let (whole, killed) = (t.path().join("whole"), t.path().join("killed"));
+    let args = long_args(&whole);
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    assert!(run(&args).status.success());
+
+    let mut child = start_and_wait(&killed, 42);
+    child.kill().unwrap(); // SIGKILL
+    child.wait().unwrap();
+    let done = units_done(&killed);
+    assert!(done > 0 && done < 2048, "killed after {done} grasps");
+
+    // Without --resume the unfinished directory is refused, and left alone.
+    let before = tree(&killed);
+    let mut fresh = long_args(&killed);
+    let fresh_args: Vec<&str> = fresh.iter().map(String::as_str).collect();
+    let o = run(&fresh_args);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--resume"));
+    assert_eq!(tree(&killed), before);
+
+    fresh.push("--resume".into());
+    let resume_args: Vec<&str> = fresh.iter().map(String::as_str).collect();
+    let o = run(&resume_args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(tree(&killed), tree(&whole));
+}
+
+#[test]
+fn ctrl_c_commits_the_batch_says_how_to_resume_and_resumes_to_the_same_bytes() {
+    let t = TempDir::new().unwrap();
+    let (whole, stopped) = (t.path().join("whole"), t.path().join("stopped"));
+    let args = long_args(&whole);
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let uninterrupted = run(&args);
+    assert!(uninterrupted.status.success());
+
+    let child = start_and_wait(&stopped, 7);
+    let pid = child.id().to_string();
+    assert!(Command::new("kill")
+        .args(["-INT", &pid])
+        .status()
+        .unwrap()
+        .success());
+    let o = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    if o.status.code() == Some(130) {
+        assert!(
+            err.contains("interrupted:") && err.contains("--resume"),
+            "{err}"
+        );
+        let done = units_done(&stopped);
+        assert!(done % 256 == 0 && done > 0, "{done}");
+        let mut again = long_args(&stopped);
+        again.push("--resume".into());
+        let again: Vec<&str> = again.iter().map(String::as_str).collect();
+        let r = run(&again);
+        assert!(r.status.success());
+        // The summary covers the whole run, as the uninterrupted one did.
+        let strip = |s: &[u8]| {
+            String::from_utf8_lossy(s)
+                .lines()
+                .filter(|l| !l.contains("trials/s"))
+                .map(String::from)
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(strip(&r.stdout), strip(&uninterrupted.stdout));
+    } else {
+        // The signal came after the last batch: the run simply finished.
+        assert!(o.status.success(), "{err}");
+    }
+    assert_eq!(tree(&stopped), tree(&whole));
+}
+
+#[test]
+fn resume_refuses_a_directory_of_another_run() {
+    let t = TempDir::new().unwrap();
+    let out = t.path().join("out");
+    let s = scenario("paper-trapezoid.toml");
+    let base = |extra: &[&str]| {
+        let mut a = vec!["validate", s.to_str().unwrap(), "--grasps", "8"];
+        a.extend(["--wrenches", "2", "--output", out.to_str().unwrap()]);
+        a.extend(extra);
+        run(&a)
+    };
+    // No run there yet.
+    let o = base(&["--resume"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("no run to resume"));
+    assert!(base(&["--seed", "1"]).status.success());
+    let made = tree(&out);
+    for (extra, why) in [
+        (&["--seed", "2", "--resume"][..], "seed"),
+        (&["--load-ratio", "0.3", "--resume"], "simulation"),
+    ] {
+        let o = base(extra);
+        assert_eq!(o.status.code(), Some(2));
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains("different run") && err.contains(why), "{err}");
+        assert_eq!(tree(&out), made);
+    }
+    // Another scenario file.
+    let hex = scenario("hexagon.toml");
+    let o = run(&[
+        "validate",
+        hex.to_str().unwrap(),
+        "--grasps",
+        "8",
+        "--wrenches",
+        "2",
+        "--output",
+        out.to_str().unwrap(),
+        "--resume",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("scenario"));
+    // Another version of trigrasp.
+    let m = out.join(".trigrasp-run/manifest.json");
+    let text = fs::read_to_string(&m).unwrap();
+    fs::write(
+        &m,
+        text.replace("\"version\": \"0.1.0\"", "\"version\": \"0.0.9\""),
+    )
+    .unwrap();
+    let o = base(&["--resume"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("version"));
+}
+
+fn fault_scenario(dir: &Path, simulation: &str) -> PathBuf {
+    let text = fs::read_to_string(scenario("paper-fig8a.toml")).unwrap();
+    let p = dir.join("faulty.toml");
+    fs::write(&p, format!("{text}\n[simulation]\n{simulation}\n")).unwrap();
+    p
+}
+
+/// Runs `validate` on the four Fig. 8 grasps with 2 wrenches; returns (grasps.csv,
+/// trials.csv, stderr).
+fn faulty_run(simulation: &str) -> (String, String, String) {
+    let t = TempDir::new().unwrap();
+    let sc = fault_scenario(t.path(), simulation);
+    let out = t.path().join("out");
+    let o = run(&[
+        "validate",
+        sc.to_str().unwrap(),
+        "--wrenches",
+        "2",
+        "--output",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert!(o.status.success(), "{err}");
+    let summary: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(summary["grasps"], 4);
+    (
+        fs::read_to_string(out.join("grasps.csv")).unwrap(),
+        fs::read_to_string(out.join("trials.csv")).unwrap(),
+        err,
+    )
+}
+
+#[test]
+fn a_panic_inside_a_trial_is_recorded_as_sim_error_and_the_run_goes_on() {
+    let (grasps, trials, err) = faulty_run("inject_fault = { kind = \"panic\", trial = 1 }");
+    assert!(!err.contains("panicked at"), "the hook stays quiet: {err}");
+    let rows: Vec<&str> = trials.lines().skip(1).collect();
+    assert_eq!(rows.len(), 8);
+    for r in &rows {
+        let f: Vec<&str> = r.split(',').collect();
+        if f[1] == "1" {
+            assert_eq!(f[10], "sim_error", "{r}");
+            assert!(f[26].contains("panicked: fault injected"), "{r}");
+        } else {
+            assert_ne!(f[10], "sim_error", "{r}");
+        }
+    }
+    assert_eq!(grasps.matches(",sim_error,").count(), 4);
+}
+
+#[test]
+fn a_non_finite_state_is_recorded_as_sim_error_never_as_held_or_slipped() {
+    let (grasps, trials, _) = faulty_run("inject_fault = { kind = \"non_finite\", trial = 0 }");
+    for r in trials
+        .lines()
+        .skip(1)
+        .filter(|r| r.split(',').nth(1) == Some("0"))
+    {
+        assert!(r.contains(",sim_error,"), "{r}");
+        assert!(r.contains("is not finite"), "{r}");
+    }
+    assert_eq!(grasps.matches(",sim_error,").count(), 4);
+}
+
+#[test]
+fn a_trial_over_the_step_budget_is_recorded_as_sim_error() {
+    let (grasps, trials, _) = faulty_run("step_budget = 5");
+    assert!(trials
+        .lines()
+        .skip(1)
+        .all(|r| r.contains("step budget of 5")));
+    assert_eq!(grasps.matches(",sim_error,").count(), 4);
+}
+
+#[test]
+fn hostile_grasp_ids_and_names_never_escape_the_output_directory() {
+    let t = TempDir::new().unwrap();
+    let ids = [
+        "../../x",
+        "/etc/passwd",
+        "..",
+        ".",
+        "a\\u0000b",
+        "CON",
+        "nul.txt",
+        "C:\\\\Windows\\\\x",
+        &"y".repeat(300),
+    ];
+    let mut text = String::from(
+        "name = \"../../escape\"\n[object]\nvertices = [[0.0, 0.0], [6.0, 0.0], [4.5, 2.598076211353316], [1.5, 2.598076211353316]]\n[friction]\nhalf_angle_deg = 10.0\n[simulation]\nload_ratio = 50.0\n",
+    );
+    for id in ids {
+        text += &format!(
+            "[[grasps]]\nid = \"{id}\"\ncontacts = [[1.5, 0.0], [4.5, 0.0], [3.0, 2.598076211353316]]\n"
+        );
+    }
+    let sc = t.path().join("hostile.toml");
+    fs::write(&sc, text).unwrap();
+    let out = t.path().join("out");
+    let o = run(&[
+        "validate",
+        sc.to_str().unwrap(),
+        "--wrenches",
+        "2",
+        "--output",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // Only the scenario and the output directory exist beside each other.
+    let mut top: Vec<String> = fs::read_dir(t.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    top.sort();
+    assert_eq!(top, ["hostile.toml", "out"]);
+    let names: Vec<String> = fs::read_dir(out.join("disagreements"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    // Every grasp slips at load 50: each one is a disagreement file.
+    assert_eq!(names.len(), ids.len(), "{names:?}");
+    for n in &names {
+        let stem = n.strip_suffix(".toml").unwrap();
+        let (num, rest) = stem.split_at(6);
+        assert!(
+            num.bytes().all(|b| b.is_ascii_digit()) && rest.starts_with('-'),
+            "{n}"
+        );
+        assert!(rest.len() <= 65, "{n}");
+        assert!(
+            rest[1..]
+                .bytes()
+                .all(|b| b.is_ascii_alphanumeric() || b == b'_' || b == b'-'),
+            "{n}"
+        );
+    }
+}
+
+#[test]
+fn a_gigabyte_csv_line_from_a_stream_fails_fast_with_bounded_reading() {
+    let mut child = bin()
+        .args(["analyze"])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut stdin = child.stdin.take().unwrap();
+    let writer = std::thread::spawn(move || {
+        let header = b"id,x1,y1,nx1,ny1,x2,y2,nx2,ny2,x3,y3,nx3,ny3,half_angle_deg\nlong,";
+        let mut sent = header.len() as u64;
+        if stdin.write_all(header).is_err() {
+            return sent;
+        }
+        let chunk = vec![b'1'; 1 << 20];
+        for _ in 0..1024 {
+            if stdin.write_all(&chunk).is_err() {
+                break; // the reader gave up: broken pipe
+            }
+            sent += chunk.len() as u64;
+        }
+        sent
+    });
+    let o = child.wait_with_output().unwrap();
+    let sent = writer.join().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("<stdin>:2: a record longer than 1048576 bytes"),
+        "{err}"
+    );
+    // It stopped reading after about the bound, not after the whole gigabyte.
+    assert!(sent < 64 << 20, "{sent} bytes were accepted");
+}
+
+#[test]
+fn invalid_utf8_in_csv_and_toml_is_a_clear_error() {
+    let t = TempDir::new().unwrap();
+    let csv = t.path().join("bad.csv");
+    let mut bytes = b"id,x1,y1,nx1,ny1,x2,y2,nx2,ny2,x3,y3,nx3,ny3,half_angle_deg\n".to_vec();
+    bytes.extend(b"\xff\xfe,1.5,0,0,1,4.5,0,0,1,3,2.598076211353316,0,-1,10\n");
+    fs::write(&csv, &bytes).unwrap();
+    let o = run(&["analyze", "--input", csv.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("invalid UTF-8"));
+    let toml = t.path().join("bad.toml");
+    fs::write(&toml, b"name = \"\xff\"\n").unwrap();
+    let o = run(&["check", toml.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("not UTF-8"));
+}
+
+#[test]
+fn a_million_vertex_polygon_is_refused_with_the_limit() {
+    let t = TempDir::new().unwrap();
+    let p = t.path().join("huge.toml");
+    let mut s = String::from("name = \"huge\"\n[object]\nvertices = [");
+    for i in 0..1_000_000u32 {
+        s += &format!("[{},{}],", i % 1000, i / 1000);
+    }
+    s += "]\n[friction]\nhalf_angle_deg = 10\n";
+    fs::write(&p, s).unwrap();
+    let o = run(&["check", p.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("larger than") || err.contains("at most 10000 vertices"),
+        "{err}"
+    );
+}
+
+#[test]
+fn coordinates_beyond_the_exact_range_are_refused() {
+    let t = TempDir::new().unwrap();
+    let p = t.path().join("far.toml");
+    fs::write(
+        &p,
+        "name = \"far\"\n[object]\nvertices = [[0, 0], [1e150, 0], [0, 1e150]]\n[friction]\nhalf_angle_deg = 10\n",
+    )
+    .unwrap();
+    let o = run(&["check", p.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("outside the exact range"));
+    let csv = t.path().join("far.csv");
+    fs::write(
+        &csv,
+        "id,x1,y1,nx1,ny1,x2,y2,nx2,ny2,x3,y3,nx3,ny3,half_angle_deg\na,0,0,0,1,1e-150,0,0,1,0,2e-150,1,0,10\n",
+    )
+    .unwrap();
+    let o = run(&["analyze", "--input", csv.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("outside the exact range"));
+}
