@@ -34,7 +34,7 @@
 //! ```no_run
 //! use std::io::Write;
 //! use trigrasp::journal::{Journal, Mode, RunIdentity};
-//! # fn main() -> Result<(), trigrasp::Error> {
+//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
 //! let id = RunIdentity::new("sweep", serde_json::json!({"seed": 1, "grasps": 500}));
 //! let mut j = Journal::open("out".as_ref(), &id, &["sweep.csv"], Mode::Fresh)?;
 //! if j.units_done() == 0 {

@@ -54,6 +54,15 @@ pub enum PolygonError {
         /// The vertex.
         index: usize,
     },
+    /// The area is below the rounding of its own computation (`n·ε·extent²`): a sliver
+    /// whose area and centroid cannot be computed.
+    #[error("the polygon is too thin: area {area:e} is below the rounding of a polygon of size {extent:e}")]
+    TooThin {
+        /// The computed area.
+        area: f64,
+        /// The bounding-box diagonal.
+        extent: f64,
+    },
     /// The bounding-box diagonal is below [`crate::MIN_EXTENT`].
     #[error("the polygon's size {extent:e} is below {min:e}, outside the exact range (rescale the units)", min = crate::MIN_EXTENT)]
     TooSmall {

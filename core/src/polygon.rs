@@ -110,6 +110,12 @@ impl Polygon {
         if area.is_nan() || area <= 0.0 {
             return Err(PolygonError::ZeroArea);
         }
+        // The shoelace sum rounds by about n·ε·extent²: an area below that is noise, and
+        // the centroid (divided by it) would overflow.
+        let resolvable = n as f64 * f64::EPSILON * extent * extent;
+        if area <= resolvable {
+            return Err(PolygonError::TooThin { area, extent });
+        }
         let mut arc_starts = Vec::with_capacity(n + 1);
         let mut s = 0.0;
         for i in 0..n {

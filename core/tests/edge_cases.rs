@@ -285,3 +285,20 @@ fn half_angles_within_1e_9_of_the_bounds() {
         }
     }
 }
+
+#[test]
+/// Found by the polygon fuzz target (seed 11, iteration 40913074): a sliver with
+/// coordinates from 1e-235 to 1e100 was accepted with area 1.6e-235 and an infinite
+/// centroid. Such polygons are now refused as `TooThin`.
+fn fuzz_polygon_40913074_sliver_is_refused_not_given_an_infinite_centroid() {
+    let v = [
+        (6.669607194203851e-236, 3.420188158484774e-235),
+        (3.7344631389495524e-235, 3.0567511665941416e-235),
+        (-4.7171664750869535, 1e100),
+        (2.322313765582928e-235, 1.39769476548455e-236),
+        (6.742647892297347e56, -3.779909751562815e46),
+        (-8.615640403678848, -0.0),
+    ];
+    let r = Polygon::new(v.iter().map(|&(x, y)| Point2::new(x, y)).collect());
+    assert!(matches!(r, Err(PolygonError::TooThin { .. })), "{r:?}");
+}
