@@ -9,8 +9,10 @@ use trigrasp_core::{Contact, Friction, Polygon, TorqueFrame};
 
 use crate::{Error, SimConfig};
 
-/// The largest scenario file read, in bytes.
-pub const MAX_SCENARIO_BYTES: u64 = 16 << 20;
+/// The largest scenario file read, in bytes (1 MiB: a 10,000-vertex polygon at full
+/// precision is about 0.4 MiB). Parsing takes up to about 100 times the file size in
+/// memory (arrays of tiny numbers), so this also bounds memory: ≈ 100 MB at worst.
+pub const MAX_SCENARIO_BYTES: u64 = 1 << 20;
 
 /// `[sampling]`: how many random grasps to draw, and from which seed.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

@@ -301,4 +301,20 @@ fn fuzz_polygon_40913074_sliver_is_refused_not_given_an_infinite_centroid() {
     ];
     let r = Polygon::new(v.iter().map(|&(x, y)| Point2::new(x, y)).collect());
     assert!(matches!(r, Err(PolygonError::TooThin { .. })), "{r:?}");
+    // The same target, iteration 127017491.
+    let v = [
+        (1.2774747874609833, -0.0),
+        (3.577651343158515e94, 3.8503310860400945e-61),
+        (6.114288632787957e-309, 7.886618742653726e-309),
+        (1.0, 1.0000000000000002),
+        (1.343063160788961e-308, 9.354791703531784e-309),
+        (6.18660236759244e-309, 5.73653234993107e-310),
+    ];
+    if let Ok(p) = Polygon::new(v.iter().map(|&(x, y)| Point2::new(x, y)).collect()) {
+        let c = p.centroid();
+        assert!(
+            c.x.is_finite() && c.y.is_finite() && p.area() > 0.0,
+            "{p:?}"
+        );
+    }
 }
