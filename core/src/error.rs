@@ -48,6 +48,58 @@ pub enum PolygonError {
     /// The vertices are all collinear.
     #[error("the polygon has zero area")]
     ZeroArea,
+    /// A coordinate's magnitude exceeds [`crate::MAX_COORDINATE`].
+    #[error("vertex {index} has a coordinate beyond ±{max:e}, outside the exact range (rescale the units)", max = crate::MAX_COORDINATE)]
+    CoordinateOutOfRange {
+        /// The vertex.
+        index: usize,
+    },
+    /// The area is below the rounding of its own computation (`n·ε·extent²`): a sliver
+    /// whose area and centroid cannot be computed.
+    #[error("the polygon is too thin: area {area:e} is below the rounding of a polygon of size {extent:e}")]
+    TooThin {
+        /// The computed area.
+        area: f64,
+        /// The bounding-box diagonal.
+        extent: f64,
+    },
+    /// The bounding-box diagonal is below [`crate::MIN_EXTENT`].
+    #[error("the polygon's size {extent:e} is below {min:e}, outside the exact range (rescale the units)", min = crate::MIN_EXTENT)]
+    TooSmall {
+        /// The bounding-box diagonal.
+        extent: f64,
+    },
+}
+
+/// Why a grasp lies outside the range where the verdicts are exact (see
+/// [`crate::check_grasp_range`]).
+#[derive(Clone, Debug, Error, PartialEq)]
+#[non_exhaustive]
+pub enum GraspRangeError {
+    /// A contact coordinate's magnitude exceeds [`crate::MAX_COORDINATE`].
+    #[error("contact {} has a coordinate beyond ±{max:e}, outside the exact range (rescale the units)", finger + 1, max = crate::MAX_COORDINATE)]
+    CoordinateOutOfRange {
+        /// The finger (0-based).
+        finger: usize,
+    },
+    /// The contacts are closer together than [`crate::MIN_EXTENT`] (but not coincident).
+    #[error("the contacts span only {spread:e}, below {min:e}, outside the exact range (rescale the units)", min = crate::MIN_EXTENT)]
+    TooSmall {
+        /// The contacts' spread.
+        spread: f64,
+    },
+    /// Two distinct contacts are closer than the spread over [`crate::MAX_ASPECT_RATIO`].
+    #[error("contacts {} and {} are {distance:e} apart, below the grasp's spread {spread:e} / {ratio:e}: nearly coincident (make them coincide or move them apart)", first + 1, second + 1, ratio = crate::MAX_ASPECT_RATIO)]
+    NearlyCoincident {
+        /// One contact (0-based).
+        first: usize,
+        /// The other.
+        second: usize,
+        /// Their distance (largest coordinate difference).
+        distance: f64,
+        /// The grasp's spread.
+        spread: f64,
+    },
 }
 
 /// Why a contact is not valid.
@@ -111,8 +163,11 @@ pub enum TorqueFrameError {
     /// The reference point has a NaN or infinite coordinate.
     #[error("the torque reference point has a non-finite coordinate")]
     NonFiniteReference,
-    /// The scale is not a positive finite number.
-    #[error("the torque scale must be positive and finite, got {scale}")]
+    /// The reference point has a coordinate beyond [`crate::MAX_COORDINATE`].
+    #[error("the torque reference point has a coordinate beyond ±{max:e}", max = crate::MAX_COORDINATE)]
+    ReferenceOutOfRange,
+    /// The scale is not a finite number in [`crate::MIN_EXTENT`, `crate::MAX_COORDINATE`].
+    #[error("the torque scale must be positive and finite, within [1e-100, 1e100], got {scale}")]
     BadScale {
         /// The scale given.
         scale: f64,

@@ -44,6 +44,7 @@ mod measure;
 mod paper;
 mod polygon;
 mod predicate;
+mod range;
 mod region;
 mod resist;
 mod trapezoid;
@@ -57,7 +58,7 @@ pub use critical::{
 };
 pub use disposition::{dispose, Disposition, MAX_PASSES};
 pub use epsilon::{ferrari_canny, Epsilon, TorqueFrame};
-pub use error::{ContactError, FrictionError, PolygonError, TorqueFrameError};
+pub use error::{ContactError, FrictionError, GraspRangeError, PolygonError, TorqueFrameError};
 pub use friction::Friction;
 pub use grasp::Grasp;
 pub use measure::{
@@ -68,6 +69,10 @@ pub use paper::{paper_test, paper_verdict, Candidate, CandidatePoint, PaperOutco
 pub use polygon::Polygon;
 pub use predicate::{
     cross_sign, det3_sign, orient, orient4_sign, side, Sign, SpanPlane, BOUNDARY_TOLERANCE,
+};
+pub use range::{
+    check_grasp_range, coordinate_in_range, MAX_ASPECT_RATIO, MAX_CANDIDATE_COORDINATE,
+    MAX_COORDINATE, MIN_EXTENT,
 };
 pub use region::{region_pieces, RegionPiece};
 pub use resist::{escape_wrench, resists};
