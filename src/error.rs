@@ -51,6 +51,14 @@ pub enum Error {
         /// The cause.
         source: std::io::Error,
     },
+    /// A picture or plot could not be drawn.
+    #[error("drawing the {what}: {problem}")]
+    Draw {
+        /// What was being drawn.
+        what: String,
+        /// What went wrong.
+        problem: String,
+    },
     /// A command-line value is invalid.
     #[error("{option}: {problem}")]
     Usage {

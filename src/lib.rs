@@ -17,11 +17,15 @@ mod evaluate;
 mod families;
 pub mod io;
 mod measures;
+mod outdir;
+mod plot;
 mod progress;
+mod render;
 mod rng;
 mod sample;
 mod scenario;
 pub mod sim;
+mod sweep;
 mod tally;
 mod validate;
 
@@ -33,7 +37,17 @@ pub use error::Error;
 pub use evaluate::Evaluation;
 pub use families::{trapezoid, Family};
 pub use measures::{Distribution, MeasureCollector, MeasureSummary, Measures, MEASURE_COLUMNS};
+pub use outdir::OutputDir;
+pub use plot::{
+    disagreement_series, disagreement_svg, fc_fraction_series, fc_fraction_svg, measure_series,
+    measures_svg, PaperPoint, PlotConfig, Series, ALPHA_RGB, EPSILON_RGB, PAPER_POINT, PAPER_RGB,
+    REFERENCE_RGB, SIM_RGB, WRENCH_RGB,
+};
 pub use progress::Progress;
+pub use render::{
+    clip_segment, grasp_from_csv, grasp_from_scenario, render_svg, GraspPicture, RenderConfig,
+    Scene, CONE_RGB, CONTACT_RGB, LINE_RGB, POLYGON_RGB, REGION_RGB, TRIMMED_RGB, WEDGE_ARC_STEPS,
+};
 pub use rng::GraspRng;
 pub use sample::{
     check_expect, random_contact, random_grasp, sample, sample_columns, GateCheck, GateReport,
@@ -41,7 +55,12 @@ pub use sample::{
 };
 pub use scenario::{Expect, ExplicitGrasp, Sampling, Scenario, MAX_SCENARIO_BYTES};
 pub use sim::{characteristic_length, convex_pieces, SimConfig, SimConfigError};
-pub use tally::{fraction, Tally};
+pub use sweep::{
+    sweep, sweep_columns, CriticalRow, CriticalTable, HalfAngles, SimPoint, SweepConfig,
+    SweepOutput, SweepReport, SweepRow, SweepSim, CRITICAL_COLUMNS, MAX_HALF_ANGLES,
+    MAX_SWEEP_EVALUATIONS, SWEEP_BATCH, SWEEP_FILES,
+};
+pub use tally::{fraction, wilson_interval, Tally, Z95};
 pub use validate::{
     check_validate_expect, disagreement_file_name, disagreement_scenario, grasp_csv_columns,
     grasp_margin, id_stream, plan_wrenches, validate, GraspMatrix, GraspRecord, MarginBin,

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::Context;
-use clap::{Parser, Subcommand};
+use clap::{ArgGroup, Parser, Subcommand};
 use trigrasp::io::{open_input, Output};
 use trigrasp::{AgreeConfig, Error, Progress, Scenario};
 use trigrasp_core::Friction;
@@ -137,6 +137,72 @@ enum Command {
         /// Print the summary as one JSON object.
         #[arg(long)]
         json: bool,
+    },
+    /// Force closure and the measures against friction: the same random grasps (as
+    /// `sample` draws them) at every half-angle. Writes DIR/sweep.csv (one row per
+    /// half-angle), DIR/critical.csv (the distribution of the grasps' critical
+    /// half-angles), DIR/fc_fraction.svg and DIR/measures.svg, and with --sim
+    /// DIR/disagreement.svg, all at once when the run finishes.
+    #[command(after_help = CONVENTION)]
+    Sweep {
+        /// The scenario file (TOML).
+        scenario: PathBuf,
+        /// The half-angles, degrees: FROM:TO:STEP with 0 < FROM <= TO < 90 (e.g. 1:45:1).
+        #[arg(long, value_name = "FROM:TO:STEP")]
+        half_angles: String,
+        /// Grasps per half-angle (default: the scenario's [sampling] grasps).
+        #[arg(long)]
+        grasps: Option<u64>,
+        /// The seed (default: the scenario's [sampling] seed).
+        #[arg(long)]
+        seed: Option<u64>,
+        /// Also run the rapier2d validator at each half-angle.
+        #[arg(long)]
+        sim: bool,
+        /// With --sim: how many of the grasps to simulate (the first ones; default all).
+        #[arg(long, requires = "sim")]
+        sim_grasps: Option<u64>,
+        /// With --sim: random wrenches per grasp.
+        #[arg(long, default_value_t = 16, requires = "sim")]
+        wrenches: usize,
+        /// With --sim: the load as a fraction of the mean settled normal force,
+        /// overriding [simulation] load_ratio.
+        #[arg(long, value_name = "RATIO", requires = "sim")]
+        load_ratio: Option<f64>,
+        /// The output directory.
+        #[arg(long, short, value_name = "DIR")]
+        output: PathBuf,
+        /// Print the summary as one JSON object.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Draws one grasp as the paper's Figs. 7 and 8 do (SVG): the object, the friction
+    /// cones, the cones trimmed by disposition H, the double-cone lines, the region S, the
+    /// certifying candidate point, and a caption with both verdicts and the measures.
+    #[command(after_help = CONVENTION)]
+    #[command(group(ArgGroup::new("source").required(true).args(["scenario", "input"])))]
+    Render {
+        /// The scenario file (TOML).
+        scenario: Option<PathBuf>,
+        /// Or a grasp CSV in `analyze` input format (no object is drawn).
+        #[arg(long, value_name = "FILE", conflicts_with = "grasp")]
+        input: Option<String>,
+        /// With --input: the id of the row to draw.
+        #[arg(long, requires = "input")]
+        id: Option<String>,
+        /// The id of one of the scenario's [[grasps]], or a sample index N (grasp N of
+        /// `sample`). Default: the first explicit grasp, else sample grasp 0.
+        #[arg(long, value_name = "N|ID")]
+        grasp: Option<String>,
+        /// The seed of sampled grasps (default: the scenario's [sampling] seed).
+        #[arg(long, conflicts_with = "input")]
+        seed: Option<u64>,
+        /// Friction half-angle in degrees, overriding the scenario's (or the row's).
+        #[arg(long, value_name = "DEG")]
+        half_angle: Option<f64>,
+        /// The SVG file to write (atomically).
+        #[arg(long, short, value_name = "FILE.svg")]
+        output: String,
     },
 }
 
@@ -299,7 +365,84 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             output,
             json,
         } => run_validate(scenario, grasps, wrenches, seed, load_ratio, output, json),
+        Command::Sweep {
+            scenario,
+            half_angles,
+            grasps,
+            seed,
+            sim,
+            sim_grasps,
+            wrenches,
+            load_ratio,
+            output,
+            json,
+        } => {
+            let half_angles = trigrasp::HalfAngles::parse(&half_angles)?;
+            let sc = Scenario::load(&scenario)?;
+            let grasps = grasps.unwrap_or(sc.sampling.grasps);
+            let sim = if sim {
+                Some(trigrasp::SweepSim {
+                    grasps: sim_grasps.unwrap_or(grasps).min(grasps),
+                    wrenches: checked_wrenches(wrenches)?,
+                    sim: sim_config(&sc, load_ratio)?,
+                })
+            } else {
+                None
+            };
+            let config = trigrasp::SweepConfig {
+                half_angles: half_angles.values().to_vec(),
+                grasps,
+                seed: seed.unwrap_or(sc.sampling.seed),
+                sim,
+            };
+            let out = trigrasp::SweepOutput::create(&output)?;
+            let angles = config.half_angles.len() as u64;
+            let sim_total = config.sim.as_ref().map_or(0, |s| s.grasps * angles);
+            let progress = Progress::new(Some(grasps + sim_total), "sweep");
+            let report = trigrasp::sweep(&sc, &config, &progress)?;
+            progress.finish();
+            out.finish(&report, &trigrasp::PlotConfig::default())?;
+            if json {
+                println!("{}", serde_json::to_string_pretty(&report)?);
+            } else {
+                print!("{}", report.to_text());
+            }
+            Ok(Outcome::Ok)
+        }
+        Command::Render {
+            scenario,
+            input,
+            id,
+            grasp,
+            seed,
+            half_angle,
+            output,
+        } => run_render(scenario, input, id, grasp, seed, half_angle, &output),
     }
+}
+
+/// The scenario's physics with the `--load-ratio` override, validated.
+fn sim_config(sc: &Scenario, load_ratio: Option<f64>) -> Result<trigrasp::SimConfig, Error> {
+    let mut sim = sc.simulation.clone();
+    if let Some(r) = load_ratio {
+        sim.load_ratio = r;
+        sim.validate().map_err(|e| Error::Usage {
+            option: "--load-ratio".into(),
+            problem: e.problem,
+        })?;
+    }
+    Ok(sim)
+}
+
+/// `--wrenches`, at most 65536.
+fn checked_wrenches(wrenches: usize) -> Result<usize, Error> {
+    if wrenches > 1 << 16 {
+        return Err(Error::Usage {
+            option: "--wrenches".into(),
+            problem: format!("at most 65536, got {wrenches}"),
+        });
+    }
+    Ok(wrenches)
 }
 
 /// The `--half-angle` override, validated, or the scenario's friction.
@@ -324,21 +467,8 @@ fn run_validate(
     json: bool,
 ) -> anyhow::Result<Outcome> {
     let sc = Scenario::load(&scenario)?;
-    let mut sim = sc.simulation.clone();
-    if let Some(r) = load_ratio {
-        sim.load_ratio = r;
-        sim.validate().map_err(|e| Error::Usage {
-            option: "--load-ratio".into(),
-            problem: e.problem,
-        })?;
-    }
-    if wrenches > 1 << 16 {
-        return Err(Error::Usage {
-            option: "--wrenches".into(),
-            problem: format!("at most 65536, got {wrenches}"),
-        }
-        .into());
-    }
+    let sim = sim_config(&sc, load_ratio)?;
+    let wrenches = checked_wrenches(wrenches)?;
     let default_grasps = if sc.grasps.is_empty() {
         sc.sampling.grasps
     } else {
@@ -400,4 +530,51 @@ fn write_examples(out: &mut Output, report: &trigrasp::AgreeReport) -> anyhow::R
     }
     w.flush()?;
     Ok(())
+}
+
+#[allow(clippy::too_many_arguments)]
+fn run_render(
+    scenario: Option<PathBuf>,
+    input: Option<String>,
+    id: Option<String>,
+    grasp: Option<String>,
+    seed: Option<u64>,
+    half_angle: Option<f64>,
+    output: &str,
+) -> anyhow::Result<Outcome> {
+    let picture = match (scenario, input) {
+        (Some(path), _) => {
+            let sc = Scenario::load(&path)?;
+            let friction = friction_or(half_angle, sc.friction)?;
+            let seed = seed.unwrap_or(sc.sampling.seed);
+            let (id, g) = trigrasp::grasp_from_scenario(&sc, grasp.as_deref(), seed, friction)?;
+            let title = format!("{}, grasp {id}", sc.name);
+            trigrasp::GraspPicture::new(&title, &g, Some(&sc.polygon), &sc.torque)
+        }
+        (None, Some(file)) => {
+            let id = id.ok_or_else(|| Error::Usage {
+                option: "--id".into(),
+                problem: "--input needs the --id of the row to draw".into(),
+            })?;
+            let (reader, label) = open_input(&file)?;
+            let row = trigrasp::grasp_from_csv(reader, &label, &id)?;
+            let friction = friction_or(half_angle, row.grasp.friction)?;
+            let title = format!("{label}, row {id}");
+            let g = row.grasp.with_friction(friction);
+            trigrasp::GraspPicture::new(&title, &g, None, &row.torque)
+        }
+        (None, None) => {
+            return Err(Error::Usage {
+                option: "SCENARIO".into(),
+                problem: "give a scenario file or --input".into(),
+            }
+            .into())
+        }
+    };
+    let svg = trigrasp::render_svg(&picture, &trigrasp::RenderConfig::default())?;
+    let mut out = Output::create(output)?;
+    out.write_all(svg.as_bytes())
+        .with_context(|| format!("writing {output}"))?;
+    out.commit()?;
+    Ok(Outcome::Ok)
 }

@@ -96,3 +96,44 @@ pub fn fraction(count: u64, n: u64) -> (f64, f64) {
     let p = count as f64 / n as f64;
     (p, (p * (1.0 - p) / n as f64).sqrt())
 }
+
+/// The two-sided 95% normal quantile.
+pub const Z95: f64 = 1.959_963_984_540_054;
+
+/// The Wilson score interval of a binomial proportion at 95%: `(lo, hi)`, within [0, 1]
+/// and sensible at 0 and n successes (where the normal interval collapses).
+///
+/// ```text
+/// p = k/n,  centre = (p + z²/2n) / (1 + z²/n),
+/// half = z·sqrt(p(1 − p)/n + z²/4n²) / (1 + z²/n),   z = 1.96
+/// ```
+///
+/// ```
+/// let (lo, hi) = trigrasp::wilson_interval(0, 100);
+/// assert_eq!(lo, 0.0);
+/// assert!((hi - 0.0370).abs() < 1e-4);
+/// assert_eq!(trigrasp::wilson_interval(0, 0), (0.0, 1.0));
+/// ```
+pub fn wilson_interval(successes: u64, n: u64) -> (f64, f64) {
+    if n == 0 {
+        return (0.0, 1.0);
+    }
+    let (k, n) = (successes as f64, n as f64);
+    let p = k / n;
+    let z2 = Z95 * Z95;
+    let denom = 1.0 + z2 / n;
+    let centre = (p + z2 / (2.0 * n)) / denom;
+    let half = Z95 * (p * (1.0 - p) / n + z2 / (4.0 * n * n)).sqrt() / denom;
+    // At 0 and n successes the ends are exactly 0 and 1 (rounding would leave ±1e-17).
+    let lo = if successes == 0 {
+        0.0
+    } else {
+        (centre - half).max(0.0)
+    };
+    let hi = if k == n {
+        1.0
+    } else {
+        (centre + half).min(1.0)
+    };
+    (lo, hi)
+}

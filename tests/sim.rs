@@ -202,11 +202,19 @@ fn validate_is_deterministic_across_runs_and_thread_counts() {
         "id,x1,y1,nx1,ny1,x2,y2,nx2,ny2,x3,y3,nx3,ny3,half_angle_deg,paper,wrench,margin,\
          measure_deg,epsilon,epsilon_linf,critical_half_angle_deg,sim,"
     ));
-    // Every disagreement file is a scenario that loads again, inside the directory.
+    // Every disagreement is a scenario that loads again, inside the directory, with its
+    // picture beside it.
     for e in fs::read_dir(t.path().join("a/disagreements")).unwrap() {
         let p = e.unwrap().path();
-        assert_eq!(p.extension().unwrap(), "toml");
-        trigrasp::Scenario::load(&p).expect("a replayable scenario");
+        match p.extension().unwrap().to_str().unwrap() {
+            "toml" => {
+                trigrasp::Scenario::load(&p).expect("a replayable scenario");
+                let svg = fs::read_to_string(p.with_extension("svg")).expect("its picture");
+                assert!(svg.starts_with("<svg") && svg.contains("disagree with the simulation"));
+            }
+            "svg" => assert!(p.with_extension("toml").is_file()),
+            other => panic!("unexpected file {other} in disagreements/"),
+        }
     }
 }
 

@@ -1,21 +1,18 @@
 //! The output directory of `validate`: `grasps.csv`, `trials.csv` and
 //! `disagreements/*.toml`, all appearing at once when the run finishes.
 
-use std::fs::{self, File};
+use std::fs::File;
 use std::io::BufWriter;
-use std::path::{Path, PathBuf};
-
-use tempfile::TempDir;
+use std::path::Path;
 
 use super::{GraspRecord, ValidateConfig};
-use crate::{Error, Scenario};
+use crate::{Error, OutputDir, Scenario};
 
 /// Writes the output directory: everything goes to a temporary directory beside the
-/// target, moved into place by [`ValidateOutput::commit`]; dropped without a commit, it
-/// leaves nothing behind.
+/// target ([`OutputDir`]), moved into place by [`ValidateOutput::commit`]; dropped
+/// without a commit, it leaves nothing behind.
 pub struct ValidateOutput {
-    target: PathBuf,
-    temp: TempDir,
+    dir: OutputDir,
     grasps: csv::Writer<BufWriter<File>>,
     trials: csv::Writer<BufWriter<File>>,
     disagreements: u64,
@@ -26,59 +23,46 @@ impl ValidateOutput {
     /// other files, and its `grasps.csv`, `trials.csv` and `disagreements/` are
     /// replaced at commit).
     pub fn create(dir: &Path) -> Result<Self, Error> {
-        if dir.exists() && !dir.is_dir() {
-            return Err(Error::Usage {
-                option: "--output".into(),
-                problem: format!("{} exists and is not a directory", dir.display()),
-            });
-        }
-        let parent = match dir.parent() {
-            Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-            _ => PathBuf::from("."),
-        };
-        let temp = tempfile::Builder::new()
-            .prefix(".trigrasp-validate-")
-            .tempdir_in(&parent)
-            .map_err(|e| Error::io(&parent, e))?;
+        let dir = OutputDir::create(dir, "validate")?;
         let open = |name: &str| -> Result<csv::Writer<BufWriter<File>>, Error> {
-            let p = temp.path().join(name);
-            let f = File::create(&p).map_err(|e| Error::io(&p, e))?;
+            let p = dir.path(name);
+            let f = File::create(&p).map_err(|e| Error::io(dir.target().join(name), e))?;
             Ok(csv::Writer::from_writer(BufWriter::with_capacity(
                 1 << 16,
                 f,
             )))
         };
         let mut out = Self {
-            target: dir.to_path_buf(),
             grasps: open("grasps.csv")?,
             trials: open("trials.csv")?,
-            temp,
+            dir,
             disagreements: 0,
         };
         let header = super::grasp_csv_columns();
         out.grasps
             .write_record(&header)
-            .map_err(|e| Error::io(&out.target, e.into()))?;
+            .map_err(|e| Error::io(out.dir.target(), e.into()))?;
         out.trials
             .write_record(super::TRIAL_COLUMNS)
-            .map_err(|e| Error::io(&out.target, e.into()))?;
-        fs::create_dir(out.temp.path().join("disagreements"))
-            .map_err(|e| Error::io(out.temp.path(), e))?;
+            .map_err(|e| Error::io(out.dir.target(), e.into()))?;
+        out.dir.create_dir("disagreements")?;
         Ok(out)
     }
 
     pub(super) fn grasp_row(&mut self, row: &[String]) -> Result<(), Error> {
         self.grasps
             .write_record(row)
-            .map_err(|e| Error::io(self.target.join("grasps.csv"), e.into()))
+            .map_err(|e| Error::io(self.dir.target().join("grasps.csv"), e.into()))
     }
 
     pub(super) fn trial_row(&mut self, row: &[String]) -> Result<(), Error> {
         self.trials
             .write_record(row)
-            .map_err(|e| Error::io(self.target.join("trials.csv"), e.into()))
+            .map_err(|e| Error::io(self.dir.target().join("trials.csv"), e.into()))
     }
 
+    /// Writes the replayable scenario of a disagreeing grasp and, beside it, its picture
+    /// (`NNNNNN-id.toml` and `NNNNNN-id.svg`).
     pub(super) fn add_disagreement(
         &mut self,
         r: &GraspRecord,
@@ -86,8 +70,12 @@ impl ValidateOutput {
         config: &ValidateConfig,
     ) -> Result<(), Error> {
         let name = disagreement_file_name(self.disagreements, &r.id);
-        let p = self.temp.path().join("disagreements").join(name);
-        fs::write(&p, disagreement_scenario(r, scenario, config)).map_err(|e| Error::io(&p, e))?;
+        let toml = format!("disagreements/{name}");
+        self.dir
+            .write(&toml, disagreement_scenario(r, scenario, config).as_bytes())?;
+        let svg = format!("disagreements/{}", name.replace(".toml", ".svg"));
+        let picture = disagreement_picture(r, scenario)?;
+        self.dir.write(&svg, picture.as_bytes())?;
         self.disagreements += 1;
         Ok(())
     }
@@ -100,8 +88,7 @@ impl ValidateOutput {
     /// Flushes everything and moves it into the target directory.
     pub fn commit(self) -> Result<(), Error> {
         let Self {
-            target,
-            temp,
+            dir,
             grasps,
             trials,
             ..
@@ -109,25 +96,27 @@ impl ValidateOutput {
         for w in [grasps, trials] {
             let f = w
                 .into_inner()
-                .map_err(|e| Error::io(&target, std::io::Error::other(e.to_string())))?
+                .map_err(|e| Error::io(dir.target(), std::io::Error::other(e.to_string())))?
                 .into_inner()
-                .map_err(|e| Error::io(&target, e.into_error()))?;
-            f.sync_all().map_err(|e| Error::io(&target, e))?;
+                .map_err(|e| Error::io(dir.target(), e.into_error()))?;
+            f.sync_all().map_err(|e| Error::io(dir.target(), e))?;
         }
-        if !target.exists() {
-            let path = temp.keep();
-            return fs::rename(&path, &target).map_err(|e| Error::io(&target, e));
-        }
-        let old = target.join("disagreements");
-        if old.is_dir() {
-            fs::remove_dir_all(&old).map_err(|e| Error::io(&old, e))?;
-        }
-        for name in ["grasps.csv", "trials.csv", "disagreements"] {
-            fs::rename(temp.path().join(name), target.join(name))
-                .map_err(|e| Error::io(target.join(name), e))?;
-        }
-        Ok(())
+        dir.commit(&["grasps.csv", "trials.csv", "disagreements"])
     }
+}
+
+/// The picture of a disagreeing grasp, as `trigrasp render` draws it.
+fn disagreement_picture(r: &GraspRecord, scenario: &Scenario) -> Result<String, Error> {
+    let title = format!(
+        "{}, grasp {}: {} disagree with the simulation ({})",
+        scenario.name,
+        r.id,
+        r.disagreement(),
+        r.outcome().as_str()
+    );
+    let picture =
+        crate::GraspPicture::new(&title, &r.grasp, Some(&scenario.polygon), &scenario.torque);
+    crate::render_svg(&picture, &crate::RenderConfig::default())
 }
 
 /// The file name of the `n`-th disagreement: `NNNNNN-<id>.toml`, the id reduced to

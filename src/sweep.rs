@@ -1,0 +1,307 @@
+//! `trigrasp sweep`: force closure and the measures against friction, on the same grasps
+//! at every half-angle.
+
+mod critical;
+mod files;
+mod sim;
+mod spec;
+mod text;
+
+use std::time::Instant;
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use trigrasp_core::{
+    critical_half_angle_deg, ferrari_canny, paper_measure, paper_test, paper_trapezoid,
+    wrench_test, Friction, Grasp, Verdict,
+};
+
+use crate::{random_grasp, Distribution, Error, Progress, Scenario, Tally};
+
+pub use critical::{CriticalRow, CriticalTable, CRITICAL_COLUMNS};
+pub use files::{sweep_columns, SweepOutput, SWEEP_FILES};
+pub use sim::{SimPoint, SweepSim};
+pub use spec::{HalfAngles, MAX_HALF_ANGLES};
+
+/// Grasps evaluated in parallel per batch.
+pub const SWEEP_BATCH: u64 = 4096;
+
+/// The most grasp × half-angle evaluations one sweep makes (its memory grows with them:
+/// the measures are kept for the medians).
+pub const MAX_SWEEP_EVALUATIONS: u64 = 250_000_000;
+
+/// What to sweep.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SweepConfig {
+    /// The half-angles, degrees (see [`HalfAngles`] for the `FROM:TO:STEP` form).
+    pub half_angles: Vec<f64>,
+    /// Grasps drawn (the same ones at every half-angle).
+    pub grasps: u64,
+    /// The campaign seed: grasp i is `sample`'s grasp i.
+    pub seed: u64,
+    /// The validator at each half-angle (`--sim`), if wanted.
+    pub sim: Option<SweepSim>,
+}
+
+impl Default for SweepConfig {
+    fn default() -> Self {
+        Self {
+            half_angles: vec![10.0],
+            grasps: 10_000,
+            seed: 1,
+            sim: None,
+        }
+    }
+}
+
+/// One half-angle of a sweep (a row of `sweep.csv`).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SweepRow {
+    /// The half-angle, degrees.
+    pub half_angle_deg: f64,
+    /// Both verdicts, counted.
+    pub tally: Tally,
+    /// α over the grasps the paper's method calls force closure.
+    pub measure_deg: Distribution,
+    /// ε (L1) over the grasps the exact test calls force closure.
+    pub epsilon: Distribution,
+    /// The simulation, with `--sim`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sim: Option<SimPoint>,
+}
+
+impl SweepRow {
+    /// Grasps evaluated.
+    pub fn grasps(&self) -> u64 {
+        self.tally.grasps()
+    }
+
+    /// The paper method's force-closure fraction.
+    pub fn fc_fraction_paper(&self) -> f64 {
+        crate::fraction(self.tally.paper(Verdict::ForceClosure), self.grasps()).0
+    }
+
+    /// The exact test's force-closure fraction.
+    pub fn fc_fraction_wrench(&self) -> f64 {
+        crate::fraction(self.tally.wrench(Verdict::ForceClosure), self.grasps()).0
+    }
+}
+
+/// What a sweep found.
+#[derive(Clone, Debug, Serialize)]
+pub struct SweepReport {
+    /// The scenario's name.
+    pub scenario: String,
+    /// Grasps per half-angle.
+    pub grasps: u64,
+    /// The seed.
+    pub seed: u64,
+    /// The torque reference point of ε, `[x, y]`.
+    pub torque_reference: [f64; 2],
+    /// The torque scale of ε.
+    pub torque_scale: f64,
+    /// Whether the object is the paper's trapezoid (the plot then marks the paper's
+    /// 1,394 of 10,000 at 10°).
+    pub paper_trapezoid: bool,
+    /// One row per half-angle, ascending as given.
+    pub rows: Vec<SweepRow>,
+    /// The critical half-angles of all the grasps.
+    #[serde(skip)]
+    pub critical: CriticalTable,
+    /// Grasps that close with any friction (critical angle 0).
+    pub critical_zero: u64,
+    /// Grasps that no half-angle below 90° closes.
+    pub critical_infinite: u64,
+    /// Wall time, seconds.
+    pub elapsed_s: f64,
+}
+
+/// One grasp at one half-angle.
+#[derive(Clone, Copy)]
+struct Point {
+    paper: Verdict,
+    wrench: Verdict,
+    alpha: f64,
+    epsilon: f64,
+}
+
+/// Sweeps the scenario's random grasps (as `sample` draws them; explicit `[[grasps]]` are
+/// ignored) over the half-angles, on all cores.
+///
+/// ```text
+/// grasp i: contacts from random_grasp(polygon, ·, seed, i), drawn once
+/// at each half-angle a: paper_test, wrench_test, α (paper fc), ε (exact fc)
+/// once per grasp: the critical half-angle, for critical.csv
+/// ```
+///
+/// The contacts do not depend on friction, so grasp i is the same at every half-angle
+/// (common random numbers) and is `sample`'s grasp i: the row at 10° is what `sample
+/// --half-angle 10` reports. The result is identical whatever the thread count (each
+/// grasp has its own stream; results are merged in index order).
+///
+/// ```
+/// let sc = trigrasp::Scenario::load(std::path::Path::new("scenarios/paper-trapezoid.toml"))?;
+/// let config = trigrasp::SweepConfig { half_angles: vec![5.0, 10.0], grasps: 200, ..Default::default() };
+/// let r = trigrasp::sweep(&sc, &config, &trigrasp::Progress::hidden())?;
+/// assert_eq!(r.rows.len(), 2);
+/// assert!(r.rows[0].fc_fraction_wrench() <= r.rows[1].fc_fraction_wrench());
+/// assert_eq!(r.critical.fc_count_at(10.0), r.rows[1].tally.wrench(trigrasp_core::Verdict::ForceClosure));
+/// # Ok::<(), trigrasp::Error>(())
+/// ```
+pub fn sweep(
+    scenario: &Scenario,
+    config: &SweepConfig,
+    progress: &Progress,
+) -> Result<SweepReport, Error> {
+    let started = Instant::now();
+    let frictions = frictions(config)?;
+    let angles = frictions.len();
+    let mut tallies = vec![Tally::default(); angles];
+    let mut alphas = vec![Vec::new(); angles];
+    let mut epsilons = vec![Vec::new(); angles];
+    let mut critical = Vec::with_capacity(config.grasps as usize);
+    let torque = scenario.torque;
+    let mut start = 0;
+    while start < config.grasps {
+        let end = (start + SWEEP_BATCH).min(config.grasps);
+        let batch: Vec<(f64, Vec<Point>)> = (start..end)
+            .into_par_iter()
+            .map(|i| {
+                let g = random_grasp(&scenario.polygon, frictions[0], config.seed, i);
+                let points = frictions
+                    .iter()
+                    .map(|&f| evaluate(&g.with_friction(f), &torque))
+                    .collect();
+                (critical_half_angle_deg(&g), points)
+            })
+            .collect();
+        for (c, points) in batch {
+            critical.push(c);
+            for (k, p) in points.iter().enumerate() {
+                tallies[k].add(&crate::Evaluation {
+                    paper: p.paper,
+                    wrench: p.wrench,
+                    wrench_margin: 0.0,
+                });
+                if p.paper == Verdict::ForceClosure {
+                    alphas[k].push(p.alpha);
+                }
+                if p.wrench == Verdict::ForceClosure {
+                    epsilons[k].push(p.epsilon);
+                }
+            }
+        }
+        progress.inc(end - start);
+        start = end;
+    }
+    let mut rows = Vec::with_capacity(angles);
+    for (k, ((t, a), e)) in tallies.into_iter().zip(alphas).zip(epsilons).enumerate() {
+        let sim = match &config.sim {
+            Some(s) => Some(sim::simulate_at(
+                scenario,
+                frictions[k],
+                config.seed,
+                s,
+                progress,
+            )?),
+            None => None,
+        };
+        rows.push(SweepRow {
+            half_angle_deg: frictions[k].half_angle_deg(),
+            tally: t,
+            measure_deg: Distribution::of(a),
+            epsilon: Distribution::of(e),
+            sim,
+        });
+    }
+    let critical = CriticalTable::from_values(critical);
+    let count = |pred: fn(f64) -> bool| {
+        critical
+            .rows()
+            .iter()
+            .filter(|r| pred(r.critical_half_angle_deg))
+            .map(|r| r.grasps)
+            .sum()
+    };
+    Ok(SweepReport {
+        scenario: scenario.name.clone(),
+        grasps: config.grasps,
+        seed: config.seed,
+        torque_reference: [torque.reference.x, torque.reference.y],
+        torque_scale: torque.scale,
+        paper_trapezoid: is_paper_trapezoid(scenario),
+        rows,
+        critical_zero: count(|c| c == 0.0),
+        critical_infinite: count(f64::is_infinite),
+        critical,
+        elapsed_s: started.elapsed().as_secs_f64(),
+    })
+}
+
+/// The validated frictions of the half-angles; errors name `--half-angles` and
+/// `--grasps`.
+fn frictions(config: &SweepConfig) -> Result<Vec<Friction>, Error> {
+    let usage = |option: &str, problem: String| Error::Usage {
+        option: option.into(),
+        problem,
+    };
+    if config.half_angles.is_empty() || config.half_angles.len() > MAX_HALF_ANGLES {
+        return Err(usage(
+            "--half-angles",
+            format!("need 1 to {MAX_HALF_ANGLES} half-angles"),
+        ));
+    }
+    let evaluations = config
+        .grasps
+        .saturating_mul(config.half_angles.len() as u64);
+    if evaluations > MAX_SWEEP_EVALUATIONS {
+        return Err(usage(
+            "--grasps",
+            format!(
+                "{} grasps × {} half-angles is more than {MAX_SWEEP_EVALUATIONS} evaluations",
+                config.grasps,
+                config.half_angles.len()
+            ),
+        ));
+    }
+    config
+        .half_angles
+        .iter()
+        .map(|&d| {
+            Friction::from_half_angle_deg(d)
+                .map_err(|e| usage("--half-angles", format!("{d}: {e}")))
+        })
+        .collect()
+}
+
+/// Both verdicts and the two plotted measures of one grasp (α only when the paper says
+/// force closure, ε only when the exact test does: they are 0 otherwise).
+fn evaluate(g: &Grasp, torque: &trigrasp_core::TorqueFrame) -> Point {
+    let p = paper_test(g);
+    let w = wrench_test(g).verdict;
+    let alpha = if p.verdict == Verdict::ForceClosure {
+        paper_measure(g, &p).alpha_deg
+    } else {
+        0.0
+    };
+    let epsilon = if w == Verdict::ForceClosure {
+        ferrari_canny(g, torque).l1
+    } else {
+        0.0
+    };
+    Point {
+        paper: p.verdict,
+        wrench: w,
+        alpha,
+        epsilon,
+    }
+}
+
+/// Whether the scenario's object is the paper's trapezoid (same vertices, to 1e-9).
+fn is_paper_trapezoid(scenario: &Scenario) -> bool {
+    let t = paper_trapezoid();
+    let (a, b) = (scenario.polygon.vertices(), t.vertices());
+    a.len() == b.len()
+        && (0..a.len()).any(|s| (0..a.len()).all(|k| (a[(k + s) % a.len()] - b[k]).norm() < 1e-9))
+}

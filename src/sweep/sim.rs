@@ -1,0 +1,91 @@
+//! `sweep --sim`: the validator at each half-angle, on the sweep's first grasps.
+
+use serde::{Deserialize, Serialize};
+use trigrasp_core::Friction;
+
+use crate::{validate, wilson_interval, Error, Progress, Scenario, SimConfig, ValidateConfig};
+
+/// What `--sim` runs at each half-angle.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SweepSim {
+    /// How many grasps are simulated: the sweep's first ones (the same contacts at every
+    /// half-angle, as the analytic part).
+    pub grasps: u64,
+    /// Random wrenches per grasp (their directions depend on the seed and the grasp's
+    /// index only, so they too are the same at every half-angle).
+    pub wrenches: usize,
+    /// The physics.
+    pub sim: SimConfig,
+}
+
+impl Default for SweepSim {
+    fn default() -> Self {
+        Self {
+            grasps: 200,
+            wrenches: 16,
+            sim: SimConfig::default(),
+        }
+    }
+}
+
+/// The simulation at one half-angle: how many grasps held, and how often the exact
+/// test disagreed with the simulation, with its Wilson 95% interval.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct SimPoint {
+    /// Grasps simulated.
+    pub grasps: u64,
+    /// Grasps that held under every wrench.
+    pub held: u64,
+    /// `held / grasps`.
+    pub held_fraction: f64,
+    /// Grasps where the exact verdict disagrees with the simulation.
+    pub disagreements: u64,
+    /// `disagreements / grasps`.
+    pub disagreement_rate: f64,
+    /// Lower end of its Wilson 95% interval.
+    pub disagreement_rate_lo: f64,
+    /// Upper end of its Wilson 95% interval.
+    pub disagreement_rate_hi: f64,
+}
+
+/// Runs the validator on the scenario's first `config.grasps` random grasps with
+/// `friction` (explicit `[[grasps]]` are ignored, as everywhere in a sweep).
+pub(super) fn simulate_at(
+    scenario: &Scenario,
+    friction: Friction,
+    seed: u64,
+    config: &SweepSim,
+    progress: &Progress,
+) -> Result<SimPoint, Error> {
+    let mut sc = scenario.clone();
+    sc.friction = friction;
+    sc.grasps.clear();
+    let vc = ValidateConfig {
+        grasps: config.grasps,
+        wrenches: config.wrenches,
+        seed,
+        sim: config.sim.clone(),
+    };
+    let s = validate(&sc, &vc, None, progress)?;
+    let m = s.methods.wrench.per_grasp;
+    let held = m.fc_held + m.nonfc_held;
+    let disagreements = m.disagreements();
+    let (lo, hi) = wilson_interval(disagreements, s.grasps);
+    let frac = |k: u64| {
+        if s.grasps == 0 {
+            0.0
+        } else {
+            k as f64 / s.grasps as f64
+        }
+    };
+    Ok(SimPoint {
+        grasps: s.grasps,
+        held,
+        held_fraction: frac(held),
+        disagreements,
+        disagreement_rate: frac(disagreements),
+        disagreement_rate_lo: lo,
+        disagreement_rate_hi: hi,
+    })
+}
