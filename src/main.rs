@@ -148,7 +148,7 @@ enum Command {
         /// The scenario file (TOML).
         scenario: PathBuf,
         /// The half-angles, degrees: FROM:TO:STEP with 0 < FROM <= TO < 90 (e.g. 1:45:1).
-        #[arg(long, value_name = "FROM:TO:STEP")]
+        #[arg(long, value_name = "FROM:TO:STEP", allow_hyphen_values = true)]
         half_angles: String,
         /// Grasps per half-angle (default: the scenario's [sampling] grasps).
         #[arg(long)]
