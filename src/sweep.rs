@@ -13,7 +13,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use trigrasp_core::{
     critical_half_angle_deg, ferrari_canny, paper_measure, paper_test, paper_trapezoid,
-    wrench_test, Friction, Grasp, Verdict,
+    paper_verdict, wrench_verdict, Friction, Grasp, Verdict,
 };
 
 use crate::{random_grasp, Distribution, Error, Progress, Scenario, Tally};
@@ -276,12 +276,13 @@ fn frictions(config: &SweepConfig) -> Result<Vec<Friction>, Error> {
 }
 
 /// Both verdicts and the two plotted measures of one grasp (α only when the paper says
-/// force closure, ε only when the exact test does: they are 0 otherwise).
+/// force closure, ε only when the exact test does: they are 0 otherwise). The verdicts
+/// come from the verdict-only fast paths; the paper's trace is built only for α.
 fn evaluate(g: &Grasp, torque: &trigrasp_core::TorqueFrame) -> Point {
-    let p = paper_test(g);
-    let w = wrench_test(g).verdict;
-    let alpha = if p.verdict == Verdict::ForceClosure {
-        paper_measure(g, &p).alpha_deg
+    let paper = paper_verdict(g);
+    let w = wrench_verdict(g);
+    let alpha = if paper == Verdict::ForceClosure {
+        paper_measure(g, &paper_test(g)).alpha_deg
     } else {
         0.0
     };
@@ -291,7 +292,7 @@ fn evaluate(g: &Grasp, torque: &trigrasp_core::TorqueFrame) -> Point {
         0.0
     };
     Point {
-        paper: p.verdict,
+        paper,
         wrench: w,
         alpha,
         epsilon,
