@@ -102,6 +102,11 @@ pub fn fc_fraction_series(rows: &[SweepRow]) -> [Series; 2] {
 /// Mean and median of α (degrees) and of ε, over the force-closure grasps of each row
 /// (the `mean_measure_deg`, `median_measure_deg`, `mean_epsilon`, `median_epsilon`
 /// columns); rows with no force-closure grasp have no point.
+///
+/// ```
+/// let [mean_alpha, ..] = trigrasp::measure_series(&[]);
+/// assert_eq!(mean_alpha.label, "mean α");
+/// ```
 pub fn measure_series(rows: &[SweepRow]) -> [Series; 4] {
     let pick = |label: &str, f: &dyn Fn(&SweepRow) -> Option<f64>| Series {
         label: label.into(),
@@ -122,6 +127,11 @@ pub fn measure_series(rows: &[SweepRow]) -> [Series; 4] {
 /// The simulated disagreement rate of the exact test with its Wilson 95% interval, and
 /// the simulated held fraction (the `disagreement_rate`, `disagreement_rate_lo`,
 /// `disagreement_rate_hi` and `sim_held_fraction` columns); `None` without `--sim`.
+///
+/// ```
+/// // With no rows every row has its simulation, vacuously: four empty series.
+/// assert!(trigrasp::disagreement_series(&[]).is_some_and(|s| s[0].points.is_empty()));
+/// ```
 pub fn disagreement_series(rows: &[SweepRow]) -> Option<[Series; 4]> {
     let sims: Vec<(f64, crate::SimPoint)> = rows
         .iter()

@@ -252,6 +252,9 @@ fn frictions(config: &SweepConfig) -> Result<Vec<Friction>, Error> {
             format!("need 1 to {MAX_HALF_ANGLES} half-angles"),
         ));
     }
+    if config.grasps == 0 {
+        return Err(usage("--grasps", "must be at least 1".into()));
+    }
     let evaluations = config
         .grasps
         .saturating_mul(config.half_angles.len() as u64);

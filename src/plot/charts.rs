@@ -200,21 +200,21 @@ pub fn fc_fraction_svg(report: &SweepReport, config: &PlotConfig) -> Result<Stri
         )?;
         if mark {
             let red = rgb(REFERENCE_RGB);
-            let bar = red.stroke_width(2);
+            let bar = red.stroke_width(3);
             let a = PAPER_POINT.half_angle_deg;
             let label =
                 format!("paper: 1,394 / 10,000 at {a}° ({p}, 95% interval {lo:.4}–{hi:.4})");
             chart
                 .draw_series([
-                    EmptyElement::at((a, lo)) + PathElement::new(vec![(-6, 0), (6, 0)], bar),
-                    EmptyElement::at((a, hi)) + PathElement::new(vec![(-6, 0), (6, 0)], bar),
+                    EmptyElement::at((a, lo)) + PathElement::new(vec![(-8, 0), (8, 0)], bar),
+                    EmptyElement::at((a, hi)) + PathElement::new(vec![(-8, 0), (8, 0)], bar),
                 ])
                 .map_err(|e| err(&e))?;
             chart
                 .draw_series([PathElement::new(vec![(a, lo), (a, hi)], bar)])
                 .map_err(|e| err(&e))?;
             chart
-                .draw_series([Cross::new((a, p), 6, red.stroke_width(2))])
+                .draw_series([Cross::new((a, p), 8, red.stroke_width(3))])
                 .map_err(|e| err(&e))?
                 .label(label)
                 .legend(move |(x, y)| Cross::new((x + 11, y), 5, red.stroke_width(2)));
@@ -228,6 +228,15 @@ pub fn fc_fraction_svg(report: &SweepReport, config: &PlotConfig) -> Result<Stri
 
 /// `measures.svg`: mean and median α (top panel, degrees) and ε (bottom panel) over the
 /// force-closure grasps, against half-angle.
+///
+/// ```
+/// let sc = trigrasp::Scenario::load(std::path::Path::new("scenarios/paper-trapezoid.toml"))?;
+/// let config = trigrasp::SweepConfig { half_angles: vec![10.0, 20.0], grasps: 200, ..Default::default() };
+/// let r = trigrasp::sweep(&sc, &config, &trigrasp::Progress::hidden())?;
+/// let svg = trigrasp::measures_svg(&r, &trigrasp::PlotConfig::default())?;
+/// assert!(svg.contains("mean α") && svg.contains("median ε"));
+/// # Ok::<(), trigrasp::Error>(())
+/// ```
 pub fn measures_svg(report: &SweepReport, config: &PlotConfig) -> Result<String, Error> {
     let err = draw_error("measures chart");
     let [mean_a, median_a, mean_e, median_e] = measure_series(&report.rows);
@@ -287,6 +296,18 @@ pub fn measures_svg(report: &SweepReport, config: &PlotConfig) -> Result<String,
 /// `disagreement.svg` (with `--sim`): the exact test's per-grasp disagreement rate with
 /// the simulation, its Wilson 95% band, and the fraction of grasps that held; `None`
 /// without simulation results.
+///
+/// ```
+/// let sc = trigrasp::Scenario::load(std::path::Path::new("scenarios/paper-trapezoid.toml"))?;
+/// let mut config = trigrasp::SweepConfig { half_angles: vec![10.0, 20.0], grasps: 50, ..Default::default() };
+/// let plot = trigrasp::PlotConfig::default();
+/// let r = trigrasp::sweep(&sc, &config, &trigrasp::Progress::hidden())?;
+/// assert!(trigrasp::disagreement_svg(&r, &plot)?.is_none());
+/// config.sim = Some(trigrasp::SweepSim { grasps: 4, wrenches: 1, ..Default::default() });
+/// let r = trigrasp::sweep(&sc, &config, &trigrasp::Progress::hidden())?;
+/// assert!(trigrasp::disagreement_svg(&r, &plot)?.unwrap().contains("Wilson 95%"));
+/// # Ok::<(), trigrasp::Error>(())
+/// ```
 pub fn disagreement_svg(
     report: &SweepReport,
     config: &PlotConfig,

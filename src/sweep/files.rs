@@ -86,6 +86,18 @@ impl SweepRow {
 
 /// Writes a sweep's directory atomically ([`OutputDir`]): open it before the run, so
 /// that a bad `--output` fails at once, and [`SweepOutput::finish`] it with the report.
+///
+/// ```
+/// let sc = trigrasp::Scenario::load(std::path::Path::new("scenarios/paper-trapezoid.toml"))?;
+/// let parent = tempfile::tempdir()?;
+/// let out = trigrasp::SweepOutput::create(&parent.path().join("sweep"))?;
+/// let config = trigrasp::SweepConfig { grasps: 100, ..Default::default() };
+/// let r = trigrasp::sweep(&sc, &config, &trigrasp::Progress::hidden())?;
+/// let names = out.finish(&r, &trigrasp::PlotConfig::default())?;
+/// assert_eq!(names, ["sweep.csv", "critical.csv", "fc_fraction.svg", "measures.svg"]);
+/// assert!(parent.path().join("sweep/critical.csv").is_file());
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub struct SweepOutput {
     dir: OutputDir,
 }
