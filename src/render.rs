@@ -115,13 +115,18 @@ impl GraspPicture {
             c => format!("{c:.3}°"),
         };
         let r = self.torque.reference;
+        let emptied = match self.paper.trace.disposition.emptied {
+            Some(j) => format!(" · H emptied cone C{}", j + 1),
+            None => String::new(),
+        };
         [
             self.title.clone(),
             format!(
-                "paper: {} · wrench: {} · friction half-angle {a}° (apex {}°)",
+                "paper: {} · wrench: {} · friction half-angle {}° (apex {}°){emptied}",
                 e.paper,
                 e.wrench,
-                2.0 * a
+                short(a),
+                short(2.0 * a)
             ),
             format!(
                 "α = {:.2}° · ε = {:.4} (torque about ({:.3}, {:.3}) / {}) · critical half-angle {critical}",
@@ -129,4 +134,10 @@ impl GraspPicture {
             ),
         ]
     }
+}
+
+/// Up to four decimals, trailing zeros dropped: `10`, `45.2345`.
+fn short(x: f64) -> String {
+    let s = format!("{x:.4}");
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
 }
