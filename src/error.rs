@@ -60,6 +60,14 @@ pub enum Error {
         /// Units in the whole run.
         total: u64,
     },
+    /// A picture or plot could not be drawn.
+    #[error("drawing the {what}: {problem}")]
+    Draw {
+        /// What was being drawn.
+        what: String,
+        /// What went wrong.
+        problem: String,
+    },
     /// A command-line value is invalid.
     #[error("{option}: {problem}")]
     Usage {

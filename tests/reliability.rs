@@ -339,10 +339,13 @@ fn hostile_grasp_ids_and_names_never_escape_the_output_directory() {
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
         .collect();
-    // Every grasp slips at load 50: each one is a disagreement file.
-    assert_eq!(names.len(), ids.len(), "{names:?}");
+    // Every grasp slips at load 50: each one is a disagreement scenario and its picture.
+    assert_eq!(names.len(), 2 * ids.len(), "{names:?}");
     for n in &names {
-        let stem = n.strip_suffix(".toml").unwrap();
+        let stem = n
+            .strip_suffix(".toml")
+            .or_else(|| n.strip_suffix(".svg"))
+            .unwrap();
         let (num, rest) = stem.split_at(6);
         assert!(
             num.bytes().all(|b| b.is_ascii_digit()) && rest.starts_with('-'),

@@ -104,6 +104,8 @@ impl ValidateOutput {
         self.journal.record(e)
     }
 
+    /// Writes the replayable scenario of a disagreeing grasp and, beside it, its picture
+    /// (`NNNNNN-id.toml` and `NNNNNN-id.svg`).
     pub(super) fn add_disagreement(
         &mut self,
         r: &GraspRecord,
@@ -111,8 +113,14 @@ impl ValidateOutput {
         config: &ValidateConfig,
     ) -> Result<(), Error> {
         let name = disagreement_file_name(self.disagreements, &r.id);
-        let p = self.journal.dir().join(DISAGREEMENTS).join(name);
+        let p = self.journal.dir().join(DISAGREEMENTS).join(&name);
         write_file_atomic(&p, disagreement_scenario(r, scenario, config).as_bytes())?;
+        let svg = self
+            .journal
+            .dir()
+            .join(DISAGREEMENTS)
+            .join(name.replace(".toml", ".svg"));
+        write_file_atomic(&svg, disagreement_picture(r, scenario)?.as_bytes())?;
         self.disagreements += 1;
         Ok(())
     }
@@ -152,6 +160,20 @@ fn prune_disagreements(dir: &Path, keep: u64) -> Result<(), Error> {
         }
     }
     Ok(())
+}
+
+/// The picture of a disagreeing grasp, as `trigrasp render` draws it.
+fn disagreement_picture(r: &GraspRecord, scenario: &Scenario) -> Result<String, Error> {
+    let title = format!(
+        "{}, grasp {}: {} disagree with the simulation ({})",
+        scenario.name,
+        r.id,
+        r.disagreement(),
+        r.outcome().as_str()
+    );
+    let picture =
+        crate::GraspPicture::new(&title, &r.grasp, Some(&scenario.polygon), &scenario.torque);
+    crate::render_svg(&picture, &crate::RenderConfig::default())
 }
 
 /// The file name of the `n`-th disagreement: `NNNNNN-<id>.toml`, the id reduced to
