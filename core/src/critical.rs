@@ -8,6 +8,13 @@ use crate::{grasp_frame, wrench_verdict, Friction, Grasp, Verdict};
 /// there to tell "some friction below 90° closes it" from "none does".
 pub const MAX_PROBED_HALF_ANGLE_DEG: f64 = 90.0 - 1e-9;
 
+/// How far on each side of a root the exact test must disagree with itself for the root
+/// to be trusted as the critical angle, degrees.
+pub const VERIFY_STEP_DEG: f64 = 1e-7;
+
+/// The bracket width at which the bisection fallback stops, degrees.
+pub const FALLBACK_TOLERANCE_DEG: f64 = 1e-10;
+
 /// The most roots: 20 cubics of 3 roots each.
 const MAX_ROOTS: usize = 60;
 
@@ -28,7 +35,11 @@ const MAX_ROOTS: usize = 60;
 /// of constant verdict; force closure is monotone in friction, so the first interval whose
 /// middle is force closure (found by binary search over the intervals, each probe one
 /// exact test) starts at the critical angle: a root, found by bisection in τ to the last
-/// bit.
+/// bit. The root is then checked with two more exact tests, [`VERIFY_STEP_DEG`] on either
+/// side; where the rounded cubics misplaced or missed a root (wrenches spanning many
+/// orders of magnitude), bisection between the two probes that bracket it decides, to
+/// [`FALLBACK_TOLERANCE_DEG`]. The answer is therefore always consistent with the exact
+/// test to within [`VERIFY_STEP_DEG`].
 ///
 /// Edge cases: `0.0` when arbitrarily little friction closes the grasp (the first
 /// interval already does: the paper's Fig. 8(a), whose normal forces alone balance),
@@ -91,11 +102,50 @@ pub fn critical_half_angle_deg(grasp: &Grasp) -> f64 {
             lo = mid + 1;
         }
     }
+    let mid_of = |k: usize| (cuts[k] + cuts.get(k + 1).copied().unwrap_or(90.0)) / 2.0;
+    // What the probes proved: no closure at `below`, closure at `above`.
+    let below = if lo == 0 { 0.0 } else { mid_of(lo - 1) };
     if lo > n {
-        f64::INFINITY
-    } else {
-        cuts[lo]
+        return if force_closure_at(grasp, MAX_PROBED_HALF_ANGLE_DEG) {
+            // A root was missed above the last probe: bisect what is left.
+            bisect(
+                grasp,
+                below,
+                MAX_PROBED_HALF_ANGLE_DEG,
+                FALLBACK_TOLERANCE_DEG,
+            )
+        } else {
+            f64::INFINITY
+        };
     }
+    let (c, above) = (cuts[lo], mid_of(lo));
+    // The root is trusted only if the exact test changes its mind right there; a root of
+    // the rounded cubic can be misplaced or missed where the wrenches span many orders of
+    // magnitude, and then bisection between the two probes decides.
+    let not_below = c - VERIFY_STEP_DEG <= below || !force_closure_at(grasp, c - VERIFY_STEP_DEG);
+    let closes_above = c + VERIFY_STEP_DEG >= above || force_closure_at(grasp, c + VERIFY_STEP_DEG);
+    if not_below && closes_above {
+        c
+    } else {
+        bisect(grasp, below, above, FALLBACK_TOLERANCE_DEG)
+    }
+}
+
+/// Bisection on the exact test between `lo` (known not to close, or 0) and `hi` (known to
+/// close), to `tolerance_deg`; returns the closing end of the last bracket.
+fn bisect(grasp: &Grasp, mut lo: f64, mut hi: f64, tolerance_deg: f64) -> f64 {
+    while hi - lo > tolerance_deg {
+        let mid = (lo + hi) / 2.0;
+        if mid <= lo || mid >= hi {
+            break;
+        }
+        if force_closure_at(grasp, mid) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    hi
 }
 
 /// The fallback and test oracle: bisection on the exact test, to `tolerance_deg`.
@@ -120,19 +170,10 @@ pub fn critical_half_angle_by_bisection(grasp: &Grasp, tolerance_deg: f64) -> f6
     if !force_closure_at(grasp, MAX_PROBED_HALF_ANGLE_DEG) {
         return f64::INFINITY;
     }
-    let (mut lo, mut hi) = (0.0, MAX_PROBED_HALF_ANGLE_DEG);
     if force_closure_at(grasp, tolerance_deg) {
         return 0.0;
     }
-    while hi - lo > tolerance_deg {
-        let mid = (lo + hi) / 2.0;
-        if force_closure_at(grasp, mid) {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-    }
-    hi
+    bisect(grasp, 0.0, MAX_PROBED_HALF_ANGLE_DEG, tolerance_deg)
 }
 
 fn force_closure_at(grasp: &Grasp, half_angle_deg: f64) -> bool {

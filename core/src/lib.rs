@@ -54,7 +54,8 @@ mod wrench;
 pub use cone::{ConeEdge, FrictionCone};
 pub use contact::Contact;
 pub use critical::{
-    critical_half_angle_by_bisection, critical_half_angle_deg, MAX_PROBED_HALF_ANGLE_DEG,
+    critical_half_angle_by_bisection, critical_half_angle_deg, FALLBACK_TOLERANCE_DEG,
+    MAX_PROBED_HALF_ANGLE_DEG, VERIFY_STEP_DEG,
 };
 pub use disposition::{dispose, Disposition, MAX_PASSES};
 pub use epsilon::{ferrari_canny, Epsilon, TorqueFrame};

@@ -75,9 +75,16 @@ pub fn primitive_wrenches(
     w
 }
 
-/// The natural frame of a grasp: the centroid of its contacts, and the largest distance
-/// of a contact from it (1 when all three coincide). Wrenches taken in this frame are
-/// invariant under rigid motion and uniform scaling of the grasp.
+/// The natural frame of a grasp: the centroid of its contacts — or, when two contacts
+/// are at exactly the same point, that point — and the largest distance of a contact
+/// from it (1 when all three coincide). Wrenches taken in this frame are invariant under
+/// rigid motion and uniform scaling of the grasp.
+///
+/// Why the shared point: the wrenches of forces at one point lie exactly in one plane
+/// through the origin, and the exact predicates must see that. With the reference at the
+/// point their torques are exactly 0, so the plane is exact; about any other point the
+/// rounded torques would tilt it by a few ulps, and the verdict (and its monotonicity in
+/// friction) would be decided by rounding.
 ///
 /// ```
 /// use nalgebra::{Point2, Vector2};
@@ -85,10 +92,16 @@ pub fn primitive_wrenches(
 /// let c = |x, y| Contact::new(Point2::new(x, y), Vector2::new(0.0, 1.0)).unwrap();
 /// let g = Grasp::new([c(0.0, 0.0), c(2.0, 0.0), c(4.0, 0.0)], Friction::from_mu(0.5).unwrap());
 /// assert_eq!(grasp_frame(&g), (Point2::new(2.0, 0.0), 2.0));
+/// let twin = Grasp::new([c(1.0, 0.0), c(4.0, 0.0), c(1.0, 0.0)], Friction::from_mu(0.5).unwrap());
+/// assert_eq!(grasp_frame(&twin), (Point2::new(1.0, 0.0), 3.0));
 /// ```
 pub fn grasp_frame(grasp: &Grasp) -> (Point2<f64>, f64) {
     let p = grasp.contacts.map(|c| c.point);
-    let o = Point2::from((p[0].coords + p[1].coords + p[2].coords) / 3.0);
+    let shared = [(0, 1), (0, 2), (1, 2)]
+        .iter()
+        .find(|&&(a, b)| p[a] == p[b])
+        .map(|&(a, _)| p[a]);
+    let o = shared.unwrap_or_else(|| Point2::from((p[0].coords + p[1].coords + p[2].coords) / 3.0));
     let l = p.iter().map(|q| (q - o).norm()).fold(0.0, f64::max);
     (o, if l > 0.0 && l.is_finite() { l } else { 1.0 })
 }

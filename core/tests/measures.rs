@@ -497,3 +497,67 @@ fn critical_angle_ignores_roots_that_round_to_90_degrees() {
         assert_abs_diff_eq!(critical_half_angle_deg(&g), expected, epsilon = 1e-6);
     }
 }
+
+/// Regression (fuzz, seed 11, iterations 611014 and 1085345): with two contacts at exactly
+/// the same point, the rounded torques about the centroid tilted the plane of that
+/// point's wrenches by a few ulps, so the exact test's verdict depended on rounding and
+/// was not monotone in friction: force closure at 28.5° but not at 40°, and a critical
+/// angle of 62.5°. The frame's reference is now the shared point.
+#[test]
+fn coincident_contacts_give_a_critical_angle_consistent_with_the_verdict() {
+    let cases = [
+        (
+            [
+                contact(0.0, 1e-150, -1.0, 7.016257596194359e-199),
+                contact(0.0, 1e-150, 0.5734623443633283, 0.8192319205190405),
+                contact(
+                    -8.294379775861513,
+                    6.866245592945493,
+                    0.2166905338500113,
+                    0.9762403456832732,
+                ),
+            ],
+            28.50569403880436,
+        ),
+        (
+            [
+                contact(
+                    0.0,
+                    2.220446049250313e-16,
+                    -0.49979874430481563,
+                    -0.8661415676385296,
+                ),
+                contact(
+                    -3.146717632964977,
+                    -0.60001454386828,
+                    -0.15071139189727786,
+                    0.9885778049058076,
+                ),
+                contact(
+                    0.0,
+                    2.220446049250313e-16,
+                    0.6842937848720934,
+                    0.7292064289249136,
+                ),
+            ],
+            41.61157840574351,
+        ),
+    ];
+    for (c, deg) in cases {
+        let g = Grasp::new(c, friction(deg));
+        let fc = wrench_verdict(&g) == Verdict::ForceClosure;
+        let critical = critical_half_angle_deg(&g);
+        assert_eq!(
+            fc,
+            critical < deg,
+            "verdict {fc} at {deg}°, critical {critical}°"
+        );
+        let b = critical_half_angle_by_bisection(&g, 1e-9);
+        assert!((b - critical).abs() < 1e-6 || (b.is_infinite() && critical.is_infinite()));
+        // Monotone in friction on a grid.
+        let closes: Vec<bool> = (1..90)
+            .map(|d| wrench_verdict(&g.with_friction(friction(d as f64))) == Verdict::ForceClosure)
+            .collect();
+        assert!(closes.windows(2).all(|w| !w[0] || w[1]), "{closes:?}");
+    }
+}
