@@ -217,38 +217,44 @@ fn three_contacts_on_one_edge_pushing_the_same_way_are_not_in_equilibrium() {
 }
 
 #[test]
-fn an_exactly_marginal_grasp_from_exact_values_is_marginal_not_force_closure() {
-    // Antipodal contacts on the parallel sides of the trapezoid at x = 1.5, and the third
-    // finger on the line between them, (1.5, 1), pushing along it (+y, a free contact).
-    // Every force line then passes through the line x = 1.5 with zero lever arm for
-    // the normal forces: equilibrium (the two opposite normal forces) exists, but a
-    // torque about a point of that line is resisted only through friction, and the
-    // exact verdict must not be a wrong "none".
-    let g = Grasp::new(
-        [
-            c(1.5, 0.0, 0.0, 1.0),
-            c(1.5, H, 0.0, -1.0),
-            c(1.5, 1.0, 0.0, 1.0),
-        ],
-        deg(10.0),
-    );
-    let (paper, wrench) = verdicts(&g);
-    assert!(wrench.is_equilibrium(), "{wrench}");
-    assert!(paper != Verdict::ForceClosure || wrench == Verdict::ForceClosure);
-    // Exactly marginal: all three on one line, all normals along it, in opposite
-    // directions: (0,0) up, (0,2) down, (0,1) down, with friction. Any torque about
-    // the line needs a tangential force; pushes balance along the line only.
-    let m = Grasp::new(
-        [
-            c(0.0, 0.0, 0.0, 1.0),
-            c(0.0, 2.0, 0.0, -1.0),
-            c(0.0, 1.0, 0.0, -1.0),
-        ],
-        deg(10.0),
-    );
-    let (paper, wrench) = verdicts(&m);
-    assert!(wrench.is_equilibrium());
-    assert!(paper != Verdict::ForceClosure || wrench == Verdict::ForceClosure);
+fn antipodal_contacts_with_a_third_on_their_line_are_force_closure() {
+    // Antipodal contacts on the parallel sides at x = 1.5, normals along the line joining
+    // them: by Nguyen's two-finger condition (the segment lies strictly inside both cones)
+    // the pair alone is force closure for any friction, and a third finger on that line
+    // cannot undo it. Both methods must say so, exactly, though every normal force has
+    // zero lever arm about the line.
+    for (third, d) in [((1.5, 1.0, 0.0, 1.0), 10.0), ((1.5, 1.0, 0.0, -1.0), 1e-6)] {
+        let g = Grasp::new(
+            [
+                c(1.5, 0.0, 0.0, 1.0),
+                c(1.5, H, 0.0, -1.0),
+                c(third.0, third.1, third.2, third.3),
+            ],
+            deg(d),
+        );
+        assert_eq!(
+            verdicts(&g),
+            (Verdict::ForceClosure, Verdict::ForceClosure),
+            "{d}°"
+        );
+    }
+}
+
+#[test]
+fn an_exactly_marginal_grasp_from_exact_values_is_marginal() {
+    // Two fingers whose joining segment lies exactly on an edge of both cones (Nguyen's
+    // condition on its boundary): A at the origin pushing up, B at A + 2·e (e = A's first
+    // cone edge as computed, so 2·e is exact) pushing down, whose first edge is exactly
+    // −e. The forces e and −e along AB balance and nothing else does: equilibrium, not
+    // force closure. The third finger duplicates A. Both methods: exactly marginal.
+    for d in [10.0, 30.0, 45.0] {
+        let a = c(0.0, 0.0, 0.0, 1.0);
+        let e = Grasp::new([a, a, a], deg(d)).cones()[0].edges[0].dir;
+        let b = c(2.0 * e.x, 2.0 * e.y, 0.0, -1.0);
+        let g = Grasp::new([a, b, a], deg(d));
+        assert_eq!(verdicts(&g), (Verdict::Marginal, Verdict::Marginal), "{d}°");
+        assert_eq!(wrench_test(&g).margin, 0.0, "{d}°");
+    }
 }
 
 #[test]
