@@ -4,6 +4,7 @@
 mod common;
 
 use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use common::*;
@@ -14,9 +15,17 @@ struct Counting;
 
 static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
 
+thread_local! {
+    /// Only this thread's allocations count: the test harness's own threads allocate
+    /// whenever they like.
+    static COUNTING: Cell<bool> = const { Cell::new(false) };
+}
+
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        if COUNTING.with(Cell::get) {
+            ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        }
         // SAFETY: forwarded unchanged to the system allocator.
         unsafe { System.alloc(layout) }
     }
@@ -34,19 +43,27 @@ static GLOBAL: Counting = Counting;
 fn no_test_or_measure_allocates() {
     let grasps = mixed(3, 5000);
     let frame = TorqueFrame::new(Point2::new(3.0, 1.0), 1.0).unwrap();
+    let run = |gs: &[Grasp]| {
+        let mut sink = 0.0;
+        for g in gs {
+            let p = paper_test(g);
+            sink += paper_verdict(g) as u8 as f64;
+            sink += wrench_verdict(g) as u8 as f64;
+            sink += wrench_test(g).margin;
+            sink += paper_measure(g, &p).alpha_deg;
+            sink += ferrari_canny(g, &frame).l1;
+            sink += critical_half_angle_deg(g).min(90.0);
+            sink += g.edges_span_plane() as u8 as f64;
+        }
+        sink
+    };
+    // A warm-up pass first: one-time lazy initialisation is not a per-grasp cost.
+    assert!(run(&grasps[..10]).is_finite());
+    COUNTING.with(|c| c.set(true));
     let before = ALLOCATIONS.load(Ordering::Relaxed);
-    let mut sink = 0.0;
-    for g in &grasps {
-        let p = paper_test(g);
-        sink += paper_verdict(g) as u8 as f64;
-        sink += wrench_verdict(g) as u8 as f64;
-        sink += wrench_test(g).margin;
-        sink += paper_measure(g, &p).alpha_deg;
-        sink += ferrari_canny(g, &frame).l1;
-        sink += critical_half_angle_deg(g).min(90.0);
-        sink += g.edges_span_plane() as u8 as f64;
-    }
+    let sink = run(&grasps);
     let after = ALLOCATIONS.load(Ordering::Relaxed);
+    COUNTING.with(|c| c.set(false));
     assert!(sink.is_finite());
     assert_eq!(after - before, 0, "allocations on the analytic paths");
 }
