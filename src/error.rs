@@ -53,7 +53,7 @@ pub enum Error {
     },
     /// The run was stopped (Ctrl-C) after committing `done` of `total` units; it can be
     /// continued with `--resume`.
-    #[error("interrupted after {done} of {total} grasps")]
+    #[error("interrupted after {done} of {total} units of the run")]
     Interrupted {
         /// Units committed.
         done: u64,

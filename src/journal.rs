@@ -70,6 +70,10 @@ pub const MANIFEST_FILE: &str = "manifest.json";
 /// The records file's name inside [`JOURNAL_DIR`].
 pub const RECORDS_FILE: &str = "records.jsonl";
 
+/// A copy of the scenario file's bytes inside [`JOURNAL_DIR`], so that a run directory
+/// is self-contained (`merge` rebuilds summaries and charts from it).
+pub const SCENARIO_FILE: &str = "scenario.toml";
+
 /// The manifest format written by this version; another format is refused on resume.
 pub const MANIFEST_FORMAT: u32 = 1;
 
@@ -320,6 +324,22 @@ impl Journal {
         &self.dir
     }
 
+    /// Keeps a copy of the scenario's bytes in the journal ([`SCENARIO_FILE`]), written
+    /// atomically.
+    pub fn save_scenario(&self, source: &[u8]) -> Result<(), Error> {
+        write_file_atomic(&self.dir.join(JOURNAL_DIR).join(SCENARIO_FILE), source)
+    }
+
+    /// The records file's path.
+    pub fn records_path(&self) -> PathBuf {
+        self.dir.join(JOURNAL_DIR).join(RECORDS_FILE)
+    }
+
+    /// The identity the run was opened with.
+    pub fn identity(&self) -> &RunIdentity {
+        &self.manifest.identity
+    }
+
     /// Units whose output is committed: where a resumed run continues.
     pub fn units_done(&self) -> u64 {
         self.manifest.units_done
@@ -419,6 +439,21 @@ fn usage(option: &str, problem: String) -> Error {
     Error::Usage {
         option: option.into(),
         problem,
+    }
+}
+
+impl Manifest {
+    /// The manifest of the run directory `dir`, if it has one.
+    ///
+    /// Edge cases: a damaged manifest is an [`Error::Key`] error.
+    ///
+    /// ```
+    /// let d = tempfile::tempdir()?;
+    /// assert!(trigrasp::journal::Manifest::read(d.path())?.is_none());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn read(dir: &Path) -> Result<Option<Manifest>, Error> {
+        read_manifest(dir)
     }
 }
 

@@ -28,6 +28,7 @@ mod render;
 mod rng;
 mod sample;
 mod scenario;
+mod shard;
 pub mod sim;
 mod sweep;
 mod tally;
@@ -61,13 +62,14 @@ pub use sample::{
     SampleSummary, BATCH_GRASPS,
 };
 pub use scenario::{Expect, ExplicitGrasp, Sampling, Scenario, MAX_SCENARIO_BYTES};
+pub use shard::{Shard, SHARD_ENV};
 pub use sim::{
     characteristic_length, convex_pieces, FaultKind, InjectedFault, SimConfig, SimConfigError,
 };
 pub use sweep::{
-    sweep, sweep_columns, CriticalRow, CriticalTable, HalfAngles, SimPoint, SweepConfig,
-    SweepOutput, SweepReport, SweepRow, SweepSim, CRITICAL_COLUMNS, MAX_HALF_ANGLES,
-    MAX_SWEEP_EVALUATIONS, SWEEP_BATCH, SWEEP_FILES,
+    sweep, sweep_columns, sweep_identity, sweep_with, CriticalRow, CriticalTable, GraspUnit,
+    HalfAngles, SimCounts, SimPoint, SweepConfig, SweepOutput, SweepReport, SweepRow, SweepSim,
+    SweepUnit, CRITICAL_COLUMNS, MAX_HALF_ANGLES, MAX_SWEEP_EVALUATIONS, SWEEP_BATCH, SWEEP_FILES,
 };
 pub use tally::{fraction, wilson_interval, Tally, Z95};
 pub use validate::{

@@ -160,10 +160,12 @@ enum Command {
         json: bool,
     },
     /// Force closure and the measures against friction: the same random grasps (as
-    /// `sample` draws them) at every half-angle. Writes DIR/sweep.csv (one row per
+    /// `sample` draws them) at every half-angle. Journals each grasp (and, with --sim,
+    /// each simulated half-angle) in DIR/.trigrasp-run as it finishes, so that a killed
+    /// run can be resumed; when the run finishes, writes DIR/sweep.csv (one row per
     /// half-angle), DIR/critical.csv (the distribution of the grasps' critical
     /// half-angles), DIR/fc_fraction.svg and DIR/measures.svg, and with --sim
-    /// DIR/disagreement.svg, all at once when the run finishes.
+    /// DIR/disagreement.svg, each atomically.
     #[command(after_help = CONVENTION)]
     Sweep {
         /// The scenario file (TOML).
@@ -193,6 +195,11 @@ enum Command {
         /// The output directory.
         #[arg(long, short, value_name = "DIR")]
         output: PathBuf,
+        /// Continue the interrupted run in --output DIR (same command, same scenario
+        /// file): completed grasps and half-angles are skipped, and the result is byte for
+        /// byte that of an uninterrupted run.
+        #[arg(long)]
+        resume: bool,
         /// Print the summary as one JSON object.
         #[arg(long)]
         json: bool,
@@ -439,10 +446,12 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             wrenches,
             load_ratio,
             output,
+            resume,
             json,
         } => {
             let half_angles = trigrasp::HalfAngles::parse(&half_angles)?;
-            let sc = Scenario::load(&scenario)?;
+            let source = trigrasp::io::read_bounded(&scenario, trigrasp::MAX_SCENARIO_BYTES)?;
+            let sc = Scenario::parse(&source, &scenario.display().to_string())?;
             let grasps = grasps.unwrap_or(sc.sampling.grasps);
             let sim = if sim {
                 Some(trigrasp::SweepSim {
@@ -458,13 +467,29 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
                 grasps,
                 seed: seed.unwrap_or(sc.sampling.seed),
                 sim,
+                shard: trigrasp::Shard::WHOLE,
             };
-            let out = trigrasp::SweepOutput::create(&output)?;
+            config.check()?;
+            let identity = trigrasp::sweep_identity(source.as_bytes(), &config);
+            let mut out =
+                trigrasp::SweepOutput::open(&output, &identity, source.as_bytes(), mode(resume))?;
             let angles = config.half_angles.len() as u64;
-            let sim_total = config.sim.as_ref().map_or(0, |s| s.grasps * angles);
-            let progress = Progress::new(Some(grasps + sim_total), "sweep");
-            let report = trigrasp::sweep(&sc, &config, &progress)?;
+            let shard_grasps = config.shard.len(grasps);
+            let sim_total = config
+                .sim
+                .as_ref()
+                .map_or(0, |s| config.shard.len(s.grasps) * angles);
+            let stop = stop_on_ctrl_c()?;
+            let progress = Progress::new(Some(shard_grasps + sim_total), "sweep");
+            let result = trigrasp::sweep_with(&sc, &config, Some(&mut out), &progress, &stop);
             progress.finish();
+            let report = match result {
+                Err(Error::Interrupted { done, total }) => {
+                    interrupted(done, total, resume, true);
+                    return Ok(Outcome::Interrupted);
+                }
+                r => r?,
+            };
             out.finish(&report, &trigrasp::PlotConfig::default())?;
             if json {
                 println!("{}", serde_json::to_string_pretty(&report)?);
@@ -482,6 +507,43 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             half_angle,
             output,
         } => run_render(scenario, input, id, grasp, seed, half_angle, &output),
+    }
+}
+
+/// `Mode::Resume` with `--resume`, else `Mode::Fresh`.
+fn mode(resume: bool) -> trigrasp::journal::Mode {
+    if resume {
+        trigrasp::journal::Mode::Resume
+    } else {
+        trigrasp::journal::Mode::Fresh
+    }
+}
+
+/// A flag that Ctrl-C sets: the run stops after the unit under way, which is committed.
+fn stop_on_ctrl_c() -> anyhow::Result<std::sync::Arc<std::sync::atomic::AtomicBool>> {
+    let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let flag = stop.clone();
+    ctrlc::set_handler(move || flag.store(true, std::sync::atomic::Ordering::SeqCst))
+        .context("installing the Ctrl-C handler")?;
+    Ok(stop)
+}
+
+/// Says what an interrupted run kept and how to continue it (the same command line with
+/// `--resume`).
+fn interrupted(done: u64, total: u64, resume: bool, kept: bool) {
+    let mut again: Vec<String> = std::env::args().collect();
+    if !resume {
+        again.push("--resume".into());
+    }
+    if kept {
+        eprintln!(
+            "interrupted: {done} of {total} units of the run are committed; to continue, run\n  {}",
+            again.join(" ")
+        );
+    } else {
+        eprintln!(
+            "interrupted after {done} of {total} units of the run (no --output: nothing kept)"
+        );
     }
 }
 
@@ -545,40 +607,22 @@ fn run_validate(
         wrenches,
         seed: seed.unwrap_or(sc.sampling.seed),
         sim,
+        shard: trigrasp::Shard::WHOLE,
     };
     let identity = trigrasp::validate_identity(source.as_bytes(), &config);
-    let mode = if resume {
-        trigrasp::journal::Mode::Resume
-    } else {
-        trigrasp::journal::Mode::Fresh
-    };
     let mut out = output
         .as_deref()
-        .map(|dir| trigrasp::ValidateOutput::open(dir, &identity, mode))
+        .map(|dir| trigrasp::ValidateOutput::open(dir, &identity, source.as_bytes(), mode(resume)))
         .transpose()?;
-    let total = trigrasp::validate_total(&sc, &config);
+    let total = config.shard.len(trigrasp::validate_total(&sc, &config));
     // Ctrl-C asks the run to stop after the batch under way, which is then committed.
-    let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
-    let flag = stop.clone();
-    ctrlc::set_handler(move || flag.store(true, std::sync::atomic::Ordering::SeqCst))
-        .context("installing the Ctrl-C handler")?;
+    let stop = stop_on_ctrl_c()?;
     let progress = Progress::new(Some(total), "validate");
     let result = trigrasp::validate(&sc, &config, out.as_mut(), &progress, &stop);
     progress.finish();
     let mut summary = match result {
         Err(Error::Interrupted { done, total }) => {
-            let mut again: Vec<String> = std::env::args().collect();
-            if !resume {
-                again.push("--resume".into());
-            }
-            if out.is_some() {
-                eprintln!(
-                    "interrupted: {done} of {total} grasps are committed; to continue, run\n  {}",
-                    again.join(" ")
-                );
-            } else {
-                eprintln!("interrupted after {done} of {total} grasps (no --output: nothing kept)");
-            }
+            interrupted(done, total, resume, out.is_some());
             return Ok(Outcome::Interrupted);
         }
         r => r?,

@@ -3,10 +3,13 @@
 
 mod critical;
 mod files;
+mod identity;
+mod record;
 mod sim;
 mod spec;
 mod text;
 
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use rayon::prelude::*;
@@ -16,11 +19,14 @@ use trigrasp_core::{
     paper_verdict, wrench_verdict, Friction, Grasp, Verdict,
 };
 
-use crate::{random_grasp, Distribution, Error, Progress, Scenario, Tally};
+use crate::{random_grasp, Distribution, Error, Progress, Scenario, Shard, Tally};
 
 pub use critical::{CriticalRow, CriticalTable, CRITICAL_COLUMNS};
 pub use files::{sweep_columns, SweepOutput, SWEEP_FILES};
-pub use sim::{SimPoint, SweepSim};
+pub use identity::sweep_identity;
+pub(crate) use record::Accumulator;
+pub use record::{GraspUnit, SweepUnit};
+pub use sim::{SimCounts, SimPoint, SweepSim};
 pub use spec::{HalfAngles, MAX_HALF_ANGLES};
 
 /// Grasps evaluated in parallel per batch.
@@ -42,6 +48,8 @@ pub struct SweepConfig {
     pub seed: u64,
     /// The validator at each half-angle (`--sim`), if wanted.
     pub sim: Option<SweepSim>,
+    /// The grasps of this shard only (`--shard K/N`; the whole run by default).
+    pub shard: Shard,
 }
 
 impl Default for SweepConfig {
@@ -51,6 +59,7 @@ impl Default for SweepConfig {
             grasps: 10_000,
             seed: 1,
             sim: None,
+            shard: Shard::WHOLE,
         }
     }
 }
@@ -117,15 +126,6 @@ pub struct SweepReport {
     pub elapsed_s: f64,
 }
 
-/// One grasp at one half-angle.
-#[derive(Clone, Copy)]
-struct Point {
-    paper: Verdict,
-    wrench: Verdict,
-    alpha: f64,
-    epsilon: f64,
-}
-
 /// Sweeps the scenario's random grasps (as `sample` draws them; explicit `[[grasps]]` are
 /// ignored) over the half-angles, on all cores.
 ///
@@ -154,89 +154,108 @@ pub fn sweep(
     config: &SweepConfig,
     progress: &Progress,
 ) -> Result<SweepReport, Error> {
+    sweep_with(scenario, config, None, progress, &AtomicBool::new(false))
+}
+
+/// [`sweep`], writing its output directory through `out` as it goes: one journal record
+/// per grasp (committed every [`SWEEP_BATCH`] grasps), then, with `--sim`, one per
+/// simulated half-angle; `out` opened with [`crate::journal::Mode::Resume`] skips the
+/// committed units (they are read back from the journal) and ends with the same bytes.
+/// Only the grasps of `config.shard` are run (global indices `K, K+N, …`: each grasp is
+/// the same whatever N).
+///
+/// Edge cases: when `stop` becomes true (Ctrl-C), the unit under way is finished and
+/// committed and the run returns [`Error::Interrupted`].
+///
+/// ```
+/// let sc = trigrasp::Scenario::load(std::path::Path::new("scenarios/paper-trapezoid.toml"))?;
+/// let config = trigrasp::SweepConfig { grasps: 30, shard: trigrasp::Shard::parse("1/3")?, ..Default::default() };
+/// let stop = std::sync::atomic::AtomicBool::new(false);
+/// let r = trigrasp::sweep_with(&sc, &config, None, &trigrasp::Progress::hidden(), &stop)?;
+/// assert_eq!(r.grasps, 10);
+/// # Ok::<(), trigrasp::Error>(())
+/// ```
+pub fn sweep_with(
+    scenario: &Scenario,
+    config: &SweepConfig,
+    mut out: Option<&mut SweepOutput>,
+    progress: &Progress,
+    stop: &AtomicBool,
+) -> Result<SweepReport, Error> {
     let started = Instant::now();
     let frictions = frictions(config)?;
     let angles = frictions.len();
-    let mut tallies = vec![Tally::default(); angles];
-    let mut alphas = vec![Vec::new(); angles];
-    let mut epsilons = vec![Vec::new(); angles];
-    let mut critical = Vec::with_capacity(config.grasps as usize);
+    let shard = config.shard;
+    let n = shard.len(config.grasps);
+    let total = n + config.sim.as_ref().map_or(0, |_| angles as u64);
+    let mut acc = Accumulator::new(angles);
+    if let Some(o) = out.as_deref() {
+        let file = o.records_path();
+        for u in o.records()? {
+            acc.add(&u, &file)?;
+        }
+        progress.inc(acc.grasps());
+    }
     let torque = scenario.torque;
-    let mut start = 0;
-    while start < config.grasps {
-        let end = (start + SWEEP_BATCH).min(config.grasps);
-        let batch: Vec<(f64, Vec<Point>)> = (start..end)
+    while acc.grasps() < n {
+        let start = acc.grasps();
+        let end = (start + SWEEP_BATCH).min(n);
+        let batch: Vec<SweepUnit> = (start..end)
             .into_par_iter()
-            .map(|i| {
+            .map(|j| {
+                let i = shard.global(j);
                 let g = random_grasp(&scenario.polygon, frictions[0], config.seed, i);
-                let points = frictions
+                let points: Vec<_> = frictions
                     .iter()
                     .map(|&f| evaluate(&g.with_friction(f), &torque))
                     .collect();
-                (critical_half_angle_deg(&g), points)
+                SweepUnit::Grasp(GraspUnit::new(critical_half_angle_deg(&g), &points))
             })
             .collect();
-        for (c, points) in batch {
-            critical.push(c);
-            for (k, p) in points.iter().enumerate() {
-                tallies[k].add(&crate::Evaluation {
-                    paper: p.paper,
-                    wrench: p.wrench,
-                    wrench_margin: 0.0,
-                });
-                if p.paper == Verdict::ForceClosure {
-                    alphas[k].push(p.alpha);
-                }
-                if p.wrench == Verdict::ForceClosure {
-                    epsilons[k].push(p.epsilon);
-                }
+        for u in &batch {
+            acc.add(u, "<sweep>")?;
+        }
+        if let Some(o) = out.as_deref_mut() {
+            for u in &batch {
+                o.record(u)?;
             }
+            o.commit(end)?;
         }
         progress.inc(end - start);
-        start = end;
+        if end < total && stop.load(Ordering::SeqCst) {
+            return Err(Error::Interrupted { done: end, total });
+        }
     }
-    let mut rows = Vec::with_capacity(angles);
-    for (k, ((t, a), e)) in tallies.into_iter().zip(alphas).zip(epsilons).enumerate() {
-        let sim = match &config.sim {
-            Some(s) => Some(sim::simulate_at(
-                scenario,
-                frictions[k],
-                config.seed,
-                s,
-                progress,
-            )?),
-            None => None,
-        };
-        rows.push(SweepRow {
-            half_angle_deg: frictions[k].half_angle_deg(),
-            tally: t,
-            measure_deg: Distribution::of(a),
-            epsilon: Distribution::of(e),
-            sim,
-        });
+    if let Some(s) = &config.sim {
+        while acc.sims() < angles {
+            let k = acc.sims();
+            let counts = sim::simulate_at(scenario, frictions[k], config.seed, s, shard, progress)?;
+            let u = SweepUnit::Sim(counts);
+            acc.add(&u, "<sweep>")?;
+            let done = n + k as u64 + 1;
+            if let Some(o) = out.as_deref_mut() {
+                o.record(&u)?;
+                o.commit(done)?;
+            }
+            if done < total && stop.load(Ordering::SeqCst) {
+                return Err(Error::Interrupted { done, total });
+            }
+        }
     }
-    let critical = CriticalTable::from_values(critical);
-    let count = |pred: fn(f64) -> bool| {
-        critical
-            .rows()
-            .iter()
-            .filter(|r| pred(r.critical_half_angle_deg))
-            .map(|r| r.grasps)
-            .sum()
-    };
-    Ok(SweepReport {
-        scenario: scenario.name.clone(),
-        grasps: config.grasps,
-        seed: config.seed,
-        torque_reference: [torque.reference.x, torque.reference.y],
-        torque_scale: torque.scale,
-        paper_trapezoid: is_paper_trapezoid(scenario),
-        rows,
-        critical_zero: count(|c| c == 0.0),
-        critical_infinite: count(f64::is_infinite),
-        critical,
-        elapsed_s: started.elapsed().as_secs_f64(),
-    })
+    Ok(acc.report(
+        scenario,
+        config,
+        &frictions,
+        started.elapsed().as_secs_f64(),
+    ))
+}
+
+impl SweepConfig {
+    /// Checks the half-angles and the counts, before any output is opened (the errors
+    /// [`sweep`] would give, naming `--half-angles` and `--grasps`).
+    pub fn check(&self) -> Result<(), Error> {
+        frictions(self).map(|_| ())
+    }
 }
 
 /// The validated frictions of the half-angles; errors name `--half-angles` and
@@ -281,7 +300,7 @@ fn frictions(config: &SweepConfig) -> Result<Vec<Friction>, Error> {
 /// Both verdicts and the two plotted measures of one grasp (α only when the paper says
 /// force closure, ε only when the exact test does: they are 0 otherwise). The verdicts
 /// come from the verdict-only fast paths; the paper's trace is built only for α.
-fn evaluate(g: &Grasp, torque: &trigrasp_core::TorqueFrame) -> Point {
+fn evaluate(g: &Grasp, torque: &trigrasp_core::TorqueFrame) -> (Verdict, Verdict, f64, f64) {
     let paper = paper_verdict(g);
     let w = wrench_verdict(g);
     let alpha = if paper == Verdict::ForceClosure {
@@ -294,12 +313,7 @@ fn evaluate(g: &Grasp, torque: &trigrasp_core::TorqueFrame) -> Point {
     } else {
         0.0
     };
-    Point {
-        paper,
-        wrench: w,
-        alpha,
-        epsilon,
-    }
+    (paper, w, alpha, epsilon)
 }
 
 /// Whether the scenario's object is the paper's trapezoid (same vertices, to 1e-9).

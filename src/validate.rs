@@ -15,7 +15,9 @@ use trigrasp_core::{Grasp, Verdict};
 
 use crate::csvrow::{grasp_fields, GRASP_COLUMNS};
 use crate::sim::{simulate, GraspSimulation, SimConfig, TrialOutcome};
-use crate::{random_grasp, Error, Evaluation, Measures, Progress, Scenario, MEASURE_COLUMNS};
+use crate::{
+    random_grasp, Error, Evaluation, Measures, Progress, Scenario, Shard, MEASURE_COLUMNS,
+};
 
 pub use files::{disagreement_file_name, disagreement_scenario, ValidateOutput};
 pub use identity::validate_identity;
@@ -40,6 +42,9 @@ pub struct ValidateConfig {
     pub seed: u64,
     /// The physics.
     pub sim: SimConfig,
+    /// The grasps of this shard only (`--shard K/N`; the whole run by default): grasp
+    /// `i` keeps its id and its wrench streams whatever N.
+    pub shard: Shard,
 }
 
 /// One validated grasp.
@@ -191,7 +196,8 @@ pub fn validate(
     let polygon = &scenario.polygon;
     let centroid = polygon.centroid();
     let rho = crate::sim::characteristic_length(polygon);
-    let total = validate_total(scenario, config);
+    let shard = config.shard;
+    let total = shard.len(validate_total(scenario, config));
     let grasp_at = |i: u64| -> (String, Grasp) {
         match scenario.grasps.get(i as usize) {
             Some(g) => (g.id.clone(), Grasp::new(g.contacts, scenario.friction)),
@@ -214,8 +220,8 @@ pub fn validate(
         let end = (start + VALIDATE_BATCH as u64).min(total);
         let batch: Vec<GraspRecord> = (start..end)
             .into_par_iter()
-            .map(|i| {
-                let (id, grasp) = grasp_at(i);
+            .map(|j| {
+                let (id, grasp) = grasp_at(shard.global(j));
                 let (evaluation, measures) = Evaluation::measured(&grasp, &scenario.torque);
                 let fc = evaluation.wrench.is_force_closure();
                 let wrenches =
@@ -260,7 +266,7 @@ pub fn validate(
 }
 
 /// How many grasps a run validates: `config.grasps`, at most the explicit grasps when the
-/// scenario has some.
+/// scenario has some (all shards together).
 pub fn validate_total(scenario: &Scenario, config: &ValidateConfig) -> u64 {
     if scenario.grasps.is_empty() {
         config.grasps

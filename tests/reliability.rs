@@ -3,13 +3,14 @@
 //! are recorded as `sim_error`, file names never escape the output directory, and
 //! oversized or malformed inputs fail fast with exit code 2.
 
-use std::collections::BTreeMap;
+mod common;
+
 use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
-use std::time::Duration;
 
+use common::{tree, units_done};
 use tempfile::TempDir;
 
 fn bin() -> Command {
@@ -24,30 +25,6 @@ fn scenario(name: &str) -> PathBuf {
 
 fn run(args: &[&str]) -> Output {
     bin().args(args).stdin(Stdio::null()).output().unwrap()
-}
-
-/// Every file under `dir`, by relative path, with its bytes.
-fn tree(dir: &Path) -> BTreeMap<String, Vec<u8>> {
-    let mut out = BTreeMap::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for e in fs::read_dir(&d).unwrap() {
-            let p = e.unwrap().path();
-            if p.is_dir() {
-                stack.push(p);
-            } else {
-                let rel = p.strip_prefix(dir).unwrap().display().to_string();
-                out.insert(rel, fs::read(&p).unwrap());
-            }
-        }
-    }
-    out
-}
-
-fn units_done(dir: &Path) -> u64 {
-    let m = fs::read_to_string(dir.join(".trigrasp-run/manifest.json")).unwrap_or_default();
-    let v: serde_json::Value = serde_json::from_str(&m).unwrap_or_default();
-    v["units_done"].as_u64().unwrap_or(0)
 }
 
 /// The run that is interrupted: long enough (8 batches) to be killed part-way.
@@ -69,23 +46,8 @@ fn long_args(out: &Path) -> Vec<String> {
     .to_vec()
 }
 
-/// Starts the long run and waits until its first batch is committed (polling, no timed
-/// assertion), then a pseudo-random further delay from `seed`.
 fn start_and_wait(out: &Path, seed: u64) -> std::process::Child {
-    let child = bin()
-        .args(long_args(out))
-        .stdin(Stdio::null())
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    while units_done(out) == 0 {
-        std::thread::sleep(Duration::from_millis(5));
-    }
-    // A seeded "random point" after some progress.
-    let delay = (seed.wrapping_mul(6_364_136_223_846_793_005) >> 33) % 150;
-    std::thread::sleep(Duration::from_millis(delay));
-    child
+    common::start_and_wait(&long_args(out), out, seed)
 }
 
 #[test]

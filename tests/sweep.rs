@@ -1,6 +1,7 @@
 //! `trigrasp sweep` end to end: the row at 10° is `sample`'s, critical.csv implies the
 //! exact fraction at every half-angle, the charts plot the CSV's numbers, the output is
-//! the same on 1 and 2 threads, and bad ranges leave nothing behind.
+//! the same on 1 and 2 threads, bad ranges leave nothing behind, and a killed sweep
+//! resumes to the bytes of an uninterrupted one.
 
 mod common;
 
@@ -211,7 +212,8 @@ fn the_output_is_the_same_on_one_and_two_threads() {
             &[("RAYON_NUM_THREADS", threads)],
         );
         assert!(out.status.success());
-        let names = entries(&dir);
+        let mut names = entries(&dir);
+        assert!(names.remove(".trigrasp-run"), "the journal is kept");
         let expected = [
             "critical.csv",
             "fc_fraction.svg",
@@ -368,4 +370,91 @@ fn json_summary_has_a_row_per_half_angle() {
     assert_eq!(v["grasps"], 300);
     assert!(v["rows"][1]["tally"]["matrix"].is_array());
     assert!(Path::new(&dir.join("sweep.csv")).is_file());
+}
+
+/// The sweep that is killed: 5 batches of grasps at 45 half-angles.
+fn long_sweep(out: &Path) -> Vec<String> {
+    let trapezoid = scenario("paper-trapezoid");
+    [
+        "sweep",
+        s(&trapezoid),
+        "--half-angles",
+        "1:45:1",
+        "--grasps",
+        "20480",
+        "--output",
+        s(out),
+    ]
+    .map(String::from)
+    .to_vec()
+}
+
+#[test]
+fn sweep_sigkill_then_resume_gives_the_bytes_of_an_uninterrupted_run() {
+    let t = TempDir::new().unwrap();
+    let (whole, killed) = (t.path().join("whole"), t.path().join("killed"));
+    let o = run_owned(&long_sweep(&whole));
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+
+    let mut child = common::start_and_wait(&long_sweep(&killed), &killed, 11);
+    child.kill().unwrap(); // SIGKILL
+    child.wait().unwrap();
+    let done = units_done(&killed);
+    assert!(done > 0, "killed after {done} grasps");
+
+    if done < 20480 {
+        // Without --resume the unfinished directory is refused, and left alone.
+        let before = tree(&killed);
+        let o = run_owned(&long_sweep(&killed));
+        assert_eq!(o.status.code(), Some(2));
+        assert!(String::from_utf8_lossy(&o.stderr).contains("--resume"));
+        assert_eq!(tree(&killed), before);
+    }
+    let mut again = long_sweep(&killed);
+    again.push("--resume".into());
+    let o = run_owned(&again);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(tree(&killed) == tree(&whole), "resumed bytes differ");
+}
+
+#[test]
+fn sweep_with_sim_resumes_by_half_angle_to_the_same_bytes() {
+    let t = TempDir::new().unwrap();
+    let (whole, part) = (t.path().join("whole"), t.path().join("part"));
+    let trapezoid = scenario("paper-trapezoid");
+    let args = |out: &Path, extra: &[&str]| {
+        let mut a = vec![
+            "sweep",
+            s(&trapezoid),
+            "--half-angles",
+            "10:30:10",
+            "--grasps",
+            "300",
+            "--sim",
+            "--sim-grasps",
+            "6",
+            "--wrenches",
+            "2",
+            "--output",
+        ];
+        a.push(s(out));
+        a.extend(extra);
+        a.into_iter().map(String::from).collect::<Vec<_>>()
+    };
+    assert!(run_owned(&args(&whole, &[])).status.success());
+    // A run stopped after the grasps and one half-angle: rebuilt from the finished
+    // directory by cutting its journal back to that point, as a kill would leave it.
+    assert!(run_owned(&args(&part, &[])).status.success());
+    let m = part.join(".trigrasp-run/manifest.json");
+    let mut v: serde_json::Value = serde_json::from_str(&fs::read_to_string(&m).unwrap()).unwrap();
+    let records = fs::read_to_string(part.join(".trigrasp-run/records.jsonl")).unwrap();
+    let keep: usize = records.lines().take(301).map(|l| l.len() + 1).sum();
+    v["units_done"] = 301.into();
+    v["complete"] = false.into();
+    v["files"][".trigrasp-run/records.jsonl"] = keep.into();
+    fs::write(&m, serde_json::to_string_pretty(&v).unwrap() + "\n").unwrap();
+    fs::remove_file(part.join("sweep.csv")).unwrap();
+    let o = run_owned(&args(&part, &["--resume"]));
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(tree(&part) == tree(&whole), "resumed bytes differ");
 }

@@ -1,12 +1,11 @@
-//! The output directory of `sweep`: `sweep.csv`, `critical.csv` and the charts, all
-//! appearing at once.
+//! The output directory of `sweep`: the journal of the grasps as they finish, then
+//! `sweep.csv`, `critical.csv` and the charts.
 
 use std::path::Path;
 
-use super::{SweepReport, SweepRow, CRITICAL_COLUMNS};
-use crate::{
-    disagreement_svg, fc_fraction_svg, measures_svg, Distribution, Error, OutputDir, PlotConfig,
-};
+use super::{SweepReport, SweepRow, SweepUnit, CRITICAL_COLUMNS};
+use crate::journal::{write_file_atomic, Journal, Mode, RunIdentity};
+use crate::{disagreement_svg, fc_fraction_svg, measures_svg, Distribution, Error, PlotConfig};
 
 /// Every file a sweep may write (`disagreement.svg` only with `--sim`).
 pub const SWEEP_FILES: [&str; 5] = [
@@ -84,82 +83,124 @@ impl SweepRow {
     }
 }
 
-/// Writes a sweep's directory atomically ([`OutputDir`]): open it before the run, so
-/// that a bad `--output` fails at once, and [`SweepOutput::finish`] it with the report.
+/// A sweep's output directory, written through a [`Journal`]: the per-grasp state goes
+/// to `.trigrasp-run/records.jsonl` as grasps finish (committed every batch), and
+/// `sweep.csv`, `critical.csv` and the charts are written atomically by
+/// [`SweepOutput::finish`], each from the whole run. Open it before the run, so that a
+/// bad `--output` fails at once.
 ///
 /// ```
-/// let sc = trigrasp::Scenario::load(std::path::Path::new("scenarios/paper-trapezoid.toml"))?;
+/// use trigrasp::journal::Mode;
+/// let path = std::path::Path::new("scenarios/paper-trapezoid.toml");
+/// let source = std::fs::read(path)?;
+/// let sc = trigrasp::Scenario::load(path)?;
 /// let parent = tempfile::tempdir()?;
-/// let out = trigrasp::SweepOutput::create(&parent.path().join("sweep"))?;
 /// let config = trigrasp::SweepConfig { grasps: 100, ..Default::default() };
-/// let r = trigrasp::sweep(&sc, &config, &trigrasp::Progress::hidden())?;
+/// let id = trigrasp::sweep_identity(&source, &config);
+/// let mut out = trigrasp::SweepOutput::open(&parent.path().join("sweep"), &id, &source, Mode::Fresh)?;
+/// let stop = std::sync::atomic::AtomicBool::new(false);
+/// let r = trigrasp::sweep_with(&sc, &config, Some(&mut out), &trigrasp::Progress::hidden(), &stop)?;
 /// let names = out.finish(&r, &trigrasp::PlotConfig::default())?;
 /// assert_eq!(names, ["sweep.csv", "critical.csv", "fc_fraction.svg", "measures.svg"]);
 /// assert!(parent.path().join("sweep/critical.csv").is_file());
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub struct SweepOutput {
-    dir: OutputDir,
+    journal: Journal,
 }
 
 impl SweepOutput {
-    /// Opens the output directory `dir` (created if absent; in an existing one, the
-    /// sweep's files are replaced and the others kept).
-    pub fn create(dir: &Path) -> Result<Self, Error> {
-        Ok(Self {
-            dir: OutputDir::create(dir, "sweep")?,
-        })
+    /// Opens the output directory `dir` for the run `identity` (created if absent; in an
+    /// existing one, the sweep's files are replaced at the end and the others kept), and
+    /// keeps a copy of the scenario's `source` in the journal (for `merge`).
+    ///
+    /// Edge cases: see [`Journal::open`].
+    pub fn open(
+        dir: &Path,
+        identity: &RunIdentity,
+        source: &[u8],
+        mode: Mode,
+    ) -> Result<Self, Error> {
+        let journal = Journal::open(dir, identity, &[], mode)?;
+        journal.save_scenario(source)?;
+        Ok(Self { journal })
     }
 
-    /// Writes the CSVs and the charts and moves them into place; returns the names
+    /// The committed units, in order.
+    pub(super) fn records(&self) -> Result<Vec<SweepUnit>, Error> {
+        self.journal.records()
+    }
+
+    /// The records file, for error messages.
+    pub(super) fn records_path(&self) -> String {
+        self.journal.records_path().display().to_string()
+    }
+
+    pub(super) fn record(&mut self, unit: &SweepUnit) -> Result<(), Error> {
+        self.journal.record(unit)
+    }
+
+    pub(super) fn commit(&mut self, units_done: u64) -> Result<(), Error> {
+        self.journal.commit(units_done, serde_json::Value::Null)
+    }
+
+    /// Writes the CSVs and the charts (each atomically), removes a chart of an earlier
+    /// run that this one does not draw, and marks the run complete; returns the names
     /// written.
     pub fn finish(
         self,
         report: &SweepReport,
         plot: &PlotConfig,
     ) -> Result<Vec<&'static str>, Error> {
-        let sim = report.rows.iter().all(|r| r.sim.is_some()) && !report.rows.is_empty();
-        let mut names = vec![
-            "sweep.csv",
-            "critical.csv",
-            "fc_fraction.svg",
-            "measures.svg",
-        ];
-        self.dir.write(
-            "sweep.csv",
-            &csv_bytes(
-                &sweep_columns(sim),
-                report.rows.iter().map(SweepRow::fields),
-                self.dir.target(),
-            )?,
-        )?;
-        self.dir.write(
-            "critical.csv",
-            &csv_bytes(
-                &CRITICAL_COLUMNS,
-                report.critical.csv_rows(),
-                self.dir.target(),
-            )?,
-        )?;
-        self.dir
-            .write("fc_fraction.svg", fc_fraction_svg(report, plot)?.as_bytes())?;
-        self.dir
-            .write("measures.svg", measures_svg(report, plot)?.as_bytes())?;
-        if let Some(svg) = disagreement_svg(report, plot)? {
-            self.dir.write("disagreement.svg", svg.as_bytes())?;
-            names.push("disagreement.svg");
-        }
-        let target = self.dir.target().to_path_buf();
-        self.dir.commit(&names)?;
-        // A chart of an earlier run that this one does not draw would mislead: remove it.
-        for stale in SWEEP_FILES.iter().filter(|n| !names.contains(n)) {
-            let p = target.join(stale);
-            if p.is_file() {
-                std::fs::remove_file(&p).map_err(|e| Error::io(&p, e))?;
-            }
-        }
+        let dir = self.journal.dir().to_path_buf();
+        let names = write_results(&dir, report, plot)?;
+        let done = self.journal.units_done();
+        self.journal.finish(done, serde_json::Value::Null)?;
         Ok(names)
     }
+}
+
+/// Writes `sweep.csv`, `critical.csv` and the charts of `report` into `dir`, each
+/// atomically, and removes the charts of an earlier run that this one does not draw.
+pub(crate) fn write_results(
+    dir: &Path,
+    report: &SweepReport,
+    plot: &PlotConfig,
+) -> Result<Vec<&'static str>, Error> {
+    let sim = report.rows.iter().all(|r| r.sim.is_some()) && !report.rows.is_empty();
+    let mut files: Vec<(&'static str, Vec<u8>)> = vec![
+        (
+            "sweep.csv",
+            csv_bytes(
+                &sweep_columns(sim),
+                report.rows.iter().map(SweepRow::fields),
+                dir,
+            )?,
+        ),
+        (
+            "critical.csv",
+            csv_bytes(&CRITICAL_COLUMNS, report.critical.csv_rows(), dir)?,
+        ),
+        (
+            "fc_fraction.svg",
+            fc_fraction_svg(report, plot)?.into_bytes(),
+        ),
+        ("measures.svg", measures_svg(report, plot)?.into_bytes()),
+    ];
+    if let Some(svg) = disagreement_svg(report, plot)? {
+        files.push(("disagreement.svg", svg.into_bytes()));
+    }
+    for (name, bytes) in &files {
+        write_file_atomic(&dir.join(name), bytes)?;
+    }
+    let names: Vec<&'static str> = files.iter().map(|(n, _)| *n).collect();
+    for stale in SWEEP_FILES.iter().filter(|n| !names.contains(n)) {
+        let p = dir.join(stale);
+        if p.is_file() {
+            std::fs::remove_file(&p).map_err(|e| Error::io(&p, e))?;
+        }
+    }
+    Ok(names)
 }
 
 fn csv_bytes<R: AsRef<[String]>>(

@@ -3,7 +3,9 @@
 use serde::{Deserialize, Serialize};
 use trigrasp_core::Friction;
 
-use crate::{validate, wilson_interval, Error, Progress, Scenario, SimConfig, ValidateConfig};
+use crate::{
+    validate, wilson_interval, Error, Progress, Scenario, Shard, SimConfig, ValidateConfig,
+};
 
 /// What `--sim` runs at each half-angle.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -49,15 +51,57 @@ pub struct SimPoint {
     pub disagreement_rate_hi: f64,
 }
 
+/// What the simulation at one half-angle counted: the journaled state of a
+/// [`SimPoint`] (counts add up across shards; the rates are recomputed from them).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct SimCounts {
+    /// Grasps simulated.
+    pub grasps: u64,
+    /// Grasps that held under every wrench.
+    pub held: u64,
+    /// Grasps where the exact verdict disagrees with the simulation.
+    pub disagreements: u64,
+}
+
+impl SimCounts {
+    /// The rates and the Wilson 95% interval of the counts.
+    ///
+    /// ```
+    /// let p = trigrasp::SimCounts { grasps: 4, held: 3, disagreements: 1 }.point();
+    /// assert_eq!((p.held_fraction, p.disagreement_rate), (0.75, 0.25));
+    /// ```
+    pub fn point(&self) -> SimPoint {
+        let (lo, hi) = wilson_interval(self.disagreements, self.grasps);
+        let frac = |k: u64| {
+            if self.grasps == 0 {
+                0.0
+            } else {
+                k as f64 / self.grasps as f64
+            }
+        };
+        SimPoint {
+            grasps: self.grasps,
+            held: self.held,
+            held_fraction: frac(self.held),
+            disagreements: self.disagreements,
+            disagreement_rate: frac(self.disagreements),
+            disagreement_rate_lo: lo,
+            disagreement_rate_hi: hi,
+        }
+    }
+}
+
 /// Runs the validator on the scenario's first `config.grasps` random grasps with
-/// `friction` (explicit `[[grasps]]` are ignored, as everywhere in a sweep).
+/// `friction` (explicit `[[grasps]]` are ignored, as everywhere in a sweep), those of
+/// `shard` only.
 pub(super) fn simulate_at(
     scenario: &Scenario,
     friction: Friction,
     seed: u64,
     config: &SweepSim,
+    shard: Shard,
     progress: &Progress,
-) -> Result<SimPoint, Error> {
+) -> Result<SimCounts, Error> {
     let mut sc = scenario.clone();
     sc.friction = friction;
     sc.grasps.clear();
@@ -66,27 +110,14 @@ pub(super) fn simulate_at(
         wrenches: config.wrenches,
         seed,
         sim: config.sim.clone(),
+        shard,
     };
     let never = std::sync::atomic::AtomicBool::new(false);
     let s = validate(&sc, &vc, None, progress, &never)?;
     let m = s.methods.wrench.per_grasp;
-    let held = m.fc_held + m.nonfc_held;
-    let disagreements = m.disagreements();
-    let (lo, hi) = wilson_interval(disagreements, s.grasps);
-    let frac = |k: u64| {
-        if s.grasps == 0 {
-            0.0
-        } else {
-            k as f64 / s.grasps as f64
-        }
-    };
-    Ok(SimPoint {
+    Ok(SimCounts {
         grasps: s.grasps,
-        held,
-        held_fraction: frac(held),
-        disagreements,
-        disagreement_rate: frac(disagreements),
-        disagreement_rate_lo: lo,
-        disagreement_rate_hi: hi,
+        held: m.fc_held + m.nonfc_held,
+        disagreements: m.disagreements(),
     })
 }

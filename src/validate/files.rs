@@ -27,14 +27,21 @@ pub struct ValidateOutput {
 }
 
 impl ValidateOutput {
-    /// Opens `dir` for the run `identity`: [`Mode::Fresh`] starts it (creating `dir` if
+    /// Opens `dir` for the run `identity`, keeping a copy of the scenario's `source` in
+    /// the journal (for `merge`): [`Mode::Fresh`] starts it (creating `dir` if
     /// absent, replacing its `grasps.csv`, `trials.csv` and `disagreements/`, keeping
     /// other files), [`Mode::Resume`] continues the run left there.
     ///
     /// Edge cases: see [`Journal::open`]; on resume, disagreement files of the batch
     /// that was being written when the run stopped are removed.
-    pub fn open(dir: &Path, identity: &RunIdentity, mode: Mode) -> Result<Self, Error> {
+    pub fn open(
+        dir: &Path,
+        identity: &RunIdentity,
+        source: &[u8],
+        mode: Mode,
+    ) -> Result<Self, Error> {
         let journal = Journal::open(dir, identity, &FILES, mode)?;
+        journal.save_scenario(source)?;
         let ddir = dir.join(DISAGREEMENTS);
         let mut out = match mode {
             Mode::Fresh => {

@@ -5,23 +5,23 @@ use crate::ValidateConfig;
 
 /// The identity of a `validate` run: the scenario file's bytes (as a hash), and every
 /// setting that changes what is written (grasps, wrenches, seed, the physics).
-/// `--json` and the thread count change nothing written and are not part of it.
+/// `--json` and the thread count change nothing written and are not part of it. A
+/// shard of several adds `"shard": {"index": K, "count": N}`.
 ///
 /// ```
-/// let c = trigrasp::ValidateConfig { grasps: 8, wrenches: 2, seed: 1, sim: Default::default() };
+/// let c = trigrasp::ValidateConfig { grasps: 8, wrenches: 2, seed: 1, sim: Default::default(), shard: Default::default() };
 /// let a = trigrasp::validate_identity(b"name = 'x'", &c);
 /// let b = trigrasp::validate_identity(b"name = 'x'", &trigrasp::ValidateConfig { seed: 2, ..c.clone() });
 /// assert_ne!(a, b);
 /// ```
 pub fn validate_identity(scenario_source: &[u8], config: &ValidateConfig) -> RunIdentity {
-    RunIdentity::new(
-        "validate",
-        serde_json::json!({
-            "scenario_fnv1a64": format!("{:016x}", fnv1a64(scenario_source)),
-            "grasps": config.grasps,
-            "wrenches": config.wrenches,
-            "seed": config.seed,
-            "simulation": serde_json::to_value(&config.sim).unwrap_or_default(),
-        }),
-    )
+    let mut params = serde_json::json!({
+        "scenario_fnv1a64": format!("{:016x}", fnv1a64(scenario_source)),
+        "grasps": config.grasps,
+        "wrenches": config.wrenches,
+        "seed": config.seed,
+        "simulation": serde_json::to_value(&config.sim).unwrap_or_default(),
+    });
+    crate::shard::add_to_params(&mut params, config.shard);
+    RunIdentity::new("validate", params)
 }

@@ -1,11 +1,13 @@
-//! Helpers shared by the sweep and render tests: running the binary, reading SVGs back.
+//! Helpers shared by the integration tests: running the binary, reading run directories
+//! and SVGs back, killing a run part-way.
 
 #![allow(dead_code)]
 
-use std::collections::BTreeSet;
+use std::collections::{BTreeMap, BTreeSet};
 use std::fs;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::{Child, Command, Output, Stdio};
+use std::time::Duration;
 
 pub fn scenario(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("scenarios/{name}.toml"))
@@ -176,4 +178,54 @@ pub fn assert_affine(pixels: &[(f64, f64)], data: &[(f64, f64)]) {
             "y pixels are {wy} px off an affine image of the CSV's values"
         );
     }
+}
+
+/// Every file under `dir`, by relative path, with its bytes.
+pub fn tree(dir: &Path) -> BTreeMap<String, Vec<u8>> {
+    let mut out = BTreeMap::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                stack.push(p);
+            } else {
+                let rel = p.strip_prefix(dir).unwrap().display().to_string();
+                out.insert(rel, fs::read(&p).unwrap());
+            }
+        }
+    }
+    out
+}
+
+/// The units a run directory's journal has committed (0 when it has none yet).
+pub fn units_done(dir: &Path) -> u64 {
+    let m = fs::read_to_string(dir.join(".trigrasp-run/manifest.json")).unwrap_or_default();
+    let v: serde_json::Value = serde_json::from_str(&m).unwrap_or_default();
+    v["units_done"].as_u64().unwrap_or(0)
+}
+
+/// Starts the binary with `args`, waits until the journal in `out` has committed its
+/// first units (polling, no timed assertion), then a pseudo-random further delay from
+/// `seed` (a seeded "random point" after some progress); returns the running child.
+pub fn start_and_wait(args: &[String], out: &Path, seed: u64) -> Child {
+    let child = Command::new(env!("CARGO_BIN_EXE_trigrasp"))
+        .args(args)
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    while units_done(out) == 0 {
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    let delay = (seed.wrapping_mul(6_364_136_223_846_793_005) >> 33) % 150;
+    std::thread::sleep(Duration::from_millis(delay));
+    child
+}
+
+/// Runs `args` (owned strings).
+pub fn run_owned(args: &[String]) -> Output {
+    let a: Vec<&str> = args.iter().map(String::as_str).collect();
+    run(&a)
 }

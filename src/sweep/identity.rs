@@ -1,0 +1,28 @@
+//! What makes two `sweep` runs the same run, for `--resume` and `merge`.
+
+use super::SweepConfig;
+use crate::journal::{fnv1a64, RunIdentity};
+
+/// The identity of a `sweep` run: the scenario file's bytes (as a hash), the
+/// half-angles (as text, so they compare exactly), the counts, the seed, the `--sim`
+/// settings, and the shard (absent for the whole run). `--json` and the thread count
+/// change nothing written and are not part of it.
+///
+/// ```
+/// let c = trigrasp::SweepConfig::default();
+/// let a = trigrasp::sweep_identity(b"name = 'x'", &c);
+/// let b = trigrasp::sweep_identity(b"name = 'x'", &trigrasp::SweepConfig { seed: 2, ..c.clone() });
+/// assert_ne!(a, b);
+/// assert!(a.params.get("shard").is_none());
+/// ```
+pub fn sweep_identity(scenario_source: &[u8], config: &SweepConfig) -> RunIdentity {
+    let mut params = serde_json::json!({
+        "scenario_fnv1a64": format!("{:016x}", fnv1a64(scenario_source)),
+        "half_angles": config.half_angles.iter().map(f64::to_string).collect::<Vec<_>>(),
+        "grasps": config.grasps,
+        "seed": config.seed,
+        "sim": serde_json::to_value(&config.sim).unwrap_or_default(),
+    });
+    crate::shard::add_to_params(&mut params, config.shard);
+    RunIdentity::new("sweep", params)
+}
