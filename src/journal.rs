@@ -116,7 +116,7 @@ impl RunIdentity {
     }
 
     /// The first thing that differs from `other`, for an error message.
-    fn difference(&self, other: &RunIdentity) -> String {
+    pub(crate) fn difference(&self, other: &RunIdentity) -> String {
         if self.version != other.version {
             return format!("trigrasp version {} vs {}", other.version, self.version);
         }

@@ -21,6 +21,7 @@ pub mod io;
 pub mod journal;
 mod lp;
 mod measures;
+mod merge;
 mod outdir;
 mod plot;
 mod progress;
@@ -45,6 +46,7 @@ pub use evaluate::Evaluation;
 pub use families::{trapezoid, Family};
 pub use lp::{lp_test, LP_TOLERANCE};
 pub use measures::{Distribution, MeasureCollector, MeasureSummary, Measures, MEASURE_COLUMNS};
+pub use merge::{merge, merge_sweep, merge_validate, Merged, ShardSet};
 pub use outdir::OutputDir;
 pub use plot::{
     disagreement_series, disagreement_svg, fc_fraction_series, fc_fraction_svg, measure_series,

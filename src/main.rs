@@ -155,6 +155,15 @@ enum Command {
         /// an uninterrupted run.
         #[arg(long, requires = "output")]
         resume: bool,
+        /// Run only shard K of N: the grasps whose global index is K mod N (each grasp is
+        /// the same whatever N; `trigrasp merge` combines the shards). Default: from
+        /// SLURM_ARRAY_TASK_ID / SLURM_ARRAY_TASK_COUNT when set, else the whole run.
+        #[arg(long, value_name = "K/N")]
+        shard: Option<String>,
+        /// The shard count N, with K from JOB_COMPLETION_INDEX (Kubernetes Indexed Jobs)
+        /// or SLURM_ARRAY_TASK_ID.
+        #[arg(long, value_name = "N", conflicts_with = "shard")]
+        shards: Option<u64>,
         /// Print the summary as one JSON object.
         #[arg(long)]
         json: bool,
@@ -200,6 +209,31 @@ enum Command {
         /// byte that of an uninterrupted run.
         #[arg(long)]
         resume: bool,
+        /// Run only shard K of N: the grasps whose global index is K mod N (each grasp is
+        /// the same whatever N; `trigrasp merge` combines the shards). Default: from
+        /// SLURM_ARRAY_TASK_ID / SLURM_ARRAY_TASK_COUNT when set, else the whole run.
+        #[arg(long, value_name = "K/N")]
+        shard: Option<String>,
+        /// The shard count N, with K from JOB_COMPLETION_INDEX (Kubernetes Indexed Jobs)
+        /// or SLURM_ARRAY_TASK_ID.
+        #[arg(long, value_name = "N", conflicts_with = "shard")]
+        shards: Option<u64>,
+        /// Print the summary as one JSON object.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Combines the output directories of the shards of one `validate` or `sweep` run
+    /// (`--shard K/N`) into exactly what the unsharded run writes: rows in global order,
+    /// summaries and charts recomputed, disagreement files renumbered. Refuses (exit 2)
+    /// shards of different runs, missing, duplicated or unfinished shards. Prints the
+    /// summary as the unsharded run does; exit 1 when a validate [expect] gate fails.
+    Merge {
+        /// The shard output directories (any order).
+        #[arg(required = true, value_name = "DIR")]
+        dirs: Vec<PathBuf>,
+        /// The merged output directory (written atomically).
+        #[arg(long, short, value_name = "DIR")]
+        output: PathBuf,
         /// Print the summary as one JSON object.
         #[arg(long)]
         json: bool,
@@ -432,10 +466,47 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             load_ratio,
             output,
             resume,
+            shard,
+            shards,
             json,
         } => run_validate(
-            scenario, grasps, wrenches, seed, load_ratio, output, resume, json,
+            scenario,
+            grasps,
+            wrenches,
+            seed,
+            load_ratio,
+            output,
+            resume,
+            shard_of(shard, shards)?,
+            json,
         ),
+        Command::Merge { dirs, output, json } => {
+            let merged = trigrasp::merge(&dirs, &output)?;
+            match merged {
+                trigrasp::Merged::Sweep(r) => {
+                    if json {
+                        println!("{}", serde_json::to_string_pretty(&r)?);
+                    } else {
+                        print!("{}", r.to_text());
+                    }
+                    Ok(Outcome::Ok)
+                }
+                trigrasp::Merged::Validate(s) => {
+                    if json {
+                        println!("{}", serde_json::to_string_pretty(&s)?);
+                    } else {
+                        print!("{}", s.to_text());
+                    }
+                    Ok(match &s.expect {
+                        Some(g) if !g.passed => {
+                            eprintln!("error: the [expect] gate of the merged run failed");
+                            Outcome::GateFailed
+                        }
+                        _ => Outcome::Ok,
+                    })
+                }
+            }
+        }
         Command::Sweep {
             scenario,
             half_angles,
@@ -447,8 +518,11 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             load_ratio,
             output,
             resume,
+            shard,
+            shards,
             json,
         } => {
+            let shard = shard_of(shard, shards)?;
             let half_angles = trigrasp::HalfAngles::parse(&half_angles)?;
             let source = trigrasp::io::read_bounded(&scenario, trigrasp::MAX_SCENARIO_BYTES)?;
             let sc = Scenario::parse(&source, &scenario.display().to_string())?;
@@ -467,12 +541,13 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
                 grasps,
                 seed: seed.unwrap_or(sc.sampling.seed),
                 sim,
-                shard: trigrasp::Shard::WHOLE,
+                shard,
             };
             config.check()?;
             let identity = trigrasp::sweep_identity(source.as_bytes(), &config);
             let mut out =
                 trigrasp::SweepOutput::open(&output, &identity, source.as_bytes(), mode(resume))?;
+            record_command(&output, shard)?;
             let angles = config.half_angles.len() as u64;
             let shard_grasps = config.shard.len(grasps);
             let sim_total = config
@@ -582,6 +657,32 @@ fn friction_or(half_angle: Option<f64>, default: Friction) -> Result<Friction, E
     }
 }
 
+/// The shard of a run: `--shard`, `--shards` with the index from the environment, or
+/// the Slurm array variables; the whole run when none is given.
+fn shard_of(shard: Option<String>, shards: Option<u64>) -> Result<trigrasp::Shard, Error> {
+    trigrasp::Shard::resolve(shard.as_deref(), shards, |k| std::env::var(k).ok())
+        .map(|s| s.unwrap_or(trigrasp::Shard::WHOLE))
+}
+
+/// A sharded run records its command line and shard in DIR/.trigrasp-run/command.json
+/// (the journal manifest holds the version, the scenario hash and every parameter).
+fn record_command(dir: &std::path::Path, shard: trigrasp::Shard) -> anyhow::Result<()> {
+    if shard.is_whole() {
+        return Ok(());
+    }
+    let argv: Vec<String> = std::env::args().collect();
+    let text = serde_json::to_string_pretty(&serde_json::json!({
+        "argv": argv,
+        "shard": shard.to_string(),
+        "version": env!("CARGO_PKG_VERSION"),
+    }))? + "\n";
+    let path = dir
+        .join(trigrasp::journal::JOURNAL_DIR)
+        .join("command.json");
+    trigrasp::journal::write_file_atomic(&path, text.as_bytes())?;
+    Ok(())
+}
+
 #[allow(clippy::too_many_arguments)]
 fn run_validate(
     scenario: PathBuf,
@@ -591,6 +692,7 @@ fn run_validate(
     load_ratio: Option<f64>,
     output: Option<PathBuf>,
     resume: bool,
+    shard: trigrasp::Shard,
     json: bool,
 ) -> anyhow::Result<Outcome> {
     let source = trigrasp::io::read_bounded(&scenario, trigrasp::MAX_SCENARIO_BYTES)?;
@@ -607,13 +709,16 @@ fn run_validate(
         wrenches,
         seed: seed.unwrap_or(sc.sampling.seed),
         sim,
-        shard: trigrasp::Shard::WHOLE,
+        shard,
     };
     let identity = trigrasp::validate_identity(source.as_bytes(), &config);
     let mut out = output
         .as_deref()
         .map(|dir| trigrasp::ValidateOutput::open(dir, &identity, source.as_bytes(), mode(resume)))
         .transpose()?;
+    if let Some(dir) = output.as_deref() {
+        record_command(dir, shard)?;
+    }
     let total = config.shard.len(trigrasp::validate_total(&sc, &config));
     // Ctrl-C asks the run to stop after the batch under way, which is then committed.
     let stop = stop_on_ctrl_c()?;
@@ -630,7 +735,10 @@ fn run_validate(
     if let Some(o) = out {
         o.finish(total)?;
     }
-    summary.expect = trigrasp::check_validate_expect(&sc.expect, &summary);
+    // A shard of several is part of the run: its gate is checked by `merge`.
+    if shard.is_whole() {
+        summary.expect = trigrasp::check_validate_expect(&sc.expect, &summary);
+    }
     if json {
         println!("{}", serde_json::to_string_pretty(&summary)?);
     } else {

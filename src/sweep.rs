@@ -260,7 +260,7 @@ impl SweepConfig {
 
 /// The validated frictions of the half-angles; errors name `--half-angles` and
 /// `--grasps`.
-fn frictions(config: &SweepConfig) -> Result<Vec<Friction>, Error> {
+pub(crate) fn frictions(config: &SweepConfig) -> Result<Vec<Friction>, Error> {
     let usage = |option: &str, problem: String| Error::Usage {
         option: option.into(),
         problem,

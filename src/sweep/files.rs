@@ -136,11 +136,11 @@ impl SweepOutput {
         self.journal.records_path().display().to_string()
     }
 
-    pub(super) fn record(&mut self, unit: &SweepUnit) -> Result<(), Error> {
+    pub(crate) fn record(&mut self, unit: &SweepUnit) -> Result<(), Error> {
         self.journal.record(unit)
     }
 
-    pub(super) fn commit(&mut self, units_done: u64) -> Result<(), Error> {
+    pub(crate) fn commit(&mut self, units_done: u64) -> Result<(), Error> {
         self.journal.commit(units_done, serde_json::Value::Null)
     }
 

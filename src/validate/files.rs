@@ -99,6 +99,53 @@ impl ValidateOutput {
         r.map_err(|e| Error::io(self.journal.dir().join(FILES[file]), e))
     }
 
+    /// Appends a row read back from another run (`merge`), to `grasps.csv` (`file` 0)
+    /// or `trials.csv` (1).
+    pub(crate) fn copy_row(&mut self, file: usize, row: &csv::ByteRecord) -> Result<(), Error> {
+        let fields: Vec<&[u8]> = row.iter().collect();
+        self.write_row(file, &fields)
+    }
+
+    /// Appends a journal record line read back from another run (`merge`).
+    pub(crate) fn copy_entry(&mut self, line: &str) -> Result<(), Error> {
+        let name = format!(
+            "{}/{}",
+            crate::journal::JOURNAL_DIR,
+            crate::journal::RECORDS_FILE
+        );
+        let path = self.journal.dir().join(&name);
+        let w = self.journal.writer(&name)?;
+        w.write_all(line.as_bytes())
+            .and_then(|_| w.write_all(b"\n"))
+            .map_err(|e| Error::io(path, e))
+    }
+
+    /// Copies the `from`-th disagreement files of grasp `id` from the run directory
+    /// `dir` as the next ones of this run (`merge` renumbers them in global order).
+    pub(crate) fn copy_disagreement(
+        &mut self,
+        dir: &Path,
+        from: u64,
+        id: &str,
+    ) -> Result<(), Error> {
+        let (src, dst) = (
+            dir.join(DISAGREEMENTS),
+            self.journal.dir().join(DISAGREEMENTS),
+        );
+        let old = disagreement_file_name(from, id);
+        let new = disagreement_file_name(self.disagreements, id);
+        for (a, b) in [
+            (old.clone(), new.clone()),
+            (old.replace(".toml", ".svg"), new.replace(".toml", ".svg")),
+        ] {
+            let p = src.join(&a);
+            let bytes = fs::read(&p).map_err(|e| Error::io(&p, e))?;
+            write_file_atomic(&dst.join(&b), &bytes)?;
+        }
+        self.disagreements += 1;
+        Ok(())
+    }
+
     pub(super) fn grasp_row(&mut self, row: &[String]) -> Result<(), Error> {
         self.write_row(0, row)
     }
@@ -138,7 +185,7 @@ impl ValidateOutput {
     }
 
     /// Makes the rows of the first `grasps_done` grasps durable.
-    pub(super) fn commit(&mut self, grasps_done: u64) -> Result<(), Error> {
+    pub(crate) fn commit(&mut self, grasps_done: u64) -> Result<(), Error> {
         let extra = serde_json::json!({ "disagreements": self.disagreements });
         self.journal.commit(grasps_done, extra)
     }

@@ -301,7 +301,7 @@ pub struct Methods {
 }
 
 impl ValidateSummary {
-    pub(super) fn new(scenario: &Scenario, config: &ValidateConfig) -> Self {
+    pub(crate) fn new(scenario: &Scenario, config: &ValidateConfig) -> Self {
         Self {
             scenario: scenario.name.clone(),
             grasps: 0,
@@ -336,7 +336,7 @@ impl ValidateSummary {
 
     /// Adds one grasp's contribution (from a finished grasp, or replayed from the journal
     /// of a resumed run).
-    pub(super) fn add_entry(&mut self, e: &SummaryEntry) {
+    pub(crate) fn add_entry(&mut self, e: &SummaryEntry) {
         self.grasps += 1;
         if e.sim_error {
             self.sim_error_grasps += 1;
@@ -374,7 +374,7 @@ impl ValidateSummary {
         }
     }
 
-    pub(super) fn finish(&mut self, elapsed_s: f64) {
+    pub(crate) fn finish(&mut self, elapsed_s: f64) {
         let rate = |n: u64, d: u64| if d == 0 { 0.0 } else { n as f64 / d as f64 };
         for m in [&mut self.methods.paper, &mut self.methods.wrench] {
             m.disagreements = m.per_grasp.disagreements();

@@ -1,0 +1,285 @@
+//! `trigrasp merge`: shard outputs combined into exactly what one unsharded run writes.
+//!
+//! ```text
+//! 1. every DIR holds a finished run (its journal manifest says complete)
+//! 2. they are one run: same version, command and parameters once the shard is removed
+//!    (scenario hash, seed, counts, physics…); their shard counts agree; their shard
+//!    indices are exactly 0..N, each once
+//! 3. the rows and journal records are interleaved by global index (grasp i is the
+//!    (i div N)-th of shard i mod N), and everything derived (summaries, quantiles,
+//!    critical.csv, charts, disagreement numbering) is recomputed by the code paths of
+//!    the unsharded run, from the same records
+//! 4. all of it goes to a temporary directory beside --output, renamed into place
+//! ```
+//!
+//! Any refusal is an [`Error::Usage`] (exit code 2) and writes nothing.
+
+mod sweep;
+mod validate;
+
+use std::fs::File;
+use std::io::{BufRead, BufReader, Lines};
+use std::path::{Path, PathBuf};
+
+use crate::journal::{fnv1a64, Manifest, RunIdentity, JOURNAL_DIR, RECORDS_FILE, SCENARIO_FILE};
+use crate::{Error, OutputDir, Scenario, Shard, MAX_SCENARIO_BYTES};
+
+pub use sweep::merge_sweep;
+pub use validate::merge_validate;
+
+/// A set of shard directories, checked to be one whole run.
+///
+/// ```
+/// let err = trigrasp::ShardSet::open(&[]).unwrap_err();
+/// assert!(err.to_string().contains("no shard"));
+/// ```
+pub struct ShardSet {
+    /// The shard directories, by shard index.
+    pub dirs: Vec<PathBuf>,
+    /// The identity of the unsharded run they make up.
+    pub identity: RunIdentity,
+    /// The shard count N.
+    pub count: u64,
+    /// The scenario file's bytes (the copy kept in the journals).
+    pub source: String,
+    /// The scenario.
+    pub scenario: Scenario,
+}
+
+fn refuse(problem: String) -> Error {
+    Error::Usage {
+        option: "merge".into(),
+        problem,
+    }
+}
+
+/// The shard of an identity, and the identity without it.
+fn split_shard(identity: &RunIdentity, dir: &Path) -> Result<(Shard, RunIdentity), Error> {
+    let mut whole = identity.clone();
+    let shard = match whole.params.as_object_mut().and_then(|m| m.remove("shard")) {
+        None => Shard::WHOLE,
+        Some(v) => {
+            let s: Shard = serde_json::from_value(v).map_err(|e| {
+                refuse(format!(
+                    "{}: damaged shard in the manifest ({e})",
+                    dir.display()
+                ))
+            })?;
+            Shard::new(s.index, s.count, "merge")?
+        }
+    };
+    Ok((shard, whole))
+}
+
+impl ShardSet {
+    /// Reads and checks the shard directories (any order).
+    ///
+    /// Edge cases: no directory, a directory without a run, an unfinished shard, shards
+    /// of different runs (scenario, seed, parameters, version), different shard counts,
+    /// a shard given twice, a missing shard, or a scenario copy that does not match its
+    /// hash are each refused with a one-line [`Error::Usage`].
+    pub fn open(dirs: &[PathBuf]) -> Result<Self, Error> {
+        if dirs.is_empty() {
+            return Err(refuse("no shard directories given".into()));
+        }
+        let mut shards: Vec<(Shard, PathBuf)> = Vec::new();
+        let mut first: Option<(RunIdentity, PathBuf)> = None;
+        for dir in dirs {
+            let m = Manifest::read(dir)?.ok_or_else(|| {
+                refuse(format!(
+                    "{} holds no trigrasp run (no {JOURNAL_DIR}/manifest.json)",
+                    dir.display()
+                ))
+            })?;
+            if !m.complete {
+                return Err(refuse(format!(
+                    "{} is an unfinished {} shard ({} units done); finish it with --resume first",
+                    dir.display(),
+                    m.identity.command,
+                    m.units_done
+                )));
+            }
+            let (shard, whole) = split_shard(&m.identity, dir)?;
+            match &first {
+                None => first = Some((whole, dir.clone())),
+                Some((id, d)) if *id != whole => {
+                    return Err(refuse(format!(
+                        "{} and {} are shards of different runs ({} differs)",
+                        d.display(),
+                        dir.display(),
+                        id.difference(&whole)
+                    )))
+                }
+                Some(_) => {}
+            }
+            if let Some((s, d)) = shards.iter().find(|(s, _)| s.count != shard.count) {
+                return Err(refuse(format!(
+                    "{} is shard {s} but {} is shard {shard}: the shard counts differ",
+                    d.display(),
+                    dir.display()
+                )));
+            }
+            if let Some((_, d)) = shards.iter().find(|(s, _)| s.index == shard.index) {
+                return Err(refuse(format!(
+                    "shard {shard} is given twice ({} and {})",
+                    d.display(),
+                    dir.display()
+                )));
+            }
+            shards.push((shard, dir.clone()));
+        }
+        let count = shards[0].0.count;
+        let missing: Vec<String> = (0..count)
+            .filter(|k| !shards.iter().any(|(s, _)| s.index == *k))
+            .map(|k| format!("{k}/{count}"))
+            .collect();
+        if !missing.is_empty() {
+            return Err(refuse(format!(
+                "shard{} {} missing ({} of {count} given)",
+                if missing.len() > 1 { "s" } else { "" },
+                missing.join(", "),
+                shards.len()
+            )));
+        }
+        shards.sort_by_key(|(s, _)| s.index);
+        let (identity, _) = first.ok_or_else(|| refuse("no shard directories given".into()))?;
+        let dirs: Vec<PathBuf> = shards.into_iter().map(|(_, d)| d).collect();
+        let path = dirs[0].join(JOURNAL_DIR).join(SCENARIO_FILE);
+        let source = crate::io::read_bounded(&path, MAX_SCENARIO_BYTES)?;
+        let hash = format!("{:016x}", fnv1a64(source.as_bytes()));
+        if identity
+            .params
+            .get("scenario_fnv1a64")
+            .and_then(|v| v.as_str())
+            != Some(hash.as_str())
+        {
+            return Err(refuse(format!(
+                "{} does not match the scenario hash of the run",
+                path.display()
+            )));
+        }
+        let scenario = Scenario::parse(&source, &path.display().to_string())?;
+        Ok(Self {
+            dirs,
+            identity,
+            count,
+            source,
+            scenario,
+        })
+    }
+
+    /// The shard `k` (`k < count`).
+    pub fn shard(&self, k: u64) -> Shard {
+        Shard {
+            index: k,
+            count: self.count,
+        }
+    }
+
+    /// A parameter of the run, deserialized (a missing or damaged one is refused).
+    pub(crate) fn param<T: serde::de::DeserializeOwned>(&self, key: &str) -> Result<T, Error> {
+        let v = self.identity.params.get(key).cloned().unwrap_or_default();
+        serde_json::from_value(v)
+            .map_err(|e| refuse(format!("the run's parameter {key} is damaged ({e})")))
+    }
+
+    /// The journal records of every shard, each read line by line in order.
+    pub(crate) fn records(&self) -> Result<Vec<RecordLines>, Error> {
+        self.dirs.iter().map(|d| RecordLines::open(d)).collect()
+    }
+}
+
+/// The lines of one shard's journal records.
+pub(crate) struct RecordLines {
+    path: PathBuf,
+    lines: Lines<BufReader<File>>,
+    line: u64,
+}
+
+impl RecordLines {
+    fn open(dir: &Path) -> Result<Self, Error> {
+        let path = dir.join(JOURNAL_DIR).join(RECORDS_FILE);
+        let f = File::open(&path).map_err(|e| Error::io(&path, e))?;
+        Ok(Self {
+            path,
+            lines: BufReader::new(f).lines(),
+            line: 0,
+        })
+    }
+
+    /// The next line; running out early is an error (a damaged shard).
+    pub(crate) fn next_line(&mut self) -> Result<String, Error> {
+        self.line += 1;
+        match self.lines.next() {
+            Some(l) => l.map_err(|e| Error::io(&self.path, e)),
+            None => Err(self.damaged("fewer records than the run's units")),
+        }
+    }
+
+    /// The next record, parsed, with its line.
+    pub(crate) fn next_record<T: serde::de::DeserializeOwned>(
+        &mut self,
+    ) -> Result<(T, String), Error> {
+        let line = self.next_line()?;
+        let v = serde_json::from_str(&line)
+            .map_err(|e| self.damaged(&format!("damaged record ({e})")))?;
+        Ok((v, line))
+    }
+
+    /// Checks that every record was used.
+    pub(crate) fn end(mut self) -> Result<(), Error> {
+        match self.lines.next() {
+            None => Ok(()),
+            Some(_) => Err(self.damaged("more records than the run's units")),
+        }
+    }
+
+    pub(crate) fn damaged(&self, problem: &str) -> Error {
+        Error::Line {
+            file: self.path.display().to_string(),
+            line: self.line,
+            problem: problem.to_string(),
+        }
+    }
+}
+
+/// What `merge` produced: the command merged and its summary (as printed by the
+/// unsharded run).
+pub enum Merged {
+    /// A `validate` run.
+    Validate(Box<crate::ValidateSummary>),
+    /// A `sweep` run.
+    Sweep(Box<crate::SweepReport>),
+}
+
+/// Merges the shard directories `dirs` into `output` (see the module docs): dispatches on
+/// the command that wrote them.
+///
+/// ```
+/// let d = tempfile::tempdir()?;
+/// let err = trigrasp::merge(&[d.path().to_path_buf()], &d.path().join("out")).unwrap_err();
+/// assert!(err.to_string().contains("holds no trigrasp run"));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn merge(dirs: &[PathBuf], output: &Path) -> Result<Merged, Error> {
+    let set = ShardSet::open(dirs)?;
+    if dirs.iter().any(|d| same_path(d, output)) {
+        return Err(refuse(format!(
+            "--output {} is one of the shards",
+            output.display()
+        )));
+    }
+    let out = OutputDir::create(output, "merge")?;
+    match set.identity.command.as_str() {
+        "sweep" => merge_sweep(&set, out).map(|r| Merged::Sweep(Box::new(r))),
+        "validate" => merge_validate(&set, out).map(|s| Merged::Validate(Box::new(s))),
+        other => Err(refuse(format!("cannot merge {other} runs"))),
+    }
+}
+
+fn same_path(a: &Path, b: &Path) -> bool {
+    match (a.canonicalize(), b.canonicalize()) {
+        (Ok(x), Ok(y)) => x == y,
+        _ => false,
+    }
+}
