@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# A friction-sensitivity sweep as a Slurm job array: task K of N runs shard K/N (the
+# grasps whose global index is K mod N), into $OUT/shards/K. trigrasp reads the shard from
+# SLURM_ARRAY_TASK_ID and SLURM_ARRAY_TASK_COUNT, so --array=0-7 makes 8 shards.
+#
+#   jid=$(sbatch --parsable examples/cluster/sweep.slurm)
+#   sbatch --dependency=afterok:$jid examples/cluster/merge.slurm
+#
+# A task that is preempted, requeued or killed continues where its journal stopped
+# (--resume is added when its directory holds an unfinished run); a finished task is
+# not run again. Settings come from the environment (sbatch --export=ALL,GRASPS=...):
+#SBATCH --job-name=trigrasp-sweep
+#SBATCH --array=0-7
+#SBATCH --cpus-per-task=2
+#SBATCH --time=04:00:00
+#SBATCH --requeue
+#SBATCH --output=trigrasp-sweep-%A_%a.log
+set -euo pipefail
+TRIGRASP=${TRIGRASP:-trigrasp}
+SCENARIO=${SCENARIO:-scenarios/paper-trapezoid.toml}
+HALF_ANGLES=${HALF_ANGLES:-1:45:1}
+GRASPS=${GRASPS:-10000000}
+SEED=${SEED:-1}
+OUT=${OUT:-campaign}
+: "${SLURM_ARRAY_TASK_ID:?run this as a job array (sbatch), or set SLURM_ARRAY_TASK_ID}"
+: "${SLURM_ARRAY_TASK_COUNT:?run this as a job array (sbatch), or set SLURM_ARRAY_TASK_COUNT}"
+dir="$OUT/shards/$SLURM_ARRAY_TASK_ID"
+mkdir -p "$OUT/shards"
+resume=()
+manifest="$dir/.trigrasp-run/manifest.json"
+if [ -f "$manifest" ]; then
+  if grep -q '"complete": true' "$manifest"; then
+    echo "shard $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT is already complete in $dir"
+    exit 0
+  fi
+  resume=(--resume)
+fi
+exec "$TRIGRASP" sweep "$SCENARIO" --half-angles "$HALF_ANGLES" --grasps "$GRASPS" \
+  --seed "$SEED" --output "$dir" "${resume[@]}"

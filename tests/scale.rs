@@ -1,0 +1,357 @@
+//! Scale-out end to end: shards merged are byte for byte the unsharded run (`validate`,
+//! `sweep`), shard sets that are not one whole run are refused with nothing written, and
+//! the cluster job files in `examples/cluster/` work (the Slurm script under a fake
+//! `SLURM_ARRAY_TASK_ID` loop; the Kubernetes manifest's structure).
+
+mod common;
+
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use common::*;
+use tempfile::TempDir;
+
+fn owned(args: &[&str]) -> Vec<String> {
+    args.iter().map(|a| a.to_string()).collect()
+}
+
+/// The sweep of these tests: 3 half-angles, 2,000 grasps, the first 10 simulated.
+fn sweep_args(out: &Path) -> Vec<String> {
+    let sc = scenario("paper-trapezoid");
+    let mut a = owned(&[
+        "sweep",
+        s(&sc),
+        "--half-angles",
+        "5:25:10",
+        "--grasps",
+        "2000",
+    ]);
+    a.extend(owned(&["--sim", "--sim-grasps", "10", "--wrenches", "2"]));
+    a.extend(owned(&["--output", s(out)]));
+    a
+}
+
+fn validate_args(out: &Path, seed: &str) -> Vec<String> {
+    let sc = scenario("paper-trapezoid");
+    let mut a = owned(&["validate", s(&sc), "--grasps", "40", "--wrenches", "3"]);
+    a.extend(owned(&[
+        "--load-ratio",
+        "0.3",
+        "--seed",
+        seed,
+        "--output",
+        s(out),
+    ]));
+    a
+}
+
+fn run_args(args: &[String], envs: &[(&str, &str)]) -> std::process::Output {
+    let a: Vec<&str> = args.iter().map(String::as_str).collect();
+    let o = run_env(&a, envs);
+    assert!(
+        o.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    o
+}
+
+/// The tree of a run directory without the shard's own command.json.
+fn run_tree(dir: &Path) -> std::collections::BTreeMap<String, Vec<u8>> {
+    let mut t = tree(dir);
+    t.remove(".trigrasp-run/command.json");
+    t
+}
+
+/// Merges `dirs` into `out`; returns (exit code, stdout, stderr).
+fn merge(dirs: &[PathBuf], out: &Path, extra: &[&str]) -> (Option<i32>, String, String) {
+    let mut a = vec!["merge".to_string()];
+    a.extend(dirs.iter().map(|d| s(d).to_string()));
+    a.extend(owned(&["--output", s(out)]));
+    a.extend(owned(extra));
+    let v: Vec<&str> = a.iter().map(String::as_str).collect();
+    let o = run(&v);
+    (
+        o.status.code(),
+        String::from_utf8_lossy(&o.stdout).into_owned(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
+}
+
+/// Drops the lines with timings from a JSON summary.
+fn untimed(text: &str) -> Vec<&str> {
+    text.lines()
+        .filter(|l| !l.contains("elapsed_s") && !l.contains("_per_s"))
+        .collect()
+}
+
+#[test]
+fn four_sweep_shards_merge_to_the_bytes_of_the_single_run() {
+    let t = TempDir::new().unwrap();
+    let single = t.path().join("single");
+    let o = run_args(&[sweep_args(&single), owned(&["--json"])].concat(), &[]);
+    let mut dirs = Vec::new();
+    for k in [2, 0, 3, 1] {
+        let d = t.path().join(format!("shard{k}"));
+        run_args(
+            &[sweep_args(&d), owned(&["--shard", &format!("{k}/4")])].concat(),
+            &[],
+        );
+        assert!(d.join(".trigrasp-run/command.json").is_file());
+        dirs.push(d);
+    }
+    let merged = t.path().join("merged");
+    let (code, stdout, err) = merge(&dirs, &merged, &["--json"]);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(
+        run_tree(&merged) == run_tree(&single),
+        "merged bytes differ"
+    );
+    assert!(!merged.join(".trigrasp-run/command.json").exists());
+    assert_eq!(
+        untimed(&stdout),
+        untimed(&String::from_utf8_lossy(&o.stdout))
+    );
+}
+
+#[test]
+fn four_validate_shards_from_flags_slurm_and_kubernetes_merge_to_the_single_run() {
+    let t = TempDir::new().unwrap();
+    let single = t.path().join("single");
+    let o = run_args(
+        &[validate_args(&single, "1"), owned(&["--json"])].concat(),
+        &[],
+    );
+    let mut dirs = Vec::new();
+    for k in 0..4u32 {
+        let d = t.path().join(format!("shard{k}"));
+        let ks = k.to_string();
+        let args = validate_args(&d, "1");
+        match k {
+            0 => run_args(&[args, owned(&["--shard", "0/4"])].concat(), &[]),
+            1 => run_args(
+                &args,
+                &[
+                    ("SLURM_ARRAY_TASK_ID", &ks),
+                    ("SLURM_ARRAY_TASK_COUNT", "4"),
+                ],
+            ),
+            2 => run_args(
+                &[args, owned(&["--shards", "4"])].concat(),
+                &[("JOB_COMPLETION_INDEX", &ks)],
+            ),
+            // Explicit flags win over the environment.
+            _ => run_args(
+                &[args, owned(&["--shard", "3/4"])].concat(),
+                &[
+                    ("SLURM_ARRAY_TASK_ID", "0"),
+                    ("SLURM_ARRAY_TASK_COUNT", "2"),
+                ],
+            ),
+        };
+        dirs.push(d);
+    }
+    let merged = t.path().join("merged");
+    let (code, stdout, err) = merge(&dirs, &merged, &["--json"]);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(
+        !entries(&single.join("disagreements")).is_empty(),
+        "the test needs disagreements to renumber"
+    );
+    assert!(
+        run_tree(&merged) == run_tree(&single),
+        "merged bytes differ"
+    );
+    assert_eq!(
+        untimed(&stdout),
+        untimed(&String::from_utf8_lossy(&o.stdout))
+    );
+}
+
+/// Four finished validate shards of seed 1 in `t`, and shard 1 of seed 2.
+fn shard_set(t: &TempDir) -> (Vec<PathBuf>, PathBuf) {
+    let mut dirs = Vec::new();
+    for k in 0..4 {
+        let d = t.path().join(format!("s{k}"));
+        let mut a = validate_args(&d, "1");
+        a[3] = "8".into();
+        run_args(&[a, owned(&["--shard", &format!("{k}/4")])].concat(), &[]);
+        dirs.push(d);
+    }
+    let other = t.path().join("seed2");
+    let mut a = validate_args(&other, "2");
+    a[3] = "8".into();
+    run_args(&[a, owned(&["--shard", "1/4"])].concat(), &[]);
+    (dirs, other)
+}
+
+#[test]
+fn missing_duplicated_foreign_and_unfinished_shards_are_refused_and_nothing_is_written() {
+    let t = TempDir::new().unwrap();
+    let (dirs, other) = shard_set(&t);
+    let out = t.path().join("merged");
+    let before = entries(t.path());
+    let d = |k: usize| dirs[k].clone();
+    for (set, needle) in [
+        (vec![d(0), d(1), d(3)], "shard 2/4 missing"),
+        (
+            vec![d(0), d(1), d(2), d(3), d(2)],
+            "shard 2/4 is given twice",
+        ),
+        (vec![d(0), other.clone(), d(2), d(3)], "seed differs"),
+        (vec![], "DIR"),
+    ] {
+        let (code, _, err) = merge(&set, &out, &[]);
+        assert_eq!(code, Some(2), "{set:?}: {err}");
+        assert!(err.contains(needle), "{err} must say {needle:?}");
+        if !set.is_empty() {
+            assert_eq!(err.trim_end().lines().count(), 1, "one line: {err}");
+        }
+        assert_eq!(entries(t.path()), before, "something was written");
+    }
+    // An unfinished shard.
+    let m = dirs[1].join(".trigrasp-run/manifest.json");
+    let text = fs::read_to_string(&m).unwrap();
+    fs::write(
+        &m,
+        text.replace("\"complete\": true", "\"complete\": false"),
+    )
+    .unwrap();
+    let (code, _, err) = merge(&dirs, &out, &[]);
+    assert_eq!(code, Some(2));
+    assert!(err.contains("unfinished"), "{err}");
+    assert_eq!(entries(t.path()), before);
+}
+
+#[test]
+fn bad_shards_exit_2() {
+    let t = TempDir::new().unwrap();
+    let out = t.path().join("out");
+    for (extra, envs, needle) in [
+        (vec!["--shard", "4/4"], vec![], "not below"),
+        (vec!["--shard", "1/0"], vec![], "at least 1"),
+        (vec!["--shard", "x"], vec![], "K/N"),
+        (vec!["--shards", "4"], vec![], "JOB_COMPLETION_INDEX"),
+        (
+            vec![],
+            vec![
+                ("SLURM_ARRAY_TASK_ID", "5"),
+                ("SLURM_ARRAY_TASK_COUNT", "5"),
+            ],
+            "not below",
+        ),
+        (vec![], vec![("JOB_COMPLETION_INDEX", "x")], ""),
+    ] {
+        let mut a = validate_args(&out, "1");
+        a.extend(owned(&extra));
+        let v: Vec<&str> = a.iter().map(String::as_str).collect();
+        let o = run_env(&v, &envs);
+        if needle.is_empty() {
+            // JOB_COMPLETION_INDEX alone (no --shards) does not shard.
+            assert!(o.status.success());
+            continue;
+        }
+        assert_eq!(o.status.code(), Some(2), "{extra:?} {envs:?}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.starts_with("error: ") && err.contains(needle), "{err}");
+    }
+}
+
+fn example(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("examples/cluster")
+        .join(name)
+}
+
+#[test]
+fn the_slurm_array_script_runs_under_a_fake_task_loop_and_merges_to_the_single_run() {
+    let t = TempDir::new().unwrap();
+    let sc = scenario("paper-trapezoid");
+    let campaign = t.path().join("campaign");
+    let env = |cmd: &mut Command| {
+        cmd.env("TRIGRASP", env!("CARGO_BIN_EXE_trigrasp"))
+            .env("SCENARIO", &sc)
+            .env("HALF_ANGLES", "5:25:10")
+            .env("GRASPS", "3000")
+            .env("SEED", "3")
+            .env("OUT", &campaign);
+    };
+    for k in 0..4 {
+        let mut cmd = Command::new("bash");
+        cmd.arg(example("sweep.slurm"))
+            .env("SLURM_ARRAY_TASK_ID", k.to_string())
+            .env("SLURM_ARRAY_TASK_COUNT", "4");
+        env(&mut cmd);
+        let o = cmd.output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    // A requeued task that already finished is not run again.
+    let mut cmd = Command::new("bash");
+    cmd.arg(example("sweep.slurm"))
+        .env("SLURM_ARRAY_TASK_ID", "2")
+        .env("SLURM_ARRAY_TASK_COUNT", "4");
+    env(&mut cmd);
+    let o = cmd.output().unwrap();
+    assert!(String::from_utf8_lossy(&o.stdout).contains("already complete"));
+    let mut cmd = Command::new("bash");
+    cmd.arg(example("merge.slurm"));
+    env(&mut cmd);
+    let o = cmd.output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let single = t.path().join("single");
+    let a = owned(&[
+        "sweep",
+        s(&sc),
+        "--half-angles",
+        "5:25:10",
+        "--grasps",
+        "3000",
+        "--seed",
+        "3",
+        "--output",
+        s(&single),
+    ]);
+    run_args(&a, &[]);
+    assert!(
+        run_tree(&campaign.join("merged")) == run_tree(&single),
+        "merged bytes differ"
+    );
+}
+
+#[test]
+fn the_kubernetes_manifest_is_an_indexed_job_and_a_merge_job_on_a_shared_volume() {
+    let text = fs::read_to_string(example("sweep-indexed-job.yaml")).unwrap();
+    assert!(!text.contains('\t'), "YAML must not hold tabs");
+    let docs: Vec<&str> = text.split("\n---\n").collect();
+    assert_eq!(docs.len(), 3, "a claim, the sweep Job and the merge Job");
+    let value = |doc: &str, key: &str| -> Vec<String> {
+        doc.lines()
+            .filter_map(|l| l.trim().strip_prefix(&format!("{key}:")))
+            .map(|v| v.trim().trim_matches('"').to_string())
+            .collect()
+    };
+    assert_eq!(value(docs[0], "kind"), ["PersistentVolumeClaim"]);
+    assert_eq!(value(docs[1], "kind"), ["Job"]);
+    assert_eq!(value(docs[2], "kind"), ["Job"]);
+    assert_eq!(value(docs[1], "completionMode"), ["Indexed"]);
+    let n = value(docs[1], "completions");
+    assert_eq!(n, value(docs[1], "parallelism"));
+    assert!(docs[1].contains(&format!("--shards {}", n[0])));
+    assert!(docs[1].contains("$JOB_COMPLETION_INDEX"));
+    assert!(
+        docs[2].contains(&format!("value: \"{}\"", n[0])),
+        "SHARDS = completions"
+    );
+    assert!(docs[2].contains("trigrasp merge /data/shards/* --output /data/merged"));
+    let claim = value(docs[0], "name")[0].clone();
+    for d in &docs[1..] {
+        assert_eq!(value(d, "claimName"), std::slice::from_ref(&claim));
+        assert!(value(d, "mountPath").iter().all(|p| p == "/data"));
+    }
+    // Indentation is consistent (two spaces a level), as YAML requires.
+    for l in text.lines().filter(|l| !l.trim_start().starts_with('#')) {
+        let indent = l.len() - l.trim_start().len();
+        assert!(indent % 2 == 0, "odd indentation: {l:?}");
+    }
+}
