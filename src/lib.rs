@@ -28,6 +28,7 @@ mod progress;
 mod render;
 mod rng;
 mod sample;
+mod sample_dir;
 mod scenario;
 mod shard;
 pub mod sim;
@@ -46,7 +47,7 @@ pub use evaluate::Evaluation;
 pub use families::{trapezoid, Family};
 pub use lp::{lp_test, LP_TOLERANCE};
 pub use measures::{Distribution, MeasureCollector, MeasureSummary, Measures, MEASURE_COLUMNS};
-pub use merge::{merge, merge_sweep, merge_validate, Merged, ShardSet};
+pub use merge::{merge, merge_sample, merge_sweep, merge_validate, Merged, ShardSet};
 pub use outdir::OutputDir;
 pub use plot::{
     disagreement_series, disagreement_svg, fc_fraction_series, fc_fraction_svg, measure_series,
@@ -60,9 +61,10 @@ pub use render::{
 };
 pub use rng::GraspRng;
 pub use sample::{
-    check_expect, random_contact, random_grasp, sample, sample_columns, GateCheck, GateReport,
-    SampleSummary, BATCH_GRASPS,
+    check_expect, random_contact, random_grasp, sample, sample_columns, sample_shard, GateCheck,
+    GateReport, SampleSummary, BATCH_GRASPS,
 };
+pub use sample_dir::{finish_sample_dir, sample_identity, SAMPLE_CSV, SAMPLE_SUMMARY};
 pub use scenario::{Expect, ExplicitGrasp, Sampling, Scenario, MAX_SCENARIO_BYTES};
 pub use shard::{Shard, SHARD_ENV};
 pub use sim::{

@@ -66,6 +66,13 @@ enum Command {
         /// Compute the two verdicts only (no margin, no measures): the fastest mode.
         #[arg(long)]
         verdicts_only: bool,
+        /// Run only shard K of N (see `validate --shard`); --output then names a
+        /// directory: DIR/grasps.csv, DIR/summary.json and the run manifest, for `merge`.
+        #[arg(long, value_name = "K/N")]
+        shard: Option<String>,
+        /// The shard count N, with K from JOB_COMPLETION_INDEX or SLURM_ARRAY_TASK_ID.
+        #[arg(long, value_name = "N", conflicts_with = "shard")]
+        shards: Option<u64>,
     },
     /// Verdicts and measures of a scenario's explicit [[grasps]]: a table, or CSV/JSON.
     #[command(after_help = CONVENTION)]
@@ -320,7 +327,23 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             output,
             json,
             verdicts_only,
+            shard,
+            shards,
         } => {
+            let shard =
+                trigrasp::Shard::resolve(shard.as_deref(), shards, |k| std::env::var(k).ok())?;
+            if let Some(shard) = shard {
+                return run_sample_dir(
+                    scenario,
+                    grasps,
+                    seed,
+                    half_angle,
+                    output,
+                    json,
+                    verdicts_only,
+                    shard,
+                );
+            }
             let sc = Scenario::load(&scenario)?;
             let friction = friction_or(half_angle, sc.friction)?;
             let grasps = grasps.unwrap_or(sc.sampling.grasps);
@@ -483,6 +506,20 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
         Command::Merge { dirs, output, json } => {
             let merged = trigrasp::merge(&dirs, &output)?;
             match merged {
+                trigrasp::Merged::Sample(s) => {
+                    if json {
+                        println!("{}", serde_json::to_string_pretty(&s)?);
+                    } else {
+                        print!("{}", s.to_text());
+                    }
+                    Ok(match &s.expect {
+                        Some(g) if !g.passed => {
+                            eprintln!("error: the [expect] gate of the merged run failed");
+                            Outcome::GateFailed
+                        }
+                        _ => Outcome::Ok,
+                    })
+                }
                 trigrasp::Merged::Sweep(r) => {
                     if json {
                         println!("{}", serde_json::to_string_pretty(&r)?);
@@ -655,6 +692,94 @@ fn friction_or(half_angle: Option<f64>, default: Friction) -> Result<Friction, E
         }),
         None => Ok(default),
     }
+}
+
+/// `sample --shard K/N --output DIR`: the directory form (grasps.csv, summary.json, the
+/// run manifest), written atomically. The [expect] gate is checked only for the whole
+/// run (`--shard 0/1`); `merge` checks it for a sharded one.
+#[allow(clippy::too_many_arguments)]
+fn run_sample_dir(
+    scenario: PathBuf,
+    grasps: Option<u64>,
+    seed: Option<u64>,
+    half_angle: Option<f64>,
+    output: Option<String>,
+    json: bool,
+    verdicts_only: bool,
+    shard: trigrasp::Shard,
+) -> anyhow::Result<Outcome> {
+    let dir = match output.as_deref() {
+        Some(d) if d != "-" => PathBuf::from(d),
+        _ => {
+            return Err(Error::Usage {
+                option: "--shard".into(),
+                problem: "a sharded sample needs --output DIR (a directory, for merge)".into(),
+            }
+            .into())
+        }
+    };
+    let source = trigrasp::io::read_bounded(&scenario, trigrasp::MAX_SCENARIO_BYTES)?;
+    let sc = Scenario::parse(&source, &scenario.display().to_string())?;
+    let friction = friction_or(half_angle, sc.friction)?;
+    let grasps = grasps.unwrap_or(sc.sampling.grasps);
+    let seed = seed.unwrap_or(sc.sampling.seed);
+    let identity = trigrasp::sample_identity(
+        source.as_bytes(),
+        grasps,
+        seed,
+        friction.half_angle_deg(),
+        verdicts_only,
+        shard,
+    );
+    let out = trigrasp::OutputDir::create(&dir, "sample")?;
+    let csv_path = out.path(trigrasp::SAMPLE_CSV);
+    let mut file = std::io::BufWriter::new(
+        std::fs::File::create(&csv_path).with_context(|| format!("creating {}", dir.display()))?,
+    );
+    let progress = Progress::new(Some(shard.len(grasps)), "sample");
+    let mut summary = trigrasp::sample_shard(
+        &sc,
+        friction,
+        grasps,
+        seed,
+        verdicts_only,
+        shard,
+        Some(&mut file as &mut dyn Write),
+        &progress,
+    )?;
+    progress.finish();
+    file.flush()
+        .with_context(|| format!("writing {}", dir.display()))?;
+    drop(file);
+    if shard.is_whole() {
+        summary.expect = trigrasp::check_expect(&sc.expect, &summary);
+    }
+    let staging = out.path("");
+    trigrasp::finish_sample_dir(
+        &staging,
+        &identity,
+        source.as_bytes(),
+        &summary,
+        shard.len(grasps),
+    )?;
+    record_command(&staging, shard)?;
+    out.commit(&[
+        trigrasp::SAMPLE_CSV,
+        trigrasp::SAMPLE_SUMMARY,
+        trigrasp::journal::JOURNAL_DIR,
+    ])?;
+    if json {
+        println!("{}", serde_json::to_string_pretty(&summary)?);
+    } else {
+        print!("{}", summary.to_text());
+    }
+    Ok(match &summary.expect {
+        Some(g) if !g.passed => {
+            eprintln!("error: the [expect] gate of {} failed", scenario.display());
+            Outcome::GateFailed
+        }
+        _ => Outcome::Ok,
+    })
 }
 
 /// The shard of a run: `--shard`, `--shards` with the index from the environment, or

@@ -1,4 +1,5 @@
-//! `trigrasp merge`: shard outputs combined into exactly what one unsharded run writes.
+//! `trigrasp merge`: shard outputs combined into exactly what one unsharded run writes
+//! (`sample`'s directory form, `validate`, `sweep`).
 //!
 //! ```text
 //! 1. every DIR holds a finished run (its journal manifest says complete)
@@ -14,6 +15,7 @@
 //!
 //! Any refusal is an [`Error::Usage`] (exit code 2) and writes nothing.
 
+mod sample;
 mod sweep;
 mod validate;
 
@@ -24,6 +26,7 @@ use std::path::{Path, PathBuf};
 use crate::journal::{fnv1a64, Manifest, RunIdentity, JOURNAL_DIR, RECORDS_FILE, SCENARIO_FILE};
 use crate::{Error, OutputDir, Scenario, Shard, MAX_SCENARIO_BYTES};
 
+pub use sample::merge_sample;
 pub use sweep::merge_sweep;
 pub use validate::merge_validate;
 
@@ -246,6 +249,8 @@ impl RecordLines {
 /// What `merge` produced: the command merged and its summary (as printed by the
 /// unsharded run).
 pub enum Merged {
+    /// A `sample` run.
+    Sample(Box<crate::SampleSummary>),
     /// A `validate` run.
     Validate(Box<crate::ValidateSummary>),
     /// A `sweep` run.
@@ -271,6 +276,7 @@ pub fn merge(dirs: &[PathBuf], output: &Path) -> Result<Merged, Error> {
     }
     let out = OutputDir::create(output, "merge")?;
     match set.identity.command.as_str() {
+        "sample" => merge_sample(&set, out).map(|s| Merged::Sample(Box::new(s))),
         "sweep" => merge_sweep(&set, out).map(|r| Merged::Sweep(Box::new(r))),
         "validate" => merge_validate(&set, out).map(|s| Merged::Validate(Box::new(s))),
         other => Err(refuse(format!("cannot merge {other} runs"))),

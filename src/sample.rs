@@ -103,7 +103,7 @@ pub struct SampleSummary {
 }
 
 impl SampleSummary {
-    fn new(
+    pub(crate) fn new(
         scenario: &str,
         seed: u64,
         friction: Friction,
@@ -274,9 +274,45 @@ pub fn sample(
     grasps: u64,
     seed: u64,
     verdicts_only: bool,
+    out: Option<&mut dyn Write>,
+    progress: &Progress,
+) -> Result<SampleSummary, Error> {
+    let whole = crate::Shard::WHOLE;
+    sample_shard(
+        scenario,
+        friction,
+        grasps,
+        seed,
+        verdicts_only,
+        whole,
+        out,
+        progress,
+    )
+}
+
+/// [`sample`], for the grasps of `shard` only (global indices `K, K+N, …`; each row's
+/// `id` is its global index, and each grasp is the same whatever N).
+///
+/// ```
+/// let sc = trigrasp::Scenario::load(std::path::Path::new("scenarios/paper-trapezoid.toml"))?;
+/// let shard = trigrasp::Shard::parse("2/3")?;
+/// let p = trigrasp::Progress::hidden();
+/// let s = trigrasp::sample_shard(&sc, sc.friction, 10, 1, true, shard, None, &p)?;
+/// assert_eq!(s.grasps, 3); // grasps 2, 5, 8
+/// # Ok::<(), trigrasp::Error>(())
+/// ```
+#[allow(clippy::too_many_arguments)]
+pub fn sample_shard(
+    scenario: &Scenario,
+    friction: Friction,
+    grasps: u64,
+    seed: u64,
+    verdicts_only: bool,
+    shard: crate::Shard,
     mut out: Option<&mut dyn Write>,
     progress: &Progress,
 ) -> Result<SampleSummary, Error> {
+    let grasps = shard.len(grasps);
     let label = "<output>";
     let mut writer = out.as_mut().map(csv::Writer::from_writer);
     if let Some(w) = writer.as_mut() {
@@ -284,8 +320,8 @@ pub fn sample(
             .map_err(|e| Error::io(label, e.into()))?;
     }
     let mut start = 0;
-    let evaluate = |i: u64| {
-        let g = random_grasp(&scenario.polygon, friction, seed, i);
+    let evaluate = |j: u64| {
+        let g = random_grasp(&scenario.polygon, friction, seed, shard.global(j));
         if verdicts_only {
             (g, Evaluation::verdicts(&g), Measures::default())
         } else {
@@ -310,9 +346,9 @@ pub fn sample(
             // Rows in index order: evaluate the batch in parallel, then write it.
             let batch: Vec<(Grasp, Evaluation, Measures)> =
                 (start..end).into_par_iter().map(evaluate).collect();
-            for (i, (g, e, m)) in (start..end).zip(&batch) {
+            for (j, (g, e, m)) in (start..end).zip(&batch) {
                 record(&mut acc, e, m);
-                let mut row = vec![i.to_string()];
+                let mut row = vec![shard.global(j).to_string()];
                 row.extend(grasp_fields(g));
                 row.extend([e.paper.to_string(), e.wrench.to_string()]);
                 if !verdicts_only {

@@ -355,3 +355,43 @@ fn the_kubernetes_manifest_is_an_indexed_job_and_a_merge_job_on_a_shared_volume(
         assert!(indent % 2 == 0, "odd indentation: {l:?}");
     }
 }
+
+#[test]
+fn four_sample_shards_merge_to_the_single_run_directory_and_its_csv() {
+    let t = TempDir::new().unwrap();
+    let sc = scenario("paper-trapezoid");
+    let base = owned(&["sample", s(&sc), "--grasps", "3000", "--seed", "5"]);
+    let file = t.path().join("single.csv");
+    let o = run_args(
+        &[base.clone(), owned(&["--output", s(&file), "--json"])].concat(),
+        &[],
+    );
+    let whole = t.path().join("whole");
+    run_args(
+        &[
+            base.clone(),
+            owned(&["--shard", "0/1", "--output", s(&whole)]),
+        ]
+        .concat(),
+        &[],
+    );
+    let mut dirs = Vec::new();
+    for k in 0..4 {
+        let d = t.path().join(format!("s{k}"));
+        let shard = format!("{k}/4");
+        run_args(
+            &[base.clone(), owned(&["--shard", &shard, "--output", s(&d)])].concat(),
+            &[],
+        );
+        dirs.push(d);
+    }
+    let merged = t.path().join("merged");
+    let (code, stdout, err) = merge(&dirs, &merged, &["--json"]);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(run_tree(&merged) == run_tree(&whole), "merged bytes differ");
+    assert_eq!(
+        fs::read(&file).unwrap(),
+        fs::read(merged.join("grasps.csv")).unwrap()
+    );
+    assert_eq!(stdout, String::from_utf8_lossy(&o.stdout));
+}

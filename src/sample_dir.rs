@@ -1,0 +1,70 @@
+//! The directory form of `sample`'s output (`--shard … --output DIR`): `grasps.csv`,
+//! `summary.json` and the run's journal manifest, for `merge`.
+
+use std::path::Path;
+
+use crate::journal::{fnv1a64, Journal, Mode, RunIdentity};
+use crate::{Error, SampleSummary, Shard};
+
+/// The CSV of a sample directory.
+pub const SAMPLE_CSV: &str = "grasps.csv";
+
+/// The summary of a sample directory (`sample --json`'s object).
+pub const SAMPLE_SUMMARY: &str = "summary.json";
+
+/// The identity of a `sample` run: the scenario's bytes (as a hash), the count, the seed,
+/// the half-angle (as text), `--verdicts-only`, and the shard (absent for the whole run).
+///
+/// ```
+/// let s = trigrasp::Shard::WHOLE;
+/// let a = trigrasp::sample_identity(b"x", 10, 1, 10.0, false, s);
+/// assert_ne!(a, trigrasp::sample_identity(b"x", 10, 2, 10.0, false, s));
+/// ```
+pub fn sample_identity(
+    source: &[u8],
+    grasps: u64,
+    seed: u64,
+    half_angle_deg: f64,
+    verdicts_only: bool,
+    shard: Shard,
+) -> RunIdentity {
+    let mut params = serde_json::json!({
+        "scenario_fnv1a64": format!("{:016x}", fnv1a64(source)),
+        "grasps": grasps,
+        "seed": seed,
+        "half_angle_deg": half_angle_deg.to_string(),
+        "verdicts_only": verdicts_only,
+    });
+    crate::shard::add_to_params(&mut params, shard);
+    RunIdentity::new("sample", params)
+}
+
+/// Completes a sample directory being written in `dir` (its `grasps.csv` already
+/// there): writes `summary.json` and the journal (manifest, scenario copy) marking the
+/// run complete with `units` grasps.
+///
+/// ```
+/// let d = tempfile::tempdir()?;
+/// let sc = trigrasp::Scenario::load(std::path::Path::new("scenarios/paper-trapezoid.toml"))?;
+/// let s = trigrasp::sample(&sc, sc.friction, 4, 1, true, None, &trigrasp::Progress::hidden())?;
+/// let id = trigrasp::sample_identity(b"x", 4, 1, 10.0, true, trigrasp::Shard::WHOLE);
+/// trigrasp::finish_sample_dir(d.path(), &id, b"x", &s, 4)?;
+/// assert!(d.path().join("summary.json").is_file());
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn finish_sample_dir(
+    dir: &Path,
+    identity: &RunIdentity,
+    source: &[u8],
+    summary: &SampleSummary,
+    units: u64,
+) -> Result<(), Error> {
+    let path = dir.join(SAMPLE_SUMMARY);
+    let text = serde_json::to_string_pretty(summary)
+        .map_err(|e| Error::io(&path, std::io::Error::other(e)))?
+        + "\n";
+    crate::journal::write_file_atomic(&path, text.as_bytes())?;
+    let journal = Journal::open(dir, identity, &[], Mode::Fresh)?;
+    journal.save_scenario(source)?;
+    journal.finish(units, serde_json::Value::Null)
+}
