@@ -36,6 +36,7 @@ pub use validate::merge_validate;
 /// let err = trigrasp::ShardSet::open(&[]).unwrap_err();
 /// assert!(err.to_string().contains("no shard"));
 /// ```
+#[derive(Debug)]
 pub struct ShardSet {
     /// The shard directories, by shard index.
     pub dirs: Vec<PathBuf>,
@@ -248,6 +249,7 @@ impl RecordLines {
 
 /// What `merge` produced: the command merged and its summary (as printed by the
 /// unsharded run).
+#[derive(Debug)]
 pub enum Merged {
     /// A `sample` run.
     Sample(Box<crate::SampleSummary>),
