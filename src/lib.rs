@@ -21,13 +21,16 @@ pub mod io;
 pub mod journal;
 mod lp;
 mod measures;
+mod merge;
 mod outdir;
 mod plot;
 mod progress;
 mod render;
 mod rng;
 mod sample;
+mod sample_dir;
 mod scenario;
+mod shard;
 pub mod sim;
 mod sweep;
 mod tally;
@@ -44,6 +47,7 @@ pub use evaluate::Evaluation;
 pub use families::{trapezoid, Family};
 pub use lp::{lp_test, LP_TOLERANCE};
 pub use measures::{Distribution, MeasureCollector, MeasureSummary, Measures, MEASURE_COLUMNS};
+pub use merge::{merge, merge_sample, merge_sweep, merge_validate, Merged, ShardSet};
 pub use outdir::OutputDir;
 pub use plot::{
     disagreement_series, disagreement_svg, fc_fraction_series, fc_fraction_svg, measure_series,
@@ -57,17 +61,19 @@ pub use render::{
 };
 pub use rng::GraspRng;
 pub use sample::{
-    check_expect, random_contact, random_grasp, sample, sample_columns, GateCheck, GateReport,
-    SampleSummary, BATCH_GRASPS,
+    check_expect, random_contact, random_grasp, sample, sample_columns, sample_shard, GateCheck,
+    GateReport, SampleSummary, BATCH_GRASPS,
 };
+pub use sample_dir::{finish_sample_dir, sample_identity, SAMPLE_CSV, SAMPLE_SUMMARY};
 pub use scenario::{Expect, ExplicitGrasp, Sampling, Scenario, MAX_SCENARIO_BYTES};
+pub use shard::{Shard, SHARD_ENV};
 pub use sim::{
     characteristic_length, convex_pieces, FaultKind, InjectedFault, SimConfig, SimConfigError,
 };
 pub use sweep::{
-    sweep, sweep_columns, CriticalRow, CriticalTable, HalfAngles, SimPoint, SweepConfig,
-    SweepOutput, SweepReport, SweepRow, SweepSim, CRITICAL_COLUMNS, MAX_HALF_ANGLES,
-    MAX_SWEEP_EVALUATIONS, SWEEP_BATCH, SWEEP_FILES,
+    sweep, sweep_columns, sweep_identity, sweep_with, CriticalRow, CriticalTable, GraspUnit,
+    HalfAngles, SimCounts, SimPoint, SweepConfig, SweepOutput, SweepReport, SweepRow, SweepSim,
+    SweepUnit, CRITICAL_COLUMNS, MAX_HALF_ANGLES, MAX_SWEEP_EVALUATIONS, SWEEP_BATCH, SWEEP_FILES,
 };
 pub use tally::{fraction, wilson_interval, Tally, Z95};
 pub use validate::{

@@ -66,6 +66,13 @@ enum Command {
         /// Compute the two verdicts only (no margin, no measures): the fastest mode.
         #[arg(long)]
         verdicts_only: bool,
+        /// Run only shard K of N (see `validate --shard`); --output then names a
+        /// directory: DIR/grasps.csv, DIR/summary.json and the run manifest, for `merge`.
+        #[arg(long, value_name = "K/N")]
+        shard: Option<String>,
+        /// The shard count N, with K from JOB_COMPLETION_INDEX or SLURM_ARRAY_TASK_ID.
+        #[arg(long, value_name = "N", conflicts_with = "shard")]
+        shards: Option<u64>,
     },
     /// Verdicts and measures of a scenario's explicit [[grasps]]: a table, or CSV/JSON.
     #[command(after_help = CONVENTION)]
@@ -155,15 +162,26 @@ enum Command {
         /// an uninterrupted run.
         #[arg(long, requires = "output")]
         resume: bool,
+        /// Run only shard K of N: the grasps whose global index is K mod N (each grasp is
+        /// the same whatever N; `trigrasp merge` combines the shards). Default: from
+        /// SLURM_ARRAY_TASK_ID / SLURM_ARRAY_TASK_COUNT when set, else the whole run.
+        #[arg(long, value_name = "K/N")]
+        shard: Option<String>,
+        /// The shard count N, with K from JOB_COMPLETION_INDEX (Kubernetes Indexed Jobs)
+        /// or SLURM_ARRAY_TASK_ID.
+        #[arg(long, value_name = "N", conflicts_with = "shard")]
+        shards: Option<u64>,
         /// Print the summary as one JSON object.
         #[arg(long)]
         json: bool,
     },
     /// Force closure and the measures against friction: the same random grasps (as
-    /// `sample` draws them) at every half-angle. Writes DIR/sweep.csv (one row per
+    /// `sample` draws them) at every half-angle. Journals each grasp (and, with --sim,
+    /// each simulated half-angle) in DIR/.trigrasp-run as it finishes, so that a killed
+    /// run can be resumed; when the run finishes, writes DIR/sweep.csv (one row per
     /// half-angle), DIR/critical.csv (the distribution of the grasps' critical
     /// half-angles), DIR/fc_fraction.svg and DIR/measures.svg, and with --sim
-    /// DIR/disagreement.svg, all at once when the run finishes.
+    /// DIR/disagreement.svg, each atomically.
     #[command(after_help = CONVENTION)]
     Sweep {
         /// The scenario file (TOML).
@@ -191,6 +209,36 @@ enum Command {
         #[arg(long, value_name = "RATIO", requires = "sim")]
         load_ratio: Option<f64>,
         /// The output directory.
+        #[arg(long, short, value_name = "DIR")]
+        output: PathBuf,
+        /// Continue the interrupted run in --output DIR (same command, same scenario
+        /// file): completed grasps and half-angles are skipped, and the result is byte for
+        /// byte that of an uninterrupted run.
+        #[arg(long)]
+        resume: bool,
+        /// Run only shard K of N: the grasps whose global index is K mod N (each grasp is
+        /// the same whatever N; `trigrasp merge` combines the shards). Default: from
+        /// SLURM_ARRAY_TASK_ID / SLURM_ARRAY_TASK_COUNT when set, else the whole run.
+        #[arg(long, value_name = "K/N")]
+        shard: Option<String>,
+        /// The shard count N, with K from JOB_COMPLETION_INDEX (Kubernetes Indexed Jobs)
+        /// or SLURM_ARRAY_TASK_ID.
+        #[arg(long, value_name = "N", conflicts_with = "shard")]
+        shards: Option<u64>,
+        /// Print the summary as one JSON object.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Combines the output directories of the shards of one `validate` or `sweep` run
+    /// (`--shard K/N`) into exactly what the unsharded run writes: rows in global order,
+    /// summaries and charts recomputed, disagreement files renumbered. Refuses (exit 2)
+    /// shards of different runs, missing, duplicated or unfinished shards. Prints the
+    /// summary as the unsharded run does; exit 1 when a validate [expect] gate fails.
+    Merge {
+        /// The shard output directories (any order).
+        #[arg(required = true, value_name = "DIR")]
+        dirs: Vec<PathBuf>,
+        /// The merged output directory (written atomically).
         #[arg(long, short, value_name = "DIR")]
         output: PathBuf,
         /// Print the summary as one JSON object.
@@ -279,7 +327,23 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             output,
             json,
             verdicts_only,
+            shard,
+            shards,
         } => {
+            let shard =
+                trigrasp::Shard::resolve(shard.as_deref(), shards, |k| std::env::var(k).ok())?;
+            if let Some(shard) = shard {
+                return run_sample_dir(
+                    scenario,
+                    grasps,
+                    seed,
+                    half_angle,
+                    output,
+                    json,
+                    verdicts_only,
+                    shard,
+                );
+            }
             let sc = Scenario::load(&scenario)?;
             let friction = friction_or(half_angle, sc.friction)?;
             let grasps = grasps.unwrap_or(sc.sampling.grasps);
@@ -425,10 +489,61 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             load_ratio,
             output,
             resume,
+            shard,
+            shards,
             json,
         } => run_validate(
-            scenario, grasps, wrenches, seed, load_ratio, output, resume, json,
+            scenario,
+            grasps,
+            wrenches,
+            seed,
+            load_ratio,
+            output,
+            resume,
+            shard_of(shard, shards)?,
+            json,
         ),
+        Command::Merge { dirs, output, json } => {
+            let merged = trigrasp::merge(&dirs, &output)?;
+            match merged {
+                trigrasp::Merged::Sample(s) => {
+                    if json {
+                        println!("{}", serde_json::to_string_pretty(&s)?);
+                    } else {
+                        print!("{}", s.to_text());
+                    }
+                    Ok(match &s.expect {
+                        Some(g) if !g.passed => {
+                            eprintln!("error: the [expect] gate of the merged run failed");
+                            Outcome::GateFailed
+                        }
+                        _ => Outcome::Ok,
+                    })
+                }
+                trigrasp::Merged::Sweep(r) => {
+                    if json {
+                        println!("{}", serde_json::to_string_pretty(&r)?);
+                    } else {
+                        print!("{}", r.to_text());
+                    }
+                    Ok(Outcome::Ok)
+                }
+                trigrasp::Merged::Validate(s) => {
+                    if json {
+                        println!("{}", serde_json::to_string_pretty(&s)?);
+                    } else {
+                        print!("{}", s.to_text());
+                    }
+                    Ok(match &s.expect {
+                        Some(g) if !g.passed => {
+                            eprintln!("error: the [expect] gate of the merged run failed");
+                            Outcome::GateFailed
+                        }
+                        _ => Outcome::Ok,
+                    })
+                }
+            }
+        }
         Command::Sweep {
             scenario,
             half_angles,
@@ -439,10 +554,15 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             wrenches,
             load_ratio,
             output,
+            resume,
+            shard,
+            shards,
             json,
         } => {
+            let shard = shard_of(shard, shards)?;
             let half_angles = trigrasp::HalfAngles::parse(&half_angles)?;
-            let sc = Scenario::load(&scenario)?;
+            let source = trigrasp::io::read_bounded(&scenario, trigrasp::MAX_SCENARIO_BYTES)?;
+            let sc = Scenario::parse(&source, &scenario.display().to_string())?;
             let grasps = grasps.unwrap_or(sc.sampling.grasps);
             let sim = if sim {
                 Some(trigrasp::SweepSim {
@@ -458,13 +578,30 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
                 grasps,
                 seed: seed.unwrap_or(sc.sampling.seed),
                 sim,
+                shard,
             };
-            let out = trigrasp::SweepOutput::create(&output)?;
+            config.check()?;
+            let identity = trigrasp::sweep_identity(source.as_bytes(), &config);
+            let mut out =
+                trigrasp::SweepOutput::open(&output, &identity, source.as_bytes(), mode(resume))?;
+            record_command(&output, shard)?;
             let angles = config.half_angles.len() as u64;
-            let sim_total = config.sim.as_ref().map_or(0, |s| s.grasps * angles);
-            let progress = Progress::new(Some(grasps + sim_total), "sweep");
-            let report = trigrasp::sweep(&sc, &config, &progress)?;
+            let shard_grasps = config.shard.len(grasps);
+            let sim_total = config
+                .sim
+                .as_ref()
+                .map_or(0, |s| config.shard.len(s.grasps) * angles);
+            let stop = stop_on_ctrl_c()?;
+            let progress = Progress::new(Some(shard_grasps + sim_total), "sweep");
+            let result = trigrasp::sweep_with(&sc, &config, Some(&mut out), &progress, &stop);
             progress.finish();
+            let report = match result {
+                Err(Error::Interrupted { done, total }) => {
+                    interrupted(done, total, resume, true);
+                    return Ok(Outcome::Interrupted);
+                }
+                r => r?,
+            };
             out.finish(&report, &trigrasp::PlotConfig::default())?;
             if json {
                 println!("{}", serde_json::to_string_pretty(&report)?);
@@ -482,6 +619,43 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             half_angle,
             output,
         } => run_render(scenario, input, id, grasp, seed, half_angle, &output),
+    }
+}
+
+/// `Mode::Resume` with `--resume`, else `Mode::Fresh`.
+fn mode(resume: bool) -> trigrasp::journal::Mode {
+    if resume {
+        trigrasp::journal::Mode::Resume
+    } else {
+        trigrasp::journal::Mode::Fresh
+    }
+}
+
+/// A flag that Ctrl-C sets: the run stops after the unit under way, which is committed.
+fn stop_on_ctrl_c() -> anyhow::Result<std::sync::Arc<std::sync::atomic::AtomicBool>> {
+    let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let flag = stop.clone();
+    ctrlc::set_handler(move || flag.store(true, std::sync::atomic::Ordering::SeqCst))
+        .context("installing the Ctrl-C handler")?;
+    Ok(stop)
+}
+
+/// Says what an interrupted run kept and how to continue it (the same command line with
+/// `--resume`).
+fn interrupted(done: u64, total: u64, resume: bool, kept: bool) {
+    let mut again: Vec<String> = std::env::args().collect();
+    if !resume {
+        again.push("--resume".into());
+    }
+    if kept {
+        eprintln!(
+            "interrupted: {done} of {total} units of the run are committed; to continue, run\n  {}",
+            again.join(" ")
+        );
+    } else {
+        eprintln!(
+            "interrupted after {done} of {total} units of the run (no --output: nothing kept)"
+        );
     }
 }
 
@@ -520,6 +694,120 @@ fn friction_or(half_angle: Option<f64>, default: Friction) -> Result<Friction, E
     }
 }
 
+/// `sample --shard K/N --output DIR`: the directory form (grasps.csv, summary.json, the
+/// run manifest), written atomically. The [expect] gate is checked only for the whole
+/// run (`--shard 0/1`); `merge` checks it for a sharded one.
+#[allow(clippy::too_many_arguments)]
+fn run_sample_dir(
+    scenario: PathBuf,
+    grasps: Option<u64>,
+    seed: Option<u64>,
+    half_angle: Option<f64>,
+    output: Option<String>,
+    json: bool,
+    verdicts_only: bool,
+    shard: trigrasp::Shard,
+) -> anyhow::Result<Outcome> {
+    let dir = match output.as_deref() {
+        Some(d) if d != "-" => PathBuf::from(d),
+        _ => {
+            return Err(Error::Usage {
+                option: "--shard".into(),
+                problem: "a sharded sample needs --output DIR (a directory, for merge)".into(),
+            }
+            .into())
+        }
+    };
+    let source = trigrasp::io::read_bounded(&scenario, trigrasp::MAX_SCENARIO_BYTES)?;
+    let sc = Scenario::parse(&source, &scenario.display().to_string())?;
+    let friction = friction_or(half_angle, sc.friction)?;
+    let grasps = grasps.unwrap_or(sc.sampling.grasps);
+    let seed = seed.unwrap_or(sc.sampling.seed);
+    let identity = trigrasp::sample_identity(
+        source.as_bytes(),
+        grasps,
+        seed,
+        friction.half_angle_deg(),
+        verdicts_only,
+        shard,
+    );
+    let out = trigrasp::OutputDir::create(&dir, "sample")?;
+    let csv_path = out.path(trigrasp::SAMPLE_CSV);
+    let mut file = std::io::BufWriter::new(
+        std::fs::File::create(&csv_path).with_context(|| format!("creating {}", dir.display()))?,
+    );
+    let progress = Progress::new(Some(shard.len(grasps)), "sample");
+    let mut summary = trigrasp::sample_shard(
+        &sc,
+        friction,
+        grasps,
+        seed,
+        verdicts_only,
+        shard,
+        Some(&mut file as &mut dyn Write),
+        &progress,
+    )?;
+    progress.finish();
+    file.flush()
+        .with_context(|| format!("writing {}", dir.display()))?;
+    drop(file);
+    if shard.is_whole() {
+        summary.expect = trigrasp::check_expect(&sc.expect, &summary);
+    }
+    let staging = out.path("");
+    trigrasp::finish_sample_dir(
+        &staging,
+        &identity,
+        source.as_bytes(),
+        &summary,
+        shard.len(grasps),
+    )?;
+    record_command(&staging, shard)?;
+    out.commit(&[
+        trigrasp::SAMPLE_CSV,
+        trigrasp::SAMPLE_SUMMARY,
+        trigrasp::journal::JOURNAL_DIR,
+    ])?;
+    if json {
+        println!("{}", serde_json::to_string_pretty(&summary)?);
+    } else {
+        print!("{}", summary.to_text());
+    }
+    Ok(match &summary.expect {
+        Some(g) if !g.passed => {
+            eprintln!("error: the [expect] gate of {} failed", scenario.display());
+            Outcome::GateFailed
+        }
+        _ => Outcome::Ok,
+    })
+}
+
+/// The shard of a run: `--shard`, `--shards` with the index from the environment, or
+/// the Slurm array variables; the whole run when none is given.
+fn shard_of(shard: Option<String>, shards: Option<u64>) -> Result<trigrasp::Shard, Error> {
+    trigrasp::Shard::resolve(shard.as_deref(), shards, |k| std::env::var(k).ok())
+        .map(|s| s.unwrap_or(trigrasp::Shard::WHOLE))
+}
+
+/// A sharded run records its command line and shard in DIR/.trigrasp-run/command.json
+/// (the journal manifest holds the version, the scenario hash and every parameter).
+fn record_command(dir: &std::path::Path, shard: trigrasp::Shard) -> anyhow::Result<()> {
+    if shard.is_whole() {
+        return Ok(());
+    }
+    let argv: Vec<String> = std::env::args().collect();
+    let text = serde_json::to_string_pretty(&serde_json::json!({
+        "argv": argv,
+        "shard": shard.to_string(),
+        "version": env!("CARGO_PKG_VERSION"),
+    }))? + "\n";
+    let path = dir
+        .join(trigrasp::journal::JOURNAL_DIR)
+        .join("command.json");
+    trigrasp::journal::write_file_atomic(&path, text.as_bytes())?;
+    Ok(())
+}
+
 #[allow(clippy::too_many_arguments)]
 fn run_validate(
     scenario: PathBuf,
@@ -529,6 +817,7 @@ fn run_validate(
     load_ratio: Option<f64>,
     output: Option<PathBuf>,
     resume: bool,
+    shard: trigrasp::Shard,
     json: bool,
 ) -> anyhow::Result<Outcome> {
     let source = trigrasp::io::read_bounded(&scenario, trigrasp::MAX_SCENARIO_BYTES)?;
@@ -545,40 +834,25 @@ fn run_validate(
         wrenches,
         seed: seed.unwrap_or(sc.sampling.seed),
         sim,
+        shard,
     };
     let identity = trigrasp::validate_identity(source.as_bytes(), &config);
-    let mode = if resume {
-        trigrasp::journal::Mode::Resume
-    } else {
-        trigrasp::journal::Mode::Fresh
-    };
     let mut out = output
         .as_deref()
-        .map(|dir| trigrasp::ValidateOutput::open(dir, &identity, mode))
+        .map(|dir| trigrasp::ValidateOutput::open(dir, &identity, source.as_bytes(), mode(resume)))
         .transpose()?;
-    let total = trigrasp::validate_total(&sc, &config);
+    if let Some(dir) = output.as_deref() {
+        record_command(dir, shard)?;
+    }
+    let total = config.shard.len(trigrasp::validate_total(&sc, &config));
     // Ctrl-C asks the run to stop after the batch under way, which is then committed.
-    let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
-    let flag = stop.clone();
-    ctrlc::set_handler(move || flag.store(true, std::sync::atomic::Ordering::SeqCst))
-        .context("installing the Ctrl-C handler")?;
+    let stop = stop_on_ctrl_c()?;
     let progress = Progress::new(Some(total), "validate");
     let result = trigrasp::validate(&sc, &config, out.as_mut(), &progress, &stop);
     progress.finish();
     let mut summary = match result {
         Err(Error::Interrupted { done, total }) => {
-            let mut again: Vec<String> = std::env::args().collect();
-            if !resume {
-                again.push("--resume".into());
-            }
-            if out.is_some() {
-                eprintln!(
-                    "interrupted: {done} of {total} grasps are committed; to continue, run\n  {}",
-                    again.join(" ")
-                );
-            } else {
-                eprintln!("interrupted after {done} of {total} grasps (no --output: nothing kept)");
-            }
+            interrupted(done, total, resume, out.is_some());
             return Ok(Outcome::Interrupted);
         }
         r => r?,
@@ -586,7 +860,10 @@ fn run_validate(
     if let Some(o) = out {
         o.finish(total)?;
     }
-    summary.expect = trigrasp::check_validate_expect(&sc.expect, &summary);
+    // A shard of several is part of the run: its gate is checked by `merge`.
+    if shard.is_whole() {
+        summary.expect = trigrasp::check_validate_expect(&sc.expect, &summary);
+    }
     if json {
         println!("{}", serde_json::to_string_pretty(&summary)?);
     } else {
