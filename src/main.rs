@@ -66,13 +66,10 @@ enum Command {
         /// Compute the two verdicts only (no margin, no measures): the fastest mode.
         #[arg(long)]
         verdicts_only: bool,
-        /// Run only shard K of N (see `validate --shard`); --output then names a
-        /// directory: DIR/grasps.csv, DIR/summary.json and the run manifest, for `merge`.
-        #[arg(long, value_name = "K/N")]
-        shard: Option<String>,
-        /// The shard count N, with K from JOB_COMPLETION_INDEX or SLURM_ARRAY_TASK_ID.
-        #[arg(long, value_name = "N", conflicts_with = "shard")]
-        shards: Option<u64>,
+        /// Sharding; with a shard, --output names a directory: DIR/grasps.csv,
+        /// DIR/summary.json and the run manifest, for `merge`.
+        #[command(flatten)]
+        shard: ShardArgs,
     },
     /// Verdicts and measures of a scenario's explicit [[grasps]]: a table, or CSV/JSON.
     #[command(after_help = CONVENTION)]
@@ -162,15 +159,9 @@ enum Command {
         /// an uninterrupted run.
         #[arg(long, requires = "output")]
         resume: bool,
-        /// Run only shard K of N: the grasps whose global index is K mod N (each grasp is
-        /// the same whatever N; `trigrasp merge` combines the shards). Default: from
-        /// SLURM_ARRAY_TASK_ID / SLURM_ARRAY_TASK_COUNT when set, else the whole run.
-        #[arg(long, value_name = "K/N")]
-        shard: Option<String>,
-        /// The shard count N, with K from JOB_COMPLETION_INDEX (Kubernetes Indexed Jobs)
-        /// or SLURM_ARRAY_TASK_ID.
-        #[arg(long, value_name = "N", conflicts_with = "shard")]
-        shards: Option<u64>,
+        /// Sharding (see `ShardArgs`).
+        #[command(flatten)]
+        shard: ShardArgs,
         /// Print the summary as one JSON object.
         #[arg(long)]
         json: bool,
@@ -216,15 +207,9 @@ enum Command {
         /// byte that of an uninterrupted run.
         #[arg(long)]
         resume: bool,
-        /// Run only shard K of N: the grasps whose global index is K mod N (each grasp is
-        /// the same whatever N; `trigrasp merge` combines the shards). Default: from
-        /// SLURM_ARRAY_TASK_ID / SLURM_ARRAY_TASK_COUNT when set, else the whole run.
-        #[arg(long, value_name = "K/N")]
-        shard: Option<String>,
-        /// The shard count N, with K from JOB_COMPLETION_INDEX (Kubernetes Indexed Jobs)
-        /// or SLURM_ARRAY_TASK_ID.
-        #[arg(long, value_name = "N", conflicts_with = "shard")]
-        shards: Option<u64>,
+        /// Sharding (see `ShardArgs`).
+        #[command(flatten)]
+        shard: ShardArgs,
         /// Print the summary as one JSON object.
         #[arg(long)]
         json: bool,
@@ -278,6 +263,34 @@ enum Command {
 /// Exit code of a run stopped by Ctrl-C (128 + SIGINT, the shell convention).
 const EXIT_INTERRUPTED: u8 = 130;
 
+/// `--shard K/N` and `--shards N`, shared by `sample`, `validate` and `sweep`.
+#[derive(clap::Args)]
+struct ShardArgs {
+    /// Run only shard K of N: the grasps whose global index is K mod N (each grasp is
+    /// the same whatever N; `trigrasp merge` combines the shards). Default: from
+    /// SLURM_ARRAY_TASK_ID / SLURM_ARRAY_TASK_COUNT when set, else the whole run.
+    #[arg(long, value_name = "K/N")]
+    shard: Option<String>,
+    /// The shard count N, with K from JOB_COMPLETION_INDEX (Kubernetes Indexed Jobs)
+    /// or SLURM_ARRAY_TASK_ID.
+    #[arg(long, value_name = "N", conflicts_with = "shard")]
+    shards: Option<u64>,
+}
+
+impl ShardArgs {
+    /// The shard asked for, from the flags or the environment; `None` when none is.
+    fn resolve(&self) -> Result<Option<trigrasp::Shard>, Error> {
+        trigrasp::Shard::resolve(self.shard.as_deref(), self.shards, |k| {
+            std::env::var(k).ok()
+        })
+    }
+
+    /// The shard asked for, or the whole run.
+    fn or_whole(&self) -> Result<trigrasp::Shard, Error> {
+        self.resolve().map(|s| s.unwrap_or(trigrasp::Shard::WHOLE))
+    }
+}
+
 /// How a run ended.
 enum Outcome {
     Ok,
@@ -328,11 +341,8 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             json,
             verdicts_only,
             shard,
-            shards,
         } => {
-            let shard =
-                trigrasp::Shard::resolve(shard.as_deref(), shards, |k| std::env::var(k).ok())?;
-            if let Some(shard) = shard {
+            if let Some(shard) = shard.resolve()? {
                 return run_sample_dir(
                     scenario,
                     grasps,
@@ -490,7 +500,6 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             output,
             resume,
             shard,
-            shards,
             json,
         } => run_validate(
             scenario,
@@ -500,7 +509,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             load_ratio,
             output,
             resume,
-            shard_of(shard, shards)?,
+            shard.or_whole()?,
             json,
         ),
         Command::Merge { dirs, output, json } => {
@@ -556,10 +565,9 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             output,
             resume,
             shard,
-            shards,
             json,
         } => {
-            let shard = shard_of(shard, shards)?;
+            let shard = shard.or_whole()?;
             let half_angles = trigrasp::HalfAngles::parse(&half_angles)?;
             let source = trigrasp::io::read_bounded(&scenario, trigrasp::MAX_SCENARIO_BYTES)?;
             let sc = Scenario::parse(&source, &scenario.display().to_string())?;
@@ -780,13 +788,6 @@ fn run_sample_dir(
         }
         _ => Outcome::Ok,
     })
-}
-
-/// The shard of a run: `--shard`, `--shards` with the index from the environment, or
-/// the Slurm array variables; the whole run when none is given.
-fn shard_of(shard: Option<String>, shards: Option<u64>) -> Result<trigrasp::Shard, Error> {
-    trigrasp::Shard::resolve(shard.as_deref(), shards, |k| std::env::var(k).ok())
-        .map(|s| s.unwrap_or(trigrasp::Shard::WHOLE))
 }
 
 /// A sharded run records its command line and shard in DIR/.trigrasp-run/command.json
