@@ -1,0 +1,292 @@
+//! The command line's grammar: commands, flags and their help.
+
+use std::path::PathBuf;
+
+use clap::{ArgGroup, Parser, Subcommand};
+use trigrasp::{AgreeConfig, Error};
+
+pub(crate) const CONVENTION: &str =
+    "Friction is given as the cone HALF-angle in degrees (mu = tan(half-angle)); \
+the paper's \"friction cone of 20°\" is the apex angle, i.e. half-angle 10.";
+
+#[derive(Parser)]
+#[command(name = "trigrasp", version, about = "Three-finger force closure of planar polygons: \
+the Li-Jin-Liu (ICRA 2003) test, cross-checked by an exact wrench-space test", after_help = CONVENTION)]
+pub(crate) struct Cli {
+    #[command(subcommand)]
+    pub(crate) command: Command,
+}
+
+#[derive(Subcommand)]
+pub(crate) enum Command {
+    /// Verdicts for every grasp of a CSV file (streamed, in input order, on all cores).
+    ///
+    /// Input columns (by name, header required, extra columns ignored):
+    /// id,x1,y1,nx1,ny1,x2,y2,nx2,ny2,x3,y3,nx3,ny3,half_angle_deg and optionally
+    /// ref_x,ref_y,torque_scale. Normals point into the object, any non-zero length.
+    /// Output columns: id,paper,wrench,wrench_margin,measure_deg,epsilon,epsilon_linf,
+    /// critical_half_angle_deg; verdicts are force_closure, marginal or none. The torque of
+    /// epsilon is taken about (ref_x, ref_y) and divided by torque_scale (defaults 0, 0, 1).
+    #[command(after_help = CONVENTION)]
+    Analyze {
+        /// Input CSV (`-` for standard input).
+        #[arg(long, short, default_value = "-")]
+        input: String,
+        /// Output CSV (`-` for standard output); written atomically.
+        #[arg(long, short, default_value = "-")]
+        output: String,
+    },
+    /// Random grasps on a scenario's polygon, both verdicts, the measures and a summary.
+    ///
+    /// Random grasps on a scenario's polygon (uniform by arc length), both verdicts, and a
+    /// summary. Exit code 1 when the scenario's [expect] gate fails.
+    #[command(after_help = CONVENTION)]
+    Sample {
+        /// The scenario file (TOML).
+        scenario: PathBuf,
+        /// How many grasps (default: the scenario's [sampling] grasps).
+        #[arg(long)]
+        grasps: Option<u64>,
+        /// The seed (default: the scenario's [sampling] seed).
+        #[arg(long)]
+        seed: Option<u64>,
+        /// Friction half-angle in degrees, overriding the scenario's [friction].
+        #[arg(long, value_name = "DEG")]
+        half_angle: Option<f64>,
+        /// Write the grasps with their verdicts to this CSV (`-` for standard output, in
+        /// which case the summary goes to standard error).
+        #[arg(long, short)]
+        output: Option<String>,
+        /// Print the summary as one JSON object.
+        #[arg(long)]
+        json: bool,
+        /// Compute the two verdicts only (no margin, no measures): the fastest mode.
+        #[arg(long)]
+        verdicts_only: bool,
+        /// Sharding; with a shard, --output names a directory: DIR/grasps.csv,
+        /// DIR/summary.json and the run manifest, for `merge`.
+        #[command(flatten)]
+        shard: ShardArgs,
+    },
+    /// Verdicts and measures of a scenario's explicit [[grasps]]: a table, or CSV/JSON.
+    #[command(after_help = CONVENTION)]
+    Check {
+        /// The scenario file (TOML), with [[grasps]].
+        scenario: PathBuf,
+        /// Friction half-angle in degrees, overriding the scenario's [friction].
+        #[arg(long, value_name = "DEG")]
+        half_angle: Option<f64>,
+        /// Print CSV (the `analyze` input columns, verdicts and measures).
+        #[arg(long, conflicts_with = "json")]
+        csv: bool,
+        /// Print one JSON object.
+        #[arg(long)]
+        json: bool,
+    },
+    /// A quick measurement of what each test and measure costs per grasp here, and of
+    /// the simulation's throughput (a few seconds).
+    Bench {
+        /// Pre-generated trapezoid grasps to time each method on.
+        #[arg(long, default_value_t = trigrasp::BenchConfig::default().grasps)]
+        grasps: u64,
+        /// The LP test runs on at most this many of them.
+        #[arg(long, default_value_t = trigrasp::BenchConfig::default().lp_grasps)]
+        lp_grasps: u64,
+        /// Print the report as one JSON object.
+        #[arg(long)]
+        json: bool,
+    },
+    /// The agreement study: paper vs exact verdicts on the trapezoid, random convex and
+    /// star-shaped polygons, and free contacts.
+    #[command(after_help = CONVENTION)]
+    Agree {
+        /// Grasps per family.
+        #[arg(long, default_value_t = AgreeConfig::default().grasps)]
+        grasps: u64,
+        /// The seed.
+        #[arg(long, default_value_t = AgreeConfig::default().seed)]
+        seed: u64,
+        /// Smallest half-angle drawn, degrees.
+        #[arg(long, default_value_t = AgreeConfig::default().min_half_angle_deg)]
+        min_half_angle: f64,
+        /// Largest half-angle drawn, degrees.
+        #[arg(long, default_value_t = AgreeConfig::default().max_half_angle_deg)]
+        max_half_angle: f64,
+        /// Write the kept disagreeing grasps to this CSV, in `analyze` input format.
+        #[arg(long, value_name = "FILE")]
+        examples: Option<String>,
+        /// How many disagreeing grasps to keep per family and kind (lowest indices).
+        #[arg(long, default_value_t = AgreeConfig::default().examples)]
+        keep: usize,
+        /// Print the report as one JSON object.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Checks both methods against rapier2d physics.
+    ///
+    /// Three kinematic finger balls press on the
+    /// object, it settles, then each grasp is loaded by K random external wrenches (and,
+    /// when it is not force closure by the exact test, one escape wrench). Uses the
+    /// scenario's [[grasps]] if any, else samples as `sample` does; physics from its
+    /// [simulation] table. Exit code 1 when the scenario's [expect] validate keys
+    /// (max_disagreement_rate, max_wrench_disagreement_rate) fail.
+    #[command(after_help = CONVENTION)]
+    Validate {
+        /// The scenario file (TOML).
+        scenario: PathBuf,
+        /// How many grasps (default: all explicit grasps, else the scenario's [sampling]
+        /// grasps).
+        #[arg(long)]
+        grasps: Option<u64>,
+        /// Random wrenches per grasp.
+        #[arg(long, default_value_t = 16)]
+        wrenches: usize,
+        /// The seed of the sampling and of the wrench streams (default: the scenario's
+        /// [sampling] seed).
+        #[arg(long)]
+        seed: Option<u64>,
+        /// The load as a fraction of the mean settled normal force, overriding
+        /// [simulation] load_ratio.
+        #[arg(long, value_name = "RATIO")]
+        load_ratio: Option<f64>,
+        /// Write grasps.csv, trials.csv and disagreements/*.toml into this directory,
+        /// batch by batch as grasps finish (committed in .trigrasp-run/manifest.json).
+        #[arg(long, short, value_name = "DIR")]
+        output: Option<PathBuf>,
+        /// Continue the interrupted run in --output DIR (same command, same scenario
+        /// file): completed grasps are skipped, and the result is byte for byte that of
+        /// an uninterrupted run.
+        #[arg(long, requires = "output")]
+        resume: bool,
+        /// Sharding (see `ShardArgs`).
+        #[command(flatten)]
+        shard: ShardArgs,
+        /// Print the summary as one JSON object.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Force closure and the measures against friction, with SVG plots.
+    ///
+    /// The same random grasps (as
+    /// `sample` draws them) at every half-angle. Journals each grasp (and, with --sim,
+    /// each simulated half-angle) in DIR/.trigrasp-run as it finishes, so that a killed
+    /// run can be resumed; when the run finishes, writes DIR/sweep.csv (one row per
+    /// half-angle), DIR/critical.csv (the distribution of the grasps' critical
+    /// half-angles), DIR/fc_fraction.svg and DIR/measures.svg, and with --sim
+    /// DIR/disagreement.svg, each atomically.
+    #[command(after_help = CONVENTION)]
+    Sweep {
+        /// The scenario file (TOML).
+        scenario: PathBuf,
+        /// The half-angles, degrees: FROM:TO:STEP with 0 < FROM <= TO < 90 (e.g. 1:45:1).
+        #[arg(long, value_name = "FROM:TO:STEP", allow_hyphen_values = true)]
+        half_angles: String,
+        /// Grasps per half-angle (default: the scenario's [sampling] grasps).
+        #[arg(long)]
+        grasps: Option<u64>,
+        /// The seed (default: the scenario's [sampling] seed).
+        #[arg(long)]
+        seed: Option<u64>,
+        /// Also run the rapier2d validator at each half-angle.
+        #[arg(long)]
+        sim: bool,
+        /// With --sim: how many of the grasps to simulate (the first ones; default all).
+        #[arg(long, requires = "sim")]
+        sim_grasps: Option<u64>,
+        /// With --sim: random wrenches per grasp.
+        #[arg(long, default_value_t = 16, requires = "sim")]
+        wrenches: usize,
+        /// With --sim: the load as a fraction of the mean settled normal force,
+        /// overriding [simulation] load_ratio.
+        #[arg(long, value_name = "RATIO", requires = "sim")]
+        load_ratio: Option<f64>,
+        /// The output directory.
+        #[arg(long, short, value_name = "DIR")]
+        output: PathBuf,
+        /// Continue the interrupted run in --output DIR (same command, same scenario
+        /// file): completed grasps and half-angles are skipped, and the result is byte for
+        /// byte that of an uninterrupted run.
+        #[arg(long)]
+        resume: bool,
+        /// Sharding (see `ShardArgs`).
+        #[command(flatten)]
+        shard: ShardArgs,
+        /// Print the summary as one JSON object.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Combines the shards of one run into exactly the unsharded output.
+    ///
+    /// Combines the output directories of the shards of one `validate`, `sweep` or `sample` run
+    /// (`--shard K/N`) into exactly what the unsharded run writes: rows in global order,
+    /// summaries and charts recomputed, disagreement files renumbered. Refuses (exit 2)
+    /// shards of different runs, missing, duplicated or unfinished shards. Prints the
+    /// summary as the unsharded run does; exit 1 when a validate [expect] gate fails.
+    Merge {
+        /// The shard output directories (any order).
+        #[arg(required = true, value_name = "DIR")]
+        dirs: Vec<PathBuf>,
+        /// The merged output directory (written atomically).
+        #[arg(long, short, value_name = "DIR")]
+        output: PathBuf,
+        /// Print the summary as one JSON object.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Draws one grasp as the paper's Figs. 7 and 8 do (SVG): the object, the friction
+    /// cones, the cones trimmed by disposition H, the double-cone lines, the region S, the
+    /// certifying candidate point, and a caption with both verdicts and the measures.
+    #[command(after_help = CONVENTION)]
+    #[command(group(ArgGroup::new("source").required(true).args(["scenario", "input"])))]
+    Render {
+        /// The scenario file (TOML).
+        scenario: Option<PathBuf>,
+        /// Or a grasp CSV in `analyze` input format (no object is drawn).
+        #[arg(long, value_name = "FILE", conflicts_with = "grasp")]
+        input: Option<String>,
+        /// With --input: the id of the row to draw.
+        #[arg(long, requires = "input")]
+        id: Option<String>,
+        /// The id of one of the scenario's [[grasps]], or a sample index N (grasp N of
+        /// `sample`). Default: the first explicit grasp, else sample grasp 0.
+        #[arg(long, value_name = "N|ID")]
+        grasp: Option<String>,
+        /// The seed of sampled grasps (default: the scenario's [sampling] seed).
+        #[arg(long, conflicts_with = "input")]
+        seed: Option<u64>,
+        /// Friction half-angle in degrees, overriding the scenario's (or the row's).
+        #[arg(long, value_name = "DEG")]
+        half_angle: Option<f64>,
+        /// The SVG file to write (atomically).
+        #[arg(long, short, value_name = "FILE.svg")]
+        output: String,
+    },
+}
+
+/// `--shard K/N` and `--shards N`, shared by `sample`, `validate` and `sweep`.
+#[derive(clap::Args)]
+pub(crate) struct ShardArgs {
+    /// Run only shard K of N: the grasps whose global index is K mod N (each grasp is
+    /// the same whatever N; `trigrasp merge` combines the shards). Default: from
+    /// SLURM_ARRAY_TASK_ID / SLURM_ARRAY_TASK_COUNT when set, else the whole run.
+    #[arg(long, value_name = "K/N")]
+    shard: Option<String>,
+    /// The shard count N, with K from JOB_COMPLETION_INDEX (Kubernetes Indexed Jobs)
+    /// or SLURM_ARRAY_TASK_ID.
+    #[arg(long, value_name = "N", conflicts_with = "shard")]
+    shards: Option<u64>,
+}
+
+impl ShardArgs {
+    /// The shard asked for, from the flags or the environment; `None` when none is.
+    pub(crate) fn resolve(&self) -> Result<Option<trigrasp::Shard>, Error> {
+        trigrasp::Shard::resolve(self.shard.as_deref(), self.shards, |k| {
+            std::env::var(k).ok()
+        })
+    }
+
+    /// The shard asked for, or the whole run.
+    pub(crate) fn or_whole(&self) -> Result<trigrasp::Shard, Error> {
+        self.resolve().map(|s| s.unwrap_or(trigrasp::Shard::WHOLE))
+    }
+}

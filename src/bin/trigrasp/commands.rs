@@ -1,0 +1,242 @@
+//! The commands whose bodies do not fit in the dispatch: sharded `sample`, `validate`,
+//! `agree`'s examples and `render`.
+
+use std::io::Write;
+use std::path::PathBuf;
+
+use anyhow::Context;
+use trigrasp::io::{open_input, Output};
+use trigrasp::{Error, Progress, Scenario};
+
+use crate::helpers::*;
+use crate::Outcome;
+
+/// `sample --shard K/N --output DIR`: the directory form (grasps.csv, summary.json, the
+/// run manifest), written atomically. The [expect] gate is checked only for the whole
+/// run (`--shard 0/1`); `merge` checks it for a sharded one.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn run_sample_dir(
+    scenario: PathBuf,
+    grasps: Option<u64>,
+    seed: Option<u64>,
+    half_angle: Option<f64>,
+    output: Option<String>,
+    json: bool,
+    verdicts_only: bool,
+    shard: trigrasp::Shard,
+) -> anyhow::Result<Outcome> {
+    let dir = match output.as_deref() {
+        Some(d) if d != "-" => PathBuf::from(d),
+        _ => {
+            return Err(Error::Usage {
+                option: "--shard".into(),
+                problem: "a sharded sample needs --output DIR (a directory, for merge)".into(),
+            }
+            .into())
+        }
+    };
+    let source = trigrasp::io::read_bounded(&scenario, trigrasp::MAX_SCENARIO_BYTES)?;
+    let sc = Scenario::parse(&source, &scenario.display().to_string())?;
+    let friction = friction_or(half_angle, sc.friction)?;
+    let grasps = grasps.unwrap_or(sc.sampling.grasps);
+    let seed = seed.unwrap_or(sc.sampling.seed);
+    let identity = trigrasp::sample_identity(
+        source.as_bytes(),
+        grasps,
+        seed,
+        friction.half_angle_deg(),
+        verdicts_only,
+        shard,
+    );
+    let out = trigrasp::OutputDir::create(&dir, "sample")?;
+    let csv_path = out.path(trigrasp::SAMPLE_CSV);
+    let mut file = std::io::BufWriter::new(
+        std::fs::File::create(&csv_path).with_context(|| format!("creating {}", dir.display()))?,
+    );
+    let progress = Progress::new(Some(shard.len(grasps)), "sample");
+    let mut summary = trigrasp::sample_shard(
+        &sc,
+        friction,
+        grasps,
+        seed,
+        verdicts_only,
+        shard,
+        Some(&mut file as &mut dyn Write),
+        &progress,
+    )?;
+    progress.finish();
+    file.flush()
+        .with_context(|| format!("writing {}", dir.display()))?;
+    drop(file);
+    if shard.is_whole() {
+        summary.expect = trigrasp::check_expect(&sc.expect, &summary);
+    }
+    let staging = out.path("");
+    trigrasp::finish_sample_dir(
+        &staging,
+        &identity,
+        source.as_bytes(),
+        &summary,
+        shard.len(grasps),
+    )?;
+    record_command(&staging, shard)?;
+    out.commit(&[
+        trigrasp::SAMPLE_CSV,
+        trigrasp::SAMPLE_SUMMARY,
+        trigrasp::journal::JOURNAL_DIR,
+    ])?;
+    if json {
+        println!("{}", serde_json::to_string_pretty(&summary)?);
+    } else {
+        print!("{}", summary.to_text());
+    }
+    Ok(match &summary.expect {
+        Some(g) if !g.passed => {
+            eprintln!("error: the [expect] gate of {} failed", scenario.display());
+            Outcome::GateFailed
+        }
+        _ => Outcome::Ok,
+    })
+}
+
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn run_validate(
+    scenario: PathBuf,
+    grasps: Option<u64>,
+    wrenches: usize,
+    seed: Option<u64>,
+    load_ratio: Option<f64>,
+    output: Option<PathBuf>,
+    resume: bool,
+    shard: trigrasp::Shard,
+    json: bool,
+) -> anyhow::Result<Outcome> {
+    let source = trigrasp::io::read_bounded(&scenario, trigrasp::MAX_SCENARIO_BYTES)?;
+    let sc = Scenario::parse(&source, &scenario.display().to_string())?;
+    let sim = sim_config(&sc, load_ratio)?;
+    let wrenches = checked_wrenches(wrenches)?;
+    let default_grasps = if sc.grasps.is_empty() {
+        sc.sampling.grasps
+    } else {
+        sc.grasps.len() as u64
+    };
+    let config = trigrasp::ValidateConfig {
+        grasps: grasps.unwrap_or(default_grasps),
+        wrenches,
+        seed: seed.unwrap_or(sc.sampling.seed),
+        sim,
+        shard,
+    };
+    let identity = trigrasp::validate_identity(source.as_bytes(), &config);
+    let mut out = output
+        .as_deref()
+        .map(|dir| trigrasp::ValidateOutput::open(dir, &identity, source.as_bytes(), mode(resume)))
+        .transpose()?;
+    if let Some(dir) = output.as_deref() {
+        record_command(dir, shard)?;
+    }
+    let total = config.shard.len(trigrasp::validate_total(&sc, &config));
+    // Ctrl-C asks the run to stop after the batch under way, which is then committed.
+    let stop = stop_on_ctrl_c()?;
+    let progress = Progress::new(Some(total), "validate");
+    let result = trigrasp::validate(&sc, &config, out.as_mut(), &progress, &stop);
+    progress.finish();
+    let mut summary = match result {
+        Err(Error::Interrupted { done, total }) => {
+            interrupted(done, total, resume, out.is_some());
+            return Ok(Outcome::Interrupted);
+        }
+        r => r?,
+    };
+    if let Some(o) = out {
+        o.finish(total)?;
+    }
+    // A shard of several is part of the run: its gate is checked by `merge`.
+    if shard.is_whole() {
+        summary.expect = trigrasp::check_validate_expect(&sc.expect, &summary);
+    }
+    if json {
+        println!("{}", serde_json::to_string_pretty(&summary)?);
+    } else {
+        print!("{}", summary.to_text());
+    }
+    Ok(match &summary.expect {
+        Some(g) if !g.passed => {
+            eprintln!("error: the [expect] gate of {} failed", scenario.display());
+            Outcome::GateFailed
+        }
+        _ => Outcome::Ok,
+    })
+}
+
+pub(crate) fn write_examples(
+    out: &mut Output,
+    report: &trigrasp::AgreeReport,
+) -> anyhow::Result<()> {
+    let mut w = csv::Writer::from_writer(out);
+    let mut header = trigrasp::GRASP_COLUMNS.to_vec();
+    header.extend(["family", "paper", "wrench", "wrench_margin"]);
+    w.write_record(&header)?;
+    for f in &report.families {
+        for e in &f.examples {
+            let mut row = vec![format!("{}-{}", f.family.name(), e.index)];
+            row.extend(trigrasp::grasp_fields(&e.grasp));
+            row.extend([
+                f.family.name().to_string(),
+                e.evaluation.paper.to_string(),
+                e.evaluation.wrench.to_string(),
+                e.evaluation.wrench_margin.to_string(),
+            ]);
+            w.write_record(&row)?;
+        }
+    }
+    w.flush()?;
+    Ok(())
+}
+
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn run_render(
+    scenario: Option<PathBuf>,
+    input: Option<String>,
+    id: Option<String>,
+    grasp: Option<String>,
+    seed: Option<u64>,
+    half_angle: Option<f64>,
+    output: &str,
+) -> anyhow::Result<Outcome> {
+    let picture = match (scenario, input) {
+        (Some(path), _) => {
+            let sc = Scenario::load(&path)?;
+            let friction = friction_or(half_angle, sc.friction)?;
+            let seed = seed.unwrap_or(sc.sampling.seed);
+            let (id, g) = trigrasp::grasp_from_scenario(&sc, grasp.as_deref(), seed, friction)?;
+            let title = format!("{}, grasp {id}", sc.name);
+            trigrasp::GraspPicture::new(&title, &g, Some(&sc.polygon), &sc.torque)
+        }
+        (None, Some(file)) => {
+            let id = id.ok_or_else(|| Error::Usage {
+                option: "--id".into(),
+                problem: "--input needs the --id of the row to draw".into(),
+            })?;
+            let (reader, label) = open_input(&file)?;
+            let row = trigrasp::grasp_from_csv(reader, &label, &id)?;
+            let friction = friction_or(half_angle, row.grasp.friction)?;
+            let title = format!("{label}, row {id}");
+            let g = row.grasp.with_friction(friction);
+            trigrasp::GraspPicture::new(&title, &g, None, &row.torque)
+        }
+        (None, None) => {
+            return Err(Error::Usage {
+                option: "SCENARIO".into(),
+                problem: "give a scenario file or --input".into(),
+            }
+            .into())
+        }
+    };
+    let svg = trigrasp::render_svg(&picture, &trigrasp::RenderConfig::default())?;
+    let mut out = Output::create(output)?;
+    out.write_all(svg.as_bytes())
+        .with_context(|| format!("writing {output}"))?;
+    out.commit()?;
+    Ok(Outcome::Ok)
+}

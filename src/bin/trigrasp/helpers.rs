@@ -1,0 +1,99 @@
+//! Small pieces the commands share: overrides, Ctrl-C, the resume hint.
+
+use anyhow::Context;
+use trigrasp::{Error, Scenario};
+use trigrasp_core::Friction;
+
+/// `Mode::Resume` with `--resume`, else `Mode::Fresh`.
+pub(crate) fn mode(resume: bool) -> trigrasp::journal::Mode {
+    if resume {
+        trigrasp::journal::Mode::Resume
+    } else {
+        trigrasp::journal::Mode::Fresh
+    }
+}
+
+/// A flag that Ctrl-C sets: the run stops after the unit under way, which is committed.
+pub(crate) fn stop_on_ctrl_c() -> anyhow::Result<std::sync::Arc<std::sync::atomic::AtomicBool>> {
+    let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let flag = stop.clone();
+    ctrlc::set_handler(move || flag.store(true, std::sync::atomic::Ordering::SeqCst))
+        .context("installing the Ctrl-C handler")?;
+    Ok(stop)
+}
+
+/// Says what an interrupted run kept and how to continue it (the same command line with
+/// `--resume`).
+pub(crate) fn interrupted(done: u64, total: u64, resume: bool, kept: bool) {
+    let mut again: Vec<String> = std::env::args().collect();
+    if !resume {
+        again.push("--resume".into());
+    }
+    if kept {
+        eprintln!(
+            "interrupted: {done} of {total} units of the run are committed; to continue, run\n  {}",
+            again.join(" ")
+        );
+    } else {
+        eprintln!(
+            "interrupted after {done} of {total} units of the run (no --output: nothing kept)"
+        );
+    }
+}
+
+/// The scenario's physics with the `--load-ratio` override, validated.
+pub(crate) fn sim_config(
+    sc: &Scenario,
+    load_ratio: Option<f64>,
+) -> Result<trigrasp::SimConfig, Error> {
+    let mut sim = sc.simulation.clone();
+    if let Some(r) = load_ratio {
+        sim.load_ratio = r;
+        sim.validate().map_err(|e| Error::Usage {
+            option: "--load-ratio".into(),
+            problem: e.problem,
+        })?;
+    }
+    Ok(sim)
+}
+
+/// `--wrenches`, at most 65536.
+pub(crate) fn checked_wrenches(wrenches: usize) -> Result<usize, Error> {
+    if wrenches > 1 << 16 {
+        return Err(Error::Usage {
+            option: "--wrenches".into(),
+            problem: format!("at most 65536, got {wrenches}"),
+        });
+    }
+    Ok(wrenches)
+}
+
+/// The `--half-angle` override, validated, or the scenario's friction.
+pub(crate) fn friction_or(half_angle: Option<f64>, default: Friction) -> Result<Friction, Error> {
+    match half_angle {
+        Some(d) => Friction::from_half_angle_deg(d).map_err(|e| Error::Usage {
+            option: "--half-angle".into(),
+            problem: e.to_string(),
+        }),
+        None => Ok(default),
+    }
+}
+
+/// A sharded run records its command line and shard in DIR/.trigrasp-run/command.json
+/// (the journal manifest holds the version, the scenario hash and every parameter).
+pub(crate) fn record_command(dir: &std::path::Path, shard: trigrasp::Shard) -> anyhow::Result<()> {
+    if shard.is_whole() {
+        return Ok(());
+    }
+    let argv: Vec<String> = std::env::args().collect();
+    let text = serde_json::to_string_pretty(&serde_json::json!({
+        "argv": argv,
+        "shard": shard.to_string(),
+        "version": env!("CARGO_PKG_VERSION"),
+    }))? + "\n";
+    let path = dir
+        .join(trigrasp::journal::JOURNAL_DIR)
+        .join("command.json");
+    trigrasp::journal::write_file_atomic(&path, text.as_bytes())?;
+    Ok(())
+}

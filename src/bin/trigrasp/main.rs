@@ -1,0 +1,361 @@
+//! The `trigrasp` command line.
+
+mod args;
+mod commands;
+mod helpers;
+
+use std::process::ExitCode;
+
+use std::io::Write;
+
+use anyhow::Context;
+use clap::Parser;
+use trigrasp::io::{open_input, Output};
+use trigrasp::{AgreeConfig, Error, Progress, Scenario};
+use trigrasp_core::Friction;
+
+use args::*;
+use commands::*;
+use helpers::*;
+
+/// Exit code of a run stopped by Ctrl-C (128 + SIGINT, the shell convention).
+const EXIT_INTERRUPTED: u8 = 130;
+
+/// How a run ended.
+pub(crate) enum Outcome {
+    Ok,
+    GateFailed,
+    Interrupted,
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    // A panic inside a simulated trial is caught and recorded as sim_error; say nothing
+    // about it here. Any other panic is reported as usual.
+    let default_hook = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        if !trigrasp::sim::in_trial() {
+            default_hook(info);
+        }
+    }));
+    match run(cli) {
+        Ok(Outcome::Ok) => ExitCode::SUCCESS,
+        Ok(Outcome::GateFailed) => ExitCode::from(1),
+        Ok(Outcome::Interrupted) => ExitCode::from(EXIT_INTERRUPTED),
+        Err(e) => {
+            // One line: the cause chain joined.
+            let msg: Vec<String> = e.chain().map(|c| c.to_string()).collect();
+            eprintln!("error: {}", msg.join(": "));
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn run(cli: Cli) -> anyhow::Result<Outcome> {
+    match cli.command {
+        Command::Analyze { input, output } => {
+            let (reader, label) = open_input(&input)?;
+            let mut out = Output::create(&output)?;
+            let progress = Progress::new(None, "analyze");
+            trigrasp::analyze(reader, &label, &mut out, &progress)?;
+            progress.finish();
+            out.commit()?;
+            Ok(Outcome::Ok)
+        }
+        Command::Sample {
+            scenario,
+            grasps,
+            seed,
+            half_angle,
+            output,
+            json,
+            verdicts_only,
+            shard,
+        } => {
+            if let Some(shard) = shard.resolve()? {
+                return run_sample_dir(
+                    scenario,
+                    grasps,
+                    seed,
+                    half_angle,
+                    output,
+                    json,
+                    verdicts_only,
+                    shard,
+                );
+            }
+            let sc = Scenario::load(&scenario)?;
+            let friction = friction_or(half_angle, sc.friction)?;
+            let grasps = grasps.unwrap_or(sc.sampling.grasps);
+            let seed = seed.unwrap_or(sc.sampling.seed);
+            let mut out = output.as_deref().map(Output::create).transpose()?;
+            let to_stdout = output.as_deref() == Some("-");
+            let progress = Progress::new(Some(grasps), "sample");
+            let mut summary = trigrasp::sample(
+                &sc,
+                friction,
+                grasps,
+                seed,
+                verdicts_only,
+                out.as_mut().map(|o| o as &mut dyn Write),
+                &progress,
+            )?;
+            progress.finish();
+            if let Some(o) = out {
+                o.commit()?;
+            }
+            summary.expect = trigrasp::check_expect(&sc.expect, &summary);
+            let text = if json {
+                serde_json::to_string_pretty(&summary)? + "\n"
+            } else {
+                summary.to_text()
+            };
+            if to_stdout {
+                eprint!("{text}");
+            } else {
+                print!("{text}");
+            }
+            Ok(match &summary.expect {
+                Some(g) if !g.passed => {
+                    eprintln!("error: the [expect] gate of {} failed", scenario.display());
+                    Outcome::GateFailed
+                }
+                _ => Outcome::Ok,
+            })
+        }
+        Command::Check {
+            scenario,
+            half_angle,
+            csv,
+            json,
+        } => {
+            let sc = Scenario::load(&scenario)?;
+            let friction = friction_or(half_angle, sc.friction)?;
+            let report = trigrasp::check(&sc, friction, &scenario.display().to_string())?;
+            if json {
+                println!("{}", serde_json::to_string_pretty(&report)?);
+            } else if csv {
+                let mut w = csv::Writer::from_writer(std::io::stdout().lock());
+                w.write_record(trigrasp::CheckReport::csv_columns())?;
+                for row in report.csv_rows() {
+                    w.write_record(&row)?;
+                }
+                w.flush()?;
+            } else {
+                print!("{}", report.to_text());
+            }
+            Ok(Outcome::Ok)
+        }
+        Command::Bench {
+            grasps,
+            lp_grasps,
+            json,
+        } => {
+            if grasps == 0 || grasps > 10_000_000 {
+                return Err(Error::Usage {
+                    option: "--grasps".into(),
+                    problem: format!("must be in 1..=10000000, got {grasps}"),
+                }
+                .into());
+            }
+            let config = trigrasp::BenchConfig {
+                grasps,
+                lp_grasps,
+                ..trigrasp::BenchConfig::default()
+            };
+            let report = trigrasp::bench(&config);
+            if json {
+                println!("{}", serde_json::to_string_pretty(&report)?);
+            } else {
+                print!("{}", report.to_text());
+            }
+            Ok(Outcome::Ok)
+        }
+        Command::Agree {
+            grasps,
+            seed,
+            min_half_angle,
+            max_half_angle,
+            examples,
+            keep,
+            json,
+        } => {
+            for (option, d) in [
+                ("--min-half-angle", min_half_angle),
+                ("--max-half-angle", max_half_angle),
+            ] {
+                Friction::from_half_angle_deg(d).map_err(|e| Error::Usage {
+                    option: option.into(),
+                    problem: e.to_string(),
+                })?;
+            }
+            if min_half_angle >= max_half_angle {
+                return Err(Error::Usage {
+                    option: "--min-half-angle".into(),
+                    problem: "must be below --max-half-angle".into(),
+                }
+                .into());
+            }
+            let config = AgreeConfig {
+                grasps,
+                seed,
+                min_half_angle_deg: min_half_angle,
+                max_half_angle_deg: max_half_angle,
+                examples: keep,
+                ..AgreeConfig::default()
+            };
+            let mut out = examples.as_deref().map(Output::create).transpose()?;
+            let progress = Progress::new(Some(4 * grasps), "agree");
+            let report = trigrasp::agree(&config, &progress);
+            progress.finish();
+            if let Some(o) = out.as_mut() {
+                write_examples(o, &report).context("writing the examples")?;
+            }
+            if let Some(o) = out {
+                o.commit()?;
+            }
+            if json {
+                println!("{}", serde_json::to_string_pretty(&report)?);
+            } else {
+                print!("{}", report.to_text());
+            }
+            Ok(Outcome::Ok)
+        }
+        Command::Validate {
+            scenario,
+            grasps,
+            wrenches,
+            seed,
+            load_ratio,
+            output,
+            resume,
+            shard,
+            json,
+        } => run_validate(
+            scenario,
+            grasps,
+            wrenches,
+            seed,
+            load_ratio,
+            output,
+            resume,
+            shard.or_whole()?,
+            json,
+        ),
+        Command::Merge { dirs, output, json } => {
+            let merged = trigrasp::merge(&dirs, &output)?;
+            match merged {
+                trigrasp::Merged::Sample(s) => {
+                    if json {
+                        println!("{}", serde_json::to_string_pretty(&s)?);
+                    } else {
+                        print!("{}", s.to_text());
+                    }
+                    Ok(match &s.expect {
+                        Some(g) if !g.passed => {
+                            eprintln!("error: the [expect] gate of the merged run failed");
+                            Outcome::GateFailed
+                        }
+                        _ => Outcome::Ok,
+                    })
+                }
+                trigrasp::Merged::Sweep(r) => {
+                    if json {
+                        println!("{}", serde_json::to_string_pretty(&r)?);
+                    } else {
+                        print!("{}", r.to_text());
+                    }
+                    Ok(Outcome::Ok)
+                }
+                trigrasp::Merged::Validate(s) => {
+                    if json {
+                        println!("{}", serde_json::to_string_pretty(&s)?);
+                    } else {
+                        print!("{}", s.to_text());
+                    }
+                    Ok(match &s.expect {
+                        Some(g) if !g.passed => {
+                            eprintln!("error: the [expect] gate of the merged run failed");
+                            Outcome::GateFailed
+                        }
+                        _ => Outcome::Ok,
+                    })
+                }
+            }
+        }
+        Command::Sweep {
+            scenario,
+            half_angles,
+            grasps,
+            seed,
+            sim,
+            sim_grasps,
+            wrenches,
+            load_ratio,
+            output,
+            resume,
+            shard,
+            json,
+        } => {
+            let shard = shard.or_whole()?;
+            let half_angles = trigrasp::HalfAngles::parse(&half_angles)?;
+            let source = trigrasp::io::read_bounded(&scenario, trigrasp::MAX_SCENARIO_BYTES)?;
+            let sc = Scenario::parse(&source, &scenario.display().to_string())?;
+            let grasps = grasps.unwrap_or(sc.sampling.grasps);
+            let sim = if sim {
+                Some(trigrasp::SweepSim {
+                    grasps: sim_grasps.unwrap_or(grasps).min(grasps),
+                    wrenches: checked_wrenches(wrenches)?,
+                    sim: sim_config(&sc, load_ratio)?,
+                })
+            } else {
+                None
+            };
+            let config = trigrasp::SweepConfig {
+                half_angles: half_angles.values().to_vec(),
+                grasps,
+                seed: seed.unwrap_or(sc.sampling.seed),
+                sim,
+                shard,
+            };
+            config.check()?;
+            let identity = trigrasp::sweep_identity(source.as_bytes(), &config);
+            let mut out =
+                trigrasp::SweepOutput::open(&output, &identity, source.as_bytes(), mode(resume))?;
+            record_command(&output, shard)?;
+            let angles = config.half_angles.len() as u64;
+            let shard_grasps = config.shard.len(grasps);
+            let sim_total = config
+                .sim
+                .as_ref()
+                .map_or(0, |s| config.shard.len(s.grasps) * angles);
+            let stop = stop_on_ctrl_c()?;
+            let progress = Progress::new(Some(shard_grasps + sim_total), "sweep");
+            let result = trigrasp::sweep_with(&sc, &config, Some(&mut out), &progress, &stop);
+            progress.finish();
+            let report = match result {
+                Err(Error::Interrupted { done, total }) => {
+                    interrupted(done, total, resume, true);
+                    return Ok(Outcome::Interrupted);
+                }
+                r => r?,
+            };
+            out.finish(&report, &trigrasp::PlotConfig::default())?;
+            if json {
+                println!("{}", serde_json::to_string_pretty(&report)?);
+            } else {
+                print!("{}", report.to_text());
+            }
+            Ok(Outcome::Ok)
+        }
+        Command::Render {
+            scenario,
+            input,
+            id,
+            grasp,
+            seed,
+            half_angle,
+            output,
+        } => run_render(scenario, input, id, grasp, seed, half_angle, &output),
+    }
+}
