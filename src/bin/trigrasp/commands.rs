@@ -85,18 +85,11 @@ pub(crate) fn run_sample_dir(
         trigrasp::SAMPLE_SUMMARY,
         trigrasp::journal::JOURNAL_DIR,
     ])?;
-    if json {
-        println!("{}", serde_json::to_string_pretty(&summary)?);
-    } else {
-        print!("{}", summary.to_text());
-    }
-    Ok(match &summary.expect {
-        Some(g) if !g.passed => {
-            eprintln!("error: the [expect] gate of {} failed", scenario.display());
-            Outcome::GateFailed
-        }
-        _ => Outcome::Ok,
-    })
+    print!("{}", report_text(&summary, |r| r.to_text(), json)?);
+    Ok(gate_outcome(
+        summary.expect.as_ref(),
+        &scenario.display().to_string(),
+    ))
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -155,18 +148,11 @@ pub(crate) fn run_validate(
     if shard.is_whole() {
         summary.expect = trigrasp::check_validate_expect(&sc.expect, &summary);
     }
-    if json {
-        println!("{}", serde_json::to_string_pretty(&summary)?);
-    } else {
-        print!("{}", summary.to_text());
-    }
-    Ok(match &summary.expect {
-        Some(g) if !g.passed => {
-            eprintln!("error: the [expect] gate of {} failed", scenario.display());
-            Outcome::GateFailed
-        }
-        _ => Outcome::Ok,
-    })
+    print!("{}", report_text(&summary, |r| r.to_text(), json)?);
+    Ok(gate_outcome(
+        summary.expect.as_ref(),
+        &scenario.display().to_string(),
+    ))
 }
 
 pub(crate) fn write_examples(

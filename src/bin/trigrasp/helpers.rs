@@ -97,3 +97,28 @@ pub(crate) fn record_command(dir: &std::path::Path, shard: trigrasp::Shard) -> a
     trigrasp::journal::write_file_atomic(&path, text.as_bytes())?;
     Ok(())
 }
+
+/// A run's report as it is printed: one JSON object with `--json`, else its text.
+pub(crate) fn report_text<T: serde::Serialize>(
+    report: &T,
+    text: impl FnOnce(&T) -> String,
+    json: bool,
+) -> anyhow::Result<String> {
+    Ok(if json {
+        serde_json::to_string_pretty(report)? + "\n"
+    } else {
+        text(report)
+    })
+}
+
+/// How a run with an optional `[expect]` gate ends: a failed gate is said on standard
+/// error, naming `what` was gated, and exits 1.
+pub(crate) fn gate_outcome(gate: Option<&trigrasp::GateReport>, what: &str) -> crate::Outcome {
+    match gate {
+        Some(g) if !g.passed => {
+            eprintln!("error: the [expect] gate of {what} failed");
+            crate::Outcome::GateFailed
+        }
+        _ => crate::Outcome::Ok,
+    }
+}

@@ -105,23 +105,16 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
                 o.commit()?;
             }
             summary.expect = trigrasp::check_expect(&sc.expect, &summary);
-            let text = if json {
-                serde_json::to_string_pretty(&summary)? + "\n"
-            } else {
-                summary.to_text()
-            };
+            let text = report_text(&summary, |s| s.to_text(), json)?;
             if to_stdout {
                 eprint!("{text}");
             } else {
                 print!("{text}");
             }
-            Ok(match &summary.expect {
-                Some(g) if !g.passed => {
-                    eprintln!("error: the [expect] gate of {} failed", scenario.display());
-                    Outcome::GateFailed
-                }
-                _ => Outcome::Ok,
-            })
+            Ok(gate_outcome(
+                summary.expect.as_ref(),
+                &scenario.display().to_string(),
+            ))
         }
         Command::Check {
             scenario,
@@ -164,11 +157,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
                 ..trigrasp::BenchConfig::default()
             };
             let report = trigrasp::bench(&config);
-            if json {
-                println!("{}", serde_json::to_string_pretty(&report)?);
-            } else {
-                print!("{}", report.to_text());
-            }
+            print!("{}", report_text(&report, |r| r.to_text(), json)?);
             Ok(Outcome::Ok)
         }
         Command::Agree {
@@ -214,11 +203,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             if let Some(o) = out {
                 o.commit()?;
             }
-            if json {
-                println!("{}", serde_json::to_string_pretty(&report)?);
-            } else {
-                print!("{}", report.to_text());
-            }
+            print!("{}", report_text(&report, |r| r.to_text(), json)?);
             Ok(Outcome::Ok)
         }
         Command::Validate {
@@ -246,40 +231,16 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             let merged = trigrasp::merge(&dirs, &output)?;
             match merged {
                 trigrasp::Merged::Sample(s) => {
-                    if json {
-                        println!("{}", serde_json::to_string_pretty(&s)?);
-                    } else {
-                        print!("{}", s.to_text());
-                    }
-                    Ok(match &s.expect {
-                        Some(g) if !g.passed => {
-                            eprintln!("error: the [expect] gate of the merged run failed");
-                            Outcome::GateFailed
-                        }
-                        _ => Outcome::Ok,
-                    })
+                    print!("{}", report_text(&s, |r| r.to_text(), json)?);
+                    Ok(gate_outcome(s.expect.as_ref(), "the merged run"))
                 }
                 trigrasp::Merged::Sweep(r) => {
-                    if json {
-                        println!("{}", serde_json::to_string_pretty(&r)?);
-                    } else {
-                        print!("{}", r.to_text());
-                    }
+                    print!("{}", report_text(&r, |r| r.to_text(), json)?);
                     Ok(Outcome::Ok)
                 }
                 trigrasp::Merged::Validate(s) => {
-                    if json {
-                        println!("{}", serde_json::to_string_pretty(&s)?);
-                    } else {
-                        print!("{}", s.to_text());
-                    }
-                    Ok(match &s.expect {
-                        Some(g) if !g.passed => {
-                            eprintln!("error: the [expect] gate of the merged run failed");
-                            Outcome::GateFailed
-                        }
-                        _ => Outcome::Ok,
-                    })
+                    print!("{}", report_text(&s, |r| r.to_text(), json)?);
+                    Ok(gate_outcome(s.expect.as_ref(), "the merged run"))
                 }
             }
         }
@@ -341,11 +302,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
                 r => r?,
             };
             out.finish(&report, &trigrasp::PlotConfig::default())?;
-            if json {
-                println!("{}", serde_json::to_string_pretty(&report)?);
-            } else {
-                print!("{}", report.to_text());
-            }
+            print!("{}", report_text(&report, |r| r.to_text(), json)?);
             Ok(Outcome::Ok)
         }
         Command::Render {
