@@ -62,7 +62,7 @@ impl Evaluation {
             wrench: w.verdict,
             wrench_margin: w.margin,
         };
-        (e, Measures::of(grasp, &p, frame))
+        (e, Measures::of(grasp, &p, w.verdict, frame))
     }
 
     /// Whether the two verdicts are the same.

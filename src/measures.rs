@@ -4,7 +4,8 @@ use std::collections::BTreeMap;
 
 use serde::Serialize;
 use trigrasp_core::{
-    critical_half_angle_deg, ferrari_canny, paper_measure, Grasp, PaperOutcome, TorqueFrame,
+    critical_half_angle_deg, ferrari_canny_with_verdict, paper_measure, Grasp, PaperOutcome,
+    TorqueFrame, Verdict,
 };
 
 /// The measure columns, in output order.
@@ -19,7 +20,7 @@ pub const MEASURE_COLUMNS: [&str; 4] = [
 ///
 /// ```
 /// use nalgebra::{Point2, Vector2};
-/// use trigrasp_core::{paper_test, Contact, Friction, Grasp, TorqueFrame};
+/// use trigrasp_core::{paper_test, wrench_test, Contact, Friction, Grasp, TorqueFrame};
 /// let h = 3.0 * 3f64.sqrt() / 2.0;
 /// let c = |x, y, nx, ny| Contact::new(Point2::new(x, y), Vector2::new(nx, ny)).unwrap();
 /// let g = Grasp::new(
@@ -27,7 +28,7 @@ pub const MEASURE_COLUMNS: [&str; 4] = [
 ///     Friction::from_half_angle_deg(10.0).unwrap(),
 /// );
 /// let frame = TorqueFrame::new(Point2::new(3.0, 4.0 * h / 9.0), 1.0).unwrap();
-/// let m = trigrasp::Measures::of(&g, &paper_test(&g), &frame);
+/// let m = trigrasp::Measures::of(&g, &paper_test(&g), wrench_test(&g).verdict, &frame);
 /// assert!((m.measure_deg - 20.0).abs() < 1e-9);
 /// assert_eq!(m.fields()[3], "0");
 /// ```
@@ -44,9 +45,10 @@ pub struct Measures {
 }
 
 impl Measures {
-    /// All four, from the grasp, its paper outcome and the torque frame.
-    pub fn of(grasp: &Grasp, paper: &PaperOutcome, frame: &TorqueFrame) -> Self {
-        let e = ferrari_canny(grasp, frame);
+    /// All four, from the grasp, its paper outcome, the exact test's verdict on it and
+    /// the torque frame.
+    pub fn of(grasp: &Grasp, paper: &PaperOutcome, wrench: Verdict, frame: &TorqueFrame) -> Self {
+        let e = ferrari_canny_with_verdict(grasp, frame, wrench);
         Self {
             measure_deg: paper_measure(grasp, paper).alpha_deg,
             epsilon: e.l1,

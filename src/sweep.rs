@@ -15,8 +15,8 @@ use std::time::Instant;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use trigrasp_core::{
-    critical_half_angle_deg, ferrari_canny, paper_measure, paper_test, paper_trapezoid,
-    paper_verdict, wrench_verdict, Friction, Grasp, Verdict,
+    critical_half_angle_deg, ferrari_canny_with_verdict, paper_measure, paper_test,
+    paper_trapezoid, paper_verdict, wrench_verdict, Friction, Grasp, Verdict,
 };
 
 use crate::{random_grasp, Distribution, Error, Progress, Scenario, Shard, Tally};
@@ -309,7 +309,7 @@ fn evaluate(g: &Grasp, torque: &trigrasp_core::TorqueFrame) -> (Verdict, Verdict
         0.0
     };
     let epsilon = if w == Verdict::ForceClosure {
-        ferrari_canny(g, torque).l1
+        ferrari_canny_with_verdict(g, torque, w).l1
     } else {
         0.0
     };

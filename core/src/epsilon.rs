@@ -102,7 +102,31 @@ pub struct Epsilon {
 /// assert!((e.l1 - 10f64.to_radians().sin()).abs() < 1e-12);
 /// ```
 pub fn ferrari_canny(grasp: &Grasp, torque: &TorqueFrame) -> Epsilon {
-    if wrench_verdict(grasp) != Verdict::ForceClosure {
+    ferrari_canny_with_verdict(grasp, torque, wrench_verdict(grasp))
+}
+
+/// [`ferrari_canny`] for a caller that has already run the exact test: `verdict` must be
+/// the exact test's verdict on `grasp` (from [`crate::wrench_verdict`] or
+/// [`crate::wrench_test`]), so that it is not computed twice.
+///
+/// ```
+/// use nalgebra::{Point2, Vector2};
+/// use trigrasp_core::*;
+/// let c = |x, y, nx, ny| Contact::new(Point2::new(x, y), Vector2::new(nx, ny)).unwrap();
+/// let g = Grasp::new(
+///     [c(1.5, 0.0, 0.0, 1.0), c(4.5, 0.0, 0.0, 1.0), c(3.0, 2.6, 0.0, -1.0)],
+///     Friction::from_half_angle_deg(10.0).unwrap(),
+/// );
+/// let frame = TorqueFrame::default();
+/// let v = wrench_test(&g).verdict;
+/// assert_eq!(ferrari_canny_with_verdict(&g, &frame, v), ferrari_canny(&g, &frame));
+/// ```
+pub fn ferrari_canny_with_verdict(
+    grasp: &Grasp,
+    torque: &TorqueFrame,
+    verdict: Verdict,
+) -> Epsilon {
+    if verdict != Verdict::ForceClosure {
         return Epsilon::default();
     }
     let w = primitive_wrenches(grasp, torque.reference, torque.scale);

@@ -58,7 +58,7 @@ pub use critical::{
     MAX_PROBED_HALF_ANGLE_DEG, VERIFY_STEP_DEG,
 };
 pub use disposition::{dispose, Disposition, MAX_PASSES};
-pub use epsilon::{ferrari_canny, Epsilon, TorqueFrame};
+pub use epsilon::{ferrari_canny, ferrari_canny_with_verdict, Epsilon, TorqueFrame};
 pub use error::{ContactError, FrictionError, GraspRangeError, PolygonError, TorqueFrameError};
 pub use friction::Friction;
 pub use grasp::Grasp;
