@@ -73,22 +73,31 @@ pub struct Disposition {
 /// );
 /// assert!(dispose(g.cones()).emptied.is_some());
 /// ```
-pub fn dispose(mut cones: [FrictionCone; 3]) -> Disposition {
+pub fn dispose(cones: [FrictionCone; 3]) -> Disposition {
+    dispose_with(cones, &mut [[None; 3]; 3])
+}
+
+/// `moments[i][k]`: the moment signs of cone `i`'s two edges about `C_k` (`k ≠ i`), or
+/// `None` where not known yet.
+pub(crate) type MomentCache = [[Option<[Sign; 2]>; 3]; 3];
+
+/// [`dispose`], starting from moment signs already known (the batch path computes them
+/// for many grasps at once; every `Some` must be the exact sign [`dispose`] would
+/// compute). On return the cache holds the signs of the trimmed cones that were needed.
+pub(crate) fn dispose_with(mut cones: [FrictionCone; 3], moments: &mut MomentCache) -> Disposition {
     let mut trims = 0u8;
     let mut passes = 0u8;
     let mut converged = false;
-    // moments[i][k]: the moment signs of cone i's two edges about C_k (k ≠ i), computed
-    // when first needed and forgotten when cone i is trimmed: most grasps are emptied
-    // after a few pairs, and no sign is computed twice.
-    let mut moments: [[Option<[Sign; 2]>; 3]; 3] = [[None; 3]; 3];
+    // Computed when first needed and forgotten when cone i is trimmed: most grasps are
+    // emptied after a few pairs, and no sign is computed twice.
     while passes < MAX_PASSES {
         passes += 1;
         let mut changed = false;
         for (i, j, k) in PAIRS {
-            let Some(sigma) = one_sided_sign(moment(&mut moments, &cones, i, k)) else {
+            let Some(sigma) = one_sided_sign(moment(moments, &cones, i, k)) else {
                 continue;
             };
-            let m = moment(&mut moments, &cones, j, k);
+            let m = moment(moments, &cones, j, k);
             match (m[0] == sigma, m[1] == sigma) {
                 (true, true) => {
                     return Disposition {
@@ -125,8 +134,8 @@ pub fn dispose(mut cones: [FrictionCone; 3]) -> Disposition {
 }
 
 /// The moment signs of cone `i`'s edges about `C_k`, from the cache or computed into it.
-fn moment(
-    moments: &mut [[Option<[Sign; 2]>; 3]; 3],
+pub(crate) fn moment(
+    moments: &mut MomentCache,
     cones: &[FrictionCone; 3],
     i: usize,
     k: usize,

@@ -29,7 +29,7 @@
 //! assert_eq!(wrench_test(&g).verdict, Verdict::ForceClosure);
 //! # Ok::<(), trigrasp_core::PolygonError>(())
 //! ```
-#![forbid(unsafe_code)]
+#![deny(unsafe_code)]
 #![warn(missing_docs)]
 
 mod cone;
@@ -42,6 +42,7 @@ mod friction;
 mod grasp;
 mod measure;
 mod paper;
+mod paper_batch;
 mod polygon;
 mod predicate;
 mod range;
@@ -67,6 +68,7 @@ pub use measure::{
     SPAN_MERGE_DEG,
 };
 pub use paper::{paper_test, paper_verdict, Candidate, CandidatePoint, PaperOutcome, PaperTrace};
+pub use paper_batch::{paper_verdicts, BATCH_LANES};
 pub use polygon::Polygon;
 pub use predicate::{
     cross_sign, det3_sign, orient, orient4_sign, side, Sign, SpanPlane, BOUNDARY_TOLERANCE,

@@ -306,6 +306,60 @@ fn orient4_exact(a: Vector3<f64>, b: Vector3<f64>, c: Vector3<f64>, d: Vector3<f
     Sign::of(orient3d(c3(a), c3(b), c3(c), c3(d)))
 }
 
+/// The lane forms of the predicates, for the batch path ([`crate::paper_verdicts`]):
+/// plain, branch-free functions of `f64`s, inlined into loops over lanes so that the
+/// compiler vectorises them.
+///
+/// Each returns a **lane sign**: a double whose sign is the exact sign of the determinant
+/// when the floating-point filter decides it (then it is never zero), and `NaN` when the
+/// filter cannot decide (the caller then falls back to the exact scalar predicate). The
+/// filters and bounds are those of the scalar predicates, so a lane sign never differs
+/// from the scalar answer.
+///
+/// ```text
+/// det, bound as in `side` / `orient`;   |det| > bound → det,   otherwise → NaN
+/// ```
+pub(crate) mod lanes {
+    use super::ORIENT2_BOUND;
+
+    #[inline(always)]
+    fn filtered(det: f64, bound: f64) -> f64 {
+        if det.abs() > bound {
+            det
+        } else {
+            f64::NAN
+        }
+    }
+
+    /// Lane form of [`super::side`]: the sign of `(p − q) × v`.
+    #[inline(always)]
+    pub(crate) fn side(px: f64, py: f64, qx: f64, qy: f64, vx: f64, vy: f64) -> f64 {
+        let (dx, dy) = (px - qx, py - qy);
+        let (l, r) = (dx * vy, dy * vx);
+        filtered(l - r, ORIENT2_BOUND * (l.abs() + r.abs()))
+    }
+
+    /// Lane form of [`super::orient`]: the sign of `(b − a) × (c − a)`, by Shewchuk's
+    /// `orient2d` filter (which evaluates `(a − c) × (b − c)`, the same determinant).
+    #[inline(always)]
+    pub(crate) fn orient(ax: f64, ay: f64, bx: f64, by: f64, cx: f64, cy: f64) -> f64 {
+        let (l, r) = ((ax - cx) * (by - cy), (ay - cy) * (bx - cx));
+        filtered(l - r, ORIENT2_BOUND * (l.abs() + r.abs()))
+    }
+
+    /// Whether a lane sign is decided and positive.
+    #[inline(always)]
+    pub(crate) fn is_positive(s: f64) -> bool {
+        s > 0.0
+    }
+
+    /// Whether a lane sign is decided and negative.
+    #[inline(always)]
+    pub(crate) fn is_negative(s: f64) -> bool {
+        s < 0.0
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -364,6 +418,62 @@ mod tests {
             assert_eq!(side(p, q, v), side_exact(p, q, v));
             assert_eq!(side(p, q, near), side_exact(p, q, near));
         }
+    }
+
+    /// The lane forms decide only what is exact: on random and nearly degenerate inputs
+    /// every decided lane sign has the exact predicate's sign.
+    #[test]
+    fn lane_predicates_never_contradict_the_exact_ones() {
+        let mut x: u64 = 0x2545_f491_4f6c_dd1d;
+        let mut next = || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let check = |lane: f64, exact: Sign| {
+            let s = match (lanes::is_positive(lane), lanes::is_negative(lane)) {
+                (true, _) => Sign::Positive,
+                (_, true) => Sign::Negative,
+                _ => return false,
+            };
+            assert_eq!(s, exact, "{lane}");
+            true
+        };
+        let (mut decided, mut undecided) = (0, 0);
+        for n in 0..200_000 {
+            let (u, w) = (Vector2::new(next(), next()), Vector2::new(next(), next()));
+            let (p, q) = (Point2::from(u * 1e3), Point2::from(w));
+            // On the line (rounded), nearly on it, and general.
+            let dir = match n % 3 {
+                0 => (p - q) * (1.0 + 1e-16 * next()),
+                1 => (p - q) + Vector2::new(next(), next()) * 1e-14,
+                _ => Vector2::new(next(), next()),
+            };
+            let c = q + (p - q) * next();
+            for ok in [
+                check(
+                    lanes::side(p.x, p.y, q.x, q.y, dir.x, dir.y),
+                    side(p, q, dir),
+                ),
+                check(lanes::orient(p.x, p.y, q.x, q.y, c.x, c.y), orient(p, q, c)),
+            ] {
+                if ok {
+                    decided += 1
+                } else {
+                    undecided += 1
+                }
+            }
+        }
+        // The general cases are decided; the degenerate ones are left to the exact path.
+        assert!(
+            decided > 60_000 && undecided > 100_000,
+            "{decided} {undecided}"
+        );
+        assert!(
+            lanes::side(0.0, 0.0, 1.0, 0.0, 1.0, 0.0).is_nan(),
+            "exact zero: undecided"
+        );
     }
 
     #[test]

@@ -55,6 +55,11 @@ fn no_test_or_measure_allocates() {
             sink += critical_half_angle_deg(g).min(90.0);
             sink += g.edges_span_plane() as u8 as f64;
         }
+        let mut verdicts = [Verdict::None; 64];
+        for chunk in gs.chunks(64) {
+            paper_verdicts(chunk, &mut verdicts[..chunk.len()]);
+            sink += verdicts.iter().map(|&v| v as u8 as f64).sum::<f64>();
+        }
         sink
     };
     // A warm-up pass first: one-time lazy initialisation is not a per-grasp cost.

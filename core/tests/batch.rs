@@ -1,0 +1,181 @@
+//! The batch path (`paper_verdicts`) gives exactly the scalar verdicts (`paper_verdict`).
+
+mod common;
+
+use common::*;
+use nalgebra::{Point2, Vector2};
+use proptest::prelude::*;
+use trigrasp_core::*;
+
+fn batch(grasps: &[Grasp]) -> Vec<Verdict> {
+    let mut out = vec![Verdict::Marginal; grasps.len()];
+    paper_verdicts(grasps, &mut out);
+    out
+}
+
+/// Asserts batch = scalar on every grasp and returns the counts of the three verdicts.
+fn assert_same(grasps: &[Grasp]) -> [usize; 3] {
+    let mut counts = [0; 3];
+    for (g, v) in grasps.iter().zip(batch(grasps)) {
+        assert_eq!(v, paper_verdict(g), "{g:?}");
+        counts[v as usize] += 1;
+    }
+    counts
+}
+
+#[test]
+fn batch_matches_scalar_on_a_million_mixed_grasps() {
+    let counts = assert_same(&mixed(77, 1_000_000));
+    assert!(counts[0] > 100_000 && counts[2] > 100_000, "{counts:?}");
+}
+
+/// Other half-angles trim differently (H empties fewer cones as friction grows).
+#[test]
+fn batch_matches_scalar_on_the_trapezoid_at_many_half_angles() {
+    let t = trapezoid();
+    let mut s = Stream::new(5);
+    for deg in [0.5, 5.0, 10.0, 29.9, 30.0, 45.0, 60.0, 80.0, 89.9] {
+        let grasps: Vec<_> = (0..20_000).map(|_| on_polygon(&mut s, &t, deg)).collect();
+        assert_same(&grasps);
+    }
+}
+
+/// Contacts on a coarse grid of a square and an L: exactly parallel edges, collinear
+/// contacts, candidate points exactly on cone edges and marginal verdicts, where the
+/// lane filters cannot decide and the scalar code must.
+#[test]
+fn batch_matches_scalar_on_degenerate_grid_grasps() {
+    let square = Polygon::new(vec![
+        Point2::new(0.0, 0.0),
+        Point2::new(4.0, 0.0),
+        Point2::new(4.0, 4.0),
+        Point2::new(0.0, 4.0),
+    ])
+    .unwrap();
+    let l_shape = Polygon::new(vec![
+        Point2::new(0.0, 0.0),
+        Point2::new(4.0, 0.0),
+        Point2::new(4.0, 2.0),
+        Point2::new(2.0, 2.0),
+        Point2::new(2.0, 4.0),
+        Point2::new(0.0, 4.0),
+    ])
+    .unwrap();
+    let mut counts = [0; 3];
+    for polygon in [&square, &l_shape] {
+        let sites: Vec<Contact> = (0..64)
+            .filter_map(|i| polygon.contact_at_arc(f64::from(i) * 0.25 + 0.125).ok())
+            .chain((1..16).filter_map(|i| polygon.contact_at_arc(f64::from(i)).ok()))
+            .collect();
+        for deg in [10.0, 26.565_051_177_077_99, 45.0] {
+            let f = friction(deg);
+            let mut grasps = Vec::new();
+            for (a, ca) in sites.iter().enumerate().step_by(3) {
+                for (b, cb) in sites.iter().enumerate().skip(a + 1) {
+                    for cc in sites.iter().skip(b + 1).step_by(2) {
+                        grasps.push(Grasp::new([*ca, *cb, *cc], f));
+                    }
+                }
+            }
+            let c = assert_same(&grasps);
+            (0..3).for_each(|v| counts[v] += c[v]);
+        }
+    }
+    assert!(
+        counts.iter().all(|&n| n > 100),
+        "every verdict occurs: {counts:?}"
+    );
+}
+
+#[test]
+fn batch_handles_every_length_and_the_hand_built_cases() {
+    let g = mixed(3, 40);
+    for n in 0..g.len() {
+        assert_same(&g[..n]);
+    }
+    let f = friction(10.0);
+    let cases = [
+        fig8a(),
+        // Three contacts on one edge pushing the same way.
+        Grasp::new(
+            [
+                contact(0.0, 0.0, 0.0, 1.0),
+                contact(1.0, 0.0, 0.0, 1.0),
+                contact(2.0, 0.0, 0.0, 1.0),
+            ],
+            f,
+        ),
+        // Antipodal contacts with the third on the line between them: marginal.
+        Grasp::new(
+            [
+                contact(0.0, 0.0, 0.0, 1.0),
+                contact(0.0, 2.0, 0.0, -1.0),
+                contact(1.0, 1.0, -1.0, 0.0),
+            ],
+            f,
+        ),
+        // Coincident contacts.
+        Grasp::new(
+            [
+                contact(1.0, 0.0, 0.0, 1.0),
+                contact(1.0, 0.0, 0.0, 1.0),
+                contact(1.0, 2.0, 0.0, -1.0),
+            ],
+            f,
+        ),
+    ];
+    assert_same(&cases);
+}
+
+#[test]
+#[should_panic(expected = "one verdict per grasp")]
+fn batch_refuses_an_output_of_another_length() {
+    paper_verdicts(&mixed(1, 3), &mut [Verdict::None; 2]);
+}
+
+fn arb_contact() -> impl Strategy<Value = Contact> {
+    (-1e3..1e3f64, -1e3..1e3f64, 0.0..std::f64::consts::TAU).prop_map(|(x, y, t)| {
+        Contact::new(Point2::new(x, y), Vector2::new(t.cos(), t.sin())).unwrap()
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 512, ..ProptestConfig::default() })]
+
+    /// Any batch of arbitrary grasps, any friction each.
+    #[test]
+    fn batch_equals_scalar_on_arbitrary_batches(
+        grasps in prop::collection::vec(
+            (arb_contact(), arb_contact(), arb_contact(), 0.01..89.99f64).prop_map(|(a, b, c, d)| {
+                Grasp::new([a, b, c], Friction::from_half_angle_deg(d).unwrap())
+            }),
+            0..40,
+        )
+    ) {
+        let out = batch(&grasps);
+        for (g, v) in grasps.iter().zip(out) {
+            prop_assert_eq!(v, paper_verdict(g));
+        }
+    }
+}
+
+/// Regression: a candidate point with one decided and one undecided sign was taken for
+/// (6) (the undecided sign read as "not positive"); this trapezoid grasp at 30° is none.
+#[test]
+fn an_undecided_sign_never_makes_a_candidate_satisfy_6() {
+    let g = Grasp::new(
+        [
+            contact(3.141072923213035, 0.0, -0.0, 1.0),
+            contact(
+                0.20861287314647559,
+                0.3613280954026168,
+                0.8660254037844387,
+                -0.5,
+            ),
+            contact(0.16033056103861576, 0.0, -0.0, 1.0),
+        ],
+        friction(30.0),
+    );
+    assert_eq!(paper_verdict(&g), Verdict::None);
+    assert_eq!(batch(&[g]), [Verdict::None]);
+}
