@@ -73,31 +73,22 @@ pub struct Disposition {
 /// );
 /// assert!(dispose(g.cones()).emptied.is_some());
 /// ```
-pub fn dispose(cones: [FrictionCone; 3]) -> Disposition {
-    dispose_with(cones, &mut [[None; 3]; 3])
-}
-
-/// `moments[i][k]`: the moment signs of cone `i`'s two edges about `C_k` (`k ≠ i`), or
-/// `None` where not known yet.
-pub(crate) type MomentCache = [[Option<[Sign; 2]>; 3]; 3];
-
-/// [`dispose`], starting from moment signs already known (the batch path computes them
-/// for many grasps at once; every `Some` must be the exact sign [`dispose`] would
-/// compute). On return the cache holds the signs of the trimmed cones that were needed.
-pub(crate) fn dispose_with(mut cones: [FrictionCone; 3], moments: &mut MomentCache) -> Disposition {
+pub fn dispose(mut cones: [FrictionCone; 3]) -> Disposition {
     let mut trims = 0u8;
     let mut passes = 0u8;
     let mut converged = false;
-    // Computed when first needed and forgotten when cone i is trimmed: most grasps are
-    // emptied after a few pairs, and no sign is computed twice.
+    // moments[i][k]: the moment signs of cone i's two edges about C_k (k ≠ i), computed
+    // when first needed and forgotten when cone i is trimmed: most grasps are emptied
+    // after a few pairs, and no sign is computed twice.
+    let mut moments: [[Option<[Sign; 2]>; 3]; 3] = [[None; 3]; 3];
     while passes < MAX_PASSES {
         passes += 1;
         let mut changed = false;
         for (i, j, k) in PAIRS {
-            let Some(sigma) = one_sided_sign(moment(moments, &cones, i, k)) else {
+            let Some(sigma) = one_sided_sign(moment(&mut moments, &cones, i, k)) else {
                 continue;
             };
-            let m = moment(moments, &cones, j, k);
+            let m = moment(&mut moments, &cones, j, k);
             match (m[0] == sigma, m[1] == sigma) {
                 (true, true) => {
                     return Disposition {
@@ -134,8 +125,8 @@ pub(crate) fn dispose_with(mut cones: [FrictionCone; 3], moments: &mut MomentCac
 }
 
 /// The moment signs of cone `i`'s edges about `C_k`, from the cache or computed into it.
-pub(crate) fn moment(
-    moments: &mut MomentCache,
+fn moment(
+    moments: &mut [[Option<[Sign; 2]>; 3]; 3],
     cones: &[FrictionCone; 3],
     i: usize,
     k: usize,

@@ -1,0 +1,118 @@
+//! The batch path's stage 3: the candidate points and inequalities (4), (6).
+
+use super::cones::{ConeLanes, LaneMoments, MomentLanes};
+use super::{Lane, Queue, BATCH_LANES};
+use crate::predicate::lanes;
+use crate::{paper_verdict, Grasp, Verdict, MAX_CANDIDATE_COORDINATE};
+
+/// The candidate pairs `(j, k)` with the third contact `i`, in [`crate::paper_test`]'s order.
+const CANDIDATE_PAIRS: [(usize, usize, usize); 3] = [(0, 1, 2), (0, 2, 1), (1, 2, 0)];
+
+/// Grasps that H did not empty, waiting for the candidate stage in full lanes.
+#[derive(Default)]
+pub(super) struct Survivors(Queue);
+
+impl Survivors {
+    /// Appends lane `l` of `from` (its final cones) with its exact, tag-aware moment
+    /// signs; true when the queue is full.
+    #[inline(always)]
+    pub(super) fn push(
+        &mut self,
+        from: &ConeLanes,
+        m: &LaneMoments,
+        l: usize,
+        index: usize,
+    ) -> bool {
+        self.0.push(from, m, l, index)
+    }
+
+    /// The candidate stage on the gathered lanes; empties the queue.
+    #[inline(always)]
+    pub(super) fn decide(&mut self, grasps: &[Grasp], out: &mut [Verdict]) {
+        let q = &mut self.0;
+        let (fc, marginal, unsure) = candidates(&q.cones, &q.m);
+        for l in 0..q.len {
+            let index = q.index[l];
+            // A decided candidate satisfying (6) settles the lane whatever the others.
+            out[index] = if fc[l] {
+                Verdict::ForceClosure
+            } else if unsure[l] {
+                paper_verdict(&grasps[index])
+            } else if marginal[l] {
+                Verdict::Marginal
+            } else {
+                Verdict::None
+            };
+        }
+        q.len = 0;
+    }
+}
+
+/// Stage 3: the 12 candidate points of every lane and inequalities (4), (6), following
+/// the cases of [`crate::paper_test`]'s `crossing`. Per lane: whether some candidate
+/// satisfies (6), whether some satisfies (4), and whether a sign was left undecided
+/// (then the scalar test decides the lane).
+///
+/// ```text
+/// edge j tagged k   → the point is C_k (none if the two lines are one): signs −m_i·(C_k)
+/// edge k tagged j   → the point is C_j, likewise
+/// both tagged i     → the point is C_i: both signs zero (none if C_i, C_j, C_k collinear)
+/// otherwise         → t = ((C_k − C_j) × e_k) / (e_j × e_k),  B = C_j + t·e_j,
+///                     none unless |B| ≤ MAX_CANDIDATE_COORDINATE
+/// ```
+///
+/// The scalar test also calls exactly parallel lines "none" before dividing; here the
+/// division by `e_j × e_k` decides it: the exact cross product is zero only when the
+/// two rounded products are equal, so the rounded one is `0.0` too, and `B` is then
+/// infinite or NaN, which the coordinate bound rejects (as it does in the scalar test
+/// for a rounded zero of a non-zero cross product).
+#[inline(always)]
+fn candidates(s: &ConeLanes, m: &MomentLanes) -> (Lane<bool>, Lane<bool>, Lane<bool>) {
+    let mut fc = [false; BATCH_LANES];
+    let mut marginal = [false; BATCH_LANES];
+    let mut unsure = [false; BATCH_LANES];
+    let mut collinear = [0.0f64; BATCH_LANES];
+    for (l, o) in collinear.iter_mut().enumerate() {
+        *o = lanes::orient(
+            s.x[0][l], s.y[0][l], s.x[1][l], s.y[1][l], s.x[2][l], s.y[2][l],
+        );
+    }
+    let far = MAX_CANDIDATE_COORDINATE;
+    for (j, k, i) in CANDIDATE_PAIRS {
+        let (ki, ji, ii) = (k as f64, j as f64, i as f64);
+        for bj in 0..2 {
+            for bk in 0..2 {
+                for l in 0..BATCH_LANES {
+                    let (ejx, ejy) = (s.ex[j][bj][l], s.ey[j][bj][l]);
+                    let (ekx, eky) = (s.ex[k][bk][l], s.ey[k][bk][l]);
+                    let (cjx, cjy) = (s.x[j][l], s.y[j][l]);
+                    let t = ((s.x[k][l] - cjx) * eky - (s.y[k][l] - cjy) * ekx)
+                        / (ejx * eky - ejy * ekx);
+                    let (px, py) = (cjx + ejx * t, cjy + ejy * t);
+                    let at = (px.abs() <= far) & (py.abs() <= far);
+                    let (cix, ciy) = (s.x[i][l], s.y[i][l]);
+                    let s0 = lanes::side(px, py, cix, ciy, s.ex[i][0][l], s.ey[i][0][l]);
+                    let s1 = lanes::side(px, py, cix, ciy, s.ex[i][1][l], s.ey[i][1][l]);
+                    // Both decided and of opposite signs: (6) holds at this point.
+                    let opposite = (lanes::is_positive(s0) & lanes::is_negative(s1))
+                        | (lanes::is_negative(s0) & lanes::is_positive(s1));
+                    let (tj, tk) = (s.tag[j][bj][l], s.tag[k][bk][l]);
+                    let on_k = tj == ki;
+                    let on_j = !on_k & (tk == ji);
+                    let on_i = !on_k & !on_j & (tj == ii) & (tk == ii);
+                    let generic = !on_k & !on_j & !on_i;
+                    let at_k = on_k & (m[k][bk][j][l] != 0.0);
+                    let at_j = on_j & (m[j][bj][k][l] != 0.0);
+                    let pk = m[i][0][k][l] * m[i][1][k][l];
+                    let pj = m[i][0][j][l] * m[i][1][j][l];
+                    let o = collinear[l];
+                    fc[l] |= (at_k & (pk < 0.0)) | (at_j & (pj < 0.0)) | (generic & at & opposite);
+                    marginal[l] |=
+                        (at_k & (pk == 0.0)) | (at_j & (pj == 0.0)) | (on_i & !o.is_nan());
+                    unsure[l] |= (on_i & o.is_nan()) | (generic & at & (s0.is_nan() | s1.is_nan()));
+                }
+            }
+        }
+    }
+    (fc, marginal, unsure)
+}
