@@ -6,8 +6,8 @@ use std::hint::black_box;
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use trigrasp::{lp_test, random_grasp, trapezoid};
 use trigrasp_core::{
-    critical_half_angle_deg, ferrari_canny, paper_measure, paper_test, paper_verdict, wrench_test,
-    wrench_verdict, Friction, Grasp, TorqueFrame,
+    critical_half_angle_deg, ferrari_canny, paper_measure, paper_test, paper_verdict,
+    paper_verdicts, wrench_test, wrench_verdict, Friction, Grasp, TorqueFrame, Verdict,
 };
 
 const GRASPS: u64 = 4096;
@@ -24,6 +24,13 @@ fn analytic(c: &mut Criterion) {
     let outcomes: Vec<_> = gs.iter().map(|g| (*g, paper_test(g))).collect();
     let mut group = c.benchmark_group("per_grasp");
     group.throughput(Throughput::Elements(GRASPS));
+    let mut out = vec![Verdict::None; gs.len()];
+    group.bench_function("paper_verdicts_batch", |b| {
+        b.iter(|| {
+            paper_verdicts(black_box(&gs), &mut out);
+            out.iter().map(|&v| v as u32).sum::<u32>()
+        })
+    });
     group.bench_function("paper_verdict", |b| {
         b.iter(|| {
             gs.iter()
@@ -75,7 +82,7 @@ fn analytic(c: &mut Criterion) {
         })
     });
     group.finish();
-    // The LP is ~1000x slower: time it on a tenth of the grasps.
+    // The LP is ~1000x slower: time it on a sixteenth of the grasps.
     let few = &gs[..GRASPS as usize / 16];
     let mut group = c.benchmark_group("per_grasp_lp");
     group.throughput(Throughput::Elements(few.len() as u64));

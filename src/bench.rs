@@ -7,8 +7,8 @@ use std::time::{Duration, Instant};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use trigrasp_core::{
-    critical_half_angle_deg, ferrari_canny, paper_measure, paper_test, paper_verdict, wrench_test,
-    wrench_verdict, Friction, Grasp, TorqueFrame, Verdict,
+    critical_half_angle_deg, ferrari_canny, paper_measure, paper_test, paper_verdict,
+    paper_verdicts, wrench_test, wrench_verdict, Friction, Grasp, TorqueFrame, Verdict,
 };
 
 use crate::sim::{characteristic_length, simulate, SimConfig};
@@ -48,8 +48,12 @@ impl Default for BenchConfig {
 /// Nanoseconds per grasp, single-threaded, each method on the same grasps.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct NsPerGrasp {
-    /// The paper's test, verdict only ([`trigrasp_core::paper_verdict`]).
+    /// The paper's test, verdict only, by the batch path
+    /// ([`trigrasp_core::paper_verdicts`], what `sample` uses).
     pub paper: f64,
+    /// The paper's test, verdict only, one grasp at a time
+    /// ([`trigrasp_core::paper_verdict`]).
+    pub paper_scalar: f64,
     /// The paper's test with its trace ([`trigrasp_core::paper_test`]).
     pub paper_with_trace: f64,
     /// The exact wrench-space test, verdict only ([`trigrasp_core::wrench_verdict`]).
@@ -75,10 +79,15 @@ pub struct BenchReport {
     pub grasps: u64,
     /// Per-grasp cost, single-threaded.
     pub ns_per_grasp: NsPerGrasp,
-    /// `lp / paper` and `wrench / paper`: how many times faster the paper's test is.
+    /// `lp / paper`: how many times faster the paper's test (batch path) is than the LP.
     pub speedup_over_lp: f64,
-    /// `wrench / paper`.
+    /// `wrench / paper`: the paper's batch path against the exact test's verdict.
     pub speedup_over_wrench: f64,
+    /// `wrench / paper_scalar`: both one grasp at a time.
+    pub scalar_speedup_over_wrench: f64,
+    /// Grasps on which the batch path and the scalar paper test disagree (always 0: the
+    /// batch path is exact; counted so that every run checks it).
+    pub batch_mismatches: u64,
     /// Grasps on which the LP and the exact test disagree (LP tolerance, rounding).
     pub lp_disagreements: u64,
     /// Force closure by the exact test, out of `grasps`.
@@ -98,7 +107,8 @@ impl BenchReport {
             self.grasps, self.config.seed
         );
         for (name, v) in [
-            ("paper", n.paper),
+            ("paper (batch)", n.paper),
+            ("paper (one by one)", n.paper_scalar),
             ("paper with trace", n.paper_with_trace),
             ("wrench (exact)", n.wrench),
             ("wrench with margin", n.wrench_with_margin),
@@ -110,8 +120,12 @@ impl BenchReport {
             s += &format!("  {name:<22} {v:>12.1}\n");
         }
         s += &format!(
-            "  paper is {:.0}x faster than the LP and {:.2}x the exact test's speed\n",
-            self.speedup_over_lp, self.speedup_over_wrench
+            "  paper (batch) is {:.0}x faster than the LP and {:.2}x the exact test's speed \
+             ({:.2}x one by one); batch vs one by one mismatches: {}\n",
+            self.speedup_over_lp,
+            self.speedup_over_wrench,
+            self.scalar_speedup_over_wrench,
+            self.batch_mismatches
         );
         s += &format!(
             "  LP vs exact disagreements: {} of {}\n",
@@ -140,8 +154,10 @@ pub fn bench(config: &BenchConfig) -> BenchReport {
     let outcomes: Vec<_> = grasps.iter().map(|g| (*g, paper_test(g))).collect();
     let lp_count = (config.lp_grasps as usize).min(grasps.len());
     let lp_set = &grasps[..lp_count];
+    let mut batch = vec![Verdict::None; grasps.len()];
     let ns = NsPerGrasp {
-        paper: time_per(&grasps, min, |g| paper_verdict(g) as u8 as f64),
+        paper: time_batch(&grasps, &mut batch, min),
+        paper_scalar: time_per(&grasps, min, |g| paper_verdict(g) as u8 as f64),
         paper_with_trace: time_per(&grasps, min, |g| paper_test(g).verdict as u8 as f64),
         wrench: time_per(&grasps, min, |g| wrench_verdict(g) as u8 as f64),
         wrench_with_margin: time_per(&grasps, min, |g| wrench_test(g).margin),
@@ -150,6 +166,11 @@ pub fn bench(config: &BenchConfig) -> BenchReport {
         epsilon: time_per(&grasps, min, |g| ferrari_canny(g, &frame).l1),
         critical: time_per(&grasps, min, critical_half_angle_deg),
     };
+    let batch_mismatches = grasps
+        .iter()
+        .zip(&batch)
+        .filter(|(g, v)| paper_verdict(g) != **v)
+        .count() as u64;
     let lp_disagreements = lp_set
         .iter()
         .filter(|g| lp_test(g) != wrench_test(g).verdict)
@@ -164,6 +185,8 @@ pub fn bench(config: &BenchConfig) -> BenchReport {
         ns_per_grasp: ns,
         speedup_over_lp: ns.lp / ns.paper,
         speedup_over_wrench: ns.wrench / ns.paper,
+        scalar_speedup_over_wrench: ns.wrench / ns.paper_scalar,
+        batch_mismatches,
         lp_disagreements,
         force_closure,
         sim_trials_per_s: sim_throughput(&grasps, config),
@@ -187,6 +210,22 @@ fn time_per<T>(items: &[T], min: Duration, f: impl Fn(&T) -> f64) -> f64 {
     }
     black_box(sink);
     start.elapsed().as_nanos() as f64 / (passes * items.len() as u64) as f64
+}
+
+/// Mean nanoseconds per grasp of the batch path over all of `grasps` at once, repeated
+/// until `min` has elapsed; the verdicts are left in `out`.
+fn time_batch(grasps: &[Grasp], out: &mut [Verdict], min: Duration) -> f64 {
+    if grasps.is_empty() {
+        return 0.0;
+    }
+    let start = Instant::now();
+    let mut passes = 0u64;
+    while passes == 0 || start.elapsed() < min {
+        paper_verdicts(black_box(grasps), out);
+        black_box(&*out);
+        passes += 1;
+    }
+    start.elapsed().as_nanos() as f64 / (passes * grasps.len() as u64) as f64
 }
 
 /// Hold trials per second over force-closure grasps (so that every trial is simulated),

@@ -5,7 +5,9 @@ use std::io::Write;
 
 use rayon::prelude::*;
 use serde::Serialize;
-use trigrasp_core::{Contact, Friction, Grasp, Polygon, TorqueFrame, Verdict};
+use trigrasp_core::{
+    paper_verdicts, wrench_verdict, Contact, Friction, Grasp, Polygon, TorqueFrame, Verdict,
+};
 
 use crate::csvrow::{grasp_fields, GRASP_COLUMNS};
 use crate::{
@@ -15,6 +17,9 @@ use crate::{
 
 /// Grasps evaluated in parallel and written per batch.
 pub const BATCH_GRASPS: u64 = 65_536;
+
+/// Grasps evaluated together by one thread (the paper's batch path runs on all of them).
+pub const PIECE_GRASPS: u64 = 1024;
 
 /// The output columns of `sample`: the `analyze` input columns, then the verdicts, then
 /// (unless `verdicts_only`) the exact test's margin and the measures.
@@ -320,14 +325,45 @@ pub fn sample_shard(
             .map_err(|e| Error::io(label, e.into()))?;
     }
     let mut start = 0;
-    let evaluate = |j: u64| {
-        let g = random_grasp(&scenario.polygon, friction, seed, shard.global(j));
+    // Grasps `lo..hi` (shard-local), evaluated together: with verdicts only, the paper's
+    // test runs on all of them at once by the batch path.
+    let evaluate = |lo: u64, hi: u64| -> Vec<(Grasp, Evaluation, Measures)> {
+        let gs: Vec<Grasp> = (lo..hi)
+            .map(|j| random_grasp(&scenario.polygon, friction, seed, shard.global(j)))
+            .collect();
         if verdicts_only {
-            (g, Evaluation::verdicts(&g), Measures::default())
+            let mut paper = vec![Verdict::None; gs.len()];
+            paper_verdicts(&gs, &mut paper);
+            gs.into_iter()
+                .zip(paper)
+                .map(|(g, paper)| {
+                    let e = Evaluation {
+                        paper,
+                        wrench: wrench_verdict(&g),
+                        wrench_margin: f64::NAN,
+                    };
+                    (g, e, Measures::default())
+                })
+                .collect()
         } else {
-            let (e, m) = Evaluation::measured(&g, &scenario.torque);
-            (g, e, m)
+            gs.into_iter()
+                .map(|g| {
+                    let (e, m) = Evaluation::measured(&g, &scenario.torque);
+                    (g, e, m)
+                })
+                .collect()
         }
+    };
+    // The pieces of `start..end`, as (lo, hi).
+    let pieces = |start: u64, end: u64| {
+        (0..(end - start).div_ceil(PIECE_GRASPS))
+            .into_par_iter()
+            .map(move |p| {
+                (
+                    start + p * PIECE_GRASPS,
+                    (start + (p + 1) * PIECE_GRASPS).min(end),
+                )
+            })
     };
     let record = |(t, c): &mut (Tally, MeasureCollector), e: &Evaluation, m: &Measures| {
         t.add(e);
@@ -344,9 +380,10 @@ pub fn sample_shard(
         let end = (start + BATCH_GRASPS).min(grasps);
         if let Some(w) = writer.as_mut() {
             // Rows in index order: evaluate the batch in parallel, then write it.
-            let batch: Vec<(Grasp, Evaluation, Measures)> =
-                (start..end).into_par_iter().map(evaluate).collect();
-            for (j, (g, e, m)) in (start..end).zip(&batch) {
+            let batch: Vec<Vec<(Grasp, Evaluation, Measures)>> = pieces(start, end)
+                .map(|(lo, hi)| evaluate(lo, hi))
+                .collect();
+            for (j, (g, e, m)) in (start..end).zip(batch.iter().flatten()) {
                 record(&mut acc, e, m);
                 let mut row = vec![shard.global(j).to_string()];
                 row.extend(grasp_fields(g));
@@ -361,13 +398,13 @@ pub fn sample_shard(
         } else {
             // Nothing to write: reduce in parallel (counts add up and the measure
             // summary sorts its values, so the result does not depend on the threads).
-            let part = (start..end)
-                .into_par_iter()
+            let part = pieces(start, end)
                 .fold(
                     || (Tally::default(), MeasureCollector::default()),
-                    |mut a, i| {
-                        let (_, e, m) = evaluate(i);
-                        record(&mut a, &e, &m);
+                    |mut a, (lo, hi)| {
+                        for (_, e, m) in evaluate(lo, hi) {
+                            record(&mut a, &e, &m);
+                        }
                         a
                     },
                 )

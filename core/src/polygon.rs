@@ -39,6 +39,9 @@ pub struct Polygon {
     vertices: Vec<Point2<f64>>,
     /// Arc length at the start of each edge; one more entry, the perimeter, at the end.
     arc_starts: Vec<f64>,
+    /// The unit inward normal of each edge (computed once: sampling asks for it per
+    /// contact).
+    normals: Vec<Vector2<f64>>,
     area: f64,
     convex: bool,
     extent: f64,
@@ -130,9 +133,17 @@ impl Polygon {
                 vertices[(i + 1) % n],
             ) != Sign::Negative
         });
+        let normals = (0..n)
+            .map(|i| {
+                let d = vertices[(i + 1) % n] - vertices[i];
+                // Counter-clockwise boundary: the interior is on the left.
+                unit(Vector2::new(-d.y, d.x)).unwrap_or_else(Vector2::zeros)
+            })
+            .collect();
         Ok(Self {
             vertices,
             arc_starts,
+            normals,
             area,
             convex,
             extent,
@@ -160,6 +171,12 @@ impl Polygon {
         (self.vertices[i % n], self.vertices[(i + 1) % n])
     }
 
+    /// Edge `i < len` as `(start, end)`, without the modulo of [`Polygon::edge`].
+    fn edge_at(&self, i: usize) -> (Point2<f64>, Point2<f64>) {
+        let end = if i + 1 == self.len() { 0 } else { i + 1 };
+        (self.vertices[i], self.vertices[end])
+    }
+
     /// The unit inward normal of edge `i`.
     ///
     /// ```
@@ -170,10 +187,7 @@ impl Polygon {
     /// # Ok::<(), trigrasp_core::PolygonError>(())
     /// ```
     pub fn inward_normal(&self, i: usize) -> Vector2<f64> {
-        let (a, b) = self.edge(i);
-        let d = b - a;
-        // Counter-clockwise boundary: the interior is on the left.
-        unit(Vector2::new(-d.y, d.x)).unwrap_or_else(Vector2::zeros)
+        self.normals[i % self.len()]
     }
 
     /// The perimeter.
@@ -233,7 +247,7 @@ impl Polygon {
         }
         // The last edge whose start is <= s.
         let i = self.arc_starts[..self.len()].partition_point(|&a| a <= s) - 1;
-        let (a, b) = self.edge(i);
+        let (a, b) = self.edge_at(i);
         let len = self.arc_starts[i + 1] - self.arc_starts[i];
         let t = ((s - self.arc_starts[i]) / len).clamp(0.0, 1.0);
         Ok((i, a + (b - a) * t))
@@ -259,7 +273,7 @@ impl Polygon {
     /// ```
     pub fn contact_at_arc(&self, s: f64) -> Result<Contact, ContactError> {
         let (i, p) = self.point_at_arc(s)?;
-        let (a, b) = self.edge(i);
+        let (a, b) = self.edge_at(i);
         if p == a {
             return Err(ContactError::AtVertex { vertex: i });
         }
@@ -270,7 +284,7 @@ impl Polygon {
         }
         Ok(Contact {
             point: p,
-            normal: self.inward_normal(i),
+            normal: self.normals[i],
         })
     }
 

@@ -143,7 +143,48 @@ fn filtered(det: f64, bound: f64) -> Option<Sign> {
 pub fn cross_sign(u: Vector2<f64>, v: Vector2<f64>) -> Sign {
     let (l, r) = (u.x * v.y, u.y * v.x);
     filtered(l - r, ORIENT2_BOUND * (l.abs() + r.abs()))
+        .or_else(|| equal_products(u, v, l, r))
         .unwrap_or_else(|| Sign::of(orient2d(c2(u), c2(v), Coord { x: 0.0, y: 0.0 })))
+}
+
+/// Smallest product magnitude for which the rounding error of a product is exact.
+const TWO_PRODUCT_MIN: f64 = 1e-270;
+/// Largest factor magnitude for which Dekker's split cannot overflow.
+const TWO_PRODUCT_MAX: f64 = 1e150;
+
+/// The second filter of [`cross_sign`], for the frequent case of two products that round
+/// to the same double (parallel directions, equal edges of two contacts on one side):
+///
+/// ```text
+/// fl(u.x·v.y) = fl(u.y·v.x) = x   →   sign(u × v) = sign(err(u.x·v.y) − err(u.y·v.x))
+/// ```
+///
+/// with `err` the exact rounding error of a product (Dekker's TwoProduct, exact when
+/// nothing overflows or underflows: products at least [`TWO_PRODUCT_MIN`], factors at
+/// most [`TWO_PRODUCT_MAX`]); the rounded difference of two doubles has the sign of the
+/// exact one. `None` otherwise (then `robust` decides).
+#[inline]
+fn equal_products(u: Vector2<f64>, v: Vector2<f64>, l: f64, r: f64) -> Option<Sign> {
+    let in_range = l.abs() >= TWO_PRODUCT_MIN
+        && u.x.abs().max(u.y.abs()).max(v.x.abs()).max(v.y.abs()) <= TWO_PRODUCT_MAX;
+    (l == r && in_range).then(|| Sign::of(product_error(u.x, v.y, l) - product_error(u.y, v.x, r)))
+}
+
+/// The exact rounding error of `fl(a·b) = p`: `a·b = p + err` (Dekker's split,
+/// Shewchuk's `Two_Product_Tail`), in the range [`equal_products`] checks.
+#[inline]
+fn product_error(a: f64, b: f64, p: f64) -> f64 {
+    const SPLITTER: f64 = 134_217_729.0; // 2^27 + 1
+    let split = |x: f64| {
+        let c = SPLITTER * x;
+        let hi = c - (c - x);
+        (hi, x - hi)
+    };
+    let ((ah, al), (bh, bl)) = (split(a), split(b));
+    let e1 = p - ah * bh;
+    let e2 = e1 - al * bh;
+    let e3 = e2 - ah * bl;
+    al * bl - e3
 }
 
 /// Exact sign of `(p − q) × v`: on which side of the line through `q` along `v` the point
@@ -474,6 +515,36 @@ mod tests {
             lanes::side(0.0, 0.0, 1.0, 0.0, 1.0, 0.0).is_nan(),
             "exact zero: undecided"
         );
+    }
+
+    /// The second filter of `cross_sign` (equal rounded products) against `robust`.
+    #[test]
+    fn equal_products_are_signed_exactly() {
+        let mut x: u64 = 0x1234_5678_9abc_def1;
+        let mut next = || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let z = Coord { x: 0.0, y: 0.0 };
+        let mut decided = 0;
+        for n in 0..200_000 {
+            let u = Vector2::new(next(), next());
+            // Equal, opposite, and nearly parallel vectors: equal rounded products often.
+            let v = match n % 3 {
+                0 => u,
+                1 => -u * 2.0,
+                _ => u * (1.0 + f64::EPSILON * next()),
+            };
+            let (l, r) = (u.x * v.y, u.y * v.x);
+            if let Some(s) = equal_products(u, v, l, r) {
+                decided += 1;
+                assert_eq!(s, Sign::of(orient2d(c2(u), c2(v), z)), "{u:?} {v:?}");
+            }
+            assert_eq!(cross_sign(u, v), Sign::of(orient2d(c2(u), c2(v), z)));
+        }
+        assert!(decided > 100_000, "{decided}");
     }
 
     #[test]
