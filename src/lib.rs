@@ -59,10 +59,10 @@ pub use render::{
     clip_segment, grasp_from_csv, grasp_from_scenario, render_svg, GraspPicture, RenderConfig,
     Scene, CONE_RGB, CONTACT_RGB, LINE_RGB, POLYGON_RGB, REGION_RGB, TRIMMED_RGB, WEDGE_ARC_STEPS,
 };
-pub use rng::GraspRng;
+pub use rng::{GraspRng, StreamKey};
 pub use sample::{
-    check_expect, random_contact, random_grasp, sample, sample_columns, sample_shard, GateCheck,
-    GateReport, SampleSummary, BATCH_GRASPS,
+    check_expect, random_contact, random_grasp, random_grasp_keyed, sample, sample_columns,
+    sample_shard, GateCheck, GateReport, SampleSummary, BATCH_GRASPS,
 };
 pub use sample_dir::{finish_sample_dir, sample_identity, SAMPLE_CSV, SAMPLE_SUMMARY};
 pub use scenario::{Expect, ExplicitGrasp, Sampling, Scenario, MAX_SCENARIO_BYTES};

@@ -12,7 +12,7 @@ use trigrasp_core::{
 use crate::csvrow::{grasp_fields, GRASP_COLUMNS};
 use crate::{
     fraction, Error, Evaluation, Expect, GraspRng, MeasureCollector, MeasureSummary, Measures,
-    Progress, Scenario, Tally, MEASURE_COLUMNS,
+    Progress, Scenario, StreamKey, Tally, MEASURE_COLUMNS,
 };
 
 /// Grasps evaluated in parallel and written per batch.
@@ -58,7 +58,25 @@ pub fn random_contact(polygon: &Polygon, rng: &mut GraspRng) -> Contact {
 /// Grasp number `index` of a campaign: three independent uniform contacts, from the
 /// grasp's own random stream.
 pub fn random_grasp(polygon: &Polygon, friction: Friction, seed: u64, index: u64) -> Grasp {
-    let mut rng = GraspRng::new(seed, index);
+    random_grasp_keyed(polygon, friction, &StreamKey::new(seed), index)
+}
+
+/// [`random_grasp`] with the campaign's key derived once ([`StreamKey::new`]`(seed)`):
+/// the same grasp, cheaper when drawing many.
+///
+/// ```
+/// use trigrasp::{random_grasp, random_grasp_keyed, trapezoid, StreamKey};
+/// use trigrasp_core::Friction;
+/// let (p, f) = (trapezoid(), Friction::from_half_angle_deg(10.0).unwrap());
+/// assert_eq!(random_grasp_keyed(&p, f, &StreamKey::new(3), 9), random_grasp(&p, f, 3, 9));
+/// ```
+pub fn random_grasp_keyed(
+    polygon: &Polygon,
+    friction: Friction,
+    key: &StreamKey,
+    index: u64,
+) -> Grasp {
+    let mut rng = GraspRng::with_key(key, index);
     let contacts = [(); 3].map(|_| random_contact(polygon, &mut rng));
     Grasp::new(contacts, friction)
 }
@@ -325,11 +343,12 @@ pub fn sample_shard(
             .map_err(|e| Error::io(label, e.into()))?;
     }
     let mut start = 0;
+    let key = StreamKey::new(seed);
     // Grasps `lo..hi` (shard-local), evaluated together: with verdicts only, the paper's
     // test runs on all of them at once by the batch path.
     let evaluate = |lo: u64, hi: u64| -> Vec<(Grasp, Evaluation, Measures)> {
         let gs: Vec<Grasp> = (lo..hi)
-            .map(|j| random_grasp(&scenario.polygon, friction, seed, shard.global(j)))
+            .map(|j| random_grasp_keyed(&scenario.polygon, friction, &key, shard.global(j)))
             .collect();
         if verdicts_only {
             let mut paper = vec![Verdict::None; gs.len()];
