@@ -6,6 +6,8 @@
 //! - [`paper_test`]: the algorithm of Li, Jin & Liu, "A New Algorithm for Three-finger
 //!   Force-closure Grasp of Polygonal Objects" (ICRA 2003) — disposition H, the 12
 //!   candidate points, inequalities (4) and (6).
+//! - [`paper_verdicts`]: the same verdicts for many grasps at once (structure-of-arrays
+//!   lanes, vectorised filters, exact scalar fallbacks), bit for bit [`paper_verdict`]'s.
 //! - [`wrench_test`]: the exact wrench-space reference (origin strictly inside the hull
 //!   of the six primitive wrenches), to cross-check every verdict.
 //! - [`Polygon`], [`Contact`], [`Friction`]: validated inputs, with typed errors.
@@ -29,6 +31,8 @@
 //! assert_eq!(wrench_test(&g).verdict, Verdict::ForceClosure);
 //! # Ok::<(), trigrasp_core::PolygonError>(())
 //! ```
+// One `unsafe` block in the crate: calling the AVX2 copy of the batch path after checking
+// that the CPU has AVX2 (`paper_batch.rs`).
 #![deny(unsafe_code)]
 #![warn(missing_docs)]
 

@@ -172,3 +172,55 @@ impl Queue {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{paper_trapezoid, Contact, Friction};
+    use nalgebra::{Point2, Vector2};
+
+    /// The portable body (what a CPU without AVX2 runs) gives the scalar verdicts too;
+    /// the public function, on this machine, may have taken the AVX2 copy.
+    #[test]
+    fn the_portable_body_matches_the_scalar_test() {
+        let mut x: u64 = 0x9e37_79b9_7f4a_7c15;
+        let mut next = || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let t = paper_trapezoid();
+        let grasps: Vec<Grasp> = (0..100_000)
+            .map(|n| {
+                let deg = if n % 2 == 0 {
+                    10.0
+                } else {
+                    1.0 + 59.0 * next()
+                };
+                let c = [(); 3].map(|_| {
+                    if n % 2 == 0 {
+                        loop {
+                            if let Ok(c) = t.contact_at_arc(next() * t.perimeter()) {
+                                break c;
+                            }
+                        }
+                    } else {
+                        let a = next() * std::f64::consts::TAU;
+                        let p = Point2::new(next(), next());
+                        Contact::new(p, Vector2::new(a.cos(), a.sin())).unwrap()
+                    }
+                });
+                Grasp::new(c, Friction::from_half_angle_deg(deg).unwrap())
+            })
+            .collect();
+        let mut portable = vec![Verdict::Marginal; grasps.len()];
+        verdicts(&grasps, &mut portable);
+        let mut public = vec![Verdict::Marginal; grasps.len()];
+        paper_verdicts(&grasps, &mut public);
+        for ((g, a), b) in grasps.iter().zip(portable).zip(public) {
+            assert_eq!(a, paper_verdict(g), "{g:?}");
+            assert_eq!(b, a, "{g:?}");
+        }
+    }
+}
