@@ -1041,3 +1041,32 @@ fn missing_or_malformed_arguments_exit_2() {
         assert!(out.stdout.is_empty(), "{args:?}");
     }
 }
+
+/// `bench` end to end on a small set: every key of the contract, positive timings, and
+/// the checks it makes of itself (batch path = scalar test, LP = exact test).
+#[test]
+fn bench_json_reports_every_cost_and_checks_the_batch_path() {
+    let out = run(&["bench", "--grasps", "2000", "--lp-grasps", "50", "--json"]);
+    assert_eq!(code(&out), 0, "{}", text(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["grasps"], 2000);
+    for key in [
+        "paper",
+        "paper_scalar",
+        "paper_with_trace",
+        "wrench",
+        "wrench_with_margin",
+        "lp",
+        "measure",
+        "epsilon",
+        "critical",
+    ] {
+        let ns = v["ns_per_grasp"][key].as_f64().unwrap();
+        assert!(ns > 0.0 && ns.is_finite(), "{key}: {ns}");
+    }
+    assert_eq!(v["batch_mismatches"], 0);
+    assert_eq!(v["lp_disagreements"], 0);
+    assert!(v["sim_trials_per_s"].as_f64().unwrap() > 0.0);
+    // (No assertion on the ratios: speed is for benchmarks, not tests.)
+    assert!(v["speedup_over_lp"].as_f64().unwrap().is_finite());
+}
