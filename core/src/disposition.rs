@@ -7,8 +7,9 @@ use crate::contact::unit;
 use crate::predicate::Sign;
 use crate::{ConeEdge, FrictionCone};
 
-/// The ordered pairs `(i, j)` with `k` the third contact, in the order they are applied.
-const PAIRS: [(usize, usize, usize); 6] = [
+/// The ordered pairs `(i, j)` with `k` the third contact, in the order they are applied
+/// (the batch path applies them in the same order).
+pub(crate) const PAIRS: [(usize, usize, usize); 6] = [
     (0, 1, 2),
     (0, 2, 1),
     (1, 0, 2),

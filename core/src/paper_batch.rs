@@ -19,16 +19,8 @@ pub const BATCH_LANES: usize = 8;
 
 type Lane<T> = [T; BATCH_LANES];
 
-/// The ordered pairs of disposition H, `(i, j, k)`, in the order [`crate::dispose`]
-/// applies them.
-const H_PAIRS: [(usize, usize, usize); 6] = [
-    (0, 1, 2),
-    (0, 2, 1),
-    (1, 0, 2),
-    (1, 2, 0),
-    (2, 0, 1),
-    (2, 1, 0),
-];
+// The ordered pairs `(i, j, k)` of disposition H, in the order `dispose` applies them.
+use crate::disposition::PAIRS as H_PAIRS;
 
 /// The paper's verdicts of many grasps: `out[n]` is [`paper_verdict`]`(&grasps[n])`,
 /// bit for bit, computed [`BATCH_LANES`] grasps at a time.
@@ -102,12 +94,12 @@ fn verdicts(grasps: &[Grasp], out: &mut [Verdict]) {
             match first[l] {
                 FirstPass::Emptied => out[index] = Verdict::None,
                 FirstPass::Clean => {
-                    if survivors.push(&lanes, &signs(&m, l), l, index) {
+                    if survivors.queue.push(&lanes, &signs(&m, l), l, index) {
                         survivors.decide(grasps, out);
                     }
                 }
                 FirstPass::Trims => {
-                    if trimming.push(&lanes, &signs(&m, l), l, index) {
+                    if trimming.queue.push(&lanes, &signs(&m, l), l, index) {
                         trimming.dispose(grasps, out, &mut survivors);
                     }
                 }
@@ -183,13 +175,8 @@ mod tests {
     /// the public function, on this machine, may have taken the AVX2 copy.
     #[test]
     fn the_portable_body_matches_the_scalar_test() {
-        let mut x: u64 = 0x9e37_79b9_7f4a_7c15;
-        let mut next = || {
-            x ^= x << 13;
-            x ^= x >> 7;
-            x ^= x << 17;
-            (x >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut uniform = crate::predicate::tests::stream(0x9e37_79b9_7f4a_7c15);
+        let mut next = || (uniform() + 1.0) / 2.0;
         let t = paper_trapezoid();
         let grasps: Vec<Grasp> = (0..100_000)
             .map(|n| {

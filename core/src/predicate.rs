@@ -402,8 +402,19 @@ pub(crate) mod lanes {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
+
+    /// A seeded xorshift stream of doubles in `[-1, 1)` for the kernel's tests.
+    pub(crate) fn stream(seed: u64) -> impl FnMut() -> f64 {
+        let mut x = seed;
+        move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        }
+    }
 
     #[test]
     fn side_matches_the_cross_product_on_easy_values() {
@@ -431,13 +442,7 @@ mod tests {
     /// two, a point nudged onto a line), where the filter must defer to the exact answer.
     #[test]
     fn the_filter_never_changes_an_exact_sign() {
-        let mut x: u64 = 0x9e37_79b9_7f4a_7c15;
-        let mut next = || {
-            x ^= x << 13;
-            x ^= x >> 7;
-            x ^= x << 17;
-            (x >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
+        let mut next = stream(0x9e37_79b9_7f4a_7c15);
         for _ in 0..200_000 {
             let v3 = |n: &mut dyn FnMut() -> f64| Vector3::new(n(), n(), n());
             let (a, b) = (v3(&mut next), v3(&mut next));
@@ -465,13 +470,7 @@ mod tests {
     /// every decided lane sign has the exact predicate's sign.
     #[test]
     fn lane_predicates_never_contradict_the_exact_ones() {
-        let mut x: u64 = 0x2545_f491_4f6c_dd1d;
-        let mut next = || {
-            x ^= x << 13;
-            x ^= x >> 7;
-            x ^= x << 17;
-            (x >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
+        let mut next = stream(0x2545_f491_4f6c_dd1d);
         let check = |lane: f64, exact: Sign| {
             let s = match (lanes::is_positive(lane), lanes::is_negative(lane)) {
                 (true, _) => Sign::Positive,
@@ -520,13 +519,7 @@ mod tests {
     /// The second filter of `cross_sign` (equal rounded products) against `robust`.
     #[test]
     fn equal_products_are_signed_exactly() {
-        let mut x: u64 = 0x1234_5678_9abc_def1;
-        let mut next = || {
-            x ^= x << 13;
-            x ^= x >> 7;
-            x ^= x << 17;
-            (x >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
+        let mut next = stream(0x1234_5678_9abc_def1);
         let z = Coord { x: 0.0, y: 0.0 };
         let mut decided = 0;
         for n in 0..200_000 {

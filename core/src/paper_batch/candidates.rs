@@ -1,6 +1,6 @@
 //! The batch path's stage 3: the candidate points and inequalities (4), (6).
 
-use super::cones::{ConeLanes, LaneMoments, MomentLanes};
+use super::cones::{ConeLanes, MomentLanes};
 use super::{Lane, Queue, BATCH_LANES};
 use crate::predicate::lanes;
 use crate::{paper_verdict, Grasp, Verdict, MAX_CANDIDATE_COORDINATE};
@@ -10,26 +10,15 @@ const CANDIDATE_PAIRS: [(usize, usize, usize); 3] = [(0, 1, 2), (0, 2, 1), (1, 2
 
 /// Grasps that H did not empty, waiting for the candidate stage in full lanes.
 #[derive(Default)]
-pub(super) struct Survivors(Queue);
+pub(super) struct Survivors {
+    pub(super) queue: Queue,
+}
 
 impl Survivors {
-    /// Appends lane `l` of `from` (its final cones) with its exact, tag-aware moment
-    /// signs; true when the queue is full.
-    #[inline(always)]
-    pub(super) fn push(
-        &mut self,
-        from: &ConeLanes,
-        m: &LaneMoments,
-        l: usize,
-        index: usize,
-    ) -> bool {
-        self.0.push(from, m, l, index)
-    }
-
     /// The candidate stage on the gathered lanes; empties the queue.
     #[inline(always)]
     pub(super) fn decide(&mut self, grasps: &[Grasp], out: &mut [Verdict]) {
-        let q = &mut self.0;
+        let q = &mut self.queue;
         let (fc, marginal, unsure) = candidates(&q.cones, &q.m);
         for l in 0..q.len {
             let index = q.index[l];

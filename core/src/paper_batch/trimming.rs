@@ -3,7 +3,6 @@
 use nalgebra::{Point2, Vector2};
 
 use super::candidates::Survivors;
-use super::cones::{ConeLanes, LaneMoments};
 use super::{Lane, Queue, BATCH_LANES, H_PAIRS};
 use crate::contact::unit;
 use crate::predicate::side;
@@ -22,22 +21,11 @@ use crate::{paper_verdict, Grasp, Verdict, MAX_PASSES};
 ///
 /// A lane whose trim finds coincident contacts is decided by the scalar test instead.
 #[derive(Default)]
-pub(super) struct Trimming(Queue);
+pub(super) struct Trimming {
+    pub(super) queue: Queue,
+}
 
 impl Trimming {
-    /// Appends lane `l` of `from` (untrimmed cones) with its moment signs; true when the
-    /// queue is full.
-    #[inline(always)]
-    pub(super) fn push(
-        &mut self,
-        from: &ConeLanes,
-        m: &LaneMoments,
-        l: usize,
-        index: usize,
-    ) -> bool {
-        self.0.push(from, m, l, index)
-    }
-
     /// Disposition H on the gathered lanes, then each lane to its verdict or to the
     /// candidate stage; empties the queue.
     #[inline(always)]
@@ -47,7 +35,7 @@ impl Trimming {
         out: &mut [Verdict],
         survivors: &mut Survivors,
     ) {
-        let n = self.0.len;
+        let n = self.queue.len;
         let mut live: Lane<bool> = std::array::from_fn(|l| l < n);
         let mut emptied = [false; BATCH_LANES];
         let mut scalar = [false; BATCH_LANES];
@@ -59,7 +47,7 @@ impl Trimming {
                 let mut trim = [false; BATCH_LANES];
                 let mut first_wrong = [false; BATCH_LANES];
                 for l in 0..BATCH_LANES {
-                    let m = &self.0.m;
+                    let m = &self.queue.m;
                     let (mi0, mi1) = (m[i][0][k][l], m[i][1][k][l]);
                     let (mj0, mj1) = (m[j][0][k][l], m[j][1][k][l]);
                     // `one_sided_sign`: 0 when cone i has moments of both signs (or none).
@@ -94,18 +82,21 @@ impl Trimming {
             }
         }
         for l in 0..n {
-            let index = self.0.index[l];
+            let index = self.queue.index[l];
             if emptied[l] {
                 out[index] = Verdict::None;
             } else if scalar[l] {
                 out[index] = paper_verdict(&grasps[index]);
             } else {
-                if survivors.push(&self.0.cones, &self.0.signs(l), l, index) {
+                if survivors
+                    .queue
+                    .push(&self.queue.cones, &self.queue.signs(l), l, index)
+                {
                     survivors.decide(grasps, out);
                 }
             }
         }
-        self.0.len = 0;
+        self.queue.len = 0;
     }
 
     /// `dispose`'s `trim` on lane `l`: edge `wrong` of cone `j` onto the line to `C_k`,
@@ -116,7 +107,7 @@ impl Trimming {
     /// the moved edge is tagged (exactly zero) and the other edge keeps its sign; a ray
     /// (the other edge already on the line) has the other edge's signs.
     fn trim(&mut self, l: usize, (i, j, k): (usize, usize, usize), wrong: usize) -> bool {
-        let (s, m) = (&mut self.0.cones, &mut self.0.m);
+        let (s, m) = (&mut self.queue.cones, &mut self.queue.m);
         let other = 1 - wrong;
         let tag = k as f64;
         if m[j][other][k][l] == 0.0 {
