@@ -93,7 +93,8 @@ impl GraspRng {
     /// The next 64 random bits.
     fn next_u64(&mut self) -> u64 {
         if self.pos == 16 {
-            let counter = (u64::from(self.input[13]) << 32 | u64::from(self.input[12])) + 1;
+            let counter =
+                (u64::from(self.input[13]) << 32 | u64::from(self.input[12])).wrapping_add(1);
             self.input[12] = counter as u32;
             self.input[13] = (counter >> 32) as u32;
             self.block = chacha8(&self.input);

@@ -87,6 +87,56 @@ fn batch_matches_scalar_on_degenerate_grid_grasps() {
     );
 }
 
+/// Contacts on a small integer lattice (collinear triples, axis-aligned and diagonal
+/// normals, exactly parallel and antiparallel edges, trimmed edges along the axes): the
+/// exactly degenerate cases, where the lanes must defer to the scalar code correctly.
+#[test]
+fn batch_matches_scalar_on_lattice_grasps() {
+    let normals: Vec<Vector2<f64>> = (0..8)
+        .map(|k| {
+            let a = f64::from(k) * std::f64::consts::FRAC_PI_4;
+            Vector2::new(a.cos(), a.sin())
+        })
+        .chain([Vector2::x(), Vector2::y(), -Vector2::x(), -Vector2::y()])
+        .collect();
+    let points = [
+        (0.0, 0.0),
+        (1.0, 0.0),
+        (2.0, 0.0),
+        (0.0, 1.0),
+        (1.0, 1.0),
+        (0.0, 2.0),
+    ]
+    .map(|(x, y)| Point2::new(x, y));
+    let mut counts = [0; 3];
+    for deg in [30.0, 45.0, 60.0] {
+        let f = friction(deg);
+        let mut grasps = Vec::new();
+        for (a, pa) in points.iter().enumerate() {
+            for (b, pb) in points.iter().enumerate().filter(|&(b, _)| b != a) {
+                for pc in points.iter().enumerate().filter(|&(c, _)| c != a && c != b) {
+                    for na in &normals {
+                        for nb in &normals {
+                            for nc in &normals {
+                                let c = |p: &Point2<f64>, n: &Vector2<f64>| {
+                                    Contact::new(*p, *n).unwrap()
+                                };
+                                grasps.push(Grasp::new([c(pa, na), c(pb, nb), c(pc.1, nc)], f));
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        let c = assert_same(&grasps);
+        (0..3).for_each(|v| counts[v] += c[v]);
+    }
+    assert!(
+        counts.iter().all(|&n| n > 1000),
+        "every verdict occurs: {counts:?}"
+    );
+}
+
 #[test]
 fn batch_handles_every_length_and_the_hand_built_cases() {
     let g = mixed(3, 40);

@@ -30,7 +30,7 @@ pub(super) type LaneMoments = [[[f64; 3]; 2]; 3];
 
 impl ConeLanes {
     /// The untrimmed cones of up to [`BATCH_LANES`] grasps (the lanes after the last
-    /// grasp repeat the first one), exactly as [`FrictionCone::new`] computes them.
+    /// grasp repeat the first one), exactly as [`crate::FrictionCone::new`] computes them.
     #[inline(always)]
     pub(super) fn untrimmed(grasps: &[Grasp]) -> Self {
         let mut s = Self {

@@ -105,19 +105,27 @@ impl Trimming {
     ///
     /// Only one sign is new: the moved edge's about the third contact `i`. About `C_k`
     /// the moved edge is tagged (exactly zero) and the other edge keeps its sign; a ray
-    /// (the other edge already on the line) has the other edge's signs.
+    /// (the other edge already on the line) has both edges tagged `k`, zero about `C_k`
+    /// and one new sign about `C_i`.
     fn trim(&mut self, l: usize, (i, j, k): (usize, usize, usize), wrong: usize) -> bool {
         let (s, m) = (&mut self.queue.cones, &mut self.queue.m);
         let other = 1 - wrong;
         let tag = k as f64;
+        let apex = |s: &super::ConeLanes, c: usize| Point2::new(s.x[c][l], s.y[c][l]);
         if m[j][other][k][l] == 0.0 {
-            // The other edge already lies on the line: the cone shrinks to that ray.
-            s.ex[j][wrong][l] = s.ex[j][other][l];
-            s.ey[j][wrong][l] = s.ey[j][other][l];
+            // The other edge already lies on the line: the cone shrinks to that ray, both
+            // edges tagged k (the other edge may have had another tag, so its sign about
+            // C_i is computed again, as `dispose` would).
+            let dir = Vector2::new(s.ex[j][other][l], s.ey[j][other][l]);
+            s.ex[j][wrong][l] = dir.x;
+            s.ey[j][wrong][l] = dir.y;
             s.tag[j][0][l] = tag;
             s.tag[j][1][l] = tag;
-            m[j][wrong][k][l] = 0.0;
-            m[j][wrong][i][l] = m[j][other][i][l];
+            let about_i = f64::from(side(apex(s, j), apex(s, i), dir).as_i8());
+            for b in 0..2 {
+                m[j][b][k][l] = 0.0;
+                m[j][b][i][l] = about_i;
+            }
             return true;
         }
         let Some(u) = unit(Vector2::new(s.x[k][l] - s.x[j][l], s.y[k][l] - s.y[j][l])) else {
@@ -133,8 +141,7 @@ impl Trimming {
         s.tag[j][wrong][l] = tag;
         m[j][wrong][k][l] = 0.0;
         // `moment_sign` of the moved edge about C_i (its tag is k, not i).
-        let apex = |c: usize| Point2::new(s.x[c][l], s.y[c][l]);
-        m[j][wrong][i][l] = f64::from(side(apex(j), apex(i), dir).as_i8());
+        m[j][wrong][i][l] = f64::from(side(apex(s, j), apex(s, i), dir).as_i8());
         true
     }
 }
