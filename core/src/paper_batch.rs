@@ -89,21 +89,33 @@ fn verdicts(grasps: &[Grasp], out: &mut [Verdict]) {
         let base = n * BATCH_LANES;
         let lanes = ConeLanes::untrimmed(chunk);
         let (m, first) = lanes.first_pass();
-        for (l, grasp) in chunk.iter().enumerate() {
-            let index = base + l;
-            match first[l] {
-                FirstPass::Emptied => out[index] = Verdict::None,
-                FirstPass::Clean => {
-                    if survivors.queue.push(&lanes, &signs(&m, l), l, index) {
-                        survivors.decide(grasps, out);
-                    }
+        // Which lanes go where, without a branch per lane (the classes of random grasps
+        // are unpredictable): the lane numbers of each class, packed.
+        let (mut clean, mut trims) = ([0usize; BATCH_LANES], [0usize; BATCH_LANES]);
+        let (mut n_clean, mut n_trims, mut undecided) = (0, 0, false);
+        for (l, &f) in first.iter().enumerate().take(chunk.len()) {
+            out[base + l] = Verdict::None;
+            clean[n_clean] = l;
+            n_clean += usize::from(f == FirstPass::Clean);
+            trims[n_trims] = l;
+            n_trims += usize::from(f == FirstPass::Trims);
+            undecided |= f == FirstPass::Undecided;
+        }
+        for &l in &clean[..n_clean] {
+            if survivors.queue.push(&lanes, &signs(&m, l), l, base + l) {
+                survivors.decide(grasps, out);
+            }
+        }
+        for &l in &trims[..n_trims] {
+            if trimming.queue.push(&lanes, &signs(&m, l), l, base + l) {
+                trimming.dispose(grasps, out, &mut survivors);
+            }
+        }
+        if undecided {
+            for (l, grasp) in chunk.iter().enumerate() {
+                if first[l] == FirstPass::Undecided {
+                    out[base + l] = paper_verdict(grasp);
                 }
-                FirstPass::Trims => {
-                    if trimming.queue.push(&lanes, &signs(&m, l), l, index) {
-                        trimming.dispose(grasps, out, &mut survivors);
-                    }
-                }
-                FirstPass::Undecided => out[index] = paper_verdict(grasp),
             }
         }
     }

@@ -23,15 +23,17 @@ impl Survivors {
         for l in 0..q.len {
             let index = q.index[l];
             // A decided candidate satisfying (6) settles the lane whatever the others.
-            out[index] = if fc[l] {
-                Verdict::ForceClosure
-            } else if unsure[l] {
-                paper_verdict(&grasps[index])
-            } else if marginal[l] {
+            let v = if marginal[l] {
                 Verdict::Marginal
             } else {
                 Verdict::None
             };
+            out[index] = if fc[l] { Verdict::ForceClosure } else { v };
+        }
+        if (0..q.len).any(|l| unsure[l] & !fc[l]) {
+            for l in (0..q.len).filter(|&l| unsure[l] & !fc[l]) {
+                out[q.index[l]] = paper_verdict(&grasps[q.index[l]]);
+            }
         }
         q.len = 0;
     }

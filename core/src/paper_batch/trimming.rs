@@ -81,20 +81,26 @@ impl Trimming {
                 break;
             }
         }
+        // The lanes H left, packed without a branch per lane (`out` already says none
+        // for every lane of the queue: `verdicts` writes it first).
+        let mut left = [0usize; BATCH_LANES];
+        let mut n_left = 0;
         for l in 0..n {
+            left[n_left] = l;
+            n_left += usize::from(!emptied[l] & !scalar[l]);
+        }
+        for &l in &left[..n_left] {
             let index = self.queue.index[l];
-            if emptied[l] {
-                out[index] = Verdict::None;
-            } else if scalar[l] {
-                out[index] = paper_verdict(&grasps[index]);
-            } else {
-                if survivors
-                    .queue
-                    .push(&self.queue.cones, &self.queue.signs(l), l, index)
-                {
-                    survivors.decide(grasps, out);
-                }
+            if survivors
+                .queue
+                .push(&self.queue.cones, &self.queue.signs(l), l, index)
+            {
+                survivors.decide(grasps, out);
             }
+        }
+        for l in (0..n).filter(|&l| scalar[l]) {
+            let index = self.queue.index[l];
+            out[index] = paper_verdict(&grasps[index]);
         }
         self.queue.len = 0;
     }
