@@ -129,8 +129,8 @@ fn verdicts(grasps: &[Grasp], out: &mut [Verdict]) {
 fn signs(m: &cones::MomentLanes, l: usize) -> LaneMoments {
     std::array::from_fn(|c| {
         std::array::from_fn(|b| {
-            std::array::from_fn(|p| {
-                if crate::predicate::lanes::is_positive(m[c][b][p][l]) {
+            std::array::from_fn(|q| {
+                if crate::predicate::lanes::is_positive(m[c][b][q][l]) {
                     1.0
                 } else {
                     -1.0
@@ -158,8 +158,8 @@ impl Queue {
         self.cones.copy_lane(from, l, to);
         for (c, mc) in m.iter().enumerate() {
             for (b, mb) in mc.iter().enumerate() {
-                for (p, s) in mb.iter().enumerate() {
-                    self.m[c][b][p][to] = *s;
+                for (q, s) in mb.iter().enumerate() {
+                    self.m[c][b][q][to] = *s;
                 }
             }
         }
@@ -172,7 +172,7 @@ impl Queue {
     #[inline(always)]
     fn signs(&self, l: usize) -> LaneMoments {
         std::array::from_fn(|c| {
-            std::array::from_fn(|b| std::array::from_fn(|p| self.m[c][b][p][l]))
+            std::array::from_fn(|b| std::array::from_fn(|q| self.m[c][b][q][l]))
         })
     }
 }

@@ -1,6 +1,6 @@
 //! The batch path's stage 3: the candidate points and inequalities (4), (6).
 
-use super::cones::{ConeLanes, MomentLanes};
+use super::cones::{o, ConeLanes, MomentLanes};
 use super::{Lane, Queue, BATCH_LANES};
 use crate::predicate::lanes;
 use crate::{paper_verdict, Grasp, Verdict, MAX_CANDIDATE_COORDINATE};
@@ -92,10 +92,10 @@ fn candidates(s: &ConeLanes, m: &MomentLanes) -> (Lane<bool>, Lane<bool>, Lane<b
                     let on_j = !on_k & (tk == ji);
                     let on_i = !on_k & !on_j & (tj == ii) & (tk == ii);
                     let generic = !on_k & !on_j & !on_i;
-                    let at_k = on_k & (m[k][bk][j][l] != 0.0);
-                    let at_j = on_j & (m[j][bj][k][l] != 0.0);
-                    let pk = m[i][0][k][l] * m[i][1][k][l];
-                    let pj = m[i][0][j][l] * m[i][1][j][l];
+                    let at_k = on_k & (m[k][bk][o(k, j)][l] != 0.0);
+                    let at_j = on_j & (m[j][bj][o(j, k)][l] != 0.0);
+                    let pk = m[i][0][o(i, k)][l] * m[i][1][o(i, k)][l];
+                    let pj = m[i][0][o(i, j)][l] * m[i][1][o(i, j)][l];
                     let o = collinear[l];
                     fc[l] |= (at_k & (pk < 0.0)) | (at_j & (pj < 0.0)) | (generic & at & opposite);
                     marginal[l] |=

@@ -20,13 +20,22 @@ pub(super) struct ConeLanes {
     pub(super) tag: [[Lane<f64>; 2]; 3],
 }
 
-/// `m[c][b][p]`: the moment of cone `c`'s edge `b` about contact `p` (`p ≠ c`; the
-/// `p = c` entries are unused), as lane signs (stage 1) or as exact signs `-1, 0, 1`
-/// (stage 3).
-pub(super) type MomentLanes = [[[Lane<f64>; 3]; 2]; 3];
+/// `m[c][b][o(c, p)]`: the moment of cone `c`'s edge `b` about contact `p ≠ c`, as lane
+/// signs (stage 1) or as exact signs `-1, 0, 1` (the later stages).
+pub(super) type MomentLanes = [[[Lane<f64>; 2]; 2]; 3];
 
-/// The moment signs of one lane, `[c][b][p]` as in [`MomentLanes`].
-pub(super) type LaneMoments = [[[f64; 3]; 2]; 3];
+/// The moment signs of one lane, `[c][b][o(c, p)]` as in [`MomentLanes`].
+pub(super) type LaneMoments = [[[f64; 2]; 2]; 3];
+
+/// The index of contact `p` among the two others than `c`, in [`MomentLanes`].
+#[inline(always)]
+pub(super) const fn o(c: usize, p: usize) -> usize {
+    if p < c {
+        p
+    } else {
+        p - 1
+    }
+}
 
 impl ConeLanes {
     /// The untrimmed cones of up to [`BATCH_LANES`] grasps (the lanes after the last
@@ -72,7 +81,7 @@ impl ConeLanes {
     /// pass of H does in each lane.
     #[inline(always)]
     pub(super) fn first_pass(&self) -> (MomentLanes, Lane<FirstPass>) {
-        let mut m = [[[[f64::NAN; BATCH_LANES]; 3]; 2]; 3];
+        let mut m = [[[[f64::NAN; BATCH_LANES]; 2]; 2]; 3];
         // The sign pattern as a 12-bit number, and whether a sign is undecided.
         let mut code = [0u64; BATCH_LANES];
         let mut undecided = [false; BATCH_LANES];
@@ -81,7 +90,7 @@ impl ConeLanes {
                 let bit = sign_bit(c, b, p);
                 let (xc, yc, xp, yp) = (&self.x[c], &self.y[c], &self.x[p], &self.y[p]);
                 let (ex, ey) = (&self.ex[c][b], &self.ey[c][b]);
-                let out = &mut m[c][b][p];
+                let out = &mut m[c][b][o(c, p)];
                 for l in 0..BATCH_LANES {
                     let s = lanes::side(xc[l], yc[l], xp[l], yp[l], ex[l], ey[l]);
                     out[l] = s;
@@ -106,8 +115,7 @@ const SIGN_PAIRS: [(usize, usize); 6] = [(0, 1), (0, 2), (1, 0), (1, 2), (2, 0),
 
 /// The bit of the sign of cone `c`'s edge `b` about contact `p` in a sign pattern.
 const fn sign_bit(c: usize, b: usize, p: usize) -> usize {
-    let pair = c * 2 + if p > c { p - 1 } else { p };
-    pair * 2 + b
+    (c * 2 + o(c, p)) * 2 + b
 }
 
 /// What the first pass of H does to a lane.

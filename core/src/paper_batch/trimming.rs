@@ -3,6 +3,7 @@
 use nalgebra::{Point2, Vector2};
 
 use super::candidates::Survivors;
+use super::cones::o;
 use super::{Lane, Queue, BATCH_LANES, H_PAIRS};
 use crate::contact::unit;
 use crate::predicate::side;
@@ -48,8 +49,8 @@ impl Trimming {
                 let mut first_wrong = [false; BATCH_LANES];
                 for l in 0..BATCH_LANES {
                     let m = &self.queue.m;
-                    let (mi0, mi1) = (m[i][0][k][l], m[i][1][k][l]);
-                    let (mj0, mj1) = (m[j][0][k][l], m[j][1][k][l]);
+                    let (mi0, mi1) = (m[i][0][o(i, k)][l], m[i][1][o(i, k)][l]);
+                    let (mj0, mj1) = (m[j][0][o(j, k)][l], m[j][1][o(j, k)][l]);
                     // `one_sided_sign`: 0 when cone i has moments of both signs (or none).
                     // (The signs are -1, 0, 1: a product < 0 is "both signs".)
                     let sum = (mi0 + mi1).clamp(-1.0, 1.0);
@@ -118,7 +119,7 @@ impl Trimming {
         let other = 1 - wrong;
         let tag = k as f64;
         let apex = |s: &super::ConeLanes, c: usize| Point2::new(s.x[c][l], s.y[c][l]);
-        if m[j][other][k][l] == 0.0 {
+        if m[j][other][o(j, k)][l] == 0.0 {
             // The other edge already lies on the line: the cone shrinks to that ray, both
             // edges tagged k (the other edge may have had another tag, so its sign about
             // C_i is computed again, as `dispose` would).
@@ -129,15 +130,15 @@ impl Trimming {
             s.tag[j][1][l] = tag;
             let about_i = f64::from(side(apex(s, j), apex(s, i), dir).as_i8());
             for b in 0..2 {
-                m[j][b][k][l] = 0.0;
-                m[j][b][i][l] = about_i;
+                m[j][b][o(j, k)][l] = 0.0;
+                m[j][b][o(j, i)][l] = about_i;
             }
             return true;
         }
         let Some(u) = unit(Vector2::new(s.x[k][l] - s.x[j][l], s.y[k][l] - s.y[j][l])) else {
             return false;
         };
-        let dir = if [m[j][0][k][l], m[j][1][k][l]] == [1.0, -1.0] {
+        let dir = if [m[j][0][o(j, k)][l], m[j][1][o(j, k)][l]] == [1.0, -1.0] {
             u
         } else {
             -u
@@ -145,9 +146,9 @@ impl Trimming {
         s.ex[j][wrong][l] = dir.x;
         s.ey[j][wrong][l] = dir.y;
         s.tag[j][wrong][l] = tag;
-        m[j][wrong][k][l] = 0.0;
+        m[j][wrong][o(j, k)][l] = 0.0;
         // `moment_sign` of the moved edge about C_i (its tag is k, not i).
-        m[j][wrong][i][l] = f64::from(side(apex(s, j), apex(s, i), dir).as_i8());
+        m[j][wrong][o(j, i)][l] = f64::from(side(apex(s, j), apex(s, i), dir).as_i8());
         true
     }
 }
