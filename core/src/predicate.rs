@@ -209,12 +209,20 @@ fn product_error(a: f64, b: f64, p: f64) -> f64 {
 /// ```
 #[inline]
 pub fn side(p: Point2<f64>, q: Point2<f64>, v: Vector2<f64>) -> Sign {
-    let (dx, dy) = (p.x - q.x, p.y - q.y);
-    let (l, r) = (dx * v.y, dy * v.x);
-    if let Some(s) = filtered(l - r, ORIENT2_BOUND * (l.abs() + r.abs())) {
+    let (det, bound) = side_filter(p.x, p.y, q.x, q.y, v.x, v.y);
+    if let Some(s) = filtered(det, bound) {
         return s;
     }
     side_exact(p, q, v)
+}
+
+/// The floating-point value of `(p − q) × v` and its error bound, shared by [`side`] and
+/// its lane form ([`lanes::side`]).
+#[inline(always)]
+fn side_filter(px: f64, py: f64, qx: f64, qy: f64, vx: f64, vy: f64) -> (f64, f64) {
+    let (dx, dy) = (px - qx, py - qy);
+    let (l, r) = (dx * vy, dy * vx);
+    (l - r, ORIENT2_BOUND * (l.abs() + r.abs()))
 }
 
 #[cold]
@@ -361,7 +369,7 @@ fn orient4_exact(a: Vector3<f64>, b: Vector3<f64>, c: Vector3<f64>, d: Vector3<f
 /// det, bound as in `side` / `orient`;   |det| > bound → det,   otherwise → NaN
 /// ```
 pub(crate) mod lanes {
-    use super::ORIENT2_BOUND;
+    use super::{side_filter, ORIENT2_BOUND};
 
     #[inline(always)]
     fn filtered(det: f64, bound: f64) -> f64 {
@@ -375,9 +383,8 @@ pub(crate) mod lanes {
     /// Lane form of [`super::side`]: the sign of `(p − q) × v`.
     #[inline(always)]
     pub(crate) fn side(px: f64, py: f64, qx: f64, qy: f64, vx: f64, vy: f64) -> f64 {
-        let (dx, dy) = (px - qx, py - qy);
-        let (l, r) = (dx * vy, dy * vx);
-        filtered(l - r, ORIENT2_BOUND * (l.abs() + r.abs()))
+        let (det, bound) = side_filter(px, py, qx, qy, vx, vy);
+        filtered(det, bound)
     }
 
     /// Lane form of [`super::orient`]: the sign of `(b − a) × (c − a)`, by Shewchuk's
