@@ -46,8 +46,22 @@ impl Evaluation {
     /// Both verdicts only, by the verdict-only fast paths ([`paper_verdict`],
     /// [`wrench_verdict`]); `wrench_margin` is NaN (not computed).
     pub fn verdicts(grasp: &Grasp) -> Self {
+        Self::verdicts_with_paper(grasp, paper_verdict(grasp))
+    }
+
+    /// [`Evaluation::verdicts`] with the paper's verdict already known (from the batch
+    /// path, [`trigrasp_core::paper_verdicts`]): only the exact verdict is computed.
+    ///
+    /// ```
+    /// use trigrasp::{random_grasp, trapezoid, Evaluation};
+    /// use trigrasp_core::{paper_verdict, Friction};
+    /// let g = random_grasp(&trapezoid(), Friction::from_half_angle_deg(10.0).unwrap(), 1, 4);
+    /// let e = Evaluation::verdicts_with_paper(&g, paper_verdict(&g));
+    /// assert_eq!((e.paper, e.wrench), (Evaluation::verdicts(&g).paper, Evaluation::verdicts(&g).wrench));
+    /// ```
+    pub fn verdicts_with_paper(grasp: &Grasp, paper: Verdict) -> Self {
         Self {
-            paper: paper_verdict(grasp),
+            paper,
             wrench: wrench_verdict(grasp),
             wrench_margin: f64::NAN,
         }

@@ -5,9 +5,7 @@ use std::io::Write;
 
 use rayon::prelude::*;
 use serde::Serialize;
-use trigrasp_core::{
-    paper_verdicts, wrench_verdict, Contact, Friction, Grasp, Polygon, TorqueFrame, Verdict,
-};
+use trigrasp_core::{paper_verdicts, Contact, Friction, Grasp, Polygon, TorqueFrame, Verdict};
 
 use crate::csvrow::{grasp_fields, GRASP_COLUMNS};
 use crate::{
@@ -356,11 +354,7 @@ pub fn sample_shard(
             gs.into_iter()
                 .zip(paper)
                 .map(|(g, paper)| {
-                    let e = Evaluation {
-                        paper,
-                        wrench: wrench_verdict(&g),
-                        wrench_margin: f64::NAN,
-                    };
+                    let e = Evaluation::verdicts_with_paper(&g, paper);
                     (g, e, Measures::default())
                 })
                 .collect()
