@@ -90,7 +90,7 @@ pub fn dispose(mut cones: [FrictionCone; 3]) -> Disposition {
                 continue;
             };
             let m = moment(&mut moments, &cones, j, k);
-            match (m[0] == sigma, m[1] == sigma) {
+            match wrong_edges(sigma, m) {
                 (true, true) => {
                     return Disposition {
                         cones,
@@ -142,14 +142,22 @@ fn moment(
 }
 
 /// `Some(σ)` when every force of a cone, whose edges have these moment signs about a
-/// pivot, has a moment of sign σ (or zero).
-fn one_sided_sign(moments: [Sign; 2]) -> Option<Sign> {
+/// pivot, has a moment of sign σ (or zero). (`const`: the batch path builds its
+/// first-pass table from this rule.)
+pub(crate) const fn one_sided_sign(moments: [Sign; 2]) -> Option<Sign> {
     match (moments[0], moments[1]) {
         (Sign::Zero, Sign::Zero) => None,
         (s, Sign::Zero) | (Sign::Zero, s) => Some(s),
-        (s, t) if s == t => Some(s),
+        (Sign::Positive, Sign::Positive) => Some(Sign::Positive),
+        (Sign::Negative, Sign::Negative) => Some(Sign::Negative),
         _ => None,
     }
+}
+
+/// Which edges of cone `j`, whose moment signs about the pivot are `m`, are wrong when
+/// its partner is one-sided with sign `sigma`: those of that same sign.
+pub(crate) const fn wrong_edges(sigma: Sign, m: [Sign; 2]) -> (bool, bool) {
+    (m[0].same_as(sigma), m[1].same_as(sigma))
 }
 
 /// Moves edge `wrong` of `cone` onto the line from its apex to `ck`, given the moment

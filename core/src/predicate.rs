@@ -70,6 +70,16 @@ impl Sign {
         }
     }
 
+    /// `self == other`, usable in `const` code.
+    pub(crate) const fn same_as(self, other: Sign) -> bool {
+        matches!(
+            (self, other),
+            (Sign::Negative, Sign::Negative)
+                | (Sign::Zero, Sign::Zero)
+                | (Sign::Positive, Sign::Positive)
+        )
+    }
+
     fn of(x: f64) -> Sign {
         // `robust` returns a value whose sign is exact; this is the single place where a
         // determinant is compared with zero.

@@ -2,7 +2,8 @@
 //! untrimmed cones and the first pass of disposition H.
 
 use super::{Lane, BATCH_LANES, H_PAIRS};
-use crate::predicate::lanes;
+use crate::disposition::{one_sided_sign, wrong_edges};
+use crate::predicate::{lanes, Sign};
 use crate::Grasp;
 
 /// The tag of an edge that H did not move (tags are stored as doubles, so that every
@@ -141,19 +142,20 @@ const fn first_pass_table() -> [FirstPass; 4096] {
     while code < 4096 {
         let mut n = 0;
         while n < 6 {
+            // `dispose`'s rule for pair n, on the pattern's signs.
             let (i, j, k) = H_PAIRS[n];
-            // Cone i is one-sided about C_k when both its edges have one sign σ.
-            let sigma = positive(code, i, 0, k);
-            if positive(code, i, 1, k) == sigma {
-                let w0 = positive(code, j, 0, k) == sigma;
-                let w1 = positive(code, j, 1, k) == sigma;
-                if w0 && w1 {
-                    table[code] = FirstPass::Emptied;
-                    break;
-                }
-                if w0 != w1 {
-                    table[code] = FirstPass::Trims;
-                    break;
+            let mi = [sign(code, i, 0, k), sign(code, i, 1, k)];
+            if let Some(sigma) = one_sided_sign(mi) {
+                match wrong_edges(sigma, [sign(code, j, 0, k), sign(code, j, 1, k)]) {
+                    (true, true) => {
+                        table[code] = FirstPass::Emptied;
+                        break;
+                    }
+                    (false, false) => {}
+                    _ => {
+                        table[code] = FirstPass::Trims;
+                        break;
+                    }
                 }
             }
             n += 1;
@@ -163,7 +165,11 @@ const fn first_pass_table() -> [FirstPass; 4096] {
     table
 }
 
-/// Whether the sign of cone `c`'s edge `b` about `p` is positive in pattern `code`.
-const fn positive(code: usize, c: usize, b: usize, p: usize) -> bool {
-    code >> sign_bit(c, b, p) & 1 == 1
+/// The sign of cone `c`'s edge `b` about `p` in pattern `code` (never zero).
+const fn sign(code: usize, c: usize, b: usize, p: usize) -> Sign {
+    if code >> sign_bit(c, b, p) & 1 == 1 {
+        Sign::Positive
+    } else {
+        Sign::Negative
+    }
 }
