@@ -160,33 +160,57 @@ pub(crate) const fn wrong_edges(sigma: Sign, m: [Sign; 2]) -> (bool, bool) {
     (m[0].same_as(sigma), m[1].same_as(sigma))
 }
 
-/// Moves edge `wrong` of `cone` onto the line from its apex to `ck`, given the moment
-/// signs `m` of its two edges about `ck`.
-fn trim(cone: &mut FrictionCone, wrong: usize, m: [Sign; 2], ck: Point2<f64>, k: usize) {
-    let other = 1 - wrong;
-    if m[other] == Sign::Zero {
-        // The other edge already lies on the line: the cone shrinks to that ray.
-        let ray = ConeEdge {
-            dir: cone.edges[other].dir,
-            along: Some(k),
-        };
-        cone.edges = [ray, ray];
-        return;
+/// How [`trim`] moves the wrong edge of cone `j` onto the line `C_j C_k`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Trim {
+    /// The other edge already lies on the line: the cone shrinks to that ray, both edges
+    /// tagged `k`.
+    Ray,
+    /// The edge becomes `u = (C_k − C_j)/|C_k − C_j|` (`forward`) or `−u`, tagged `k`.
+    Toward {
+        /// Whether the new edge is `u` rather than `−u`.
+        forward: bool,
+    },
+}
+
+/// Which [`Trim`] moves edge `wrong` of a cone whose edges have moment signs `m` about
+/// `C_k` (`const`: the batch path's table of H applies the same rule).
+///
+/// ```text
+/// m[other] = 0            → Ray
+/// otherwise, u = C_k − C_j: since (C_j − C_k) × e = −(u × e), u lies in the cone
+/// [e1, e2] (u×e1 ≤ 0 ≤ u×e2) exactly when m = (+, −); otherwise −u does.
+/// ```
+pub(crate) const fn trim_rule(m: [Sign; 2], wrong: usize) -> Trim {
+    if m[1 - wrong].same_as(Sign::Zero) {
+        return Trim::Ray;
     }
-    // u = C_k − C_j. Since (C_j − C_k) × e = −(u × e), u lies in the cone [e1, e2]
-    // (u×e1 ≤ 0 ≤ u×e2) exactly when m = (+, −); otherwise −u does.
-    let Some(u) = unit(ck - cone.apex) else {
-        return;
-    };
-    let dir = if m == [Sign::Positive, Sign::Negative] {
-        u
-    } else {
-        -u
-    };
-    cone.edges[wrong] = ConeEdge {
-        dir,
-        along: Some(k),
-    };
+    Trim::Toward {
+        forward: m[0].same_as(Sign::Positive) && m[1].same_as(Sign::Negative),
+    }
+}
+
+/// Moves edge `wrong` of `cone` onto the line from its apex to `ck`, given the moment
+/// signs `m` of its two edges about `ck`, by [`trim_rule`].
+fn trim(cone: &mut FrictionCone, wrong: usize, m: [Sign; 2], ck: Point2<f64>, k: usize) {
+    match trim_rule(m, wrong) {
+        Trim::Ray => {
+            let ray = ConeEdge {
+                dir: cone.edges[1 - wrong].dir,
+                along: Some(k),
+            };
+            cone.edges = [ray, ray];
+        }
+        Trim::Toward { forward } => {
+            let Some(u) = unit(ck - cone.apex) else {
+                return;
+            };
+            cone.edges[wrong] = ConeEdge {
+                dir: if forward { u } else { -u },
+                along: Some(k),
+            };
+        }
+    }
 }
 
 #[cfg(test)]

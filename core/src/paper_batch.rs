@@ -6,12 +6,14 @@
 
 mod candidates;
 mod cones;
-mod trimming;
+mod table;
 
+use crate::contact::unit;
 use crate::{paper_verdict, Grasp, Verdict};
 use candidates::Survivors;
-use cones::{ConeLanes, FirstPass, LaneMoments};
-use trimming::Trimming;
+use cones::{o, Class, ConeLanes, FirstPass, MomentLanes};
+use nalgebra::Vector2;
+use table::{Disposition, UNTRIMMED};
 
 /// How many grasps the batch path evaluates side by side (8 doubles: four SSE2
 /// registers, two AVX2 registers, one AVX-512 register).
@@ -19,19 +21,17 @@ pub const BATCH_LANES: usize = 8;
 
 type Lane<T> = [T; BATCH_LANES];
 
-// The ordered pairs `(i, j, k)` of disposition H, in the order `dispose` applies them.
-use crate::disposition::PAIRS as H_PAIRS;
-
 /// The paper's verdicts of many grasps: `out[n]` is [`paper_verdict`]`(&grasps[n])`,
 /// bit for bit, computed [`BATCH_LANES`] grasps at a time.
 ///
 /// ```text
-/// 1. the 12 moment signs of the untrimmed cones, every lane at once (filters only)
-/// 2. the first pass of H, looked up from those 12 signs: the first pair that empties
-///    a cone or trims one. Emptied → none (most random grasps end here).
-///    A trim → the rest of H, for full lanes of such grasps in lockstep.
-/// 3. the grasps H did not empty, gathered into full lanes: the 12 candidate points and
-///    inequalities (4), (6), every lane at once.
+/// 1. the 12 moment signs of the untrimmed cones and the orientation of the contacts,
+///    every lane at once (filters only)
+/// 2. disposition H, looked up from those 13 signs in a table built at compile time
+///    from `dispose`'s own rules (every sign H asks for is one of them, see `table`).
+///    Emptied → none (most random grasps end here).
+/// 3. the grasps H did not empty, gathered into full lanes with the cones H left: the
+///    12 candidate points and inequalities (4), (6), every lane at once.
 /// A lane with a sign the filters cannot decide is decided by the scalar test.
 /// ```
 ///
@@ -84,96 +84,113 @@ fn verdicts_avx2(grasps: &[Grasp], out: &mut [Verdict]) {
 #[inline(always)]
 fn verdicts(grasps: &[Grasp], out: &mut [Verdict]) {
     let mut survivors = Survivors::default();
-    let mut trimming = Trimming::default();
     for (n, chunk) in grasps.chunks(BATCH_LANES).enumerate() {
         let base = n * BATCH_LANES;
         let lanes = ConeLanes::untrimmed(chunk);
-        let (m, first) = lanes.first_pass();
-        // Which lanes go where, without a branch per lane (the classes of random grasps
-        // are unpredictable): the lane numbers of each class, packed.
-        let (mut clean, mut trims) = ([0usize; BATCH_LANES], [0usize; BATCH_LANES]);
-        let (mut n_clean, mut n_trims, mut undecided) = (0, 0, false);
-        for (l, &f) in first.iter().enumerate().take(chunk.len()) {
+        let first = lanes.first_pass();
+        // Which lanes go on, without a branch per lane (the classes of random grasps
+        // are unpredictable): the lane numbers, packed.
+        let mut on = [0usize; BATCH_LANES];
+        let (mut n_on, mut undecided) = (0, false);
+        for (l, &class) in first.class.iter().enumerate().take(chunk.len()) {
             out[base + l] = Verdict::None;
-            clean[n_clean] = l;
-            n_clean += usize::from(f == FirstPass::Clean);
-            trims[n_trims] = l;
-            n_trims += usize::from(f == FirstPass::Trims);
-            undecided |= f == FirstPass::Undecided;
+            on[n_on] = l;
+            n_on += usize::from(class == Class::Survives);
+            undecided |= class == Class::Undecided;
         }
-        for &l in &clean[..n_clean] {
-            if survivors.queue.push(&lanes, &signs(&m, l), l, base + l) {
+        for &l in &on[..n_on] {
+            if survivors.queue.push(&lanes, &first, l, base + l) {
                 survivors.decide(grasps, out);
-            }
-        }
-        for &l in &trims[..n_trims] {
-            if trimming.queue.push(&lanes, &signs(&m, l), l, base + l) {
-                trimming.dispose(grasps, out, &mut survivors);
             }
         }
         if undecided {
             for (l, grasp) in chunk.iter().enumerate() {
-                if first[l] == FirstPass::Undecided {
+                if first.class[l] == Class::Undecided {
                     out[base + l] = paper_verdict(grasp);
                 }
             }
         }
     }
-    trimming.dispose(grasps, out, &mut survivors);
     survivors.decide(grasps, out);
 }
 
-/// Lane `l`'s decided stage-1 signs as exact signs `-1.0`, `1.0` (the moment lane signs
-/// are the determinants themselves, whose products could underflow).
-#[inline(always)]
-fn signs(m: &cones::MomentLanes, l: usize) -> LaneMoments {
-    std::array::from_fn(|c| {
-        std::array::from_fn(|b| {
-            std::array::from_fn(|q| {
-                if crate::predicate::lanes::is_positive(m[c][b][q][l]) {
-                    1.0
-                } else {
-                    -1.0
-                }
-            })
-        })
-    })
-}
-
-/// Lanes waiting for a stage: cones, exact moment signs `-1, 0, 1` of those cones, and
-/// the index of each lane's grasp.
+/// Lanes waiting for the candidate stage: the cones H left, their exact moment signs
+/// `-1, 0, 1`, and the index of each lane's grasp.
 #[derive(Default)]
 struct Queue {
     cones: ConeLanes,
-    m: cones::MomentLanes,
+    m: MomentLanes,
     index: Lane<usize>,
     len: usize,
 }
 
 impl Queue {
-    /// Appends lane `l` of `from` with its signs; true when the queue is now full.
+    /// Appends lane `l` of `from`, with the cones H left as `first` says; true when the
+    /// queue is now full.
     #[inline(always)]
-    fn push(&mut self, from: &ConeLanes, m: &LaneMoments, l: usize, index: usize) -> bool {
+    fn push(&mut self, from: &ConeLanes, first: &FirstPass, l: usize, index: usize) -> bool {
         let to = self.len;
-        self.cones.copy_lane(from, l, to);
-        for (c, mc) in m.iter().enumerate() {
-            for (b, mb) in mc.iter().enumerate() {
-                for (q, s) in mb.iter().enumerate() {
-                    self.m[c][b][q][to] = *s;
+        let s = &mut self.cones;
+        let d = first.disposition[l];
+        for c in 0..3 {
+            s.x[c][to] = from.x[c][l];
+            s.y[c][to] = from.y[c][l];
+            for b in 0..2 {
+                s.ex[c][b][to] = from.ex[c][b][l];
+                s.ey[c][b][to] = from.ey[c][b][l];
+                s.tag[c][b][to] = cones::UNTAGGED;
+                for q in 0..2 {
+                    let m = first.m[c][b][q][l];
+                    self.m[c][b][q][to] = if crate::predicate::lanes::is_positive(m) {
+                        1.0
+                    } else {
+                        -1.0
+                    };
                 }
             }
+        }
+        if d.trimmed() {
+            self.trimmed(from, d, first.orientation[l], l);
         }
         self.index[to] = index;
         self.len += 1;
         self.len == BATCH_LANES
     }
 
-    /// Lane `l`'s signs.
-    #[inline(always)]
-    fn signs(&self, l: usize) -> LaneMoments {
-        std::array::from_fn(|c| {
-            std::array::from_fn(|b| std::array::from_fn(|q| self.m[c][b][q][l]))
-        })
+    /// Lane `to := len` gets the trimmed edges of disposition `d`, from lane `l` of
+    /// `from` whose contacts have orientation `orientation` (decided).
+    ///
+    /// ```text
+    /// edge ±unit(C_t − C_c) tagged t:  moment 0 about C_t,
+    ///                                  ±orient(C_p, C_c, C_t) about the third contact C_p
+    /// ```
+    fn trimmed(&mut self, from: &ConeLanes, d: Disposition, orientation: f64, l: usize) {
+        let to = self.len;
+        let o_sign = if crate::predicate::lanes::is_positive(orientation) {
+            1.0
+        } else {
+            -1.0
+        };
+        for c in 0..3 {
+            for b in 0..2 {
+                let e = d.edge(c, b);
+                if e == UNTRIMMED {
+                    continue;
+                }
+                let (t, forward) = table::target(c, e);
+                let p = 3 - c - t;
+                let toward = Vector2::new(from.x[t][l] - from.x[c][l], from.y[t][l] - from.y[c][l]);
+                // Never None: the orientation is decided, so the contacts are distinct.
+                let u = unit(toward).unwrap_or(toward);
+                let (dir, sense) = if forward { (u, 1.0) } else { (-u, -1.0) };
+                let parity = if table::even(p, c, t) { 1.0 } else { -1.0 };
+                self.cones.ex[c][b][to] = dir.x;
+                self.cones.ey[c][b][to] = dir.y;
+                self.cones.tag[c][b][to] = t as f64;
+                self.m[c][b][o(c, t)][to] = 0.0;
+                self.m[c][b][o(c, p)][to] = sense * parity * o_sign;
+            }
+        }
     }
 }
 

@@ -62,7 +62,7 @@ impl Sign {
     /// use trigrasp_core::Sign;
     /// assert_eq!(Sign::Positive.flip(), Sign::Negative);
     /// ```
-    pub fn flip(self) -> Sign {
+    pub const fn flip(self) -> Sign {
         match self {
             Sign::Negative => Sign::Positive,
             Sign::Zero => Sign::Zero,
@@ -379,7 +379,22 @@ fn orient4_exact(a: Vector3<f64>, b: Vector3<f64>, c: Vector3<f64>, d: Vector3<f
 /// det, bound as in `side` / `orient`;   |det| > bound → det,   otherwise → NaN
 /// ```
 pub(crate) mod lanes {
-    use super::{side_filter, ORIENT2_BOUND};
+    use super::{side_filter, EPSILON, ORIENT2_BOUND};
+
+    /// The margin, relative to `L²` (`L` the largest coordinate difference between three
+    /// contacts), by which their orientation must clear zero for [`trim_orientation`]:
+    ///
+    /// ```text
+    /// u = unit(fl(t − q)) is within 8ε of the exact unit vector (one rounded difference,
+    /// a scaling, a rounded norm and a division), so
+    /// (q − p) × u = orient(p, q, t)/|t − q| + δ,   |δ| ≤ 8ε·|q − p| ≤ 8√2·ε·L
+    /// and the sign is the orientation's once |orient| > 8√2·ε·L·|t − q|, ≤ 16ε·L².
+    /// ```
+    ///
+    /// 64ε leaves a factor 4 for the rounding of `L²` and of the bound itself. Scale-free
+    /// (both sides are quadratic in the coordinates); three contacts within this margin of
+    /// a line (or coincident) go to the scalar test if H trims any of their cones.
+    pub(crate) const TRIM_ORIENTATION_MARGIN: f64 = 64.0 * EPSILON;
 
     #[inline(always)]
     fn filtered(det: f64, bound: f64) -> f64 {
@@ -403,6 +418,25 @@ pub(crate) mod lanes {
     pub(crate) fn orient(ax: f64, ay: f64, bx: f64, by: f64, cx: f64, cy: f64) -> f64 {
         let (l, r) = ((ax - cx) * (by - cy), (ay - cy) * (bx - cx));
         filtered(l - r, ORIENT2_BOUND * (l.abs() + r.abs()))
+    }
+
+    /// The orientation of three contacts `(b − a) × (c − a)`, as [`orient`] (the lane
+    /// form), decided only when it also clears [`TRIM_ORIENTATION_MARGIN`]: then, for
+    /// every permutation `(p, q, t)` of the three points, the sign of `(q − p) × u` with
+    /// `u` the crate's rounded `unit(t − q)` is the sign of the orientation of `(p, q, t)`.
+    /// (The batch path's table of disposition H relies on this.)
+    #[inline(always)]
+    pub(crate) fn trim_orientation(ax: f64, ay: f64, bx: f64, by: f64, cx: f64, cy: f64) -> f64 {
+        let (l, r) = ((ax - cx) * (by - cy), (ay - cy) * (bx - cx));
+        let spread = (ax - bx)
+            .abs()
+            .max((ay - by).abs())
+            .max((ax - cx).abs())
+            .max((ay - cy).abs())
+            .max((bx - cx).abs())
+            .max((by - cy).abs());
+        let margin = TRIM_ORIENTATION_MARGIN * (spread * spread);
+        filtered(l - r, ORIENT2_BOUND * (l.abs() + r.abs()) + margin)
     }
 
     /// Whether a lane sign is decided and positive.
@@ -531,6 +565,46 @@ pub(crate) mod tests {
             lanes::side(0.0, 0.0, 1.0, 0.0, 1.0, 0.0).is_nan(),
             "exact zero: undecided"
         );
+    }
+
+    /// Where `trim_orientation` decides, the moment of every rounded unit direction
+    /// between two of the contacts about the third has the orientation's sign (what the
+    /// batch path's table of H assumes), on nearly collinear contacts at several scales.
+    #[test]
+    fn a_decided_trim_orientation_signs_every_rounded_trim_direction() {
+        let mut next = stream(0x51_7cc1_b727_220a);
+        let (mut decided, mut close) = (0, 0);
+        for n in 0..300_000 {
+            let scale = [1.0, 1e-3, 1e6][n % 3];
+            let shift = Vector2::new(next(), next()) * [0.0, 1.0, 1e6][n % 3];
+            let a = Point2::new(next(), next()) * scale + shift;
+            let b = Point2::new(next(), next()) * scale + shift;
+            let off = 10f64.powf(-17.0 + 5.0 * (next() + 1.0) / 2.0);
+            let c = a + (b - a) * next() + Vector2::new(next(), next()) * off * scale;
+            let lane = lanes::trim_orientation(a.x, a.y, b.x, b.y, c.x, c.y);
+            if lane.is_nan() {
+                continue;
+            }
+            decided += 1;
+            let o = orient(a, b, c);
+            assert_eq!(lanes::is_positive(lane), o == Sign::Positive);
+            let pts = [a, b, c];
+            for (p, q, t) in [
+                (0, 1, 2),
+                (1, 2, 0),
+                (2, 0, 1),
+                (0, 2, 1),
+                (2, 1, 0),
+                (1, 0, 2),
+            ] {
+                let u = crate::contact::unit(pts[t] - pts[q]).unwrap();
+                let expect = if (p + 1) % 3 == q { o } else { o.flip() };
+                assert_eq!(side(pts[q], pts[p], u), expect, "{a} {b} {c}");
+                assert_eq!(side(pts[q], pts[p], -u), expect.flip(), "{a} {b} {c}");
+            }
+            close += usize::from(off < 1e-13);
+        }
+        assert!(decided > 100_000 && close > 20_000, "{decided} {close}");
     }
 
     /// The second filter of `cross_sign` (equal rounded products) against `robust`.

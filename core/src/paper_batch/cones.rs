@@ -1,9 +1,9 @@
 //! The batch path's lanes of cones, and stages 1 and 2: the moment signs of the
-//! untrimmed cones and the first pass of disposition H.
+//! untrimmed cones and the orientation of the contacts, then disposition H from its table.
 
-use super::{Lane, BATCH_LANES, H_PAIRS};
-use crate::disposition::{one_sided_sign, wrong_edges};
-use crate::predicate::{lanes, Sign};
+use super::table::{Disposition, DISPOSITIONS, ORIENTATION_BIT};
+use super::{Lane, BATCH_LANES};
+use crate::predicate::lanes;
 use crate::Grasp;
 
 /// The tag of an edge that H did not move (tags are stored as doubles, so that every
@@ -24,9 +24,6 @@ pub(super) struct ConeLanes {
 /// `m[c][b][o(c, p)]`: the moment of cone `c`'s edge `b` about contact `p ≠ c`, as lane
 /// signs (stage 1) or as exact signs `-1, 0, 1` (the later stages).
 pub(super) type MomentLanes = [[[Lane<f64>; 2]; 2]; 3];
-
-/// The moment signs of one lane, `[c][b][o(c, p)]` as in [`MomentLanes`].
-pub(super) type LaneMoments = [[[f64; 2]; 2]; 3];
 
 /// The index of contact `p` among the two others than `c`, in [`MomentLanes`].
 #[inline(always)]
@@ -64,27 +61,13 @@ impl ConeLanes {
         s
     }
 
-    /// Copies lane `from` of `src` into lane `to`.
+    /// Stages 1 and 2 on the untrimmed cones: the twelve moment lane signs and the
+    /// orientation of the contacts, then disposition H looked up from them.
     #[inline(always)]
-    pub(super) fn copy_lane(&mut self, src: &ConeLanes, from: usize, to: usize) {
-        for c in 0..3 {
-            self.x[c][to] = src.x[c][from];
-            self.y[c][to] = src.y[c][from];
-            for b in 0..2 {
-                self.ex[c][b][to] = src.ex[c][b][from];
-                self.ey[c][b][to] = src.ey[c][b][from];
-                self.tag[c][b][to] = src.tag[c][b][from];
-            }
-        }
-    }
-
-    /// Stage 1 and 2 on untagged cones: the twelve moment lane signs, and what the first
-    /// pass of H does in each lane.
-    #[inline(always)]
-    pub(super) fn first_pass(&self) -> (MomentLanes, Lane<FirstPass>) {
+    pub(super) fn first_pass(&self) -> FirstPass {
         let mut m = [[[[f64::NAN; BATCH_LANES]; 2]; 2]; 3];
-        // The sign pattern as a 12-bit number, and whether a sign is undecided.
-        let mut code = [0u64; BATCH_LANES];
+        // The sign pattern as a 13-bit number, and whether a moment sign is undecided.
+        let mut code = [0usize; BATCH_LANES];
         let mut undecided = [false; BATCH_LANES];
         for (c, p) in SIGN_PAIRS {
             for b in 0..2 {
@@ -95,19 +78,35 @@ impl ConeLanes {
                 for l in 0..BATCH_LANES {
                     let s = lanes::side(xc[l], yc[l], xp[l], yp[l], ex[l], ey[l]);
                     out[l] = s;
-                    code[l] |= u64::from(lanes::is_positive(s)) << bit;
+                    code[l] |= usize::from(lanes::is_positive(s)) << bit;
                     undecided[l] |= s.is_nan();
                 }
             }
         }
-        let first = std::array::from_fn(|l| {
-            if undecided[l] {
-                FirstPass::Undecided
+        let mut orientation = [0.0; BATCH_LANES];
+        for l in 0..BATCH_LANES {
+            let (x, y) = (&self.x, &self.y);
+            let s = lanes::trim_orientation(x[0][l], y[0][l], x[1][l], y[1][l], x[2][l], y[2][l]);
+            code[l] |= usize::from(lanes::is_positive(s)) << ORIENTATION_BIT;
+            orientation[l] = s;
+        }
+        let disposition: Lane<Disposition> = std::array::from_fn(|l| DISPOSITIONS[code[l]]);
+        let class = std::array::from_fn(|l| {
+            let d = disposition[l];
+            if undecided[l] || (d.trimmed() && orientation[l].is_nan()) {
+                Class::Undecided
+            } else if d.emptied() {
+                Class::Emptied
             } else {
-                FIRST_PASS[code[l] as usize]
+                Class::Survives
             }
         });
-        (m, first)
+        FirstPass {
+            m,
+            orientation,
+            disposition,
+            class,
+        }
     }
 }
 
@@ -115,61 +114,29 @@ impl ConeLanes {
 const SIGN_PAIRS: [(usize, usize); 6] = [(0, 1), (0, 2), (1, 0), (1, 2), (2, 0), (2, 1)];
 
 /// The bit of the sign of cone `c`'s edge `b` about contact `p` in a sign pattern.
-const fn sign_bit(c: usize, b: usize, p: usize) -> usize {
+pub(super) const fn sign_bit(c: usize, b: usize, p: usize) -> usize {
     (c * 2 + o(c, p)) * 2 + b
 }
 
-/// What the first pass of H does to a lane.
+/// Stages 1 and 2 of [`BATCH_LANES`] grasps.
+pub(super) struct FirstPass {
+    /// The moment lane signs of the untrimmed cones.
+    pub(super) m: MomentLanes,
+    /// The orientation of the contacts (a lane sign of `trim_orientation`).
+    pub(super) orientation: Lane<f64>,
+    /// What H does, from the table.
+    pub(super) disposition: Lane<Disposition>,
+    /// Where each lane goes next.
+    pub(super) class: Lane<Class>,
+}
+
+/// Where a lane goes after H.
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
-pub(super) enum FirstPass {
-    /// A cone is emptied before any trim: verdict none.
+pub(super) enum Class {
+    /// H emptied a cone: verdict none.
     Emptied,
-    /// Nothing changes: H is done, the cones are the untrimmed ones.
-    Clean,
-    /// A trim comes first: H goes on, in lockstep with other such lanes.
-    Trims,
-    /// A sign was not decided: the scalar test decides the lane.
+    /// On to the candidate stage, with the cones H left.
+    Survives,
+    /// A sign H needs was not decided: the scalar test decides the lane.
     Undecided,
-}
-
-/// The first pass of [`crate::dispose`] for every pattern of twelve non-zero moment
-/// signs (bit set: positive), as [`sign_bit`] numbers them.
-const FIRST_PASS: [FirstPass; 4096] = first_pass_table();
-
-const fn first_pass_table() -> [FirstPass; 4096] {
-    let mut table = [FirstPass::Clean; 4096];
-    let mut code = 0;
-    while code < 4096 {
-        let mut n = 0;
-        while n < 6 {
-            // `dispose`'s rule for pair n, on the pattern's signs.
-            let (i, j, k) = H_PAIRS[n];
-            let mi = [sign(code, i, 0, k), sign(code, i, 1, k)];
-            if let Some(sigma) = one_sided_sign(mi) {
-                match wrong_edges(sigma, [sign(code, j, 0, k), sign(code, j, 1, k)]) {
-                    (true, true) => {
-                        table[code] = FirstPass::Emptied;
-                        break;
-                    }
-                    (false, false) => {}
-                    _ => {
-                        table[code] = FirstPass::Trims;
-                        break;
-                    }
-                }
-            }
-            n += 1;
-        }
-        code += 1;
-    }
-    table
-}
-
-/// The sign of cone `c`'s edge `b` about `p` in pattern `code` (never zero).
-const fn sign(code: usize, c: usize, b: usize, p: usize) -> Sign {
-    if code >> sign_bit(c, b, p) & 1 == 1 {
-        Sign::Positive
-    } else {
-        Sign::Negative
-    }
 }
