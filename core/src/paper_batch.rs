@@ -8,12 +8,9 @@ mod candidates;
 mod cones;
 mod table;
 
-use crate::contact::unit;
 use crate::{paper_verdict, Grasp, Verdict};
 use candidates::Survivors;
-use cones::{o, Class, ConeLanes, FirstPass, MomentLanes};
-use nalgebra::Vector2;
-use table::{Disposition, UNTRIMMED};
+use cones::{Class, ConeLanes};
 
 /// How many grasps the batch path evaluates side by side (8 doubles: four SSE2
 /// registers, two AVX2 registers, one AVX-512 register).
@@ -99,7 +96,7 @@ fn verdicts(grasps: &[Grasp], out: &mut [Verdict]) {
             undecided |= class == Class::Undecided;
         }
         for &l in &on[..n_on] {
-            if survivors.queue.push(&lanes, &first, l, base + l) {
+            if survivors.push(&lanes, &first, l, base + l) {
                 survivors.decide(grasps, out);
             }
         }
@@ -112,86 +109,6 @@ fn verdicts(grasps: &[Grasp], out: &mut [Verdict]) {
         }
     }
     survivors.decide(grasps, out);
-}
-
-/// Lanes waiting for the candidate stage: the cones H left, their exact moment signs
-/// `-1, 0, 1`, and the index of each lane's grasp.
-#[derive(Default)]
-struct Queue {
-    cones: ConeLanes,
-    m: MomentLanes,
-    index: Lane<usize>,
-    len: usize,
-}
-
-impl Queue {
-    /// Appends lane `l` of `from`, with the cones H left as `first` says; true when the
-    /// queue is now full.
-    #[inline(always)]
-    fn push(&mut self, from: &ConeLanes, first: &FirstPass, l: usize, index: usize) -> bool {
-        let to = self.len;
-        let s = &mut self.cones;
-        let d = first.disposition[l];
-        for c in 0..3 {
-            s.x[c][to] = from.x[c][l];
-            s.y[c][to] = from.y[c][l];
-            for b in 0..2 {
-                s.ex[c][b][to] = from.ex[c][b][l];
-                s.ey[c][b][to] = from.ey[c][b][l];
-                s.tag[c][b][to] = cones::UNTAGGED;
-                for q in 0..2 {
-                    let m = first.m[c][b][q][l];
-                    self.m[c][b][q][to] = if crate::predicate::lanes::is_positive(m) {
-                        1.0
-                    } else {
-                        -1.0
-                    };
-                }
-            }
-        }
-        if d.trimmed() {
-            self.trimmed(from, d, first.orientation[l], l);
-        }
-        self.index[to] = index;
-        self.len += 1;
-        self.len == BATCH_LANES
-    }
-
-    /// Lane `to := len` gets the trimmed edges of disposition `d`, from lane `l` of
-    /// `from` whose contacts have orientation `orientation` (decided).
-    ///
-    /// ```text
-    /// edge ±unit(C_t − C_c) tagged t:  moment 0 about C_t,
-    ///                                  ±orient(C_p, C_c, C_t) about the third contact C_p
-    /// ```
-    fn trimmed(&mut self, from: &ConeLanes, d: Disposition, orientation: f64, l: usize) {
-        let to = self.len;
-        let o_sign = if crate::predicate::lanes::is_positive(orientation) {
-            1.0
-        } else {
-            -1.0
-        };
-        for c in 0..3 {
-            for b in 0..2 {
-                let e = d.edge(c, b);
-                if e == UNTRIMMED {
-                    continue;
-                }
-                let (t, forward) = table::target(c, e);
-                let p = 3 - c - t;
-                let toward = Vector2::new(from.x[t][l] - from.x[c][l], from.y[t][l] - from.y[c][l]);
-                // Never None: the orientation is decided, so the contacts are distinct.
-                let u = unit(toward).unwrap_or(toward);
-                let (dir, sense) = if forward { (u, 1.0) } else { (-u, -1.0) };
-                let parity = if table::even(p, c, t) { 1.0 } else { -1.0 };
-                self.cones.ex[c][b][to] = dir.x;
-                self.cones.ey[c][b][to] = dir.y;
-                self.cones.tag[c][b][to] = t as f64;
-                self.m[c][b][o(c, t)][to] = 0.0;
-                self.m[c][b][o(c, p)][to] = sense * parity * o_sign;
-            }
-        }
-    }
 }
 
 #[cfg(test)]

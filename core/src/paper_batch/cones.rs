@@ -6,23 +6,17 @@ use super::{Lane, BATCH_LANES};
 use crate::predicate::lanes;
 use crate::Grasp;
 
-/// The tag of an edge that H did not move (tags are stored as doubles, so that every
-/// array is a lane of doubles).
-pub(super) const UNTAGGED: f64 = 3.0;
-
-/// Three cones of each of [`BATCH_LANES`] grasps: apexes, edge directions and the tags of
-/// H (`UNTAGGED` or the contact index).
+/// Three cones of each of [`BATCH_LANES`] grasps: apexes and edge directions.
 #[derive(Clone, Copy, Default)]
 pub(super) struct ConeLanes {
     pub(super) x: [Lane<f64>; 3],
     pub(super) y: [Lane<f64>; 3],
     pub(super) ex: [[Lane<f64>; 2]; 3],
     pub(super) ey: [[Lane<f64>; 2]; 3],
-    pub(super) tag: [[Lane<f64>; 2]; 3],
 }
 
-/// `m[c][b][o(c, p)]`: the moment of cone `c`'s edge `b` about contact `p ≠ c`, as lane
-/// signs (stage 1) or as exact signs `-1, 0, 1` (the later stages).
+/// `m[c][b][o(c, p)]`: the exact sign `-1, 0, 1` of the moment of cone `c`'s edge `b`
+/// about contact `p ≠ c`.
 pub(super) type MomentLanes = [[[Lane<f64>; 2]; 2]; 3];
 
 /// The index of contact `p` among the two others than `c`, in [`MomentLanes`].
@@ -40,10 +34,7 @@ impl ConeLanes {
     /// grasp repeat the first one), exactly as [`crate::FrictionCone::new`] computes them.
     #[inline(always)]
     pub(super) fn untrimmed(grasps: &[Grasp]) -> Self {
-        let mut s = Self {
-            tag: [[[UNTAGGED; BATCH_LANES]; 2]; 3],
-            ..Self::default()
-        };
+        let mut s = Self::default();
         for l in 0..BATCH_LANES {
             let g = grasps.get(l).unwrap_or(&grasps[0]);
             let (sin, cos) = g.friction.sin_cos();
@@ -61,23 +52,19 @@ impl ConeLanes {
         s
     }
 
-    /// Stages 1 and 2 on the untrimmed cones: the twelve moment lane signs and the
-    /// orientation of the contacts, then disposition H looked up from them.
+    /// Stages 1 and 2 on the untrimmed cones: the twelve moment signs and the
+    /// orientation of the contacts (lane filters), then disposition H looked up from them.
     #[inline(always)]
     pub(super) fn first_pass(&self) -> FirstPass {
-        let mut m = [[[[f64::NAN; BATCH_LANES]; 2]; 2]; 3];
         // The sign pattern as a 13-bit number, and whether a moment sign is undecided.
         let mut code = [0usize; BATCH_LANES];
         let mut undecided = [false; BATCH_LANES];
         for (c, p) in SIGN_PAIRS {
+            let (xc, yc, xp, yp) = (&self.x[c], &self.y[c], &self.x[p], &self.y[p]);
             for b in 0..2 {
-                let bit = sign_bit(c, b, p);
-                let (xc, yc, xp, yp) = (&self.x[c], &self.y[c], &self.x[p], &self.y[p]);
-                let (ex, ey) = (&self.ex[c][b], &self.ey[c][b]);
-                let out = &mut m[c][b][o(c, p)];
+                let (bit, ex, ey) = (sign_bit(c, b, p), &self.ex[c][b], &self.ey[c][b]);
                 for l in 0..BATCH_LANES {
                     let s = lanes::side(xc[l], yc[l], xp[l], yp[l], ex[l], ey[l]);
-                    out[l] = s;
                     code[l] |= usize::from(lanes::is_positive(s)) << bit;
                     undecided[l] |= s.is_nan();
                 }
@@ -102,15 +89,14 @@ impl ConeLanes {
             }
         });
         FirstPass {
-            m,
-            orientation,
+            code,
             disposition,
             class,
         }
     }
 }
 
-/// The `(cone, pivot)` pairs of the moment signs, in bit order.
+/// The `(cone, pivot)` pairs of the moment signs.
 const SIGN_PAIRS: [(usize, usize); 6] = [(0, 1), (0, 2), (1, 0), (1, 2), (2, 0), (2, 1)];
 
 /// The bit of the sign of cone `c`'s edge `b` about contact `p` in a sign pattern.
@@ -120,10 +106,9 @@ pub(super) const fn sign_bit(c: usize, b: usize, p: usize) -> usize {
 
 /// Stages 1 and 2 of [`BATCH_LANES`] grasps.
 pub(super) struct FirstPass {
-    /// The moment lane signs of the untrimmed cones.
-    pub(super) m: MomentLanes,
-    /// The orientation of the contacts (a lane sign of `trim_orientation`).
-    pub(super) orientation: Lane<f64>,
+    /// The sign pattern: bit [`sign_bit`] set when that moment is positive (decided),
+    /// bit [`ORIENTATION_BIT`] when the orientation is.
+    pub(super) code: Lane<usize>,
     /// What H does, from the table.
     pub(super) disposition: Lane<Disposition>,
     /// Where each lane goes next.
