@@ -52,13 +52,49 @@ impl Contact {
 /// whose norm is already exactly 1 is returned unchanged, so that unit normals written
 /// out and read back give bit-identical cones.
 pub(crate) fn unit(v: Vector2<f64>) -> Option<Vector2<f64>> {
-    if v.norm() == 1.0 {
-        return Some(v);
-    }
     let m = v.x.abs().max(v.y.abs());
     if m == 0.0 || !m.is_finite() {
         return None;
     }
-    let s = v / m;
-    Some(s / s.norm())
+    let ([x], [y]) = unit_lanes(&[v.x], &[v.y]);
+    Some(Vector2::new(x, y))
+}
+
+/// The arithmetic of [`unit`] without its branches, for lanes of vectors `(x[l], y[l])`
+/// (NaN for the zero vector, which `unit` turns away first):
+///
+/// ```text
+/// |v| = 1 exactly (rounded)  → v
+/// otherwise                  → s / |s|,  s = v / max(|v.x|, |v.y|)
+/// ```
+///
+/// One step at a time over all lanes, so that the compiler vectorises across lanes.
+#[inline(always)]
+#[allow(clippy::needless_range_loop)]
+pub(crate) fn unit_lanes<const N: usize>(x: &[f64; N], y: &[f64; N]) -> ([f64; N], [f64; N]) {
+    let (mut norm, mut m) = ([0.0; N], [0.0; N]);
+    for l in 0..N {
+        norm[l] = (x[l] * x[l] + y[l] * y[l]).sqrt();
+    }
+    for l in 0..N {
+        m[l] = x[l].abs().max(y[l].abs());
+    }
+    let (mut sx, mut sy, mut s) = ([0.0; N], [0.0; N], [0.0; N]);
+    for l in 0..N {
+        sx[l] = x[l] / m[l];
+    }
+    for l in 0..N {
+        sy[l] = y[l] / m[l];
+    }
+    for l in 0..N {
+        s[l] = (sx[l] * sx[l] + sy[l] * sy[l]).sqrt();
+    }
+    let (mut ux, mut uy) = ([0.0; N], [0.0; N]);
+    for l in 0..N {
+        ux[l] = if norm[l] == 1.0 { x[l] } else { sx[l] / s[l] };
+    }
+    for l in 0..N {
+        uy[l] = if norm[l] == 1.0 { y[l] } else { sy[l] / s[l] };
+    }
+    (ux, uy)
 }

@@ -6,11 +6,12 @@
 
 mod candidates;
 mod cones;
+mod survivors;
 mod table;
 
 use crate::{paper_verdict, Grasp, Verdict};
-use candidates::Survivors;
-use cones::{Class, ConeLanes};
+use cones::ContactLanes;
+use survivors::Survivors;
 
 /// How many grasps the batch path evaluates side by side (8 doubles: four SSE2
 /// registers, two AVX2 registers, one AVX-512 register).
@@ -83,32 +84,25 @@ fn verdicts(grasps: &[Grasp], out: &mut [Verdict]) {
     let mut survivors = Survivors::default();
     for (n, chunk) in grasps.chunks(BATCH_LANES).enumerate() {
         let base = n * BATCH_LANES;
-        let lanes = ConeLanes::untrimmed(chunk);
+        let lanes = ContactLanes::of(chunk);
         let first = lanes.first_pass();
-        // Which lanes go on, without a branch per lane (the classes of random grasps
-        // are unpredictable): the lane numbers, packed.
-        let mut on = [0usize; BATCH_LANES];
-        let (mut n_on, mut undecided) = (0, false);
-        for (l, &class) in first.class.iter().enumerate().take(chunk.len()) {
+        let mut undecided = false;
+        for (l, &scalar) in first.scalar.iter().enumerate().take(chunk.len()) {
             out[base + l] = Verdict::None;
-            on[n_on] = l;
-            n_on += usize::from(class == Class::Survives);
-            undecided |= class == Class::Undecided;
+            undecided |= scalar;
         }
-        for &l in &on[..n_on] {
-            if survivors.push(&lanes, &first, l, base + l) {
-                survivors.decide(grasps, out);
-            }
-        }
+        survivors.push(&first, base, chunk.len(), grasps, out);
         if undecided {
             for (l, grasp) in chunk.iter().enumerate() {
-                if first.class[l] == Class::Undecided {
+                if first.scalar[l] {
                     out[base + l] = paper_verdict(grasp);
                 }
             }
         }
     }
-    survivors.decide(grasps, out);
+    while survivors.pending() {
+        survivors.decide(grasps, out);
+    }
 }
 
 #[cfg(test)]

@@ -439,6 +439,43 @@ pub(crate) mod lanes {
         filtered(l - r, ORIENT2_BOUND * (l.abs() + r.abs()) + margin)
     }
 
+    /// The moments about a pivot `q` of both edges of an untrimmed friction cone at `p`:
+    /// lane signs of `(p − q) × e_0` and `(p − q) × e_1`, where `e_0, e_1` are the edges
+    /// exactly as [`crate::FrictionCone::new`] rounds them from the unit normal `n` and
+    /// the half-angle's `cos`, `sin`, computed without forming the edges:
+    ///
+    /// ```text
+    /// e_0,1 = R(∓a)·n   →   d × e_0,1 = cos·(d × n) ∓ sin·(d · n),   d = p − q
+    /// ```
+    ///
+    /// `(dx, dy)` is the rounded difference `fl(p − q)`. Decided when the value clears
+    /// [`EDGE_MOMENT_BOUND`]`·(|dx| + |dy|)` (plus the smallest normal double, for
+    /// underflow).
+    #[inline(always)]
+    pub(crate) fn edge_moments(dx: f64, dy: f64, nx: f64, ny: f64, cos: f64, sin: f64) -> [f64; 2] {
+        let (cross, dot) = (dx * ny - dy * nx, dx * nx + dy * ny);
+        let (a, b) = (cos * cross, sin * dot);
+        let bound = EDGE_MOMENT_BOUND * (dx.abs() + dy.abs()) + f64::MIN_POSITIVE;
+        [filtered(a - b, bound), filtered(a + b, bound)]
+    }
+
+    /// The error bound of [`edge_moments`], relative to `|dx| + |dy|` (`ε = 2^-53`;
+    /// `|n| = 1`, `cos² + sin² = 1` and the edge components, all within a few ε):
+    ///
+    /// ```text
+    /// rounded edge e~ = e + δ, |δ_x|, |δ_y| ≤ 2ε          → |d × δ| ≤ 2ε·(|dx| + |dy|)
+    /// d~ = fl(p − q): |(d~ − d) × n|, |(d~ − d) · n|      ≤ ε·(|dx| + |dy|)
+    /// d × n and d · n: two products and a sum each         ≤ 2ε·(|dx| + |dy|)
+    /// times cos, sin (|cos| + |sin| ≤ √2), one rounding each, and the last sum
+    ///                                                      ≤ (3√2 + √2 + 1)ε·(|dx| + |dy|)
+    ///                                                        + ε·|value|
+    /// ```
+    ///
+    /// about 8.7ε in all; 16ε leaves room for the second-order terms and the rounding of
+    /// `|dx| + |dy|`. Scale-free; near-zero moments are undecided (the scalar test then
+    /// decides the grasp).
+    pub(crate) const EDGE_MOMENT_BOUND: f64 = 16.0 * EPSILON;
+
     /// Whether a lane sign is decided and positive.
     #[inline(always)]
     pub(crate) fn is_positive(s: f64) -> bool {
@@ -605,6 +642,51 @@ pub(crate) mod tests {
             close += usize::from(off < 1e-13);
         }
         assert!(decided > 100_000 && close > 20_000, "{decided} {close}");
+    }
+
+    /// `edge_moments` decides only exact signs of the rounded cone edges' moments: on
+    /// contacts placed nearly on an edge's line (at several scales and offsets).
+    #[test]
+    fn edge_moments_never_contradict_side() {
+        let mut next = stream(0x3c6e_f372_fe94_f82b);
+        let (mut decided, mut undecided) = (0, 0);
+        for n in 0..300_000 {
+            let scale = [1.0, 1e-4, 1e5][n % 3];
+            let shift = Vector2::new(next(), next()) * [0.0, 1.0, 1e6][n % 3];
+            let a = next() * std::f64::consts::PI;
+            let normal = crate::contact::unit(Vector2::new(a.cos(), a.sin())).unwrap();
+            let contact =
+                crate::Contact::new(Point2::new(next(), next()) * scale + shift, normal).unwrap();
+            let friction =
+                crate::Friction::from_half_angle_deg(1.0 + 88.0 * (next() + 1.0) / 2.0).unwrap();
+            let cone = crate::FrictionCone::new(&contact, &friction);
+            let b = n % 2;
+            let off = 10f64.powf(-18.0 + 6.0 * (next() + 1.0) / 2.0);
+            let pivot = contact.point
+                + cone.edges[b].dir * (next() * scale)
+                + Vector2::new(next(), next()) * off * scale;
+            let d = contact.point - pivot;
+            let (sin, cos) = friction.sin_cos();
+            let m = lanes::edge_moments(d.x, d.y, normal.x, normal.y, cos, sin);
+            for (e, lane) in cone.edges.iter().zip(m) {
+                let exact = side(contact.point, pivot, e.dir);
+                if lane.is_nan() {
+                    undecided += 1;
+                    continue;
+                }
+                decided += 1;
+                let s = if lanes::is_positive(lane) {
+                    Sign::Positive
+                } else {
+                    Sign::Negative
+                };
+                assert_eq!(s, exact, "{contact:?} {pivot} {friction:?}");
+            }
+        }
+        assert!(
+            decided > 300_000 && undecided > 10_000,
+            "{decided} {undecided}"
+        );
     }
 
     /// The second filter of `cross_sign` (equal rounded products) against `robust`.

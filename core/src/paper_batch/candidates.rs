@@ -1,125 +1,12 @@
 //! The batch path's stage 3: the candidate points and inequalities (4), (6).
 
-use nalgebra::Vector2;
-
-use super::cones::{o, sign_bit, ConeLanes, FirstPass, MomentLanes};
-use super::table::{even, target, Disposition, ORIENTATION_BIT, UNTRIMMED};
+use super::cones::{o, ConeLanes, MomentLanes};
 use super::{Lane, BATCH_LANES};
-use crate::contact::unit;
 use crate::predicate::lanes;
-use crate::{paper_verdict, Grasp, Verdict, MAX_CANDIDATE_COORDINATE};
+use crate::MAX_CANDIDATE_COORDINATE;
 
 /// The candidate pairs `(j, k)` with the third contact `i`, in [`crate::paper_test`]'s order.
 const CANDIDATE_PAIRS: [(usize, usize, usize); 3] = [(0, 1, 2), (0, 2, 1), (1, 2, 0)];
-
-/// The tag of an edge that H did not move (tags are stored as doubles, so that every
-/// array is a lane of doubles).
-const UNTAGGED: f64 = 3.0;
-
-/// Grasps that H did not empty, waiting for the candidate stage in full lanes: the cones
-/// H left, the tags of their edges (`UNTAGGED` or the contact an edge was moved onto),
-/// their exact moment signs `-1, 0, 1`, and the index of each lane's grasp.
-#[derive(Default)]
-pub(super) struct Survivors {
-    cones: ConeLanes,
-    tag: [[Lane<f64>; 2]; 3],
-    m: MomentLanes,
-    index: Lane<usize>,
-    len: usize,
-}
-
-impl Survivors {
-    /// Appends lane `l` of `from`, with the cones H left as `first` says; true when the
-    /// queue is now full.
-    #[inline(always)]
-    pub(super) fn push(
-        &mut self,
-        from: &ConeLanes,
-        first: &FirstPass,
-        l: usize,
-        index: usize,
-    ) -> bool {
-        let to = self.len;
-        let code = first.code[l];
-        for c in 0..3 {
-            self.cones.x[c][to] = from.x[c][l];
-            self.cones.y[c][to] = from.y[c][l];
-            for b in 0..2 {
-                self.cones.ex[c][b][to] = from.ex[c][b][l];
-                self.cones.ey[c][b][to] = from.ey[c][b][l];
-                self.tag[c][b][to] = UNTAGGED;
-                for q in 0..2 {
-                    let p = if q < c { q } else { q + 1 };
-                    // Bit set: 1, clear: -1 (arithmetic, not a branch: the bits of
-                    // random grasps are unpredictable).
-                    let bit = (code >> sign_bit(c, b, p) & 1) as u32;
-                    self.m[c][b][q][to] = f64::from(bit) * 2.0 - 1.0;
-                }
-            }
-        }
-        let d = first.disposition[l];
-        if d.trimmed() {
-            self.trimmed(from, d, code >> ORIENTATION_BIT & 1 == 1, l);
-        }
-        self.index[to] = index;
-        self.len += 1;
-        self.len == BATCH_LANES
-    }
-
-    /// Lane `len` gets the trimmed edges of disposition `d`, from lane `l` of `from`
-    /// whose contacts have a decided orientation (`positive` or not).
-    ///
-    /// ```text
-    /// edge ±unit(C_t − C_c) tagged t:  moment 0 about C_t,
-    ///                                  ±orient(C_p, C_c, C_t) about the third contact C_p
-    /// ```
-    fn trimmed(&mut self, from: &ConeLanes, d: Disposition, positive: bool, l: usize) {
-        let to = self.len;
-        let orientation = if positive { 1.0 } else { -1.0 };
-        for c in 0..3 {
-            for b in 0..2 {
-                let e = d.edge(c, b);
-                if e == UNTRIMMED {
-                    continue;
-                }
-                let (t, forward) = target(c, e);
-                let p = 3 - c - t;
-                let toward = Vector2::new(from.x[t][l] - from.x[c][l], from.y[t][l] - from.y[c][l]);
-                // Never None: the orientation is decided, so the contacts are distinct.
-                let u = unit(toward).unwrap_or(toward);
-                let (dir, sense) = if forward { (u, 1.0) } else { (-u, -1.0) };
-                let parity = if even(p, c, t) { 1.0 } else { -1.0 };
-                self.cones.ex[c][b][to] = dir.x;
-                self.cones.ey[c][b][to] = dir.y;
-                self.tag[c][b][to] = t as f64;
-                self.m[c][b][o(c, t)][to] = 0.0;
-                self.m[c][b][o(c, p)][to] = sense * parity * orientation;
-            }
-        }
-    }
-
-    /// The candidate stage on the gathered lanes; empties the queue.
-    #[inline(always)]
-    pub(super) fn decide(&mut self, grasps: &[Grasp], out: &mut [Verdict]) {
-        let (fc, marginal, unsure) = candidates(&self.cones, &self.tag, &self.m);
-        for l in 0..self.len {
-            let index = self.index[l];
-            // A decided candidate satisfying (6) settles the lane whatever the others.
-            let v = if marginal[l] {
-                Verdict::Marginal
-            } else {
-                Verdict::None
-            };
-            out[index] = if fc[l] { Verdict::ForceClosure } else { v };
-        }
-        if (0..self.len).any(|l| unsure[l] & !fc[l]) {
-            for l in (0..self.len).filter(|&l| unsure[l] & !fc[l]) {
-                out[self.index[l]] = paper_verdict(&grasps[self.index[l]]);
-            }
-        }
-        self.len = 0;
-    }
-}
 
 /// Stage 3: the 12 candidate points of every lane and inequalities (4), (6), following
 /// the cases of [`crate::paper_test`]'s `crossing`. Per lane: whether some candidate
@@ -140,7 +27,7 @@ impl Survivors {
 /// infinite or NaN, which the coordinate bound rejects (as it does in the scalar test
 /// for a rounded zero of a non-zero cross product).
 #[inline(always)]
-fn candidates(
+pub(super) fn candidates(
     s: &ConeLanes,
     tag: &[[Lane<f64>; 2]; 3],
     m: &MomentLanes,

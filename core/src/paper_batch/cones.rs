@@ -1,10 +1,10 @@
 //! The batch path's lanes of cones, and stages 1 and 2: the moment signs of the
 //! untrimmed cones and the orientation of the contacts, then disposition H from its table.
 
-use super::table::{Disposition, DISPOSITIONS, ORIENTATION_BIT};
+use super::table::{ORIENTATION_BIT, OUTCOMES, OUTCOME_EMPTIED, OUTCOME_TRIMMED};
 use super::{Lane, BATCH_LANES};
 use crate::predicate::lanes;
-use crate::Grasp;
+use crate::{Contact, Grasp};
 
 /// Three cones of each of [`BATCH_LANES`] grasps: apexes and edge directions.
 #[derive(Clone, Copy, Default)]
@@ -30,13 +30,11 @@ pub(super) const fn o(c: usize, p: usize) -> usize {
 }
 
 impl ConeLanes {
-    /// The untrimmed cones of up to [`BATCH_LANES`] grasps (the lanes after the last
-    /// grasp repeat the first one), exactly as [`crate::FrictionCone::new`] computes them.
+    /// The untrimmed cones of one grasp per lane.
     #[inline(always)]
-    pub(super) fn untrimmed(grasps: &[Grasp]) -> Self {
+    pub(super) fn of(grasps: Lane<&Grasp>) -> Self {
         let mut s = Self::default();
-        for l in 0..BATCH_LANES {
-            let g = grasps.get(l).unwrap_or(&grasps[0]);
+        for (l, g) in grasps.iter().enumerate() {
             let (sin, cos) = g.friction.sin_cos();
             for (c, contact) in g.contacts.iter().enumerate() {
                 let (p, n) = (contact.point, contact.normal);
@@ -51,22 +49,61 @@ impl ConeLanes {
         }
         s
     }
+}
 
-    /// Stages 1 and 2 on the untrimmed cones: the twelve moment signs and the
-    /// orientation of the contacts (lane filters), then disposition H looked up from them.
+/// The contacts and friction of [`BATCH_LANES`] grasps, for stages 1 and 2.
+pub(super) struct ContactLanes {
+    x: [Lane<f64>; 3],
+    y: [Lane<f64>; 3],
+    nx: [Lane<f64>; 3],
+    ny: [Lane<f64>; 3],
+    cos: Lane<f64>,
+    sin: Lane<f64>,
+}
+
+impl ContactLanes {
+    /// Up to [`BATCH_LANES`] grasps (the lanes after the last grasp repeat the first).
+    #[inline(always)]
+    pub(super) fn of(grasps: &[Grasp]) -> Self {
+        let g: Lane<&Grasp> = std::array::from_fn(|l| grasps.get(l).unwrap_or(&grasps[0]));
+        // Whole lanes at a time: a lane assembled in registers and stored at once is read
+        // back at once (lanes stored one double at a time stall the vector loads).
+        Self {
+            x: per_contact(&g, |c| c.point.x),
+            y: per_contact(&g, |c| c.point.y),
+            nx: per_contact(&g, |c| c.normal.x),
+            ny: per_contact(&g, |c| c.normal.y),
+            cos: gather(&g, |g| g.friction.sin_cos().1),
+            sin: gather(&g, |g| g.friction.sin_cos().0),
+        }
+    }
+
+    /// Stages 1 and 2: the twelve moment signs of the untrimmed cones and the
+    /// orientation of the contacts (lane filters), then what H does, from its table.
     #[inline(always)]
     pub(super) fn first_pass(&self) -> FirstPass {
         // The sign pattern as a 13-bit number, and whether a moment sign is undecided.
-        let mut code = [0usize; BATCH_LANES];
+        let mut code = [0u32; BATCH_LANES];
         let mut undecided = [false; BATCH_LANES];
-        for (c, p) in SIGN_PAIRS {
-            let (xc, yc, xp, yp) = (&self.x[c], &self.y[c], &self.x[p], &self.y[p]);
-            for b in 0..2 {
-                let (bit, ex, ey) = (sign_bit(c, b, p), &self.ex[c][b], &self.ey[c][b]);
+        for (c, p) in [(0, 1), (0, 2), (1, 2)] {
+            // d = C_c − C_p, rounded as `side` rounds it; C_p − C_c is its exact negation,
+            // so cone p's moments about C_c are those about d, negated.
+            let dx: Lane<f64> = std::array::from_fn(|l| self.x[c][l] - self.x[p][l]);
+            let dy: Lane<f64> = std::array::from_fn(|l| self.y[c][l] - self.y[p][l]);
+            for (cone, pivot, negated) in [(c, p, false), (p, c, true)] {
+                let (nx, ny) = (&self.nx[cone], &self.ny[cone]);
+                let (bit0, bit1) = (sign_bit(cone, 0, pivot), sign_bit(cone, 1, pivot));
+                let (mut m0, mut m1) = ([0.0; BATCH_LANES], [0.0; BATCH_LANES]);
                 for l in 0..BATCH_LANES {
-                    let s = lanes::side(xc[l], yc[l], xp[l], yp[l], ex[l], ey[l]);
-                    code[l] |= usize::from(lanes::is_positive(s)) << bit;
-                    undecided[l] |= s.is_nan();
+                    [m0[l], m1[l]] =
+                        lanes::edge_moments(dx[l], dy[l], nx[l], ny[l], self.cos[l], self.sin[l]);
+                }
+                // Cone p's moments about C_c: those about d, negated.
+                let sense = if negated { -1.0 } else { 1.0 };
+                for l in 0..BATCH_LANES {
+                    code[l] |= u32::from(lanes::is_positive(sense * m0[l])) << bit0;
+                    code[l] |= u32::from(lanes::is_positive(sense * m1[l])) << bit1;
+                    undecided[l] |= m0[l].is_nan() | m1[l].is_nan();
                 }
             }
         }
@@ -74,30 +111,40 @@ impl ConeLanes {
         for l in 0..BATCH_LANES {
             let (x, y) = (&self.x, &self.y);
             let s = lanes::trim_orientation(x[0][l], y[0][l], x[1][l], y[1][l], x[2][l], y[2][l]);
-            code[l] |= usize::from(lanes::is_positive(s)) << ORIENTATION_BIT;
+            code[l] |= u32::from(lanes::is_positive(s)) << ORIENTATION_BIT;
             orientation[l] = s;
         }
-        let disposition: Lane<Disposition> = std::array::from_fn(|l| DISPOSITIONS[code[l]]);
-        let class = std::array::from_fn(|l| {
-            let d = disposition[l];
-            if undecided[l] || (d.trimmed() && orientation[l].is_nan()) {
-                Class::Undecided
-            } else if d.emptied() {
-                Class::Emptied
-            } else {
-                Class::Survives
-            }
-        });
+        let (mut survives, mut scalar) = ([false; BATCH_LANES], [false; BATCH_LANES]);
+        for l in 0..BATCH_LANES {
+            let outcome = OUTCOMES[code[l] as usize];
+            let trimmed = outcome & OUTCOME_TRIMMED != 0;
+            scalar[l] = undecided[l] | (trimmed & orientation[l].is_nan());
+            survives[l] = !scalar[l] & (outcome & OUTCOME_EMPTIED == 0);
+        }
         FirstPass {
             code,
-            disposition,
-            class,
+            survives,
+            scalar,
         }
     }
 }
 
-/// The `(cone, pivot)` pairs of the moment signs.
-const SIGN_PAIRS: [(usize, usize); 6] = [(0, 1), (0, 2), (1, 0), (1, 2), (2, 0), (2, 1)];
+/// One value of each lane's grasp, as a lane.
+#[inline(always)]
+pub(super) fn gather(g: &Lane<&Grasp>, f: impl Fn(&Grasp) -> f64) -> Lane<f64> {
+    std::array::from_fn(|l| f(g[l]))
+}
+
+/// One value of each of the three contacts of each lane's grasp, as three lanes.
+#[inline(always)]
+pub(super) fn per_contact(g: &Lane<&Grasp>, f: impl Fn(&Contact) -> f64) -> [Lane<f64>; 3] {
+    // Written out: `[0, 1, 2].map` is not always inlined.
+    [
+        gather(g, |g| f(&g.contacts[0])),
+        gather(g, |g| f(&g.contacts[1])),
+        gather(g, |g| f(&g.contacts[2])),
+    ]
+}
 
 /// The bit of the sign of cone `c`'s edge `b` about contact `p` in a sign pattern.
 pub(super) const fn sign_bit(c: usize, b: usize, p: usize) -> usize {
@@ -108,20 +155,10 @@ pub(super) const fn sign_bit(c: usize, b: usize, p: usize) -> usize {
 pub(super) struct FirstPass {
     /// The sign pattern: bit [`sign_bit`] set when that moment is positive (decided),
     /// bit [`ORIENTATION_BIT`] when the orientation is.
-    pub(super) code: Lane<usize>,
-    /// What H does, from the table.
-    pub(super) disposition: Lane<Disposition>,
-    /// Where each lane goes next.
-    pub(super) class: Lane<Class>,
-}
-
-/// Where a lane goes after H.
-#[derive(Clone, Copy, PartialEq, Eq, Debug)]
-pub(super) enum Class {
-    /// H emptied a cone: verdict none.
-    Emptied,
-    /// On to the candidate stage, with the cones H left.
-    Survives,
-    /// A sign H needs was not decided: the scalar test decides the lane.
-    Undecided,
+    pub(super) code: Lane<u32>,
+    /// Lanes that H did not empty, bound for the candidate stage.
+    pub(super) survives: Lane<bool>,
+    /// Lanes with a sign H needs undecided: the scalar test decides them (the others
+    /// H emptied: verdict none).
+    pub(super) scalar: Lane<bool>,
 }

@@ -23,7 +23,7 @@ use crate::MAX_PASSES;
 
 /// What disposition H does to one grasp, for one pattern of 13 signs: the state of each
 /// edge (3 bits each, see [`Disposition::edge`]), then the flags.
-#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+#[derive(Clone, Copy, PartialEq, Eq, Debug, Default)]
 pub(super) struct Disposition(u32);
 
 /// The edge is the untrimmed one.
@@ -36,13 +36,13 @@ pub(super) const ORIENTATION_BIT: usize = 12;
 impl Disposition {
     /// H emptied a cone: verdict none.
     #[inline(always)]
-    pub(super) fn emptied(self) -> bool {
+    pub(super) const fn emptied(self) -> bool {
         self.0 & EMPTIED != 0
     }
 
     /// H trimmed some edge (so the orientation sign was used).
     #[inline(always)]
-    pub(super) fn trimmed(self) -> bool {
+    pub(super) const fn trimmed(self) -> bool {
         self.0 & TRIMMED != 0
     }
 
@@ -57,6 +57,26 @@ impl Disposition {
 /// Disposition H for every pattern of 12 non-zero moment signs and an orientation sign
 /// (bits as [`sign_bit`] and [`ORIENTATION_BIT`] number them).
 pub(super) static DISPOSITIONS: [Disposition; 1 << 13] = table();
+
+/// The flags alone of [`DISPOSITIONS`] (emptied: bit 0, trimmed: bit 1), one byte each:
+/// what stage 2 reads for every grasp, a quarter of the cache lines.
+pub(super) static OUTCOMES: [u8; 1 << 13] = outcomes();
+
+const fn outcomes() -> [u8; 1 << 13] {
+    let mut flags = [0; 1 << 13];
+    let mut code = 0;
+    while code < flags.len() {
+        let d = dispose(code);
+        flags[code] = (d.emptied() as u8 * OUTCOME_EMPTIED) | (d.trimmed() as u8 * OUTCOME_TRIMMED);
+        code += 1;
+    }
+    flags
+}
+
+/// [`OUTCOMES`]'s bit for a pattern that H empties.
+pub(super) const OUTCOME_EMPTIED: u8 = 1;
+/// [`OUTCOMES`]'s bit for a pattern that H trims.
+pub(super) const OUTCOME_TRIMMED: u8 = 2;
 
 const fn table() -> [Disposition; 1 << 13] {
     let mut table = [Disposition(0); 1 << 13];

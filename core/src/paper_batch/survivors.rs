@@ -1,0 +1,181 @@
+//! The batch path's queue of grasps that H did not empty, and the cones H left them,
+//! rebuilt in full lanes for the candidate stage.
+
+use super::candidates::candidates;
+use super::cones::{o, sign_bit, ConeLanes, FirstPass, MomentLanes};
+use super::table::{even, target, Disposition, DISPOSITIONS, ORIENTATION_BIT, UNTRIMMED};
+use super::{Lane, BATCH_LANES};
+use crate::contact::unit_lanes;
+use crate::{paper_verdict, Grasp, Verdict};
+
+/// The tag of an edge that H did not move (tags are stored as doubles, so that every
+/// array is a lane of doubles).
+pub(super) const UNTAGGED: f64 = 3.0;
+
+/// Grasps that H did not empty, waiting for the candidate stage: each one's index and sign
+/// pattern. Queuing copies two words; the cones are rebuilt from the
+/// grasps when [`BATCH_LANES`] of them are decided at once.
+///
+/// Room for two batches: a whole chunk of lanes is written unconditionally and the
+/// length advances by the lanes that survive (no branch per lane: which ones survive
+/// is unpredictable).
+pub(super) struct Survivors {
+    index: [usize; 2 * BATCH_LANES],
+    code: [u32; 2 * BATCH_LANES],
+    len: usize,
+}
+
+impl Default for Survivors {
+    fn default() -> Self {
+        Self {
+            index: [0; 2 * BATCH_LANES],
+            code: [0; 2 * BATCH_LANES],
+            len: 0,
+        }
+    }
+}
+
+impl Survivors {
+    /// Queues the lanes of `first` that survive H (lane `l` is grasp
+    /// `base + l`; the first `n` lanes are grasps), then decides a full batch if there is
+    /// one.
+    #[inline(always)]
+    pub(super) fn push(
+        &mut self,
+        first: &FirstPass,
+        base: usize,
+        n: usize,
+        grasps: &[Grasp],
+        out: &mut [Verdict],
+    ) {
+        for l in 0..BATCH_LANES {
+            let to = self.len;
+            self.index[to] = base + l;
+            self.code[to] = first.code[l];
+            self.len += usize::from(first.survives[l] & (l < n));
+        }
+        if self.len >= BATCH_LANES {
+            self.decide(grasps, out);
+        }
+    }
+
+    /// Whether grasps are queued.
+    pub(super) fn pending(&self) -> bool {
+        self.len > 0
+    }
+
+    /// The candidate stage on the first [`BATCH_LANES`] queued grasps (or all of them,
+    /// if fewer); the rest move to the front.
+    #[inline(always)]
+    pub(super) fn decide(&mut self, grasps: &[Grasp], out: &mut [Verdict]) {
+        let n = self.len.min(BATCH_LANES);
+        if n == 0 {
+            return;
+        }
+        // The lanes after the last queued grasp repeat the first one.
+        let index: Lane<usize> = std::array::from_fn(|l| self.index[if l < n { l } else { 0 }]);
+        let (cones, tag, m) = self.disposed(index.map(|i| &grasps[i]));
+        let (fc, marginal, unsure) = candidates(&cones, &tag, &m);
+        for l in 0..n {
+            // A decided candidate satisfying (6) settles the lane whatever the others.
+            let v = if marginal[l] {
+                Verdict::Marginal
+            } else {
+                Verdict::None
+            };
+            out[index[l]] = if fc[l] { Verdict::ForceClosure } else { v };
+        }
+        if (0..n).any(|l| unsure[l] & !fc[l]) {
+            for l in (0..n).filter(|&l| unsure[l] & !fc[l]) {
+                out[index[l]] = paper_verdict(&grasps[index[l]]);
+            }
+        }
+        self.index.copy_within(BATCH_LANES.., 0);
+        self.code.copy_within(BATCH_LANES.., 0);
+        self.len -= n;
+    }
+
+    /// The cones H left the queued grasps `g` (one per lane), their tags and their exact
+    /// moment signs, every lane at once (which edges were trimmed is unpredictable, so
+    /// selects, not branches):
+    ///
+    /// ```text
+    /// untrimmed edge:                   the stage-1 signs (the pattern's bits)
+    /// edge ±unit(C_t − C_c) tagged t:   moment 0 about C_t,
+    ///                                   ±orient(C_p, C_c, C_t) about the third contact C_p
+    /// ```
+    #[inline(always)]
+    fn disposed(&self, g: Lane<&Grasp>) -> (ConeLanes, [[Lane<f64>; 2]; 3], MomentLanes) {
+        let mut cones = ConeLanes::of(g);
+        let mut tag = [[[UNTAGGED; BATCH_LANES]; 2]; 3];
+        let mut m = [[[[0.0; BATCH_LANES]; 2]; 2]; 3];
+        let code = &self.code;
+        let d: Lane<Disposition> = std::array::from_fn(|l| DISPOSITIONS[code[l] as usize]);
+        for c in 0..3 {
+            for b in 0..2 {
+                for slot in 0..2 {
+                    // The contact p with o(c, p) = slot.
+                    let bit = sign_bit(c, b, if slot < c { slot } else { slot + 1 });
+                    for l in 0..BATCH_LANES {
+                        m[c][b][slot][l] = pm(code[l] as usize >> bit);
+                    }
+                }
+            }
+        }
+        for l in 0..BATCH_LANES {
+            if d[l].trimmed() {
+                trim_lane(
+                    &mut cones,
+                    &mut tag,
+                    &mut m,
+                    d[l],
+                    pm(code[l] as usize >> ORIENTATION_BIT),
+                    l,
+                );
+            }
+        }
+        (cones, tag, m)
+    }
+}
+
+/// Lane `l` gets the trimmed edges of disposition `d`, its contacts having orientation
+/// `orientation` (`±1`, decided).
+#[inline(always)]
+fn trim_lane(
+    cones: &mut ConeLanes,
+    tag: &mut [[Lane<f64>; 2]; 3],
+    m: &mut MomentLanes,
+    d: Disposition,
+    orientation: f64,
+    l: usize,
+) {
+    for c in 0..3 {
+        for b in 0..2 {
+            let e = d.edge(c, b);
+            if e == UNTRIMMED {
+                continue;
+            }
+            let (t, forward) = target(c, e);
+            let p = 3 - c - t;
+            let toward = (
+                [cones.x[t][l] - cones.x[c][l]],
+                [cones.y[t][l] - cones.y[c][l]],
+            );
+            // The orientation is decided, so the contacts are distinct: `unit` is defined.
+            let ([ux], [uy]) = unit_lanes(&toward.0, &toward.1);
+            let sense = if forward { 1.0 } else { -1.0 };
+            cones.ex[c][b][l] = sense * ux;
+            cones.ey[c][b][l] = sense * uy;
+            tag[c][b][l] = t as f64;
+            m[c][b][o(c, t)][l] = 0.0;
+            let parity = if even(p, c, t) { 1.0 } else { -1.0 };
+            m[c][b][o(c, p)][l] = sense * parity * orientation;
+        }
+    }
+}
+
+/// `1.0` when the lowest bit of `bits` is set, else `-1.0` (arithmetic, not a branch).
+#[inline(always)]
+fn pm(bits: usize) -> f64 {
+    f64::from((bits & 1) as u32) * 2.0 - 1.0
+}
