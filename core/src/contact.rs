@@ -98,3 +98,49 @@ pub(crate) fn unit_lanes<const N: usize>(x: &[f64; N], y: &[f64; N]) -> ([f64; N
     }
     (ux, uy)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `unit` as nalgebra writes it (what the crate computed before the lane form): the
+    /// lane form must give the same bits, since cones and trims are built from it.
+    fn unit_nalgebra(v: Vector2<f64>) -> Option<Vector2<f64>> {
+        if v.norm() == 1.0 {
+            return Some(v);
+        }
+        let m = v.x.abs().max(v.y.abs());
+        if m == 0.0 || !m.is_finite() {
+            return None;
+        }
+        let s = v / m;
+        Some(s / s.norm())
+    }
+
+    #[test]
+    fn unit_lanes_gives_nalgebras_bits() {
+        let mut next = crate::predicate::tests::stream(0x0123_4567_89ab_cdef);
+        let mut bits = 0x9e37_79b9_7f4a_7c15u64;
+        for n in 0..400_000 {
+            let v = match n % 4 {
+                // Any bit pattern (huge, tiny, subnormal, non-finite).
+                0 => {
+                    bits ^= bits << 13;
+                    bits ^= bits >> 7;
+                    bits ^= bits << 17;
+                    Vector2::new(f64::from_bits(bits), f64::from_bits(bits.rotate_left(29)))
+                }
+                // Unit vectors, whose norm may round to exactly 1.
+                1 => {
+                    let a = next() * std::f64::consts::PI;
+                    Vector2::new(a.cos(), a.sin())
+                }
+                _ => Vector2::new(next(), next()) * 10f64.powf(40.0 * next()),
+            };
+            let as_bits = |u: Option<Vector2<f64>>| u.map(|u| (u.x.to_bits(), u.y.to_bits()));
+            assert_eq!(as_bits(unit(v)), as_bits(unit_nalgebra(v)), "{v:?}");
+        }
+        let lanes = unit_lanes(&[3.0, 0.6, -1.0], &[4.0, 0.8, 0.0]);
+        assert_eq!(lanes, ([0.6, 0.6, -1.0], [0.8, 0.8, 0.0]));
+    }
+}
