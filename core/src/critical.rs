@@ -198,7 +198,7 @@ fn positive_roots(grasp: &Grasp, out: &mut [f64]) -> usize {
     // Wrench k: finger k / 2, σ = −1 for k even, +1 for k odd.
     let part = |k: usize| {
         let (n, t) = nt[k / 2];
-        (n, if k % 2 == 0 { -t } else { t })
+        (n, if k.is_multiple_of(2) { -t } else { t })
     };
     let mut count = 0;
     for p in 0..6 {
