@@ -56,17 +56,61 @@ type Lane<T> = [T; BATCH_LANES];
 /// ```
 pub fn paper_verdicts(grasps: &[Grasp], out: &mut [Verdict]) {
     assert_eq!(grasps.len(), out.len(), "one verdict per grasp");
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        #[allow(unsafe_code)]
-        // SAFETY: the CPU has AVX2 (checked just above), the one requirement of calling
-        // a `#[target_feature(enable = "avx2")]` function.
-        unsafe {
-            verdicts_avx2(grasps, out)
-        };
-        return;
+    let best = Body::ALL.into_iter().rev().find(|b| b.supported());
+    best.unwrap_or(Body::Portable).run(grasps, out);
+}
+
+/// The compiled copies of the batch path's body: the same code, compiled for wider
+/// vector instructions where the CPU has them (chosen at run time).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Body {
+    /// Baseline x86-64 (SSE2) or any other target.
+    Portable,
+    /// Four doubles per instruction.
+    Avx2,
+    /// Eight doubles per instruction, mask registers for the selects.
+    Avx512,
+}
+
+impl Body {
+    /// Every copy, from the slowest.
+    const ALL: [Body; 3] = [Body::Portable, Body::Avx2, Body::Avx512];
+
+    /// Whether this CPU can run the copy.
+    fn supported(self) -> bool {
+        match self {
+            Body::Portable => true,
+            #[cfg(target_arch = "x86_64")]
+            Body::Avx2 => std::arch::is_x86_feature_detected!("avx2"),
+            #[cfg(target_arch = "x86_64")]
+            Body::Avx512 => std::arch::is_x86_feature_detected!("avx512f"),
+            #[cfg(not(target_arch = "x86_64"))]
+            _ => false,
+        }
     }
-    verdicts(grasps, out);
+
+    /// Runs the copy; a copy the CPU cannot run falls back to the portable one.
+    fn run(self, grasps: &[Grasp], out: &mut [Verdict]) {
+        if !self.supported() {
+            return verdicts(grasps, out);
+        }
+        match self {
+            Body::Portable => verdicts(grasps, out),
+            #[cfg(target_arch = "x86_64")]
+            #[allow(unsafe_code)]
+            // SAFETY: the CPU has the copy's target feature (`supported`, just above), the
+            // one requirement of calling a `#[target_feature]` function.
+            _ => unsafe {
+                if self == Body::Avx512 {
+                    verdicts_avx512(grasps, out)
+                } else {
+                    verdicts_avx2(grasps, out)
+                }
+            },
+            #[cfg(not(target_arch = "x86_64"))]
+            _ => verdicts(grasps, out),
+        }
+    }
 }
 
 /// [`verdicts`] compiled for AVX2 (four doubles per instruction instead of SSE2's two).
@@ -75,6 +119,14 @@ pub fn paper_verdicts(grasps: &[Grasp], out: &mut [Verdict]) {
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 fn verdicts_avx2(grasps: &[Grasp], out: &mut [Verdict]) {
+    verdicts(grasps, out);
+}
+
+/// [`verdicts`] compiled for AVX-512 (a lane of [`BATCH_LANES`] doubles in one register,
+/// and mask registers for the selects), bit for bit the same results as [`verdicts_avx2`].
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+fn verdicts_avx512(grasps: &[Grasp], out: &mut [Verdict]) {
     verdicts(grasps, out);
 }
 
@@ -111,10 +163,10 @@ mod tests {
     use crate::{paper_trapezoid, Contact, Friction};
     use nalgebra::{Point2, Vector2};
 
-    /// The portable body (what a CPU without AVX2 runs) gives the scalar verdicts too;
-    /// the public function, on this machine, may have taken the AVX2 copy.
+    /// Every compiled copy of the body this CPU can run gives the scalar verdicts (the
+    /// public function takes only the best one).
     #[test]
-    fn the_portable_body_matches_the_scalar_test() {
+    fn every_body_matches_the_scalar_test() {
         let mut uniform = crate::predicate::tests::stream(0x9e37_79b9_7f4a_7c15);
         let mut next = || (uniform() + 1.0) / 2.0;
         let t = paper_trapezoid();
@@ -141,13 +193,13 @@ mod tests {
                 Grasp::new(c, Friction::from_half_angle_deg(deg).unwrap())
             })
             .collect();
-        let mut portable = vec![Verdict::Marginal; grasps.len()];
-        verdicts(&grasps, &mut portable);
-        let mut public = vec![Verdict::Marginal; grasps.len()];
-        paper_verdicts(&grasps, &mut public);
-        for ((g, a), b) in grasps.iter().zip(portable).zip(public) {
-            assert_eq!(a, paper_verdict(g), "{g:?}");
-            assert_eq!(b, a, "{g:?}");
+        let scalar: Vec<Verdict> = grasps.iter().map(paper_verdict).collect();
+        for body in Body::ALL.into_iter().filter(|b| b.supported()) {
+            let mut out = vec![Verdict::Marginal; grasps.len()];
+            body.run(&grasps, &mut out);
+            for ((g, a), b) in grasps.iter().zip(&out).zip(&scalar) {
+                assert_eq!(a, b, "{body:?} {g:?}");
+            }
         }
     }
 }
