@@ -25,12 +25,14 @@ type Lane<T> = [T; BATCH_LANES];
 /// ```text
 /// 1. the 12 moment signs of the untrimmed cones and the orientation of the contacts,
 ///    every lane at once (filters only)
-/// 2. disposition H, looked up from those 13 signs in a table built at compile time
-///    from `dispose`'s own rules (every sign H asks for is one of them, see `table`).
-///    Emptied → none (most random grasps end here).
-/// 3. the grasps H did not empty, gathered into full lanes with the cones H left: the
-///    12 candidate points and inequalities (4), (6), every lane at once.
+/// 2. what disposition H does, looked up from those 13 signs in a table built at
+///    compile time from `dispose`'s own rules (every sign H asks for is one of them, see
+///    `table`). Emptied → none (most random grasps end here).
+/// 3. the grasps H did not empty, queued (index and signs) and, eight at a time,
+///    rebuilt into full lanes with the cones H left: the 12 candidate points and
+///    inequalities (4), (6), every lane at once.
 /// A lane with a sign the filters cannot decide is decided by the scalar test.
+/// The body is compiled three times (baseline, AVX2, AVX-512), one chosen at run time.
 /// ```
 ///
 /// Every sign used is exact (a lane filter decides only what is certain, see the

@@ -22,7 +22,7 @@ use crate::{primitive_wrenches, Grasp};
 /// ```
 ///
 /// Every sign is taken with the exact predicate kernel, on the stored doubles: the
-/// answer is exact for the rounded primitive wrenches (see [`crate::predicate`] for what
+/// answer is exact for the rounded primitive wrenches (see [`crate::det3_sign`] for what
 /// that means near the boundary).
 ///
 /// Edge cases: `w = 0` is always resisted; a wrench on the cone's boundary counts as

@@ -1,5 +1,6 @@
-//! The batch path's lanes of cones, and stages 1 and 2: the moment signs of the
-//! untrimmed cones and the orientation of the contacts, then disposition H from its table.
+//! The batch path's lanes, and stages 1 and 2: the moment signs of the untrimmed cones
+//! (from the contact normals) and the orientation of the contacts, then what
+//! disposition H does, from its table. Also the lanes of cones the candidate stage reads.
 
 use super::table::{ORIENTATION_BIT, OUTCOMES, OUTCOME_EMPTIED, OUTCOME_TRIMMED};
 use super::{Lane, BATCH_LANES};
@@ -131,13 +132,13 @@ impl ContactLanes {
 
 /// One value of each lane's grasp, as a lane.
 #[inline(always)]
-pub(super) fn gather(g: &Lane<&Grasp>, f: impl Fn(&Grasp) -> f64) -> Lane<f64> {
+fn gather(g: &Lane<&Grasp>, f: impl Fn(&Grasp) -> f64) -> Lane<f64> {
     std::array::from_fn(|l| f(g[l]))
 }
 
 /// One value of each of the three contacts of each lane's grasp, as three lanes.
 #[inline(always)]
-pub(super) fn per_contact(g: &Lane<&Grasp>, f: impl Fn(&Contact) -> f64) -> [Lane<f64>; 3] {
+fn per_contact(g: &Lane<&Grasp>, f: impl Fn(&Contact) -> f64) -> [Lane<f64>; 3] {
     // Written out: `[0, 1, 2].map` is not always inlined.
     [
         gather(g, |g| f(&g.contacts[0])),
