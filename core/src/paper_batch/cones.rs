@@ -31,24 +31,23 @@ pub(super) const fn o(c: usize, p: usize) -> usize {
 }
 
 impl ConeLanes {
-    /// The untrimmed cones of one grasp per lane.
+    /// Sets the lanes to the untrimmed cones of one grasp per lane, exactly as
+    /// [`crate::FrictionCone::new`] computes them (in place: these lanes are large).
     #[inline(always)]
-    pub(super) fn of(grasps: Lane<&Grasp>) -> Self {
-        let mut s = Self::default();
+    pub(super) fn set(&mut self, grasps: &Lane<&Grasp>) {
         for (l, g) in grasps.iter().enumerate() {
             let (sin, cos) = g.friction.sin_cos();
             for (c, contact) in g.contacts.iter().enumerate() {
                 let (p, n) = (contact.point, contact.normal);
-                s.x[c][l] = p.x;
-                s.y[c][l] = p.y;
+                self.x[c][l] = p.x;
+                self.y[c][l] = p.y;
                 // FrictionCone::new: e_b = R(∓a)·n, the same operations in the same order.
                 for (b, sin) in [(0, -sin), (1, sin)] {
-                    s.ex[c][b][l] = n.x * cos - n.y * sin;
-                    s.ey[c][b][l] = n.x * sin + n.y * cos;
+                    self.ex[c][b][l] = n.x * cos - n.y * sin;
+                    self.ey[c][b][l] = n.x * sin + n.y * cos;
                 }
             }
         }
-        s
     }
 }
 

@@ -23,6 +23,10 @@ pub(super) struct Survivors {
     index: [usize; 2 * BATCH_LANES],
     code: [u32; 2 * BATCH_LANES],
     len: usize,
+    // The lanes being decided, rebuilt in place for each batch.
+    cones: ConeLanes,
+    tag: [[Lane<f64>; 2]; 3],
+    m: MomentLanes,
 }
 
 impl Default for Survivors {
@@ -31,6 +35,9 @@ impl Default for Survivors {
             index: [0; 2 * BATCH_LANES],
             code: [0; 2 * BATCH_LANES],
             len: 0,
+            cones: ConeLanes::default(),
+            tag: [[[UNTAGGED; BATCH_LANES]; 2]; 3],
+            m: [[[[0.0; BATCH_LANES]; 2]; 2]; 3],
         }
     }
 }
@@ -74,8 +81,8 @@ impl Survivors {
         }
         // The lanes after the last queued grasp repeat the first one.
         let index: Lane<usize> = std::array::from_fn(|l| self.index[if l < n { l } else { 0 }]);
-        let (cones, tag, m) = self.disposed(index.map(|i| &grasps[i]));
-        let (fc, marginal, unsure) = candidates(&cones, &tag, &m);
+        self.dispose(&std::array::from_fn(|l| &grasps[index[l]]));
+        let (fc, marginal, unsure) = candidates(&self.cones, &self.tag, &self.m);
         for l in 0..n {
             // A decided candidate satisfying (6) settles the lane whatever the others.
             let v = if marginal[l] {
@@ -95,8 +102,8 @@ impl Survivors {
         self.len -= n;
     }
 
-    /// The cones H left the queued grasps `g` (one per lane), their tags and their exact
-    /// moment signs, every lane at once (which edges were trimmed is unpredictable, so
+    /// Sets the lanes to the cones H left the queued grasps `g` (one per lane), their
+    /// tags and their exact moment signs, every lane at once (which edges were trimmed is unpredictable, so
     /// selects, not branches):
     ///
     /// ```text
@@ -105,11 +112,10 @@ impl Survivors {
     ///                                   ±orient(C_p, C_c, C_t) about the third contact C_p
     /// ```
     #[inline(always)]
-    fn disposed(&self, g: Lane<&Grasp>) -> (ConeLanes, [[Lane<f64>; 2]; 3], MomentLanes) {
-        let mut cones = ConeLanes::of(g);
-        let mut tag = [[[UNTAGGED; BATCH_LANES]; 2]; 3];
-        let mut m = [[[[0.0; BATCH_LANES]; 2]; 2]; 3];
-        let code = &self.code;
+    fn dispose(&mut self, g: &Lane<&Grasp>) {
+        self.cones.set(g);
+        self.tag = [[[UNTAGGED; BATCH_LANES]; 2]; 3];
+        let (cones, tag, m, code) = (&mut self.cones, &mut self.tag, &mut self.m, &self.code);
         let d: Lane<Disposition> = std::array::from_fn(|l| DISPOSITIONS[code[l] as usize]);
         for c in 0..3 {
             for b in 0..2 {
@@ -125,16 +131,15 @@ impl Survivors {
         for l in 0..BATCH_LANES {
             if d[l].trimmed() {
                 trim_lane(
-                    &mut cones,
-                    &mut tag,
-                    &mut m,
+                    cones,
+                    tag,
+                    m,
                     d[l],
                     pm(code[l] as usize >> ORIENTATION_BIT),
                     l,
                 );
             }
         }
-        (cones, tag, m)
     }
 }
 
