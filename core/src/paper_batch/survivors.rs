@@ -10,11 +10,11 @@ use crate::{paper_verdict, Grasp, Verdict};
 
 /// The tag of an edge that H did not move (tags are stored as doubles, so that every
 /// array is a lane of doubles).
-pub(super) const UNTAGGED: f64 = 3.0;
+const UNTAGGED: f64 = 3.0;
 
-/// Grasps that H did not empty, waiting for the candidate stage: each one's index and sign
-/// pattern. Queuing copies two words; the cones are rebuilt from the
-/// grasps when [`BATCH_LANES`] of them are decided at once.
+/// Grasps that H did not empty, waiting for the candidate stage: each one's index and
+/// sign pattern. Queuing copies two words; the cones are rebuilt from the grasps when
+/// [`BATCH_LANES`] of them are decided at once.
 ///
 /// Room for two batches: a whole chunk of lanes is written unconditionally and the
 /// length advances by the lanes that survive (no branch per lane: which ones survive
@@ -43,9 +43,8 @@ impl Default for Survivors {
 }
 
 impl Survivors {
-    /// Queues the lanes of `first` that survive H (lane `l` is grasp
-    /// `base + l`; the first `n` lanes are grasps), then decides a full batch if there is
-    /// one.
+    /// Queues the lanes of `first` that survive H (lane `l` is grasp `base + l`; the
+    /// first `n` lanes are grasps), then decides a full batch if there is one.
     #[inline(always)]
     pub(super) fn push(
         &mut self,
@@ -80,8 +79,11 @@ impl Survivors {
             return;
         }
         // The lanes after the last queued grasp repeat the first one.
-        let index: Lane<usize> = std::array::from_fn(|l| self.index[if l < n { l } else { 0 }]);
-        self.dispose(&std::array::from_fn(|l| &grasps[index[l]]));
+        for l in n..BATCH_LANES {
+            (self.index[l], self.code[l]) = (self.index[0], self.code[0]);
+        }
+        let index: Lane<usize> = std::array::from_fn(|l| self.index[l]);
+        self.rebuild(&std::array::from_fn(|l| &grasps[index[l]]));
         let (fc, marginal, unsure) = candidates(&self.cones, &self.tag, &self.m);
         for l in 0..n {
             // A decided candidate satisfying (6) settles the lane whatever the others.
@@ -102,9 +104,9 @@ impl Survivors {
         self.len -= n;
     }
 
-    /// Sets the lanes to the cones H left the queued grasps `g` (one per lane), their
-    /// tags and their exact moment signs, every lane at once (which edges were trimmed is unpredictable, so
-    /// selects, not branches):
+    /// Sets the lanes to the cones H left the grasps `g` (one per lane, with the queued
+    /// sign patterns), their tags and their exact moment signs: the untrimmed cones and the
+    /// signs every lane at once, then the trimmed edges lane by lane.
     ///
     /// ```text
     /// untrimmed edge:                   the stage-1 signs (the pattern's bits)
@@ -112,7 +114,7 @@ impl Survivors {
     ///                                   ±orient(C_p, C_c, C_t) about the third contact C_p
     /// ```
     #[inline(always)]
-    fn dispose(&mut self, g: &Lane<&Grasp>) {
+    fn rebuild(&mut self, g: &Lane<&Grasp>) {
         self.cones.set(g);
         self.tag = [[[UNTAGGED; BATCH_LANES]; 2]; 3];
         let (cones, tag, m, code) = (&mut self.cones, &mut self.tag, &mut self.m, &self.code);
