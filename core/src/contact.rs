@@ -60,7 +60,7 @@ pub(crate) fn unit(v: Vector2<f64>) -> Option<Vector2<f64>> {
     Some(Vector2::new(x, y))
 }
 
-/// The arithmetic of [`unit`] without its branches, for lanes of vectors `(x[l], y[l])`
+/// The arithmetic of [`unit()`] without its branches, for lanes of vectors `(x[l], y[l])`
 /// (NaN for the zero vector, which `unit` turns away first):
 ///
 /// ```text

@@ -371,9 +371,12 @@ fn orient4_exact(a: Vector3<f64>, b: Vector3<f64>, c: Vector3<f64>, d: Vector3<f
 ///
 /// Each returns a **lane sign**: a double whose sign is the exact sign of the determinant
 /// when the floating-point filter decides it (then it is never zero), and `NaN` when the
-/// filter cannot decide (the caller then falls back to the exact scalar predicate). The
-/// filters and bounds are those of the scalar predicates, so a lane sign never differs
-/// from the scalar answer.
+/// filter cannot decide (the caller then falls back to the exact scalar code). `side` and
+/// `orient` use the scalar predicates' filters and bounds; `edge_moments` and
+/// `trim_orientation` compute their signs another way, each with its own proved bound
+/// ([`lanes::EDGE_MOMENT_BOUND`], [`lanes::TRIM_ORIENTATION_MARGIN`]). Either way a
+/// decided lane sign never differs from the scalar code's answer; the bounds only choose
+/// when to fall back.
 ///
 /// ```text
 /// det, bound as in `side` / `orient`;   |det| > bound → det,   otherwise → NaN
