@@ -427,7 +427,9 @@ pub(crate) mod lanes {
     /// form), decided only when it also clears [`TRIM_ORIENTATION_MARGIN`]: then, for
     /// every permutation `(p, q, t)` of the three points, the sign of `(q − p) × u` with
     /// `u` the crate's rounded `unit(t − q)` is the sign of the orientation of `(p, q, t)`.
-    /// (The batch path's table of disposition H relies on this.)
+    /// (The batch path's table of disposition H relies on this.) The smallest normal
+    /// double is added to the bound: contacts so close that the squares underflow are
+    /// left undecided.
     #[inline(always)]
     pub(crate) fn trim_orientation(ax: f64, ay: f64, bx: f64, by: f64, cx: f64, cy: f64) -> f64 {
         let (l, r) = ((ax - cx) * (by - cy), (ay - cy) * (bx - cx));
@@ -438,7 +440,7 @@ pub(crate) mod lanes {
             .max((ay - cy).abs())
             .max((bx - cx).abs())
             .max((by - cy).abs());
-        let margin = TRIM_ORIENTATION_MARGIN * (spread * spread);
+        let margin = TRIM_ORIENTATION_MARGIN * (spread * spread) + f64::MIN_POSITIVE;
         filtered(l - r, ORIENT2_BOUND * (l.abs() + r.abs()) + margin)
     }
 
