@@ -196,36 +196,38 @@ pub fn bench(config: &BenchConfig) -> BenchReport {
 
 /// Mean nanoseconds per item of `f`, repeating the pass until `min` has elapsed.
 fn time_per<T>(items: &[T], min: Duration, f: impl Fn(&T) -> f64) -> f64 {
-    if items.is_empty() {
-        return 0.0;
-    }
-    let start = Instant::now();
-    let mut passes = 0u64;
     let mut sink = 0.0;
-    while passes == 0 || start.elapsed() < min {
+    let ns = mean_pass_ns(items.len(), min, || {
         for x in items {
             sink += f(black_box(x));
         }
-        passes += 1;
-    }
+    });
     black_box(sink);
-    start.elapsed().as_nanos() as f64 / (passes * items.len() as u64) as f64
+    ns
 }
 
 /// Mean nanoseconds per grasp of the batch path over all of `grasps` at once, repeated
 /// until `min` has elapsed; the verdicts are left in `out`.
 fn time_batch(grasps: &[Grasp], out: &mut [Verdict], min: Duration) -> f64 {
-    if grasps.is_empty() {
+    mean_pass_ns(grasps.len(), min, || {
+        paper_verdicts(black_box(grasps), out);
+        black_box(&*out);
+    })
+}
+
+/// Mean nanoseconds per item of `pass` (one pass over `items` items), repeating the pass
+/// until `min` has elapsed (at least once); `0` for no items.
+fn mean_pass_ns(items: usize, min: Duration, mut pass: impl FnMut()) -> f64 {
+    if items == 0 {
         return 0.0;
     }
     let start = Instant::now();
     let mut passes = 0u64;
     while passes == 0 || start.elapsed() < min {
-        paper_verdicts(black_box(grasps), out);
-        black_box(&*out);
+        pass();
         passes += 1;
     }
-    start.elapsed().as_nanos() as f64 / (passes * grasps.len() as u64) as f64
+    start.elapsed().as_nanos() as f64 / (passes * items as u64) as f64
 }
 
 /// Hold trials per second over force-closure grasps (so that every trial is simulated),
