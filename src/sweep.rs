@@ -308,11 +308,8 @@ fn evaluate(g: &Grasp, torque: &trigrasp_core::TorqueFrame) -> (Verdict, Verdict
     } else {
         0.0
     };
-    let epsilon = if w == Verdict::ForceClosure {
-        ferrari_canny_with_verdict(g, torque, w).l1
-    } else {
-        0.0
-    };
+    // 0 unless the exact test says force closure (`ferrari_canny_with_verdict` checks).
+    let epsilon = ferrari_canny_with_verdict(g, torque, w).l1;
     (paper, w, alpha, epsilon)
 }
 
