@@ -142,8 +142,8 @@ fn moment(
 }
 
 /// `Some(σ)` when every force of a cone, whose edges have these moment signs about a
-/// pivot, has a moment of sign σ (or zero). (`const`: the batch path builds its
-/// first-pass table from this rule.)
+/// pivot, has a moment of sign σ (or zero). (`const`: the batch path builds its table
+/// of H from this rule.)
 pub(crate) const fn one_sided_sign(moments: [Sign; 2]) -> Option<Sign> {
     match (moments[0], moments[1]) {
         (Sign::Zero, Sign::Zero) => None,

@@ -31,8 +31,8 @@
 //! assert_eq!(wrench_test(&g).verdict, Verdict::ForceClosure);
 //! # Ok::<(), trigrasp_core::PolygonError>(())
 //! ```
-// One `unsafe` block in the crate: calling the AVX2 copy of the batch path after checking
-// that the CPU has AVX2 (`paper_batch.rs`).
+// One `unsafe` block in the crate: calling the AVX2 or AVX-512 copy of the batch path
+// after checking that the CPU has the feature (`Body::run`, `paper_batch.rs`).
 #![deny(unsafe_code)]
 #![warn(missing_docs)]
 
