@@ -419,8 +419,16 @@ pub(crate) mod lanes {
     /// `orient2d` filter (which evaluates `(a − c) × (b − c)`, the same determinant).
     #[inline(always)]
     pub(crate) fn orient(ax: f64, ay: f64, bx: f64, by: f64, cx: f64, cy: f64) -> f64 {
+        let (det, bound) = orient_filter(ax, ay, bx, by, cx, cy);
+        filtered(det, bound)
+    }
+
+    /// `orient2d`'s floating-point determinant and error bound, shared by [`orient`] and
+    /// [`trim_orientation`].
+    #[inline(always)]
+    fn orient_filter(ax: f64, ay: f64, bx: f64, by: f64, cx: f64, cy: f64) -> (f64, f64) {
         let (l, r) = ((ax - cx) * (by - cy), (ay - cy) * (bx - cx));
-        filtered(l - r, ORIENT2_BOUND * (l.abs() + r.abs()))
+        (l - r, ORIENT2_BOUND * (l.abs() + r.abs()))
     }
 
     /// The orientation of three contacts `(b − a) × (c − a)`, as [`orient`] (the lane
@@ -432,7 +440,7 @@ pub(crate) mod lanes {
     /// left undecided.
     #[inline(always)]
     pub(crate) fn trim_orientation(ax: f64, ay: f64, bx: f64, by: f64, cx: f64, cy: f64) -> f64 {
-        let (l, r) = ((ax - cx) * (by - cy), (ay - cy) * (bx - cx));
+        let (det, bound) = orient_filter(ax, ay, bx, by, cx, cy);
         let spread = (ax - bx)
             .abs()
             .max((ay - by).abs())
@@ -441,7 +449,7 @@ pub(crate) mod lanes {
             .max((bx - cx).abs())
             .max((by - cy).abs());
         let margin = TRIM_ORIENTATION_MARGIN * (spread * spread) + f64::MIN_POSITIVE;
-        filtered(l - r, ORIENT2_BOUND * (l.abs() + r.abs()) + margin)
+        filtered(det, bound + margin)
     }
 
     /// The moments about a pivot `q` of both edges of an untrimmed friction cone at `p`:
