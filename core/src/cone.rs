@@ -53,7 +53,10 @@ impl FrictionCone {
     pub fn new(contact: &Contact, friction: &Friction) -> Self {
         let (s, c) = friction.sin_cos();
         let n = contact.normal;
-        let rot = |s: f64| Vector2::new(n.x * c - n.y * s, n.x * s + n.y * c);
+        let rot = |s: f64| {
+            let (x, y) = rotated(n.x, n.y, c, s);
+            Vector2::new(x, y)
+        };
         let edge = |dir| ConeEdge { dir, along: None };
         Self {
             apex: contact.point,
@@ -76,4 +79,16 @@ impl FrictionCone {
     pub fn is_ray(&self) -> bool {
         self.edges[0].dir == self.edges[1].dir
     }
+}
+
+/// `R(θ)·n` for `cos θ = cos`, `sin θ = sin`: a cone edge from its normal, as
+/// [`FrictionCone::new`] and the batch path's lanes both compute it (one formula, so the
+/// same bits).
+///
+/// ```text
+/// R(θ)·n = (n.x·cos − n.y·sin, n.x·sin + n.y·cos)
+/// ```
+#[inline(always)]
+pub(crate) fn rotated(nx: f64, ny: f64, cos: f64, sin: f64) -> (f64, f64) {
+    (nx * cos - ny * sin, nx * sin + ny * cos)
 }

@@ -4,6 +4,7 @@
 
 use super::table::{ORIENTATION_BIT, OUTCOMES, OUTCOME_EMPTIED, OUTCOME_TRIMMED};
 use super::{Lane, BATCH_LANES};
+use crate::cone::rotated;
 use crate::predicate::lanes;
 use crate::{Contact, Grasp};
 
@@ -41,10 +42,9 @@ impl ConeLanes {
                 let (p, n) = (contact.point, contact.normal);
                 self.x[c][l] = p.x;
                 self.y[c][l] = p.y;
-                // FrictionCone::new: e_b = R(∓a)·n, the same operations in the same order.
+                // FrictionCone::new: e_b = R(∓a)·n, by the same function.
                 for (b, sin) in [(0, -sin), (1, sin)] {
-                    self.ex[c][b][l] = n.x * cos - n.y * sin;
-                    self.ey[c][b][l] = n.x * sin + n.y * cos;
+                    (self.ex[c][b][l], self.ey[c][b][l]) = rotated(n.x, n.y, cos, sin);
                 }
             }
         }
