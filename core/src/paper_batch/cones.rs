@@ -31,6 +31,16 @@ pub(super) const fn o(c: usize, p: usize) -> usize {
     }
 }
 
+/// The contact with index `slot` among the two others than `c`: the inverse of [`o`].
+#[inline(always)]
+pub(super) const fn other(c: usize, slot: usize) -> usize {
+    if slot < c {
+        slot
+    } else {
+        slot + 1
+    }
+}
+
 impl ConeLanes {
     /// Sets the lanes to the untrimmed cones of one grasp per lane, exactly as
     /// [`crate::FrictionCone::new`] computes them (in place: these lanes are large).

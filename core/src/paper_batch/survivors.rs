@@ -2,10 +2,11 @@
 //! rebuilt in full lanes for the candidate stage.
 
 use super::candidates::candidates;
-use super::cones::{o, sign_bit, ConeLanes, FirstPass, MomentLanes};
-use super::table::{even, target, Disposition, DISPOSITIONS, ORIENTATION_BIT, UNTRIMMED};
+use super::cones::{o, other, sign_bit, ConeLanes, FirstPass, MomentLanes};
+use super::table::{target, trimmed_moment, Disposition, DISPOSITIONS, ORIENTATION_BIT, UNTRIMMED};
 use super::{Lane, BATCH_LANES};
 use crate::contact::unit_lanes;
+use crate::predicate::Sign;
 use crate::{paper_verdict, Grasp, Verdict};
 
 /// The tag of an edge that H did not move (tags are stored as doubles, so that every
@@ -122,8 +123,7 @@ impl Survivors {
         for c in 0..3 {
             for b in 0..2 {
                 for slot in 0..2 {
-                    // The contact p with o(c, p) = slot.
-                    let bit = sign_bit(c, b, if slot < c { slot } else { slot + 1 });
+                    let bit = sign_bit(c, b, other(c, slot));
                     for l in 0..BATCH_LANES {
                         m[c][b][slot][l] = pm(code[l] as usize >> bit);
                     }
@@ -145,8 +145,8 @@ impl Survivors {
     }
 }
 
-/// Lane `l` gets the trimmed edges of disposition `d`, its contacts having orientation
-/// `orientation` (`±1`, decided).
+/// Lane `l` gets the trimmed edges of disposition `d`, its contacts having the decided
+/// orientation `orientation` (`±1`).
 #[inline(always)]
 fn trim_lane(
     cones: &mut ConeLanes,
@@ -163,7 +163,6 @@ fn trim_lane(
                 continue;
             }
             let (t, forward) = target(c, e);
-            let p = 3 - c - t;
             let toward = (
                 [cones.x[t][l] - cones.x[c][l]],
                 [cones.y[t][l] - cones.y[c][l]],
@@ -174,11 +173,41 @@ fn trim_lane(
             cones.ex[c][b][l] = sense * ux;
             cones.ey[c][b][l] = sense * uy;
             tag[c][b][l] = t as f64;
+            // trimmed_moment: 0 about C_t (the tag), tabulated about the third contact.
             m[c][b][o(c, t)][l] = 0.0;
-            let parity = if even(p, c, t) { 1.0 } else { -1.0 };
-            m[c][b][o(c, p)][l] = sense * parity * orientation;
+            m[c][b][o(c, 3 - c - t)][l] = ABOUT_THIRD[c][t][usize::from(forward)] * orientation;
         }
     }
+}
+
+/// `ABOUT_THIRD[c][t][forward]`: [`trimmed_moment`] of cone `c`'s edge moved toward
+/// contact `t`, about the third contact, for a positive orientation (as `±1.0`; times the
+/// orientation's sign for the other). Tabulated so that the trims of a lane are arithmetic.
+const ABOUT_THIRD: [[[f64; 2]; 3]; 3] = about_third();
+
+const fn about_third() -> [[[f64; 2]; 3]; 3] {
+    let mut table = [[[0.0; 2]; 3]; 3];
+    let mut c = 0;
+    while c < 3 {
+        let mut t = 0;
+        while t < 3 {
+            if t != c {
+                let mut f = 0;
+                while f < 2 {
+                    let s = trimmed_moment(c, (t, f == 1), 3 - c - t, Sign::Positive);
+                    table[c][t][f] = match s {
+                        Sign::Positive => 1.0,
+                        Sign::Negative => -1.0,
+                        Sign::Zero => 0.0,
+                    };
+                    f += 1;
+                }
+            }
+            t += 1;
+        }
+        c += 1;
+    }
+    table
 }
 
 /// `1.0` when the lowest bit of `bits` is set, else `-1.0` (arithmetic, not a branch).

@@ -16,7 +16,7 @@
 //! pattern, whether H empties a cone and otherwise where every edge ends, and whether
 //! any trim happened (if none did, `O` was never asked).
 
-use super::cones::{o, sign_bit};
+use super::cones::{o, other, sign_bit};
 use crate::disposition::{one_sided_sign, trim_rule, wrong_edges, Trim, PAIRS};
 use crate::predicate::Sign;
 use crate::MAX_PASSES;
@@ -149,13 +149,29 @@ const fn moment(code: usize, edges: &[[u32; 2]; 3], c: usize, b: usize, p: usize
         return bit_sign(code, sign_bit(c, b, p));
     }
     let (t, forward) = target(c, e);
+    trimmed_moment(c, (t, forward), p, bit_sign(code, ORIENTATION_BIT))
+}
+
+/// The moment sign about contact `p ≠ c` of cone `c`'s edge `±unit(C_t − C_c)` (`+` when
+/// `forward`), the three contacts having the decided `orientation`:
+///
+/// ```text
+/// p = t:   0 (the tag)
+/// p ≠ t:   ±orient(C_p, C_c, C_t) = ±orientation, flipped for an odd permutation (p, c, t)
+/// ```
+pub(super) const fn trimmed_moment(
+    c: usize,
+    (t, forward): (usize, bool),
+    p: usize,
+    orientation: Sign,
+) -> Sign {
     if t == p {
         return Sign::Zero;
     }
     let s = if even(p, c, t) {
-        bit_sign(code, ORIENTATION_BIT)
+        orientation
     } else {
-        bit_sign(code, ORIENTATION_BIT).flip()
+        orientation.flip()
     };
     if forward {
         s
@@ -166,12 +182,11 @@ const fn moment(code: usize, edges: &[[u32; 2]; 3], c: usize, b: usize, p: usize
 
 /// The contact a trimmed edge state points at, and whether the edge is `+u`.
 pub(super) const fn target(c: usize, e: u32) -> (usize, bool) {
-    let q = ((e - 1) / 2) as usize;
-    (if q < c { q } else { q + 1 }, (e - 1) % 2 == 1)
+    (other(c, ((e - 1) / 2) as usize), (e - 1) % 2 == 1)
 }
 
 /// Whether `(a, b, c)`, a permutation of `(0, 1, 2)`, is an even one.
-pub(super) const fn even(a: usize, b: usize, c: usize) -> bool {
+const fn even(a: usize, b: usize, c: usize) -> bool {
     (a + 1) % 3 == b && (b + 1) % 3 == c
 }
 
