@@ -36,8 +36,8 @@ pub(super) fn candidates(
     let mut marginal = [false; BATCH_LANES];
     let mut unsure = [false; BATCH_LANES];
     let mut collinear = [0.0f64; BATCH_LANES];
-    for (l, o) in collinear.iter_mut().enumerate() {
-        *o = lanes::orient(
+    for (l, c) in collinear.iter_mut().enumerate() {
+        *c = lanes::orient(
             s.x[0][l], s.y[0][l], s.x[1][l], s.y[1][l], s.x[2][l], s.y[2][l],
         );
     }
@@ -69,11 +69,12 @@ pub(super) fn candidates(
                     let at_j = on_j & (m[j][bj][o(j, k)][l] != 0.0);
                     let pk = m[i][0][o(i, k)][l] * m[i][1][o(i, k)][l];
                     let pj = m[i][0][o(i, j)][l] * m[i][1][o(i, j)][l];
-                    let o = collinear[l];
+                    let ijk = collinear[l];
                     fc[l] |= (at_k & (pk < 0.0)) | (at_j & (pj < 0.0)) | (generic & at & opposite);
                     marginal[l] |=
-                        (at_k & (pk == 0.0)) | (at_j & (pj == 0.0)) | (on_i & !o.is_nan());
-                    unsure[l] |= (on_i & o.is_nan()) | (generic & at & (s0.is_nan() | s1.is_nan()));
+                        (at_k & (pk == 0.0)) | (at_j & (pj == 0.0)) | (on_i & !ijk.is_nan());
+                    unsure[l] |=
+                        (on_i & ijk.is_nan()) | (generic & at & (s0.is_nan() | s1.is_nan()));
                 }
             }
         }
