@@ -365,6 +365,124 @@ fn orient4_exact(a: Vector3<f64>, b: Vector3<f64>, c: Vector3<f64>, d: Vector3<f
     Sign::of(orient3d(c3(a), c3(b), c3(c), c3(d)))
 }
 
+/// The relative accuracy of the value [`dot3`] returns: `2⁻⁴⁴ ≈ 5.7e-14`.
+///
+/// ```text
+/// |dot3(a, b).1 − a·b| ≤ DOT_RELATIVE_ERROR · |a·b|
+/// ```
+///
+/// The floating-point dot product is returned when its rounding bound is below half this
+/// fraction of it; otherwise the exact sum is formed and rounded (to a few ulps). A
+/// tighter value sends more products to the exact path; this one keeps the bounded-force
+/// capacity within its 1e-12 rounding bound while nearly every call stays on the fast
+/// path.
+pub(crate) const DOT_RELATIVE_ERROR: f64 = 1.0 / 17_592_186_044_416.0; // 2^-44
+
+/// The rounding bound of a three-term dot product, relative to `Σ|a_i b_i|`:
+/// `γ₃ = 3ε/(1 − 3ε)`, with room for the rounding of the bound itself.
+const DOT3_BOUND: f64 = 4.0 * EPSILON;
+
+/// Smallest `Σ|a_i b_i|` for which [`dot3`]'s fast path trusts its bound (below it, the
+/// underflow of a product could exceed the relative bound).
+const DOT3_MIN: f64 = 1e-270;
+
+/// The dot product `a·b`: its **exact** sign, and its value to within
+/// [`DOT_RELATIVE_ERROR`] relative.
+///
+/// ```text
+/// fast:  d = fl(a·b),  bound = DOT3_BOUND·Σ|fl(a_i b_i)|;   bound ≤ |d|·2⁻⁴⁵ → (sign d, d)
+/// exact: a, b scaled by powers of two (exactly) to unit size, each product split into
+///        fl(a_i b_i) + err (Dekker), the six doubles summed into a non-overlapping
+///        expansion (Shewchuk's Grow-Expansion): its largest component has the exact sign
+/// ```
+///
+/// Edge cases: zero when a vector is zero or the vectors are orthogonal (exactly). The
+/// exact path is exact when, after the scaling, no non-zero product is below
+/// [`TWO_PRODUCT_MIN`] (components within 1e-135 of their vector's largest, which is far
+/// beyond what the grasps of this crate produce); inputs must be finite.
+#[inline]
+pub(crate) fn dot3(a: Vector3<f64>, b: Vector3<f64>) -> (Sign, f64) {
+    let (x, y, z) = (a.x * b.x, a.y * b.y, a.z * b.z);
+    let dot = x + y + z;
+    let magnitude = x.abs() + y.abs() + z.abs();
+    let bound = DOT3_BOUND * magnitude;
+    if magnitude >= DOT3_MIN && bound <= dot.abs() * (DOT_RELATIVE_ERROR / 2.0) {
+        // Here dot ≠ 0 and bound is finite (it is at most |dot|·2⁻⁴⁵).
+        return (Sign::of(dot), dot);
+    }
+    dot3_exact(a, b)
+}
+
+#[cold]
+fn dot3_exact(a: Vector3<f64>, b: Vector3<f64>) -> (Sign, f64) {
+    let (Some((a, ka)), Some((b, kb))) = (pow2_normalised(a), pow2_normalised(b)) else {
+        return (Sign::Zero, 0.0);
+    };
+    let mut terms = [0.0; 6];
+    for i in 0..3 {
+        let p = a[i] * b[i];
+        terms[2 * i] = p;
+        terms[2 * i + 1] = product_error(a[i], b[i], p);
+    }
+    // Grow-Expansion with zero elimination: `e[..len]` is non-overlapping, increasing in
+    // magnitude, and sums exactly to the terms added so far.
+    let mut e = [0.0; 6];
+    let mut len = 0;
+    for t in terms {
+        let mut q = t;
+        let mut k = 0;
+        for i in 0..len {
+            let (s, err) = two_sum(q, e[i]);
+            if err != 0.0 {
+                e[k] = err;
+                k += 1;
+            }
+            q = s;
+        }
+        if q != 0.0 {
+            e[k] = q;
+            k += 1;
+        }
+        len = k;
+    }
+    if len == 0 {
+        return (Sign::Zero, 0.0);
+    }
+    // The components below the largest sum to less than it in magnitude: the sign is the
+    // largest's, and so is the sign of the rounded sum.
+    let sign = Sign::of(e[len - 1]);
+    let value = e[..len].iter().sum::<f64>();
+    (sign, pow2(value, -(ka + kb)))
+}
+
+/// Knuth's TwoSum: `a + b = s + err` exactly.
+#[inline]
+fn two_sum(a: f64, b: f64) -> (f64, f64) {
+    let s = a + b;
+    let bv = s - a;
+    let av = s - bv;
+    (s, (a - av) + (b - bv))
+}
+
+/// `v·2^k` with `k` chosen so that the largest component's magnitude is about 1 (in
+/// `[0.5, 4)`), and `k`; `None` for the zero vector or a non-finite one. The scaling is exact (a
+/// power of two) unless a component is more than `2^1000` below the largest.
+pub(crate) fn pow2_normalised(v: Vector3<f64>) -> Option<(Vector3<f64>, i32)> {
+    let m = v.x.abs().max(v.y.abs()).max(v.z.abs());
+    if !(v.iter().all(|x| x.is_finite()) && m > 0.0) {
+        return None;
+    }
+    let k = -(m.log2().floor() as i32);
+    Some((v.map(|x| pow2(x, k)), k))
+}
+
+/// `x·2^k`, exact when the result is a normal double (two steps, so that `2^k` itself
+/// need not be representable).
+fn pow2(x: f64, k: i32) -> f64 {
+    let half = k / 2;
+    x * 2f64.powi(half) * 2f64.powi(k - half)
+}
+
 /// The lane forms of the predicates, for the batch path ([`crate::paper_verdicts`]):
 /// plain, branch-free functions of `f64`s, inlined into loops over lanes so that the
 /// compiler vectorises them.
@@ -733,5 +851,63 @@ pub(crate) mod tests {
         let c = Vector3::new(-0.5, 0.9, 1.3);
         assert_eq!(det3_sign(a, b, c), det3_sign(b, a, c).flip());
         assert_eq!(det3_sign(a, b, c), det3_sign(b, c, a));
+    }
+
+    #[test]
+    fn dot3_agrees_with_integer_arithmetic_even_under_cancellation() {
+        // a_i = m_i·2⁻²⁰, b_i = n_i·2⁻²⁵ with integers |m| < 2⁴⁵, |n| < 2²⁰: every double is
+        // exact and a·b = (Σ m_i n_i)·2⁻⁴⁵ exactly, Σ m_i n_i in i128.
+        let mut next = stream(0x0dd_ba11_5eed);
+        let int = |x: f64, bits: i32| (x * 2f64.powi(bits)).trunc() as i128;
+        let (mut zero, mut tiny) = (0, 0);
+        for n in 0..100_000 {
+            let (n1, n2) = (int(next(), 20), int(next(), 20));
+            let n3 = int(next(), 20) | 1;
+            let (m1, m2, m3) = if n % 4 == 0 {
+                // Exactly orthogonal: (k·n2, −k·n1, 0)·(n1, n2, n3) = 0.
+                let k = int(next(), 24);
+                (k * n2, -k * n1, 0)
+            } else {
+                // The third product nearly cancels the first two.
+                let (m1, m2) = (int(next(), 45), int(next(), 45));
+                (m1, m2, -(m1 * n1 + m2 * n2) / n3 + [0, 1, -3][n % 3])
+            };
+            let exact = m1 * n1 + m2 * n2 + m3 * n3;
+            if m3.abs() >= 1 << 53 {
+                continue;
+            }
+            let a = Vector3::new(m1 as f64, m2 as f64, m3 as f64) * 2f64.powi(-20);
+            let b = Vector3::new(n1 as f64, n2 as f64, n3 as f64) * 2f64.powi(-25);
+            for (scale_a, scale_b) in [(0, 0), (600, -700), (-500, -400)] {
+                let (sa, sb) = (a * 2f64.powi(scale_a), b * 2f64.powi(scale_b));
+                let (sign, value) = dot3(sa, sb);
+                assert_eq!(sign, Sign::of(exact as f64), "{sa:?} {sb:?}");
+                let want = exact as f64 * 2f64.powi(-45 + scale_a + scale_b);
+                assert!(
+                    (value - want).abs() <= (DOT_RELATIVE_ERROR + 4.0 * EPSILON) * want.abs(),
+                    "{value:e} vs {want:e}"
+                );
+                let (neg, neg_value) = dot3(-sa, sb);
+                assert_eq!((neg, neg_value), (sign.flip(), -value));
+            }
+            zero += (exact == 0) as u32;
+            tiny += (exact != 0 && exact.abs() < 1 << 30) as u32;
+        }
+        assert!(
+            zero > 1_000 && tiny > 10_000,
+            "{zero} exact zeros, {tiny} cancellations"
+        );
+    }
+
+    #[test]
+    fn pow2_normalised_is_exact_and_rejects_zero_and_non_finite() {
+        let v = Vector3::new(3e-300, -1e-310, 0.0);
+        let (u, k) = pow2_normalised(v).unwrap();
+        assert!((0.5..4.0).contains(&u.x.abs().max(u.y.abs())));
+        assert_eq!(pow2(u.x, -k), v.x);
+        assert_eq!(pow2(u.y, -k), v.y);
+        assert_eq!(pow2_normalised(Vector3::zeros()), None);
+        assert_eq!(pow2_normalised(Vector3::new(f64::INFINITY, 0.0, 0.0)), None);
+        assert_eq!(pow2_normalised(Vector3::new(f64::NAN, 1.0, 0.0)), None);
     }
 }
