@@ -173,3 +173,31 @@ pub enum TorqueFrameError {
         scale: f64,
     },
 }
+
+/// Why a [`crate::WrenchCapacity`] cannot be prepared.
+#[derive(Clone, Debug, Error, PartialEq)]
+#[non_exhaustive]
+pub enum CapacityError {
+    /// The total normal-force budget of [`crate::ForceLimit::TotalNormal`] is not a
+    /// positive finite number (or is so large that `budget / cos a` overflows).
+    #[error("the total normal-force budget must be positive and finite, got {budget}")]
+    BadBudget {
+        /// The budget given.
+        budget: f64,
+    },
+    /// The per-finger limit of [`crate::ForceLimit::PerFinger`] is not a positive finite
+    /// number (or is so large that `limit / cos a` overflows).
+    #[error("the per-finger normal-force limit must be positive and finite, got {limit}")]
+    BadLimit {
+        /// The limit given.
+        limit: f64,
+    },
+    /// The torque frame is not valid (its fields are public: one built without
+    /// [`crate::TorqueFrame::new`]).
+    #[error("invalid torque frame: {0}")]
+    Frame(#[from] TorqueFrameError),
+    /// A primitive wrench is not finite: a contact built without [`crate::Contact::new`]
+    /// (its fields are public), or torques that overflow.
+    #[error("the grasp's primitive wrenches are not finite (a contact with a non-finite field?)")]
+    NonFiniteWrench,
+}

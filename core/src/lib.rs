@@ -10,6 +10,8 @@
 //!   lanes, vectorised filters, exact scalar fallbacks), bit for bit [`paper_verdict`]'s.
 //! - [`wrench_test`]: the exact wrench-space reference (origin strictly inside the hull
 //!   of the six primitive wrenches), to cross-check every verdict.
+//! - [`WrenchCapacity`]: how large an external wrench a grasp resists in a direction when
+//!   the normal forces are bounded ([`ForceLimit`]), zero exactly when it is not resisted.
 //! - [`Polygon`], [`Contact`], [`Friction`]: validated inputs, with typed errors.
 //!
 //! Every sign decision goes through one predicate kernel ([`side`], [`orient`],
@@ -36,12 +38,14 @@
 #![deny(unsafe_code)]
 #![warn(missing_docs)]
 
+mod capacity;
 mod cone;
 mod contact;
 mod critical;
 mod disposition;
 mod epsilon;
 mod error;
+mod facets;
 mod friction;
 mod grasp;
 mod measure;
@@ -56,6 +60,7 @@ mod trapezoid;
 mod verdict;
 mod wrench;
 
+pub use capacity::{ForceLimit, WorstCapacity, WrenchCapacity, CAPACITY_ROUNDING};
 pub use cone::{ConeEdge, FrictionCone};
 pub use contact::Contact;
 pub use critical::{
@@ -64,7 +69,9 @@ pub use critical::{
 };
 pub use disposition::{dispose, Disposition, MAX_PASSES};
 pub use epsilon::{ferrari_canny, ferrari_canny_with_verdict, Epsilon, TorqueFrame};
-pub use error::{ContactError, FrictionError, GraspRangeError, PolygonError, TorqueFrameError};
+pub use error::{
+    CapacityError, ContactError, FrictionError, GraspRangeError, PolygonError, TorqueFrameError,
+};
 pub use friction::Friction;
 pub use grasp::Grasp;
 pub use measure::{

@@ -128,7 +128,7 @@ pub fn escape_wrench(
 }
 
 /// Whether `x` lies in the closed convex cone of the generators (exact; see [`resists`]).
-fn in_cone(g: &[Vector3<f64>; 6], x: Vector3<f64>) -> bool {
+pub(crate) fn in_cone(g: &[Vector3<f64>; 6], x: Vector3<f64>) -> bool {
     if x == Vector3::zeros() {
         return true;
     }

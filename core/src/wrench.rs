@@ -185,7 +185,7 @@ fn frame_wrenches(grasp: &Grasp) -> [Vector3<f64>; 6] {
 
 /// The verdict from the pair planes; with `early`, returns `None` at the first plane that
 /// has the other four wrenches strictly on one side.
-fn classify(w: &[Vector3<f64>; 6], early: bool) -> Verdict {
+pub(crate) fn classify(w: &[Vector3<f64>; 6], early: bool) -> Verdict {
     let mut force_closure = true;
     let mut strictly_supported = false;
     for (a, b) in PAIRS {

@@ -54,6 +54,13 @@ fn no_test_or_measure_allocates() {
             sink += ferrari_canny(g, &frame).l1;
             sink += critical_half_angle_deg(g).min(90.0);
             sink += g.edges_span_plane() as u8 as f64;
+            for limit in [
+                ForceLimit::TotalNormal { budget: 1.0 },
+                ForceLimit::PerFinger { limit: 1.0 },
+            ] {
+                let c = WrenchCapacity::new(g, &frame, limit).unwrap();
+                sink += c.along(nalgebra::Vector3::new(0.3, -1.0, 0.2));
+            }
         }
         let mut verdicts = [Verdict::None; 64];
         for chunk in gs.chunks(64) {
