@@ -45,7 +45,7 @@ pub use csvrow::{grasp_fields, Columns, GraspRow, GRASP_COLUMNS, OPTIONAL_COLUMN
 pub use error::Error;
 pub use evaluate::Evaluation;
 pub use families::{trapezoid, Family};
-pub use lp::{lp_test, LP_TOLERANCE};
+pub use lp::{lp_capacity, lp_test, LP_TOLERANCE};
 pub use measures::{Distribution, MeasureCollector, MeasureSummary, Measures, MEASURE_COLUMNS};
 pub use merge::{merge, merge_sample, merge_sweep, merge_validate, Merged, ShardSet};
 pub use outdir::OutputDir;
