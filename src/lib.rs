@@ -66,7 +66,7 @@ pub use sample::{
 };
 pub use sample_dir::{finish_sample_dir, sample_identity, SAMPLE_CSV, SAMPLE_SUMMARY};
 pub use scenario::{Expect, ExplicitGrasp, Sampling, Scenario, MAX_SCENARIO_BYTES};
-pub use shard::{Shard, SHARD_ENV};
+pub use shard::{Shard, ShardChoice, SHARD_ENV};
 pub use sim::{
     characteristic_length, convex_pieces, FaultKind, InjectedFault, SimConfig, SimConfigError,
 };

@@ -1,4 +1,4 @@
-//! `--shard K/N`: which grasps of a campaign one shard runs.
+//! `--shard K/N`, `--shard auto`, `--shards N`: which grasps of a campaign one shard runs.
 
 use serde::{Deserialize, Serialize};
 
@@ -36,7 +36,18 @@ impl std::fmt::Display for Shard {
     }
 }
 
-/// The environment variables a shard is read from.
+/// A shard and where it came from (the flags, and the variables they read), for the
+/// note a sharded run prints.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ShardChoice {
+    /// The shard.
+    pub shard: Shard,
+    /// How it was chosen, e.g. `--shard auto: SLURM_ARRAY_TASK_ID=1, SLURM_ARRAY_TASK_COUNT=4`.
+    pub source: String,
+}
+
+/// The environment variables a shard is read from, when a flag asks for it
+/// (`--shard auto`, `--shards N`).
 pub const SHARD_ENV: [&str; 3] = [
     "SLURM_ARRAY_TASK_ID",
     "SLURM_ARRAY_TASK_COUNT",
@@ -70,48 +81,70 @@ impl Shard {
 
     /// Parses `K/N` (errors name `--shard`).
     pub fn parse(spec: &str) -> Result<Self, Error> {
-        let bad = || usage("--shard", format!("{spec:?} is not K/N (e.g. 3/8)"));
+        let bad = || usage("--shard", format!("{spec:?} is not K/N (e.g. 3/8) or auto"));
         let (k, n) = spec.split_once('/').ok_or_else(bad)?;
         let k: u64 = k.trim().parse().map_err(|_| bad())?;
         let n: u64 = n.trim().parse().map_err(|_| bad())?;
         Self::new(k, n, "--shard")
     }
 
-    /// The shard of a run: `--shard K/N` if given; else `--shards N` with K from
-    /// `JOB_COMPLETION_INDEX` (Kubernetes Indexed Jobs) or `SLURM_ARRAY_TASK_ID`; else
-    /// `SLURM_ARRAY_TASK_ID` / `SLURM_ARRAY_TASK_COUNT` (Slurm arrays); else `None` (an
-    /// unsharded run). Explicit flags win over the environment; `env` looks a variable up.
+    /// The shard a run was asked for, or `None` (the whole run). Only the flags decide
+    /// whether a run is sharded; the environment is read only when they say so:
+    ///
+    /// - `--shard K/N`: shard K of N;
+    /// - `--shard auto`: K and N from a Slurm job array (`SLURM_ARRAY_TASK_ID`,
+    ///   `SLURM_ARRAY_TASK_COUNT`); a Kubernetes Indexed Job sets only
+    ///   `JOB_COMPLETION_INDEX`, so it needs `--shards N` as well;
+    /// - `--shards N` (alone or with `--shard auto`): shard count N, K from
+    ///   `JOB_COMPLETION_INDEX` or else `SLURM_ARRAY_TASK_ID`;
+    /// - neither: `None`, whatever the environment holds (an array task may well be a
+    ///   whole run of its own, e.g. one per load ratio).
+    ///
+    /// `env` looks a variable up. Errors name the flag (exit code 2).
     ///
     /// ```
     /// use trigrasp::Shard;
-    /// let env = |k: &str| (k == "JOB_COMPLETION_INDEX").then(|| "2".to_string());
-    /// assert_eq!(Shard::resolve(None, Some(4), env)?, Some(Shard { index: 2, count: 4 }));
+    /// let k8s = |k: &str| (k == "JOB_COMPLETION_INDEX").then(|| "2".to_string());
     /// let slurm = |k: &str| match k {
     ///     "SLURM_ARRAY_TASK_ID" => Some("5".to_string()),
     ///     "SLURM_ARRAY_TASK_COUNT" => Some("8".to_string()),
     ///     _ => None,
     /// };
-    /// assert_eq!(Shard::resolve(None, None, slurm)?, Some(Shard { index: 5, count: 8 }));
-    /// assert_eq!(Shard::resolve(Some("1/3"), None, slurm)?, Some(Shard { index: 1, count: 3 }));
-    /// assert!(Shard::resolve(Some("1/3"), Some(4), env).is_err()); // one or the other
-    /// assert_eq!(Shard::resolve(None, None, |_| None)?, None);
-    /// assert!(Shard::resolve(None, Some(4), |_| None).is_err());
+    /// let shard = |s: Option<&str>, n, env: &dyn Fn(&str) -> Option<String>| {
+    ///     Shard::resolve(s, n, env).map(|c| c.map(|c| c.shard))
+    /// };
+    /// assert_eq!(shard(None, None, &slurm)?, None); // the environment alone: whole run
+    /// assert_eq!(shard(Some("auto"), None, &slurm)?, Some(Shard { index: 5, count: 8 }));
+    /// assert_eq!(shard(Some("1/3"), None, &slurm)?, Some(Shard { index: 1, count: 3 }));
+    /// assert_eq!(shard(None, Some(4), &k8s)?, Some(Shard { index: 2, count: 4 }));
+    /// assert_eq!(shard(Some("auto"), Some(4), &k8s)?, Some(Shard { index: 2, count: 4 }));
+    /// assert!(shard(Some("auto"), None, &k8s).is_err()); // no shard count
+    /// assert!(shard(Some("auto"), None, &|_| None).is_err()); // no scheduler
+    /// assert!(shard(Some("1/3"), Some(4), &k8s).is_err()); // one or the other
+    /// assert!(shard(None, Some(4), &|_| None).is_err());
     /// # Ok::<(), trigrasp::Error>(())
     /// ```
     pub fn resolve(
         shard: Option<&str>,
         shards: Option<u64>,
         env: impl Fn(&str) -> Option<String>,
-    ) -> Result<Option<Self>, Error> {
-        if let Some(spec) = shard {
-            if shards.is_some() {
-                return Err(usage(
-                    "--shards",
-                    "give --shard K/N or --shards N, not both".into(),
-                ));
+    ) -> Result<Option<ShardChoice>, Error> {
+        let auto = match shard.map(str::trim) {
+            None => false,
+            Some("auto") => true,
+            Some(spec) => {
+                if shards.is_some() {
+                    return Err(usage(
+                        "--shards",
+                        "give --shard K/N or --shards N, not both".into(),
+                    ));
+                }
+                return Ok(Some(ShardChoice {
+                    shard: Self::parse(spec)?,
+                    source: format!("--shard {spec}"),
+                }));
             }
-            return Self::parse(spec).map(Some);
-        }
+        };
         let num = |var: &str| -> Result<Option<u64>, Error> {
             match env(var) {
                 None => Ok(None),
@@ -124,26 +157,52 @@ impl Shard {
             }
         };
         if let Some(n) = shards {
-            let k = match num(SHARD_ENV[2])? {
-                Some(k) => k,
-                None => num(SHARD_ENV[0])?.ok_or_else(|| {
-                    usage(
-                        "--shards",
-                        "needs the shard index in JOB_COMPLETION_INDEX or SLURM_ARRAY_TASK_ID \
-                         (or give --shard K/N)"
-                            .into(),
-                    )
-                })?,
+            let (var, k) = match num(SHARD_ENV[2])? {
+                Some(k) => (SHARD_ENV[2], k),
+                None => (
+                    SHARD_ENV[0],
+                    num(SHARD_ENV[0])?.ok_or_else(|| {
+                        usage(
+                            "--shards",
+                            "needs the shard index in JOB_COMPLETION_INDEX or \
+                             SLURM_ARRAY_TASK_ID (or give --shard K/N)"
+                                .into(),
+                        )
+                    })?,
+                ),
             };
-            return Self::new(k, n, "--shards").map(Some);
+            return Ok(Some(ShardChoice {
+                shard: Self::new(k, n, "--shards")?,
+                source: format!("--shards {n}, {var}={k}"),
+            }));
+        }
+        if !auto {
+            return Ok(None);
         }
         match (num(SHARD_ENV[0])?, num(SHARD_ENV[1])?) {
-            (Some(k), Some(n)) => Self::new(k, n, SHARD_ENV[0]).map(Some),
+            (Some(k), Some(n)) => Ok(Some(ShardChoice {
+                shard: Self::new(k, n, "--shard")?,
+                source: format!("--shard auto: {}={k}, {}={n}", SHARD_ENV[0], SHARD_ENV[1]),
+            })),
             (Some(_), None) => Err(usage(
-                "SLURM_ARRAY_TASK_ID",
-                "is set but SLURM_ARRAY_TASK_COUNT is not; give --shards N".into(),
+                "--shard",
+                "auto: SLURM_ARRAY_TASK_ID is set but SLURM_ARRAY_TASK_COUNT is not; \
+                 give --shards N"
+                    .into(),
             )),
-            _ => Ok(None),
+            _ if num(SHARD_ENV[2])?.is_some() => Err(usage(
+                "--shard",
+                "auto: JOB_COMPLETION_INDEX (a Kubernetes Indexed Job) gives the shard \
+                 index but not the count; add --shards N"
+                    .into(),
+            )),
+            _ => Err(usage(
+                "--shard",
+                "auto: no scheduler shard in the environment (a Slurm job array sets \
+                 SLURM_ARRAY_TASK_ID and SLURM_ARRAY_TASK_COUNT; a Kubernetes Indexed Job \
+                 sets JOB_COMPLETION_INDEX, used with --shards N); give --shard K/N"
+                    .into(),
+            )),
         }
     }
 

@@ -131,7 +131,7 @@ fn four_validate_shards_from_flags_slurm_and_kubernetes_merge_to_the_single_run(
         match k {
             0 => run_args(&[args, owned(&["--shard", "0/4"])].concat(), &[]),
             1 => run_args(
-                &args,
+                &[args, owned(&["--shard", "auto"])].concat(),
                 &[
                     ("SLURM_ARRAY_TASK_ID", &ks),
                     ("SLURM_ARRAY_TASK_COUNT", "4"),
@@ -234,12 +234,31 @@ fn bad_shards_exit_2() {
         (vec!["--shard", "x"], vec![], "K/N"),
         (vec!["--shards", "4"], vec![], "JOB_COMPLETION_INDEX"),
         (
-            vec![],
+            vec!["--shard", "auto"],
             vec![
                 ("SLURM_ARRAY_TASK_ID", "5"),
                 ("SLURM_ARRAY_TASK_COUNT", "5"),
             ],
             "not below",
+        ),
+        (
+            vec!["--shards", "4"],
+            vec![("JOB_COMPLETION_INDEX", "x")],
+            "not a whole number",
+        ),
+        (
+            vec!["--shard", "auto", "--shard", "1/2"],
+            vec![],
+            "cannot be used multiple times",
+        ),
+        (vec!["--shard", "1/2", "--shards", "2"], vec![], "not both"),
+        (
+            vec![],
+            vec![
+                ("SLURM_ARRAY_TASK_ID", "5"),
+                ("SLURM_ARRAY_TASK_COUNT", "5"),
+            ],
+            "",
         ),
         (vec![], vec![("JOB_COMPLETION_INDEX", "x")], ""),
     ] {
@@ -248,8 +267,9 @@ fn bad_shards_exit_2() {
         let v: Vec<&str> = a.iter().map(String::as_str).collect();
         let o = run_env(&v, &envs);
         if needle.is_empty() {
-            // JOB_COMPLETION_INDEX alone (no --shards) does not shard.
+            // The environment alone (no flag) does not shard, nor is it read.
             assert!(o.status.success());
+            assert!(!String::from_utf8_lossy(&o.stderr).contains("shard"));
             continue;
         }
         assert_eq!(o.status.code(), Some(2), "{extra:?} {envs:?}");
@@ -394,4 +414,127 @@ fn four_sample_shards_merge_to_the_single_run_directory_and_its_csv() {
         fs::read(merged.join("grasps.csv")).unwrap()
     );
     assert_eq!(stdout, String::from_utf8_lossy(&o.stdout));
+}
+
+/// A run of `args` under `envs`: (exit code, stdout without timings, stderr).
+fn outcome(args: &[&str], envs: &[(&str, &str)]) -> (Option<i32>, String, String) {
+    let o = run_env(args, envs);
+    let out = String::from_utf8_lossy(&o.stdout);
+    (
+        o.status.code(),
+        untimed(&out).join("\n"),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
+}
+
+const SLURM_1_OF_4: [(&str, &str); 2] = [
+    ("SLURM_ARRAY_TASK_ID", "1"),
+    ("SLURM_ARRAY_TASK_COUNT", "4"),
+];
+
+#[test]
+fn the_scheduler_environment_alone_never_shards_a_run() {
+    // The case: one array task per load ratio, each a whole run with its gate.
+    let sc = scenario("trapezoid-validate");
+    let a = [
+        "validate",
+        s(&sc),
+        "--grasps",
+        "400",
+        "--load-ratio",
+        "0.2",
+        "--json",
+    ];
+    let (code, plain, _) = outcome(&a, &[]);
+    assert_eq!(code, Some(1), "the gate fails on the whole run");
+    assert!(plain.contains("\"grasps\": 400"), "{plain}");
+    for envs in [&SLURM_1_OF_4[..], &[("JOB_COMPLETION_INDEX", "1")][..]] {
+        let (code, out, err) = outcome(&a, envs);
+        assert_eq!(code, Some(1), "{envs:?}: {err}");
+        assert_eq!(out, plain, "{envs:?} changed the run");
+        assert!(!err.contains("shard"), "{envs:?}: {err}");
+    }
+    // `sample --output FILE` stays a file under Slurm (a shard would need a directory).
+    let t = TempDir::new().unwrap();
+    let sc = scenario("paper-trapezoid");
+    let (plain_csv, env_csv) = (t.path().join("plain.csv"), t.path().join("env.csv"));
+    let (code, plain, _) = outcome(
+        &[
+            "sample",
+            s(&sc),
+            "--grasps",
+            "3000",
+            "--output",
+            s(&plain_csv),
+        ],
+        &[],
+    );
+    assert_eq!(code, Some(0));
+    let (code, out, err) = outcome(
+        &[
+            "sample",
+            s(&sc),
+            "--grasps",
+            "3000",
+            "--output",
+            s(&env_csv),
+        ],
+        &SLURM_1_OF_4,
+    );
+    assert_eq!(code, Some(0), "{err}");
+    assert_eq!(out, plain);
+    assert_eq!(fs::read(&plain_csv).unwrap(), fs::read(&env_csv).unwrap());
+}
+
+#[test]
+fn shard_auto_reads_slurm_or_kubernetes_says_so_on_stderr_and_needs_them() {
+    let t = TempDir::new().unwrap();
+    let rows = |d: &Path| fs::read_to_string(d.join("grasps.csv")).unwrap();
+    let run_dir = |name: &str, extra: &[&str], envs: &[(&str, &str)]| {
+        let d = t.path().join(name);
+        let mut a = validate_args(&d, "1");
+        a.extend(owned(extra));
+        let v: Vec<&str> = a.iter().map(String::as_str).collect();
+        let (code, _, err) = outcome(&v, envs);
+        (code, d, err)
+    };
+    let (code, explicit, err) = run_dir("explicit", &["--shard", "1/4"], &[]);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(err.contains("shard 1/4 (--shard 1/4)"), "{err}");
+    assert!(err.contains("trigrasp merge"), "{err}");
+    let (code, slurm, err) = run_dir("slurm", &["--shard", "auto"], &SLURM_1_OF_4);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(
+        err.contains("shard 1/4 (--shard auto: SLURM_ARRAY_TASK_ID=1, SLURM_ARRAY_TASK_COUNT=4)"),
+        "{err}"
+    );
+    assert_eq!(rows(&slurm), rows(&explicit));
+    let (code, k8s, err) = run_dir(
+        "k8s",
+        &["--shard", "auto", "--shards", "4"],
+        &[("JOB_COMPLETION_INDEX", "1")],
+    );
+    assert_eq!(code, Some(0), "{err}");
+    assert!(
+        err.contains("shard 1/4 (--shards 4, JOB_COMPLETION_INDEX=1)"),
+        "{err}"
+    );
+    assert_eq!(rows(&k8s), rows(&explicit));
+    for (envs, needle) in [
+        (&[][..], "SLURM_ARRAY_TASK_ID"),
+        (&[("JOB_COMPLETION_INDEX", "1")][..], "--shards N"),
+        (
+            &[("SLURM_ARRAY_TASK_ID", "1")][..],
+            "SLURM_ARRAY_TASK_COUNT",
+        ),
+    ] {
+        let (code, d, err) = run_dir("refused", &["--shard", "auto"], envs);
+        assert_eq!(code, Some(2), "{envs:?}: {err}");
+        assert!(
+            err.starts_with("error: --shard") && err.contains(needle),
+            "{err}"
+        );
+        assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+        assert!(!d.exists(), "nothing is written");
+    }
 }

@@ -1,5 +1,6 @@
 # A friction-sensitivity sweep as a Kubernetes Indexed Job: pod K of N runs shard K/N
-# (trigrasp reads K from JOB_COMPLETION_INDEX, N from --shards) into /data/shards/K on a
+# (--shards N: trigrasp reads K from JOB_COMPLETION_INDEX, which Kubernetes sets, and N
+# from the flag; without --shards the variable is ignored) into /data/shards/K on a
 # shared volume; the merge Job waits until all N shards are complete and writes
 # /data/merged, byte for byte what one unsharded sweep writes.
 #

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # A friction-sensitivity sweep as a Slurm job array: task K of N runs shard K/N (the
-# grasps whose global index is K mod N), into $OUT/shards/K. trigrasp reads the shard from
-# SLURM_ARRAY_TASK_ID and SLURM_ARRAY_TASK_COUNT, so --array=0-7 makes 8 shards.
+# grasps whose global index is K mod N), into $OUT/shards/K. `--shard auto` reads the shard
+# from SLURM_ARRAY_TASK_ID and SLURM_ARRAY_TASK_COUNT, so --array=0-7 makes 8 shards
+# (without the flag, trigrasp ignores those variables and runs the whole campaign).
 #
 #   jid=$(sbatch --parsable examples/cluster/sweep.slurm)
 #   sbatch --dependency=afterok:$jid examples/cluster/merge.slurm
@@ -36,4 +37,4 @@ if [ -f "$manifest" ]; then
   resume=(--resume)
 fi
 exec "$TRIGRASP" sweep "$SCENARIO" --half-angles "$HALF_ANGLES" --grasps "$GRASPS" \
-  --seed "$SEED" --output "$dir" "${resume[@]}"
+  --seed "$SEED" --shard auto --output "$dir" "${resume[@]}"

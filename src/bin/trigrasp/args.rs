@@ -263,30 +263,28 @@ pub(crate) enum Command {
     },
 }
 
-/// `--shard K/N` and `--shards N`, shared by `sample`, `validate` and `sweep`.
+/// `--shard K/N`, `--shard auto` and `--shards N`, shared by `sample`, `validate` and
+/// `sweep`. Without them a run is never sharded, whatever the environment holds.
 #[derive(clap::Args)]
 pub(crate) struct ShardArgs {
     /// Run only shard K of N: the grasps whose global index is K mod N (each grasp is
-    /// the same whatever N; `trigrasp merge` combines the shards). Default: from
-    /// SLURM_ARRAY_TASK_ID / SLURM_ARRAY_TASK_COUNT when set, else the whole run.
-    #[arg(long, value_name = "K/N")]
+    /// the same whatever N; `trigrasp merge` combines the shards). `auto` takes K and N
+    /// from a Slurm job array (SLURM_ARRAY_TASK_ID, SLURM_ARRAY_TASK_COUNT). Default: the
+    /// whole run (the environment alone never shards a run).
+    #[arg(long, value_name = "K/N|auto")]
     shard: Option<String>,
     /// The shard count N, with K from JOB_COMPLETION_INDEX (Kubernetes Indexed Jobs)
     /// or SLURM_ARRAY_TASK_ID.
-    #[arg(long, value_name = "N", conflicts_with = "shard")]
+    #[arg(long, value_name = "N")]
     shards: Option<u64>,
 }
 
 impl ShardArgs {
-    /// The shard asked for, from the flags or the environment; `None` when none is.
-    pub(crate) fn resolve(&self) -> Result<Option<trigrasp::Shard>, Error> {
+    /// The shard asked for by the flags (reading the environment only when they say
+    /// so); `None` when none is.
+    pub(crate) fn resolve(&self) -> Result<Option<trigrasp::ShardChoice>, Error> {
         trigrasp::Shard::resolve(self.shard.as_deref(), self.shards, |k| {
             std::env::var(k).ok()
         })
-    }
-
-    /// The shard asked for, or the whole run.
-    pub(crate) fn or_whole(&self) -> Result<trigrasp::Shard, Error> {
-        self.resolve().map(|s| s.unwrap_or(trigrasp::Shard::WHOLE))
     }
 }

@@ -23,7 +23,7 @@ pub(crate) fn run_sample_dir(
     output: Option<String>,
     json: bool,
     verdicts_only: bool,
-    shard: trigrasp::Shard,
+    shard: trigrasp::ShardChoice,
 ) -> anyhow::Result<Outcome> {
     let dir = match output.as_deref() {
         Some(d) if d != "-" => PathBuf::from(d),
@@ -40,6 +40,7 @@ pub(crate) fn run_sample_dir(
     let friction = friction_or(half_angle, sc.friction)?;
     let grasps = grasps.unwrap_or(sc.sampling.grasps);
     let seed = seed.unwrap_or(sc.sampling.seed);
+    let shard = announce_shard(Some(shard), grasps);
     let identity = trigrasp::sample_identity(
         source.as_bytes(),
         grasps,
@@ -101,7 +102,7 @@ pub(crate) fn run_validate(
     load_ratio: Option<f64>,
     output: Option<PathBuf>,
     resume: bool,
-    shard: trigrasp::Shard,
+    shard: Option<trigrasp::ShardChoice>,
     json: bool,
 ) -> anyhow::Result<Outcome> {
     let source = trigrasp::io::read_bounded(&scenario, trigrasp::MAX_SCENARIO_BYTES)?;
@@ -113,13 +114,15 @@ pub(crate) fn run_validate(
     } else {
         sc.grasps.len() as u64
     };
-    let config = trigrasp::ValidateConfig {
+    let mut config = trigrasp::ValidateConfig {
         grasps: grasps.unwrap_or(default_grasps),
         wrenches,
         seed: seed.unwrap_or(sc.sampling.seed),
         sim,
-        shard,
+        shard: trigrasp::Shard::WHOLE,
     };
+    let shard = announce_shard(shard, trigrasp::validate_total(&sc, &config));
+    config.shard = shard;
     let identity = trigrasp::validate_identity(source.as_bytes(), &config);
     let mut out = output
         .as_deref()

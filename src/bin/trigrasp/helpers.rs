@@ -79,6 +79,29 @@ pub(crate) fn friction_or(half_angle: Option<f64>, default: Friction) -> Result<
     }
 }
 
+/// Says on standard error that the run is one shard (which, how it was chosen, how many
+/// of the run's `total` units it runs) and returns it; `None` is the whole run.
+pub(crate) fn announce_shard(choice: Option<trigrasp::ShardChoice>, total: u64) -> trigrasp::Shard {
+    let Some(c) = choice else {
+        return trigrasp::Shard::WHOLE;
+    };
+    let s = c.shard;
+    if s.is_whole() {
+        eprintln!("shard {s} ({}): the whole run of {total} grasps", c.source);
+    } else {
+        eprintln!(
+            "shard {s} ({}): {} of the run's {total} grasps (global index {} mod {}); \
+             `trigrasp merge` combines the {} shards and checks the [expect] gate",
+            c.source,
+            s.len(total),
+            s.index,
+            s.count,
+            s.count
+        );
+    }
+    s
+}
+
 /// A sharded run records its command line and shard in DIR/.trigrasp-run/command.json
 /// (the journal manifest holds the version, the scenario hash and every parameter).
 pub(crate) fn record_command(dir: &std::path::Path, shard: trigrasp::Shard) -> anyhow::Result<()> {

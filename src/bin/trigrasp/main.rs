@@ -224,7 +224,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             load_ratio,
             output,
             resume,
-            shard.or_whole()?,
+            shard.resolve()?,
             json,
         ),
         Command::Merge { dirs, output, json } => {
@@ -258,11 +258,12 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             shard,
             json,
         } => {
-            let shard = shard.or_whole()?;
+            let shard = shard.resolve()?;
             let half_angles = trigrasp::HalfAngles::parse(&half_angles)?;
             let source = trigrasp::io::read_bounded(&scenario, trigrasp::MAX_SCENARIO_BYTES)?;
             let sc = Scenario::parse(&source, &scenario.display().to_string())?;
             let grasps = grasps.unwrap_or(sc.sampling.grasps);
+            let shard = announce_shard(shard, grasps);
             let sim = if sim {
                 Some(trigrasp::SweepSim {
                     grasps: sim_grasps.unwrap_or(grasps).min(grasps),
