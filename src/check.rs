@@ -3,8 +3,8 @@
 use serde::Serialize;
 use trigrasp_core::{Friction, Grasp};
 
-use crate::csvrow::grasp_fields;
-use crate::{Error, Evaluation, Measures, Scenario, GRASP_COLUMNS, MEASURE_COLUMNS};
+use crate::csvrow::{framed_grasp_columns, grasp_fields};
+use crate::{Error, Evaluation, Measures, Scenario, MEASURE_COLUMNS};
 
 /// One explicit grasp, evaluated.
 #[derive(Clone, Debug, Serialize)]
@@ -72,9 +72,10 @@ pub fn check(scenario: &Scenario, friction: Friction, file: &str) -> Result<Chec
 }
 
 impl CheckReport {
-    /// The CSV columns: the `analyze` input columns, the verdicts, the measures.
+    /// The CSV columns: the `analyze` input columns with the torque frame of ε
+    /// ([`framed_grasp_columns`]), the verdicts, the measures.
     pub fn csv_columns() -> Vec<&'static str> {
-        let mut c = GRASP_COLUMNS.to_vec();
+        let mut c = framed_grasp_columns();
         c.extend(["paper", "wrench", "wrench_margin"]);
         c.extend(MEASURE_COLUMNS);
         c
@@ -82,11 +83,18 @@ impl CheckReport {
 
     /// The rows for [`CheckReport::csv_columns`].
     pub fn csv_rows(&self) -> Vec<Vec<String>> {
+        let [rx, ry] = self.torque_reference;
+        let frame = [
+            rx.to_string(),
+            ry.to_string(),
+            self.torque_scale.to_string(),
+        ];
         self.grasps
             .iter()
             .map(|g| {
                 let mut row = vec![g.id.clone()];
                 row.extend(grasp_fields(&g.grasp));
+                row.extend(frame.iter().cloned());
                 let e = &g.evaluation;
                 row.extend([
                     e.paper.to_string(),

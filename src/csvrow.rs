@@ -1,4 +1,6 @@
-//! The grasp CSV format shared by `analyze` (input) and `sample` (output).
+//! The grasp CSV format shared by `analyze` (input) and every grasp CSV trigrasp writes
+//! (`sample`, `check --csv`, `agree --examples`): the grasp, then its torque frame, so
+//! that `analyze` of a written file reproduces the file's own measures.
 
 use nalgebra::{Point2, Vector2};
 use trigrasp_core::{Contact, Friction, Grasp, TorqueFrame};
@@ -24,7 +26,39 @@ pub const GRASP_COLUMNS: [&str; 14] = [
 ];
 
 /// The optional input columns: torque reference point and divisor for the measures.
+/// Every grasp CSV trigrasp writes has them, right after [`GRASP_COLUMNS`].
 pub const OPTIONAL_COLUMNS: [&str; 3] = ["ref_x", "ref_y", "torque_scale"];
+
+/// The columns of a grasp with its torque frame, as trigrasp writes them:
+/// [`GRASP_COLUMNS`] then [`OPTIONAL_COLUMNS`].
+///
+/// ```
+/// let c = trigrasp::framed_grasp_columns();
+/// assert_eq!(c.len(), 17);
+/// assert_eq!(c[14..], ["ref_x", "ref_y", "torque_scale"]);
+/// ```
+pub fn framed_grasp_columns() -> Vec<&'static str> {
+    let mut c = GRASP_COLUMNS.to_vec();
+    c.extend(OPTIONAL_COLUMNS);
+    c
+}
+
+/// The torque frame's fields in [`OPTIONAL_COLUMNS`] order, as text that reads back bit
+/// for bit.
+pub fn frame_fields(t: &TorqueFrame) -> [String; 3] {
+    [t.reference.x, t.reference.y, t.scale].map(|x| x.to_string())
+}
+
+/// Whether `name` is a column that some trigrasp output has beside the grasp (a
+/// verdict, a measure, a simulated outcome…): `analyze` reads such a file and ignores
+/// these. Any other unknown column is an error (a misspelt `ref_X` must not be
+/// silently ignored).
+fn is_output_column(name: &str) -> bool {
+    crate::sample_columns(false).contains(&name)
+        || crate::grasp_csv_columns().contains(&name)
+        || crate::ANALYZE_OUTPUT_COLUMNS.contains(&name)
+        || name == "family"
+}
 
 /// One parsed input row.
 #[derive(Clone, Debug, PartialEq)]
@@ -45,9 +79,39 @@ pub struct Columns {
 }
 
 impl Columns {
-    /// Finds the columns by name; extra columns are ignored.
+    /// Finds the columns by name. The columns of trigrasp's own outputs (verdicts,
+    /// measures, simulation results) are accepted and ignored.
+    ///
+    /// Edge cases: a missing required column, a column given twice, and a column that
+    /// is neither read nor written by trigrasp (e.g. `ref_X`) are [`Error::Line`] errors
+    /// on line 1 naming it.
     pub fn from_header(header: &csv::StringRecord, file: &str) -> Result<Self, Error> {
         let find = |name: &str| header.iter().position(|h| h.trim() == name);
+        let header_error = |problem: String| Error::Line {
+            file: file.to_string(),
+            line: 1,
+            problem,
+        };
+        for (i, h) in header.iter().enumerate() {
+            let h = h.trim();
+            if header.iter().take(i).any(|e| e.trim() == h) {
+                return Err(header_error(format!("column {h:?} appears twice")));
+            }
+            let read = GRASP_COLUMNS.contains(&h) || OPTIONAL_COLUMNS.contains(&h);
+            if !read && !is_output_column(h) {
+                let lower = h.to_ascii_lowercase();
+                let hint = GRASP_COLUMNS
+                    .iter()
+                    .chain(&OPTIONAL_COLUMNS)
+                    .find(|c| **c == lower)
+                    .map_or_else(String::new, |c| format!(" (did you mean {c}?)"));
+                return Err(header_error(format!(
+                    "unknown column {h:?}{hint}; analyze reads {} and optionally {}",
+                    GRASP_COLUMNS.join(","),
+                    OPTIONAL_COLUMNS.join(",")
+                )));
+            }
+        }
         let mut required = [0; 14];
         let mut missing = Vec::new();
         for (slot, name) in required.iter_mut().zip(GRASP_COLUMNS) {

@@ -41,7 +41,10 @@ pub use analyze::{analyze, ANALYZE_OUTPUT_COLUMNS, BATCH_ROWS};
 pub use bench::{bench, BenchConfig, BenchReport, NsPerGrasp};
 pub use bounded::{RecordBound, RecordTooLong, MAX_RECORD_BYTES};
 pub use check::{check, CheckReport, CheckedGrasp};
-pub use csvrow::{grasp_fields, Columns, GraspRow, GRASP_COLUMNS, OPTIONAL_COLUMNS};
+pub use csvrow::{
+    frame_fields, framed_grasp_columns, grasp_fields, Columns, GraspRow, GRASP_COLUMNS,
+    OPTIONAL_COLUMNS,
+};
 pub use error::Error;
 pub use evaluate::Evaluation;
 pub use families::{trapezoid, Family};

@@ -7,7 +7,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 use trigrasp_core::{paper_verdicts, Contact, Friction, Grasp, Polygon, TorqueFrame, Verdict};
 
-use crate::csvrow::{grasp_fields, GRASP_COLUMNS};
+use crate::csvrow::{frame_fields, framed_grasp_columns, grasp_fields};
 use crate::{
     fraction, Error, Evaluation, Expect, GraspRng, MeasureCollector, MeasureSummary, Measures,
     Progress, Scenario, StreamKey, Tally, MEASURE_COLUMNS,
@@ -19,10 +19,11 @@ pub const BATCH_GRASPS: u64 = 65_536;
 /// Grasps evaluated together by one thread (the paper's batch path runs on all of them).
 pub const PIECE_GRASPS: u64 = 1024;
 
-/// The output columns of `sample`: the `analyze` input columns, then the verdicts, then
-/// (unless `verdicts_only`) the exact test's margin and the measures.
+/// The output columns of `sample`: the `analyze` input columns with the torque frame of
+/// the measures ([`framed_grasp_columns`]), then the verdicts, then (unless
+/// `verdicts_only`) the exact test's margin and the measures.
 pub fn sample_columns(verdicts_only: bool) -> Vec<&'static str> {
-    let mut c = GRASP_COLUMNS.to_vec();
+    let mut c = framed_grasp_columns();
     c.extend(["paper", "wrench"]);
     if !verdicts_only {
         c.push("wrench_margin");
@@ -389,6 +390,7 @@ pub fn sample_shard(
         }
     };
     let mut acc = (Tally::default(), MeasureCollector::default());
+    let frame = frame_fields(&scenario.torque);
     while start < grasps {
         let end = (start + BATCH_GRASPS).min(grasps);
         if let Some(w) = writer.as_mut() {
@@ -400,6 +402,7 @@ pub fn sample_shard(
                 record(&mut acc, e, m);
                 let mut row = vec![shard.global(j).to_string()];
                 row.extend(grasp_fields(g));
+                row.extend(frame.iter().cloned());
                 row.extend([e.paper.to_string(), e.wrench.to_string()]);
                 if !verdicts_only {
                     row.push(e.wrench_margin.to_string());

@@ -622,17 +622,9 @@ fn sample_csv_verdicts_round_trip_through_analyze() {
     );
     let h = sampled.headers().expect("header").clone();
     let col = |name: &str| h.iter().position(|c| c == name).expect(name);
-    // The measures differ where the torque reference does: sample takes the polygon's
-    // centroid, analyze the origin (no ref columns here). Only α and the critical angle
-    // are frame-free.
-    let cols = [
-        col("id"),
-        col("paper"),
-        col("wrench"),
-        col("wrench_margin"),
-        col("measure_deg"),
-        col("critical_half_angle_deg"),
-    ];
+    // The file states its torque frame (ref_x, ref_y, torque_scale), so every measure,
+    // ε included, is reproduced.
+    let cols = names.map(col);
     let a: Vec<csv::StringRecord> = sampled.records().map(|r| r.expect("row")).collect();
     let b: Vec<csv::StringRecord> = again.records().map(|r| r.expect("row")).collect();
     assert_eq!(a.len(), 20_000);
@@ -641,7 +633,7 @@ fn sample_csv_verdicts_round_trip_through_analyze() {
         // id, paper, wrench must match exactly; the numbers read back bit for bit, so
         // the margin does too.
         let xs: Vec<&str> = cols.iter().map(|&c| &x[c]).collect();
-        let ys: Vec<&str> = [0, 1, 2, 3, 4, 7].iter().map(|&c| &y[c]).collect();
+        let ys: Vec<&str> = y.iter().collect();
         assert_eq!(xs, ys, "sample and analyze disagree");
     }
 }
@@ -784,10 +776,10 @@ fn analyze_paper_fig8a_grasp_is_force_closure() {
 
 #[test]
 fn analyze_fig8a_with_unnormalised_normals_and_optional_columns() {
-    // Normals of any non-zero length, columns in another order, extra columns ignored,
-    // and the optional torque columns present.
+    // Normals of any non-zero length, columns in another order, an output column of
+    // trigrasp's own (ignored), and the optional torque columns present.
     let csv = format!(
-        "half_angle_deg,note,id,ny1,nx1,y1,x1,x2,y2,nx2,ny2,x3,y3,nx3,ny3,ref_x,ref_y,torque_scale\n\
+        "half_angle_deg,paper,id,ny1,nx1,y1,x1,x2,y2,nx2,ny2,x3,y3,nx3,ny3,ref_x,ref_y,torque_scale\n\
          10,hello,fig8a,5,0,0,1.5,4.5,0,0,0.25,3,{H},0,-7,3,1,2\n"
     );
     let v = verdicts(&analyze_ok(&csv));
@@ -985,14 +977,14 @@ fn sample_verdicts_only_gives_the_same_verdicts_and_fewer_columns() {
     let (fast, summary) = sample_csv(dir.path(), "fast.csv", &fast_args, &[]);
     let (full, fast) = (text(&full), text(&fast));
     assert!(
-        fast.starts_with(&format!("{HEADER},paper,wrench\n")),
+        fast.starts_with(&format!("{HEADER},ref_x,ref_y,torque_scale,paper,wrench\n")),
         "{}",
         &fast[..200]
     );
     for (a, b) in full.lines().zip(fast.lines()).skip(1) {
         let a: Vec<&str> = a.split(',').collect();
         let b: Vec<&str> = b.split(',').collect();
-        assert_eq!(&a[..16], &b[..], "same grasp, same verdicts");
+        assert_eq!(&a[..19], &b[..], "same grasp and frame, same verdicts");
     }
     assert_eq!(full.lines().count(), fast.lines().count());
     assert!(
@@ -1069,4 +1061,140 @@ fn bench_json_reports_every_cost_and_checks_the_batch_path() {
     assert!(v["sim_trials_per_s"].as_f64().unwrap() > 0.0);
     // (No assertion on the ratios: speed is for benchmarks, not tests.)
     assert!(v["speedup_over_lp"].as_f64().unwrap().is_finite());
+}
+
+// ---------------------------------------------------------------------------------------
+// Files round-trip: every grasp CSV trigrasp writes is `analyze` input that reproduces
+// its own verdicts and measures.
+// ---------------------------------------------------------------------------------------
+
+/// `analyze` of `file`, then every column of `analyze`'s output compared with the column
+/// of the same name in `file` (those it has), as text; returns how many rows.
+fn assert_reanalysed_identically(file: &Path, needs_measures: bool) -> usize {
+    let dir = file.parent().expect("a parent");
+    let output = dir.join("reanalysed.csv");
+    let out = run(&["analyze", "--input", s(file), "--output", s(&output)]);
+    assert_eq!(code(&out), 0, "{}: {}", file.display(), text(&out.stderr));
+    let mut orig = csv::Reader::from_path(file).expect("read");
+    let mut again = csv::Reader::from_path(&output).expect("read");
+    let oh = orig.headers().expect("header").clone();
+    for c in ["ref_x", "ref_y", "torque_scale"] {
+        assert!(oh.iter().any(|h| h == c), "{} lacks {c}", file.display());
+    }
+    let ah = again.headers().expect("header").clone();
+    let pairs: Vec<(usize, usize, String)> = ah
+        .iter()
+        .enumerate()
+        .filter_map(|(j, name)| {
+            let name = if name == "wrench_margin" && !oh.iter().any(|h| h == name) {
+                "margin" // validate's name for the same number
+            } else {
+                name
+            };
+            oh.iter()
+                .position(|h| h == name)
+                .map(|i| (i, j, name.to_string()))
+        })
+        .collect();
+    let names: Vec<&str> = pairs.iter().map(|p| p.2.as_str()).collect();
+    assert!(
+        names.contains(&"paper") && names.contains(&"wrench"),
+        "{names:?}"
+    );
+    if needs_measures {
+        assert!(
+            names.contains(&"epsilon") && names.contains(&"epsilon_linf"),
+            "{names:?}"
+        );
+    }
+    let a: Vec<csv::StringRecord> = orig.records().map(|r| r.expect("row")).collect();
+    let b: Vec<csv::StringRecord> = again.records().map(|r| r.expect("row")).collect();
+    assert_eq!(a.len(), b.len());
+    let mut differ = 0;
+    for (x, y) in a.iter().zip(&b) {
+        differ += usize::from(pairs.iter().any(|&(i, j, _)| x[i] != y[j]));
+    }
+    assert_eq!(
+        differ,
+        0,
+        "{}: {differ} of {} rows changed",
+        file.display(),
+        a.len()
+    );
+    a.len()
+}
+
+#[test]
+fn every_grasp_csv_trigrasp_writes_reanalyses_to_its_own_measures() {
+    let dir = TempDir::new().expect("temp dir");
+    let sc = paper_trapezoid();
+    let sample = dir.path().join("sample.csv");
+    let out = run(&["sample", s(&sc), "--grasps", "1000", "--output", s(&sample)]);
+    assert_eq!(code(&out), 0, "{}", text(&out.stderr));
+    assert_eq!(assert_reanalysed_identically(&sample, true), 1000);
+    let fast = dir.path().join("fast.csv");
+    let out = run(&[
+        "sample",
+        s(&sc),
+        "--grasps",
+        "1000",
+        "--verdicts-only",
+        "--output",
+        s(&fast),
+    ]);
+    assert_eq!(code(&out), 0, "{}", text(&out.stderr));
+    assert_reanalysed_identically(&fast, false);
+    let shard = dir.path().join("shard");
+    let out = run(&[
+        "sample",
+        s(&sc),
+        "--grasps",
+        "1000",
+        "--shard",
+        "1/3",
+        "--output",
+        s(&shard),
+    ]);
+    assert_eq!(code(&out), 0, "{}", text(&out.stderr));
+    assert_reanalysed_identically(&shard.join("grasps.csv"), true);
+    // check --csv, on the paper's figures (ε about the centroid, as the scenario says).
+    let fig = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/paper-fig8a.toml");
+    let out = run(&["check", s(&fig), "--csv"]);
+    assert_eq!(code(&out), 0, "{}", text(&out.stderr));
+    let check = dir.path().join("check.csv");
+    fs::write(&check, &out.stdout).unwrap();
+    assert_eq!(assert_reanalysed_identically(&check, true), 4);
+    // agree --examples: the verdicts.
+    let examples = dir.path().join("examples.csv");
+    let out = run(&["agree", "--grasps", "300", "--examples", s(&examples)]);
+    assert_eq!(code(&out), 0, "{}", text(&out.stderr));
+    assert_reanalysed_identically(&examples, false);
+}
+
+#[test]
+fn analyze_refuses_an_unknown_or_repeated_column_naming_it() {
+    let f = fig8a_fields();
+    for (header, row, needle) in [
+        (
+            format!("{HEADER},ref_X"),
+            format!("a,{f},3"),
+            "unknown column \"ref_X\"",
+        ),
+        (
+            format!("{HEADER},torque"),
+            format!("a,{f},3"),
+            "unknown column \"torque\"",
+        ),
+        (
+            format!("{HEADER},x1"),
+            format!("a,{f},3"),
+            "column \"x1\" appears twice",
+        ),
+    ] {
+        analyze_fails(&format!("{header}\n{row}\n"), 1, &[needle]);
+    }
+    // trigrasp's own output columns are known, and ignored.
+    analyze_ok(&format!(
+        "{HEADER},paper,wrench,family,sim\na,{f},none,none,x,held\n"
+    ));
 }

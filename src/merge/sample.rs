@@ -6,7 +6,6 @@ use std::io::BufReader;
 use trigrasp_core::{Friction, Verdict};
 
 use super::{refuse, ShardSet};
-use crate::csvrow::GRASP_COLUMNS;
 use crate::{
     check_expect, sample_columns, Error, Evaluation, MeasureCollector, Measures, OutputDir,
     SampleSummary, Tally, SAMPLE_CSV,
@@ -40,7 +39,7 @@ pub fn merge_sample(set: &ShardSet, out: OutputDir) -> Result<SampleSummary, Err
     w.write_record(sample_columns(verdicts_only)).map_err(io)?;
     let (mut tally, mut collector) = (Tally::default(), MeasureCollector::default());
     let mut row = csv::StringRecord::new();
-    let base = GRASP_COLUMNS.len();
+    let base = crate::framed_grasp_columns().len();
     for i in 0..grasps {
         let (file, r) = &mut readers[(i % set.count) as usize];
         let line = r.position().line() + 1;

@@ -21,9 +21,10 @@ pub(crate) struct Cli {
 pub(crate) enum Command {
     /// Verdicts for every grasp of a CSV file (streamed, in input order, on all cores).
     ///
-    /// Input columns (by name, header required, extra columns ignored):
-    /// id,x1,y1,nx1,ny1,x2,y2,nx2,ny2,x3,y3,nx3,ny3,half_angle_deg and optionally
-    /// ref_x,ref_y,torque_scale. Normals point into the object, any non-zero length.
+    /// Input columns (by name, header required): id,x1,y1,nx1,ny1,x2,y2,nx2,ny2,x3,y3,
+    /// nx3,ny3,half_angle_deg and optionally ref_x,ref_y,torque_scale. The other columns
+    /// of trigrasp's own grasp CSVs (verdicts, measures…) are ignored; any other column is
+    /// an error. Normals point into the object, any non-zero length.
     /// Output columns: id,paper,wrench,wrench_margin,measure_deg,epsilon,epsilon_linf,
     /// critical_half_angle_deg; verdicts are force_closure, marginal or none. The torque of
     /// epsilon is taken about (ref_x, ref_y) and divided by torque_scale (defaults 0, 0, 1).
@@ -76,7 +77,8 @@ pub(crate) enum Command {
         /// Friction half-angle in degrees, overriding the scenario's [friction].
         #[arg(long, value_name = "DEG")]
         half_angle: Option<f64>,
-        /// Print CSV (the `analyze` input columns, verdicts and measures).
+        /// Print CSV (the `analyze` input columns with the torque frame, verdicts and
+        /// measures: `analyze` of it gives the same verdicts and measures).
         #[arg(long, conflicts_with = "json")]
         csv: bool,
         /// Print one JSON object.

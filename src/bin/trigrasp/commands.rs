@@ -163,13 +163,17 @@ pub(crate) fn write_examples(
     report: &trigrasp::AgreeReport,
 ) -> anyhow::Result<()> {
     let mut w = csv::Writer::from_writer(out);
-    let mut header = trigrasp::GRASP_COLUMNS.to_vec();
+    // The verdicts do not depend on a torque frame; the default one is written so that
+    // the file, like every grasp CSV trigrasp writes, states it.
+    let mut header = trigrasp::framed_grasp_columns();
     header.extend(["family", "paper", "wrench", "wrench_margin"]);
+    let frame = trigrasp::frame_fields(&trigrasp_core::TorqueFrame::default());
     w.write_record(&header)?;
     for f in &report.families {
         for e in &f.examples {
             let mut row = vec![format!("{}-{}", f.family.name(), e.index)];
             row.extend(trigrasp::grasp_fields(&e.grasp));
+            row.extend(frame.iter().cloned());
             row.extend([
                 f.family.name().to_string(),
                 e.evaluation.paper.to_string(),
