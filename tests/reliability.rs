@@ -418,3 +418,46 @@ fn coordinates_beyond_the_exact_range_are_refused() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("outside the exact range"));
 }
+
+#[test]
+fn friction_deserialises_only_through_its_validation_and_serialises_no_cached_fields() {
+    use trigrasp_core::Friction;
+    // The issue's value: accepted before, with mu() = inf.
+    let hostile = r#"{"degrees":120,"half_angle":-1,"sin":1,"cos":0}"#;
+    assert!(
+        serde_json::from_str::<Friction>(hostile).is_err(),
+        "{hostile}"
+    );
+    for bad in [
+        r#"{"half_angle_deg":0}"#,
+        r#"{"half_angle_deg":90}"#,
+        r#"{"half_angle_deg":-5}"#,
+        r#"{"half_angle_deg":1e400}"#,
+        r#"{"mu":0}"#,
+        r#"{"mu":-1}"#,
+        r#"{"half_angle_deg":10,"mu":0.2}"#,
+        r#"{}"#,
+        r#"{"half_angle_deg":10,"sin":0.5}"#,
+    ] {
+        let e = serde_json::from_str::<Friction>(bad);
+        assert!(e.is_err(), "{bad} accepted as {e:?}");
+    }
+    let f = Friction::from_half_angle_deg(10.0).unwrap();
+    let text = serde_json::to_string(&f).unwrap();
+    assert_eq!(text, r#"{"half_angle_deg":10.0}"#);
+    assert_eq!(serde_json::from_str::<Friction>(&text).unwrap(), f);
+    let m: Friction = serde_json::from_str(r#"{"mu":0.5}"#).unwrap();
+    assert_eq!(m, Friction::from_mu(0.5).unwrap());
+    // Every value reads back to the same Friction, bit for bit (mu-made ones included).
+    for k in 1..2000 {
+        let d = f64::from(k) * 0.0449;
+        for f in [
+            Friction::from_half_angle_deg(d).unwrap(),
+            Friction::from_mu(d / 7.0).unwrap(),
+        ] {
+            let back: Friction = serde_json::from_str(&serde_json::to_string(&f).unwrap()).unwrap();
+            assert_eq!(back, f);
+            assert_eq!(back.half_angle().to_bits(), f.half_angle().to_bits());
+        }
+    }
+}

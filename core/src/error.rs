@@ -154,6 +154,9 @@ pub enum FrictionError {
         /// The coefficient given.
         mu: f64,
     },
+    /// Both or neither of the half-angle and the coefficient were given.
+    #[error("give exactly one of half_angle_deg and mu")]
+    NotExactlyOne,
 }
 
 /// Why a torque frame (reference point and torque scale) is not valid.

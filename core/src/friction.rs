@@ -26,8 +26,17 @@ use crate::FrictionError;
 /// assert!(Friction::from_half_angle_deg(90.0).is_err());
 /// # Ok::<(), trigrasp_core::FrictionError>(())
 /// ```
+///
+/// With the `serde` feature it serialises as `{"half_angle_deg": a}` (the cached sine,
+/// cosine and radians are not part of it) and deserialises from `{"half_angle_deg": a}`
+/// or `{"mu": m}` through [`Friction::from_half_angle_deg`] / [`Friction::from_mu`], so
+/// that a deserialised value is always valid and equal to the one serialised.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    serde(try_from = "FrictionRepr", into = "FrictionRepr")
+)]
 pub struct Friction {
     degrees: f64,
     half_angle: f64,
@@ -54,7 +63,9 @@ impl Friction {
         Ok(Self::from_parts(degrees, degrees.to_radians()))
     }
 
-    /// Friction from the coefficient `mu = tan a`, strictly positive and finite.
+    /// Friction from the coefficient `mu = tan a`, strictly positive and finite: the
+    /// friction of the half-angle `atan(mu)` in degrees (so it reads back exactly from
+    /// [`Friction::half_angle_deg`]).
     ///
     /// ```
     /// use trigrasp_core::Friction;
@@ -70,14 +81,10 @@ impl Friction {
         if mu <= 0.0 {
             return Err(FrictionError::MuOutOfRange { mu });
         }
-        let a = mu.atan();
-        if !(a > 0.0 && a < std::f64::consts::FRAC_PI_2) {
-            // A subnormal mu has atan 0, a huge one rounds to 90°.
-            return Err(FrictionError::HalfAngleOutOfRange {
-                degrees: a.to_degrees(),
-            });
-        }
-        Ok(Self::from_parts(a.to_degrees(), a))
+        // Through the half-angle in degrees, the form every file states (CSV columns,
+        // manifests, the serialised form): a friction read back from any of them is this
+        // one bit for bit. A subnormal mu has atan 0, a huge one rounds to 90°: refused.
+        Self::from_half_angle_deg(mu.atan().to_degrees())
     }
 
     fn from_parts(degrees: f64, half_angle: f64) -> Self {
@@ -108,5 +115,38 @@ impl Friction {
     /// `(sin a, cos a)`, computed once.
     pub fn sin_cos(&self) -> (f64, f64) {
         (self.sin, self.cos)
+    }
+}
+
+/// The serialised form of [`Friction`]: exactly one of the two ways to give it.
+#[cfg(feature = "serde")]
+#[derive(serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FrictionRepr {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    half_angle_deg: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    mu: Option<f64>,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<FrictionRepr> for Friction {
+    type Error = FrictionError;
+    fn try_from(r: FrictionRepr) -> Result<Self, FrictionError> {
+        match (r.half_angle_deg, r.mu) {
+            (Some(d), None) => Friction::from_half_angle_deg(d),
+            (None, Some(mu)) => Friction::from_mu(mu),
+            _ => Err(FrictionError::NotExactlyOne),
+        }
+    }
+}
+
+#[cfg(feature = "serde")]
+impl From<Friction> for FrictionRepr {
+    fn from(f: Friction) -> Self {
+        Self {
+            half_angle_deg: Some(f.degrees),
+            mu: None,
+        }
     }
 }
