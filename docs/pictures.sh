@@ -9,5 +9,5 @@ bin=${CARGO_TARGET_DIR:-target}/release/trigrasp
 "$bin" render scenarios/paper-fig8a.toml --grasp fig7b-kind --output docs/fig7b-kind.svg
 # critical.csv (2.5 MB for 100,000 grasps) stays in target/sweep.
 "$bin" sweep scenarios/paper-trapezoid.toml --half-angles 1:45:1 --grasps 100000 \
-  --output target/sweep
+  --output target/sweep --force
 cp target/sweep/sweep.csv target/sweep/fc_fraction.svg target/sweep/measures.svg docs/

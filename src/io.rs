@@ -29,6 +29,62 @@ pub fn read_bounded(path: &Path, max: u64) -> Result<String, Error> {
     })
 }
 
+/// Refuses an output that is one of the inputs: the same file through any path, hard
+/// link or symlink (`analyze -i f.csv -o f.csv` would replace its own input). `-` (a
+/// standard stream) and an output that does not exist yet are never the same file.
+/// The error is [`Error::Usage`] naming `option` and the input's option (exit code 2).
+///
+/// ```
+/// use trigrasp::io::refuse_output_over_input;
+/// let d = tempfile::tempdir()?;
+/// let f = d.path().join("f.csv");
+/// std::fs::write(&f, "x")?;
+/// let name = f.to_str().unwrap();
+/// assert!(refuse_output_over_input(name, "--output", &[("--input", name)]).is_err());
+/// let other = d.path().join("g.csv");
+/// assert!(refuse_output_over_input(other.to_str().unwrap(), "--output", &[("--input", name)]).is_ok());
+/// assert!(refuse_output_over_input("-", "--output", &[("--input", "-")]).is_ok());
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn refuse_output_over_input(
+    output: &str,
+    option: &str,
+    inputs: &[(&str, &str)],
+) -> Result<(), Error> {
+    if output == "-" {
+        return Ok(());
+    }
+    for (input_option, input) in inputs {
+        if *input != "-" && same_file(Path::new(output), Path::new(input)) {
+            return Err(Error::Usage {
+                option: option.into(),
+                problem: format!(
+                    "{output} is the {input_option} file {input}: writing it would replace \
+                     the input; choose another output"
+                ),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Whether `a` and `b` are the same existing file (symlinks followed).
+fn same_file(a: &Path, b: &Path) -> bool {
+    match (std::fs::metadata(a), std::fs::metadata(b)) {
+        #[cfg(unix)]
+        (Ok(x), Ok(y)) => {
+            use std::os::unix::fs::MetadataExt;
+            x.dev() == y.dev() && x.ino() == y.ino()
+        }
+        #[cfg(not(unix))]
+        (Ok(_), Ok(_)) => match (a.canonicalize(), b.canonicalize()) {
+            (Ok(x), Ok(y)) => x == y,
+            _ => false,
+        },
+        _ => false,
+    }
+}
+
 /// An input: a file, or standard input for `-`.
 pub fn open_input(path: &str) -> Result<(Box<dyn Read + Send>, String), Error> {
     if path == "-" {

@@ -21,8 +21,9 @@
 //! **Atomic output and incremental writing.** While a run is going, or after it was
 //! killed, the manifest says `"complete": false` and only the committed prefix of each
 //! file is meaningful. [`Journal::finish`] sets `"complete": true`. A fresh run refuses a
-//! directory that holds an unfinished run (it would destroy resumable work) unless told
-//! to resume it.
+//! directory that holds a run, finished or not ([`claim`]: it would destroy resumable
+//! work or a finished campaign), unless told to resume it ([`Mode::Resume`]) or to
+//! replace it ([`Mode::Force`]); no command writes into another command's run.
 //!
 //! **State for summaries.** Besides the result files, each journal has a records file
 //! (`.trigrasp-run/records.jsonl`): one JSON value per finished unit, written with
@@ -178,10 +179,97 @@ pub struct Manifest {
 /// Whether to start a run or continue one.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Mode {
-    /// Start: the directory must not hold an unfinished run.
+    /// Start: the directory must not hold a run (finished or not).
     Fresh,
-    /// Continue the run in the directory, which must have the same identity.
+    /// Start, replacing a run of the same command that the directory holds (`--force`).
+    Force,
+    /// Continue the run in the directory, which must have the same identity (a
+    /// finished one is then finished again, to the same bytes).
     Resume,
+}
+
+/// The one check of every command that writes a run directory (`validate`, `sweep`,
+/// `sample --shard`, `merge`) before it writes anything: whether `dir` may receive a run
+/// of `command` in `mode`. Returns the manifest the directory holds, if any.
+///
+/// Refused, as [`Error::Usage`] naming `--output` or `--resume` (exit code 2), changing
+/// nothing:
+/// - `dir` exists and is not a directory;
+/// - `dir` holds a run of another command (its files would be mixed with this one's),
+///   whatever the mode;
+/// - [`Mode::Fresh`] and `dir` holds a run of `command`, finished or not (`--resume`
+///   continues or reuses it, `--force` replaces it);
+/// - [`Mode::Resume`] and `dir` holds no run.
+///
+/// ```
+/// use trigrasp::journal::{claim, Mode};
+/// let d = tempfile::tempdir()?;
+/// assert!(claim(d.path(), "sweep", Mode::Fresh, true)?.is_none()); // an empty directory
+/// assert!(claim(d.path(), "sweep", Mode::Resume, true).is_err()); // nothing to resume
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+///
+/// `resumable` says whether the command has `--resume` (the message suggests it then).
+pub fn claim(
+    dir: &Path,
+    command: &str,
+    mode: Mode,
+    resumable: bool,
+) -> Result<Option<Manifest>, Error> {
+    if dir.exists() && !dir.is_dir() {
+        return Err(usage(
+            "--output",
+            format!("{} exists and is not a directory", dir.display()),
+        ));
+    }
+    let old = read_manifest(dir)?;
+    let Some(m) = old else {
+        if mode == Mode::Resume {
+            return Err(no_run_to_resume(dir));
+        }
+        return Ok(None);
+    };
+    let state = if m.complete {
+        "a finished"
+    } else {
+        "an unfinished"
+    };
+    if m.identity.command != command {
+        return Err(usage(
+            "--output",
+            format!(
+                "{} holds {state} {} run; {command} does not write into another command's \
+                 run directory: choose another directory, or remove that one",
+                dir.display(),
+                m.identity.command
+            ),
+        ));
+    }
+    if mode == Mode::Fresh {
+        let problem = if !resumable {
+            format!(
+                "{} holds {state} {command} run; add --force to replace it, or choose \
+                 another directory",
+                dir.display()
+            )
+        } else if m.complete {
+            format!(
+                "{} holds a finished {command} run; add --resume to keep it (with the same \
+                 parameters there is nothing to redo), --force to replace it, or choose \
+                 another directory",
+                dir.display()
+            )
+        } else {
+            format!(
+                "{} holds an unfinished {command} run ({} units done); add --resume to \
+                 continue it, --force to replace it, or choose another directory",
+                dir.display(),
+                m.units_done
+            )
+        };
+        return Err(usage("--output", problem));
+    }
+    Ok(Some(m))
 }
 
 /// An open run directory (see the module docs).
@@ -195,39 +283,21 @@ impl Journal {
     /// Opens the run directory `dir` for a run of `identity` writing the result files
     /// `files` (relative paths, directly in `dir`).
     ///
-    /// Edge cases: [`Mode::Fresh`] on a directory holding an unfinished run, and
-    /// [`Mode::Resume`] on one with no manifest, another format, another identity, or a
-    /// file shorter than its committed length, are [`Error::Usage`] errors naming
-    /// `--output` / `--resume` (exit code 2), and change nothing.
+    /// Edge cases: whatever [`claim`] refuses, and [`Mode::Resume`] on a run of another
+    /// format, another identity, or with a file shorter than its committed length, are
+    /// [`Error::Usage`] errors naming `--output` / `--resume` (exit code 2), and change
+    /// nothing.
     pub fn open(
         dir: &Path,
         identity: &RunIdentity,
         files: &[&str],
         mode: Mode,
     ) -> Result<Self, Error> {
-        if dir.exists() && !dir.is_dir() {
-            return Err(usage(
-                "--output",
-                format!("{} exists and is not a directory", dir.display()),
-            ));
-        }
-        let old = read_manifest(dir)?;
+        let old = claim(dir, &identity.command, mode, true)?;
         let mut names: Vec<String> = files.iter().map(|s| s.to_string()).collect();
         names.push(format!("{JOURNAL_DIR}/{RECORDS_FILE}"));
         match mode {
-            Mode::Fresh => {
-                if let Some(m) = old.filter(|m| !m.complete) {
-                    return Err(usage(
-                        "--output",
-                        format!(
-                            "{} holds an unfinished {} run ({} units done); add --resume to \
-                             continue it, or remove the directory",
-                            dir.display(),
-                            m.identity.command,
-                            m.units_done
-                        ),
-                    ));
-                }
+            Mode::Fresh | Mode::Force => {
                 fs::create_dir_all(dir.join(JOURNAL_DIR)).map_err(|e| Error::io(dir, e))?;
                 let manifest = Manifest {
                     format: MANIFEST_FORMAT,
@@ -255,13 +325,7 @@ impl Journal {
             }
             Mode::Resume => {
                 let Some(manifest) = old else {
-                    return Err(usage(
-                        "--resume",
-                        format!(
-                            "{} holds no run to resume (no {JOURNAL_DIR}/{MANIFEST_FILE})",
-                            dir.display()
-                        ),
-                    ));
+                    return Err(no_run_to_resume(dir));
                 };
                 if manifest.format != MANIFEST_FORMAT {
                     return Err(usage(
@@ -433,6 +497,16 @@ pub fn write_file_atomic(path: &Path, bytes: &[u8]) -> Result<(), Error> {
     }
     tmp.persist(path).map_err(|e| Error::io(path, e.error))?;
     Ok(())
+}
+
+fn no_run_to_resume(dir: &Path) -> Error {
+    usage(
+        "--resume",
+        format!(
+            "{} holds no run to resume (no {JOURNAL_DIR}/{MANIFEST_FILE})",
+            dir.display()
+        ),
+    )
 }
 
 fn usage(option: &str, problem: String) -> Error {

@@ -23,7 +23,9 @@ use std::fs::File;
 use std::io::{BufRead, BufReader, Lines};
 use std::path::{Path, PathBuf};
 
-use crate::journal::{fnv1a64, Manifest, RunIdentity, JOURNAL_DIR, RECORDS_FILE, SCENARIO_FILE};
+use crate::journal::{
+    fnv1a64, Manifest, Mode, RunIdentity, JOURNAL_DIR, RECORDS_FILE, SCENARIO_FILE,
+};
 use crate::{Error, OutputDir, Scenario, Shard, MAX_SCENARIO_BYTES};
 
 pub use sample::merge_sample;
@@ -264,11 +266,16 @@ pub enum Merged {
 ///
 /// ```
 /// let d = tempfile::tempdir()?;
-/// let err = trigrasp::merge(&[d.path().to_path_buf()], &d.path().join("out")).unwrap_err();
+/// let out = d.path().join("out");
+/// let err = trigrasp::merge(&[d.path().to_path_buf()], &out, Mode::Fresh).unwrap_err();
 /// assert!(err.to_string().contains("holds no trigrasp run"));
+/// # use trigrasp::journal::Mode;
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
-pub fn merge(dirs: &[PathBuf], output: &Path) -> Result<Merged, Error> {
+///
+/// `mode` is [`Mode::Fresh`], or [`Mode::Force`] to replace a merged run already in
+/// `output` (see [`crate::journal::claim`], which refuses the rest).
+pub fn merge(dirs: &[PathBuf], output: &Path, mode: Mode) -> Result<Merged, Error> {
     let set = ShardSet::open(dirs)?;
     if dirs.iter().any(|d| same_path(d, output)) {
         return Err(refuse(format!(
@@ -276,6 +283,7 @@ pub fn merge(dirs: &[PathBuf], output: &Path) -> Result<Merged, Error> {
             output.display()
         )));
     }
+    crate::journal::claim(output, &set.identity.command, mode, false)?;
     let out = OutputDir::create(output, "merge")?;
     match set.identity.command.as_str() {
         "sample" => merge_sample(&set, out).map(|s| Merged::Sample(Box::new(s))),

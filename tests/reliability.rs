@@ -461,3 +461,218 @@ fn friction_deserialises_only_through_its_validation_and_serialises_no_cached_fi
         }
     }
 }
+
+/// Runs `args` (with `out` as --output DIR appended); (exit code, stderr).
+fn run_into(args: &[&str], out: &Path, extra: &[&str]) -> (Option<i32>, String) {
+    let mut a = args.to_vec();
+    a.extend(["--output", out.to_str().unwrap()]);
+    a.extend(extra);
+    let o = run(&a);
+    (
+        o.status.code(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn a_finished_run_directory_is_refused_unless_resumed_or_forced() {
+    let t = TempDir::new().unwrap();
+    let s = scenario("paper-trapezoid.toml");
+    let s = s.to_str().unwrap();
+    let validate = ["validate", s, "--grasps", "8", "--wrenches", "2"];
+    let sweep = ["sweep", s, "--half-angles", "5:15:5", "--grasps", "300"];
+    let sample = ["sample", s, "--grasps", "300", "--shard", "1/2"];
+    for (cmd, resumable) in [
+        (&validate[..], true),
+        (&sweep[..], true),
+        (&sample[..], false),
+    ] {
+        let out = t.path().join(cmd[0]);
+        let again = t.path().join(format!("{}-seed-2", cmd[0]));
+        assert_eq!(run_into(cmd, &out, &[]).0, Some(0));
+        let made = tree(&out);
+        // The same command, or other parameters: refused, untouched.
+        for extra in [&[][..], &["--seed", "2"]] {
+            let (code, err) = run_into(cmd, &out, extra);
+            assert_eq!(code, Some(2), "{cmd:?} {extra:?}: {err}");
+            assert!(
+                err.starts_with("error: --output: ")
+                    && err.contains(&format!("holds a finished {} run", cmd[0]))
+                    && err.contains("--force"),
+                "{err}"
+            );
+            assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+            assert_eq!(tree(&out), made, "{cmd:?} {extra:?} changed the directory");
+        }
+        if resumable {
+            // --resume with the same parameters keeps it, byte for byte; with others it
+            // is refused.
+            assert_eq!(run_into(cmd, &out, &["--resume"]).0, Some(0));
+            assert_eq!(tree(&out), made);
+            let (code, err) = run_into(cmd, &out, &["--resume", "--seed", "2"]);
+            assert_eq!(code, Some(2), "{err}");
+            assert!(err.contains("different run"), "{err}");
+        }
+        // --force replaces it with exactly the new run.
+        let (code, err) = run_into(cmd, &out, &["--force", "--seed", "2"]);
+        assert_eq!(code, Some(0), "{err}");
+        assert_eq!(run_into(cmd, &again, &["--seed", "2"]).0, Some(0));
+        let mut forced = tree(&out);
+        let mut fresh = tree(&again);
+        forced.remove(".trigrasp-run/command.json");
+        fresh.remove(".trigrasp-run/command.json");
+        assert!(
+            forced == fresh,
+            "{cmd:?}: --force left other bytes than a fresh run"
+        );
+    }
+    // merge: a finished merged run is refused too, and replaced with --force.
+    let shards: Vec<PathBuf> = (0..2)
+        .map(|k| {
+            let d = t.path().join(format!("shard{k}"));
+            let mut a = validate.to_vec();
+            let spec = format!("{k}/2");
+            a.extend(["--shard", &spec]);
+            assert_eq!(run_into(&a, &d, &[]).0, Some(0));
+            d
+        })
+        .collect();
+    let merged = t.path().join("merged");
+    let merge = |extra: &[&str]| {
+        let mut a = vec!["merge"];
+        a.extend(shards.iter().map(|d| d.to_str().unwrap()));
+        run_into(&a, &merged, extra)
+    };
+    assert_eq!(merge(&[]).0, Some(0));
+    let made = tree(&merged);
+    let (code, err) = merge(&[]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("holds a finished validate run"), "{err}");
+    assert_eq!(merge(&["--force"]).0, Some(0));
+    assert_eq!(tree(&merged), made);
+}
+
+#[test]
+fn a_run_directory_of_another_command_is_refused_even_with_force() {
+    let t = TempDir::new().unwrap();
+    let s = scenario("paper-trapezoid.toml");
+    let s = s.to_str().unwrap();
+    let validate = ["validate", s, "--grasps", "8", "--wrenches", "2"];
+    let sweep = ["sweep", s, "--half-angles", "5:15:5", "--grasps", "300"];
+    let sample = ["sample", s, "--grasps", "300", "--shard", "0/2"];
+    let (v, w) = (t.path().join("v"), t.path().join("w"));
+    assert_eq!(run_into(&validate, &v, &[]).0, Some(0));
+    assert_eq!(run_into(&sweep, &w, &[]).0, Some(0));
+    for unfinished in [false, true] {
+        if unfinished {
+            for d in [&v, &w] {
+                let m = d.join(".trigrasp-run/manifest.json");
+                let text = fs::read_to_string(&m).unwrap();
+                fs::write(
+                    &m,
+                    text.replace("\"complete\": true", "\"complete\": false"),
+                )
+                .unwrap();
+            }
+        }
+        let state = if unfinished {
+            "an unfinished"
+        } else {
+            "a finished"
+        };
+        let (vt, wt) = (tree(&v), tree(&w));
+        for (cmd, dir, other) in [
+            (&sweep[..], &v, "validate"),
+            (&sample[..], &v, "validate"),
+            (&validate[..], &w, "sweep"),
+            (&sample[..], &w, "sweep"),
+        ] {
+            for extra in [&[][..], &["--force"], &["--resume"]] {
+                if cmd[0] == "sample" && extra == ["--resume"] {
+                    continue;
+                }
+                let (code, err) = run_into(cmd, dir, extra);
+                assert_eq!(code, Some(2), "{} into {other} {extra:?}: {err}", cmd[0]);
+                assert!(
+                    err.contains(&format!("holds {state} {other} run"))
+                        && err.contains("another command's run directory"),
+                    "{err}"
+                );
+            }
+        }
+        assert_eq!(tree(&v), vt, "the validate run was changed");
+        assert_eq!(tree(&w), wt, "the sweep run was changed");
+    }
+}
+
+#[test]
+fn an_output_that_is_one_of_the_inputs_is_refused_and_left_intact() {
+    let t = TempDir::new().unwrap();
+    let sc = scenario("paper-trapezoid.toml");
+    let f = t.path().join("f.csv");
+    let o = run(&[
+        "sample",
+        sc.to_str().unwrap(),
+        "--grasps",
+        "50",
+        "--output",
+        f.to_str().unwrap(),
+    ]);
+    assert_ne!(
+        o.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let before = fs::read(&f).unwrap();
+    let link = t.path().join("link.csv");
+    std::os::unix::fs::symlink(&f, &link).unwrap();
+    let hard = t.path().join("hard.csv");
+    fs::hard_link(&f, &hard).unwrap();
+    let copy = t.path().join("scenario.toml");
+    fs::copy(&sc, &copy).unwrap();
+    let fs_ = f.to_str().unwrap();
+    for (args, needle) in [
+        (vec!["analyze", "-i", fs_, "-o", fs_], "is the --input file"),
+        (
+            vec!["analyze", "-i", fs_, "-o", link.to_str().unwrap()],
+            "is the --input file",
+        ),
+        (
+            vec!["analyze", "-i", fs_, "-o", hard.to_str().unwrap()],
+            "is the --input file",
+        ),
+        (
+            vec!["render", "--input", fs_, "--id", "0", "--output", fs_],
+            "is the --input file",
+        ),
+        (
+            vec![
+                "sample",
+                copy.to_str().unwrap(),
+                "--output",
+                copy.to_str().unwrap(),
+            ],
+            "is the SCENARIO file",
+        ),
+    ] {
+        let o = run(&args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.starts_with("error: --output: ") && err.contains(needle),
+            "{err}"
+        );
+    }
+    assert_eq!(fs::read(&f).unwrap(), before);
+    assert_eq!(fs::read(&copy).unwrap(), fs::read(&sc).unwrap());
+    // Another file is fine.
+    let o = run(&[
+        "analyze",
+        "-i",
+        fs_,
+        "-o",
+        t.path().join("g.csv").to_str().unwrap(),
+    ]);
+    assert!(o.status.success());
+}

@@ -228,7 +228,7 @@ fn missing_duplicated_foreign_and_unfinished_shards_are_refused_and_nothing_is_w
 fn bad_shards_exit_2() {
     let t = TempDir::new().unwrap();
     let out = t.path().join("out");
-    for (extra, envs, needle) in [
+    for (case, (extra, envs, needle)) in [
         (vec!["--shard", "4/4"], vec![], "not below"),
         (vec!["--shard", "1/0"], vec![], "at least 1"),
         (vec!["--shard", "x"], vec![], "K/N"),
@@ -261,7 +261,11 @@ fn bad_shards_exit_2() {
             "",
         ),
         (vec![], vec![("JOB_COMPLETION_INDEX", "x")], ""),
-    ] {
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let out = out.join(case.to_string());
         let mut a = validate_args(&out, "1");
         a.extend(owned(&extra));
         let v: Vec<&str> = a.iter().map(String::as_str).collect();
@@ -306,14 +310,26 @@ fn the_slurm_array_script_runs_under_a_fake_task_loop_and_merges_to_the_single_r
         let o = cmd.output().unwrap();
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     }
-    // A requeued task that already finished is not run again.
-    let mut cmd = Command::new("bash");
-    cmd.arg(example("sweep.slurm"))
-        .env("SLURM_ARRAY_TASK_ID", "2")
-        .env("SLURM_ARRAY_TASK_COUNT", "4");
-    env(&mut cmd);
-    let o = cmd.output().unwrap();
-    assert!(String::from_utf8_lossy(&o.stdout).contains("already complete"));
+    // A requeued task that already finished keeps its bytes (exit 0); one whose
+    // directory holds a campaign of other settings is refused (exit 2), not passed off
+    // as this one.
+    let shard2 = campaign.join("shards/2");
+    let before = tree(&shard2);
+    for (seed, code) in [("3", 0), ("4", 2)] {
+        let mut cmd = Command::new("bash");
+        cmd.arg(example("sweep.slurm"))
+            .env("SLURM_ARRAY_TASK_ID", "2")
+            .env("SLURM_ARRAY_TASK_COUNT", "4");
+        env(&mut cmd);
+        cmd.env("SEED", seed);
+        let o = cmd.output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(code), "SEED={seed}: {err}");
+        if code == 2 {
+            assert!(err.contains("different run (seed differs)"), "{err}");
+        }
+        assert!(tree(&shard2) == before, "SEED={seed} changed the shard");
+    }
     let mut cmd = Command::new("bash");
     cmd.arg(example("merge.slurm"));
     env(&mut cmd);

@@ -37,7 +37,9 @@ spec:
           resources:
             requests:
               cpu: "2"
-          # A retried pod continues its shard's journal (--resume when unfinished).
+          # A retried pod continues its shard's journal: --resume whenever the directory
+          # holds a run (a finished one with the same settings is kept, exit 0; one with
+          # other settings is refused, exit 2).
           command: ["sh", "-c"]
           args:
             - |
@@ -45,7 +47,6 @@ spec:
               dir=/data/shards/$JOB_COMPLETION_INDEX
               resume=""
               if [ -f "$dir/.trigrasp-run/manifest.json" ]; then
-                grep -q '"complete": true' "$dir/.trigrasp-run/manifest.json" && exit 0
                 resume=--resume
               fi
               mkdir -p /data/shards

@@ -7,9 +7,11 @@
 #   jid=$(sbatch --parsable examples/cluster/sweep.slurm)
 #   sbatch --dependency=afterok:$jid examples/cluster/merge.slurm
 #
-# A task that is preempted, requeued or killed continues where its journal stopped
-# (--resume is added when its directory holds an unfinished run); a finished task is
-# not run again. Settings come from the environment (sbatch --export=ALL,GRASPS=...):
+# A task that is preempted, requeued or killed continues where its journal stopped:
+# --resume is added whenever its directory holds a run, so an unfinished one continues,
+# a finished one with the same settings is kept as it is (exit 0), and one made with
+# other settings is refused (exit 2) instead of being passed off as this campaign.
+# Settings come from the environment (sbatch --export=ALL,GRASPS=...):
 #SBATCH --job-name=trigrasp-sweep
 #SBATCH --array=0-7
 #SBATCH --cpus-per-task=2
@@ -28,12 +30,7 @@ OUT=${OUT:-campaign}
 dir="$OUT/shards/$SLURM_ARRAY_TASK_ID"
 mkdir -p "$OUT/shards"
 resume=()
-manifest="$dir/.trigrasp-run/manifest.json"
-if [ -f "$manifest" ]; then
-  if grep -q '"complete": true' "$manifest"; then
-    echo "shard $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT is already complete in $dir"
-    exit 0
-  fi
+if [ -f "$dir/.trigrasp-run/manifest.json" ]; then
   resume=(--resume)
 fi
 exec "$TRIGRASP" sweep "$SCENARIO" --half-angles "$HALF_ANGLES" --grasps "$GRASPS" \

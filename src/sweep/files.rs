@@ -110,8 +110,9 @@ pub struct SweepOutput {
 }
 
 impl SweepOutput {
-    /// Opens the output directory `dir` for the run `identity` (created if absent; in an
-    /// existing one, the sweep's files are replaced at the end and the others kept), and
+    /// Opens the output directory `dir` for the run `identity` (created if absent; see
+    /// [`crate::journal::claim`] for the directories refused; a replaced run's results
+    /// are removed at once, other files kept), and
     /// keeps a copy of the scenario's `source` in the journal (for `merge`).
     ///
     /// Edge cases: see [`Journal::open`].
@@ -123,6 +124,15 @@ impl SweepOutput {
     ) -> Result<Self, Error> {
         let journal = Journal::open(dir, identity, &[], mode)?;
         journal.save_scenario(source)?;
+        if mode != Mode::Resume {
+            // A replaced run's results must not stand beside the new, unfinished one.
+            for name in SWEEP_FILES {
+                let p = dir.join(name);
+                if p.is_file() {
+                    std::fs::remove_file(&p).map_err(|e| Error::io(&p, e))?;
+                }
+            }
+        }
         Ok(Self { journal })
     }
 

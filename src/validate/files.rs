@@ -29,8 +29,9 @@ pub struct ValidateOutput {
 impl ValidateOutput {
     /// Opens `dir` for the run `identity`, keeping a copy of the scenario's `source` in
     /// the journal (for `merge`): [`Mode::Fresh`] starts it (creating `dir` if
-    /// absent, replacing its `grasps.csv`, `trials.csv` and `disagreements/`, keeping
-    /// other files), [`Mode::Resume`] continues the run left there.
+    /// absent; an existing directory holding no run keeps its other files),
+    /// [`Mode::Force`] replaces the validate run there (its `grasps.csv`, `trials.csv`
+    /// and `disagreements/`), [`Mode::Resume`] continues the run left there.
     ///
     /// Edge cases: see [`Journal::open`]; on resume, disagreement files of the batch
     /// that was being written when the run stopped are removed.
@@ -44,7 +45,7 @@ impl ValidateOutput {
         journal.save_scenario(source)?;
         let ddir = dir.join(DISAGREEMENTS);
         let mut out = match mode {
-            Mode::Fresh => {
+            Mode::Fresh | Mode::Force => {
                 if ddir.is_dir() {
                     fs::remove_dir_all(&ddir).map_err(|e| Error::io(&ddir, e))?;
                 }

@@ -64,6 +64,10 @@ pub(crate) enum Command {
         /// Compute the two verdicts only (no margin, no measures): the fastest mode.
         #[arg(long)]
         verdicts_only: bool,
+        /// With a shard: replace the finished sample run in --output DIR (without it
+        /// such a directory is refused, exit 2).
+        #[arg(long)]
+        force: bool,
         /// Sharding; with a shard, --output names a directory: DIR/grasps.csv,
         /// DIR/summary.json and the run manifest, for `merge`.
         #[command(flatten)]
@@ -160,6 +164,10 @@ pub(crate) enum Command {
         /// an uninterrupted run.
         #[arg(long, requires = "output")]
         resume: bool,
+        /// Replace the finished (or unfinished) run of this command in --output DIR;
+        /// without it such a directory is refused (exit 2).
+        #[arg(long, requires = "output", conflicts_with = "resume")]
+        force: bool,
         /// Sharding (see `ShardArgs`).
         #[command(flatten)]
         shard: ShardArgs,
@@ -210,6 +218,10 @@ pub(crate) enum Command {
         /// byte that of an uninterrupted run.
         #[arg(long)]
         resume: bool,
+        /// Replace the finished (or unfinished) run of this command in --output DIR;
+        /// without it such a directory is refused (exit 2).
+        #[arg(long, conflicts_with = "resume")]
+        force: bool,
         /// Sharding (see `ShardArgs`).
         #[command(flatten)]
         shard: ShardArgs,
@@ -231,6 +243,10 @@ pub(crate) enum Command {
         /// The merged output directory (written atomically).
         #[arg(long, short, value_name = "DIR")]
         output: PathBuf,
+        /// Replace the merged run already in --output DIR (without it such a directory
+        /// is refused, exit 2).
+        #[arg(long)]
+        force: bool,
         /// Print the summary as one JSON object.
         #[arg(long)]
         json: bool,

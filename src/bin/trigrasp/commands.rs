@@ -24,6 +24,7 @@ pub(crate) fn run_sample_dir(
     json: bool,
     verdicts_only: bool,
     shard: trigrasp::ShardChoice,
+    mode: trigrasp::journal::Mode,
 ) -> anyhow::Result<Outcome> {
     let dir = match output.as_deref() {
         Some(d) if d != "-" => PathBuf::from(d),
@@ -40,7 +41,8 @@ pub(crate) fn run_sample_dir(
     let friction = friction_or(half_angle, sc.friction)?;
     let grasps = grasps.unwrap_or(sc.sampling.grasps);
     let seed = seed.unwrap_or(sc.sampling.seed);
-    let shard = announce_shard(Some(shard), grasps);
+    let choice = Some(shard);
+    let shard = shard_of(&choice);
     let identity = trigrasp::sample_identity(
         source.as_bytes(),
         grasps,
@@ -49,7 +51,9 @@ pub(crate) fn run_sample_dir(
         verdicts_only,
         shard,
     );
+    trigrasp::journal::claim(&dir, "sample", mode, false)?;
     let out = trigrasp::OutputDir::create(&dir, "sample")?;
+    announce_shard(&choice, grasps);
     let csv_path = out.path(trigrasp::SAMPLE_CSV);
     let mut file = std::io::BufWriter::new(
         std::fs::File::create(&csv_path).with_context(|| format!("creating {}", dir.display()))?,
@@ -80,7 +84,7 @@ pub(crate) fn run_sample_dir(
         &summary,
         shard.len(grasps),
     )?;
-    record_command(&staging, shard)?;
+    record_command(&staging, shard, mode)?;
     out.commit(&[
         trigrasp::SAMPLE_CSV,
         trigrasp::SAMPLE_SUMMARY,
@@ -101,7 +105,7 @@ pub(crate) fn run_validate(
     seed: Option<u64>,
     load_ratio: Option<f64>,
     output: Option<PathBuf>,
-    resume: bool,
+    (resume, mode): (bool, trigrasp::journal::Mode),
     shard: Option<trigrasp::ShardChoice>,
     json: bool,
 ) -> anyhow::Result<Outcome> {
@@ -114,23 +118,24 @@ pub(crate) fn run_validate(
     } else {
         sc.grasps.len() as u64
     };
-    let mut config = trigrasp::ValidateConfig {
+    let choice = shard;
+    let shard = shard_of(&choice);
+    let config = trigrasp::ValidateConfig {
         grasps: grasps.unwrap_or(default_grasps),
         wrenches,
         seed: seed.unwrap_or(sc.sampling.seed),
         sim,
-        shard: trigrasp::Shard::WHOLE,
+        shard,
     };
-    let shard = announce_shard(shard, trigrasp::validate_total(&sc, &config));
-    config.shard = shard;
     let identity = trigrasp::validate_identity(source.as_bytes(), &config);
     let mut out = output
         .as_deref()
-        .map(|dir| trigrasp::ValidateOutput::open(dir, &identity, source.as_bytes(), mode(resume)))
+        .map(|dir| trigrasp::ValidateOutput::open(dir, &identity, source.as_bytes(), mode))
         .transpose()?;
     if let Some(dir) = output.as_deref() {
-        record_command(dir, shard)?;
+        record_command(dir, shard, mode)?;
     }
+    announce_shard(&choice, trigrasp::validate_total(&sc, &config));
     let total = config.shard.len(trigrasp::validate_total(&sc, &config));
     // Ctrl-C asks the run to stop after the batch under way, which is then committed.
     let stop = stop_on_ctrl_c()?;
@@ -197,6 +202,11 @@ pub(crate) fn run_render(
     half_angle: Option<f64>,
     output: &str,
 ) -> anyhow::Result<Outcome> {
+    let scenario_name = scenario
+        .as_ref()
+        .and_then(|p| p.to_str())
+        .map(str::to_string);
+    let input_name = input.clone();
     let picture = match (scenario, input) {
         (Some(path), _) => {
             let sc = Scenario::load(&path)?;
@@ -227,6 +237,14 @@ pub(crate) fn run_render(
         }
     };
     let svg = trigrasp::render_svg(&picture, &trigrasp::RenderConfig::default())?;
+    let inputs: Vec<(&str, &str)> = [
+        ("SCENARIO", scenario_name.as_deref()),
+        ("--input", input_name.as_deref()),
+    ]
+    .into_iter()
+    .filter_map(|(o, p)| p.map(|p| (o, p)))
+    .collect();
+    trigrasp::io::refuse_output_over_input(output, "--output", &inputs)?;
     let mut out = Output::create(output)?;
     out.write_all(svg.as_bytes())
         .with_context(|| format!("writing {output}"))?;

@@ -4,12 +4,13 @@ use anyhow::Context;
 use trigrasp::{Error, Scenario};
 use trigrasp_core::Friction;
 
-/// `Mode::Resume` with `--resume`, else `Mode::Fresh`.
-pub(crate) fn mode(resume: bool) -> trigrasp::journal::Mode {
-    if resume {
-        trigrasp::journal::Mode::Resume
-    } else {
-        trigrasp::journal::Mode::Fresh
+/// `Mode::Resume` with `--resume`, `Mode::Force` with `--force`, else `Mode::Fresh`.
+pub(crate) fn mode(resume: bool, force: bool) -> trigrasp::journal::Mode {
+    use trigrasp::journal::Mode;
+    match (resume, force) {
+        (true, _) => Mode::Resume,
+        (false, true) => Mode::Force,
+        (false, false) => Mode::Fresh,
     }
 }
 
@@ -79,11 +80,17 @@ pub(crate) fn friction_or(half_angle: Option<f64>, default: Friction) -> Result<
     }
 }
 
+/// The shard asked for, or the whole run.
+pub(crate) fn shard_of(choice: &Option<trigrasp::ShardChoice>) -> trigrasp::Shard {
+    choice.as_ref().map_or(trigrasp::Shard::WHOLE, |c| c.shard)
+}
+
 /// Says on standard error that the run is one shard (which, how it was chosen, how many
-/// of the run's `total` units it runs) and returns it; `None` is the whole run.
-pub(crate) fn announce_shard(choice: Option<trigrasp::ShardChoice>, total: u64) -> trigrasp::Shard {
+/// of the run's `total` grasps it runs); nothing for an unsharded run. Called once the
+/// output is open, so that a refused run prints its one error line only.
+pub(crate) fn announce_shard(choice: &Option<trigrasp::ShardChoice>, total: u64) {
     let Some(c) = choice else {
-        return trigrasp::Shard::WHOLE;
+        return;
     };
     let s = c.shard;
     if s.is_whole() {
@@ -99,13 +106,21 @@ pub(crate) fn announce_shard(choice: Option<trigrasp::ShardChoice>, total: u64) 
             s.count
         );
     }
-    s
 }
 
 /// A sharded run records its command line and shard in DIR/.trigrasp-run/command.json
-/// (the journal manifest holds the version, the scenario hash and every parameter).
-pub(crate) fn record_command(dir: &std::path::Path, shard: trigrasp::Shard) -> anyhow::Result<()> {
-    if shard.is_whole() {
+/// (the journal manifest holds the version, the scenario hash and every parameter). A
+/// resumed run keeps the command line that started it, so that its directory is byte for
+/// byte that of an uninterrupted run.
+pub(crate) fn record_command(
+    dir: &std::path::Path,
+    shard: trigrasp::Shard,
+    mode: trigrasp::journal::Mode,
+) -> anyhow::Result<()> {
+    let path = dir
+        .join(trigrasp::journal::JOURNAL_DIR)
+        .join("command.json");
+    if shard.is_whole() || (mode == trigrasp::journal::Mode::Resume && path.is_file()) {
         return Ok(());
     }
     let argv: Vec<String> = std::env::args().collect();
@@ -114,9 +129,6 @@ pub(crate) fn record_command(dir: &std::path::Path, shard: trigrasp::Shard) -> a
         "shard": shard.to_string(),
         "version": env!("CARGO_PKG_VERSION"),
     }))? + "\n";
-    let path = dir
-        .join(trigrasp::journal::JOURNAL_DIR)
-        .join("command.json");
     trigrasp::journal::write_file_atomic(&path, text.as_bytes())?;
     Ok(())
 }

@@ -10,7 +10,7 @@ use std::io::Write;
 
 use anyhow::Context;
 use clap::Parser;
-use trigrasp::io::{open_input, Output};
+use trigrasp::io::{open_input, refuse_output_over_input, Output};
 use trigrasp::{AgreeConfig, Error, Progress, Scenario};
 use trigrasp_core::Friction;
 
@@ -54,6 +54,7 @@ fn main() -> ExitCode {
 fn run(cli: Cli) -> anyhow::Result<Outcome> {
     match cli.command {
         Command::Analyze { input, output } => {
+            refuse_output_over_input(&output, "--output", &[("--input", &input)])?;
             let (reader, label) = open_input(&input)?;
             let mut out = Output::create(&output)?;
             let progress = Progress::new(None, "analyze");
@@ -70,6 +71,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             output,
             json,
             verdicts_only,
+            force,
             shard,
         } => {
             if let Some(shard) = shard.resolve()? {
@@ -82,12 +84,16 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
                     json,
                     verdicts_only,
                     shard,
+                    mode(false, force),
                 );
             }
             let sc = Scenario::load(&scenario)?;
             let friction = friction_or(half_angle, sc.friction)?;
             let grasps = grasps.unwrap_or(sc.sampling.grasps);
             let seed = seed.unwrap_or(sc.sampling.seed);
+            if let (Some(o), Some(sc)) = (output.as_deref(), scenario.to_str()) {
+                refuse_output_over_input(o, "--output", &[("SCENARIO", sc)])?;
+            }
             let mut out = output.as_deref().map(Output::create).transpose()?;
             let to_stdout = output.as_deref() == Some("-");
             let progress = Progress::new(Some(grasps), "sample");
@@ -214,6 +220,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             load_ratio,
             output,
             resume,
+            force,
             shard,
             json,
         } => run_validate(
@@ -223,12 +230,17 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             seed,
             load_ratio,
             output,
-            resume,
+            (resume, mode(resume, force)),
             shard.resolve()?,
             json,
         ),
-        Command::Merge { dirs, output, json } => {
-            let merged = trigrasp::merge(&dirs, &output)?;
+        Command::Merge {
+            dirs,
+            output,
+            force,
+            json,
+        } => {
+            let merged = trigrasp::merge(&dirs, &output, mode(false, force))?;
             match merged {
                 trigrasp::Merged::Sample(s) => {
                     print!("{}", report_text(&s, |r| r.to_text(), json)?);
@@ -255,6 +267,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             load_ratio,
             output,
             resume,
+            force,
             shard,
             json,
         } => {
@@ -263,7 +276,8 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             let source = trigrasp::io::read_bounded(&scenario, trigrasp::MAX_SCENARIO_BYTES)?;
             let sc = Scenario::parse(&source, &scenario.display().to_string())?;
             let grasps = grasps.unwrap_or(sc.sampling.grasps);
-            let shard = announce_shard(shard, grasps);
+            let choice = shard;
+            let shard = shard_of(&choice);
             let sim = if sim {
                 Some(trigrasp::SweepSim {
                     grasps: sim_grasps.unwrap_or(grasps).min(grasps),
@@ -282,9 +296,14 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             };
             config.check()?;
             let identity = trigrasp::sweep_identity(source.as_bytes(), &config);
-            let mut out =
-                trigrasp::SweepOutput::open(&output, &identity, source.as_bytes(), mode(resume))?;
-            record_command(&output, shard)?;
+            let mut out = trigrasp::SweepOutput::open(
+                &output,
+                &identity,
+                source.as_bytes(),
+                mode(resume, force),
+            )?;
+            record_command(&output, shard, mode(resume, force))?;
+            announce_shard(&choice, grasps);
             let angles = config.half_angles.len() as u64;
             let shard_grasps = config.shard.len(grasps);
             let sim_total = config
