@@ -277,6 +277,7 @@ pub struct Journal {
     dir: PathBuf,
     manifest: Manifest,
     writers: Vec<(String, BufWriter<File>)>,
+    started: bool,
 }
 
 impl Journal {
@@ -297,32 +298,7 @@ impl Journal {
         let mut names: Vec<String> = files.iter().map(|s| s.to_string()).collect();
         names.push(format!("{JOURNAL_DIR}/{RECORDS_FILE}"));
         match mode {
-            Mode::Fresh | Mode::Force => {
-                fs::create_dir_all(dir.join(JOURNAL_DIR)).map_err(|e| Error::io(dir, e))?;
-                let manifest = Manifest {
-                    format: MANIFEST_FORMAT,
-                    identity_hash: identity.hash(),
-                    identity: identity.clone(),
-                    units_done: 0,
-                    complete: false,
-                    files: names.iter().map(|n| (n.clone(), 0)).collect(),
-                    extra: serde_json::Value::Null,
-                };
-                // The manifest first: a crash between it and the truncation leaves a
-                // resumable empty run, never a "complete" one with truncated files.
-                write_manifest(dir, &manifest)?;
-                let mut writers = Vec::new();
-                for n in &names {
-                    let p = dir.join(n);
-                    let f = File::create(&p).map_err(|e| Error::io(&p, e))?;
-                    writers.push((n.clone(), BufWriter::with_capacity(1 << 16, f)));
-                }
-                Ok(Self {
-                    dir: dir.to_path_buf(),
-                    manifest,
-                    writers,
-                })
-            }
+            Mode::Fresh | Mode::Force => Self::start(dir, identity, &names),
             Mode::Resume => {
                 let Some(manifest) = old else {
                     return Err(no_run_to_resume(dir));
@@ -348,6 +324,13 @@ impl Journal {
                             identity.difference(&manifest.identity)
                         ),
                     ));
+                }
+                remove_stray_temps(dir)?;
+                remove_stray_temps(&dir.join(JOURNAL_DIR))?;
+                if manifest.units_done == 0 && !manifest.complete {
+                    // Nothing of the run is committed, not even what it writes before its
+                    // first unit (CSV headers): start it again, as a fresh run would.
+                    return Self::start(dir, identity, &names);
                 }
                 let mut writers = Vec::new();
                 for n in &names {
@@ -378,9 +361,49 @@ impl Journal {
                     dir: dir.to_path_buf(),
                     manifest,
                     writers,
+                    started: false,
                 })
             }
         }
+    }
+
+    /// A run from nothing: the manifest (no unit done), then every file truncated.
+    fn start(dir: &Path, identity: &RunIdentity, names: &[String]) -> Result<Self, Error> {
+        fs::create_dir_all(dir.join(JOURNAL_DIR)).map_err(|e| Error::io(dir, e))?;
+        remove_stray_temps(dir)?;
+        remove_stray_temps(&dir.join(JOURNAL_DIR))?;
+        let manifest = Manifest {
+            format: MANIFEST_FORMAT,
+            identity_hash: identity.hash(),
+            identity: identity.clone(),
+            units_done: 0,
+            complete: false,
+            files: names.iter().map(|n| (n.clone(), 0)).collect(),
+            extra: serde_json::Value::Null,
+        };
+        // The manifest first: a crash between it and the truncation leaves a resumable
+        // empty run (which a resume starts again), never a "complete" one with truncated
+        // files.
+        write_manifest(dir, &manifest)?;
+        let mut writers = Vec::new();
+        for n in names {
+            let p = dir.join(n);
+            let f = File::create(&p).map_err(|e| Error::io(&p, e))?;
+            writers.push((n.clone(), BufWriter::with_capacity(1 << 16, f)));
+        }
+        Ok(Self {
+            dir: dir.to_path_buf(),
+            manifest,
+            writers,
+            started: true,
+        })
+    }
+
+    /// Whether the run starts from nothing (a fresh run, or a resumed one that had
+    /// committed nothing): the command writes what precedes its first unit (headers)
+    /// and commits it. Otherwise it continues after [`Journal::units_done`] units.
+    pub fn started(&self) -> bool {
+        self.started
     }
 
     /// The output directory.
@@ -496,6 +519,27 @@ pub fn write_file_atomic(path: &Path, bytes: &[u8]) -> Result<(), Error> {
             .map_err(|e| Error::io(path, e))?;
     }
     tmp.persist(path).map_err(|e| Error::io(path, e.error))?;
+    Ok(())
+}
+
+/// Removes the temporary files (`.trigrasp-*.tmp`) that a run killed inside
+/// [`write_file_atomic`] left in `dir` (not recursive).
+pub(crate) fn remove_stray_temps(dir: &Path) -> Result<(), Error> {
+    let entries = match fs::read_dir(dir) {
+        Ok(e) => e,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
+        Err(e) => return Err(Error::io(dir, e)),
+    };
+    for entry in entries {
+        let entry = entry.map_err(|e| Error::io(dir, e))?;
+        let name = entry.file_name();
+        let name = name.to_string_lossy();
+        let is_file = entry.file_type().map_err(|e| Error::io(dir, e))?.is_file();
+        if is_file && name.starts_with(".trigrasp-") && name.ends_with(".tmp") {
+            let p = entry.path();
+            fs::remove_file(&p).map_err(|e| Error::io(&p, e))?;
+        }
+    }
     Ok(())
 }
 

@@ -676,3 +676,178 @@ fn an_output_that_is_one_of_the_inputs_is_refused_and_left_intact() {
     ]);
     assert!(o.status.success());
 }
+
+/// The system calls that write or sync, where the kill test stops a run.
+const WRITE_CALLS: &str =
+    "write,pwrite64,writev,fdatasync,fsync,rename,renameat,renameat2,mkdir,mkdirat,ftruncate,unlink,unlinkat";
+
+/// Whether `strace` can be run here (the kill test needs it; `.ci/run` installs it).
+fn strace_works() -> bool {
+    Command::new("strace")
+        .args(["-o", "/dev/null", "true"])
+        .status()
+        .is_ok_and(|s| s.success())
+}
+
+/// `trigrasp args` in `cwd` under strace with `strace_args` (the main thread only: no
+/// -f, so that the calls counted and the calls killed are the same ones).
+fn traced(cwd: &Path, strace_args: &[&str], args: &[&str]) -> Output {
+    Command::new("strace")
+        .args(strace_args)
+        .arg("--")
+        .arg(env!("CARGO_BIN_EXE_trigrasp"))
+        .args(args)
+        .current_dir(cwd)
+        .stdin(Stdio::null())
+        .output()
+        .unwrap()
+}
+
+/// The first `n` write or sync calls of `args` run in a scratch directory, each as (the
+/// call's name, how many calls of that name it is): what `inject=NAME:when=K` stops at.
+fn write_calls(t: &Path, args: &[&str], n: usize) -> Vec<(String, u32)> {
+    let cwd = t.join("trace");
+    fs::create_dir_all(&cwd).unwrap();
+    let log = t.join("trace.log");
+    let o = traced(
+        &cwd,
+        &[
+            "-o",
+            log.to_str().unwrap(),
+            "-e",
+            &format!("trace={WRITE_CALLS}"),
+        ],
+        args,
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let mut seen: std::collections::BTreeMap<String, u32> = Default::default();
+    let calls: Vec<(String, u32)> = fs::read_to_string(&log)
+        .unwrap()
+        .lines()
+        .filter_map(|l| l.split_once('(').map(|(name, _)| name.trim().to_string()))
+        .filter(|name| WRITE_CALLS.split(',').any(|c| c == name))
+        .map(|name| {
+            let k = seen.entry(name.clone()).or_default();
+            *k += 1;
+            (name, *k)
+        })
+        .take(n)
+        .collect();
+    fs::remove_dir_all(&cwd).unwrap();
+    calls
+}
+
+/// Kills `args` (which write `out` in their working directory) at each of its first `n`
+/// write or sync calls, recovers as a user would (`--resume` when `resumable` and the
+/// directory holds a run, else the same command again when no output appeared) and
+/// checks that every file of `out` is byte for byte that of an uninterrupted run.
+fn kill_at_every_early_write(args: &[&str], resumable: bool, n: usize) {
+    let t = TempDir::new().unwrap();
+    let reference = t.path().join("reference");
+    fs::create_dir_all(&reference).unwrap();
+    let o = bin()
+        .args(args)
+        .current_dir(&reference)
+        .stdin(Stdio::null())
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let whole = tree(&reference.join("out"));
+    let calls = write_calls(t.path(), args, n);
+    assert_eq!(
+        calls.len(),
+        n,
+        "the run makes fewer write calls than the test kills at"
+    );
+    let mut killed = 0;
+    for (i, (call, k)) in calls.iter().enumerate() {
+        let cwd = t.path().join(format!("kill{i}"));
+        fs::create_dir_all(&cwd).unwrap();
+        let inject = format!("inject={call}:signal=SIGKILL:when={k}");
+        let o = traced(
+            &cwd,
+            &[
+                "-o",
+                "/dev/null",
+                "-e",
+                &format!("trace={call}"),
+                "-e",
+                &inject,
+            ],
+            args,
+        );
+        let what = format!("{} killed at {call} #{k} (write call {})", args[0], i + 1);
+        killed += usize::from(!o.status.success());
+        let out = cwd.join("out");
+        let again: Vec<&str> = if resumable && out.join(".trigrasp-run/manifest.json").is_file() {
+            [args, &["--resume"]].concat()
+        } else if !out.exists() || resumable {
+            args.to_vec()
+        } else {
+            vec![] // the run had finished
+        };
+        if !again.is_empty() {
+            let o = bin()
+                .args(&again)
+                .current_dir(&cwd)
+                .stdin(Stdio::null())
+                .output()
+                .unwrap();
+            assert!(
+                o.status.success(),
+                "{what}, then {again:?}: {}",
+                String::from_utf8_lossy(&o.stderr)
+            );
+        }
+        let got = tree(&out);
+        let differ: Vec<&String> = whole
+            .keys()
+            .chain(got.keys())
+            .filter(|f| whole.get(*f) != got.get(*f))
+            .collect();
+        assert!(
+            differ.is_empty(),
+            "{what}: these files differ after recovery: {differ:?}"
+        );
+        fs::remove_dir_all(&cwd).unwrap();
+    }
+    assert!(killed > n / 2, "strace killed only {killed} of {n} runs");
+}
+
+#[test]
+fn killed_at_any_early_write_then_resumed_every_file_is_the_uninterrupted_bytes() {
+    if !strace_works() {
+        println!("skipped: strace is not installed (apt-get install strace; .ci/run does)");
+        return;
+    }
+    let sc = scenario("paper-trapezoid.toml");
+    let sc = sc.to_str().unwrap();
+    let validate = [
+        "validate",
+        sc,
+        "--grasps",
+        "600",
+        "--wrenches",
+        "1",
+        "--shard",
+        "1/2",
+        "--output",
+        "out",
+    ];
+    kill_at_every_early_write(&validate, true, 40);
+    let sweep = [
+        "sweep",
+        sc,
+        "--half-angles",
+        "5:15:5",
+        "--grasps",
+        "5000",
+        "--output",
+        "out",
+    ];
+    kill_at_every_early_write(&sweep, true, 30);
+    let sample = [
+        "sample", sc, "--grasps", "3000", "--shard", "1/2", "--output", "out",
+    ];
+    kill_at_every_early_write(&sample, false, 20);
+}

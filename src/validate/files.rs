@@ -44,30 +44,29 @@ impl ValidateOutput {
         let journal = Journal::open(dir, identity, &FILES, mode)?;
         journal.save_scenario(source)?;
         let ddir = dir.join(DISAGREEMENTS);
-        let mut out = match mode {
-            Mode::Fresh | Mode::Force => {
-                if ddir.is_dir() {
-                    fs::remove_dir_all(&ddir).map_err(|e| Error::io(&ddir, e))?;
-                }
-                fs::create_dir_all(&ddir).map_err(|e| Error::io(&ddir, e))?;
-                let mut out = Self {
-                    journal,
-                    disagreements: 0,
-                    row: Vec::new(),
-                };
-                out.write_row(0, &super::grasp_csv_columns())?;
-                out.write_row(1, &super::TRIAL_COLUMNS)?;
-                out
+        // A fresh run, or a resumed one that had committed nothing (not even its
+        // headers), starts from nothing.
+        let mut out = if journal.started() {
+            if ddir.is_dir() {
+                fs::remove_dir_all(&ddir).map_err(|e| Error::io(&ddir, e))?;
             }
-            Mode::Resume => {
-                let n = journal.extra()["disagreements"].as_u64().unwrap_or(0);
-                fs::create_dir_all(&ddir).map_err(|e| Error::io(&ddir, e))?;
-                prune_disagreements(&ddir, n)?;
-                Self {
-                    journal,
-                    disagreements: n,
-                    row: Vec::new(),
-                }
+            fs::create_dir_all(&ddir).map_err(|e| Error::io(&ddir, e))?;
+            let mut out = Self {
+                journal,
+                disagreements: 0,
+                row: Vec::new(),
+            };
+            out.write_row(0, &super::grasp_csv_columns())?;
+            out.write_row(1, &super::TRIAL_COLUMNS)?;
+            out
+        } else {
+            let n = journal.extra()["disagreements"].as_u64().unwrap_or(0);
+            fs::create_dir_all(&ddir).map_err(|e| Error::io(&ddir, e))?;
+            prune_disagreements(&ddir, n)?;
+            Self {
+                journal,
+                disagreements: n,
+                row: Vec::new(),
             }
         };
         if out.journal.units_done() == 0 {

@@ -109,9 +109,9 @@ pub(crate) fn announce_shard(choice: &Option<trigrasp::ShardChoice>, total: u64)
 }
 
 /// A sharded run records its command line and shard in DIR/.trigrasp-run/command.json
-/// (the journal manifest holds the version, the scenario hash and every parameter). A
-/// resumed run keeps the command line that started it, so that its directory is byte for
-/// byte that of an uninterrupted run.
+/// (the journal manifest holds the version, the scenario hash and every parameter),
+/// without `--resume`. A resumed run keeps the file of the run it continues, so that its
+/// directory is byte for byte that of an uninterrupted run.
 pub(crate) fn record_command(
     dir: &std::path::Path,
     shard: trigrasp::Shard,
@@ -123,7 +123,9 @@ pub(crate) fn record_command(
     if shard.is_whole() || (mode == trigrasp::journal::Mode::Resume && path.is_file()) {
         return Ok(());
     }
-    let argv: Vec<String> = std::env::args().collect();
+    // The command that starts the run: a resume (which writes this file when the run
+    // was killed before it) records the same bytes as the uninterrupted run.
+    let argv: Vec<String> = std::env::args().filter(|a| a != "--resume").collect();
     let text = serde_json::to_string_pretty(&serde_json::json!({
         "argv": argv,
         "shard": shard.to_string(),
