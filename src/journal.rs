@@ -278,13 +278,81 @@ pub struct Journal {
     manifest: Manifest,
     writers: Vec<(String, BufWriter<File>)>,
     started: bool,
+    _lock: RunLock,
+}
+
+/// The lock file's name inside [`JOURNAL_DIR`].
+pub const LOCK_FILE: &str = "lock";
+
+/// An exclusive advisory lock (`flock`) on a run directory, through the empty file
+/// `.trigrasp-run/lock`, held while the value lives: one writer per run directory. The
+/// system drops it when the process ends, however it ends (SIGKILL included), so a
+/// killed run's directory can be resumed at once.
+///
+/// ```
+/// let d = tempfile::tempdir()?;
+/// std::fs::create_dir(d.path().join(".trigrasp-run"))?;
+/// let held = trigrasp::journal::RunLock::acquire(d.path())?;
+/// let err = trigrasp::journal::RunLock::acquire(d.path()).err().unwrap();
+/// assert!(err.to_string().contains("in use by another trigrasp run"));
+/// drop(held);
+/// assert!(trigrasp::journal::RunLock::acquire(d.path()).is_ok());
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Debug)]
+pub struct RunLock {
+    _file: Option<File>,
+}
+
+impl RunLock {
+    /// Takes the lock of the run directory `dir` (whose [`JOURNAL_DIR`] must exist),
+    /// without waiting.
+    ///
+    /// Edge cases: a lock held by another process (or another handle) is an
+    /// [`Error::Usage`] naming `--output` (exit code 2); on a file system without locks
+    /// (`ENOLCK`, `ENOSYS`, `EOPNOTSUPP`: some network file systems) the run goes on
+    /// unlocked, as it did before locks existed.
+    pub fn acquire(dir: &Path) -> Result<Self, Error> {
+        let path = dir.join(JOURNAL_DIR).join(LOCK_FILE);
+        let file = OpenOptions::new()
+            .read(true)
+            .write(true)
+            .create(true)
+            .truncate(false)
+            .open(&path)
+            .map_err(|e| Error::io(&path, e))?;
+        match file.try_lock() {
+            Ok(()) => Ok(Self { _file: Some(file) }),
+            Err(fs::TryLockError::WouldBlock) => Err(usage(
+                "--output",
+                format!(
+                    "{} is in use by another trigrasp run (it holds {JOURNAL_DIR}/{LOCK_FILE}); \
+                     wait for it to finish, or stop it, then --resume",
+                    dir.display()
+                ),
+            )),
+            Err(fs::TryLockError::Error(e)) if no_locks_here(&e) => Ok(Self { _file: None }),
+            Err(fs::TryLockError::Error(e)) => Err(Error::io(&path, e)),
+        }
+    }
+}
+
+/// Whether a lock error says that the file system has no locks.
+fn no_locks_here(e: &std::io::Error) -> bool {
+    // ENOSYS and EOPNOTSUPP are `Unsupported`; ENOLCK (37 on Linux) has no kind.
+    e.kind() == std::io::ErrorKind::Unsupported
+        || (cfg!(target_os = "linux") && e.raw_os_error() == Some(37))
 }
 
 impl Journal {
     /// Opens the run directory `dir` for a run of `identity` writing the result files
     /// `files` (relative paths, directly in `dir`).
     ///
-    /// Edge cases: whatever [`claim`] refuses, and [`Mode::Resume`] on a run of another
+    /// The directory's [`RunLock`] is taken first and held until the journal is dropped
+    /// (after [`Journal::finish`]): a second writer is refused while this one runs.
+    ///
+    /// Edge cases: a directory in use, whatever [`claim`] refuses, and [`Mode::Resume`]
+    /// on a run of another
     /// format, another identity, or with a file shorter than its committed length, are
     /// [`Error::Usage`] errors naming `--output` / `--resume` (exit code 2), and change
     /// nothing.
@@ -294,11 +362,23 @@ impl Journal {
         files: &[&str],
         mode: Mode,
     ) -> Result<Self, Error> {
+        if dir.exists() && !dir.is_dir() {
+            return Err(usage(
+                "--output",
+                format!("{} exists and is not a directory", dir.display()),
+            ));
+        }
+        if mode == Mode::Resume && !dir.join(JOURNAL_DIR).join(MANIFEST_FILE).is_file() {
+            return Err(no_run_to_resume(dir));
+        }
+        fs::create_dir_all(dir.join(JOURNAL_DIR)).map_err(|e| Error::io(dir, e))?;
+        // Everything from here on happens under the directory's lock, the check included.
+        let lock = RunLock::acquire(dir)?;
         let old = claim(dir, &identity.command, mode, true)?;
         let mut names: Vec<String> = files.iter().map(|s| s.to_string()).collect();
         names.push(format!("{JOURNAL_DIR}/{RECORDS_FILE}"));
         match mode {
-            Mode::Fresh | Mode::Force => Self::start(dir, identity, &names),
+            Mode::Fresh | Mode::Force => Self::start(dir, identity, &names, lock),
             Mode::Resume => {
                 let Some(manifest) = old else {
                     return Err(no_run_to_resume(dir));
@@ -330,7 +410,7 @@ impl Journal {
                 if manifest.units_done == 0 && !manifest.complete {
                     // Nothing of the run is committed, not even what it writes before its
                     // first unit (CSV headers): start it again, as a fresh run would.
-                    return Self::start(dir, identity, &names);
+                    return Self::start(dir, identity, &names, lock);
                 }
                 let mut writers = Vec::new();
                 for n in &names {
@@ -362,13 +442,19 @@ impl Journal {
                     manifest,
                     writers,
                     started: false,
+                    _lock: lock,
                 })
             }
         }
     }
 
     /// A run from nothing: the manifest (no unit done), then every file truncated.
-    fn start(dir: &Path, identity: &RunIdentity, names: &[String]) -> Result<Self, Error> {
+    fn start(
+        dir: &Path,
+        identity: &RunIdentity,
+        names: &[String],
+        lock: RunLock,
+    ) -> Result<Self, Error> {
         fs::create_dir_all(dir.join(JOURNAL_DIR)).map_err(|e| Error::io(dir, e))?;
         remove_stray_temps(dir)?;
         remove_stray_temps(&dir.join(JOURNAL_DIR))?;
@@ -396,6 +482,7 @@ impl Journal {
             manifest,
             writers,
             started: true,
+            _lock: lock,
         })
     }
 

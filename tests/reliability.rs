@@ -851,3 +851,77 @@ fn killed_at_any_early_write_then_resumed_every_file_is_the_uninterrupted_bytes(
     ];
     kill_at_every_early_write(&sample, false, 20);
 }
+
+/// Sends `signal` (a name for kill(1)) to the child.
+fn signal(child: &std::process::Child, signal: &str) {
+    let s = Command::new("kill")
+        .args([&format!("-{signal}"), &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(s.success());
+}
+
+#[test]
+fn a_second_writer_of_a_run_directory_is_refused_while_the_first_runs() {
+    let t = TempDir::new().unwrap();
+    let whole = t.path().join("whole");
+    let o = common::run_owned(&long_args(&whole));
+    assert!(o.status.success());
+    let out = t.path().join("out");
+    /// Kills a stopped child if the test fails, so that none is left behind.
+    struct Reap(Option<std::process::Child>);
+    impl Drop for Reap {
+        fn drop(&mut self) {
+            if let Some(c) = self.0.as_mut() {
+                let _ = c.kill();
+                let _ = c.wait();
+            }
+        }
+    }
+    let mut reap = Reap(Some(start_and_wait(&out, 0)));
+    // Held still (SIGSTOP) while it holds the directory, so that it cannot finish first.
+    signal(reap.0.as_ref().unwrap(), "STOP");
+    let held = tree(&out);
+    let sc = scenario("paper-trapezoid.toml");
+    let sweep = [
+        "sweep",
+        sc.to_str().unwrap(),
+        "--half-angles",
+        "5:15:5",
+        "--grasps",
+        "300",
+        "--output",
+        out.to_str().unwrap(),
+    ]
+    .map(String::from);
+    let resume = [long_args(&out), vec!["--resume".into()]].concat();
+    let force = [long_args(&out), vec!["--force".into()]].concat();
+    for second in [&resume[..], &force[..], &sweep[..]] {
+        let o = common::run_owned(second);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{second:?}: {err}");
+        assert!(
+            err.starts_with("error: --output: ")
+                && err.contains("is in use by another trigrasp run"),
+            "{err}"
+        );
+        assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+        assert_eq!(tree(&out), held, "{second:?} changed the directory");
+    }
+    let mut first = reap.0.take().unwrap();
+    signal(&first, "CONT");
+    let status = first.wait().unwrap();
+    assert!(status.success());
+    assert!(
+        tree(&out) == tree(&whole),
+        "the first run's result was changed"
+    );
+    // The lock goes with the run: a SIGKILLed run's directory is resumable at once.
+    let mut again = start_and_wait(&t.path().join("killed"), 3);
+    again.kill().unwrap();
+    again.wait().unwrap();
+    let killed = t.path().join("killed");
+    let o = common::run_owned(&[long_args(&killed), vec!["--resume".into()]].concat());
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(tree(&killed) == tree(&whole));
+}
