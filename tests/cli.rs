@@ -1198,3 +1198,60 @@ fn analyze_refuses_an_unknown_or_repeated_column_naming_it() {
         "{HEADER},paper,wrench,family,sim\na,{f},none,none,x,held\n"
     ));
 }
+
+// ---------------------------------------------------------------------------------------
+// Standard output that cannot be written: a closed pipe is the reader's choice (exit 0,
+// quietly), a full disk an error (exit 2, one line); never a panic.
+// ---------------------------------------------------------------------------------------
+
+/// Runs `args` with standard output `stdout`; (exit code, stderr).
+fn run_to(args: &[&str], stdout: Stdio) -> (i32, String) {
+    let out = bin()
+        .args(args)
+        .stdin(Stdio::null())
+        .stdout(stdout)
+        .stderr(Stdio::piped())
+        .output()
+        .expect("run trigrasp");
+    (code(&out), text(&out.stderr))
+}
+
+#[test]
+fn a_closed_pipe_exits_0_quietly_and_a_full_disk_exits_2_without_a_panic() {
+    let dir = TempDir::new().expect("temp dir");
+    let sc = paper_trapezoid();
+    let fig = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/paper-fig8a.toml");
+    let csv = dir.path().join("s.csv");
+    let out = run(&["sample", s(&sc), "--grasps", "20000", "--output", s(&csv)]);
+    assert_eq!(code(&out), 0, "{}", text(&out.stderr));
+    let commands: [Vec<&str>; 6] = [
+        vec!["check", s(&fig)],
+        vec!["check", s(&fig), "--json"],
+        vec!["check", s(&fig), "--csv"],
+        vec!["sample", s(&sc)],
+        vec!["sample", s(&sc), "--json"],
+        vec!["analyze", "-i", s(&csv)],
+    ];
+    for args in &commands {
+        // A pipe whose reader is already gone: every write gets EPIPE, deterministically.
+        let (reader, writer) = std::io::pipe().expect("pipe");
+        drop(reader);
+        let (c, err) = run_to(args, Stdio::from(writer));
+        assert_eq!((c, err.as_str()), (0, ""), "{args:?} into a closed pipe");
+        let full = fs::OpenOptions::new()
+            .write(true)
+            .open("/dev/full")
+            .expect("/dev/full");
+        let (c, err) = run_to(args, Stdio::from(full));
+        assert_eq!(c, 2, "{args:?} > /dev/full: {err}");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+        let line = err.trim_end();
+        assert!(
+            line.lines().count() == 1
+                && line.starts_with("error: <")
+                && line.ends_with(">: No space left on device (os error 28)")
+                && line.matches("No space").count() == 1,
+            "{args:?}: one line, the cause said once: {err}"
+        );
+    }
+}

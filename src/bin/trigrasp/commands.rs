@@ -90,7 +90,7 @@ pub(crate) fn run_sample_dir(
         trigrasp::SAMPLE_SUMMARY,
         trigrasp::journal::JOURNAL_DIR,
     ])?;
-    print!("{}", report_text(&summary, |r| r.to_text(), json)?);
+    print_out(&report_text(&summary, |r| r.to_text(), json)?)?;
     Ok(gate_outcome(
         summary.expect.as_ref(),
         &scenario.display().to_string(),
@@ -156,7 +156,7 @@ pub(crate) fn run_validate(
     if shard.is_whole() {
         summary.expect = trigrasp::check_validate_expect(&sc.expect, &summary);
     }
-    print!("{}", report_text(&summary, |r| r.to_text(), json)?);
+    print_out(&report_text(&summary, |r| r.to_text(), json)?)?;
     Ok(gate_outcome(
         summary.expect.as_ref(),
         &scenario.display().to_string(),

@@ -1,5 +1,7 @@
 //! Small pieces the commands share: overrides, Ctrl-C, the resume hint.
 
+use std::io::Write;
+
 use anyhow::Context;
 use trigrasp::{Error, Scenario};
 use trigrasp_core::Friction;
@@ -158,4 +160,52 @@ pub(crate) fn gate_outcome(gate: Option<&trigrasp::GateReport>, what: &str) -> c
         }
         _ => crate::Outcome::Ok,
     }
+}
+
+/// Writes `text` to standard output and flushes it; a failure (a full disk, a closed
+/// pipe) is an error naming `<stdout>`, never a panic.
+pub(crate) fn print_out(text: &str) -> anyhow::Result<()> {
+    let mut out = std::io::stdout().lock();
+    out.write_all(text.as_bytes())
+        .and_then(|()| out.flush())
+        .map_err(|source| Error::Io {
+            path: "<stdout>".into(),
+            source,
+        })?;
+    Ok(())
+}
+
+/// Whether the error is a write to a pipe whose reader has gone (EPIPE).
+pub(crate) fn is_broken_pipe(e: &anyhow::Error) -> bool {
+    fn csv_pipe(e: &csv::Error) -> bool {
+        matches!(e.kind(), csv::ErrorKind::Io(io) if io_pipe(io))
+    }
+    // A CSV writer's error arrives wrapped in an io::Error of kind Other.
+    fn io_pipe(e: &std::io::Error) -> bool {
+        e.kind() == std::io::ErrorKind::BrokenPipe
+            || e.get_ref()
+                .and_then(|inner| inner.downcast_ref::<csv::Error>())
+                .is_some_and(csv_pipe)
+    }
+    e.chain().any(|c| {
+        c.downcast_ref::<std::io::Error>().is_some_and(io_pipe)
+            || c.downcast_ref::<csv::Error>().is_some_and(csv_pipe)
+    })
+}
+
+/// The error as one line: its causes joined by `: `, each said once (an I/O error's
+/// cause is already part of its message).
+pub(crate) fn one_line(e: &anyhow::Error) -> String {
+    let mut msg = String::new();
+    for cause in e.chain() {
+        let s = cause.to_string();
+        if msg.contains(&s) {
+            continue;
+        }
+        if !msg.is_empty() {
+            msg.push_str(": ");
+        }
+        msg.push_str(&s);
+    }
+    msg
 }

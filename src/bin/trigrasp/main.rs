@@ -42,10 +42,10 @@ fn main() -> ExitCode {
         Ok(Outcome::Ok) => ExitCode::SUCCESS,
         Ok(Outcome::GateFailed) => ExitCode::from(1),
         Ok(Outcome::Interrupted) => ExitCode::from(EXIT_INTERRUPTED),
+        // The reader went away (`trigrasp … | head`): what it read is all it wanted.
+        Err(e) if is_broken_pipe(&e) => ExitCode::SUCCESS,
         Err(e) => {
-            // One line: the cause chain joined.
-            let msg: Vec<String> = e.chain().map(|c| c.to_string()).collect();
-            eprintln!("error: {}", msg.join(": "));
+            eprintln!("error: {}", one_line(&e));
             ExitCode::from(2)
         }
     }
@@ -115,7 +115,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             if to_stdout {
                 eprint!("{text}");
             } else {
-                print!("{text}");
+                print_out(&text)?;
             }
             Ok(gate_outcome(
                 summary.expect.as_ref(),
@@ -132,16 +132,16 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             let friction = friction_or(half_angle, sc.friction)?;
             let report = trigrasp::check(&sc, friction, &scenario.display().to_string())?;
             if json {
-                println!("{}", serde_json::to_string_pretty(&report)?);
+                print_out(&(serde_json::to_string_pretty(&report)? + "\n"))?;
             } else if csv {
-                let mut w = csv::Writer::from_writer(std::io::stdout().lock());
+                let mut w = csv::Writer::from_writer(Vec::new());
                 w.write_record(trigrasp::CheckReport::csv_columns())?;
                 for row in report.csv_rows() {
                     w.write_record(&row)?;
                 }
-                w.flush()?;
+                print_out(&String::from_utf8(w.into_inner()?)?)?;
             } else {
-                print!("{}", report.to_text());
+                print_out(&report.to_text())?;
             }
             Ok(Outcome::Ok)
         }
@@ -163,7 +163,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
                 ..trigrasp::BenchConfig::default()
             };
             let report = trigrasp::bench(&config);
-            print!("{}", report_text(&report, |r| r.to_text(), json)?);
+            print_out(&report_text(&report, |r| r.to_text(), json)?)?;
             Ok(Outcome::Ok)
         }
         Command::Agree {
@@ -209,7 +209,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             if let Some(o) = out {
                 o.commit()?;
             }
-            print!("{}", report_text(&report, |r| r.to_text(), json)?);
+            print_out(&report_text(&report, |r| r.to_text(), json)?)?;
             Ok(Outcome::Ok)
         }
         Command::Validate {
@@ -243,15 +243,15 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             let merged = trigrasp::merge(&dirs, &output, mode(false, force))?;
             match merged {
                 trigrasp::Merged::Sample(s) => {
-                    print!("{}", report_text(&s, |r| r.to_text(), json)?);
+                    print_out(&report_text(&s, |r| r.to_text(), json)?)?;
                     Ok(gate_outcome(s.expect.as_ref(), "the merged run"))
                 }
                 trigrasp::Merged::Sweep(r) => {
-                    print!("{}", report_text(&r, |r| r.to_text(), json)?);
+                    print_out(&report_text(&r, |r| r.to_text(), json)?)?;
                     Ok(Outcome::Ok)
                 }
                 trigrasp::Merged::Validate(s) => {
-                    print!("{}", report_text(&s, |r| r.to_text(), json)?);
+                    print_out(&report_text(&s, |r| r.to_text(), json)?)?;
                     Ok(gate_outcome(s.expect.as_ref(), "the merged run"))
                 }
             }
@@ -322,7 +322,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
                 r => r?,
             };
             out.finish(&report, &trigrasp::PlotConfig::default())?;
-            print!("{}", report_text(&report, |r| r.to_text(), json)?);
+            print_out(&report_text(&report, |r| r.to_text(), json)?)?;
             Ok(Outcome::Ok)
         }
         Command::Render {
