@@ -21,8 +21,9 @@
 //! **Atomic output and incremental writing.** While a run is going, or after it was
 //! killed, the manifest says `"complete": false` and only the committed prefix of each
 //! file is meaningful. [`Journal::finish`] sets `"complete": true`. A fresh run refuses a
-//! directory that holds an unfinished run (it would destroy resumable work) unless told
-//! to resume it.
+//! directory that holds a run, finished or not ([`claim`]: it would destroy resumable
+//! work or a finished campaign), unless told to resume it ([`Mode::Resume`]) or to
+//! replace it ([`Mode::Force`]); no command writes into another command's run.
 //!
 //! **State for summaries.** Besides the result files, each journal has a records file
 //! (`.trigrasp-run/records.jsonl`): one JSON value per finished unit, written with
@@ -178,10 +179,97 @@ pub struct Manifest {
 /// Whether to start a run or continue one.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Mode {
-    /// Start: the directory must not hold an unfinished run.
+    /// Start: the directory must not hold a run (finished or not).
     Fresh,
-    /// Continue the run in the directory, which must have the same identity.
+    /// Start, replacing a run of the same command that the directory holds (`--force`).
+    Force,
+    /// Continue the run in the directory, which must have the same identity (a
+    /// finished one is then finished again, to the same bytes).
     Resume,
+}
+
+/// The one check of every command that writes a run directory (`validate`, `sweep`,
+/// `sample --shard`, `merge`) before it writes anything: whether `dir` may receive a run
+/// of `command` in `mode`. Returns the manifest the directory holds, if any.
+///
+/// Refused, as [`Error::Usage`] naming `--output` or `--resume` (exit code 2), changing
+/// nothing:
+/// - `dir` exists and is not a directory;
+/// - `dir` holds a run of another command (its files would be mixed with this one's),
+///   whatever the mode;
+/// - [`Mode::Fresh`] and `dir` holds a run of `command`, finished or not (`--resume`
+///   continues or reuses it, `--force` replaces it);
+/// - [`Mode::Resume`] and `dir` holds no run.
+///
+/// ```
+/// use trigrasp::journal::{claim, Mode};
+/// let d = tempfile::tempdir()?;
+/// assert!(claim(d.path(), "sweep", Mode::Fresh, true)?.is_none()); // an empty directory
+/// assert!(claim(d.path(), "sweep", Mode::Resume, true).is_err()); // nothing to resume
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+///
+/// `resumable` says whether the command has `--resume` (the message suggests it then).
+pub fn claim(
+    dir: &Path,
+    command: &str,
+    mode: Mode,
+    resumable: bool,
+) -> Result<Option<Manifest>, Error> {
+    if dir.exists() && !dir.is_dir() {
+        return Err(usage(
+            "--output",
+            format!("{} exists and is not a directory", dir.display()),
+        ));
+    }
+    let old = read_manifest(dir)?;
+    let Some(m) = old else {
+        if mode == Mode::Resume {
+            return Err(no_run_to_resume(dir));
+        }
+        return Ok(None);
+    };
+    let state = if m.complete {
+        "a finished"
+    } else {
+        "an unfinished"
+    };
+    if m.identity.command != command {
+        return Err(usage(
+            "--output",
+            format!(
+                "{} holds {state} {} run; {command} does not write into another command's \
+                 run directory: choose another directory, or remove that one",
+                dir.display(),
+                m.identity.command
+            ),
+        ));
+    }
+    if mode == Mode::Fresh {
+        let problem = if !resumable {
+            format!(
+                "{} holds {state} {command} run; add --force to replace it, or choose \
+                 another directory",
+                dir.display()
+            )
+        } else if m.complete {
+            format!(
+                "{} holds a finished {command} run; add --resume to keep it (with the same \
+                 parameters there is nothing to redo), --force to replace it, or choose \
+                 another directory",
+                dir.display()
+            )
+        } else {
+            format!(
+                "{} holds an unfinished {command} run ({} units done); add --resume to \
+                 continue it, --force to replace it, or choose another directory",
+                dir.display(),
+                m.units_done
+            )
+        };
+        return Err(usage("--output", problem));
+    }
+    Ok(Some(m))
 }
 
 /// An open run directory (see the module docs).
@@ -189,16 +277,85 @@ pub struct Journal {
     dir: PathBuf,
     manifest: Manifest,
     writers: Vec<(String, BufWriter<File>)>,
+    started: bool,
+    _lock: RunLock,
+}
+
+/// The lock file's name inside [`JOURNAL_DIR`].
+pub const LOCK_FILE: &str = "lock";
+
+/// An exclusive advisory lock (`flock`) on a run directory, through the empty file
+/// `.trigrasp-run/lock`, held while the value lives: one writer per run directory. The
+/// system drops it when the process ends, however it ends (SIGKILL included), so a
+/// killed run's directory can be resumed at once.
+///
+/// ```
+/// let d = tempfile::tempdir()?;
+/// std::fs::create_dir(d.path().join(".trigrasp-run"))?;
+/// let held = trigrasp::journal::RunLock::acquire(d.path())?;
+/// let err = trigrasp::journal::RunLock::acquire(d.path()).err().unwrap();
+/// assert!(err.to_string().contains("in use by another trigrasp run"));
+/// drop(held);
+/// assert!(trigrasp::journal::RunLock::acquire(d.path()).is_ok());
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Debug)]
+pub struct RunLock {
+    _file: Option<File>,
+}
+
+impl RunLock {
+    /// Takes the lock of the run directory `dir` (whose [`JOURNAL_DIR`] must exist),
+    /// without waiting.
+    ///
+    /// Edge cases: a lock held by another process (or another handle) is an
+    /// [`Error::Usage`] naming `--output` (exit code 2); on a file system without locks
+    /// (`ENOLCK`, `ENOSYS`, `EOPNOTSUPP`: some network file systems) the run goes on
+    /// unlocked, as it did before locks existed.
+    pub fn acquire(dir: &Path) -> Result<Self, Error> {
+        let path = dir.join(JOURNAL_DIR).join(LOCK_FILE);
+        let file = OpenOptions::new()
+            .read(true)
+            .write(true)
+            .create(true)
+            .truncate(false)
+            .open(&path)
+            .map_err(|e| Error::io(&path, e))?;
+        match file.try_lock() {
+            Ok(()) => Ok(Self { _file: Some(file) }),
+            Err(fs::TryLockError::WouldBlock) => Err(usage(
+                "--output",
+                format!(
+                    "{} is in use by another trigrasp run (it holds {JOURNAL_DIR}/{LOCK_FILE}); \
+                     wait for it to finish, or stop it, then --resume",
+                    dir.display()
+                ),
+            )),
+            Err(fs::TryLockError::Error(e)) if no_locks_here(&e) => Ok(Self { _file: None }),
+            Err(fs::TryLockError::Error(e)) => Err(Error::io(&path, e)),
+        }
+    }
+}
+
+/// Whether a lock error says that the file system has no locks.
+fn no_locks_here(e: &std::io::Error) -> bool {
+    // ENOSYS and EOPNOTSUPP are `Unsupported`; ENOLCK (37 on Linux) has no kind.
+    e.kind() == std::io::ErrorKind::Unsupported
+        || (cfg!(target_os = "linux") && e.raw_os_error() == Some(37))
 }
 
 impl Journal {
     /// Opens the run directory `dir` for a run of `identity` writing the result files
     /// `files` (relative paths, directly in `dir`).
     ///
-    /// Edge cases: [`Mode::Fresh`] on a directory holding an unfinished run, and
-    /// [`Mode::Resume`] on one with no manifest, another format, another identity, or a
-    /// file shorter than its committed length, are [`Error::Usage`] errors naming
-    /// `--output` / `--resume` (exit code 2), and change nothing.
+    /// The directory's [`RunLock`] is taken first and held until the journal is dropped
+    /// (after [`Journal::finish`]): a second writer is refused while this one runs.
+    ///
+    /// Edge cases: a directory in use, whatever [`claim`] refuses, and [`Mode::Resume`]
+    /// on a run of another
+    /// format, another identity, or with a file shorter than its committed length, are
+    /// [`Error::Usage`] errors naming `--output` / `--resume` (exit code 2), and change
+    /// nothing.
     pub fn open(
         dir: &Path,
         identity: &RunIdentity,
@@ -211,57 +368,20 @@ impl Journal {
                 format!("{} exists and is not a directory", dir.display()),
             ));
         }
-        let old = read_manifest(dir)?;
+        if mode == Mode::Resume && !dir.join(JOURNAL_DIR).join(MANIFEST_FILE).is_file() {
+            return Err(no_run_to_resume(dir));
+        }
+        fs::create_dir_all(dir.join(JOURNAL_DIR)).map_err(|e| Error::io(dir, e))?;
+        // Everything from here on happens under the directory's lock, the check included.
+        let lock = RunLock::acquire(dir)?;
+        let old = claim(dir, &identity.command, mode, true)?;
         let mut names: Vec<String> = files.iter().map(|s| s.to_string()).collect();
         names.push(format!("{JOURNAL_DIR}/{RECORDS_FILE}"));
         match mode {
-            Mode::Fresh => {
-                if let Some(m) = old.filter(|m| !m.complete) {
-                    return Err(usage(
-                        "--output",
-                        format!(
-                            "{} holds an unfinished {} run ({} units done); add --resume to \
-                             continue it, or remove the directory",
-                            dir.display(),
-                            m.identity.command,
-                            m.units_done
-                        ),
-                    ));
-                }
-                fs::create_dir_all(dir.join(JOURNAL_DIR)).map_err(|e| Error::io(dir, e))?;
-                let manifest = Manifest {
-                    format: MANIFEST_FORMAT,
-                    identity_hash: identity.hash(),
-                    identity: identity.clone(),
-                    units_done: 0,
-                    complete: false,
-                    files: names.iter().map(|n| (n.clone(), 0)).collect(),
-                    extra: serde_json::Value::Null,
-                };
-                // The manifest first: a crash between it and the truncation leaves a
-                // resumable empty run, never a "complete" one with truncated files.
-                write_manifest(dir, &manifest)?;
-                let mut writers = Vec::new();
-                for n in &names {
-                    let p = dir.join(n);
-                    let f = File::create(&p).map_err(|e| Error::io(&p, e))?;
-                    writers.push((n.clone(), BufWriter::with_capacity(1 << 16, f)));
-                }
-                Ok(Self {
-                    dir: dir.to_path_buf(),
-                    manifest,
-                    writers,
-                })
-            }
+            Mode::Fresh | Mode::Force => Self::start(dir, identity, &names, lock),
             Mode::Resume => {
                 let Some(manifest) = old else {
-                    return Err(usage(
-                        "--resume",
-                        format!(
-                            "{} holds no run to resume (no {JOURNAL_DIR}/{MANIFEST_FILE})",
-                            dir.display()
-                        ),
-                    ));
+                    return Err(no_run_to_resume(dir));
                 };
                 if manifest.format != MANIFEST_FORMAT {
                     return Err(usage(
@@ -284,6 +404,13 @@ impl Journal {
                             identity.difference(&manifest.identity)
                         ),
                     ));
+                }
+                remove_stray_temps(dir)?;
+                remove_stray_temps(&dir.join(JOURNAL_DIR))?;
+                if manifest.units_done == 0 && !manifest.complete {
+                    // Nothing of the run is committed, not even what it writes before its
+                    // first unit (CSV headers): start it again, as a fresh run would.
+                    return Self::start(dir, identity, &names, lock);
                 }
                 let mut writers = Vec::new();
                 for n in &names {
@@ -314,9 +441,56 @@ impl Journal {
                     dir: dir.to_path_buf(),
                     manifest,
                     writers,
+                    started: false,
+                    _lock: lock,
                 })
             }
         }
+    }
+
+    /// A run from nothing: the manifest (no unit done), then every file truncated.
+    fn start(
+        dir: &Path,
+        identity: &RunIdentity,
+        names: &[String],
+        lock: RunLock,
+    ) -> Result<Self, Error> {
+        fs::create_dir_all(dir.join(JOURNAL_DIR)).map_err(|e| Error::io(dir, e))?;
+        remove_stray_temps(dir)?;
+        remove_stray_temps(&dir.join(JOURNAL_DIR))?;
+        let manifest = Manifest {
+            format: MANIFEST_FORMAT,
+            identity_hash: identity.hash(),
+            identity: identity.clone(),
+            units_done: 0,
+            complete: false,
+            files: names.iter().map(|n| (n.clone(), 0)).collect(),
+            extra: serde_json::Value::Null,
+        };
+        // The manifest first: a crash between it and the truncation leaves a resumable
+        // empty run (which a resume starts again), never a "complete" one with truncated
+        // files.
+        write_manifest(dir, &manifest)?;
+        let mut writers = Vec::new();
+        for n in names {
+            let p = dir.join(n);
+            let f = File::create(&p).map_err(|e| Error::io(&p, e))?;
+            writers.push((n.clone(), BufWriter::with_capacity(1 << 16, f)));
+        }
+        Ok(Self {
+            dir: dir.to_path_buf(),
+            manifest,
+            writers,
+            started: true,
+            _lock: lock,
+        })
+    }
+
+    /// Whether the run starts from nothing (a fresh run, or a resumed one that had
+    /// committed nothing): the command writes what precedes its first unit (headers)
+    /// and commits it. Otherwise it continues after [`Journal::units_done`] units.
+    pub fn started(&self) -> bool {
+        self.started
     }
 
     /// The output directory.
@@ -433,6 +607,37 @@ pub fn write_file_atomic(path: &Path, bytes: &[u8]) -> Result<(), Error> {
     }
     tmp.persist(path).map_err(|e| Error::io(path, e.error))?;
     Ok(())
+}
+
+/// Removes the temporary files (`.trigrasp-*.tmp`) that a run killed inside
+/// [`write_file_atomic`] left in `dir` (not recursive).
+pub(crate) fn remove_stray_temps(dir: &Path) -> Result<(), Error> {
+    let entries = match fs::read_dir(dir) {
+        Ok(e) => e,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
+        Err(e) => return Err(Error::io(dir, e)),
+    };
+    for entry in entries {
+        let entry = entry.map_err(|e| Error::io(dir, e))?;
+        let name = entry.file_name();
+        let name = name.to_string_lossy();
+        let is_file = entry.file_type().map_err(|e| Error::io(dir, e))?.is_file();
+        if is_file && name.starts_with(".trigrasp-") && name.ends_with(".tmp") {
+            let p = entry.path();
+            fs::remove_file(&p).map_err(|e| Error::io(&p, e))?;
+        }
+    }
+    Ok(())
+}
+
+fn no_run_to_resume(dir: &Path) -> Error {
+    usage(
+        "--resume",
+        format!(
+            "{} holds no run to resume (no {JOURNAL_DIR}/{MANIFEST_FILE})",
+            dir.display()
+        ),
+    )
 }
 
 fn usage(option: &str, problem: String) -> Error {

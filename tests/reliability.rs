@@ -418,3 +418,510 @@ fn coordinates_beyond_the_exact_range_are_refused() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("outside the exact range"));
 }
+
+#[test]
+fn friction_deserialises_only_through_its_validation_and_serialises_no_cached_fields() {
+    use trigrasp_core::Friction;
+    // The issue's value: accepted before, with mu() = inf.
+    let hostile = r#"{"degrees":120,"half_angle":-1,"sin":1,"cos":0}"#;
+    assert!(
+        serde_json::from_str::<Friction>(hostile).is_err(),
+        "{hostile}"
+    );
+    for bad in [
+        r#"{"half_angle_deg":0}"#,
+        r#"{"half_angle_deg":90}"#,
+        r#"{"half_angle_deg":-5}"#,
+        r#"{"half_angle_deg":1e400}"#,
+        r#"{"mu":0}"#,
+        r#"{"mu":-1}"#,
+        r#"{"half_angle_deg":10,"mu":0.2}"#,
+        r#"{}"#,
+        r#"{"half_angle_deg":10,"sin":0.5}"#,
+    ] {
+        let e = serde_json::from_str::<Friction>(bad);
+        assert!(e.is_err(), "{bad} accepted as {e:?}");
+    }
+    let f = Friction::from_half_angle_deg(10.0).unwrap();
+    let text = serde_json::to_string(&f).unwrap();
+    assert_eq!(text, r#"{"half_angle_deg":10.0}"#);
+    assert_eq!(serde_json::from_str::<Friction>(&text).unwrap(), f);
+    let m: Friction = serde_json::from_str(r#"{"mu":0.5}"#).unwrap();
+    assert_eq!(m, Friction::from_mu(0.5).unwrap());
+    // Every value reads back to the same Friction, bit for bit (mu-made ones included).
+    for k in 1..2000 {
+        let d = f64::from(k) * 0.0449;
+        for f in [
+            Friction::from_half_angle_deg(d).unwrap(),
+            Friction::from_mu(d / 7.0).unwrap(),
+        ] {
+            let back: Friction = serde_json::from_str(&serde_json::to_string(&f).unwrap()).unwrap();
+            assert_eq!(back, f);
+            assert_eq!(back.half_angle().to_bits(), f.half_angle().to_bits());
+        }
+    }
+}
+
+/// Runs `args` (with `out` as --output DIR appended); (exit code, stderr).
+fn run_into(args: &[&str], out: &Path, extra: &[&str]) -> (Option<i32>, String) {
+    let mut a = args.to_vec();
+    a.extend(["--output", out.to_str().unwrap()]);
+    a.extend(extra);
+    let o = run(&a);
+    (
+        o.status.code(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn a_finished_run_directory_is_refused_unless_resumed_or_forced() {
+    let t = TempDir::new().unwrap();
+    let s = scenario("paper-trapezoid.toml");
+    let s = s.to_str().unwrap();
+    let validate = ["validate", s, "--grasps", "8", "--wrenches", "2"];
+    let sweep = ["sweep", s, "--half-angles", "5:15:5", "--grasps", "300"];
+    let sample = ["sample", s, "--grasps", "300", "--shard", "1/2"];
+    for (cmd, resumable) in [
+        (&validate[..], true),
+        (&sweep[..], true),
+        (&sample[..], false),
+    ] {
+        let out = t.path().join(cmd[0]);
+        let again = t.path().join(format!("{}-seed-2", cmd[0]));
+        assert_eq!(run_into(cmd, &out, &[]).0, Some(0));
+        let made = tree(&out);
+        // The same command, or other parameters: refused, untouched.
+        for extra in [&[][..], &["--seed", "2"]] {
+            let (code, err) = run_into(cmd, &out, extra);
+            assert_eq!(code, Some(2), "{cmd:?} {extra:?}: {err}");
+            assert!(
+                err.starts_with("error: --output: ")
+                    && err.contains(&format!("holds a finished {} run", cmd[0]))
+                    && err.contains("--force"),
+                "{err}"
+            );
+            assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+            assert_eq!(tree(&out), made, "{cmd:?} {extra:?} changed the directory");
+        }
+        if resumable {
+            // --resume with the same parameters keeps it, byte for byte; with others it
+            // is refused.
+            assert_eq!(run_into(cmd, &out, &["--resume"]).0, Some(0));
+            assert_eq!(tree(&out), made);
+            let (code, err) = run_into(cmd, &out, &["--resume", "--seed", "2"]);
+            assert_eq!(code, Some(2), "{err}");
+            assert!(err.contains("different run"), "{err}");
+        }
+        // --force replaces it with exactly the new run.
+        let (code, err) = run_into(cmd, &out, &["--force", "--seed", "2"]);
+        assert_eq!(code, Some(0), "{err}");
+        assert_eq!(run_into(cmd, &again, &["--seed", "2"]).0, Some(0));
+        let mut forced = tree(&out);
+        let mut fresh = tree(&again);
+        forced.remove(".trigrasp-run/command.json");
+        fresh.remove(".trigrasp-run/command.json");
+        assert!(
+            forced == fresh,
+            "{cmd:?}: --force left other bytes than a fresh run"
+        );
+    }
+    // merge: a finished merged run is refused too, and replaced with --force.
+    let shards: Vec<PathBuf> = (0..2)
+        .map(|k| {
+            let d = t.path().join(format!("shard{k}"));
+            let mut a = validate.to_vec();
+            let spec = format!("{k}/2");
+            a.extend(["--shard", &spec]);
+            assert_eq!(run_into(&a, &d, &[]).0, Some(0));
+            d
+        })
+        .collect();
+    let merged = t.path().join("merged");
+    let merge = |extra: &[&str]| {
+        let mut a = vec!["merge"];
+        a.extend(shards.iter().map(|d| d.to_str().unwrap()));
+        run_into(&a, &merged, extra)
+    };
+    assert_eq!(merge(&[]).0, Some(0));
+    let made = tree(&merged);
+    let (code, err) = merge(&[]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("holds a finished validate run"), "{err}");
+    assert_eq!(merge(&["--force"]).0, Some(0));
+    assert_eq!(tree(&merged), made);
+}
+
+#[test]
+fn a_run_directory_of_another_command_is_refused_even_with_force() {
+    let t = TempDir::new().unwrap();
+    let s = scenario("paper-trapezoid.toml");
+    let s = s.to_str().unwrap();
+    let validate = ["validate", s, "--grasps", "8", "--wrenches", "2"];
+    let sweep = ["sweep", s, "--half-angles", "5:15:5", "--grasps", "300"];
+    let sample = ["sample", s, "--grasps", "300", "--shard", "0/2"];
+    let (v, w) = (t.path().join("v"), t.path().join("w"));
+    assert_eq!(run_into(&validate, &v, &[]).0, Some(0));
+    assert_eq!(run_into(&sweep, &w, &[]).0, Some(0));
+    for unfinished in [false, true] {
+        if unfinished {
+            for d in [&v, &w] {
+                let m = d.join(".trigrasp-run/manifest.json");
+                let text = fs::read_to_string(&m).unwrap();
+                fs::write(
+                    &m,
+                    text.replace("\"complete\": true", "\"complete\": false"),
+                )
+                .unwrap();
+            }
+        }
+        let state = if unfinished {
+            "an unfinished"
+        } else {
+            "a finished"
+        };
+        let (vt, wt) = (tree(&v), tree(&w));
+        for (cmd, dir, other) in [
+            (&sweep[..], &v, "validate"),
+            (&sample[..], &v, "validate"),
+            (&validate[..], &w, "sweep"),
+            (&sample[..], &w, "sweep"),
+        ] {
+            for extra in [&[][..], &["--force"], &["--resume"]] {
+                if cmd[0] == "sample" && extra == ["--resume"] {
+                    continue;
+                }
+                let (code, err) = run_into(cmd, dir, extra);
+                assert_eq!(code, Some(2), "{} into {other} {extra:?}: {err}", cmd[0]);
+                assert!(
+                    err.contains(&format!("holds {state} {other} run"))
+                        && err.contains("another command's run directory"),
+                    "{err}"
+                );
+            }
+        }
+        assert_eq!(tree(&v), vt, "the validate run was changed");
+        assert_eq!(tree(&w), wt, "the sweep run was changed");
+    }
+}
+
+#[test]
+fn an_output_that_is_one_of_the_inputs_is_refused_and_left_intact() {
+    let t = TempDir::new().unwrap();
+    let sc = scenario("paper-trapezoid.toml");
+    let f = t.path().join("f.csv");
+    let o = run(&[
+        "sample",
+        sc.to_str().unwrap(),
+        "--grasps",
+        "50",
+        "--output",
+        f.to_str().unwrap(),
+    ]);
+    assert_ne!(
+        o.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let before = fs::read(&f).unwrap();
+    let link = t.path().join("link.csv");
+    std::os::unix::fs::symlink(&f, &link).unwrap();
+    let hard = t.path().join("hard.csv");
+    fs::hard_link(&f, &hard).unwrap();
+    let copy = t.path().join("scenario.toml");
+    fs::copy(&sc, &copy).unwrap();
+    let fs_ = f.to_str().unwrap();
+    for (args, needle) in [
+        (vec!["analyze", "-i", fs_, "-o", fs_], "is the --input file"),
+        (
+            vec!["analyze", "-i", fs_, "-o", link.to_str().unwrap()],
+            "is the --input file",
+        ),
+        (
+            vec!["analyze", "-i", fs_, "-o", hard.to_str().unwrap()],
+            "is the --input file",
+        ),
+        (
+            vec!["render", "--input", fs_, "--id", "0", "--output", fs_],
+            "is the --input file",
+        ),
+        (
+            vec![
+                "sample",
+                copy.to_str().unwrap(),
+                "--output",
+                copy.to_str().unwrap(),
+            ],
+            "is the SCENARIO file",
+        ),
+    ] {
+        let o = run(&args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.starts_with("error: --output: ") && err.contains(needle),
+            "{err}"
+        );
+    }
+    assert_eq!(fs::read(&f).unwrap(), before);
+    assert_eq!(fs::read(&copy).unwrap(), fs::read(&sc).unwrap());
+    // Another file is fine.
+    let o = run(&[
+        "analyze",
+        "-i",
+        fs_,
+        "-o",
+        t.path().join("g.csv").to_str().unwrap(),
+    ]);
+    assert!(o.status.success());
+}
+
+/// The system calls that write or sync, where the kill test stops a run.
+const WRITE_CALLS: &str =
+    "write,pwrite64,writev,fdatasync,fsync,rename,renameat,renameat2,mkdir,mkdirat,ftruncate,unlink,unlinkat";
+
+/// Whether `strace` can be run here (the kill test needs it; `.ci/run` installs it).
+fn strace_works() -> bool {
+    Command::new("strace")
+        .args(["-o", "/dev/null", "true"])
+        .status()
+        .is_ok_and(|s| s.success())
+}
+
+/// `trigrasp args` in `cwd` under strace with `strace_args` (the main thread only: no
+/// -f, so that the calls counted and the calls killed are the same ones).
+fn traced(cwd: &Path, strace_args: &[&str], args: &[&str]) -> Output {
+    Command::new("strace")
+        .args(strace_args)
+        .arg("--")
+        .arg(env!("CARGO_BIN_EXE_trigrasp"))
+        .args(args)
+        .current_dir(cwd)
+        .stdin(Stdio::null())
+        .output()
+        .unwrap()
+}
+
+/// The first `n` write or sync calls of `args` run in a scratch directory, each as (the
+/// call's name, how many calls of that name it is): what `inject=NAME:when=K` stops at.
+fn write_calls(t: &Path, args: &[&str], n: usize) -> Vec<(String, u32)> {
+    let cwd = t.join("trace");
+    fs::create_dir_all(&cwd).unwrap();
+    let log = t.join("trace.log");
+    let o = traced(
+        &cwd,
+        &[
+            "-o",
+            log.to_str().unwrap(),
+            "-e",
+            &format!("trace={WRITE_CALLS}"),
+        ],
+        args,
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let mut seen: std::collections::BTreeMap<String, u32> = Default::default();
+    let calls: Vec<(String, u32)> = fs::read_to_string(&log)
+        .unwrap()
+        .lines()
+        .filter_map(|l| l.split_once('(').map(|(name, _)| name.trim().to_string()))
+        .filter(|name| WRITE_CALLS.split(',').any(|c| c == name))
+        .map(|name| {
+            let k = seen.entry(name.clone()).or_default();
+            *k += 1;
+            (name, *k)
+        })
+        .take(n)
+        .collect();
+    fs::remove_dir_all(&cwd).unwrap();
+    calls
+}
+
+/// Kills `args` (which write `out` in their working directory) at each of its first `n`
+/// write or sync calls, recovers as a user would (`--resume` when `resumable` and the
+/// directory holds a run, else the same command again when no output appeared) and
+/// checks that every file of `out` is byte for byte that of an uninterrupted run.
+fn kill_at_every_early_write(args: &[&str], resumable: bool, n: usize) {
+    let t = TempDir::new().unwrap();
+    let reference = t.path().join("reference");
+    fs::create_dir_all(&reference).unwrap();
+    let o = bin()
+        .args(args)
+        .current_dir(&reference)
+        .stdin(Stdio::null())
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let whole = tree(&reference.join("out"));
+    let calls = write_calls(t.path(), args, n);
+    assert_eq!(
+        calls.len(),
+        n,
+        "the run makes fewer write calls than the test kills at"
+    );
+    let mut killed = 0;
+    for (i, (call, k)) in calls.iter().enumerate() {
+        let cwd = t.path().join(format!("kill{i}"));
+        fs::create_dir_all(&cwd).unwrap();
+        let inject = format!("inject={call}:signal=SIGKILL:when={k}");
+        let o = traced(
+            &cwd,
+            &[
+                "-o",
+                "/dev/null",
+                "-e",
+                &format!("trace={call}"),
+                "-e",
+                &inject,
+            ],
+            args,
+        );
+        let what = format!("{} killed at {call} #{k} (write call {})", args[0], i + 1);
+        killed += usize::from(!o.status.success());
+        let out = cwd.join("out");
+        let again: Vec<&str> = if resumable && out.join(".trigrasp-run/manifest.json").is_file() {
+            [args, &["--resume"]].concat()
+        } else if !out.exists() || resumable {
+            args.to_vec()
+        } else {
+            vec![] // the run had finished
+        };
+        if !again.is_empty() {
+            let o = bin()
+                .args(&again)
+                .current_dir(&cwd)
+                .stdin(Stdio::null())
+                .output()
+                .unwrap();
+            assert!(
+                o.status.success(),
+                "{what}, then {again:?}: {}",
+                String::from_utf8_lossy(&o.stderr)
+            );
+        }
+        let got = tree(&out);
+        let differ: Vec<&String> = whole
+            .keys()
+            .chain(got.keys())
+            .filter(|f| whole.get(*f) != got.get(*f))
+            .collect();
+        assert!(
+            differ.is_empty(),
+            "{what}: these files differ after recovery: {differ:?}"
+        );
+        fs::remove_dir_all(&cwd).unwrap();
+    }
+    assert!(killed > n / 2, "strace killed only {killed} of {n} runs");
+}
+
+#[test]
+fn killed_at_any_early_write_then_resumed_every_file_is_the_uninterrupted_bytes() {
+    if !strace_works() {
+        println!("skipped: strace is not installed (apt-get install strace; .ci/run does)");
+        return;
+    }
+    let sc = scenario("paper-trapezoid.toml");
+    let sc = sc.to_str().unwrap();
+    let validate = [
+        "validate",
+        sc,
+        "--grasps",
+        "600",
+        "--wrenches",
+        "1",
+        "--shard",
+        "1/2",
+        "--output",
+        "out",
+    ];
+    kill_at_every_early_write(&validate, true, 40);
+    let sweep = [
+        "sweep",
+        sc,
+        "--half-angles",
+        "5:15:5",
+        "--grasps",
+        "5000",
+        "--output",
+        "out",
+    ];
+    kill_at_every_early_write(&sweep, true, 30);
+    let sample = [
+        "sample", sc, "--grasps", "3000", "--shard", "1/2", "--output", "out",
+    ];
+    kill_at_every_early_write(&sample, false, 20);
+}
+
+/// Sends `signal` (a name for kill(1)) to the child.
+fn signal(child: &std::process::Child, signal: &str) {
+    let s = Command::new("kill")
+        .args([&format!("-{signal}"), &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(s.success());
+}
+
+#[test]
+fn a_second_writer_of_a_run_directory_is_refused_while_the_first_runs() {
+    let t = TempDir::new().unwrap();
+    let whole = t.path().join("whole");
+    let o = common::run_owned(&long_args(&whole));
+    assert!(o.status.success());
+    let out = t.path().join("out");
+    /// Kills a stopped child if the test fails, so that none is left behind.
+    struct Reap(Option<std::process::Child>);
+    impl Drop for Reap {
+        fn drop(&mut self) {
+            if let Some(c) = self.0.as_mut() {
+                let _ = c.kill();
+                let _ = c.wait();
+            }
+        }
+    }
+    let mut reap = Reap(Some(start_and_wait(&out, 0)));
+    // Held still (SIGSTOP) while it holds the directory, so that it cannot finish first.
+    signal(reap.0.as_ref().unwrap(), "STOP");
+    let held = tree(&out);
+    let sc = scenario("paper-trapezoid.toml");
+    let sweep = [
+        "sweep",
+        sc.to_str().unwrap(),
+        "--half-angles",
+        "5:15:5",
+        "--grasps",
+        "300",
+        "--output",
+        out.to_str().unwrap(),
+    ]
+    .map(String::from);
+    let resume = [long_args(&out), vec!["--resume".into()]].concat();
+    let force = [long_args(&out), vec!["--force".into()]].concat();
+    for second in [&resume[..], &force[..], &sweep[..]] {
+        let o = common::run_owned(second);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{second:?}: {err}");
+        assert!(
+            err.starts_with("error: --output: ")
+                && err.contains("is in use by another trigrasp run"),
+            "{err}"
+        );
+        assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+        assert_eq!(tree(&out), held, "{second:?} changed the directory");
+    }
+    let mut first = reap.0.take().unwrap();
+    signal(&first, "CONT");
+    let status = first.wait().unwrap();
+    assert!(status.success());
+    assert!(
+        tree(&out) == tree(&whole),
+        "the first run's result was changed"
+    );
+    // The lock goes with the run: a SIGKILLed run's directory is resumable at once.
+    let mut again = start_and_wait(&t.path().join("killed"), 3);
+    again.kill().unwrap();
+    again.wait().unwrap();
+    let killed = t.path().join("killed");
+    let o = common::run_owned(&[long_args(&killed), vec!["--resume".into()]].concat());
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(tree(&killed) == tree(&whole));
+}

@@ -1,5 +1,6 @@
 # A friction-sensitivity sweep as a Kubernetes Indexed Job: pod K of N runs shard K/N
-# (trigrasp reads K from JOB_COMPLETION_INDEX, N from --shards) into /data/shards/K on a
+# (--shards N: trigrasp reads K from JOB_COMPLETION_INDEX, which Kubernetes sets, and N
+# from the flag; without --shards the variable is ignored) into /data/shards/K on a
 # shared volume; the merge Job waits until all N shards are complete and writes
 # /data/merged, byte for byte what one unsharded sweep writes.
 #
@@ -36,7 +37,9 @@ spec:
           resources:
             requests:
               cpu: "2"
-          # A retried pod continues its shard's journal (--resume when unfinished).
+          # A retried pod continues its shard's journal: --resume whenever the directory
+          # holds a run (a finished one with the same settings is kept, exit 0; one with
+          # other settings is refused, exit 2).
           command: ["sh", "-c"]
           args:
             - |
@@ -44,7 +47,6 @@ spec:
               dir=/data/shards/$JOB_COMPLETION_INDEX
               resume=""
               if [ -f "$dir/.trigrasp-run/manifest.json" ]; then
-                grep -q '"complete": true' "$dir/.trigrasp-run/manifest.json" && exit 0
                 resume=--resume
               fi
               mkdir -p /data/shards

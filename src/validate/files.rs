@@ -29,8 +29,9 @@ pub struct ValidateOutput {
 impl ValidateOutput {
     /// Opens `dir` for the run `identity`, keeping a copy of the scenario's `source` in
     /// the journal (for `merge`): [`Mode::Fresh`] starts it (creating `dir` if
-    /// absent, replacing its `grasps.csv`, `trials.csv` and `disagreements/`, keeping
-    /// other files), [`Mode::Resume`] continues the run left there.
+    /// absent; an existing directory holding no run keeps its other files),
+    /// [`Mode::Force`] replaces the validate run there (its `grasps.csv`, `trials.csv`
+    /// and `disagreements/`), [`Mode::Resume`] continues the run left there.
     ///
     /// Edge cases: see [`Journal::open`]; on resume, disagreement files of the batch
     /// that was being written when the run stopped are removed.
@@ -43,30 +44,29 @@ impl ValidateOutput {
         let journal = Journal::open(dir, identity, &FILES, mode)?;
         journal.save_scenario(source)?;
         let ddir = dir.join(DISAGREEMENTS);
-        let mut out = match mode {
-            Mode::Fresh => {
-                if ddir.is_dir() {
-                    fs::remove_dir_all(&ddir).map_err(|e| Error::io(&ddir, e))?;
-                }
-                fs::create_dir_all(&ddir).map_err(|e| Error::io(&ddir, e))?;
-                let mut out = Self {
-                    journal,
-                    disagreements: 0,
-                    row: Vec::new(),
-                };
-                out.write_row(0, &super::grasp_csv_columns())?;
-                out.write_row(1, &super::TRIAL_COLUMNS)?;
-                out
+        // A fresh run, or a resumed one that had committed nothing (not even its
+        // headers), starts from nothing.
+        let mut out = if journal.started() {
+            if ddir.is_dir() {
+                fs::remove_dir_all(&ddir).map_err(|e| Error::io(&ddir, e))?;
             }
-            Mode::Resume => {
-                let n = journal.extra()["disagreements"].as_u64().unwrap_or(0);
-                fs::create_dir_all(&ddir).map_err(|e| Error::io(&ddir, e))?;
-                prune_disagreements(&ddir, n)?;
-                Self {
-                    journal,
-                    disagreements: n,
-                    row: Vec::new(),
-                }
+            fs::create_dir_all(&ddir).map_err(|e| Error::io(&ddir, e))?;
+            let mut out = Self {
+                journal,
+                disagreements: 0,
+                row: Vec::new(),
+            };
+            out.write_row(0, &super::grasp_csv_columns())?;
+            out.write_row(1, &super::TRIAL_COLUMNS)?;
+            out
+        } else {
+            let n = journal.extra()["disagreements"].as_u64().unwrap_or(0);
+            fs::create_dir_all(&ddir).map_err(|e| Error::io(&ddir, e))?;
+            prune_disagreements(&ddir, n)?;
+            Self {
+                journal,
+                disagreements: n,
+                row: Vec::new(),
             }
         };
         if out.journal.units_done() == 0 {

@@ -21,9 +21,10 @@ pub(crate) struct Cli {
 pub(crate) enum Command {
     /// Verdicts for every grasp of a CSV file (streamed, in input order, on all cores).
     ///
-    /// Input columns (by name, header required, extra columns ignored):
-    /// id,x1,y1,nx1,ny1,x2,y2,nx2,ny2,x3,y3,nx3,ny3,half_angle_deg and optionally
-    /// ref_x,ref_y,torque_scale. Normals point into the object, any non-zero length.
+    /// Input columns (by name, header required): id,x1,y1,nx1,ny1,x2,y2,nx2,ny2,x3,y3,
+    /// nx3,ny3,half_angle_deg and optionally ref_x,ref_y,torque_scale. The other columns
+    /// of trigrasp's own grasp CSVs (verdicts, measures…) are ignored; any other column is
+    /// an error. Normals point into the object, any non-zero length.
     /// Output columns: id,paper,wrench,wrench_margin,measure_deg,epsilon,epsilon_linf,
     /// critical_half_angle_deg; verdicts are force_closure, marginal or none. The torque of
     /// epsilon is taken about (ref_x, ref_y) and divided by torque_scale (defaults 0, 0, 1).
@@ -63,6 +64,10 @@ pub(crate) enum Command {
         /// Compute the two verdicts only (no margin, no measures): the fastest mode.
         #[arg(long)]
         verdicts_only: bool,
+        /// With a shard: replace the finished sample run in --output DIR (without it
+        /// such a directory is refused, exit 2).
+        #[arg(long)]
+        force: bool,
         /// Sharding; with a shard, --output names a directory: DIR/grasps.csv,
         /// DIR/summary.json and the run manifest, for `merge`.
         #[command(flatten)]
@@ -76,7 +81,8 @@ pub(crate) enum Command {
         /// Friction half-angle in degrees, overriding the scenario's [friction].
         #[arg(long, value_name = "DEG")]
         half_angle: Option<f64>,
-        /// Print CSV (the `analyze` input columns, verdicts and measures).
+        /// Print CSV (the `analyze` input columns with the torque frame, verdicts and
+        /// measures: `analyze` of it gives the same verdicts and measures).
         #[arg(long, conflicts_with = "json")]
         csv: bool,
         /// Print one JSON object.
@@ -158,6 +164,10 @@ pub(crate) enum Command {
         /// an uninterrupted run.
         #[arg(long, requires = "output")]
         resume: bool,
+        /// Replace the finished (or unfinished) run of this command in --output DIR;
+        /// without it such a directory is refused (exit 2).
+        #[arg(long, requires = "output", conflicts_with = "resume")]
+        force: bool,
         /// Sharding (see `ShardArgs`).
         #[command(flatten)]
         shard: ShardArgs,
@@ -208,6 +218,10 @@ pub(crate) enum Command {
         /// byte that of an uninterrupted run.
         #[arg(long)]
         resume: bool,
+        /// Replace the finished (or unfinished) run of this command in --output DIR;
+        /// without it such a directory is refused (exit 2).
+        #[arg(long, conflicts_with = "resume")]
+        force: bool,
         /// Sharding (see `ShardArgs`).
         #[command(flatten)]
         shard: ShardArgs,
@@ -229,6 +243,10 @@ pub(crate) enum Command {
         /// The merged output directory (written atomically).
         #[arg(long, short, value_name = "DIR")]
         output: PathBuf,
+        /// Replace the merged run already in --output DIR (without it such a directory
+        /// is refused, exit 2).
+        #[arg(long)]
+        force: bool,
         /// Print the summary as one JSON object.
         #[arg(long)]
         json: bool,
@@ -263,30 +281,28 @@ pub(crate) enum Command {
     },
 }
 
-/// `--shard K/N` and `--shards N`, shared by `sample`, `validate` and `sweep`.
+/// `--shard K/N`, `--shard auto` and `--shards N`, shared by `sample`, `validate` and
+/// `sweep`. Without them a run is never sharded, whatever the environment holds.
 #[derive(clap::Args)]
 pub(crate) struct ShardArgs {
     /// Run only shard K of N: the grasps whose global index is K mod N (each grasp is
-    /// the same whatever N; `trigrasp merge` combines the shards). Default: from
-    /// SLURM_ARRAY_TASK_ID / SLURM_ARRAY_TASK_COUNT when set, else the whole run.
-    #[arg(long, value_name = "K/N")]
+    /// the same whatever N; `trigrasp merge` combines the shards). `auto` takes K and N
+    /// from a Slurm job array (SLURM_ARRAY_TASK_ID, SLURM_ARRAY_TASK_COUNT). Default: the
+    /// whole run (the environment alone never shards a run).
+    #[arg(long, value_name = "K/N|auto")]
     shard: Option<String>,
     /// The shard count N, with K from JOB_COMPLETION_INDEX (Kubernetes Indexed Jobs)
     /// or SLURM_ARRAY_TASK_ID.
-    #[arg(long, value_name = "N", conflicts_with = "shard")]
+    #[arg(long, value_name = "N")]
     shards: Option<u64>,
 }
 
 impl ShardArgs {
-    /// The shard asked for, from the flags or the environment; `None` when none is.
-    pub(crate) fn resolve(&self) -> Result<Option<trigrasp::Shard>, Error> {
+    /// The shard asked for by the flags (reading the environment only when they say
+    /// so); `None` when none is.
+    pub(crate) fn resolve(&self) -> Result<Option<trigrasp::ShardChoice>, Error> {
         trigrasp::Shard::resolve(self.shard.as_deref(), self.shards, |k| {
             std::env::var(k).ok()
         })
-    }
-
-    /// The shard asked for, or the whole run.
-    pub(crate) fn or_whole(&self) -> Result<trigrasp::Shard, Error> {
-        self.resolve().map(|s| s.unwrap_or(trigrasp::Shard::WHOLE))
     }
 }

@@ -23,7 +23,8 @@ pub(crate) fn run_sample_dir(
     output: Option<String>,
     json: bool,
     verdicts_only: bool,
-    shard: trigrasp::Shard,
+    shard: trigrasp::ShardChoice,
+    mode: trigrasp::journal::Mode,
 ) -> anyhow::Result<Outcome> {
     let dir = match output.as_deref() {
         Some(d) if d != "-" => PathBuf::from(d),
@@ -40,6 +41,8 @@ pub(crate) fn run_sample_dir(
     let friction = friction_or(half_angle, sc.friction)?;
     let grasps = grasps.unwrap_or(sc.sampling.grasps);
     let seed = seed.unwrap_or(sc.sampling.seed);
+    let choice = Some(shard);
+    let shard = shard_of(&choice);
     let identity = trigrasp::sample_identity(
         source.as_bytes(),
         grasps,
@@ -48,7 +51,9 @@ pub(crate) fn run_sample_dir(
         verdicts_only,
         shard,
     );
+    trigrasp::journal::claim(&dir, "sample", mode, false)?;
     let out = trigrasp::OutputDir::create(&dir, "sample")?;
+    announce_shard(&choice, grasps);
     let csv_path = out.path(trigrasp::SAMPLE_CSV);
     let mut file = std::io::BufWriter::new(
         std::fs::File::create(&csv_path).with_context(|| format!("creating {}", dir.display()))?,
@@ -79,13 +84,13 @@ pub(crate) fn run_sample_dir(
         &summary,
         shard.len(grasps),
     )?;
-    record_command(&staging, shard)?;
+    record_command(&staging, shard, mode)?;
     out.commit(&[
         trigrasp::SAMPLE_CSV,
         trigrasp::SAMPLE_SUMMARY,
         trigrasp::journal::JOURNAL_DIR,
     ])?;
-    print!("{}", report_text(&summary, |r| r.to_text(), json)?);
+    print_out(&report_text(&summary, |r| r.to_text(), json)?)?;
     Ok(gate_outcome(
         summary.expect.as_ref(),
         &scenario.display().to_string(),
@@ -100,8 +105,8 @@ pub(crate) fn run_validate(
     seed: Option<u64>,
     load_ratio: Option<f64>,
     output: Option<PathBuf>,
-    resume: bool,
-    shard: trigrasp::Shard,
+    (resume, mode): (bool, trigrasp::journal::Mode),
+    shard: Option<trigrasp::ShardChoice>,
     json: bool,
 ) -> anyhow::Result<Outcome> {
     let source = trigrasp::io::read_bounded(&scenario, trigrasp::MAX_SCENARIO_BYTES)?;
@@ -113,6 +118,8 @@ pub(crate) fn run_validate(
     } else {
         sc.grasps.len() as u64
     };
+    let choice = shard;
+    let shard = shard_of(&choice);
     let config = trigrasp::ValidateConfig {
         grasps: grasps.unwrap_or(default_grasps),
         wrenches,
@@ -123,11 +130,12 @@ pub(crate) fn run_validate(
     let identity = trigrasp::validate_identity(source.as_bytes(), &config);
     let mut out = output
         .as_deref()
-        .map(|dir| trigrasp::ValidateOutput::open(dir, &identity, source.as_bytes(), mode(resume)))
+        .map(|dir| trigrasp::ValidateOutput::open(dir, &identity, source.as_bytes(), mode))
         .transpose()?;
     if let Some(dir) = output.as_deref() {
-        record_command(dir, shard)?;
+        record_command(dir, shard, mode)?;
     }
+    announce_shard(&choice, trigrasp::validate_total(&sc, &config));
     let total = config.shard.len(trigrasp::validate_total(&sc, &config));
     // Ctrl-C asks the run to stop after the batch under way, which is then committed.
     let stop = stop_on_ctrl_c()?;
@@ -148,7 +156,7 @@ pub(crate) fn run_validate(
     if shard.is_whole() {
         summary.expect = trigrasp::check_validate_expect(&sc.expect, &summary);
     }
-    print!("{}", report_text(&summary, |r| r.to_text(), json)?);
+    print_out(&report_text(&summary, |r| r.to_text(), json)?)?;
     Ok(gate_outcome(
         summary.expect.as_ref(),
         &scenario.display().to_string(),
@@ -160,13 +168,17 @@ pub(crate) fn write_examples(
     report: &trigrasp::AgreeReport,
 ) -> anyhow::Result<()> {
     let mut w = csv::Writer::from_writer(out);
-    let mut header = trigrasp::GRASP_COLUMNS.to_vec();
+    // The verdicts do not depend on a torque frame; the default one is written so that
+    // the file, like every grasp CSV trigrasp writes, states it.
+    let mut header = trigrasp::framed_grasp_columns();
     header.extend(["family", "paper", "wrench", "wrench_margin"]);
+    let frame = trigrasp::frame_fields(&trigrasp_core::TorqueFrame::default());
     w.write_record(&header)?;
     for f in &report.families {
         for e in &f.examples {
             let mut row = vec![format!("{}-{}", f.family.name(), e.index)];
             row.extend(trigrasp::grasp_fields(&e.grasp));
+            row.extend(frame.iter().cloned());
             row.extend([
                 f.family.name().to_string(),
                 e.evaluation.paper.to_string(),
@@ -190,6 +202,11 @@ pub(crate) fn run_render(
     half_angle: Option<f64>,
     output: &str,
 ) -> anyhow::Result<Outcome> {
+    let scenario_name = scenario
+        .as_ref()
+        .and_then(|p| p.to_str())
+        .map(str::to_string);
+    let input_name = input.clone();
     let picture = match (scenario, input) {
         (Some(path), _) => {
             let sc = Scenario::load(&path)?;
@@ -220,6 +237,14 @@ pub(crate) fn run_render(
         }
     };
     let svg = trigrasp::render_svg(&picture, &trigrasp::RenderConfig::default())?;
+    let inputs: Vec<(&str, &str)> = [
+        ("SCENARIO", scenario_name.as_deref()),
+        ("--input", input_name.as_deref()),
+    ]
+    .into_iter()
+    .filter_map(|(o, p)| p.map(|p| (o, p)))
+    .collect();
+    trigrasp::io::refuse_output_over_input(output, "--output", &inputs)?;
     let mut out = Output::create(output)?;
     out.write_all(svg.as_bytes())
         .with_context(|| format!("writing {output}"))?;

@@ -1,15 +1,18 @@
 //! Small pieces the commands share: overrides, Ctrl-C, the resume hint.
 
+use std::io::Write;
+
 use anyhow::Context;
 use trigrasp::{Error, Scenario};
 use trigrasp_core::Friction;
 
-/// `Mode::Resume` with `--resume`, else `Mode::Fresh`.
-pub(crate) fn mode(resume: bool) -> trigrasp::journal::Mode {
-    if resume {
-        trigrasp::journal::Mode::Resume
-    } else {
-        trigrasp::journal::Mode::Fresh
+/// `Mode::Resume` with `--resume`, `Mode::Force` with `--force`, else `Mode::Fresh`.
+pub(crate) fn mode(resume: bool, force: bool) -> trigrasp::journal::Mode {
+    use trigrasp::journal::Mode;
+    match (resume, force) {
+        (true, _) => Mode::Resume,
+        (false, true) => Mode::Force,
+        (false, false) => Mode::Fresh,
     }
 }
 
@@ -79,21 +82,57 @@ pub(crate) fn friction_or(half_angle: Option<f64>, default: Friction) -> Result<
     }
 }
 
+/// The shard asked for, or the whole run.
+pub(crate) fn shard_of(choice: &Option<trigrasp::ShardChoice>) -> trigrasp::Shard {
+    choice.as_ref().map_or(trigrasp::Shard::WHOLE, |c| c.shard)
+}
+
+/// Says on standard error that the run is one shard (which, how it was chosen, how many
+/// of the run's `total` grasps it runs); nothing for an unsharded run. Called once the
+/// output is open, so that a refused run prints its one error line only.
+pub(crate) fn announce_shard(choice: &Option<trigrasp::ShardChoice>, total: u64) {
+    let Some(c) = choice else {
+        return;
+    };
+    let s = c.shard;
+    if s.is_whole() {
+        eprintln!("shard {s} ({}): the whole run of {total} grasps", c.source);
+    } else {
+        eprintln!(
+            "shard {s} ({}): {} of the run's {total} grasps (global index {} mod {}); \
+             `trigrasp merge` combines the {} shards and checks the [expect] gate",
+            c.source,
+            s.len(total),
+            s.index,
+            s.count,
+            s.count
+        );
+    }
+}
+
 /// A sharded run records its command line and shard in DIR/.trigrasp-run/command.json
-/// (the journal manifest holds the version, the scenario hash and every parameter).
-pub(crate) fn record_command(dir: &std::path::Path, shard: trigrasp::Shard) -> anyhow::Result<()> {
-    if shard.is_whole() {
+/// (the journal manifest holds the version, the scenario hash and every parameter),
+/// without `--resume`. A resumed run keeps the file of the run it continues, so that its
+/// directory is byte for byte that of an uninterrupted run.
+pub(crate) fn record_command(
+    dir: &std::path::Path,
+    shard: trigrasp::Shard,
+    mode: trigrasp::journal::Mode,
+) -> anyhow::Result<()> {
+    let path = dir
+        .join(trigrasp::journal::JOURNAL_DIR)
+        .join("command.json");
+    if shard.is_whole() || (mode == trigrasp::journal::Mode::Resume && path.is_file()) {
         return Ok(());
     }
-    let argv: Vec<String> = std::env::args().collect();
+    // The command that starts the run: a resume (which writes this file when the run
+    // was killed before it) records the same bytes as the uninterrupted run.
+    let argv: Vec<String> = std::env::args().filter(|a| a != "--resume").collect();
     let text = serde_json::to_string_pretty(&serde_json::json!({
         "argv": argv,
         "shard": shard.to_string(),
         "version": env!("CARGO_PKG_VERSION"),
     }))? + "\n";
-    let path = dir
-        .join(trigrasp::journal::JOURNAL_DIR)
-        .join("command.json");
     trigrasp::journal::write_file_atomic(&path, text.as_bytes())?;
     Ok(())
 }
@@ -121,4 +160,52 @@ pub(crate) fn gate_outcome(gate: Option<&trigrasp::GateReport>, what: &str) -> c
         }
         _ => crate::Outcome::Ok,
     }
+}
+
+/// Writes `text` to standard output and flushes it; a failure (a full disk, a closed
+/// pipe) is an error naming `<stdout>`, never a panic.
+pub(crate) fn print_out(text: &str) -> anyhow::Result<()> {
+    let mut out = std::io::stdout().lock();
+    out.write_all(text.as_bytes())
+        .and_then(|()| out.flush())
+        .map_err(|source| Error::Io {
+            path: "<stdout>".into(),
+            source,
+        })?;
+    Ok(())
+}
+
+/// Whether the error is a write to a pipe whose reader has gone (EPIPE).
+pub(crate) fn is_broken_pipe(e: &anyhow::Error) -> bool {
+    fn csv_pipe(e: &csv::Error) -> bool {
+        matches!(e.kind(), csv::ErrorKind::Io(io) if io_pipe(io))
+    }
+    // A CSV writer's error arrives wrapped in an io::Error of kind Other.
+    fn io_pipe(e: &std::io::Error) -> bool {
+        e.kind() == std::io::ErrorKind::BrokenPipe
+            || e.get_ref()
+                .and_then(|inner| inner.downcast_ref::<csv::Error>())
+                .is_some_and(csv_pipe)
+    }
+    e.chain().any(|c| {
+        c.downcast_ref::<std::io::Error>().is_some_and(io_pipe)
+            || c.downcast_ref::<csv::Error>().is_some_and(csv_pipe)
+    })
+}
+
+/// The error as one line: its causes joined by `: `, each said once (an I/O error's
+/// cause is already part of its message).
+pub(crate) fn one_line(e: &anyhow::Error) -> String {
+    let mut msg = String::new();
+    for cause in e.chain() {
+        let s = cause.to_string();
+        if msg.contains(&s) {
+            continue;
+        }
+        if !msg.is_empty() {
+            msg.push_str(": ");
+        }
+        msg.push_str(&s);
+    }
+    msg
 }

@@ -10,7 +10,7 @@ use std::io::Write;
 
 use anyhow::Context;
 use clap::Parser;
-use trigrasp::io::{open_input, Output};
+use trigrasp::io::{open_input, refuse_output_over_input, Output};
 use trigrasp::{AgreeConfig, Error, Progress, Scenario};
 use trigrasp_core::Friction;
 
@@ -42,10 +42,10 @@ fn main() -> ExitCode {
         Ok(Outcome::Ok) => ExitCode::SUCCESS,
         Ok(Outcome::GateFailed) => ExitCode::from(1),
         Ok(Outcome::Interrupted) => ExitCode::from(EXIT_INTERRUPTED),
+        // The reader went away (`trigrasp … | head`): what it read is all it wanted.
+        Err(e) if is_broken_pipe(&e) => ExitCode::SUCCESS,
         Err(e) => {
-            // One line: the cause chain joined.
-            let msg: Vec<String> = e.chain().map(|c| c.to_string()).collect();
-            eprintln!("error: {}", msg.join(": "));
+            eprintln!("error: {}", one_line(&e));
             ExitCode::from(2)
         }
     }
@@ -54,6 +54,7 @@ fn main() -> ExitCode {
 fn run(cli: Cli) -> anyhow::Result<Outcome> {
     match cli.command {
         Command::Analyze { input, output } => {
+            refuse_output_over_input(&output, "--output", &[("--input", &input)])?;
             let (reader, label) = open_input(&input)?;
             let mut out = Output::create(&output)?;
             let progress = Progress::new(None, "analyze");
@@ -70,6 +71,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             output,
             json,
             verdicts_only,
+            force,
             shard,
         } => {
             if let Some(shard) = shard.resolve()? {
@@ -82,12 +84,16 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
                     json,
                     verdicts_only,
                     shard,
+                    mode(false, force),
                 );
             }
             let sc = Scenario::load(&scenario)?;
             let friction = friction_or(half_angle, sc.friction)?;
             let grasps = grasps.unwrap_or(sc.sampling.grasps);
             let seed = seed.unwrap_or(sc.sampling.seed);
+            if let (Some(o), Some(sc)) = (output.as_deref(), scenario.to_str()) {
+                refuse_output_over_input(o, "--output", &[("SCENARIO", sc)])?;
+            }
             let mut out = output.as_deref().map(Output::create).transpose()?;
             let to_stdout = output.as_deref() == Some("-");
             let progress = Progress::new(Some(grasps), "sample");
@@ -109,7 +115,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             if to_stdout {
                 eprint!("{text}");
             } else {
-                print!("{text}");
+                print_out(&text)?;
             }
             Ok(gate_outcome(
                 summary.expect.as_ref(),
@@ -126,16 +132,16 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             let friction = friction_or(half_angle, sc.friction)?;
             let report = trigrasp::check(&sc, friction, &scenario.display().to_string())?;
             if json {
-                println!("{}", serde_json::to_string_pretty(&report)?);
+                print_out(&(serde_json::to_string_pretty(&report)? + "\n"))?;
             } else if csv {
-                let mut w = csv::Writer::from_writer(std::io::stdout().lock());
+                let mut w = csv::Writer::from_writer(Vec::new());
                 w.write_record(trigrasp::CheckReport::csv_columns())?;
                 for row in report.csv_rows() {
                     w.write_record(&row)?;
                 }
-                w.flush()?;
+                print_out(&String::from_utf8(w.into_inner()?)?)?;
             } else {
-                print!("{}", report.to_text());
+                print_out(&report.to_text())?;
             }
             Ok(Outcome::Ok)
         }
@@ -157,7 +163,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
                 ..trigrasp::BenchConfig::default()
             };
             let report = trigrasp::bench(&config);
-            print!("{}", report_text(&report, |r| r.to_text(), json)?);
+            print_out(&report_text(&report, |r| r.to_text(), json)?)?;
             Ok(Outcome::Ok)
         }
         Command::Agree {
@@ -203,7 +209,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             if let Some(o) = out {
                 o.commit()?;
             }
-            print!("{}", report_text(&report, |r| r.to_text(), json)?);
+            print_out(&report_text(&report, |r| r.to_text(), json)?)?;
             Ok(Outcome::Ok)
         }
         Command::Validate {
@@ -214,6 +220,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             load_ratio,
             output,
             resume,
+            force,
             shard,
             json,
         } => run_validate(
@@ -223,23 +230,28 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             seed,
             load_ratio,
             output,
-            resume,
-            shard.or_whole()?,
+            (resume, mode(resume, force)),
+            shard.resolve()?,
             json,
         ),
-        Command::Merge { dirs, output, json } => {
-            let merged = trigrasp::merge(&dirs, &output)?;
+        Command::Merge {
+            dirs,
+            output,
+            force,
+            json,
+        } => {
+            let merged = trigrasp::merge(&dirs, &output, mode(false, force))?;
             match merged {
                 trigrasp::Merged::Sample(s) => {
-                    print!("{}", report_text(&s, |r| r.to_text(), json)?);
+                    print_out(&report_text(&s, |r| r.to_text(), json)?)?;
                     Ok(gate_outcome(s.expect.as_ref(), "the merged run"))
                 }
                 trigrasp::Merged::Sweep(r) => {
-                    print!("{}", report_text(&r, |r| r.to_text(), json)?);
+                    print_out(&report_text(&r, |r| r.to_text(), json)?)?;
                     Ok(Outcome::Ok)
                 }
                 trigrasp::Merged::Validate(s) => {
-                    print!("{}", report_text(&s, |r| r.to_text(), json)?);
+                    print_out(&report_text(&s, |r| r.to_text(), json)?)?;
                     Ok(gate_outcome(s.expect.as_ref(), "the merged run"))
                 }
             }
@@ -255,14 +267,17 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             load_ratio,
             output,
             resume,
+            force,
             shard,
             json,
         } => {
-            let shard = shard.or_whole()?;
+            let shard = shard.resolve()?;
             let half_angles = trigrasp::HalfAngles::parse(&half_angles)?;
             let source = trigrasp::io::read_bounded(&scenario, trigrasp::MAX_SCENARIO_BYTES)?;
             let sc = Scenario::parse(&source, &scenario.display().to_string())?;
             let grasps = grasps.unwrap_or(sc.sampling.grasps);
+            let choice = shard;
+            let shard = shard_of(&choice);
             let sim = if sim {
                 Some(trigrasp::SweepSim {
                     grasps: sim_grasps.unwrap_or(grasps).min(grasps),
@@ -281,9 +296,14 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             };
             config.check()?;
             let identity = trigrasp::sweep_identity(source.as_bytes(), &config);
-            let mut out =
-                trigrasp::SweepOutput::open(&output, &identity, source.as_bytes(), mode(resume))?;
-            record_command(&output, shard)?;
+            let mut out = trigrasp::SweepOutput::open(
+                &output,
+                &identity,
+                source.as_bytes(),
+                mode(resume, force),
+            )?;
+            record_command(&output, shard, mode(resume, force))?;
+            announce_shard(&choice, grasps);
             let angles = config.half_angles.len() as u64;
             let shard_grasps = config.shard.len(grasps);
             let sim_total = config
@@ -302,7 +322,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
                 r => r?,
             };
             out.finish(&report, &trigrasp::PlotConfig::default())?;
-            print!("{}", report_text(&report, |r| r.to_text(), json)?);
+            print_out(&report_text(&report, |r| r.to_text(), json)?)?;
             Ok(Outcome::Ok)
         }
         Command::Render {
