@@ -2,8 +2,8 @@
 //! settled once, then 16 hold trials. `cargo bench --bench sim`.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use trigrasp::sim::{characteristic_length, simulate, SimConfig};
-use trigrasp::{plan_wrenches, random_grasp, trapezoid};
+use trigrasp::sim::{simulate, SimConfig};
+use trigrasp::{plan_wrenches, random_grasp, trapezoid, WrenchPlan};
 use trigrasp_core::{wrench_verdict, Friction, Verdict};
 
 const WRENCHES: usize = 16;
@@ -15,11 +15,15 @@ fn sim(c: &mut Criterion) {
         .map(|i| random_grasp(&p, f, 1, i))
         .find(|g| wrench_verdict(g) == Verdict::ForceClosure)
         .expect("a force-closure grasp");
-    let rho = characteristic_length(&p);
-    let dirs: Vec<_> = plan_wrenches(&g, "0", 1, WRENCHES, true, p.centroid(), rho)
-        .iter()
-        .map(|w| w.dir)
-        .collect();
+    let dirs: Vec<_> = plan_wrenches(
+        &g,
+        "0",
+        true,
+        &WrenchPlan::new(1, WRENCHES, &p, &SimConfig::default(), 0.0),
+    )
+    .iter()
+    .map(|w| w.dir)
+    .collect();
     let config = SimConfig::default();
     let mut group = c.benchmark_group("simulation");
     group.throughput(Throughput::Elements(WRENCHES as u64));

@@ -11,7 +11,9 @@
 //! writes each as a replayable scenario (`trigrasp validate FILE --wrenches 16`).
 
 use trigrasp::sim::SimConfig;
-use trigrasp::{plan_wrenches, AgreeConfig, Evaluation, ExplicitGrasp, Family, Scenario};
+use trigrasp::{
+    plan_wrenches, AgreeConfig, Evaluation, ExplicitGrasp, Family, Scenario, WrenchPlan,
+};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -29,10 +31,13 @@ fn main() {
         let Some(polygon) = Family::Star.polygon_of(a.seed, i, lo, hi) else {
             continue;
         };
-        let c = polygon.centroid();
-        let rho = trigrasp::characteristic_length(&polygon);
         let id = format!("star-{i}");
-        let w = plan_wrenches(&g, &id, a.seed, 16, e.wrench.is_force_closure(), c, rho);
+        let w = plan_wrenches(
+            &g,
+            &id,
+            e.wrench.is_force_closure(),
+            &WrenchPlan::new(a.seed, 16, &polygon, &SimConfig::default(), 0.0),
+        );
         let dirs: Vec<_> = w.iter().map(|w| w.dir).collect();
         for load_ratio in [0.02, 0.1] {
             let config = SimConfig {

@@ -11,8 +11,8 @@ use trigrasp_core::{
     paper_verdicts, wrench_test, wrench_verdict, Friction, Grasp, TorqueFrame, Verdict,
 };
 
-use crate::sim::{characteristic_length, simulate, SimConfig};
-use crate::{lp_test, plan_wrenches, random_grasp, trapezoid};
+use crate::sim::{simulate, SimConfig};
+use crate::{lp_test, plan_wrenches, random_grasp, trapezoid, WrenchPlan};
 
 /// What to measure.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -235,8 +235,6 @@ fn mean_pass_ns(items: usize, min: Duration, mut pass: impl FnMut()) -> f64 {
 fn sim_throughput(grasps: &[Grasp], config: &BenchConfig) -> f64 {
     let polygon = trapezoid();
     let sim = SimConfig::default();
-    let rho = characteristic_length(&polygon);
-    let centroid = polygon.centroid();
     let chosen: Vec<&Grasp> = grasps
         .iter()
         .filter(|g| wrench_test(g).verdict == Verdict::ForceClosure)
@@ -251,11 +249,8 @@ fn sim_throughput(grasps: &[Grasp], config: &BenchConfig) -> f64 {
             let dirs: Vec<_> = plan_wrenches(
                 g,
                 &id,
-                config.seed,
-                config.sim_wrenches,
                 true,
-                centroid,
-                rho,
+                &WrenchPlan::new(config.seed, config.sim_wrenches, &polygon, &sim, 0.0),
             )
             .iter()
             .map(|w| w.dir)

@@ -82,7 +82,8 @@ pub use tally::{fraction, wilson_interval, Tally, Z95};
 pub use validate::{
     check_validate_expect, disagreement_file_name, disagreement_scenario, grasp_csv_columns,
     grasp_margin, id_stream, plan_wrenches, validate, validate_identity, validate_total,
-    GraspMatrix, GraspRecord, MarginBin, MethodReport, PlannedWrench, SummaryEntry, ValidateConfig,
-    ValidateOutput, ValidateSummary, WrenchKind, WrenchMatrix, TRIAL_COLUMNS, VALIDATE_BATCH,
-    WRENCH_SEED_SALT,
+    CapacityMatrix, CapacityReport, GraspMatrix, GraspRecord, MarginBin, MethodReport,
+    PlannedWrench, Prediction, SummaryEntry, ValidateConfig, ValidateOutput, ValidateSummary,
+    WrenchKind, WrenchMatrix, WrenchPlan, DEFAULT_BAND, DEFAULT_SLIDE, TRIAL_COLUMNS,
+    VALIDATE_BATCH, WRENCH_SEED_SALT,
 };

@@ -55,6 +55,10 @@ pub struct Expect {
     /// `validate`: the most the exact per-wrench disagreement rate may be.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub max_wrench_disagreement_rate: Option<f64>,
+    /// `validate`: the most the capacity's per-trial disagreement rate (of the trials
+    /// that are not borderline) may be.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_capacity_disagreement_rate: Option<f64>,
 }
 
 /// An explicit grasp of the scenario, with normals taken from the polygon.
@@ -247,6 +251,10 @@ impl Scenario {
             (
                 "max_wrench_disagreement_rate",
                 raw.expect.max_wrench_disagreement_rate,
+            ),
+            (
+                "max_capacity_disagreement_rate",
+                raw.expect.max_capacity_disagreement_rate,
             ),
         ] {
             if let Some(r) = bound {

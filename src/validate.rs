@@ -23,10 +23,27 @@ pub use files::{disagreement_file_name, disagreement_scenario, ValidateOutput};
 pub use identity::validate_identity;
 pub use margin::grasp_margin;
 pub use report::{
-    check_validate_expect, GraspMatrix, MarginBin, MethodReport, SummaryEntry, ValidateSummary,
-    WrenchMatrix,
+    check_validate_expect, CapacityMatrix, CapacityReport, GraspMatrix, MarginBin, MethodReport,
+    SummaryEntry, ValidateSummary, WrenchMatrix,
 };
-pub use wrenches::{id_stream, plan_wrenches, PlannedWrench, WrenchKind, WRENCH_SEED_SALT};
+pub use wrenches::{
+    id_stream, plan_wrenches, PlannedWrench, Prediction, WrenchKind, WrenchPlan, WRENCH_SEED_SALT,
+};
+
+/// The default relative band around the capacity whose trials are borderline.
+pub const DEFAULT_BAND: f64 = 0.1;
+
+/// The default slide of the prediction's contacts, as a fraction of `ρ`.
+///
+/// A simulated object at rest under a load may have slid a little at a contact that
+/// reached its cone's edge, and the slid grasp resists more or less than the given one:
+/// by about `F·s/ρ` in a direction whose capacity comes from a couple of two opposed
+/// fingers. For directions of small capacity this decides the outcome. Measured on the
+/// paper's trapezoid (2,000 grasps × 16 wrenches, loads 0.02 and 0.05): with no slide
+/// 0.91% and 0.76% of the decided trials disagree (all but four held above their
+/// capacity, on low-margin grasps), with 0.001 0.59% and 0.53%, with 0.003 0.22% and
+/// 0.22% (3% of trials borderline), with 0.01 under 0.1% but 7% borderline.
+pub const DEFAULT_SLIDE: f64 = 0.003;
 
 /// Grasps simulated in parallel per batch (rows are written in order after each batch).
 pub const VALIDATE_BATCH: usize = 256;
@@ -42,9 +59,23 @@ pub struct ValidateConfig {
     pub seed: u64,
     /// The physics.
     pub sim: SimConfig,
+    /// The relative band around the capacity whose trials are borderline, in `[0, 1)`.
+    pub band: f64,
+    /// How far, as a fraction of `ρ`, the prediction lets each contact slide along its
+    /// edge: a trial is predicted to hold only when every grasp with contacts slid that
+    /// much resists its load, to slip only when none does (see
+    /// [`PlannedWrench::capacity_range`]).
+    pub slide: f64,
     /// The grasps of this shard only (`--shard K/N`; the whole run by default): grasp
     /// `i` keeps its id and its wrench streams whatever N.
     pub shard: Shard,
+}
+
+impl ValidateConfig {
+    /// The wrench plan of this run on `polygon` ([`WrenchPlan::new`]).
+    pub fn wrench_plan(&self, polygon: &trigrasp_core::Polygon) -> WrenchPlan {
+        WrenchPlan::new(self.seed, self.wrenches, polygon, &self.sim, self.slide)
+    }
 }
 
 /// One validated grasp.
@@ -101,8 +132,35 @@ impl GraspRecord {
             .count()
     }
 
-    /// What disagreed, as `paper`, `wrench`, `per_wrench` joined by `+`; `none` if nothing.
-    pub fn disagreement(&self) -> String {
+    /// The trials whose capacity prediction is a true disagreement with the simulation
+    /// (predicted to hold and slipped, or predicted to slip and held), with their
+    /// prediction; none when the grasp did not settle.
+    pub fn capacity_disagreements<'a>(
+        &'a self,
+        config: &ValidateConfig,
+    ) -> impl Iterator<Item = (usize, Prediction)> + 'a {
+        let load = config.sim.load_ratio * self.sim.force_limit;
+        let band = config.band;
+        let settled = self.sim.settled;
+        self.wrenches
+            .iter()
+            .zip(&self.sim.trials)
+            .enumerate()
+            .filter_map(move |(k, (w, (o, _)))| {
+                let p = w.prediction(load, band);
+                let wrong = match p {
+                    Prediction::Hold => !o.held(),
+                    Prediction::Slip => o.held(),
+                    Prediction::Borderline => false,
+                };
+                (settled && *o != TrialOutcome::SimError && wrong).then_some((k, p))
+            })
+    }
+
+    /// What disagreed, as `paper`, `wrench`, `per_wrench`, `capacity` joined by `+`
+    /// (`capacity`: some trial's capacity prediction, see
+    /// [`GraspRecord::capacity_disagreements`]); `none` if nothing.
+    pub fn disagreement(&self, config: &ValidateConfig) -> String {
         let mut parts = Vec::new();
         if self.disagrees(self.evaluation.paper) {
             parts.push("paper");
@@ -112,6 +170,9 @@ impl GraspRecord {
         }
         if self.wrench_disagreements() > 0 {
             parts.push("per_wrench");
+        }
+        if self.capacity_disagreements(config).next().is_some() {
+            parts.push("capacity");
         }
         if parts.is_empty() {
             "none".into()
@@ -142,7 +203,7 @@ pub fn grasp_csv_columns() -> Vec<&'static str> {
 }
 
 /// The columns of `trials.csv`.
-pub const TRIAL_COLUMNS: [&str; 27] = [
+pub const TRIAL_COLUMNS: [&str; 31] = [
     "grasp_id",
     "trial",
     "kind",
@@ -170,6 +231,10 @@ pub const TRIAL_COLUMNS: [&str; 27] = [
     "margin",
     "paper",
     "error",
+    "capacity",
+    "load_over_capacity",
+    "capacity_prediction",
+    "capacity_agrees",
 ];
 
 /// Runs the validation: for each grasp (explicit, else sampled as `sample` does), both
@@ -194,8 +259,6 @@ pub fn validate(
 ) -> Result<ValidateSummary, Error> {
     let started = Instant::now();
     let polygon = &scenario.polygon;
-    let centroid = polygon.centroid();
-    let rho = crate::sim::characteristic_length(polygon);
     let shard = config.shard;
     let total = shard.len(validate_total(scenario, config));
     let grasp_at = |i: u64| -> (String, Grasp) {
@@ -207,6 +270,7 @@ pub fn validate(
             ),
         }
     };
+    let plan = config.wrench_plan(polygon);
     let mut summary = ValidateSummary::new(scenario, config);
     let mut start = 0;
     if let Some(o) = out.as_deref() {
@@ -224,8 +288,7 @@ pub fn validate(
                 let (id, grasp) = grasp_at(shard.global(j));
                 let (evaluation, measures) = Evaluation::measured(&grasp, &scenario.torque);
                 let fc = evaluation.wrench.is_force_closure();
-                let wrenches =
-                    plan_wrenches(&grasp, &id, config.seed, config.wrenches, fc, centroid, rho);
+                let wrenches = plan_wrenches(&grasp, &id, fc, &plan);
                 let dirs: Vec<_> = wrenches.iter().map(|w| w.dir).collect();
                 let sim = simulate(polygon, &grasp, &config.sim, &dirs);
                 GraspRecord {
@@ -242,9 +305,13 @@ pub fn validate(
         for r in &batch {
             summary.add(r);
             if let Some(o) = out.as_deref_mut() {
-                write_rows(o, r, &config.sim)?;
-                o.entry(&SummaryEntry::of(r))?;
-                if r.disagreement() != "none" {
+                write_rows(o, r, config)?;
+                o.entry(&SummaryEntry::of(
+                    r,
+                    config.band,
+                    config.sim.load_ratio * r.sim.force_limit,
+                ))?;
+                if r.capacity_disagreements(config).next().is_some() {
                     o.add_disagreement(r, scenario, config)?;
                 }
             }
@@ -275,7 +342,12 @@ pub fn validate_total(scenario: &Scenario, config: &ValidateConfig) -> u64 {
     }
 }
 
-fn write_rows(out: &mut ValidateOutput, r: &GraspRecord, sim: &SimConfig) -> Result<(), Error> {
+fn write_rows(
+    out: &mut ValidateOutput,
+    r: &GraspRecord,
+    config: &ValidateConfig,
+) -> Result<(), Error> {
+    let (sim, band) = (&config.sim, config.band);
     let outcome = r.outcome();
     let worst = |f: fn(&crate::sim::Motion) -> f64| {
         r.sim
@@ -316,14 +388,15 @@ fn write_rows(out: &mut ValidateOutput, r: &GraspRecord, sim: &SimConfig) -> Res
             .map(|(_, m)| m.extra_contacts())
             .fold(r.sim.settle.extra_contacts(), u32::max)
             .to_string(),
-        r.disagreement(),
+        r.disagreement(config),
         r.sim.error().unwrap_or("").to_string(),
     ]);
     out.grasp_row(&row)?;
     let mu = r.grasp.friction.mu();
-    let scale = sim.load_ratio * r.sim.mean_normal;
+    let scale = sim.load_ratio * r.sim.force_limit;
     for (k, (w, (o, m))) in r.wrenches.iter().zip(&r.sim.trials).enumerate() {
         let f = &m.forces;
+        let prediction = w.prediction(scale, band);
         let row = [
             r.id.clone(),
             k.to_string(),
@@ -357,6 +430,15 @@ fn write_rows(out: &mut ValidateOutput, r: &GraspRecord, sim: &SimConfig) -> Res
             r.margin.to_string(),
             r.evaluation.paper.to_string(),
             r.sim.errors.get(k).cloned().flatten().unwrap_or_default(),
+            w.capacity.to_string(),
+            (scale / w.capacity).to_string(),
+            prediction.as_str().to_string(),
+            match (prediction, o) {
+                (_, TrialOutcome::SlippedSettling | TrialOutcome::SimError) => String::new(),
+                (Prediction::Borderline, _) => "borderline".to_string(),
+                (Prediction::Hold, _) => o.held().to_string(),
+                (Prediction::Slip, _) => (!o.held()).to_string(),
+            },
         ];
         out.trial_row(&row)?;
     }

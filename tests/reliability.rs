@@ -271,7 +271,7 @@ fn hostile_grasp_ids_and_names_never_escape_the_output_directory() {
         &"y".repeat(300),
     ];
     let mut text = String::from(
-        "name = \"../../escape\"\n[object]\nvertices = [[0.0, 0.0], [6.0, 0.0], [4.5, 2.598076211353316], [1.5, 2.598076211353316]]\n[friction]\nhalf_angle_deg = 10.0\n[simulation]\nload_ratio = 50.0\n",
+        "name = \"../../escape\"\n[object]\nvertices = [[0.0, 0.0], [6.0, 0.0], [4.5, 2.598076211353316], [1.5, 2.598076211353316]]\n[friction]\nhalf_angle_deg = 10.0\n[simulation]\nload_ratio = 0.01\ninject_fault = { kind = \"slip\", trial = 0 }\n",
     );
     for id in ids {
         text += &format!(
@@ -301,7 +301,8 @@ fn hostile_grasp_ids_and_names_never_escape_the_output_directory() {
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
         .collect();
-    // Every grasp slips at load 50: each one is a disagreement scenario and its picture.
+    // Every grasp's first trial, far below its capacity, is made to slip: each grasp is a
+    // disagreement scenario and its picture.
     assert_eq!(names.len(), 2 * ids.len(), "{names:?}");
     for n in &names {
         let stem = n

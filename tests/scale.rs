@@ -32,8 +32,20 @@ fn sweep_args(out: &Path) -> Vec<String> {
     a
 }
 
+/// The paper's trapezoid with every grasp's trial 1 forced to slip (a test-only fault),
+/// written beside `out`: its runs always have disagreements to merge and renumber.
+fn faulty_trapezoid(out: &Path) -> PathBuf {
+    let dir = out.parent().unwrap();
+    fs::create_dir_all(dir).unwrap();
+    let path = dir.join("trapezoid-slip.toml");
+    let mut text = fs::read_to_string(scenario("paper-trapezoid")).unwrap();
+    text += "\n[simulation]\ninject_fault = { kind = \"slip\", trial = 1 }\n";
+    fs::write(&path, text).unwrap();
+    path
+}
+
 fn validate_args(out: &Path, seed: &str) -> Vec<String> {
-    let sc = scenario("paper-trapezoid");
+    let sc = faulty_trapezoid(out);
     let mut a = owned(&["validate", s(&sc), "--grasps", "40", "--wrenches", "3"]);
     a.extend(owned(&[
         "--load-ratio",

@@ -13,7 +13,7 @@ use approx::assert_relative_eq;
 use nalgebra::{Point2, Vector2, Vector3};
 use tempfile::TempDir;
 use trigrasp::sim::{simulate, SimConfig, TrialOutcome};
-use trigrasp::{plan_wrenches, random_grasp};
+use trigrasp::{plan_wrenches, random_grasp, WrenchPlan};
 use trigrasp_core::{wrench_test, Friction, Grasp, Polygon, Verdict};
 
 const H: f64 = 2.598_076_211_353_316;
@@ -41,12 +41,11 @@ fn fig8a(p: &Polygon) -> Grasp {
 fn the_fig8a_grasp_holds_under_small_loads_in_every_direction() {
     let p = trapezoid();
     let g = fig8a(&p);
-    let (c, rho) = (p.centroid(), trigrasp::characteristic_length(&p));
     let config = SimConfig {
         load_ratio: 0.05,
         ..SimConfig::default()
     };
-    let wrenches = plan_wrenches(&g, "fig8a", 1, 12, true, c, rho);
+    let wrenches = plan_wrenches(&g, "fig8a", true, &WrenchPlan::new(1, 12, &p, &config, 0.0));
     assert!(wrenches.iter().all(|w| w.resistible));
     let dirs: Vec<Vector3<f64>> = wrenches.iter().map(|w| w.dir).collect();
     let sim = simulate(&p, &g, &config, &dirs);
@@ -78,8 +77,8 @@ fn read_back_finger_forces_balance_the_load() {
         let n = c.normal;
         net += n * f.normal + Vector2::new(-n.y, n.x) * f.tangent;
     }
-    let load = Vector2::new(dir.x, dir.y) * config.load_ratio * sim.mean_normal;
-    let scale = sim.mean_normal;
+    let load = Vector2::new(dir.x, dir.y) * config.load_ratio * sim.force_limit;
+    let scale = sim.force_limit;
     assert_relative_eq!(net.x, -load.x, epsilon = 0.01 * scale);
     assert_relative_eq!(net.y, -load.y, epsilon = 0.01 * scale);
 }
@@ -98,8 +97,12 @@ fn grasps_that_are_not_force_closure_slip() {
     // (which it provably cannot resist) moves it.
     let g = random_grasp(&p, Friction::from_half_angle_deg(10.0).unwrap(), 1, 107);
     assert_ne!(wrench_test(&g).verdict, Verdict::ForceClosure);
-    let (c, rho) = (p.centroid(), trigrasp::characteristic_length(&p));
-    let w = plan_wrenches(&g, "107", 1, 0, false, c, rho);
+    let w = plan_wrenches(
+        &g,
+        "107",
+        false,
+        &WrenchPlan::new(1, 0, &p, &SimConfig::default(), 0.0),
+    );
     assert_eq!(w.len(), 1);
     assert!(!w[0].resistible);
     let sim = simulate(&p, &g, &SimConfig::default(), &[w[0].dir]);
@@ -256,8 +259,12 @@ fn bad_simulation_input_is_refused_naming_the_key() {
         "simulation.dt",
     );
     assert_refused(
-        &bad_scenario("[simulation]\npreload_depth = 0.5\n", &top),
-        "simulation.preload_depth",
+        &bad_scenario("[simulation]\nsqueeze_fraction = 1.5\n", &top),
+        "simulation.squeeze_fraction",
+    );
+    assert_refused(
+        &bad_scenario("[simulation]\nslip_tolerance = 0.005\n", &top),
+        "simulation.slip_tolerance",
     );
     assert_refused(
         &bad_scenario("[simulation]\nfinger_radiuss = 0.01\n", &top),
@@ -329,16 +336,17 @@ fn every_shipped_scenario_passes_its_validate_gate_on_a_small_run() {
     }
 }
 
-/// The two trapezoid force-closure grasps above the lowest ε decile that slipped at load
-/// ratio 0.02 (seed 1, 2,000 grasps × 16 wrenches): replayed from their saved scenarios,
-/// they slip again at 0.02 and hold at 0.01, so the disagreement is the finite load near a
-/// thin margin, not a wrong verdict.
+/// The two trapezoid force-closure grasps that the kinematic-overlap grip of earlier
+/// versions called "slipped" at load ratio 0.02 (seed 1, 2,000 grasps × 16 wrenches): an
+/// artifact of its hold criterion. With the force-limited grip, a ramped load and holds
+/// judged at rest, every trial agrees with the bounded-force capacity at 0.02, 0.1 and
+/// 0.2, and at 0.02 (well below their capacities) they hold every wrench.
 #[test]
-fn low_epsilon_force_closure_regressions_slip_at_2_percent_and_hold_at_1_percent() {
+fn the_old_grips_false_slips_852_and_1799_agree_with_the_capacity() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/regressions");
     for name in ["trapezoid-852.toml", "trapezoid-1799.toml"] {
         let path = dir.join(name);
-        for (load, held) in [("0.02", 0), ("0.01", 1)] {
+        for load in ["0.02", "0.1", "0.2"] {
             let out = run(
                 &[
                     "validate",
@@ -353,9 +361,17 @@ fn low_epsilon_force_closure_regressions_slip_at_2_percent_and_hold_at_1_percent
             );
             assert_eq!(out.status.code(), Some(0), "{name} at {load}");
             let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-            let g = &v["methods"]["wrench"]["per_grasp"];
-            assert_eq!(g["fc_held"].as_u64(), Some(held), "{name} at {load}: {g}");
-            assert_eq!(g["fc_slipped"].as_u64(), Some(1 - held), "{name} at {load}");
+            let t = &v["methods"]["capacity"]["per_trial"];
+            assert_eq!(t["hold_slipped"].as_u64(), Some(0), "{name} at {load}: {t}");
+            assert_eq!(t["slip_held"].as_u64(), Some(0), "{name} at {load}: {t}");
+            assert!(
+                t["hold_held"].as_u64().unwrap() >= 7,
+                "{name} at {load}: {t}"
+            );
+            if load == "0.02" {
+                let g = &v["methods"]["wrench"]["per_grasp"];
+                assert_eq!(g["fc_held"].as_u64(), Some(1), "{name} at {load}: {g}");
+            }
         }
     }
 }

@@ -64,6 +64,8 @@ pub fn merge_validate(set: &ShardSet, out: OutputDir) -> Result<ValidateSummary,
         wrenches: set.param("wrenches")?,
         seed: set.param("seed")?,
         sim: set.param::<SimConfig>("simulation")?,
+        band: set.param("band")?,
+        slide: set.param("slide")?,
         shard: crate::Shard::WHOLE,
     };
     let total = validate_total(&set.scenario, &config);
@@ -90,7 +92,7 @@ pub fn merge_validate(set: &ShardSet, out: OutputDir) -> Result<ValidateSummary,
             merged.copy_row(1, trials[k].next()?)?;
         }
         merged.copy_entry(&line)?;
-        if entry.paper_disagrees || entry.wrench_disagrees || entry.trial_disagreements > 0 {
+        if entry.has_disagreement_file() {
             merged.copy_disagreement(&set.dirs[k], found[k], &id)?;
             found[k] += 1;
         }

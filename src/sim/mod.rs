@@ -1,7 +1,9 @@
 //! The rapier2d validator's physics: a grasp as a simulated object held by three
-//! kinematic finger balls, settled under a preload and then loaded by external wrenches.
+//! force-limited fingers, settled under a chosen squeeze and then loaded by external
+//! wrenches.
 //!
-//! - [`SimConfig`]: every physical parameter (`[simulation]` in a scenario).
+//! - [`SimConfig`]: every physical parameter (`[simulation]` in a scenario): the grip.
+//! - [`ForceDistribution`]: the contact forces the fingers are commanded to press with.
 //! - [`convex_pieces`]: exact convex decomposition for non-convex objects.
 //! - [`GraspWorld`]: the rapier2d world of one grasp; cloning it snapshots the state.
 //! - [`settle`] and [`hold`]: the settle phase and one hold trial.
@@ -9,14 +11,14 @@
 
 mod config;
 mod decompose;
+mod distribution;
 mod trial;
 mod world;
 
 pub use config::{FaultKind, InjectedFault, SimConfig, SimConfigError};
 pub use decompose::convex_pieces;
-pub use trial::{
-    hold, settle, Motion, Settled, TrialOutcome, CONE_SLACK, MIN_SETTLED_FORCE_FRACTION,
-};
+pub use distribution::{ForceDistribution, MIN_SQUEEZE_MARGIN};
+pub use trial::{hold, hold_load, settle, Motion, Settled, TrialOutcome, CONE_SLACK};
 pub use world::{
     characteristic_length, place_fingers, FingerForce, FingerPlacement, GraspWorld,
     EXTRA_CONTACT_ANGLE,
@@ -35,7 +37,13 @@ pub struct GraspSimulation {
     pub settled: bool,
     /// Motion and forces of the settle phase.
     pub settle: Motion,
-    /// The preload: mean settled normal force.
+    /// The squeeze the fingers were commanded to press with (normalised).
+    pub squeeze: ForceDistribution,
+    /// The commanded squeeze forces, `squeeze_fraction · F · squeeze.normal`.
+    pub commanded: [f64; 3],
+    /// The fingers' force limit `F`, the load's unit.
+    pub force_limit: f64,
+    /// The mean settled normal force.
     pub mean_normal: f64,
     /// The object's characteristic length.
     pub rho: f64,
@@ -96,33 +104,8 @@ pub fn simulate(
     config: &SimConfig,
     wrenches: &[Vector3<f64>],
 ) -> GraspSimulation {
-    let rho = characteristic_length(polygon);
-    let fingers = place_fingers(polygon, grasp, config);
-    let settled = guarded(|| {
-        let world = GraspWorld::new(polygon, grasp, &fingers, config);
-        let mut pipeline = PhysicsPipeline::new();
-        settle(world, rho, config, &mut pipeline)
-    });
-    let s = match settled {
-        Ok(s) => s,
-        Err(e) => {
-            let none = Motion {
-                displacement: 0.0,
-                rotation: 0.0,
-                steps: 0,
-                forces: [FingerForce::default(); 3],
-            };
-            return GraspSimulation {
-                fingers,
-                settled: false,
-                settle: none,
-                mean_normal: 0.0,
-                rho,
-                trials: vec![(TrialOutcome::SimError, none); wrenches.len()],
-                errors: vec![Some(e); wrenches.len()],
-            };
-        }
-    };
+    let (s, sim) = settled(polygon, grasp, config, wrenches.len());
+    let Some(s) = s else { return sim };
     let mut pipeline = PhysicsPipeline::new();
     let mut trials = Vec::with_capacity(wrenches.len());
     let mut errors = Vec::with_capacity(wrenches.len());
@@ -137,6 +120,11 @@ pub fn simulate(
         } else {
             w
         };
+        if fault == Some(FaultKind::Slip) {
+            trials.push((TrialOutcome::Slipped, s.motion));
+            errors.push(None);
+            continue;
+        }
         let r = guarded(|| {
             if fault == Some(FaultKind::Panic) {
                 panic!("fault injected into trial {k}");
@@ -157,12 +145,62 @@ pub fn simulate(
         }
     }
     GraspSimulation {
-        fingers,
-        settled: s.ok,
-        settle: s.motion,
-        mean_normal: s.mean_normal,
-        rho,
         trials,
         errors,
+        ..sim
+    }
+}
+
+/// Builds and settles the world of a grasp: the settled grasp (`None` when building or
+/// settling panicked) and its simulation record with no trials yet (or, on a panic, with
+/// `trials` [`TrialOutcome::SimError`] trials carrying the reason).
+pub fn settled(
+    polygon: &Polygon,
+    grasp: &Grasp,
+    config: &SimConfig,
+    trials: usize,
+) -> (Option<Settled>, GraspSimulation) {
+    let rho = characteristic_length(polygon);
+    let fingers = place_fingers(polygon, grasp, config);
+    let squeeze = ForceDistribution::squeeze(grasp, polygon.centroid(), rho);
+    let force_limit = config.force_limit(rho);
+    let commanded = squeeze
+        .normal
+        .map(|n| n * config.squeeze_fraction * force_limit);
+    let none = Motion {
+        displacement: 0.0,
+        rotation: 0.0,
+        steps: 0,
+        forces: [FingerForce::default(); 3],
+    };
+    let mut sim = GraspSimulation {
+        fingers,
+        settled: false,
+        settle: none,
+        squeeze,
+        commanded,
+        force_limit,
+        mean_normal: 0.0,
+        rho,
+        trials: Vec::new(),
+        errors: Vec::new(),
+    };
+    let r = guarded(|| {
+        let world = GraspWorld::new(polygon, grasp, &fingers, config);
+        let mut pipeline = PhysicsPipeline::new();
+        settle(world, grasp, rho, commanded, config, &mut pipeline)
+    });
+    match r {
+        Ok(s) => {
+            sim.settled = s.ok;
+            sim.settle = s.motion;
+            sim.mean_normal = s.mean_normal;
+            (Some(s), sim)
+        }
+        Err(e) => {
+            sim.trials = vec![(TrialOutcome::SimError, none); trials];
+            sim.errors = vec![Some(e); trials];
+            (None, sim)
+        }
     }
 }

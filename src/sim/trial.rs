@@ -4,23 +4,24 @@ use nalgebra::{Vector2, Vector3};
 use rapier2d_f64::prelude::PhysicsPipeline;
 use serde::Serialize;
 
-use super::{FingerForce, GraspWorld, SimConfig};
+use trigrasp_core::Grasp;
+
+use super::{FingerForce, ForceDistribution, GraspWorld, SimConfig};
 
 /// Relative slack of the friction-cone check on read-back forces: a force is in its cone
 /// when `|t| ≤ mu·n·(1 + CONE_SLACK)`, to absorb the solver's rounding.
 pub const CONE_SLACK: f64 = 1e-6;
 
-/// A finger whose settled normal force is below this fraction of the mean settled normal
-/// force has lost contact: the grasp did not settle (the squeeze pushed the object off).
-pub const MIN_SETTLED_FORCE_FRACTION: f64 = 0.01;
-
 /// How a trial ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum TrialOutcome {
-    /// The object stayed within the hold tolerance for the whole hold time.
+    /// The object came to rest under the load within the hold tolerance.
     Held,
-    /// It moved beyond the hold tolerance under the load.
+    /// It came to rest with every finger in contact, but moved beyond the hold
+    /// tolerance first (within the slip tolerance): it re-stuck after a small slide.
+    Shifted,
+    /// It moved beyond the slip tolerance, or was not at rest by the end of the trial.
     Slipped,
     /// It moved beyond the settle tolerance under the preload alone, before any load: the
     /// trial was never run.
@@ -32,19 +33,22 @@ pub enum TrialOutcome {
 }
 
 impl TrialOutcome {
-    /// The word used in CSV: `held`, `slipped` or `slipped_settling`.
+    /// The word used in CSV: `held`, `shifted`, `slipped`, `slipped_settling` or
+    /// `sim_error`.
     pub fn as_str(self) -> &'static str {
         match self {
             TrialOutcome::Held => "held",
+            TrialOutcome::Shifted => "shifted",
             TrialOutcome::Slipped => "slipped",
             TrialOutcome::SlippedSettling => "slipped_settling",
             TrialOutcome::SimError => "sim_error",
         }
     }
 
-    /// Whether the object held.
+    /// Whether the object held: at rest at the end, [`TrialOutcome::Held`] or
+    /// [`TrialOutcome::Shifted`].
     pub fn held(self) -> bool {
-        self == TrialOutcome::Held
+        matches!(self, TrialOutcome::Held | TrialOutcome::Shifted)
     }
 }
 
@@ -87,31 +91,47 @@ impl Motion {
 pub struct Settled {
     /// The world in its settled state (cloned for each hold trial).
     pub world: GraspWorld,
-    /// Whether it settled (stayed within the settle tolerance).
+    /// The grasp.
+    pub grasp: Grasp,
+    /// Whether it settled: within the settle tolerance, every finger pressing with at
+    /// least [`SimConfig::min_finger_force_fraction`] of its own commanded force.
     pub ok: bool,
     /// Motion during the settle phase.
     pub motion: Motion,
-    /// The mean normal force of the three fingers at the end of settling: the preload.
+    /// The commanded squeeze force of each finger.
+    pub commanded: [f64; 3],
+    /// The fingers' force limit `F`: the load's unit.
+    pub force_limit: f64,
+    /// The mean normal force of the three fingers at the end of settling.
     pub mean_normal: f64,
     /// The object's characteristic length `ρ`.
     pub rho: f64,
-    /// Why the settle phase failed (non-finite state, step budget), if it did.
+    /// Why the settle phase failed (non-finite state, step budget, collapsed preload),
+    /// if it did: such a grasp is a `sim_error`, never held.
     pub error: Option<String>,
 }
 
-/// Runs the settle phase: the fingers squeeze for [`SimConfig::settle_time`]; stops early
-/// once the object has moved beyond [`SimConfig::settle_tolerance`]·ρ (translation, or
-/// rotation times ρ) from its initial pose. The grasp has settled when it stayed within
-/// that tolerance and every finger still presses with at least
-/// [`MIN_SETTLED_FORCE_FRACTION`] of the mean normal force.
+/// Runs the settle phase: the fingers press with exactly `commanded` (force mode) for
+/// [`SimConfig::settle_time`]; stops early once the object has moved beyond
+/// [`SimConfig::settle_tolerance`]·ρ (translation, or rotation times ρ) from its initial
+/// pose.
+///
+/// The grasp has settled when it stayed within the tolerance and every finger presses
+/// with at least [`SimConfig::min_finger_force_fraction`] of its own commanded force.
+/// When it stayed within the tolerance but a finger's force collapsed below that, the
+/// settle phase is an error (`sim_error`, with the finger and its force): a collapsed
+/// preload is never counted as held, and never scales a load.
 pub fn settle(
     mut world: GraspWorld,
+    grasp: &Grasp,
     rho: f64,
+    commanded: [f64; 3],
     config: &SimConfig,
     pipeline: &mut PhysicsPipeline,
 ) -> Settled {
     let limit = config.settle_tolerance * rho;
-    let (mut m, error) = run(
+    world.press(commanded, rho);
+    let (mut m, mut error) = run(
         &mut world,
         config.settle_steps(),
         limit,
@@ -122,15 +142,32 @@ pub fn settle(
     );
     m.forces = world.finger_forces();
     let mean_normal = m.forces.iter().map(|f| f.normal).sum::<f64>() / 3.0;
-    let touching = mean_normal > 0.0
-        && m.forces
-            .iter()
-            .all(|f| f.normal >= MIN_SETTLED_FORCE_FRACTION * mean_normal);
-    let ok = error.is_none() && touching && m.displacement <= limit && m.rotation * rho <= limit;
+    let still = m.displacement <= limit && m.rotation * rho <= limit;
+    if error.is_none() && still {
+        let weak = (0..3).find(|&k| {
+            let n = m.forces[k].normal;
+            n.is_nan() || n < config.min_finger_force_fraction * commanded[k]
+        });
+        if let Some(k) = weak {
+            error = Some(format!(
+                "preload collapsed while settling: finger {} presses with {:.4e}, below {} of its commanded {:.4e}",
+                k + 1,
+                m.forces[k].normal,
+                config.min_finger_force_fraction,
+                commanded[k]
+            ));
+        }
+    }
+    let ok = error.is_none() && still;
+    let (k, c) = config.hold_spring(rho);
+    world.hold_fingers(commanded, k, c, config.force_limit(rho));
     Settled {
         world,
+        grasp: *grasp,
         ok,
         motion: m,
+        commanded,
+        force_limit: config.force_limit(rho),
         mean_normal,
         rho,
         error,
@@ -138,13 +175,21 @@ pub fn settle(
 }
 
 /// One hold trial: the external wrench along the unit direction `dir = (f_x, f_y, τ/ρ)`,
-/// scaled to `load_ratio × mean_normal`, applied through the centroid for
-/// [`SimConfig::hold_time`]; the verdict is [`TrialOutcome::Slipped`] as soon as the
-/// object moves beyond [`SimConfig::hold_tolerance`]·ρ from its settled pose, else
-/// [`TrialOutcome::Held`].
+/// of size `load_ratio × F`, applied through the centroid and ramped linearly from 0 over
+/// [`SimConfig::ramp_time`], while the fingers' commanded normal forces go linearly from
+/// the squeeze to [`ForceDistribution::balancing`] the full load within `F` (the grip of
+/// the per-finger capacity: see [`SimConfig`]); then the trial runs until the object is at
+/// rest (speeds below [`SimConfig::rest_speed`] for [`SimConfig::dwell_time`] after the
+/// ramp, and their change over that time below [`SimConfig::rest_acceleration`] times
+/// it), has
+/// moved beyond [`SimConfig::slip_tolerance`]·ρ, or [`SimConfig::hold_time`] is over.
 ///
 /// ```text
-/// force = load_ratio · N̄ · (dir.x, dir.y),    torque = load_ratio · N̄ · ρ · dir.z
+/// load(t) = λ(t) · load_ratio · F · (dir.x, dir.y, ρ·dir.z),   λ(t) = min(1, t / ramp_time)
+/// N_i(t)  = (1 − λ(t)) · squeeze_i + λ(t) · balancing_i
+/// held     at rest, max motion ≤ hold_tolerance·ρ
+/// shifted  at rest, every finger in contact, hold_tolerance·ρ < max motion ≤ slip_tolerance·ρ
+/// slipped  otherwise
 /// ```
 ///
 /// Edge cases: a grasp that did not settle gives [`TrialOutcome::SlippedSettling`]
@@ -157,39 +202,105 @@ pub fn hold(
     config: &SimConfig,
     pipeline: &mut PhysicsPipeline,
 ) -> (TrialOutcome, Motion, Option<String>) {
+    hold_load(
+        settled,
+        dir * config.load_ratio * settled.force_limit,
+        config,
+        pipeline,
+    )
+}
+
+/// [`hold`] with the load given directly: `load = (f_x, f_y, τ/ρ)` in force units (its
+/// size is not scaled; the torque applied is `ρ·load.z`).
+pub fn hold_load(
+    settled: &Settled,
+    load: Vector3<f64>,
+    config: &SimConfig,
+    pipeline: &mut PhysicsPipeline,
+) -> (TrialOutcome, Motion, Option<String>) {
     if let Some(e) = &settled.error {
         return (TrialOutcome::SimError, settled.motion, Some(e.clone()));
     }
     if !settled.ok {
         return (TrialOutcome::SlippedSettling, settled.motion, None);
     }
-    let scale = config.load_ratio * settled.mean_normal;
-    let load = [dir.x * scale, dir.y * scale, dir.z * scale * settled.rho];
     if !load.iter().all(|x| x.is_finite()) {
         // rapier does not propagate a NaN force into the pose: the trial would "hold"
         // with zero contact forces. A non-finite load is never simulated.
         let e = format!(
             "the load ({}, {}, {}) is not finite",
-            load[0], load[1], load[2]
+            load.x, load.y, load.z
         );
         return (TrialOutcome::SimError, settled.motion, Some(e));
     }
+    let rho = settled.rho;
+    let centre = settled.world.origin();
+    let plan = ForceDistribution::balancing(&settled.grasp, centre, rho, load, settled.force_limit);
     let mut world = settled.world.clone();
-    world.set_load(
-        Vector2::new(dir.x, dir.y) * scale,
-        dir.z * scale * settled.rho,
-    );
-    let limit = config.hold_tolerance * settled.rho;
-    let start = world.displacement();
-    let (mut m, error) = run(
-        &mut world,
-        config.hold_steps(),
-        limit,
-        settled.rho,
-        pipeline,
-        Some(start),
-        config.step_budget,
-    );
+    let (t0, r0) = world.displacement();
+    let fine = config.hold_tolerance * rho;
+    let gross = config.slip_tolerance * rho;
+    let rest = config.rest_speed * rho;
+    let ramp = config.ramp_steps();
+    let dwell = config.dwell_steps();
+    let mut m = Motion {
+        displacement: 0.0,
+        rotation: 0.0,
+        steps: 0,
+        forces: [FingerForce::default(); 3],
+    };
+    let accel = config.rest_acceleration * rho;
+    let mut still = 0;
+    let mut window = (Vector2::zeros(), 0.0);
+    let mut at_rest = false;
+    let mut error = None;
+    for step in 1..=config.hold_steps() {
+        if m.steps >= config.step_budget {
+            error = Some(format!(
+                "exceeded the step budget of {} steps",
+                config.step_budget
+            ));
+            break;
+        }
+        let f = (step as f64 / ramp as f64).min(1.0);
+        world.set_load(Vector2::new(load.x, load.y) * f, load.z * rho * f);
+        let press = std::array::from_fn(|k| (1.0 - f) * settled.commanded[k] + f * plan.normal[k]);
+        world.track_forces(press);
+        world.step(pipeline);
+        m.steps += 1;
+        if !world.state_is_finite() {
+            error = Some(format!(
+                "the object's state became non-finite at step {}",
+                m.steps
+            ));
+            break;
+        }
+        let (t, r) = world.displacement();
+        m.displacement = m.displacement.max((t - t0).norm());
+        m.rotation = m.rotation.max((r - r0).abs());
+        if m.displacement > gross || m.rotation * rho > gross {
+            break;
+        }
+        let (v, w) = world.velocity();
+        // Rest is counted only once the load is complete: slow, and not speeding up over
+        // the dwell (an object sliding under a small excess load is slow at first).
+        if step > ramp && v.norm() <= rest && w.abs() * rho <= rest {
+            if still == 0 {
+                window = (v, w);
+            }
+            still += 1;
+        } else {
+            still = 0;
+        }
+        if still >= dwell {
+            let dv = (v - window.0).norm().max((w - window.1).abs() * rho);
+            if dv <= accel * config.dwell_time {
+                at_rest = true;
+                break;
+            }
+            still = 0;
+        }
+    }
     m.forces = world.finger_forces();
     let error = error.or_else(|| {
         let finite = m
@@ -198,11 +309,16 @@ pub fn hold(
             .all(|f| f.normal.is_finite() && f.tangent.is_finite());
         (!finite).then(|| "the contact forces read back are not finite".to_string())
     });
-    let held = m.displacement <= limit && m.rotation * settled.rho <= limit;
+    let moved = m.displacement.max(m.rotation * rho);
+    let touching = m.forces.iter().all(|f| f.normal > 0.0);
     let outcome = if error.is_some() {
         TrialOutcome::SimError
-    } else if held {
+    } else if !at_rest {
+        TrialOutcome::Slipped
+    } else if moved <= fine {
         TrialOutcome::Held
+    } else if touching {
+        TrialOutcome::Shifted
     } else {
         TrialOutcome::Slipped
     };

@@ -1,12 +1,13 @@
-//! One simulated grasp: the polygon as a dynamic rapier2d body and three kinematic
-//! finger balls pressing on it.
+//! One simulated grasp: the polygon as a dynamic rapier2d body and three finger balls,
+//! each on a prismatic joint along its contact normal, driven by a force-limited motor.
 
 use nalgebra::{Point2, Vector2};
 use rapier2d_f64::prelude::{
     CCDSolver, CoefficientCombineRule, ColliderBuilder, ColliderHandle, ColliderSet,
-    DefaultBroadPhase, ImpulseJointSet, IntegrationParameters, IslandManager, MultibodyJointSet,
-    NarrowPhase, PhysicsPipeline, Pose, RigidBodyBuilder, RigidBodyHandle, RigidBodySet,
-    SharedShape, SoftBodySet, SpringCoefficients, Vector,
+    DefaultBroadPhase, Group, ImpulseJointHandle, ImpulseJointSet, IntegrationParameters,
+    InteractionGroups, InteractionTestMode, IslandManager, JointAxis, MotorModel,
+    MultibodyJointSet, NarrowPhase, PhysicsPipeline, Pose, PrismaticJointBuilder, RigidBodyBuilder,
+    RigidBodyHandle, RigidBodySet, SharedShape, SoftBodySet, SpringCoefficients, Vector,
 };
 use trigrasp_core::{Grasp, Polygon};
 
@@ -16,6 +17,14 @@ use super::{convex_pieces, SimConfig};
 /// whose solver contact normal differs this much from its intended normal (rotated with
 /// the object) touches another feature, an *extra contact*.
 pub const EXTRA_CONTACT_ANGLE: f64 = 0.05;
+
+/// The integral gain of the fingers' force tracking ([`GraspWorld::track_forces`]): the
+/// fraction of a finger's force error corrected per step. Measured on 120 trapezoid
+/// (grasp, direction) pairs (`examples/grip_calibration.rs`): 0 leaves the median
+/// breaking load at 0.93 of the capacity (the contact compliance estimate is low), 0.1
+/// gives 0.99; larger gains let the rolling mode of grasps with two contacts on one edge
+/// line grow.
+pub const FORCE_TRACKING_GAIN: f64 = 0.1;
 
 /// The characteristic length `ρ` of a polygon: the largest distance from its area
 /// centroid to a vertex. Every length of [`SimConfig`] is relative to it, and torques are
@@ -41,32 +50,31 @@ pub fn characteristic_length(polygon: &Polygon) -> f64 {
 /// Where a finger ball sits, and how close it comes to any other feature of the object.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FingerPlacement {
-    /// The ball's centre (world frame): `C − (r − d)·n`.
+    /// The ball's centre (world frame) when it just touches the contact: `C − r·n`.
     pub centre: Point2<f64>,
-    /// The intended inward normal.
+    /// The intended inward normal: the finger's joint axis.
     pub normal: Vector2<f64>,
-    /// The smallest gap between the ball and any other edge, or between its overlap chord
-    /// and the ends of its own edge, relative to `ρ`; at most 0 means an extra contact is
-    /// possible.
+    /// The smallest gap between the ball and any other edge, or between the contact and
+    /// the ends of its own edge less one ball radius, relative to `ρ`; at most 0 means an
+    /// extra contact (or the contact sliding off its edge) is possible.
     pub clearance: f64,
 }
 
-/// Places the three finger balls of a grasp and measures their clearance.
+/// Places the three finger balls of a grasp, touching their contacts, and measures
+/// their clearance.
 ///
 /// ```text
-/// centre_i = C_i − (r − d)·n_i,    chord half-width  h = sqrt(r² − (r − d)²)
+/// centre_i = C_i − r·n_i
 /// clearance_i = min( min over other edges e of dist(centre_i, e) − r,
-///                    dist(C_i, ends of its own edge) − h ) / ρ
+///                    dist(C_i, ends of its own edge) − r ) / ρ
 /// ```
 ///
 /// The own edge is the edge nearest to the contact whose inward normal is the contact's.
 pub fn place_fingers(polygon: &Polygon, grasp: &Grasp, config: &SimConfig) -> [FingerPlacement; 3] {
     let rho = characteristic_length(polygon);
     let r = config.finger_radius * rho;
-    let d = config.preload_depth * rho;
-    let chord = (r * r - (r - d) * (r - d)).max(0.0).sqrt();
     grasp.contacts.map(|c| {
-        let centre = c.point - c.normal * (r - d);
+        let centre = c.point - c.normal * r;
         let own = (0..polygon.len())
             .filter(|&i| polygon.inward_normal(i).dot(&c.normal) > 1.0 - 1e-9)
             .min_by(|&i, &j| {
@@ -78,8 +86,8 @@ pub fn place_fingers(polygon: &Polygon, grasp: &Grasp, config: &SimConfig) -> [F
         for i in 0..polygon.len() {
             let (a, b) = polygon.edge(i);
             if Some(i) == own {
-                clearance = clearance.min((c.point - a).norm() - chord);
-                clearance = clearance.min((c.point - b).norm() - chord);
+                clearance = clearance.min((c.point - a).norm() - r);
+                clearance = clearance.min((c.point - b).norm() - r);
             } else {
                 clearance = clearance.min(segment_distance(centre, a, b) - r);
             }
@@ -126,7 +134,10 @@ impl FingerForce {
 
 /// The state of one simulated grasp: a rapier2d world with the object and three fingers.
 ///
-/// Cloning it snapshots the whole simulation state (bodies, colliders, contacts with
+/// Each finger is a dynamic ball on a prismatic joint (to a fixed anchor) along its
+/// contact normal, so it can only move towards or away from the object; the joint's motor
+/// is the finger's actuator (see [`SimConfig`] for the grip model). Cloning the world
+/// snapshots the whole simulation state (bodies, joints and their motors, contacts with
 /// their warm-start impulses), so one settled grasp can be loaded K times.
 #[derive(Clone)]
 pub struct GraspWorld {
@@ -142,7 +153,11 @@ pub struct GraspWorld {
     ccd_solver: CCDSolver,
     object: RigidBodyHandle,
     object_collider: ColliderHandle,
+    finger_bodies: [RigidBodyHandle; 3],
     fingers: [ColliderHandle; 3],
+    joints: [ImpulseJointHandle; 3],
+    anchors: [Point2<f64>; 3],
+    hold: Option<Hold>,
     normals: [Vector2<f64>; 3],
     origin: Point2<f64>,
     mu: f64,
@@ -151,9 +166,11 @@ pub struct GraspWorld {
 impl GraspWorld {
     /// Builds the world: gravity off; the object one dynamic body with its area centroid
     /// at its origin, `can_sleep(false)`, mass [`SimConfig::mass`], shape the polygon (a
-    /// compound of its exact convex pieces when it is not convex); three kinematic
-    /// position-based balls at `fingers`; friction exactly `mu` and restitution 0 on
-    /// every collider with the `Max` combine rule on both sides (so the combined
+    /// compound of its exact convex pieces when it is not convex); three dynamic finger
+    /// balls of mass `finger_mass·mass` at `fingers` (touching their contacts), each on
+    /// a prismatic joint along its normal, fingers not colliding with each other; their
+    /// motors off until [`GraspWorld::press`]; friction exactly `mu` and restitution 0
+    /// on every collider with the `Max` combine rule on both sides (so the combined
     /// coefficient is `max(mu, mu) = mu`, bit for bit); both soft-contact settings
     /// (dynamic and static) from the configuration; contact recycling off, so contact
     /// points are recomputed every step; `length_unit = ρ`.
@@ -178,10 +195,14 @@ impl GraspWorld {
             static_contact_softness: soft,
             length_unit: rho,
             contact_recycling: false,
+            // A contact's force grows from zero penetration: no dead zone, so that the
+            // fingers' contact compliance is one number (see `hold_fingers`).
+            normalized_allowed_linear_error: 0.0,
             ..IntegrationParameters::default()
         };
         let mut bodies = RigidBodySet::new();
         let mut colliders = ColliderSet::new();
+        let mut impulse_joints = ImpulseJointSet::new();
         let object = bodies.insert(
             RigidBodyBuilder::dynamic()
                 .translation(vec(origin.coords))
@@ -205,17 +226,45 @@ impl GraspWorld {
                 .restitution_combine_rule(CoefficientCombineRule::Max)
         };
         let shape = shape.unwrap_or_else(|| SharedShape::ball(rho));
+        // The object is in group 1 and meets everything; fingers are in group 2 and meet
+        // only group 1, so two fingers never touch each other.
         let object_collider = colliders.insert_with_parent(
-            material(ColliderBuilder::new(shape)).mass(config.mass),
+            material(ColliderBuilder::new(shape))
+                .mass(config.mass)
+                .collision_groups(InteractionGroups::new(
+                    Group::GROUP_1,
+                    Group::ALL,
+                    InteractionTestMode::And,
+                )),
             object,
             &mut bodies,
         );
         let radius = config.finger_radius * rho;
-        let fingers = fingers.map(|f| {
-            let body = bodies.insert(
-                RigidBodyBuilder::kinematic_position_based().translation(vec(f.centre.coords)),
-            );
-            colliders.insert_with_parent(material(ColliderBuilder::ball(radius)), body, &mut bodies)
+        let finger_groups =
+            InteractionGroups::new(Group::GROUP_2, Group::GROUP_1, InteractionTestMode::And);
+        let finger_bodies = fingers.map(|f| {
+            bodies.insert(
+                RigidBodyBuilder::dynamic()
+                    .translation(vec(f.centre.coords))
+                    .can_sleep(false),
+            )
+        });
+        let collider_handles = std::array::from_fn(|k| {
+            colliders.insert_with_parent(
+                material(ColliderBuilder::ball(radius))
+                    .mass(config.finger_mass * config.mass)
+                    .collision_groups(finger_groups),
+                finger_bodies[k],
+                &mut bodies,
+            )
+        });
+        let joints = std::array::from_fn(|k| {
+            let f = fingers[k];
+            let anchor = bodies.insert(RigidBodyBuilder::fixed().translation(vec(f.centre.coords)));
+            let joint = PrismaticJointBuilder::new(vec(f.normal))
+                .motor_model(MotorModel::ForceBased)
+                .motor_max_force(0.0);
+            impulse_joints.insert(anchor, finger_bodies[k], joint, true)
         });
         Self {
             params,
@@ -224,17 +273,126 @@ impl GraspWorld {
             narrow_phase: NarrowPhase::new(),
             bodies,
             colliders,
-            impulse_joints: ImpulseJointSet::new(),
+            impulse_joints,
             multibody_joints: MultibodyJointSet::new(),
             soft_bodies: SoftBodySet::new(),
             ccd_solver: CCDSolver::new(),
             object,
             object_collider,
-            fingers,
+            finger_bodies,
+            fingers: collider_handles,
+            joints,
+            anchors: fingers.map(|f| f.centre),
+            hold: None,
             normals: grasp.contacts.map(|c| c.normal),
             origin,
             mu,
         }
+    }
+
+    /// Force mode: finger `k`'s motor pushes it towards the object with exactly
+    /// `force[k]` (a velocity motor towards the object whose force saturates at that
+    /// value while the finger is blocked by the object), whatever the finger's position.
+    pub fn press(&mut self, force: [f64; 3], rho: f64) {
+        for (k, &f) in force.iter().enumerate() {
+            if let Some(j) = self.impulse_joints.get_mut(self.joints[k], true) {
+                // Target speed one object size per second, with a gain that saturates the
+                // motor at its force for any speed error above 1e-3 of that.
+                let speed = rho;
+                j.data
+                    .set_motor_velocity(JointAxis::LinX, speed, 1e3 * f / speed)
+                    .set_motor_max_force(JointAxis::LinX, f);
+            }
+        }
+    }
+
+    /// Impedance mode: from now on finger `k` is held about where it is now, `x_k`, by a
+    /// spring of stiffness `stiffness` and damping `damping` whose force there is
+    /// `force[k]`, never more than `limit`:
+    ///
+    /// ```text
+    /// motor force = clamp( stiffness · (x_k + o_k − x) − damping · ẋ,  ±limit ),  o_k = force_k / stiffness
+    /// ```
+    ///
+    /// The contact is a spring in series with the motor's: the contact compliance is
+    /// estimated here as the travel since it first touched per unit of force (`x_j /
+    /// force_j`) of the finger `j` that presses hardest, and [`GraspWorld::track_forces`] then moves `o_k` to
+    /// make the force read back follow a command.
+    pub fn hold_fingers(&mut self, force: [f64; 3], stiffness: f64, damping: f64, limit: f64) {
+        let at: [f64; 3] = std::array::from_fn(|k| self.finger_position(k));
+        // The three contacts are alike (same ball, same mass): the compliance is read off
+        // the finger that presses hardest, whose travel is measured best.
+        let j = (0..3).fold(0, |j, k| if force[k] > force[j] { k } else { j });
+        let contact = (at[j] / force[j]).clamp(0.0, 1e3 / stiffness);
+        let compliance = [1.0 / stiffness + contact; 3];
+        self.hold = Some(Hold {
+            at,
+            offset: force.map(|f| f / stiffness),
+            trim: [0.0; 3],
+            compliance,
+            stiffness,
+            damping,
+            limit,
+        });
+        self.apply_hold();
+    }
+
+    /// In impedance mode, moves each finger's spring so that the finger presses with
+    /// `force`: a feed-forward part puts the spring's rest point `force · compliance`
+    /// past where the finger first touched (the motor's spring and the contact in
+    /// series, the contact's compliance estimated by [`GraspWorld::hold_fingers`]), and
+    /// a slow integral part trims it by [`FORCE_TRACKING_GAIN`] of the remaining force
+    /// error per call. The fingers stay position-held at high frequency: a fast force
+    /// loop would leave the object free to roll wherever two contacts share an edge
+    /// line. Does nothing before [`GraspWorld::hold_fingers`].
+    ///
+    /// ```text
+    /// rest point_k = force_k · c_k + trim_k,   trim_k += g · (force_k − N_k) · c_k
+    /// ```
+    pub fn track_forces(&mut self, force: [f64; 3]) {
+        let Some(mut h) = self.hold else { return };
+        let now = self.finger_forces();
+        for k in 0..3 {
+            h.trim[k] += FORCE_TRACKING_GAIN * (force[k] - now[k].normal) * h.compliance[k];
+            h.offset[k] = force[k] * h.compliance[k] - h.at[k] + h.trim[k];
+        }
+        self.hold = Some(h);
+        self.apply_hold();
+    }
+
+    fn apply_hold(&mut self) {
+        let Some(h) = self.hold else { return };
+        for k in 0..3 {
+            if let Some(j) = self.impulse_joints.get_mut(self.joints[k], true) {
+                j.data
+                    .set_motor_position(
+                        JointAxis::LinX,
+                        h.at[k] + h.offset[k],
+                        h.stiffness,
+                        h.damping,
+                    )
+                    .set_motor_max_force(JointAxis::LinX, h.limit);
+            }
+        }
+    }
+
+    /// Finger `k`'s joint coordinate: how far it has moved along its normal from where it
+    /// first touched the object.
+    pub fn finger_position(&self, k: usize) -> f64 {
+        let t = self.bodies[self.finger_bodies[k]].translation();
+        (Vector2::new(t.x, t.y) - self.anchors[k].coords).dot(&self.normals[k])
+    }
+
+    /// The object's area centroid in the world frame at rest (its initial pose).
+    pub fn origin(&self) -> Point2<f64> {
+        self.origin
+    }
+
+    /// The object's linear velocity and its angular velocity.
+    pub fn velocity(&self) -> (Vector2<f64>, f64) {
+        let b = &self.bodies[self.object];
+        let v = b.linvel();
+        (Vector2::new(v.x, v.y), b.angvel())
     }
 
     /// Advances one step of `dt` (zero gravity).
@@ -333,6 +491,18 @@ impl GraspWorld {
         }
         out
     }
+}
+
+/// The fingers' impedance mode (see [`GraspWorld::hold_fingers`]).
+#[derive(Clone, Copy, Debug)]
+struct Hold {
+    at: [f64; 3],
+    offset: [f64; 3],
+    trim: [f64; 3],
+    compliance: [f64; 3],
+    stiffness: f64,
+    damping: f64,
+    limit: f64,
 }
 
 fn vec(v: Vector2<f64>) -> Vector {

@@ -110,6 +110,8 @@ pub(super) fn simulate_at(
         wrenches: config.wrenches,
         seed,
         sim: config.sim.clone(),
+        band: crate::validate::DEFAULT_BAND,
+        slide: crate::validate::DEFAULT_SLIDE,
         shard,
     };
     let never = std::sync::atomic::AtomicBool::new(false);

@@ -174,7 +174,7 @@ impl ValidateOutput {
             .dir()
             .join(DISAGREEMENTS)
             .join(name.replace(".toml", ".svg"));
-        write_file_atomic(&svg, disagreement_picture(r, scenario)?.as_bytes())?;
+        write_file_atomic(&svg, disagreement_picture(r, scenario, config)?.as_bytes())?;
         self.disagreements += 1;
         Ok(())
     }
@@ -217,12 +217,16 @@ fn prune_disagreements(dir: &Path, keep: u64) -> Result<(), Error> {
 }
 
 /// The picture of a disagreeing grasp, as `trigrasp render` draws it.
-fn disagreement_picture(r: &GraspRecord, scenario: &Scenario) -> Result<String, Error> {
+fn disagreement_picture(
+    r: &GraspRecord,
+    scenario: &Scenario,
+    config: &ValidateConfig,
+) -> Result<String, Error> {
     let title = format!(
         "{}, grasp {}: {} disagree with the simulation ({})",
         scenario.name,
         r.id,
-        r.disagreement(),
+        r.disagreement(config),
         r.outcome().as_str()
     );
     let picture =
@@ -267,27 +271,40 @@ pub fn disagreement_scenario(
         scenario.name, r.id
     );
     s += &format!(
-        "# paper: {}, wrench: {}, margin {}; simulation: {}; disagreeing: {}.\n",
+        "# paper: {}, wrench: {}, margin {}; simulation: {}.\n",
         r.evaluation.paper,
         r.evaluation.wrench,
         r.margin,
         r.outcome().as_str(),
-        r.disagreement()
     );
-    for (k, (w, (o, m))) in r.wrenches.iter().zip(&r.sim.trials).enumerate() {
-        if w.resistible != o.held() {
-            s += &format!(
-                "# trial {k} ({}): direction ({}, {}, {}) predicted {} but {} (displacement {}, rotation {}).\n",
-                w.kind.as_str(),
-                w.dir.x,
-                w.dir.y,
-                w.dir.z,
-                if w.resistible { "resistible" } else { "unresistible" },
-                o.as_str(),
-                m.displacement,
-                m.rotation
-            );
-        }
+    let load = config.sim.load_ratio * r.sim.force_limit;
+    for (k, p) in r.capacity_disagreements(config) {
+        let (w, (o, m)) = (&r.wrenches[k], &r.sim.trials[k]);
+        let f = &m.forces;
+        s += &format!(
+            "# trial {k} ({}): direction ({}, {}, {}), load {} = {} x capacity {} (band {}): predicted {}, but {} ({}). Final state: displacement {}, rotation {} rad, {} steps, finger normal forces {}, {}, {} (limit {}).\n",
+            w.kind.as_str(),
+            w.dir.x,
+            w.dir.y,
+            w.dir.z,
+            load,
+            if w.capacity > 0.0 { load / w.capacity } else { f64::INFINITY },
+            w.capacity,
+            config.band,
+            p.as_str(),
+            o.as_str(),
+            match p {
+                super::Prediction::Hold => "hold_slipped: it slipped below the capacity",
+                _ => "slip_held: it held above the capacity",
+            },
+            m.displacement,
+            m.rotation,
+            m.steps,
+            f[0].normal,
+            f[1].normal,
+            f[2].normal,
+            r.sim.force_limit
+        );
     }
     s += &format!(
         "# Replay: trigrasp validate THIS_FILE --wrenches {}\n",

@@ -4,12 +4,13 @@ use crate::journal::{fnv1a64, RunIdentity};
 use crate::ValidateConfig;
 
 /// The identity of a `validate` run: the scenario file's bytes (as a hash), and every
-/// setting that changes what is written (grasps, wrenches, seed, the physics).
+/// setting that changes what is written (grasps, wrenches, seed, the physics, the
+/// capacity's band).
 /// `--json` and the thread count change nothing written and are not part of it. A
 /// shard of several adds `"shard": {"index": K, "count": N}`.
 ///
 /// ```
-/// let c = trigrasp::ValidateConfig { grasps: 8, wrenches: 2, seed: 1, sim: Default::default(), shard: Default::default() };
+/// let c = trigrasp::ValidateConfig { grasps: 8, wrenches: 2, seed: 1, sim: Default::default(), band: 0.1, slide: 0.003, shard: Default::default() };
 /// let a = trigrasp::validate_identity(b"name = 'x'", &c);
 /// let b = trigrasp::validate_identity(b"name = 'x'", &trigrasp::ValidateConfig { seed: 2, ..c.clone() });
 /// assert_ne!(a, b);
@@ -21,6 +22,8 @@ pub fn validate_identity(scenario_source: &[u8], config: &ValidateConfig) -> Run
         "wrenches": config.wrenches,
         "seed": config.seed,
         "simulation": serde_json::to_value(&config.sim).unwrap_or_default(),
+        "band": config.band,
+        "slide": config.slide,
     });
     crate::shard::add_to_params(&mut params, config.shard);
     RunIdentity::new("validate", params)

@@ -4,7 +4,7 @@
 use serde::{Deserialize, Serialize};
 use trigrasp_core::Verdict;
 
-use super::{GraspRecord, ValidateConfig};
+use super::{GraspRecord, Prediction, ValidateConfig};
 use crate::sim::{SimConfig, TrialOutcome};
 use crate::{GateCheck, GateReport, Scenario};
 
@@ -80,6 +80,76 @@ impl WrenchMatrix {
     pub fn disagreements(&self) -> u64 {
         self.resistible_slipped + self.unresistible_held
     }
+}
+
+/// The per-trial confusion matrix of the bounded-force capacity's prediction
+/// ([`Prediction`]) against the simulated trials (those of grasps that settled; a
+/// `shifted` trial counts as held).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct CapacityMatrix {
+    /// Predicted to hold, held.
+    pub hold_held: u64,
+    /// Predicted to hold, slipped: a true disagreement.
+    pub hold_slipped: u64,
+    /// Predicted to slip, held: a true disagreement.
+    pub slip_held: u64,
+    /// Predicted to slip, slipped.
+    pub slip_slipped: u64,
+    /// Within the band around the capacity: either outcome is expected.
+    pub borderline: u64,
+}
+
+impl CapacityMatrix {
+    fn add(&mut self, p: Prediction, held: bool) {
+        match (p, held) {
+            (Prediction::Hold, true) => self.hold_held += 1,
+            (Prediction::Hold, false) => self.hold_slipped += 1,
+            (Prediction::Slip, true) => self.slip_held += 1,
+            (Prediction::Slip, false) => self.slip_slipped += 1,
+            (Prediction::Borderline, _) => self.borderline += 1,
+        }
+    }
+
+    fn merge(&mut self, o: &CapacityMatrix) {
+        self.hold_held += o.hold_held;
+        self.hold_slipped += o.hold_slipped;
+        self.slip_held += o.slip_held;
+        self.slip_slipped += o.slip_slipped;
+        self.borderline += o.borderline;
+    }
+
+    /// `hold_slipped + slip_held`.
+    pub fn disagreements(&self) -> u64 {
+        self.hold_slipped + self.slip_held
+    }
+
+    /// The trials that are not borderline.
+    pub fn decided(&self) -> u64 {
+        self.hold_held + self.hold_slipped + self.slip_held + self.slip_slipped
+    }
+}
+
+/// The bounded-force capacity against the simulation: the prediction that compares like
+/// with like (a finite grip against a finite grip).
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct CapacityReport {
+    /// The relative band around the capacity whose trials are borderline.
+    pub band: f64,
+    /// Per-trial confusion matrix.
+    pub per_trial: CapacityMatrix,
+    /// `(hold_slipped + slip_held) / (hold_held + hold_slipped + slip_held +
+    /// slip_slipped)`.
+    pub disagreement_rate: f64,
+    /// Trials that held only after shifting (counted as held in `per_trial`).
+    pub shifted: u64,
+    /// Per-grasp confusion matrix: a grasp is predicted to hold ("fc" here) when every
+    /// trial is predicted to hold, to slip when some trial is predicted to slip; grasps
+    /// with a borderline trial and none predicted to slip are left out.
+    pub per_grasp: GraspMatrix,
+    /// `fc_slipped + nonfc_held` of `per_grasp`.
+    pub disagreements: u64,
+    /// `disagreements` over the grasps in `per_grasp`.
+    pub per_grasp_disagreement_rate: f64,
 }
 
 /// The grasps that slipped while settling (the squeeze alone pushed them out), with the
@@ -168,6 +238,16 @@ pub struct SummaryEntry {
     pub paper_disagrees: bool,
     /// The exact verdict disagrees with the simulation.
     pub wrench_disagrees: bool,
+    /// The capacity's per-trial matrix.
+    #[serde(default)]
+    pub capacity: CapacityMatrix,
+    /// Trials that shifted.
+    #[serde(default)]
+    pub shifted: u64,
+    /// The capacity's per-grasp prediction: `Some(true)` every trial predicted to hold,
+    /// `Some(false)` some trial predicted to slip, `None` otherwise.
+    #[serde(default)]
+    pub capacity_holds: Option<bool>,
     /// Trials counted in the margin bins.
     pub binned_trials: u64,
     /// Of them, disagreeing with their prediction.
@@ -175,8 +255,15 @@ pub struct SummaryEntry {
 }
 
 impl SummaryEntry {
+    /// Whether the grasp's run wrote a disagreement file: some trial is a true
+    /// disagreement with the capacity's prediction (see
+    /// [`super::GraspRecord::capacity_disagreements`]).
+    pub fn has_disagreement_file(&self) -> bool {
+        self.capacity.disagreements() > 0
+    }
+
     /// The contribution of a finished grasp.
-    pub fn of(r: &GraspRecord) -> Self {
+    pub fn of(r: &GraspRecord, band: f64, load: f64) -> Self {
         let mu = r.grasp.friction.mu();
         let mut e = SummaryEntry {
             paper_fc: r.evaluation.paper == Verdict::ForceClosure,
@@ -203,11 +290,27 @@ impl SummaryEntry {
                 TrialOutcome::SimError => e.sim_error_trials += 1,
                 TrialOutcome::SlippedSettling => {}
                 _ => {
+                    e.capacity.add(w.prediction(load, band), o.held());
+                    e.shifted += u64::from(*o == TrialOutcome::Shifted);
                     e.per_wrench.add(w.resistible, *o);
                     e.extra_contact_trials += u64::from(m.extra_contacts() > 0);
                     e.held_outside_cones += u64::from(o.held() && !m.in_cones(mu));
                 }
             }
+        }
+        if r.sim.settled && r.sim.error().is_none() {
+            let p: Vec<Prediction> = r
+                .wrenches
+                .iter()
+                .map(|w| w.prediction(load, band))
+                .collect();
+            e.capacity_holds = if p.contains(&Prediction::Slip) {
+                Some(false)
+            } else if p.iter().all(|&x| x == Prediction::Hold) {
+                Some(true)
+            } else {
+                None
+            };
         }
         e
     }
@@ -298,6 +401,8 @@ pub struct Methods {
     pub paper: MethodReport,
     /// The exact wrench test.
     pub wrench: MethodReport,
+    /// The bounded-force capacity (per-finger limit, the simulation's grip).
+    pub capacity: CapacityReport,
 }
 
 impl ValidateSummary {
@@ -317,7 +422,13 @@ impl ValidateSummary {
             held_outside_cones: 0,
             sim_error_grasps: 0,
             sim_error_trials: 0,
-            methods: Methods::default(),
+            methods: Methods {
+                capacity: CapacityReport {
+                    band: config.band,
+                    ..CapacityReport::default()
+                },
+                ..Methods::default()
+            },
             per_wrench: WrenchMatrix::default(),
             disagreement_rate: 0.0,
             wrench_disagreement_rate: 0.0,
@@ -331,7 +442,11 @@ impl ValidateSummary {
     }
 
     pub(super) fn add(&mut self, r: &GraspRecord) {
-        self.add_entry(&SummaryEntry::of(r));
+        self.add_entry(&SummaryEntry::of(
+            r,
+            self.methods.capacity.band,
+            self.simulation.load_ratio * r.sim.force_limit,
+        ));
     }
 
     /// Adds one grasp's contribution (from a finished grasp, or replayed from the journal
@@ -345,6 +460,12 @@ impl ValidateSummary {
             self.methods.wrench.per_grasp.add(e.wrench_fc, e.held);
         }
         self.sim_error_trials += e.sim_error_trials;
+        let c = &mut self.methods.capacity;
+        c.per_trial.merge(&e.capacity);
+        c.shifted += e.shifted;
+        if let Some(h) = e.capacity_holds {
+            c.per_grasp.add(h, e.held);
+        }
         if !e.settled && !e.sim_error {
             let s = &mut self.slipped_settling;
             s.grasps += 1;
@@ -381,6 +502,14 @@ impl ValidateSummary {
             m.disagreement_rate = rate(m.disagreements, self.grasps);
         }
         self.disagreement_rate = self.methods.wrench.disagreement_rate;
+        let c = &mut self.methods.capacity;
+        c.disagreement_rate = rate(c.per_trial.disagreements(), c.per_trial.decided());
+        c.disagreements = c.per_grasp.disagreements();
+        let g = &c.per_grasp;
+        c.per_grasp_disagreement_rate = rate(
+            c.disagreements,
+            g.fc_held + g.fc_slipped + g.nonfc_held + g.nonfc_slipped,
+        );
         self.wrench_disagreement_rate =
             rate(self.per_wrench.disagreements(), self.per_wrench.trials());
         let (fc, other): (Vec<BinEntry>, Vec<BinEntry>) = self.entries.iter().partition(|e| e.fc);
@@ -414,6 +543,12 @@ impl ValidateSummary {
         );
         s += &format!("  paper  per grasp: {}\n", g(&self.methods.paper));
         s += &format!("  wrench per grasp: {}\n", g(&self.methods.wrench));
+        let c = &self.methods.capacity;
+        let t = &c.per_trial;
+        s += &format!(
+            "  capacity per trial (band {}): hold held {} / hold slipped {} / slip held {} / slip slipped {} / borderline {}  (disagreement {:.4}; {} shifted)\n",
+            c.band, t.hold_held, t.hold_slipped, t.slip_held, t.slip_slipped, t.borderline, c.disagreement_rate, c.shifted
+        );
         s += &format!(
             "  per wrench (settled grasps): resistible held {} / slipped {}; unresistible held {} / slipped {}  (disagreement {:.4})\n",
             w.resistible_held,
@@ -507,7 +642,8 @@ fn margin_bins(entries: &[BinEntry], bins: usize) -> Vec<MarginBin> {
 }
 
 /// Checks the summary against the validate keys of `[expect]`
-/// (`max_disagreement_rate`, `max_wrench_disagreement_rate`); `None` when neither is set.
+/// (`max_disagreement_rate`, `max_wrench_disagreement_rate`,
+/// `max_capacity_disagreement_rate`); `None` when none is set.
 pub fn check_validate_expect(expect: &crate::Expect, s: &ValidateSummary) -> Option<GateReport> {
     let mut checks = Vec::new();
     for (key, bound, value) in [
@@ -520,6 +656,11 @@ pub fn check_validate_expect(expect: &crate::Expect, s: &ValidateSummary) -> Opt
             "max_wrench_disagreement_rate",
             expect.max_wrench_disagreement_rate,
             s.wrench_disagreement_rate,
+        ),
+        (
+            "max_capacity_disagreement_rate",
+            expect.max_capacity_disagreement_rate,
+            s.methods.capacity.disagreement_rate,
         ),
     ] {
         if let Some(max) = bound {

@@ -130,12 +130,16 @@ pub(crate) enum Command {
     },
     /// Checks both methods against rapier2d physics.
     ///
-    /// Three kinematic finger balls press on the
-    /// object, it settles, then each grasp is loaded by K random external wrenches (and,
-    /// when it is not force closure by the exact test, one escape wrench). Uses the
-    /// scenario's [[grasps]] if any, else samples as `sample` does; physics from its
-    /// [simulation] table. Exit code 1 when the scenario's [expect] validate keys
-    /// (max_disagreement_rate, max_wrench_disagreement_rate) fail.
+    /// Three force-limited fingers press on the object with the squeeze of largest
+    /// margin, it settles, then each grasp is loaded by K random external wrenches (and,
+    /// when it is not force closure by the exact test, one escape wrench), ramped up
+    /// while the fingers are commanded the forces that balance it within their limit F.
+    /// Each trial is predicted by the bounded-force capacity (hold below capacity·(1 −
+    /// band), slip above capacity·(1 + band), borderline between). Uses the scenario's
+    /// [[grasps]] if any, else samples as `sample` does; physics from its [simulation]
+    /// table. Exit code 1 when the scenario's [expect] validate keys
+    /// (max_disagreement_rate, max_wrench_disagreement_rate,
+    /// max_capacity_disagreement_rate) fail.
     #[command(after_help = CONVENTION)]
     Validate {
         /// The scenario file (TOML).
@@ -151,10 +155,19 @@ pub(crate) enum Command {
         /// [sampling] seed).
         #[arg(long)]
         seed: Option<u64>,
-        /// The load as a fraction of the mean settled normal force, overriding
-        /// [simulation] load_ratio.
-        #[arg(long, value_name = "RATIO")]
+        /// The load as a fraction of the fingers' force limit F, overriding [simulation]
+        /// load_ratio (default 0.1).
+        #[arg(long, value_name = "RATIO", allow_negative_numbers = true)]
         load_ratio: Option<f64>,
+        /// The relative band around the capacity whose trials are borderline, in [0, 1).
+        #[arg(long, default_value_t = trigrasp::DEFAULT_BAND, allow_negative_numbers = true)]
+        band: f64,
+        /// How far each contact may slide along its edge, as a fraction of the object's
+        /// size ρ, in the prediction: a trial is predicted to hold only when the grasp
+        /// resists its load with its contacts slid anywhere that far, to slip only when
+        /// it resists it nowhere.
+        #[arg(long, default_value_t = trigrasp::DEFAULT_SLIDE, allow_negative_numbers = true)]
+        slide: f64,
         /// Write grasps.csv, trials.csv and disagreements/*.toml into this directory,
         /// batch by batch as grasps finish (committed in .trigrasp-run/manifest.json).
         #[arg(long, short, value_name = "DIR")]

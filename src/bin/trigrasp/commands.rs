@@ -104,6 +104,8 @@ pub(crate) fn run_validate(
     wrenches: usize,
     seed: Option<u64>,
     load_ratio: Option<f64>,
+    band: f64,
+    slide: f64,
     output: Option<PathBuf>,
     (resume, mode): (bool, trigrasp::journal::Mode),
     shard: Option<trigrasp::ShardChoice>,
@@ -112,6 +114,20 @@ pub(crate) fn run_validate(
     let source = trigrasp::io::read_bounded(&scenario, trigrasp::MAX_SCENARIO_BYTES)?;
     let sc = Scenario::parse(&source, &scenario.display().to_string())?;
     let sim = sim_config(&sc, load_ratio)?;
+    if !(0.0..1.0).contains(&band) {
+        return Err(Error::Usage {
+            option: "--band".into(),
+            problem: format!("must be in [0, 1), got {band}"),
+        }
+        .into());
+    }
+    if !(0.0..=0.1).contains(&slide) {
+        return Err(Error::Usage {
+            option: "--slide".into(),
+            problem: format!("must be in [0, 0.1] (of the object's size), got {slide}"),
+        }
+        .into());
+    }
     let wrenches = checked_wrenches(wrenches)?;
     let default_grasps = if sc.grasps.is_empty() {
         sc.sampling.grasps
@@ -125,6 +141,8 @@ pub(crate) fn run_validate(
         wrenches,
         seed: seed.unwrap_or(sc.sampling.seed),
         sim,
+        band,
+        slide,
         shard,
     };
     let identity = trigrasp::validate_identity(source.as_bytes(), &config);
