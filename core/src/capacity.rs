@@ -18,10 +18,10 @@
 
 use nalgebra::Vector3;
 
-use crate::facets::{Facets, Space};
-use crate::predicate::{dot3, pow2_normalised, Sign};
+use crate::facets::{Facet, Facets, Space, MAX_FACETS};
+use crate::predicate::{dot3, dot3_filtered, pow2_normalised, Sign, SpanPlane};
 use crate::resist::in_cone;
-use crate::wrench::classify;
+use crate::wrench::parallel;
 use crate::{
     escape_wrench, primitive_wrenches, wrench_verdict, CapacityError, Grasp, TorqueFrame, Verdict,
 };
@@ -84,8 +84,8 @@ pub struct WorstCapacity {
 }
 
 /// The set of wrenches a grasp resists under a [`ForceLimit`], prepared once per grasp:
-/// [`along`](Self::along) then answers for any direction at the cost of a few dozen dot
-/// products.
+/// [`along`](Self::along) then answers for any direction at the cost of a few dozen
+/// floating-point dot products and exact side tests.
 ///
 /// Coordinates are those of [`crate::primitive_wrenches`]: `(f_x, f_y, τ / scale)`, the
 /// torque about `frame.reference` divided by `frame.scale`.
@@ -118,8 +118,8 @@ pub struct WrenchCapacity {
     w: [Vector3<f64>; 6],
     /// `bound / cos a`: `P = factor·Q`.
     factor: f64,
-    /// The wrenches positively span R³ in this frame (exact): every direction is resisted.
-    spans: bool,
+    /// The cone of the primitive wrenches, for the exact membership test.
+    cone: Cone,
     /// The candidate normals of `Q` with their support values.
     facets: Facets,
 }
@@ -178,7 +178,7 @@ impl WrenchCapacity {
             space,
             w,
             factor,
-            spans: classify(&w, true) == Verdict::ForceClosure,
+            cone: Cone::new(&w),
             facets: space.facets(&w),
         })
     }
@@ -203,10 +203,15 @@ impl WrenchCapacity {
     /// has `u·d ≤ 0` on them. If rounding left no candidate with `u·d > 0`, which only a
     /// nearly flat `Q` can do, the bound `h(d)/|d|` is returned.)
     ///
+    /// Cost: the cone test is one exact side per supporting plane of the cone (none for
+    /// force closure); then one floating-point dot product per candidate (20 or 30), the
+    /// few that the filter leaves undecided (`u` nearly orthogonal to `d`) taken exactly
+    /// only if their smallest possible ratio could beat the best. No allocation.
+    ///
     /// Edge cases:
     /// - a zero or non-finite `direction` gives 0;
     /// - zero exactly when `−direction` is outside the closed cone of the primitive
-    ///   wrenches, decided by the exact kernel of [`crate::resists`] on `−direction`
+    ///   wrenches, decided exactly (the answers of [`crate::resists`]) on `−direction`
     ///   scaled by a power of two (so on the direction as given, not on a rounded `û`),
     ///   and positive otherwise;
     /// - a direction exactly on the cone's boundary is resisted (the cone is closed), with
@@ -238,24 +243,53 @@ impl WrenchCapacity {
         let Some((d, _)) = pow2_normalised(-direction) else {
             return 0.0;
         };
-        if !(self.spans || in_cone(&self.w, d)) {
+        if !self.cone.contains(&self.w, d) {
             return 0.0;
         }
+        // First pass: the candidates whose u·d the filter gives to 2⁻⁴⁴ (sign exact);
+        // the others (u nearly orthogonal to d) wait.
         let mut best = f64::INFINITY;
-        for f in self.facets.as_slice() {
+        let mut pending = [(0usize, 0.0); MAX_FACETS];
+        let mut waiting = 0;
+        let facets = self.facets.as_slice();
+        for (k, f) in facets.iter().enumerate() {
+            match dot3_filtered(f.normal, d) {
+                Ok((sign, p)) => best = best.min(self.ratio(f, sign, p)),
+                Err(reach) => {
+                    pending[waiting] = (k, reach);
+                    waiting += 1;
+                }
+            }
+        }
+        // Second pass: a waiting candidate can only matter if even the smallest ratio its
+        // bound allows, h / reach (reach ≥ |u·d|), is below the best so far; then its u·d
+        // is taken exactly.
+        for &(k, reach) in &pending[..waiting] {
+            let f = &facets[k];
+            // A support that is not accurate may be anything down to 0.
+            let least = |h: f64, accurate: bool| if accurate { h } else { 0.0 };
+            let h = least(f.plus, f.accurate[0]).min(least(f.minus, f.accurate[1]));
+            if h * (1.0 - SKIP_MARGIN) >= best * reach {
+                continue;
+            }
             let (sign, p) = dot3(f.normal, d);
-            let ratio = match sign {
-                Sign::Positive => f.plus / p,
-                Sign::Negative => f.minus / -p,
-                Sign::Zero => continue,
-            };
-            best = best.min(ratio);
+            best = best.min(self.ratio(f, sign, p));
         }
         let len = d.norm();
         if !best.is_finite() {
             best = self.space.support(&self.w, d) / (len * len);
         }
         self.factor * (best * len)
+    }
+
+    /// `h(±u) / |u·d|` for the side of `u` that `d` is on (`p = u·d` with its exact
+    /// sign), the support accurate; infinite (no bound) when `u·d = 0`.
+    #[inline]
+    fn ratio(&self, f: &Facet, sign: Sign, p: f64) -> f64 {
+        match sign {
+            Sign::Zero => f64::INFINITY,
+            _ => self.space.side_support(&self.w, f, sign) / p.abs(),
+        }
     }
 
     /// The direction of least capacity, and that capacity.
@@ -305,7 +339,13 @@ impl WrenchCapacity {
             .facets
             .as_slice()
             .iter()
-            .flat_map(|f| [(f.plus, f.normal), (f.minus, -f.normal)])
+            .flat_map(|f| {
+                let h = |sign| self.space.side_support(&self.w, f, sign);
+                [
+                    (h(Sign::Positive), f.normal),
+                    (h(Sign::Negative), -f.normal),
+                ]
+            })
             .min_by(|a, b| a.0.total_cmp(&b.0));
         if wrench_verdict(&self.grasp) == Verdict::ForceClosure {
             if let Some((h, u)) = least.filter(|(h, _)| h.is_finite()) {
@@ -320,7 +360,7 @@ impl WrenchCapacity {
                 .as_slice()
                 .iter()
                 .flat_map(|f| [f.normal, -f.normal])
-                .find(|&u| !in_cone(&self.w, u))
+                .find(|&u| !self.cone.contains(&self.w, u))
                 .map(|u| -u)
         };
         let direction = escape_wrench(&self.grasp, self.frame.reference, self.frame.scale)
@@ -330,6 +370,94 @@ impl WrenchCapacity {
         WorstCapacity {
             capacity: 0.0,
             direction,
+        }
+    }
+}
+
+/// The relative margin by which a waiting candidate's smallest possible ratio must clear
+/// the best one to be skipped: it covers the rounding of that bound itself.
+const SKIP_MARGIN: f64 = 1e-9;
+
+/// The closed convex cone of the six primitive wrenches, for exact membership.
+///
+/// ```text
+/// All:    the wrenches positively span R³ (every pair plane has wrenches strictly on
+///         both sides): every direction is inside
+/// Faces:  full-dimensional, not all of R³: x ∈ cone ⇔ x is on the inner closed side of
+///         every supporting plane through two wrenches (the facets are among them)
+/// Flat:   all six in one plane through 0: the general exact test (`resists`'s)
+/// ```
+///
+/// Every side is an exact [`SpanPlane::side`]; the answers are those of
+/// [`crate::resists`].
+#[derive(Clone, Copy, Debug)]
+struct Cone {
+    shape: Shape,
+    /// The supporting planes (`Faces`), each with the side no wrench is strictly on.
+    faces: [(SpanPlane, Sign); 15],
+    len: usize,
+}
+
+/// See [`Cone`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Shape {
+    All,
+    Faces,
+    Flat,
+}
+
+impl Cone {
+    fn new(w: &[Vector3<f64>; 6]) -> Self {
+        let zero = (
+            SpanPlane::new(Vector3::zeros(), Vector3::zeros()),
+            Sign::Zero,
+        );
+        let mut cone = Cone {
+            shape: Shape::All,
+            faces: [zero; 15],
+            len: 0,
+        };
+        for a in 0..6 {
+            for b in a + 1..6 {
+                if parallel(w[a], w[b]) {
+                    continue;
+                }
+                let plane = SpanPlane::new(w[a], w[b]);
+                let (mut pos, mut neg) = (false, false);
+                for (c, wc) in w.iter().enumerate() {
+                    if c != a && c != b {
+                        match plane.side(*wc) {
+                            Sign::Positive => pos = true,
+                            Sign::Negative => neg = true,
+                            Sign::Zero => {}
+                        }
+                    }
+                }
+                let outer = match (pos, neg) {
+                    (true, true) => continue,
+                    (false, false) => {
+                        cone.shape = Shape::Flat;
+                        return cone;
+                    }
+                    (true, false) => Sign::Negative,
+                    (false, true) => Sign::Positive,
+                };
+                cone.faces[cone.len] = (plane, outer);
+                cone.len += 1;
+                cone.shape = Shape::Faces;
+            }
+        }
+        cone
+    }
+
+    /// Whether `x` is in the closed cone (exact).
+    fn contains(&self, w: &[Vector3<f64>; 6], x: Vector3<f64>) -> bool {
+        match self.shape {
+            Shape::All => true,
+            Shape::Faces => self.faces[..self.len]
+                .iter()
+                .all(|(plane, outer)| plane.side(x) != *outer),
+            Shape::Flat => in_cone(w, x),
         }
     }
 }

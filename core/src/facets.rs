@@ -23,7 +23,7 @@
 
 use nalgebra::Vector3;
 
-use crate::predicate::{det3_sign, dot3, Sign};
+use crate::predicate::{accurate, det3_sign, dot3, dot3_norm_bound, filtered, Sign};
 
 /// Which wrench space: unit total normal force, or unit normal force per finger.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -35,20 +35,25 @@ pub(crate) enum Space {
 }
 
 /// A candidate normal `u` (unit up to rounding) with the support values `h(u)` and
-/// `h(−u)`, each within [`crate::predicate::DOT_RELATIVE_ERROR`] `+ 2ε` relative of the
-/// exact support of the stored wrenches in the stored direction.
+/// `h(−u)` as the floating-point dot products give them, and whether each is known to be
+/// within [`crate::predicate::DOT_RELATIVE_ERROR`] `+ 2ε` relative of the exact support
+/// of the stored wrenches in the stored direction. A side that is not (its support is 0
+/// up to rounding: a plane through 0 that nearly supports `Q`) is made exact on demand
+/// ([`Space::side_support`]), so that preparing costs only floating-point dot products.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct Facet {
     /// The direction `u`.
     pub(crate) normal: Vector3<f64>,
-    /// `h(u)`.
+    /// `h(u)` (approximate unless `accurate[0]`).
     pub(crate) plus: f64,
-    /// `h(−u)`.
+    /// `h(−u)` (approximate unless `accurate[1]`).
     pub(crate) minus: f64,
+    /// Whether `plus`, `minus` are accurate.
+    pub(crate) accurate: [bool; 2],
 }
 
 /// The most candidates of either space: 30 (per finger) plus 21 in-plane ones.
-const MAX_FACETS: usize = 51;
+pub(crate) const MAX_FACETS: usize = 51;
 
 /// The candidates of one space, stored inline (no allocation per grasp).
 #[derive(Clone, Copy, Debug)]
@@ -63,6 +68,7 @@ impl Facets {
             normal: Vector3::zeros(),
             plus: 0.0,
             minus: 0.0,
+            accurate: [true; 2],
         };
         Self {
             items: [zero; MAX_FACETS],
@@ -85,11 +91,74 @@ impl Facets {
 }
 
 impl Space {
-    /// `(h(u), h(−u))`: every `u·w` is computed by [`dot3`], so each is accurate to
-    /// [`crate::predicate::DOT_RELATIVE_ERROR`] relative, and `h` (a maximum, or a sum of
-    /// three non-negative terms) to that plus two roundings.
+    /// `(h(u), h(−u))` by floating-point dot products, and whether each is within
+    /// [`crate::predicate::DOT_RELATIVE_ERROR`] (plus two roundings) of the support of
+    /// the stored wrenches in the stored direction: whether its error bound is that small
+    /// against it.
+    ///
+    /// ```text
+    /// Sum:        h = max(0, max_k u·w_k)          error ≤ max_k e_k
+    /// PerFinger:  h = Σ_i max(0, u·w_i1, u·w_i2)   error ≤ Σ_i max(e_i1, e_i2)
+    /// (e_k = DOT3_BOUND·‖u‖·‖w_k‖ the bound of u·w_k, 0 for a term max(0, ·) certainly
+    /// 0; max is 1-Lipschitz)
+    /// ```
+    pub(crate) fn support_fast(
+        self,
+        w: &[Vector3<f64>; 6],
+        norms: &[f64; 6],
+        u: Vector3<f64>,
+    ) -> (f64, f64, [bool; 2]) {
+        let nu = u.norm();
+        let dots = w.map(|x| u.dot(&x));
+        let bounds = norms.map(|n| dot3_norm_bound(nu, n));
+        let (plus, minus) = self.combine_values(&dots);
+        // Nearly always accurate with every term's bound; the finer bound (which drops
+        // the terms that are certainly 0) only when not.
+        let crude = match self {
+            Space::Sum => bounds.iter().fold(0.0, |m: f64, &e| m.max(e)),
+            Space::PerFinger => (0..3).map(|i| bounds[2 * i].max(bounds[2 * i + 1])).sum(),
+        };
+        if accurate(plus, crude) && accurate(minus, crude) {
+            return (plus, minus, [true; 2]);
+        }
+        let (plus, minus, e_plus, e_minus) = self.combine(&dots, &bounds);
+        (
+            plus,
+            minus,
+            [accurate(plus, e_plus), accurate(minus, e_minus)],
+        )
+    }
+
+    /// `(h(u), h(−u))`, each within [`crate::predicate::DOT_RELATIVE_ERROR`] (plus two
+    /// roundings): [`Space::support_fast`] when that is accurate, else every `u·w` by
+    /// [`dot3`].
     pub(crate) fn support_pair(self, w: &[Vector3<f64>; 6], u: Vector3<f64>) -> (f64, f64) {
-        let d = w.map(|x| dot3(u, x).1);
+        match self.support_fast(w, &w.map(|x| x.norm()), u) {
+            (plus, minus, [true, true]) => (plus, minus),
+            _ => self.support_exact(w, u),
+        }
+    }
+
+    /// `(h(u), h(−u))` from every `u·w` by [`dot3`].
+    fn support_exact(self, w: &[Vector3<f64>; 6], u: Vector3<f64>) -> (f64, f64) {
+        self.combine_values(&w.map(|x| dot3(u, x).1))
+    }
+
+    /// The accurate support of the candidate on the side `sign` (`h(u)` for `Positive`,
+    /// `h(−u)` otherwise): the stored value when it is accurate, else computed exactly.
+    pub(crate) fn side_support(self, w: &[Vector3<f64>; 6], f: &Facet, sign: Sign) -> f64 {
+        let side = usize::from(sign != Sign::Positive);
+        let stored = [f.plus, f.minus][side];
+        if f.accurate[side] {
+            stored
+        } else {
+            let (plus, minus) = self.support_exact(w, f.normal);
+            [plus, minus][side]
+        }
+    }
+
+    /// `(h(u), h(−u))` from the six dot products.
+    fn combine_values(self, d: &[f64; 6]) -> (f64, f64) {
         match self {
             Space::Sum => d
                 .iter()
@@ -98,6 +167,41 @@ impl Space {
                 let (a, b) = (d[2 * i], d[2 * i + 1]);
                 (p + a.max(b).max(0.0), m + (-a).max(-b).max(0.0))
             }),
+        }
+    }
+
+    /// `(h(u), h(−u))` and their error bounds from the six dot products and theirs. A term
+    /// `max(0, x)` with `x` certainly negative (`x + e < 0`) is exactly 0, and carries no
+    /// error: so a direction that every wrench is certainly on one side of gets an exact
+    /// zero support on that side.
+    fn combine(self, d: &[f64; 6], e: &[f64; 6]) -> (f64, f64, f64, f64) {
+        // The errors of max(0, x) and max(0, −x): 0 when that side is certainly negative.
+        let err = |k: usize| match filtered(d[k], e[k]) {
+            Some(Sign::Negative) => (0.0, e[k]),
+            Some(Sign::Positive) => (e[k], 0.0),
+            _ => (e[k], e[k]),
+        };
+        match self {
+            Space::Sum => {
+                let (mut p, mut m, mut ep, mut em) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+                for (k, &x) in d.iter().enumerate() {
+                    let (a, b) = err(k);
+                    (p, m, ep, em) = (p.max(x), m.max(-x), ep.max(a), em.max(b));
+                }
+                (p, m, ep, em)
+            }
+            Space::PerFinger => {
+                let (mut p, mut m, mut ep, mut em) = (0.0, 0.0, 0.0, 0.0);
+                for i in 0..3 {
+                    let (x, y) = (d[2 * i], d[2 * i + 1]);
+                    let ((a1, b1), (a2, b2)) = (err(2 * i), err(2 * i + 1));
+                    p += x.max(y).max(0.0);
+                    m += (-x).max(-y).max(0.0);
+                    ep += a1.max(a2);
+                    em += b1.max(b2);
+                }
+                (p, m, ep, em)
+            }
         }
     }
 
@@ -111,15 +215,17 @@ impl Space {
     /// left out.
     pub(crate) fn facets(self, w: &[Vector3<f64>; 6]) -> Facets {
         let mut out = Facets::new();
+        let norms = w.map(|x| x.norm());
         let mut push = |n: Vector3<f64>| {
             let len = n.norm();
             if len.is_finite() && len > 0.0 {
                 let u = n / len;
-                let (plus, minus) = self.support_pair(w, u);
+                let (plus, minus, accurate) = self.support_fast(w, &norms, u);
                 out.push(Facet {
                     normal: u,
                     plus,
                     minus,
+                    accurate,
                 });
             }
         };

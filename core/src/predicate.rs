@@ -125,7 +125,7 @@ const ORIENT3_BOUND: f64 = (7.0 + 56.0 * EPSILON) * EPSILON;
 /// det > bound  → +,   −det > bound → −,   otherwise undecided
 /// ```
 #[inline(always)]
-fn filtered(det: f64, bound: f64) -> Option<Sign> {
+pub(crate) fn filtered(det: f64, bound: f64) -> Option<Sign> {
     if det > bound {
         Some(Sign::Positive)
     } else if -det > bound {
@@ -402,20 +402,85 @@ const DOT3_MIN: f64 = 1e-270;
 /// beyond what the grasps of this crate produce); inputs must be finite.
 #[inline]
 pub(crate) fn dot3(a: Vector3<f64>, b: Vector3<f64>) -> (Sign, f64) {
+    // When accurate, dot ≠ 0 and its bound is finite (at most |dot|·2⁻⁴⁵).
+    dot3_filtered(a, b).unwrap_or_else(|_| dot3_exact(a, b))
+}
+
+/// The floating-point dot product `a·b` and a bound on its error: `|fl(a·b) − a·b| ≤
+/// bound`. The bound is infinite when the products are too small for it to hold
+/// (underflow) or not finite; [`dot3`] is the exact fallback.
+///
+/// ```text
+/// bound = DOT3_BOUND · Σ|fl(a_i b_i)|      (γ₃ = 3ε/(1 − 3ε), with room to spare)
+/// ```
+#[inline]
+pub(crate) fn dot3_with_bound(a: Vector3<f64>, b: Vector3<f64>) -> (f64, f64) {
     let (x, y, z) = (a.x * b.x, a.y * b.y, a.z * b.z);
-    let dot = x + y + z;
     let magnitude = x.abs() + y.abs() + z.abs();
-    let bound = DOT3_BOUND * magnitude;
-    if magnitude >= DOT3_MIN && bound <= dot.abs() * (DOT_RELATIVE_ERROR / 2.0) {
-        // Here dot ≠ 0 and bound is finite (it is at most |dot|·2⁻⁴⁵).
-        return (Sign::of(dot), dot);
+    let bound = if magnitude >= DOT3_MIN && magnitude.is_finite() {
+        DOT3_BOUND * magnitude
+    } else {
+        f64::INFINITY
+    };
+    (x + y + z, bound)
+}
+
+/// A bound on the error of the floating-point dot product `fl(a·b)` (any summation
+/// order) from bounds on the norms alone, for many products at the cost of none:
+///
+/// ```text
+/// |fl(a·b) − a·b| ≤ γ₃·Σ|a_i b_i| ≤ γ₃·‖a‖·‖b‖ ≤ DOT3_BOUND·na·nb    (na ≥ ‖a‖, nb ≥ ‖b‖)
+/// ```
+///
+/// (Cauchy–Schwarz). `na`, `nb` are computed norms: within 2ε of the true ones, which
+/// the bound's 4ε against γ₃ ≈ 3ε covers. Infinite when `na·nb` is below
+/// [`DOT3_MIN`] (a product could underflow) or not finite.
+#[inline]
+pub(crate) fn dot3_norm_bound(na: f64, nb: f64) -> f64 {
+    let size = na * nb * (1.0 + 8.0 * EPSILON);
+    if size >= DOT3_MIN && size.is_finite() {
+        DOT3_BOUND * size
+    } else {
+        f64::INFINITY
     }
-    dot3_exact(a, b)
+}
+
+/// [`dot3`]'s fast path alone: `Ok((sign, value))` when the floating-point dot product is
+/// within [`DOT_RELATIVE_ERROR`] (its sign exact), else `Err(reach)` with `reach ≥ |a·b|`
+/// an upper bound on the magnitude (infinite when the bound is).
+#[inline]
+pub(crate) fn dot3_filtered(a: Vector3<f64>, b: Vector3<f64>) -> Result<(Sign, f64), f64> {
+    let (dot, bound) = dot3_with_bound(a, b);
+    if accurate(dot, bound) {
+        Ok((Sign::of(dot), dot))
+    } else {
+        Err(dot.abs() + bound)
+    }
+}
+
+/// Whether a value computed with error at most `bound` is within
+/// [`DOT_RELATIVE_ERROR`] of the exact one, relative (then its sign is exact too).
+#[inline]
+pub(crate) fn accurate(value: f64, bound: f64) -> bool {
+    bound <= value.abs() * (DOT_RELATIVE_ERROR / 2.0)
 }
 
 #[cold]
 fn dot3_exact(a: Vector3<f64>, b: Vector3<f64>) -> (Sign, f64) {
-    let (Some((a, ka)), Some((b, kb))) = (pow2_normalised(a), pow2_normalised(b)) else {
+    // Scaled only when a vector is so large or small that a split could overflow or every
+    // product underflow: scaling cannot rescue a product that is small against the others.
+    let in_range = |v: Vector3<f64>| {
+        let m = v.x.abs().max(v.y.abs()).max(v.z.abs());
+        (1e-100..=1e100).contains(&m)
+    };
+    let scaled = |v: Vector3<f64>| {
+        if in_range(v) {
+            Some((v, 0))
+        } else {
+            pow2_normalised(v)
+        }
+    };
+    let (Some((a, ka)), Some((b, kb))) = (scaled(a), scaled(b)) else {
         return (Sign::Zero, 0.0);
     };
     let mut terms = [0.0; 6];
@@ -472,15 +537,23 @@ pub(crate) fn pow2_normalised(v: Vector3<f64>) -> Option<(Vector3<f64>, i32)> {
     if !(v.iter().all(|x| x.is_finite()) && m > 0.0) {
         return None;
     }
-    let k = -(m.log2().floor() as i32);
+    // The binary exponent of m, from its bits (subnormals: from log2).
+    let biased = ((m.to_bits() >> 52) & 0x7ff) as i32;
+    let exponent = if biased == 0 {
+        m.log2().floor() as i32
+    } else {
+        biased - 1023
+    };
+    let k = -exponent;
     Some((v.map(|x| pow2(x, k)), k))
 }
 
 /// `x·2^k`, exact when the result is a normal double (two steps, so that `2^k` itself
-/// need not be representable).
+/// need not be representable; each factor `2^j`, |j| ≤ 1022, is built from its bits).
 fn pow2(x: f64, k: i32) -> f64 {
+    let factor = |j: i32| f64::from_bits(((j + 1023) as u64) << 52);
     let half = k / 2;
-    x * 2f64.powi(half) * 2f64.powi(k - half)
+    x * factor(half) * factor(k - half)
 }
 
 /// The lane forms of the predicates, for the batch path ([`crate::paper_verdicts`]):

@@ -185,7 +185,7 @@ fn frame_wrenches(grasp: &Grasp) -> [Vector3<f64>; 6] {
 
 /// The verdict from the pair planes; with `early`, returns `None` at the first plane that
 /// has the other four wrenches strictly on one side.
-pub(crate) fn classify(w: &[Vector3<f64>; 6], early: bool) -> Verdict {
+fn classify(w: &[Vector3<f64>; 6], early: bool) -> Verdict {
     let mut force_closure = true;
     let mut strictly_supported = false;
     for (a, b) in PAIRS {
@@ -225,7 +225,7 @@ pub(crate) fn classify(w: &[Vector3<f64>; 6], early: bool) -> Verdict {
 }
 
 /// Whether `a × b = 0` exactly (each 2×2 minor is zero).
-fn parallel(a: Vector3<f64>, b: Vector3<f64>) -> bool {
+pub(crate) fn parallel(a: Vector3<f64>, b: Vector3<f64>) -> bool {
     let minor = |i: usize, j: usize| cross_sign(Vector2::new(a[i], a[j]), Vector2::new(b[i], b[j]));
     minor(0, 1) == Sign::Zero && minor(1, 2) == Sign::Zero && minor(0, 2) == Sign::Zero
 }
