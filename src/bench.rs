@@ -4,11 +4,13 @@
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
+use nalgebra::Vector3;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use trigrasp_core::{
     critical_half_angle_deg, ferrari_canny, paper_measure, paper_test, paper_verdict,
-    paper_verdicts, wrench_test, wrench_verdict, Friction, Grasp, TorqueFrame, Verdict,
+    paper_verdicts, wrench_test, wrench_verdict, ForceLimit, Friction, Grasp, TorqueFrame, Verdict,
+    WrenchCapacity,
 };
 
 use crate::sim::{characteristic_length, simulate, SimConfig};
@@ -68,6 +70,13 @@ pub struct NsPerGrasp {
     pub epsilon: f64,
     /// The exact critical half-angle.
     pub critical: f64,
+    /// The bounded-force capacity, per-finger model: [`WrenchCapacity::new`] and one
+    /// [`WrenchCapacity::along`].
+    pub capacity: f64,
+    /// One [`WrenchCapacity::along`] on a prepared capacity (per-finger model), the cost of
+    /// each further direction (every grasp's capacity prepared beforehand, one direction
+    /// each, cycling through 16).
+    pub capacity_along: f64,
 }
 
 /// What `bench` reports; `--json` prints it as one object.
@@ -116,6 +125,8 @@ impl BenchReport {
             ("measure (alpha)", n.measure),
             ("epsilon (L1 + Linf)", n.epsilon),
             ("critical half-angle", n.critical),
+            ("capacity (new + along)", n.capacity),
+            ("capacity along", n.capacity_along),
         ] {
             s += &format!("  {name:<22} {v:>12.1}\n");
         }
@@ -155,6 +166,15 @@ pub fn bench(config: &BenchConfig) -> BenchReport {
     let lp_count = (config.lp_grasps as usize).min(grasps.len());
     let lp_set = &grasps[..lp_count];
     let mut batch = vec![Verdict::None; grasps.len()];
+    let per_finger = ForceLimit::PerFinger { limit: 1.0 };
+    let prepare = |g: &Grasp| {
+        WrenchCapacity::new(g, &frame, per_finger)
+            .unwrap_or_else(|e| unreachable!("a valid grasp, frame and limit: {e}"))
+    };
+    // One direction per grasp, cycling through a fixed set (as `validate` plans several).
+    let directions: Vec<_> = (0..grasps.len()).map(bench_direction).collect();
+    let with_direction: Vec<_> = grasps.iter().zip(&directions).collect();
+    let prepared: Vec<_> = grasps.iter().map(prepare).zip(&directions).collect();
     let ns = NsPerGrasp {
         paper: time_batch(&grasps, &mut batch, min),
         paper_scalar: time_per(&grasps, min, |g| paper_verdict(g) as u8 as f64),
@@ -165,6 +185,8 @@ pub fn bench(config: &BenchConfig) -> BenchReport {
         measure: time_per(&outcomes, min, |(g, o)| paper_measure(g, o).alpha_deg),
         epsilon: time_per(&grasps, min, |g| ferrari_canny(g, &frame).l1),
         critical: time_per(&grasps, min, critical_half_angle_deg),
+        capacity: time_per(&with_direction, min, |(g, d)| prepare(g).along(**d)),
+        capacity_along: time_per(&prepared, min, |(c, d)| c.along(**d)),
     };
     let batch_mismatches = grasps
         .iter()
@@ -192,6 +214,15 @@ pub fn bench(config: &BenchConfig) -> BenchReport {
         sim_trials_per_s: sim_throughput(&grasps, config),
         sim_threads: rayon::current_num_threads(),
     }
+}
+
+/// The `i`-th of 16 fixed unit directions in wrench space (a spiral over the sphere).
+fn bench_direction(i: usize) -> Vector3<f64> {
+    let k = (i % 16) as f64;
+    let z = 1.0 - (2.0 * k + 1.0) / 16.0;
+    let (s, c) = (k * 2.399_963_229_728_653).sin_cos(); // the golden angle
+    let r = (1.0 - z * z).sqrt();
+    Vector3::new(r * c, r * s, z)
 }
 
 /// Mean nanoseconds per item of `f`, repeating the pass until `min` has elapsed.

@@ -1060,6 +1060,8 @@ fn bench_json_reports_every_cost_and_checks_the_batch_path() {
         "measure",
         "epsilon",
         "critical",
+        "capacity",
+        "capacity_along",
     ] {
         let ns = v["ns_per_grasp"][key].as_f64().unwrap();
         assert!(ns > 0.0 && ns.is_finite(), "{key}: {ns}");
