@@ -391,3 +391,21 @@ fn total_normal_capacity_agrees_with_the_lp() {
 fn per_finger_capacity_agrees_with_the_lp() {
     check(|limit| ForceLimit::PerFinger { limit }, "per finger");
 }
+
+#[test]
+fn force_limits_serialise_tagged_by_model() {
+    let total = ForceLimit::TotalNormal { budget: 2.5 };
+    let per = ForceLimit::PerFinger { limit: 4.0 };
+    let text = serde_json::to_string(&total).unwrap();
+    assert_eq!(text, r#"{"model":"total_normal","budget":2.5}"#);
+    assert_eq!(
+        serde_json::to_string(&per).unwrap(),
+        r#"{"model":"per_finger","limit":4.0}"#
+    );
+    for l in [total, per] {
+        let back: ForceLimit = serde_json::from_str(&serde_json::to_string(&l).unwrap()).unwrap();
+        assert_eq!(back, l);
+    }
+    let back: ForceLimit = toml::from_str("model = \"per_finger\"\nlimit = 3.0").unwrap();
+    assert_eq!(back, ForceLimit::PerFinger { limit: 3.0 });
+}

@@ -19,9 +19,8 @@
 use nalgebra::Vector3;
 
 use crate::facets::{Facet, Facets, Space, MAX_FACETS};
-use crate::predicate::{dot3, dot3_filtered, pow2_normalised, Sign, SpanPlane};
-use crate::resist::in_cone;
-use crate::wrench::parallel;
+use crate::predicate::{dot3, dot3_filtered, pow2_normalised, Sign};
+use crate::wrench_cone::Cone;
 use crate::{
     escape_wrench, primitive_wrenches, wrench_verdict, CapacityError, Grasp, TorqueFrame, Verdict,
 };
@@ -377,87 +376,3 @@ impl WrenchCapacity {
 /// The relative margin by which a waiting candidate's smallest possible ratio must clear
 /// the best one to be skipped: it covers the rounding of that bound itself.
 const SKIP_MARGIN: f64 = 1e-9;
-
-/// The closed convex cone of the six primitive wrenches, for exact membership.
-///
-/// ```text
-/// All:    the wrenches positively span R³ (every pair plane has wrenches strictly on
-///         both sides): every direction is inside
-/// Faces:  full-dimensional, not all of R³: x ∈ cone ⇔ x is on the inner closed side of
-///         every supporting plane through two wrenches (the facets are among them)
-/// Flat:   all six in one plane through 0: the general exact test (`resists`'s)
-/// ```
-///
-/// Every side is an exact [`SpanPlane::side`]; the answers are those of
-/// [`crate::resists`].
-#[derive(Clone, Copy, Debug)]
-struct Cone {
-    shape: Shape,
-    /// The supporting planes (`Faces`), each with the side no wrench is strictly on.
-    faces: [(SpanPlane, Sign); 15],
-    len: usize,
-}
-
-/// See [`Cone`].
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Shape {
-    All,
-    Faces,
-    Flat,
-}
-
-impl Cone {
-    fn new(w: &[Vector3<f64>; 6]) -> Self {
-        let zero = (
-            SpanPlane::new(Vector3::zeros(), Vector3::zeros()),
-            Sign::Zero,
-        );
-        let mut cone = Cone {
-            shape: Shape::All,
-            faces: [zero; 15],
-            len: 0,
-        };
-        for a in 0..6 {
-            for b in a + 1..6 {
-                if parallel(w[a], w[b]) {
-                    continue;
-                }
-                let plane = SpanPlane::new(w[a], w[b]);
-                let (mut pos, mut neg) = (false, false);
-                for (c, wc) in w.iter().enumerate() {
-                    if c != a && c != b {
-                        match plane.side(*wc) {
-                            Sign::Positive => pos = true,
-                            Sign::Negative => neg = true,
-                            Sign::Zero => {}
-                        }
-                    }
-                }
-                let outer = match (pos, neg) {
-                    (true, true) => continue,
-                    (false, false) => {
-                        cone.shape = Shape::Flat;
-                        return cone;
-                    }
-                    (true, false) => Sign::Negative,
-                    (false, true) => Sign::Positive,
-                };
-                cone.faces[cone.len] = (plane, outer);
-                cone.len += 1;
-                cone.shape = Shape::Faces;
-            }
-        }
-        cone
-    }
-
-    /// Whether `x` is in the closed cone (exact).
-    fn contains(&self, w: &[Vector3<f64>; 6], x: Vector3<f64>) -> bool {
-        match self.shape {
-            Shape::All => true,
-            Shape::Faces => self.faces[..self.len]
-                .iter()
-                .all(|(plane, outer)| plane.side(x) != *outer),
-            Shape::Flat => in_cone(w, x),
-        }
-    }
-}

@@ -59,6 +59,7 @@ mod resist;
 mod trapezoid;
 mod verdict;
 mod wrench;
+mod wrench_cone;
 
 pub use capacity::{ForceLimit, WorstCapacity, WrenchCapacity, CAPACITY_ROUNDING};
 pub use cone::{ConeEdge, FrictionCone};
