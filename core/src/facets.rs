@@ -52,6 +52,10 @@ pub(crate) struct Facet {
     pub(crate) accurate: [bool; 2],
 }
 
+/// A bound on `‖u‖ − 1` for a candidate normal `u = n / fl(‖n‖)`: 3ε for the rounded
+/// norm and the division, with room to spare (8ε, ε = 2⁻⁵³).
+const UNIT_SLACK: f64 = 8.0 * f64::EPSILON / 2.0;
+
 /// The most candidates of either space: 30 (per finger) plus 21 in-plane ones.
 pub(crate) const MAX_FACETS: usize = 51;
 
@@ -91,7 +95,8 @@ impl Facets {
 }
 
 impl Space {
-    /// `(h(u), h(−u))` by floating-point dot products, and whether each is within
+    /// `(h(u), h(−u))` by floating-point dot products (`nu ≥ ‖u‖`, `norms` the wrenches'
+    /// norms), and whether each is within
     /// [`crate::predicate::DOT_RELATIVE_ERROR`] (plus two roundings) of the support of
     /// the stored wrenches in the stored direction: whether its error bound is that small
     /// against it.
@@ -107,8 +112,8 @@ impl Space {
         w: &[Vector3<f64>; 6],
         norms: &[f64; 6],
         u: Vector3<f64>,
+        nu: f64,
     ) -> (f64, f64, [bool; 2]) {
-        let nu = u.norm();
         let dots = w.map(|x| u.dot(&x));
         let bounds = norms.map(|n| dot3_norm_bound(nu, n));
         let (plus, minus) = self.combine_values(&dots);
@@ -133,7 +138,9 @@ impl Space {
     /// roundings): [`Space::support_fast`] when that is accurate, else every `u·w` by
     /// [`dot3`].
     pub(crate) fn support_pair(self, w: &[Vector3<f64>; 6], u: Vector3<f64>) -> (f64, f64) {
-        match self.support_fast(w, &w.map(|x| x.norm()), u) {
+        // A computed norm is within 2ε of the true one.
+        let nu = u.norm() * (1.0 + UNIT_SLACK);
+        match self.support_fast(w, &w.map(|x| x.norm()), u, nu) {
             (plus, minus, [true, true]) => (plus, minus),
             _ => self.support_exact(w, u),
         }
@@ -220,7 +227,8 @@ impl Space {
             let len = n.norm();
             if len.is_finite() && len > 0.0 {
                 let u = n / len;
-                let (plus, minus, accurate) = self.support_fast(w, &norms, u);
+                // u = n / fl(‖n‖) is a unit vector within 3ε.
+                let (plus, minus, accurate) = self.support_fast(w, &norms, u, 1.0 + UNIT_SLACK);
                 out.push(Facet {
                     normal: u,
                     plus,
