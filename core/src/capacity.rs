@@ -42,7 +42,8 @@ use crate::{
 /// product, so the facet that stops the ray may be represented by a slightly tilted
 /// plane, which can only overestimate; the tilt is about `ε / sin θ` (θ the angle between
 /// the facet's spanning edges) and matters only for facets nearly through 0 or nearly
-/// parallel to the ray. The LP comparison of `tests/capacity.rs` measures it.
+/// parallel to the ray. The root crate's `tests/capacity.rs` measures it against a face
+/// enumeration: at most 3e-12 relative over 19,418 positive pairs per model.
 pub const CAPACITY_ROUNDING: f64 = 1e-12;
 
 /// The force model: what bounds the contact forces.
