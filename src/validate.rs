@@ -1,6 +1,7 @@
 //! `trigrasp validate`: both analytic methods against rapier2d hold trials, grasp by
 //! grasp and wrench by wrench.
 
+mod convergence;
 mod files;
 mod identity;
 mod margin;
@@ -19,6 +20,7 @@ use crate::{
     random_grasp, Error, Evaluation, Measures, Progress, Scenario, Shard, MEASURE_COLUMNS,
 };
 
+pub use convergence::{convergence, Convergence, CONVERGENCE_GRASPS};
 pub use files::{disagreement_file_name, disagreement_scenario, ValidateOutput};
 pub use identity::validate_identity;
 pub use margin::grasp_margin;
@@ -40,9 +42,9 @@ pub const DEFAULT_BAND: f64 = 0.1;
 /// by about `F·s/ρ` in a direction whose capacity comes from a couple of two opposed
 /// fingers. For directions of small capacity this decides the outcome. Measured on the
 /// paper's trapezoid (2,000 grasps × 16 wrenches, loads 0.02 and 0.05): with no slide
-/// 0.91% and 0.76% of the decided trials disagree (all but four held above their
-/// capacity, on low-margin grasps), with 0.001 0.59% and 0.53%, with 0.003 0.22% and
-/// 0.22% (3% of trials borderline), with 0.01 under 0.1% but 7% borderline.
+/// 0.78% and 0.53% of the decided trials disagree (all of them held above their
+/// capacity, on low-margin grasps), with 0.001 0.46% and 0.31%, with 0.003 0.09% and
+/// 0.02% (3% of trials borderline).
 pub const DEFAULT_SLIDE: f64 = 0.003;
 
 /// Grasps simulated in parallel per batch (rows are written in order after each batch).
@@ -89,7 +91,8 @@ pub struct GraspRecord {
     pub evaluation: Evaluation,
     /// The four measures (ε in the scenario's `[measures]` frame).
     pub measures: Measures,
-    /// [`grasp_margin`]: ε for force closure, the exact margin otherwise.
+    /// [`grasp_margin`]: ε in the simulation's wrench metric for force closure, the
+    /// exact margin otherwise.
     pub margin: f64,
     /// The wrenches, with their predictions.
     pub wrenches: Vec<PlannedWrench>,
@@ -261,15 +264,7 @@ pub fn validate(
     let polygon = &scenario.polygon;
     let shard = config.shard;
     let total = shard.len(validate_total(scenario, config));
-    let grasp_at = |i: u64| -> (String, Grasp) {
-        match scenario.grasps.get(i as usize) {
-            Some(g) => (g.id.clone(), Grasp::new(g.contacts, scenario.friction)),
-            None => (
-                i.to_string(),
-                random_grasp(polygon, scenario.friction, config.seed, i),
-            ),
-        }
-    };
+    let grasp_at = |i: u64| validate_grasp(scenario, config, i);
     let plan = config.wrench_plan(polygon);
     let mut summary = ValidateSummary::new(scenario, config);
     let mut start = 0;
@@ -295,7 +290,7 @@ pub fn validate(
                     id,
                     grasp,
                     evaluation,
-                    margin: grasp_margin(&evaluation, &measures),
+                    margin: grasp_margin(&evaluation, &grasp, &plan.frame),
                     measures,
                     wrenches,
                     sim,
@@ -330,6 +325,18 @@ pub fn validate(
     }
     summary.finish(started.elapsed().as_secs_f64());
     Ok(summary)
+}
+
+/// Grasp `i` of a validation, with its id: the scenario's explicit grasp `i`, else sample
+/// grasp `i` of the seed (its id the index).
+pub fn validate_grasp(scenario: &Scenario, config: &ValidateConfig, i: u64) -> (String, Grasp) {
+    match scenario.grasps.get(i as usize) {
+        Some(g) => (g.id.clone(), Grasp::new(g.contacts, scenario.friction)),
+        None => (
+            i.to_string(),
+            random_grasp(&scenario.polygon, scenario.friction, config.seed, i),
+        ),
+    }
 }
 
 /// How many grasps a run validates: `config.grasps`, at most the explicit grasps when the

@@ -462,8 +462,15 @@ const SLURM_1_OF_4: [(&str, &str); 2] = [
 
 #[test]
 fn the_scheduler_environment_alone_never_shards_a_run() {
-    // The case: one array task per load ratio, each a whole run with its gate.
-    let sc = scenario("trapezoid-validate");
+    // The case: one array task per load ratio, each a whole run with its gate
+    // (here made to fail: every grasp's first trial is forced to slip).
+    let t = TempDir::new().unwrap();
+    let sc = t.path().join("gate.toml");
+    let text = fs::read_to_string(scenario("trapezoid-validate")).unwrap().replace(
+        "load_ratio = 0.02",
+        "load_ratio = 0.02\ninject_fault = { kind = \"slip\", trial = 0 }",
+    );
+    fs::write(&sc, text).unwrap();
     let a = [
         "validate",
         s(&sc),

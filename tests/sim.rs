@@ -313,25 +313,29 @@ fn the_validate_gate_fails_with_exit_1() {
 }
 
 #[test]
-fn every_shipped_scenario_passes_its_validate_gate_on_a_small_run() {
+fn every_shipped_scenario_passes_its_validate_gate_at_full_size() {
+    // 2,000 grasps × 16 wrenches each, as shipped (about 2 s each on 2 cores).
     for name in ["trapezoid-validate", "triangle", "hexagon", "l-shape"] {
         let file = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("scenarios/{name}.toml"));
-        let out = run(
-            &[
-                "validate",
-                file.to_str().unwrap(),
-                "--grasps",
-                "100",
-                "--wrenches",
-                "4",
-            ],
-            &[],
-        );
+        let out = run(&["validate", file.to_str().unwrap(), "--json"], &[]);
         assert_eq!(
             out.status.code(),
             Some(0),
             "{name}: {}",
             String::from_utf8_lossy(&out.stdout)
+        );
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        // Every force-closure grasp settles (the chosen squeeze), and the gate is the
+        // capacity's.
+        assert_eq!(
+            v["slipped_settling"]["force_closure"].as_u64(),
+            Some(0),
+            "{name}"
+        );
+        assert_eq!(
+            v["expect"]["checks"][0]["key"].as_str(),
+            Some("max_capacity_disagreement_rate"),
+            "{name}"
         );
     }
 }

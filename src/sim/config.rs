@@ -16,7 +16,8 @@ use serde::{Deserialize, Serialize};
 /// controller), so the grasp can resist exactly what some contact forces inside the cones
 /// with `N ≤ F` can resist. A passive grip (the squeeze alone, held in position) cannot:
 /// its forces are set by its stiffness, and on trapezoid grasps it broke at a median 0.49
-/// of the per-finger capacity (`examples/grip_calibration.rs`).
+/// of the per-finger capacity (120 grasp-direction pairs, breaking loads by bisection as
+/// `trigrasp calibrate` finds them).
 ///
 /// ```text
 /// force limit        F = force_limit · mass · ρ
@@ -104,7 +105,9 @@ pub struct SimConfig {
     /// 0.01.
     pub hold_tolerance: f64,
     /// Motion under load beyond which the object has slipped (escaped), as a fraction of
-    /// `ρ`. Default 0.05.
+    /// `ρ`. Default 0.02: an object that moved further and stuck again holds in another
+    /// grasp (on nearly degenerate grasps of the triangle, shifts of 0.03·ρ turned into
+    /// holds at 5–25 times the capacity).
     pub slip_tolerance: f64,
     /// Speed below which the object is at rest, in `ρ` per second (linear, and angular
     /// times `ρ`). Default 0.02.
@@ -173,7 +176,7 @@ impl Default for SimConfig {
             load_ratio: 0.1,
             settle_tolerance: 0.02,
             hold_tolerance: 0.01,
-            slip_tolerance: 0.05,
+            slip_tolerance: 0.02,
             rest_speed: 0.02,
             rest_acceleration: 0.1,
             min_finger_force_fraction: 0.5,

@@ -73,11 +73,19 @@ impl ForceDistribution {
         self.margin > 0.0
     }
 
-    /// The squeeze of largest margin, normalised to `max N_i = 1`; torques about `centre`
-    /// divided by `rho`. [`ForceDistribution::equal`] when the grasp has none with a
-    /// margin above [`MIN_SQUEEZE_MARGIN`].
+    /// The squeeze of largest margin, normalised to `max N_i = 1` (the LP also asks
+    /// `Σ N_i ≥ 1`, so that it is never the zero force); torques about `centre` divided
+    /// by `rho`.
+    ///
+    /// Edge cases: a grasp with no squeeze of margin above [`MIN_SQUEEZE_MARGIN`] (it is
+    /// not force closure) gets [`ForceDistribution::equal`], and usually slips while
+    /// settling. This includes the grasps that can be in equilibrium only with some force
+    /// on the edge of its cone (two opposed fingers and an idle third, say): such an
+    /// equilibrium slides at the least disturbance, and simulating loads on it measured
+    /// nothing but that (on the triangle, 20 of 20 such trials far below their capacity
+    /// slipped).
     pub fn squeeze(grasp: &Grasp, centre: Point2<f64>, rho: f64) -> Self {
-        match solve(grasp, centre, rho, Vector3::zeros(), 1.0, 0.0) {
+        match solve(grasp, centre, rho, Vector3::zeros(), 1.0, -1.0) {
             Some(s) if s.margin > MIN_SQUEEZE_MARGIN => {
                 let top = s.normal.iter().copied().fold(0.0, f64::max);
                 Self {
@@ -109,7 +117,8 @@ impl ForceDistribution {
     }
 }
 
-/// The LP of [`ForceDistribution`], with `m ≥ floor` and `m ≤ limit`.
+/// The LP of [`ForceDistribution`], with `m ≥ floor` and `m ≤ limit`; for the squeeze
+/// (a zero load) also `Σ N_i ≥ limit`.
 fn solve(
     grasp: &Grasp,
     centre: Point2<f64>,
@@ -141,6 +150,13 @@ fn solve(
             row.push((t[i], at));
         }
         p.add_constraint(&row, ComparisonOp::Eq, -load[axis]);
+    }
+    if load == Vector3::zeros() {
+        p.add_constraint(
+            [(n[0], 1.0), (n[1], 1.0), (n[2], 1.0)],
+            ComparisonOp::Ge,
+            limit,
+        );
     }
     for i in 0..3 {
         p.add_constraint([(n[i], mu), (t[i], -1.0), (m, -1.0)], ComparisonOp::Ge, 0.0);

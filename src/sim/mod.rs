@@ -185,10 +185,28 @@ pub fn settled(
         trials: Vec::new(),
         errors: Vec::new(),
     };
+    if let Some(k) = fingers.iter().position(|f| f.touches_another_edge) {
+        let e = format!(
+            "finger {} touches another edge of the object (clearance {:.4} of its size): the simulated grasp would not be the analysed one",
+            k + 1,
+            fingers[k].clearance
+        );
+        sim.trials = vec![(TrialOutcome::SimError, none); trials];
+        sim.errors = vec![Some(e); trials];
+        return (None, sim);
+    }
     let r = guarded(|| {
         let world = GraspWorld::new(polygon, grasp, &fingers, config);
         let mut pipeline = PhysicsPipeline::new();
-        settle(world, grasp, rho, commanded, config, &mut pipeline)
+        settle(
+            world,
+            grasp,
+            rho,
+            commanded,
+            squeeze.balanced(),
+            config,
+            &mut pipeline,
+        )
     });
     match r {
         Ok(s) => {

@@ -86,6 +86,55 @@ impl Motion {
     }
 }
 
+/// Decides when the object is at rest: its speeds below [`SimConfig::rest_speed`]·ρ
+/// (linear, and angular times ρ) for [`SimConfig::dwell_time`], and their change over
+/// that time at most [`SimConfig::rest_acceleration`]·ρ·dwell (an object sliding under a
+/// small unbalanced force is slow at first, but speeds up).
+struct RestDetector {
+    rest: f64,
+    accel: f64,
+    dwell: u64,
+    rho: f64,
+    still: u64,
+    window: (Vector2<f64>, f64),
+}
+
+impl RestDetector {
+    fn new(config: &SimConfig, rho: f64) -> Self {
+        Self {
+            rest: config.rest_speed * rho,
+            accel: config.rest_acceleration * rho * config.dwell_time,
+            dwell: config.dwell_steps(),
+            rho,
+            still: 0,
+            window: (Vector2::zeros(), 0.0),
+        }
+    }
+
+    /// Counts one step with the object's velocities; true once it is at rest.
+    fn at_rest(&mut self, (v, w): (Vector2<f64>, f64)) -> bool {
+        if v.norm() > self.rest || w.abs() * self.rho > self.rest {
+            self.still = 0;
+            return false;
+        }
+        if self.still == 0 {
+            self.window = (v, w);
+        }
+        self.still += 1;
+        if self.still < self.dwell {
+            return false;
+        }
+        let dv = (v - self.window.0)
+            .norm()
+            .max((w - self.window.1).abs() * self.rho);
+        if dv <= self.accel {
+            return true;
+        }
+        self.still = 0;
+        false
+    }
+}
+
 /// A grasp after its settle phase.
 #[derive(Clone)]
 pub struct Settled {
@@ -112,12 +161,19 @@ pub struct Settled {
 }
 
 /// Runs the settle phase: the fingers press with exactly `commanded` (force mode) for
-/// [`SimConfig::settle_time`]; stops early once the object has moved beyond
-/// [`SimConfig::settle_tolerance`]·ρ (translation, or rotation times ρ) from its initial
-/// pose.
+/// [`SimConfig::settle_time`], then (when `balanced`: the squeeze balances the object
+/// strictly inside the cones) are held where they are pressing with the same forces,
+/// until the object is at rest (speeds below [`SimConfig::rest_speed`] for
+/// [`SimConfig::dwell_time`]; at most [`SimConfig::hold_time`] more); it stops early once
+/// the object has moved beyond [`SimConfig::settle_tolerance`]·ρ (translation, or rotation
+/// times ρ) from its initial pose, and has not settled unless it came to rest.
 ///
-/// The grasp has settled when it stayed within the tolerance and every finger presses
-/// with at least [`SimConfig::min_finger_force_fraction`] of its own commanded force.
+/// The grasp has settled when its squeeze is balanced, it stayed within the tolerance and
+/// came to rest, and every finger presses with at least
+/// [`SimConfig::min_finger_force_fraction`] of its own commanded force. A grasp whose
+/// squeeze is not balanced (it is not force closure) is simulated while settling but
+/// never settles: the commanded forces have no equilibrium, so coming to rest would mean
+/// sliding into another grasp.
 /// When it stayed within the tolerance but a finger's force collapsed below that, the
 /// settle phase is an error (`sim_error`, with the finger and its force): a collapsed
 /// preload is never counted as held, and never scales a load.
@@ -126,6 +182,7 @@ pub fn settle(
     grasp: &Grasp,
     rho: f64,
     commanded: [f64; 3],
+    balanced: bool,
     config: &SimConfig,
     pipeline: &mut PhysicsPipeline,
 ) -> Settled {
@@ -140,9 +197,50 @@ pub fn settle(
         None,
         config.step_budget,
     );
+    // Then, when the squeeze balances the object, held in position where they are,
+    // pressing with the same forces: the object must come to rest (a force-controlled
+    // finger would let it roll wherever two contacts share an edge line). An unbalanced
+    // squeeze stays force-controlled: held in position, the fingers would wedge the
+    // object into a passive rest with other forces than the commanded ones.
+    let (k, c) = config.hold_spring(rho);
+    if balanced {
+        world.hold_fingers(commanded, k, c, config.force_limit(rho));
+    }
+    let mut at_rest = false;
+    if error.is_none() && m.displacement <= limit && m.rotation * rho <= limit {
+        let mut detector = RestDetector::new(config, rho);
+        for _ in 0..config.hold_steps() {
+            if m.steps >= config.step_budget {
+                error = Some(format!(
+                    "exceeded the step budget of {} steps while settling",
+                    config.step_budget
+                ));
+                break;
+            }
+            world.step(pipeline);
+            m.steps += 1;
+            if !world.state_is_finite() {
+                error = Some(format!(
+                    "the object's state became non-finite at step {}",
+                    m.steps
+                ));
+                break;
+            }
+            let (t, r) = world.displacement();
+            m.displacement = m.displacement.max(t.norm());
+            m.rotation = m.rotation.max(r.abs());
+            if m.displacement > limit || m.rotation * rho > limit {
+                break;
+            }
+            if detector.at_rest(world.velocity()) {
+                at_rest = true;
+                break;
+            }
+        }
+    }
     m.forces = world.finger_forces();
     let mean_normal = m.forces.iter().map(|f| f.normal).sum::<f64>() / 3.0;
-    let still = m.displacement <= limit && m.rotation * rho <= limit;
+    let still = at_rest && m.displacement <= limit && m.rotation * rho <= limit;
     if error.is_none() && still {
         let weak = (0..3).find(|&k| {
             let n = m.forces[k].normal;
@@ -158,9 +256,14 @@ pub fn settle(
             ));
         }
     }
-    let ok = error.is_none() && still;
-    let (k, c) = config.hold_spring(rho);
-    world.hold_fingers(commanded, k, c, config.force_limit(rho));
+    // Without a balanced squeeze there is no equilibrium of the commanded forces: an
+    // object that comes to rest anyway has slid into another grasp than the analysed one
+    // (on the triangle, such grasps rested after turning by 0.01 rad, then slipped under
+    // loads far below the capacity of the grasp they had been).
+    let ok = error.is_none() && still && balanced;
+    if !balanced {
+        world.hold_fingers(commanded, k, c, config.force_limit(rho));
+    }
     Settled {
         world,
         grasp: *grasp,
@@ -240,18 +343,14 @@ pub fn hold_load(
     let (t0, r0) = world.displacement();
     let fine = config.hold_tolerance * rho;
     let gross = config.slip_tolerance * rho;
-    let rest = config.rest_speed * rho;
     let ramp = config.ramp_steps();
-    let dwell = config.dwell_steps();
     let mut m = Motion {
         displacement: 0.0,
         rotation: 0.0,
         steps: 0,
         forces: [FingerForce::default(); 3],
     };
-    let accel = config.rest_acceleration * rho;
-    let mut still = 0;
-    let mut window = (Vector2::zeros(), 0.0);
+    let mut detector = RestDetector::new(config, rho);
     let mut at_rest = false;
     let mut error = None;
     for step in 1..=config.hold_steps() {
@@ -281,24 +380,10 @@ pub fn hold_load(
         if m.displacement > gross || m.rotation * rho > gross {
             break;
         }
-        let (v, w) = world.velocity();
-        // Rest is counted only once the load is complete: slow, and not speeding up over
-        // the dwell (an object sliding under a small excess load is slow at first).
-        if step > ramp && v.norm() <= rest && w.abs() * rho <= rest {
-            if still == 0 {
-                window = (v, w);
-            }
-            still += 1;
-        } else {
-            still = 0;
-        }
-        if still >= dwell {
-            let dv = (v - window.0).norm().max((w - window.1).abs() * rho);
-            if dv <= accel * config.dwell_time {
-                at_rest = true;
-                break;
-            }
-            still = 0;
+        // Rest is counted only once the load is complete.
+        if step > ramp && detector.at_rest(world.velocity()) {
+            at_rest = true;
+            break;
         }
     }
     m.forces = world.finger_forces();

@@ -20,10 +20,10 @@ pub const EXTRA_CONTACT_ANGLE: f64 = 0.05;
 
 /// The integral gain of the fingers' force tracking ([`GraspWorld::track_forces`]): the
 /// fraction of a finger's force error corrected per step. Measured on 120 trapezoid
-/// (grasp, direction) pairs (`examples/grip_calibration.rs`): 0 leaves the median
-/// breaking load at 0.93 of the capacity (the contact compliance estimate is low), 0.1
-/// gives 0.99; larger gains let the rolling mode of grasps with two contacts on one edge
-/// line grow.
+/// (grasp, direction) pairs by bisection on the breaking load (as `trigrasp calibrate`
+/// does), with the contacts at 30 Hz: 0 left the median breaking load at 0.93 of the
+/// capacity (the contact compliance estimate is low), 0.1 gave 0.99; larger gains let
+/// the rolling mode of grasps with two contacts on one edge line grow.
 pub const FORCE_TRACKING_GAIN: f64 = 0.1;
 
 /// The characteristic length `ρ` of a polygon: the largest distance from its area
@@ -55,9 +55,13 @@ pub struct FingerPlacement {
     /// The intended inward normal: the finger's joint axis.
     pub normal: Vector2<f64>,
     /// The smallest gap between the ball and any other edge, or between the contact and
-    /// the ends of its own edge less one ball radius, relative to `ρ`; at most 0 means an
-    /// extra contact (or the contact sliding off its edge) is possible.
+    /// the ends of its own edge less the hold tolerance, relative to `ρ`; at most 0 means
+    /// an extra contact, or the contact sliding off its edge, is possible.
     pub clearance: f64,
+    /// Whether the ball, touching its contact, already touches another edge of the object
+    /// (at a reflex vertex, or across a thin part): then the simulated grasp has more
+    /// contacts than the analysed one, and is not simulated.
+    pub touches_another_edge: bool,
 }
 
 /// Places the three finger balls of a grasp, touching their contacts, and measures
@@ -66,7 +70,8 @@ pub struct FingerPlacement {
 /// ```text
 /// centre_i = C_i − r·n_i
 /// clearance_i = min( min over other edges e of dist(centre_i, e) − r,
-///                    dist(C_i, ends of its own edge) − r ) / ρ
+///                    dist(C_i, ends of its own edge) − hold_tolerance·ρ ) / ρ
+/// touches another edge ⇔ min over other edges e of dist(centre_i, e) ≤ r
 /// ```
 ///
 /// The own edge is the edge nearest to the contact whose inward normal is the contact's.
@@ -82,20 +87,21 @@ pub fn place_fingers(polygon: &Polygon, grasp: &Grasp, config: &SimConfig) -> [F
                 let (p, q) = polygon.edge(j);
                 segment_distance(c.point, a, b).total_cmp(&segment_distance(c.point, p, q))
             });
-        let mut clearance = f64::INFINITY;
+        let slide = config.hold_tolerance * rho;
+        let (mut ends, mut others) = (f64::INFINITY, f64::INFINITY);
         for i in 0..polygon.len() {
             let (a, b) = polygon.edge(i);
             if Some(i) == own {
-                clearance = clearance.min((c.point - a).norm() - r);
-                clearance = clearance.min((c.point - b).norm() - r);
+                ends = ends.min((c.point - a).norm().min((c.point - b).norm()) - slide);
             } else {
-                clearance = clearance.min(segment_distance(centre, a, b) - r);
+                others = others.min(segment_distance(centre, a, b) - r);
             }
         }
         FingerPlacement {
             centre,
             normal: c.normal,
-            clearance: clearance / rho,
+            clearance: ends.min(others) / rho,
+            touches_another_edge: others <= 0.0,
         }
     })
 }
@@ -327,6 +333,7 @@ impl GraspWorld {
         let compliance = [1.0 / stiffness + contact; 3];
         self.hold = Some(Hold {
             at,
+            base: force,
             offset: force.map(|f| f / stiffness),
             trim: [0.0; 3],
             compliance,
@@ -338,23 +345,24 @@ impl GraspWorld {
     }
 
     /// In impedance mode, moves each finger's spring so that the finger presses with
-    /// `force`: a feed-forward part puts the spring's rest point `force · compliance`
-    /// past where the finger first touched (the motor's spring and the contact in
-    /// series, the contact's compliance estimated by [`GraspWorld::hold_fingers`]), and
-    /// a slow integral part trims it by [`FORCE_TRACKING_GAIN`] of the remaining force
-    /// error per call. The fingers stay position-held at high frequency: a fast force
+    /// `force`: a feed-forward part moves the spring's rest point by the change of force
+    /// from the hold's, times the series compliance of the motor's spring and the contact
+    /// (the contact's estimated by [`GraspWorld::hold_fingers`]), and a slow integral
+    /// part trims it by [`FORCE_TRACKING_GAIN`] of the remaining force error per call. The fingers stay position-held at high frequency: a fast force
     /// loop would leave the object free to roll wherever two contacts share an edge
     /// line. Does nothing before [`GraspWorld::hold_fingers`].
     ///
     /// ```text
-    /// rest point_k = force_k · c_k + trim_k,   trim_k += g · (force_k − N_k) · c_k
+    /// rest point_k = x_k + base_k / stiffness + (force_k − base_k) · c + trim_k,
+    /// trim_k += g · (force_k − N_k) · c,   base_k the force at the hold, N_k read back
     /// ```
     pub fn track_forces(&mut self, force: [f64; 3]) {
         let Some(mut h) = self.hold else { return };
         let now = self.finger_forces();
         for k in 0..3 {
             h.trim[k] += FORCE_TRACKING_GAIN * (force[k] - now[k].normal) * h.compliance[k];
-            h.offset[k] = force[k] * h.compliance[k] - h.at[k] + h.trim[k];
+            h.offset[k] =
+                h.base[k] / h.stiffness + (force[k] - h.base[k]) * h.compliance[k] + h.trim[k];
         }
         self.hold = Some(h);
         self.apply_hold();
@@ -497,6 +505,7 @@ impl GraspWorld {
 #[derive(Clone, Copy, Debug)]
 struct Hold {
     at: [f64; 3],
+    base: [f64; 3],
     offset: [f64; 3],
     trim: [f64; 3],
     compliance: [f64; 3],

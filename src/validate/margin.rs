@@ -1,11 +1,15 @@
 //! The one margin by which validation results are stratified.
 
-use crate::{Evaluation, Measures};
+use trigrasp_core::{ferrari_canny_with_verdict, Grasp, TorqueFrame};
 
-/// The margin of a grasp, used to bin the validator's disagreements: Ferrari–Canny ε
-/// (L1, torque in the scenario's `[measures]` frame) for grasps the exact test calls force
-/// closure, and the exact test's signed margin (≤ 0) for the others, so that the
-/// force-closure bins are quantiles of ε and every other grasp sorts below them.
+use crate::Evaluation;
+
+/// The margin of a grasp, used to bin the validator's results: Ferrari–Canny ε (L1) **in
+/// the simulation's wrench metric** — torques about the object's area centroid divided by
+/// its size `ρ`, the coordinates `(f_x, f_y, τ/ρ)` of the loads — for grasps the exact
+/// test calls force closure, and the exact test's signed margin (≤ 0) for the others, so
+/// that the force-closure bins are quantiles of ε and every other grasp sorts below them.
+/// (The ε column of `grasps.csv` is in the scenario's `[measures]` frame instead.)
 ///
 /// ```
 /// use nalgebra::{Point2, Vector2};
@@ -16,12 +20,15 @@ use crate::{Evaluation, Measures};
 ///     [c(1.5, 0.0, 0.0, 1.0), c(4.5, 0.0, 0.0, 1.0), c(3.0, h, 0.0, -1.0)],
 ///     Friction::from_half_angle_deg(10.0).unwrap(),
 /// );
-/// let (e, m) = trigrasp::Evaluation::measured(&g, &TorqueFrame::new(Point2::new(3.0, 4.0 * h / 9.0), 1.0).unwrap());
-/// assert!((trigrasp::grasp_margin(&e, &m) - 10f64.to_radians().sin()).abs() < 1e-12);
+/// let e = trigrasp::Evaluation::of(&g);
+/// // The paper's Fig. 8(a): about the trapezoid's centroid, ε = sin 10° whatever the
+/// // torque scale, since its weakest wrenches are pure forces.
+/// let frame = TorqueFrame::new(Point2::new(3.0, 4.0 * h / 9.0), 3.2145502536643185).unwrap();
+/// assert!((trigrasp::grasp_margin(&e, &g, &frame) - 10f64.to_radians().sin()).abs() < 1e-12);
 /// ```
-pub fn grasp_margin(evaluation: &Evaluation, measures: &Measures) -> f64 {
+pub fn grasp_margin(evaluation: &Evaluation, grasp: &Grasp, frame: &TorqueFrame) -> f64 {
     if evaluation.wrench.is_force_closure() {
-        measures.epsilon
+        ferrari_canny_with_verdict(grasp, frame, evaluation.wrench).l1
     } else {
         evaluation.wrench_margin.min(0.0)
     }

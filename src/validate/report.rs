@@ -201,6 +201,10 @@ pub struct MarginBin {
     pub disagreement_rate: f64,
     /// `trial_disagreements / trials`.
     pub trial_disagreement_rate: f64,
+    /// Trials in the bin that the capacity does not call borderline.
+    pub capacity_trials: u64,
+    /// Of them, true disagreements with the capacity.
+    pub capacity_disagreements: u64,
 }
 
 /// Everything one grasp contributes to the summary: what `validate` journals per grasp
@@ -325,6 +329,7 @@ struct BinEntry {
     wrench: bool,
     trials: u64,
     trial_disagreements: u64,
+    capacity: CapacityMatrix,
 }
 
 /// Timing of the run (not reproducible; never in the CSVs).
@@ -379,7 +384,9 @@ pub struct ValidateSummary {
     /// The exact per-wrench disagreement rate.
     pub wrench_disagreement_rate: f64,
     /// The force-closure grasps (exact test) in equal-count quantile bins of ε, the
-    /// Ferrari–Canny measure (deciles), lowest first.
+    /// Ferrari–Canny measure (L1) in the simulation's wrench metric — torques about the
+    /// area centroid divided by `ρ` (see [`super::grasp_margin`]) — deciles, lowest
+    /// first.
     pub by_margin: Vec<MarginBin>,
     /// The grasps that are not force closure, as one bin (their margin is ≤ 0).
     pub nonfc: MarginBin,
@@ -387,6 +394,9 @@ pub struct ValidateSummary {
     pub disagreement_files: u64,
     /// Timing.
     pub timing: Timing,
+    /// The convergence check, with `--convergence`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub convergence: Option<super::Convergence>,
     /// The gate's result, when the scenario has validate keys in `[expect]`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub expect: Option<GateReport>,
@@ -436,6 +446,7 @@ impl ValidateSummary {
             nonfc: MarginBin::default(),
             disagreement_files: 0,
             timing: Timing::default(),
+            convergence: None,
             expect: None,
             entries: Vec::new(),
         }
@@ -491,6 +502,7 @@ impl ValidateSummary {
                 wrench: e.wrench_disagrees,
                 trials: e.binned_trials,
                 trial_disagreements: e.trial_disagreements,
+                capacity: e.capacity,
             });
         }
     }
@@ -569,11 +581,16 @@ impl ValidateSummary {
             self.slipped_settling.force_closure,
             self.slipped_settling.trials
         );
-        s += "  force closure by margin decile [lo..hi: disagreeing grasps/grasps, trials]:\n   ";
+        s += "  force closure by decile of epsilon (torque/rho) [lo..hi: capacity disagreements/decided trials; wrench: disagreeing grasps/grasps]:\n   ";
         for b in &self.by_margin {
             s += &format!(
-                " [{:.3}..{:.3}: {}/{}, {}/{}]",
-                b.lo, b.hi, b.wrench_disagreements, b.grasps, b.trial_disagreements, b.trials
+                " [{:.3}..{:.3}: {}/{}; {}/{}]",
+                b.lo,
+                b.hi,
+                b.capacity_disagreements,
+                b.capacity_trials,
+                b.wrench_disagreements,
+                b.grasps
             );
         }
         s += &format!(
@@ -591,6 +608,12 @@ impl ValidateSummary {
             self.timing.trials_per_s,
             self.timing.simulated_trials_per_s
         );
+        if let Some(c) = &self.convergence {
+            s += &format!(
+                "  convergence (first {} grasps at dt {:.6} s, {} substeps): {} of {} trials flip ({:.4}); of those not borderline {} of {} ({:.4}); {} grasps settle differently\n",
+                c.grasps, c.dt, c.substeps, c.flips, c.trials, c.flip_rate, c.decided_flips, c.decided_trials, c.decided_flip_rate, c.settle_flips
+            );
+        }
         if let Some(e) = &self.expect {
             s += &e.to_text();
         }
@@ -629,6 +652,8 @@ fn margin_bins(entries: &[BinEntry], bins: usize) -> Vec<MarginBin> {
                 bin.paper_disagreements += u64::from(e.paper);
                 bin.trials += e.trials;
                 bin.trial_disagreements += e.trial_disagreements;
+                bin.capacity_trials += e.capacity.decided();
+                bin.capacity_disagreements += e.capacity.disagreements();
             }
             bin.disagreement_rate = bin.wrench_disagreements as f64 / bin.grasps as f64;
             bin.trial_disagreement_rate = if bin.trials == 0 {

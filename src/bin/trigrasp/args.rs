@@ -168,6 +168,10 @@ pub(crate) enum Command {
         /// it resists it nowhere.
         #[arg(long, default_value_t = trigrasp::DEFAULT_SLIDE, allow_negative_numbers = true)]
         slide: f64,
+        /// Also simulate the run's first 200 grasps again with half the time step and
+        /// twice the substeps, and report how many trial outcomes flip.
+        #[arg(long)]
+        convergence: bool,
         /// Write grasps.csv, trials.csv and disagreements/*.toml into this directory,
         /// batch by batch as grasps finish (committed in .trigrasp-run/manifest.json).
         #[arg(long, short, value_name = "DIR")]

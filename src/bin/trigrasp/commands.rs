@@ -106,6 +106,7 @@ pub(crate) fn run_validate(
     load_ratio: Option<f64>,
     band: f64,
     slide: f64,
+    convergence: bool,
     output: Option<PathBuf>,
     (resume, mode): (bool, trigrasp::journal::Mode),
     shard: Option<trigrasp::ShardChoice>,
@@ -169,6 +170,9 @@ pub(crate) fn run_validate(
     };
     if let Some(o) = out {
         o.finish(total)?;
+    }
+    if convergence {
+        summary.convergence = Some(trigrasp::convergence(&sc, &config));
     }
     // A shard of several is part of the run: its gate is checked by `merge`.
     if shard.is_whole() {

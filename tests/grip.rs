@@ -1,0 +1,378 @@
+//! The simulation's grip and the capacity tally: the squeeze balances exactly the
+//! force-closure grasps, the simulated breaking load is the bounded-force capacity, a
+//! finger that would touch a second edge is not simulated, the `--json` tally adds up,
+//! the refined time step changes no escape wrench and no preload, and bad flags are
+//! refused naming the flag.
+//!
+//! Sizes are bounded: the whole file runs in a few seconds in release.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+use nalgebra::{Point2, Vector2, Vector3};
+use rapier2d_f64::prelude::PhysicsPipeline;
+use tempfile::TempDir;
+use trigrasp::sim::{
+    characteristic_length, hold_load, settled, simulate, ForceDistribution, SimConfig,
+};
+use trigrasp::{plan_wrenches, random_grasp, WrenchPlan};
+use trigrasp_core::{
+    paper_trapezoid, wrench_verdict, Friction, Grasp, Polygon, Verdict, WrenchCapacity,
+};
+
+fn run(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_trigrasp"))
+        .args(args)
+        .output()
+        .expect("trigrasp runs")
+}
+
+fn scenario(name: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join(format!("scenarios/{name}.toml"))
+        .to_string_lossy()
+        .into_owned()
+}
+
+fn json(out: &Output) -> serde_json::Value {
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("JSON on stdout")
+}
+
+/// The contact forces of a distribution, summed as a wrench `(f, τ/ρ)` about `o`.
+fn net_wrench(g: &Grasp, d: &ForceDistribution, o: Point2<f64>, rho: f64) -> Vector3<f64> {
+    let mut w = Vector3::zeros();
+    for (k, c) in g.contacts.iter().enumerate() {
+        let t = Vector2::new(-c.normal.y, c.normal.x);
+        let f = c.normal * d.normal[k] + t * d.tangent[k];
+        w += Vector3::new(f.x, f.y, (c.point - o).perp(&f) / rho);
+    }
+    w
+}
+
+#[test]
+fn the_squeeze_balances_strictly_inside_the_cones_exactly_for_force_closure() {
+    let p = paper_trapezoid();
+    let (o, rho) = (p.centroid(), characteristic_length(&p));
+    let (mut fc, mut unresolved) = (0, 0);
+    for deg in [5.0, 10.0, 30.0] {
+        let f = Friction::from_half_angle_deg(deg).unwrap();
+        for i in 0..400 {
+            let g = random_grasp(&p, f, 7, i);
+            let s = ForceDistribution::squeeze(&g, o, rho);
+            // The oracle is the exact test, not the LP.
+            let is_fc = wrench_verdict(&g) == Verdict::ForceClosure;
+            if !is_fc {
+                assert!(!s.balanced(), "grasp {i} at {deg}°: {s:?}");
+                continue;
+            }
+            fc += 1;
+            // Some force-closure grasps have margins below the LP's resolution; those
+            // fall back to equal forces, which the simulation never settles.
+            if !s.balanced() {
+                unresolved += 1;
+                continue;
+            }
+            assert!(net_wrench(&g, &s, o, rho).norm() < 1e-7, "grasp {i}: {s:?}");
+            let mu = f.mu();
+            for k in 0..3 {
+                assert!(mu * s.normal[k] - s.tangent[k].abs() >= s.margin - 1e-9);
+                assert!(s.normal[k] > 0.0 && s.normal[k] <= 1.0 + 1e-9);
+            }
+            assert!((s.normal.iter().copied().fold(0.0, f64::max) - 1.0).abs() < 1e-9);
+        }
+    }
+    assert!(fc > 150, "{fc}");
+    assert!(unresolved * 50 <= fc, "{unresolved} of {fc} unresolved");
+}
+
+#[test]
+fn the_balancing_forces_exist_exactly_below_the_per_finger_capacity() {
+    // The grip's controller (an LP) and the capacity (ray–polytope, in the core) are
+    // independent: at 0.95 of the capacity the LP balances the load inside the cones
+    // with N ≤ F, at 1.05 it cannot.
+    let p = paper_trapezoid();
+    let f = Friction::from_half_angle_deg(10.0).unwrap();
+    let config = SimConfig::default();
+    let (o, rho) = (p.centroid(), characteristic_length(&p));
+    let limit = config.force_limit(rho);
+    let mut checked = 0;
+    for i in 0..300 {
+        let g = random_grasp(&p, f, 3, i);
+        if wrench_verdict(&g) != Verdict::ForceClosure {
+            continue;
+        }
+        let plan = WrenchPlan::new(3, 4, &p, &config, 0.0);
+        for w in plan_wrenches(&g, &i.to_string(), true, &plan) {
+            let cap = w.capacity;
+            assert!(cap > 0.0);
+            let inside = ForceDistribution::balancing(&g, o, rho, w.dir * 0.95 * cap, limit);
+            let outside = ForceDistribution::balancing(&g, o, rho, w.dir * 1.05 * cap, limit);
+            assert!(inside.margin > -1e-6 * limit, "grasp {i}: {inside:?}");
+            assert!(outside.margin < 0.0, "grasp {i}: {outside:?}");
+            checked += 1;
+        }
+    }
+    assert!(checked > 100, "{checked}");
+}
+
+/// The simulated breaking load by bisection on the load's size, in units of the capacity.
+fn breaking_ratio(p: &Polygon, g: &Grasp, dir: Vector3<f64>, cap: f64, config: &SimConfig) -> f64 {
+    let (s, sim) = settled(p, g, config, 0);
+    let s = s.expect("built and settled");
+    assert!(sim.settled, "{sim:?}");
+    let mut pipeline = PhysicsPipeline::new();
+    let (mut lo, mut hi) = (0.0, 2.0);
+    for _ in 0..7 {
+        let mid = 0.5 * (lo + hi);
+        let (o, _, e) = hold_load(&s, dir * mid * cap, config, &mut pipeline);
+        assert!(e.is_none(), "{e:?}");
+        if o.held() {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+#[test]
+fn the_simulated_breaking_load_is_the_per_finger_capacity() {
+    let p = paper_trapezoid();
+    let f = Friction::from_half_angle_deg(10.0).unwrap();
+    let config = SimConfig::default();
+    let frame = trigrasp_core::TorqueFrame {
+        reference: p.centroid(),
+        scale: characteristic_length(&p),
+    };
+    let limit = trigrasp_core::ForceLimit::PerFinger {
+        limit: config.force_limit(frame.scale),
+    };
+    let dirs = [
+        Vector3::new(1.0, 0.0, 0.0),
+        Vector3::new(0.0, -1.0, 0.0),
+        Vector3::new(0.0, 0.0, 1.0),
+    ];
+    let mut ratios = Vec::new();
+    for i in 0..60 {
+        let g = random_grasp(&p, f, 1, i);
+        if wrench_verdict(&g) != Verdict::ForceClosure {
+            continue;
+        }
+        let c = WrenchCapacity::new(&g, &frame, limit).unwrap();
+        for d in dirs {
+            let cap = c.along(d);
+            // Directions of tiny capacity are decided by second-order effects (see
+            // DEFAULT_SLIDE); this test asks for the plain agreement.
+            if cap < 0.05 * config.force_limit(frame.scale) {
+                continue;
+            }
+            ratios.push((i, breaking_ratio(&p, &g, d, cap, &config)));
+        }
+    }
+    assert!(ratios.len() >= 12, "{ratios:?}");
+    for &(i, r) in &ratios {
+        assert!(
+            (0.9..=1.1).contains(&r),
+            "grasp {i}: breaking load {r} x capacity"
+        );
+    }
+}
+
+#[test]
+fn a_finger_that_would_touch_a_second_edge_is_not_simulated() {
+    // An L; the third contact is 0.0117 above the reflex vertex (1, 1), closer than a
+    // finger ball's radius: the ball would touch the notch's floor too.
+    let l = Polygon::new(vec![
+        Point2::new(0.0, 0.0),
+        Point2::new(4.0, 0.0),
+        Point2::new(4.0, 1.0),
+        Point2::new(1.0, 1.0),
+        Point2::new(1.0, 4.0),
+        Point2::new(0.0, 4.0),
+    ])
+    .unwrap();
+    let at = |x, y| l.contact_at_point(Point2::new(x, y)).unwrap();
+    let g = Grasp::new(
+        [at(0.0, 0.838), at(3.628, 1.0), at(1.0, 1.0117)],
+        Friction::from_half_angle_deg(15.0).unwrap(),
+    );
+    let sim = simulate(&l, &g, &SimConfig::default(), &[Vector3::x()]);
+    assert!(!sim.settled);
+    assert!(sim.fingers[2].touches_another_edge, "{:?}", sim.fingers);
+    let e = sim.error().expect("a sim_error with its reason");
+    assert!(e.contains("finger 3 touches another edge"), "{e}");
+}
+
+#[test]
+fn the_json_tally_adds_up_and_disagreements_are_only_true_ones() {
+    let t = TempDir::new().unwrap();
+    let out = t.path().join("v");
+    let v = json(&run(&[
+        "validate",
+        &scenario("paper-trapezoid"),
+        "--grasps",
+        "120",
+        "--wrenches",
+        "6",
+        "--load-ratio",
+        "0.1",
+        "--output",
+        out.to_str().unwrap(),
+        "--json",
+    ]));
+    let c = &v["methods"]["capacity"];
+    let t_ = &c["per_trial"];
+    let n = |k: &str| t_[k].as_u64().unwrap();
+    let decided = n("hold_held") + n("hold_slipped") + n("slip_held") + n("slip_slipped");
+    assert_eq!(
+        decided + n("borderline"),
+        v["per_wrench"]["resistible_held"].as_u64().unwrap()
+            + v["per_wrench"]["resistible_slipped"].as_u64().unwrap()
+            + v["per_wrench"]["unresistible_held"].as_u64().unwrap()
+            + v["per_wrench"]["unresistible_slipped"].as_u64().unwrap(),
+        "every simulated trial is predicted once"
+    );
+    let rate = c["disagreement_rate"].as_f64().unwrap();
+    let want = (n("hold_slipped") + n("slip_held")) as f64 / decided as f64;
+    assert!((rate - want).abs() < 1e-15, "{rate} {want}");
+    assert_eq!(c["band"].as_f64(), Some(0.1));
+    assert!(c["shifted"].as_u64().is_some());
+    for k in ["fc_held", "fc_slipped", "nonfc_held", "nonfc_slipped"] {
+        assert!(c["per_grasp"][k].as_u64().is_some(), "{k}");
+    }
+    // The trials' CSV says the same, trial by trial.
+    let mut r = csv::Reader::from_path(out.join("trials.csv")).unwrap();
+    let h = r.headers().unwrap().clone();
+    let col = |name: &str| h.iter().position(|c| c == name).unwrap();
+    let (agrees, pred) = (col("capacity_agrees"), col("capacity_prediction"));
+    let mut wrong = 0;
+    for row in r.records() {
+        let row = row.unwrap();
+        wrong += u64::from(&row[agrees] == "false");
+        assert!(["hold", "slip", "borderline"].contains(&&row[pred]));
+    }
+    assert_eq!(wrong, n("hold_slipped") + n("slip_held"));
+    // One disagreement file (and its picture) per grasp with a true disagreement.
+    let files = std::fs::read_dir(out.join("disagreements"))
+        .map(|d| d.count())
+        .unwrap_or(0);
+    assert_eq!(files as u64, 2 * v["disagreement_files"].as_u64().unwrap());
+    assert!(v["disagreement_files"].as_u64().unwrap() <= wrong);
+}
+
+#[test]
+fn at_dt_1_960_with_16_substeps_no_escape_wrench_holds_and_no_preload_collapses() {
+    // The false agreement: at this step the old grip's preload collapsed while
+    // settling and grasps that are not force closure "held" their escape wrench.
+    let t = TempDir::new().unwrap();
+    let s = t.path().join("fine.toml");
+    let mut text = std::fs::read_to_string(scenario("paper-trapezoid")).unwrap();
+    text = text.replace(
+        "[sampling]",
+        "[simulation]\ndt = 0.0010416666666666667\nsubsteps = 16\n\n[sampling]",
+    );
+    std::fs::write(&s, text).unwrap();
+    let out = t.path().join("v");
+    let v = json(&run(&[
+        "validate",
+        s.to_str().unwrap(),
+        "--grasps",
+        "150",
+        "--wrenches",
+        "4",
+        "--output",
+        out.to_str().unwrap(),
+        "--json",
+    ]));
+    assert_eq!(v["sim_error_grasps"].as_u64(), Some(0));
+    let mut r = csv::Reader::from_path(out.join("trials.csv")).unwrap();
+    let h = r.headers().unwrap().clone();
+    let col = |name: &str| h.iter().position(|c| c == name).unwrap();
+    let (kind, outcome) = (col("kind"), col("outcome"));
+    let mut escapes = 0;
+    for row in r.records() {
+        let row = row.unwrap();
+        if &row[kind] == "escape" {
+            escapes += 1;
+            assert!(!["held", "shifted"].contains(&&row[outcome]), "{row:?}");
+        }
+    }
+    assert!(escapes > 50, "{escapes}");
+    // Every grasp that settled presses with at least half its commanded squeeze: the
+    // largest commanded force is half of F, so the mean is at least F/12.
+    let f = SimConfig::default().force_limit(characteristic_length(&paper_trapezoid()));
+    let mut g = csv::Reader::from_path(out.join("grasps.csv")).unwrap();
+    let h = g.headers().unwrap().clone();
+    let col = |name: &str| h.iter().position(|c| c == name).unwrap();
+    let (sim, mean) = (col("sim"), col("mean_normal_force"));
+    for row in g.records() {
+        let row = row.unwrap();
+        if ["held", "slipped"].contains(&&row[sim]) {
+            let m: f64 = row[mean].parse().unwrap();
+            assert!(m >= f / 12.0, "{row:?}");
+        }
+    }
+}
+
+#[test]
+fn convergence_reports_the_flips_of_a_refined_step() {
+    let v = json(&run(&[
+        "validate",
+        &scenario("paper-trapezoid"),
+        "--grasps",
+        "40",
+        "--wrenches",
+        "4",
+        "--convergence",
+        "--json",
+    ]));
+    let c = &v["convergence"];
+    assert_eq!(c["grasps"].as_u64(), Some(40));
+    assert_eq!(c["substeps"].as_u64(), Some(8));
+    let (trials, flips) = (c["trials"].as_u64().unwrap(), c["flips"].as_u64().unwrap());
+    assert!(trials > 20 && flips <= trials, "{c}");
+    assert!(c["decided_flips"].as_u64().unwrap() <= flips);
+    // Without the flag the summary has no such key.
+    let v = json(&run(&[
+        "validate",
+        &scenario("paper-trapezoid"),
+        "--grasps",
+        "4",
+        "--json",
+    ]));
+    assert!(v.get("convergence").is_none());
+}
+
+#[test]
+fn bad_band_slide_and_load_ratio_are_refused_naming_the_flag() {
+    let t = TempDir::new().unwrap();
+    for (flag, value) in [
+        ("--band", "1"),
+        ("--band", "-0.1"),
+        ("--slide", "0.5"),
+        ("--load-ratio", "0"),
+        ("--load-ratio", "-1"),
+    ] {
+        let out = t.path().join("out");
+        let o = run(&[
+            "validate",
+            &scenario("paper-trapezoid"),
+            "--grasps",
+            "2",
+            flag,
+            value,
+            "--output",
+            out.to_str().unwrap(),
+        ]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{flag} {value}: {err}");
+        assert!(err.contains(flag), "{flag} {value}: {err}");
+        assert!(!out.exists(), "{flag} {value}: output written");
+    }
+}
