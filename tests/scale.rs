@@ -466,10 +466,12 @@ fn the_scheduler_environment_alone_never_shards_a_run() {
     // (here made to fail: every grasp's first trial is forced to slip).
     let t = TempDir::new().unwrap();
     let sc = t.path().join("gate.toml");
-    let text = fs::read_to_string(scenario("trapezoid-validate")).unwrap().replace(
-        "load_ratio = 0.02",
-        "load_ratio = 0.02\ninject_fault = { kind = \"slip\", trial = 0 }",
-    );
+    let text = fs::read_to_string(scenario("trapezoid-validate"))
+        .unwrap()
+        .replace(
+            "load_ratio = 0.02",
+            "load_ratio = 0.02\ninject_fault = { kind = \"slip\", trial = 0 }",
+        );
     fs::write(&sc, text).unwrap();
     let a = [
         "validate",

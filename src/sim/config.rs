@@ -203,9 +203,10 @@ impl SimConfig {
 
     /// Checks every value.
     ///
-    /// Edge cases: non-finite values, zero or negative sizes and times, a preload depth
-    /// not below the finger radius, tolerances not above the preload depth's scale, and
-    /// phases longer than [`SimConfig::MAX_STEPS`] steps are all rejected.
+    /// Edge cases: non-finite values, zero or negative sizes, forces and times, fractions
+    /// above 1, a slip tolerance not above the hold tolerance, a hold time shorter than
+    /// the ramp and the dwell, and phases longer than [`SimConfig::MAX_STEPS`] steps are
+    /// all rejected.
     pub fn validate(&self) -> Result<(), SimConfigError> {
         let err = |key, problem: String| Err(SimConfigError { key, problem });
         let positive = [

@@ -1,4 +1,4 @@
-//! Settling a grasp under its preload, then hold trials: one external wrench each.
+//! Settling a grasp under its squeeze, then hold trials: one external wrench each.
 
 use nalgebra::{Vector2, Vector3};
 use rapier2d_f64::prelude::PhysicsPipeline;
@@ -23,7 +23,8 @@ pub enum TrialOutcome {
     Shifted,
     /// It moved beyond the slip tolerance, or was not at rest by the end of the trial.
     Slipped,
-    /// It moved beyond the settle tolerance under the preload alone, before any load: the
+    /// It did not settle under the squeeze alone, before any load (moved beyond the
+    /// settle tolerance, did not come to rest, or has no balanced squeeze): the
     /// trial was never run.
     SlippedSettling,
     /// The simulation failed: its state became non-finite, it exceeded

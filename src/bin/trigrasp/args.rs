@@ -223,7 +223,7 @@ pub(crate) enum Command {
         /// With --sim: random wrenches per grasp.
         #[arg(long, default_value_t = 16, requires = "sim")]
         wrenches: usize,
-        /// With --sim: the load as a fraction of the mean settled normal force,
+        /// With --sim: the load as a fraction of the fingers' force limit F,
         /// overriding [simulation] load_ratio.
         #[arg(long, value_name = "RATIO", requires = "sim")]
         load_ratio: Option<f64>,
