@@ -188,16 +188,29 @@ pub fn settle(
     pipeline: &mut PhysicsPipeline,
 ) -> Settled {
     let limit = config.settle_tolerance * rho;
+    let origin = (Vector2::zeros(), 0.0);
+    let (mut m, mut error, mut within) = (no_motion(), None, true);
     world.press(commanded, rho);
-    let (mut m, mut error) = run(
-        &mut world,
-        config.settle_steps(),
-        limit,
-        rho,
-        pipeline,
-        None,
-        config.step_budget,
-    );
+    for _ in 0..config.settle_steps() {
+        match advance(
+            &mut world,
+            pipeline,
+            &mut m,
+            origin,
+            (limit, rho),
+            config.step_budget,
+        ) {
+            Ok(true) => {}
+            Ok(false) => {
+                within = false;
+                break;
+            }
+            Err(e) => {
+                error = Some(e);
+                break;
+            }
+        }
+    }
     // Then, when the squeeze balances the object, held in position where they are,
     // pressing with the same forces: the object must come to rest (a force-controlled
     // finger would let it roll wherever two contacts share an edge line). An unbalanced
@@ -208,40 +221,33 @@ pub fn settle(
         world.hold_fingers(commanded, k, c, config.force_limit(rho));
     }
     let mut at_rest = false;
-    if error.is_none() && m.displacement <= limit && m.rotation * rho <= limit {
+    if error.is_none() && within {
         let mut detector = RestDetector::new(config, rho);
         for _ in 0..config.hold_steps() {
-            if m.steps >= config.step_budget {
-                error = Some(format!(
-                    "exceeded the step budget of {} steps while settling",
-                    config.step_budget
-                ));
-                break;
-            }
-            world.step(pipeline);
-            m.steps += 1;
-            if !world.state_is_finite() {
-                error = Some(format!(
-                    "the object's state became non-finite at step {}",
-                    m.steps
-                ));
-                break;
-            }
-            let (t, r) = world.displacement();
-            m.displacement = m.displacement.max(t.norm());
-            m.rotation = m.rotation.max(r.abs());
-            if m.displacement > limit || m.rotation * rho > limit {
-                break;
-            }
-            if detector.at_rest(world.velocity()) {
-                at_rest = true;
-                break;
+            match advance(
+                &mut world,
+                pipeline,
+                &mut m,
+                origin,
+                (limit, rho),
+                config.step_budget,
+            ) {
+                Ok(true) if detector.at_rest(world.velocity()) => {
+                    at_rest = true;
+                    break;
+                }
+                Ok(true) => {}
+                Ok(false) => break,
+                Err(e) => {
+                    error = Some(e);
+                    break;
+                }
             }
         }
     }
     m.forces = world.finger_forces();
     let mean_normal = m.forces.iter().map(|f| f.normal).sum::<f64>() / 3.0;
-    let still = at_rest && m.displacement <= limit && m.rotation * rho <= limit;
+    let still = at_rest;
     if error.is_none() && still {
         let weak = (0..3).find(|&k| {
             let n = m.forces[k].normal;
@@ -341,50 +347,37 @@ pub fn hold_load(
     let centre = settled.world.origin();
     let plan = ForceDistribution::balancing(&settled.grasp, centre, rho, load, settled.force_limit);
     let mut world = settled.world.clone();
-    let (t0, r0) = world.displacement();
+    let start = world.displacement();
     let fine = config.hold_tolerance * rho;
     let gross = config.slip_tolerance * rho;
     let ramp = config.ramp_steps();
-    let mut m = Motion {
-        displacement: 0.0,
-        rotation: 0.0,
-        steps: 0,
-        forces: [FingerForce::default(); 3],
-    };
+    let mut m = no_motion();
     let mut detector = RestDetector::new(config, rho);
-    let mut at_rest = false;
-    let mut error = None;
+    let (mut at_rest, mut error) = (false, None);
     for step in 1..=config.hold_steps() {
-        if m.steps >= config.step_budget {
-            error = Some(format!(
-                "exceeded the step budget of {} steps",
-                config.step_budget
-            ));
-            break;
-        }
         let f = (step as f64 / ramp as f64).min(1.0);
         world.set_load(Vector2::new(load.x, load.y) * f, load.z * rho * f);
         let press = std::array::from_fn(|k| (1.0 - f) * settled.commanded[k] + f * plan.normal[k]);
         world.track_forces(press);
-        world.step(pipeline);
-        m.steps += 1;
-        if !world.state_is_finite() {
-            error = Some(format!(
-                "the object's state became non-finite at step {}",
-                m.steps
-            ));
-            break;
-        }
-        let (t, r) = world.displacement();
-        m.displacement = m.displacement.max((t - t0).norm());
-        m.rotation = m.rotation.max((r - r0).abs());
-        if m.displacement > gross || m.rotation * rho > gross {
-            break;
-        }
-        // Rest is counted only once the load is complete.
-        if step > ramp && detector.at_rest(world.velocity()) {
-            at_rest = true;
-            break;
+        match advance(
+            &mut world,
+            pipeline,
+            &mut m,
+            start,
+            (gross, rho),
+            config.step_budget,
+        ) {
+            // Rest is counted only once the load is complete.
+            Ok(true) if step > ramp && detector.at_rest(world.velocity()) => {
+                at_rest = true;
+                break;
+            }
+            Ok(true) => {}
+            Ok(false) => break,
+            Err(e) => {
+                error = Some(e);
+                break;
+            }
         }
     }
     m.forces = world.finger_forces();
@@ -411,44 +404,42 @@ pub fn hold_load(
     (outcome, m, error)
 }
 
-/// Steps up to `steps` times, tracking the largest motion from `from` (the initial pose
-/// when `None`); stops right after the step that exceeds `limit`.
-///
-/// Edge cases: stops with a reason when the pose becomes non-finite, or before a step
-/// beyond `budget`.
-fn run(
+/// One step of a phase: the step budget, the step itself, the check that the state is
+/// finite, and the largest motion from `from` (translation of the centroid; rotation).
+/// `Ok(true)` while the motion stays within `limit` (translation, and rotation times
+/// `rho`), `Ok(false)` right after the step that exceeds it, `Err` with the reason when the
+/// budget is spent or the state became non-finite.
+fn advance(
     world: &mut GraspWorld,
-    steps: u64,
-    limit: f64,
-    rho: f64,
     pipeline: &mut PhysicsPipeline,
-    from: Option<(Vector2<f64>, f64)>,
+    m: &mut Motion,
+    (t0, r0): (Vector2<f64>, f64),
+    (limit, rho): (f64, f64),
     budget: u64,
-) -> (Motion, Option<String>) {
-    let (t0, r0) = from.unwrap_or((Vector2::zeros(), 0.0));
-    let mut m = Motion {
+) -> Result<bool, String> {
+    if m.steps >= budget {
+        return Err(format!("exceeded the step budget of {budget} steps"));
+    }
+    world.step(pipeline);
+    m.steps += 1;
+    if !world.state_is_finite() {
+        return Err(format!(
+            "the object's state became non-finite at step {}",
+            m.steps
+        ));
+    }
+    let (t, r) = world.displacement();
+    m.displacement = m.displacement.max((t - t0).norm());
+    m.rotation = m.rotation.max((r - r0).abs());
+    Ok(m.displacement <= limit && m.rotation * rho <= limit)
+}
+
+/// A phase's motion before its first step.
+fn no_motion() -> Motion {
+    Motion {
         displacement: 0.0,
         rotation: 0.0,
         steps: 0,
         forces: [FingerForce::default(); 3],
-    };
-    for _ in 0..steps {
-        if m.steps >= budget {
-            let e = format!("exceeded the step budget of {budget} steps ({steps} planned)");
-            return (m, Some(e));
-        }
-        world.step(pipeline);
-        m.steps += 1;
-        let (t, r) = world.displacement();
-        if !world.state_is_finite() {
-            let e = format!("the object's state became non-finite at step {}", m.steps);
-            return (m, Some(e));
-        }
-        m.displacement = m.displacement.max((t - t0).norm());
-        m.rotation = m.rotation.max((r - r0).abs());
-        if m.displacement > limit || m.rotation * rho > limit {
-            break;
-        }
     }
-    (m, None)
 }
