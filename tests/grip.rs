@@ -186,17 +186,11 @@ fn the_simulated_breaking_load_is_the_per_finger_capacity() {
 
 #[test]
 fn a_finger_that_would_touch_a_second_edge_is_not_simulated() {
-    // An L; the third contact is 0.0117 above the reflex vertex (1, 1), closer than a
-    // finger ball's radius: the ball would touch the notch's floor too.
-    let l = Polygon::new(vec![
-        Point2::new(0.0, 0.0),
-        Point2::new(4.0, 0.0),
-        Point2::new(4.0, 1.0),
-        Point2::new(1.0, 1.0),
-        Point2::new(1.0, 4.0),
-        Point2::new(0.0, 4.0),
-    ])
-    .unwrap();
+    // The shipped L; the third contact is 0.0117 above the reflex vertex (1, 1), closer
+    // than a finger ball's radius: the ball would touch the notch's floor too.
+    let path = scenario("l-shape");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let l = trigrasp::Scenario::parse(&text, &path).unwrap().polygon;
     let at = |x, y| l.contact_at_point(Point2::new(x, y)).unwrap();
     let g = Grasp::new(
         [at(0.0, 0.838), at(3.628, 1.0), at(1.0, 1.0117)],
