@@ -204,3 +204,17 @@ pub fn settled(
         }
     }
 }
+
+/// Runs `f` as a simulated trial of a command that drives [`hold_load`] itself (such as
+/// `calibrate`): a panic inside it is caught and returned as `Err("panicked: …")`, and
+/// [`in_trial`] is true meanwhile, so that the binary's panic hook stays quiet. After an
+/// `Err`, the [`PhysicsPipeline`] the trial used may be half-way through a step: start a
+/// new one.
+///
+/// ```
+/// assert_eq!(trigrasp::sim::catch_trial(|| 2 + 2), Ok(4));
+/// assert!(trigrasp::sim::catch_trial(|| -> u8 { panic!("boom") }).is_err());
+/// ```
+pub fn catch_trial<T>(f: impl FnOnce() -> T) -> Result<T, String> {
+    guarded(f)
+}
