@@ -12,6 +12,7 @@ mod agree;
 mod analyze;
 mod bench;
 mod bounded;
+mod calibrate;
 mod check;
 mod csvrow;
 mod error;
@@ -40,6 +41,15 @@ pub use agree::{agree, AgreeConfig, AgreeReport, Example, FamilyReport};
 pub use analyze::{analyze, ANALYZE_OUTPUT_COLUMNS, BATCH_ROWS};
 pub use bench::{bench, BenchConfig, BenchReport, NsPerGrasp};
 pub use bounded::{RecordBound, RecordTooLong, MAX_RECORD_BYTES};
+pub use calibrate::{
+    bisect, calibrate, calibrate_grasp, calibrate_identity, calibration_grasps, calibration_svg,
+    quantile, ranks, spearman, Bisection, BisectionEnd, BisectionSettings, CalibrateConfig,
+    CalibrateOutput, CalibrateSummary, CalibrateTiming, GraspCalibration, GraspEntry, PairEntry,
+    PairFlag, PairRecord, SettleStatus, Step, WorstPair, ABOVE_CAPACITY, BELOW_CAPACITY,
+    BISECTION_STEPS, CALIBRATE_BATCH, CALIBRATION_COLUMNS, CALIBRATION_CSV, CALIBRATION_SVG,
+    CAP_FACTOR, MAX_CALIBRATE_GRASPS, MAX_DIRECTIONS, MAX_DRAWS_PER_GRASP, START_FACTOR,
+    WORST_LISTED,
+};
 pub use check::{check, CheckReport, CheckedGrasp};
 pub use csvrow::{
     frame_fields, framed_grasp_columns, grasp_fields, Columns, GraspRow, GRASP_COLUMNS,
