@@ -188,6 +188,10 @@ pub(crate) enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Breaking loads of force-closure grasps in the simulation against their
+    /// bounded-force capacity.
+    #[command(long_about = CALIBRATE_ABOUT, after_help = CONVENTION)]
+    Calibrate(CalibrateArgs),
     /// Force closure and the measures against friction, with SVG plots.
     ///
     /// The same random grasps (as
@@ -292,6 +296,63 @@ pub(crate) enum Command {
         #[arg(long, short, value_name = "FILE.svg")]
         output: String,
     },
+}
+
+const CALIBRATE_ABOUT: &str = "Breaking loads of force-closure grasps in the simulation \
+against their bounded-force capacity.
+
+For each of the first N force-closure grasps (exact test) of the scenario (its [[grasps]] if \
+any, else sampled as `validate` draws them, ids their sample indices) and each of K \
+directions (validate's random wrenches of that grasp: direction k is validate's trial k), \
+the grasp is settled once and the load along the direction is bisected on its size: a \
+load \"holds\" when its hold trial ends held or shifted (at rest, every finger in \
+contact, within the slip tolerance; the fingers commanded forces that balance it within \
+their limit F, the physics of the scenario's [simulation] table). The search tries 2c \
+(c the per-finger bounded-force capacity along the direction), doubles it while it \
+holds up to 8c (a direction holding at 8c is reported as breaking at 8c, flagged \
+capped), then bisects the bracket 10 times: the breaking load (the middle of the final \
+bracket) is within c/1024 of the threshold below 4c, c/512 up to 8c, in 11 to 13 \
+trials. Grasps that do not settle and failed trials (sim_error) are recorded with their \
+reason and left out of the statistics.
+
+Writes DIR/calibration.csv (one row per grasp and direction, committed batch by batch in \
+DIR/.trigrasp-run, resumable) and, when the run finishes, DIR/calibration.svg (breaking \
+load against capacity, both over F, with the line y = x), each atomically. Prints the \
+summary: the Spearman rank correlation, the ratio's median and quartiles, the pairs \
+below 0.9 and above 1.1 capacities. Exit 2 for bad input, or when the scenario has no \
+force-closure grasp; 130 when interrupted (Ctrl-C commits the batch under way).";
+
+/// `trigrasp calibrate`'s flags.
+#[derive(clap::Args)]
+pub(crate) struct CalibrateArgs {
+    /// The scenario file (TOML).
+    pub(crate) scenario: PathBuf,
+    /// How many force-closure grasps (the first ones).
+    #[arg(long, default_value_t = 200)]
+    pub(crate) grasps: u64,
+    /// Directions per grasp (validate's first K random wrenches of each grasp).
+    #[arg(long, default_value_t = 8)]
+    pub(crate) directions: usize,
+    /// The seed of the sampling and of the wrench streams (default: the scenario's
+    /// [sampling] seed).
+    #[arg(long)]
+    pub(crate) seed: Option<u64>,
+    /// Write calibration.csv and calibration.svg into this directory (committed in
+    /// .trigrasp-run/manifest.json batch by batch).
+    #[arg(long, short, value_name = "DIR")]
+    pub(crate) output: Option<PathBuf>,
+    /// Continue the interrupted run in --output DIR (same command, same scenario file):
+    /// completed grasps are skipped, and the result is byte for byte that of an
+    /// uninterrupted run.
+    #[arg(long, requires = "output")]
+    pub(crate) resume: bool,
+    /// Replace the finished (or unfinished) run of this command in --output DIR;
+    /// without it such a directory is refused (exit 2).
+    #[arg(long, requires = "output", conflicts_with = "resume")]
+    pub(crate) force: bool,
+    /// Print the summary as one JSON object.
+    #[arg(long)]
+    pub(crate) json: bool,
 }
 
 /// `--shard K/N`, `--shard auto` and `--shards N`, shared by `sample`, `validate` and

@@ -1,6 +1,7 @@
 //! The `trigrasp` command line.
 
 mod args;
+mod calibrate;
 mod commands;
 mod helpers;
 
@@ -238,6 +239,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             shard.resolve()?,
             json,
         ),
+        Command::Calibrate(args) => calibrate::run_calibrate(args),
         Command::Merge {
             dirs,
             output,

@@ -1,0 +1,44 @@
+//! `trigrasp calibrate`: parses, opens the run directory, runs the library, prints.
+
+use trigrasp::{CalibrateConfig, Error, Progress, Scenario};
+
+use crate::args::CalibrateArgs;
+use crate::helpers::*;
+use crate::Outcome;
+
+pub(crate) fn run_calibrate(a: CalibrateArgs) -> anyhow::Result<Outcome> {
+    let source = trigrasp::io::read_bounded(&a.scenario, trigrasp::MAX_SCENARIO_BYTES)?;
+    let sc = Scenario::parse(&source, &a.scenario.display().to_string())?;
+    let config = CalibrateConfig {
+        grasps: a.grasps,
+        directions: a.directions,
+        seed: a.seed.unwrap_or(sc.sampling.seed),
+        sim: sc.simulation.clone(),
+    };
+    config.check()?;
+    // Refused before anything is written: a scenario without a force-closure grasp.
+    let (grasps, _) = trigrasp::calibration_grasps(&sc, &config)?;
+    let mode = mode(a.resume, a.force);
+    let identity = trigrasp::calibrate_identity(source.as_bytes(), &config);
+    let mut out = a
+        .output
+        .as_deref()
+        .map(|dir| trigrasp::CalibrateOutput::open(dir, &identity, source.as_bytes(), mode))
+        .transpose()?;
+    let stop = stop_on_ctrl_c()?;
+    let progress = Progress::new(Some(grasps.len() as u64), "calibrate");
+    let result = trigrasp::calibrate(&sc, &config, out.as_mut(), &progress, &stop);
+    progress.finish();
+    let summary = match result {
+        Err(Error::Interrupted { done, total }) => {
+            interrupted(done, total, a.resume, out.is_some());
+            return Ok(Outcome::Interrupted);
+        }
+        r => r?,
+    };
+    if let Some(o) = out {
+        o.finish(&summary, &trigrasp::PlotConfig::default())?;
+    }
+    print_out(&report_text(&summary, |r| r.to_text(), a.json)?)?;
+    Ok(Outcome::Ok)
+}
