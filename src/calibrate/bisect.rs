@@ -83,7 +83,7 @@ impl Bisection {
 /// let b = trigrasp::bisect(10.0, |s| {
 ///     (if s < 13.0 { TrialOutcome::Held } else { TrialOutcome::Slipped }, None)
 /// });
-/// assert_eq!(b.steps.len(), 12); // 20 broke, then 10 halvings
+/// assert_eq!(b.steps.len(), 11); // 20 broke: the bracket is [0, 20], then 10 halvings
 /// assert!((b.breaking_load().unwrap() - 13.0).abs() <= 20.0 / 2048.0);
 /// ```
 pub fn bisect(
