@@ -11,3 +11,7 @@ bin=${CARGO_TARGET_DIR:-target}/release/trigrasp
 "$bin" sweep scenarios/paper-trapezoid.toml --half-angles 1:45:1 --grasps 100000 \
   --output target/sweep --force
 cp target/sweep/sweep.csv target/sweep/fc_fraction.svg target/sweep/measures.svg docs/
+# The breaking-load calibration (about 4 s on 2 cores).
+"$bin" calibrate scenarios/paper-trapezoid.toml --grasps 200 --directions 8 \
+  --output target/calibrate --force
+cp target/calibrate/calibration.svg docs/
