@@ -83,7 +83,7 @@ pub struct FamilyReport {
     pub disagreements: u64,
     /// By kind (`paper=…,wrench=…`).
     pub kinds: BTreeMap<String, u64>,
-    /// By geometric cause ([`cause`]).
+    /// By geometric cause (`edges_in_half_plane` or `edges_span_plane`).
     pub causes: BTreeMap<String, u64>,
     /// The confusion matrix, `[paper][wrench]` in the order force closure, marginal, none.
     pub matrix: [[u64; 3]; 3],

@@ -21,7 +21,7 @@ pub use distribution::{ForceDistribution, MIN_SQUEEZE_MARGIN};
 pub use trial::{hold, hold_load, settle, Motion, Settled, TrialOutcome, CONE_SLACK};
 pub use world::{
     characteristic_length, place_fingers, FingerForce, FingerPlacement, GraspWorld,
-    EXTRA_CONTACT_ANGLE,
+    EXTRA_CONTACT_ANGLE, FORCE_TRACKING_GAIN,
 };
 
 use nalgebra::Vector3;

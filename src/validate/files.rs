@@ -18,7 +18,7 @@ const DISAGREEMENTS: &str = "disagreements";
 
 /// The output directory of a `validate` run (see the module docs and
 /// [`crate::journal`]): rows are appended as grasps finish, in grasp order, and made
-/// durable by [`ValidateOutput::commit`] after each batch; each disagreement file
+/// durable by `ValidateOutput::commit` after each batch; each disagreement file
 /// appears whole (written atomically).
 pub struct ValidateOutput {
     journal: Journal,

@@ -45,7 +45,7 @@ impl GraspMatrix {
 /// The per-wrench confusion matrix of the exact prediction (resistible ⇔ −w in the cone
 /// of the primitive wrenches) against the simulated trials: those of grasps that settled.
 /// A grasp that slips while settling never gets a load; its trials are counted apart
-/// ([`SettlingReport`]).
+/// (`SettlingReport`, the summary's `slipped_settling`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct WrenchMatrix {
     /// Predicted resistible, held.

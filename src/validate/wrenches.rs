@@ -49,7 +49,7 @@ pub struct PlannedWrench {
     /// resist. 0 when the wrench is unresistible.
     pub capacity: f64,
     /// The least and the largest capacity along `dir` over the grasps whose contacts have
-    /// slid along their edges by at most the slide tolerance (see [`capacity_range`]):
+    /// slid along their edges by at most the slide tolerance (see [`plan_wrenches`]):
     /// what the simulation, whose held object may move that much, can be expected to
     /// resist at least and at most.
     pub capacity_range: (f64, f64),
