@@ -14,7 +14,7 @@ use std::time::Instant;
 use rayon::prelude::*;
 use trigrasp_core::{Grasp, Verdict};
 
-use crate::csvrow::{grasp_fields, GRASP_COLUMNS};
+use crate::csvrow::{frame_fields, framed_grasp_columns, grasp_fields};
 use crate::sim::{simulate, GraspSimulation, SimConfig, TrialOutcome};
 use crate::{
     random_grasp, Error, Evaluation, Measures, Progress, Scenario, Shard, MEASURE_COLUMNS,
@@ -187,7 +187,7 @@ impl GraspRecord {
 
 /// The columns of `grasps.csv`.
 pub fn grasp_csv_columns() -> Vec<&'static str> {
-    let mut c = GRASP_COLUMNS.to_vec();
+    let mut c = framed_grasp_columns();
     c.extend(["paper", "wrench", "margin"]);
     c.extend(MEASURE_COLUMNS);
     c.extend([
@@ -300,7 +300,7 @@ pub fn validate(
         for r in &batch {
             summary.add(r);
             if let Some(o) = out.as_deref_mut() {
-                write_rows(o, r, config)?;
+                write_rows(o, r, config, &scenario.torque)?;
                 o.entry(&SummaryEntry::of(
                     r,
                     config.band,
@@ -353,6 +353,7 @@ fn write_rows(
     out: &mut ValidateOutput,
     r: &GraspRecord,
     config: &ValidateConfig,
+    torque: &trigrasp_core::TorqueFrame,
 ) -> Result<(), Error> {
     let (sim, band) = (&config.sim, config.band);
     let outcome = r.outcome();
@@ -365,6 +366,8 @@ fn write_rows(
     };
     let mut row = vec![r.id.clone()];
     row.extend(grasp_fields(&r.grasp));
+    // The frame of the measures: `analyze` of this file reproduces them.
+    row.extend(frame_fields(torque));
     row.extend([
         r.evaluation.paper.to_string(),
         r.evaluation.wrench.to_string(),

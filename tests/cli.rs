@@ -1088,11 +1088,8 @@ fn assert_reanalysed_identically(file: &Path, needs_measures: bool) -> usize {
         .iter()
         .enumerate()
         .filter_map(|(j, name)| {
-            let name = if name == "wrench_margin" && !oh.iter().any(|h| h == name) {
-                "margin" // validate's name for the same number
-            } else {
-                name
-            };
+            // (validate's `margin` is another number than `wrench_margin`: ε in the
+            // simulation's metric for force closure; only same-named columns compare.)
             oh.iter()
                 .position(|h| h == name)
                 .map(|i| (i, j, name.to_string()))
@@ -1171,6 +1168,23 @@ fn every_grasp_csv_trigrasp_writes_reanalyses_to_its_own_measures() {
     let out = run(&["agree", "--grasps", "300", "--examples", s(&examples)]);
     assert_eq!(code(&out), 0, "{}", text(&out.stderr));
     assert_reanalysed_identically(&examples, false);
+    // validate's grasps.csv: the measures in the scenario's frame (here the centroid).
+    let v = dir.path().join("v");
+    let out = run(&[
+        "validate",
+        s(&sc),
+        "--grasps",
+        "40",
+        "--wrenches",
+        "1",
+        "--output",
+        s(&v),
+    ]);
+    assert_eq!(code(&out), 0, "{}", text(&out.stderr));
+    assert_eq!(
+        assert_reanalysed_identically(&v.join("grasps.csv"), true),
+        40
+    );
 }
 
 #[test]
