@@ -424,7 +424,11 @@ fn write_rows(
             }
             .to_string(),
             o.as_str().to_string(),
-            (w.resistible == o.held()).to_string(),
+            // Trials that were never simulated agree or disagree with nothing.
+            match o {
+                TrialOutcome::SlippedSettling | TrialOutcome::SimError => String::new(),
+                _ => (w.resistible == o.held()).to_string(),
+            },
             m.displacement.to_string(),
             m.rotation.to_string(),
             m.steps.to_string(),

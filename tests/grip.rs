@@ -245,11 +245,16 @@ fn the_json_tally_adds_up_and_disagreements_are_only_true_ones() {
     let h = r.headers().unwrap().clone();
     let col = |name: &str| h.iter().position(|c| c == name).unwrap();
     let (agrees, pred) = (col("capacity_agrees"), col("capacity_prediction"));
+    let (old_agrees, outcome) = (col("agrees"), col("outcome"));
     let mut wrong = 0;
     for row in r.records() {
         let row = row.unwrap();
         wrong += u64::from(&row[agrees] == "false");
         assert!(["hold", "slip", "borderline"].contains(&&row[pred]));
+        // A trial that was never simulated agrees or disagrees with nothing.
+        if ["slipped_settling", "sim_error"].contains(&&row[outcome]) {
+            assert_eq!((&row[agrees], &row[old_agrees]), ("", ""), "{row:?}");
+        }
     }
     assert_eq!(wrong, n("hold_slipped") + n("slip_held"));
     // One disagreement file (and its picture) per grasp with a true disagreement.
