@@ -7,7 +7,6 @@ mod files;
 mod grasp;
 mod identity;
 mod report;
-mod stats;
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
@@ -29,7 +28,6 @@ pub use report::{
     BisectionSettings, CalibrateSummary, CalibrateTiming, GraspEntry, PairEntry, WorstPair,
     ABOVE_CAPACITY, BELOW_CAPACITY, WORST_LISTED,
 };
-pub use stats::{quantile, ranks, spearman};
 
 /// Grasps calibrated in parallel per batch (rows are written in order after each batch,
 /// then committed): what Ctrl-C waits for.

@@ -33,6 +33,7 @@ mod sample_dir;
 mod scenario;
 mod shard;
 pub mod sim;
+mod stats;
 mod sweep;
 mod tally;
 mod validate;
@@ -43,12 +44,11 @@ pub use bench::{bench, BenchConfig, BenchReport, NsPerGrasp};
 pub use bounded::{RecordBound, RecordTooLong, MAX_RECORD_BYTES};
 pub use calibrate::{
     bisect, calibrate, calibrate_grasp, calibrate_identity, calibration_grasps, calibration_svg,
-    quantile, ranks, spearman, Bisection, BisectionEnd, BisectionSettings, CalibrateConfig,
-    CalibrateOutput, CalibrateSummary, CalibrateTiming, GraspCalibration, GraspEntry, PairEntry,
-    PairFlag, PairRecord, SettleStatus, Step, WorstPair, ABOVE_CAPACITY, BELOW_CAPACITY,
-    BISECTION_STEPS, CALIBRATE_BATCH, CALIBRATION_COLUMNS, CALIBRATION_CSV, CALIBRATION_SVG,
-    CAP_FACTOR, MAX_CALIBRATE_GRASPS, MAX_DIRECTIONS, MAX_DRAWS_PER_GRASP, START_FACTOR,
-    WORST_LISTED,
+    Bisection, BisectionEnd, BisectionSettings, CalibrateConfig, CalibrateOutput, CalibrateSummary,
+    CalibrateTiming, GraspCalibration, GraspEntry, PairEntry, PairFlag, PairRecord, SettleStatus,
+    Step, WorstPair, ABOVE_CAPACITY, BELOW_CAPACITY, BISECTION_STEPS, CALIBRATE_BATCH,
+    CALIBRATION_COLUMNS, CALIBRATION_CSV, CALIBRATION_SVG, CAP_FACTOR, MAX_CALIBRATE_GRASPS,
+    MAX_DIRECTIONS, MAX_DRAWS_PER_GRASP, START_FACTOR, WORST_LISTED,
 };
 pub use check::{check, CheckReport, CheckedGrasp};
 pub use csvrow::{
@@ -83,6 +83,7 @@ pub use shard::{Shard, ShardChoice, SHARD_ENV};
 pub use sim::{
     characteristic_length, convex_pieces, FaultKind, InjectedFault, SimConfig, SimConfigError,
 };
+pub use stats::{quantile, rank_correlation, ranks, spearman};
 pub use sweep::{
     sweep, sweep_columns, sweep_identity, sweep_with, CriticalRow, CriticalTable, GraspUnit,
     HalfAngles, SimCounts, SimPoint, SweepConfig, SweepOutput, SweepReport, SweepRow, SweepSim,

@@ -3,6 +3,8 @@
 use std::collections::BTreeMap;
 
 use serde::Serialize;
+
+use crate::stats::{rank_correlation, ranks};
 use trigrasp_core::{
     critical_half_angle_deg, ferrari_canny_with_verdict, paper_measure, Grasp, PaperOutcome,
     TorqueFrame, Verdict,
@@ -186,7 +188,7 @@ impl MeasureCollector {
         for a in 0..4 {
             for b in a + 1..4 {
                 let key = format!("{}~{}", MEASURE_COLUMNS[a], MEASURE_COLUMNS[b]);
-                spearman.insert(key, pearson(&ranks[a], &ranks[b]));
+                spearman.insert(key, rank_correlation(&ranks[a], &ranks[b]));
             }
         }
         MeasureSummary {
@@ -196,58 +198,5 @@ impl MeasureCollector {
             epsilon_linf: Distribution::of(self.epsilon_linf),
             critical_half_angle_deg: Distribution::of(self.critical),
         }
-    }
-}
-
-/// Ranks from 1, ties given their mean rank.
-fn ranks(x: &[f64]) -> Vec<f64> {
-    let mut order: Vec<usize> = (0..x.len()).collect();
-    order.sort_by(|&a, &b| x[a].total_cmp(&x[b]));
-    let mut r = vec![0.0; x.len()];
-    let mut i = 0;
-    while i < order.len() {
-        let mut j = i;
-        while j + 1 < order.len() && x[order[j + 1]] == x[order[i]] {
-            j += 1;
-        }
-        let mean = (i + j) as f64 / 2.0 + 1.0;
-        for &k in &order[i..=j] {
-            r[k] = mean;
-        }
-        i = j + 1;
-    }
-    r
-}
-
-/// Pearson correlation (of ranks, here); NaN when either side is constant or empty.
-fn pearson(a: &[f64], b: &[f64]) -> f64 {
-    let n = a.len() as f64;
-    let (ma, mb) = (a.iter().sum::<f64>() / n, b.iter().sum::<f64>() / n);
-    let (mut sab, mut saa, mut sbb) = (0.0, 0.0, 0.0);
-    for (x, y) in a.iter().zip(b) {
-        sab += (x - ma) * (y - mb);
-        saa += (x - ma) * (x - ma);
-        sbb += (y - mb) * (y - mb);
-    }
-    sab / (saa * sbb).sqrt()
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn ranks_average_ties() {
-        assert_eq!(ranks(&[10.0, 20.0, 10.0, 5.0]), vec![2.5, 4.0, 2.5, 1.0]);
-    }
-
-    #[test]
-    fn spearman_of_a_monotone_map_is_one_and_of_its_reverse_minus_one() {
-        let x = [0.3, 1.0, 2.5, 7.0, 9.0];
-        let y = x.map(|v: f64| v.exp());
-        let z = x.map(|v: f64| -v * v);
-        let r = ranks(&x);
-        assert!((pearson(&r, &ranks(&y)) - 1.0).abs() < 1e-15);
-        assert!((pearson(&r, &ranks(&z)) + 1.0).abs() < 1e-15);
     }
 }

@@ -5,9 +5,9 @@ use serde::{Deserialize, Serialize};
 
 use super::bisect::{BISECTION_STEPS, CAP_FACTOR, START_FACTOR};
 use super::grasp::{GraspCalibration, PairFlag, SettleStatus};
-use super::stats::{quantile, spearman};
 use super::CalibrateConfig;
 use crate::sim::SimConfig;
+use crate::stats::{quantile, spearman};
 use crate::Scenario;
 
 /// A pair is below the capacity when its breaking load is under this many capacities.

@@ -1,4 +1,5 @@
-//! Rank correlation and quantiles of the calibration's pairs.
+//! Ranks, rank correlation and quantiles: shared by the measures' summary (`sample`) and
+//! the calibration.
 
 /// The ranks of `x`, 1-based, ties given the mean of the ranks they span.
 ///
@@ -44,11 +45,25 @@ pub fn spearman(x: &[f64], y: &[f64]) -> f64 {
     if x.len() != y.len() || x.len() < 2 {
         return f64::NAN;
     }
-    let (r, q) = (ranks(x), ranks(y));
-    // Both rank vectors have mean (n + 1)/2.
-    let mean = (x.len() as f64 + 1.0) / 2.0;
+    rank_correlation(&ranks(x), &ranks(y))
+}
+
+/// Pearson's correlation of two rank vectors of the same length `n` (from [`ranks`]):
+/// Spearman's ρ when the ranks are already at hand, so that several correlations can
+/// share them. NaN when either is constant or they are empty.
+///
+/// ```
+/// let r = trigrasp::ranks(&[1.0, 2.0, 3.0]);
+/// assert_eq!(trigrasp::rank_correlation(&r, &r), 1.0);
+/// ```
+pub fn rank_correlation(r: &[f64], q: &[f64]) -> f64 {
+    if r.len() != q.len() || r.is_empty() {
+        return f64::NAN;
+    }
+    // Both rank vectors have mean (n + 1)/2, exactly.
+    let mean = (r.len() as f64 + 1.0) / 2.0;
     let (mut sxy, mut sxx, mut syy) = (0.0, 0.0, 0.0);
-    for (a, b) in r.iter().zip(&q) {
+    for (a, b) in r.iter().zip(q) {
         let (da, db) = (a - mean, b - mean);
         sxy += da * db;
         sxx += da * da;
@@ -91,6 +106,21 @@ pub fn quantile(sorted: &[f64], p: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn ranks_average_ties() {
+        assert_eq!(ranks(&[10.0, 20.0, 10.0, 5.0]), vec![2.5, 4.0, 2.5, 1.0]);
+    }
+
+    #[test]
+    fn spearman_of_a_monotone_map_is_one_and_of_its_reverse_minus_one() {
+        let x = [0.3, 1.0, 2.5, 7.0, 9.0];
+        let y = x.map(|v: f64| v.exp());
+        let z = x.map(|v: f64| -v * v);
+        let r = ranks(&x);
+        assert!((rank_correlation(&r, &ranks(&y)) - 1.0).abs() < 1e-15);
+        assert!((rank_correlation(&r, &ranks(&z)) + 1.0).abs() < 1e-15);
+    }
 
     /// A hand-computed value with ties on both sides (the doc example is another).
     #[test]
