@@ -4,14 +4,11 @@
 use plotters::prelude::*;
 
 use super::report::CalibrateSummary;
+use crate::plot::{draw_error, legend, rgb};
 use crate::{Error, PlotConfig, REFERENCE_RGB, SIM_RGB};
 
 /// The identity line's colour.
 const IDENTITY_RGB: [u8; 3] = [120, 120, 120];
-
-fn rgb([r, g, b]: [u8; 3]) -> RGBColor {
-    RGBColor(r, g, b)
-}
 
 /// The scatter of the summary's counted pairs ([`CalibrateSummary::points`]), one filled
 /// circle each, in row order: x = capacity / F, y = breaking load / F; `capped` pairs (a
@@ -20,10 +17,7 @@ fn rgb([r, g, b]: [u8; 3]) -> RGBColor {
 ///
 /// Edge cases: a run with no counted pair draws the axes and the identity line only.
 pub fn calibration_svg(summary: &CalibrateSummary, plot: &PlotConfig) -> Result<String, Error> {
-    let err = |e: &dyn std::fmt::Display| Error::Draw {
-        what: "calibration chart".into(),
-        problem: e.to_string(),
-    };
+    let err = draw_error("calibration chart");
     let f = summary.force_limit;
     let points: Vec<((f64, f64), bool)> = summary
         .points()
@@ -77,14 +71,7 @@ pub fn calibration_svg(summary: &CalibrateSummary, plot: &PlotConfig) -> Result<
             .map_err(|e| err(&e))?
             .label("pair (grasp, direction); red: capped")
             .legend(move |(x, y)| Rectangle::new([(x + 7, y - 4), (x + 15, y + 4)], dot(false)));
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .label_font(("sans-serif", 15))
-            .background_style(WHITE.mix(0.9))
-            .border_style(RGBColor(160, 160, 160))
-            .draw()
-            .map_err(|e| err(&e))?;
+        legend(&mut chart, "calibration chart")?;
         root.present().map_err(|e| err(&e))?;
     }
     Ok(svg)

@@ -23,11 +23,11 @@ pub const SIM_RGB: [u8; 3] = [120, 60, 160];
 /// Series with more points than this are drawn without markers.
 const MAX_MARKERS: usize = 90;
 
-fn rgb([r, g, b]: [u8; 3]) -> RGBColor {
+pub(crate) fn rgb([r, g, b]: [u8; 3]) -> RGBColor {
     RGBColor(r, g, b)
 }
 
-fn draw_error(what: &'static str) -> impl Fn(&dyn std::fmt::Display) -> Error {
+pub(crate) fn draw_error(what: &'static str) -> impl Fn(&dyn std::fmt::Display) -> Error {
     move |e| Error::Draw {
         what: what.into(),
         problem: e.to_string(),
@@ -60,7 +60,8 @@ fn y_top(series: &[&Series], floor: f64) -> f64 {
 }
 
 type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
-type Chart<'b, 'a> = ChartContext<'b, SVGBackend<'a>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+pub(crate) type Chart<'b, 'a> =
+    ChartContext<'b, SVGBackend<'a>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
 /// A line chart on `area`: the axes, then each series `(series, colour, width, hollow
 /// markers)` as a line (with markers when few); draw more on it, then [`legend`].
@@ -116,7 +117,10 @@ fn line_chart<'b, 'a>(
 }
 
 /// The legend, top left.
-fn legend<'b, 'a: 'b>(chart: &mut Chart<'b, 'a>, what: &'static str) -> Result<(), Error> {
+pub(crate) fn legend<'b, 'a: 'b>(
+    chart: &mut Chart<'b, 'a>,
+    what: &'static str,
+) -> Result<(), Error> {
     let err = draw_error(what);
     chart
         .configure_series_labels()
