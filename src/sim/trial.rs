@@ -222,27 +222,18 @@ pub fn settle(
     }
     let mut at_rest = false;
     if error.is_none() && within {
-        let mut detector = RestDetector::new(config, rho);
-        for _ in 0..config.hold_steps() {
-            match advance(
-                &mut world,
-                pipeline,
-                &mut m,
-                origin,
-                (limit, rho),
-                config.step_budget,
-            ) {
-                Ok(true) if detector.at_rest(world.velocity()) => {
-                    at_rest = true;
-                    break;
-                }
-                Ok(true) => {}
-                Ok(false) => break,
-                Err(e) => {
-                    error = Some(e);
-                    break;
-                }
-            }
+        let rest = until_rest(
+            &mut world,
+            pipeline,
+            &mut m,
+            (origin, limit, rho),
+            config,
+            0,
+            |_, _| {},
+        );
+        match rest {
+            Ok(r) => at_rest = r,
+            Err(e) => error = Some(e),
         }
     }
     m.forces = world.finger_forces();
@@ -352,34 +343,25 @@ pub fn hold_load(
     let gross = config.slip_tolerance * rho;
     let ramp = config.ramp_steps();
     let mut m = no_motion();
-    let mut detector = RestDetector::new(config, rho);
-    let (mut at_rest, mut error) = (false, None);
-    for step in 1..=config.hold_steps() {
-        let f = (step as f64 / ramp as f64).min(1.0);
-        world.set_load(Vector2::new(load.x, load.y) * f, load.z * rho * f);
-        let press = std::array::from_fn(|k| (1.0 - f) * settled.commanded[k] + f * plan.normal[k]);
-        world.track_forces(press);
-        match advance(
-            &mut world,
-            pipeline,
-            &mut m,
-            start,
-            (gross, rho),
-            config.step_budget,
-        ) {
-            // Rest is counted only once the load is complete.
-            Ok(true) if step > ramp && detector.at_rest(world.velocity()) => {
-                at_rest = true;
-                break;
-            }
-            Ok(true) => {}
-            Ok(false) => break,
-            Err(e) => {
-                error = Some(e);
-                break;
-            }
-        }
-    }
+    // Rest is counted only once the load is complete.
+    let (at_rest, error) = match until_rest(
+        &mut world,
+        pipeline,
+        &mut m,
+        (start, gross, rho),
+        config,
+        ramp,
+        |world, step| {
+            let f = (step as f64 / ramp as f64).min(1.0);
+            world.set_load(Vector2::new(load.x, load.y) * f, load.z * rho * f);
+            let press =
+                std::array::from_fn(|k| (1.0 - f) * settled.commanded[k] + f * plan.normal[k]);
+            world.track_forces(press);
+        },
+    ) {
+        Ok(r) => (r, None),
+        Err(e) => (false, Some(e)),
+    };
     m.forces = world.finger_forces();
     let error = error.or_else(|| {
         let finite = m
@@ -432,6 +414,32 @@ fn advance(
     m.displacement = m.displacement.max((t - t0).norm());
     m.rotation = m.rotation.max((r - r0).abs());
     Ok(m.displacement <= limit && m.rotation * rho <= limit)
+}
+
+/// Steps (at most [`SimConfig::hold_steps`] times, calling `before(world, step)` before
+/// step `step` = 1, 2, …) until the object is at rest ([`RestDetector`], counted only
+/// after step `rest_after`), has moved beyond `limit` from `from` (`Ok(false)` for both
+/// that and running out of steps), or the phase failed (`Err`, see [`advance`]).
+fn until_rest(
+    world: &mut GraspWorld,
+    pipeline: &mut PhysicsPipeline,
+    m: &mut Motion,
+    (from, limit, rho): ((Vector2<f64>, f64), f64, f64),
+    config: &SimConfig,
+    rest_after: u64,
+    mut before: impl FnMut(&mut GraspWorld, u64),
+) -> Result<bool, String> {
+    let mut detector = RestDetector::new(config, rho);
+    for step in 1..=config.hold_steps() {
+        before(world, step);
+        if !advance(world, pipeline, m, from, (limit, rho), config.step_budget)? {
+            return Ok(false);
+        }
+        if step > rest_after && detector.at_rest(world.velocity()) {
+            return Ok(true);
+        }
+    }
+    Ok(false)
 }
 
 /// A phase's motion before its first step.
