@@ -319,6 +319,93 @@ fn at_dt_1_960_with_16_substeps_no_escape_wrench_holds_and_no_preload_collapses(
     }
 }
 
+/// Outcome (held or not) and capacity prediction of every simulated trial of the
+/// trapezoid at the given `[simulation]` keys, by (grasp, trial).
+fn trial_outcomes(
+    dir: &Path,
+    keys: &str,
+) -> std::collections::HashMap<(String, String), (bool, String)> {
+    let s = dir.join(format!("s{}.toml", keys.len()));
+    let text = std::fs::read_to_string(scenario("paper-trapezoid")).unwrap();
+    std::fs::write(
+        &s,
+        text.replace("[sampling]", &format!("[simulation]\n{keys}\n\n[sampling]")),
+    )
+    .unwrap();
+    let out = dir.join(format!("v{}", keys.len()));
+    let args = [
+        "validate",
+        s.to_str().unwrap(),
+        "--grasps",
+        "1000",
+        "--wrenches",
+        "16",
+    ];
+    let status = run(&[
+        &args[..],
+        &["--load-ratio", "0.1", "--output", out.to_str().unwrap()],
+    ]
+    .concat());
+    assert_eq!(
+        status.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&status.stderr)
+    );
+    let mut r = csv::Reader::from_path(out.join("trials.csv")).unwrap();
+    let h = r.headers().unwrap().clone();
+    let col = |name: &str| h.iter().position(|c| c == name).unwrap();
+    let (g, t, o, p) = (
+        col("grasp_id"),
+        col("trial"),
+        col("outcome"),
+        col("capacity_prediction"),
+    );
+    r.records()
+        .map(|row| row.unwrap())
+        .filter(|row| !["slipped_settling", "sim_error"].contains(&&row[o]))
+        .map(|row| {
+            let held = ["held", "shifted"].contains(&&row[o]);
+            (
+                (row[g].to_string(), row[t].to_string()),
+                (held, row[p].to_string()),
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn one_substep_changes_few_outcomes_against_four() {
+    // Friction is solved in the stabilization passes: at rapier's default of one, one
+    // substep held 1.57% of these trials that four substeps let slip (0.58% outside the
+    // borderline band); at the default of four, 0.87% and 0.10%.
+    let t = TempDir::new().unwrap();
+    let four = trial_outcomes(t.path(), "");
+    let one = trial_outcomes(t.path(), "substeps = 1");
+    let (mut trials, mut flips, mut decided, mut decided_flips) = (0, 0, 0, 0);
+    for (key, (held, prediction)) in &four {
+        let Some((held_one, _)) = one.get(key) else {
+            continue;
+        };
+        trials += 1;
+        let flip = held != held_one;
+        flips += usize::from(flip);
+        if prediction != "borderline" {
+            decided += 1;
+            decided_flips += usize::from(flip);
+        }
+    }
+    assert!(trials > 2000, "{trials}");
+    assert!(
+        (flips as f64) < 0.012 * trials as f64,
+        "{flips} of {trials}"
+    );
+    assert!(
+        (decided_flips as f64) < 0.003 * decided as f64,
+        "{decided_flips} of {decided}"
+    );
+}
+
 #[test]
 fn convergence_reports_the_flips_of_a_refined_step() {
     let v = json(&run(&[

@@ -51,8 +51,10 @@ use serde::{Deserialize, Serialize};
 /// let c = trigrasp::SimConfig::default();
 /// assert!(c.validate().is_ok());
 /// assert_eq!(c.force_limit(2.0), 800.0); // F = 400 · mass 1 · ρ 2
-/// let bad = trigrasp::SimConfig { dt: 0.0, ..c };
+/// let bad = trigrasp::SimConfig { dt: 0.0, ..c.clone() };
 /// assert_eq!(bad.validate().unwrap_err().key, "simulation.dt");
+/// let bad = trigrasp::SimConfig { stabilization_iterations: 0, ..c };
+/// assert_eq!(bad.validate().unwrap_err().key, "simulation.stabilization_iterations");
 /// ```
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -86,6 +88,19 @@ pub struct SimConfig {
     pub dt: f64,
     /// Solver substeps per step (rapier's `num_solver_iterations`). Default 4.
     pub substeps: usize,
+    /// Stabilization (relax) iterations per substep (rapier's
+    /// `num_internal_stabilization_iterations`), the passes in which friction is
+    /// solved (not in the biased pass, as in rapier). Default 4.
+    ///
+    /// ```text
+    /// friction passes per step = substeps · stabilization_iterations
+    /// ```
+    ///
+    /// At rapier's default (1, friction only in the relax pass) one substep solved
+    /// friction once per step and held 1.7% of trials that four substeps let slip
+    /// (3,000 trapezoid grasps, load 0.1); at 4 that change is 0.9%, and 4 → 8
+    /// changes 2 trials in 7,216 (README, "Stability").
+    pub stabilization_iterations: usize,
     /// How long the fingers squeeze before any load, s. Default 0.1.
     pub settle_time: f64,
     /// How long the load takes to rise from 0 to its full size, s. Default 0.1.
@@ -169,6 +184,7 @@ impl Default for SimConfig {
             contact_damping_ratio: 1.0,
             dt: 1.0 / 240.0,
             substeps: 4,
+            stabilization_iterations: 4,
             settle_time: 0.1,
             ramp_time: 0.1,
             dwell_time: 0.05,
@@ -289,6 +305,12 @@ impl SimConfig {
             return err(
                 "simulation.substeps",
                 format!("must be in 1..=64, got {}", self.substeps),
+            );
+        }
+        if !(1..=64).contains(&self.stabilization_iterations) {
+            return err(
+                "simulation.stabilization_iterations",
+                format!("must be in 1..=64, got {}", self.stabilization_iterations),
             );
         }
         if self.dt > 0.1 {
