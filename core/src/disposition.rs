@@ -1,5 +1,5 @@
 //! Disposition H: trimming the friction cones to the parts that can take part in an
-//! equilibrium (the paper's formula (3) and Fig. 4, as read in `ALGORITHM.md`).
+//! equilibrium (the paper's formula (3) and Fig. 4, as read in `docs/spec.md` §2.1).
 
 use nalgebra::Point2;
 

@@ -73,7 +73,7 @@ pub struct PaperOutcome {
 }
 
 /// The three-finger test of Li, Jin & Liu (ICRA 2003), faithful to the paper as read in
-/// `ALGORITHM.md`.
+/// `docs/spec.md` §2.
 ///
 /// ```text
 /// 1. disposition H on the three cones, to a fixpoint        (see `dispose`)

@@ -17,7 +17,7 @@ fn fig8a_is_force_closure_by_both_methods() {
 
 #[test]
 fn fig8a_point_a_is_where_the_bottom_cone_edges_cross() {
-    // ALGORITHM.md: A = (3.0, 8.5) is where the 80° and 100° edge lines from (1.5, 0)
+    // docs/spec.md §1: A = (3.0, 8.5) is where the 80° and 100° edge lines from (1.5, 0)
     // and (4.5, 0) meet.
     let p = paper_test(&fig8a());
     let found = p.trace.candidates.unwrap().iter().any(|c| match c.point {
