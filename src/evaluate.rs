@@ -54,10 +54,14 @@ impl Evaluation {
     ///
     /// ```
     /// use trigrasp::{random_grasp, trapezoid, Evaluation};
-    /// use trigrasp_core::{paper_verdict, Friction};
-    /// let g = random_grasp(&trapezoid(), Friction::from_half_angle_deg(10.0).unwrap(), 1, 4);
-    /// let e = Evaluation::verdicts_with_paper(&g, paper_verdict(&g));
-    /// assert_eq!((e.paper, e.wrench), (Evaluation::verdicts(&g).paper, Evaluation::verdicts(&g).wrench));
+    /// use trigrasp_core::{paper_verdict, Friction, Verdict};
+    /// let f = Friction::from_half_angle_deg(10.0).unwrap();
+    /// // Grasps 3 and 4 of seed 1 on the trapezoid: the first closes, the second does not.
+    /// let (g3, g4) = (random_grasp(&trapezoid(), f, 1, 3), random_grasp(&trapezoid(), f, 1, 4));
+    /// let e = Evaluation::verdicts_with_paper(&g3, paper_verdict(&g3));
+    /// assert_eq!((e.paper, e.wrench), (Verdict::ForceClosure, Verdict::ForceClosure));
+    /// let e = Evaluation::verdicts_with_paper(&g4, Verdict::None);
+    /// assert_eq!((e.paper, e.wrench), (Verdict::None, Verdict::None));
     /// ```
     pub fn verdicts_with_paper(grasp: &Grasp, paper: Verdict) -> Self {
         Self {

@@ -12,7 +12,9 @@ use rand_chacha::ChaCha8Rng;
 /// ```
 /// use trigrasp::{GraspRng, StreamKey};
 /// let key = StreamKey::new(7);
-/// assert_eq!(GraspRng::with_key(&key, 3).uniform(), GraspRng::new(7, 3).uniform());
+/// // Stream 3 of seed 7 starts with this draw in [0, 1), whichever way it is made.
+/// assert_eq!(GraspRng::with_key(&key, 3).uniform(), 0.18154186395125538);
+/// assert_eq!(GraspRng::new(7, 3).uniform(), 0.18154186395125538);
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct StreamKey([u32; 8]);

@@ -67,7 +67,13 @@ pub fn random_grasp(polygon: &Polygon, friction: Friction, seed: u64, index: u64
 /// use trigrasp::{random_grasp, random_grasp_keyed, trapezoid, StreamKey};
 /// use trigrasp_core::Friction;
 /// let (p, f) = (trapezoid(), Friction::from_half_angle_deg(10.0).unwrap());
-/// assert_eq!(random_grasp_keyed(&p, f, &StreamKey::new(3), 9), random_grasp(&p, f, 3, 9));
+/// let g = random_grasp_keyed(&p, f, &StreamKey::new(3), 9);
+/// // Grasp 9 of seed 3: on the top edge, the right leg and the bottom edge.
+/// let at = |i: usize| (g.contacts[i].point.x, g.contacts[i].point.y);
+/// assert_eq!(at(0), (3.2964802721854145, 2.598076211353316));
+/// assert_eq!(at(1), (5.159786919610552, 1.455291744418479));
+/// assert_eq!(at(2), (4.092680294311879, 0.0));
+/// assert_eq!(g, random_grasp(&p, f, 3, 9));
 /// ```
 pub fn random_grasp_keyed(
     polygon: &Polygon,
