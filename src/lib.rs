@@ -92,9 +92,10 @@ pub use sweep::{
 pub use tally::{fraction, wilson_interval, Tally, Z95};
 pub use validate::{
     check_validate_expect, convergence, disagreement_file_name, disagreement_scenario,
-    grasp_csv_columns, grasp_margin, id_stream, plan_wrenches, validate, validate_grasp,
-    validate_identity, validate_total, CapacityMatrix, CapacityReport, Convergence, GraspMatrix,
-    GraspRecord, MarginBin, MethodReport, PlannedWrench, Prediction, SummaryEntry, ValidateConfig,
-    ValidateOutput, ValidateSummary, WrenchKind, WrenchMatrix, WrenchPlan, CONVERGENCE_GRASPS,
-    DEFAULT_BAND, DEFAULT_SLIDE, TRIAL_COLUMNS, VALIDATE_BATCH, WRENCH_SEED_SALT,
+    grasp_csv_columns, grasp_margin, id_stream, plan_wrenches, trial_fields, validate,
+    validate_grasp, validate_identity, validate_record, validate_total, CapacityMatrix,
+    CapacityReport, Convergence, GraspMatrix, GraspRecord, MarginBin, MethodReport, PlannedWrench,
+    Prediction, SummaryEntry, ValidateConfig, ValidateOutput, ValidateSummary, WrenchKind,
+    WrenchMatrix, WrenchPlan, CONVERGENCE_GRASPS, DEFAULT_BAND, DEFAULT_SLIDE, TRIAL_COLUMNS,
+    VALIDATE_BATCH, WRENCH_SEED_SALT,
 };

@@ -264,7 +264,6 @@ pub fn validate(
     let polygon = &scenario.polygon;
     let shard = config.shard;
     let total = shard.len(validate_total(scenario, config));
-    let grasp_at = |i: u64| validate_grasp(scenario, config, i);
     let plan = config.wrench_plan(polygon);
     let mut summary = ValidateSummary::new(scenario, config);
     let mut start = 0;
@@ -279,23 +278,7 @@ pub fn validate(
         let end = (start + VALIDATE_BATCH as u64).min(total);
         let batch: Vec<GraspRecord> = (start..end)
             .into_par_iter()
-            .map(|j| {
-                let (id, grasp) = grasp_at(shard.global(j));
-                let (evaluation, measures) = Evaluation::measured(&grasp, &scenario.torque);
-                let fc = evaluation.wrench.is_force_closure();
-                let wrenches = plan_wrenches(&grasp, &id, fc, &plan);
-                let dirs: Vec<_> = wrenches.iter().map(|w| w.dir).collect();
-                let sim = simulate(polygon, &grasp, &config.sim, &dirs);
-                GraspRecord {
-                    id,
-                    grasp,
-                    evaluation,
-                    margin: grasp_margin(&evaluation, &grasp, &plan.frame),
-                    measures,
-                    wrenches,
-                    sim,
-                }
-            })
+            .map(|j| validate_record(scenario, config, &plan, shard.global(j)))
             .collect();
         for r in &batch {
             summary.add(r);
@@ -327,6 +310,32 @@ pub fn validate(
     Ok(summary)
 }
 
+/// Grasp `i` of a validation ([`validate_grasp`]), evaluated, its wrenches planned
+/// (`plan` is [`ValidateConfig::wrench_plan`]) and simulated: one grasp of [`validate`],
+/// for callers that keep the records instead of writing files (the Python module).
+pub fn validate_record(
+    scenario: &Scenario,
+    config: &ValidateConfig,
+    plan: &WrenchPlan,
+    i: u64,
+) -> GraspRecord {
+    let (id, grasp) = validate_grasp(scenario, config, i);
+    let (evaluation, measures) = Evaluation::measured(&grasp, &scenario.torque);
+    let fc = evaluation.wrench.is_force_closure();
+    let wrenches = plan_wrenches(&grasp, &id, fc, plan);
+    let dirs: Vec<_> = wrenches.iter().map(|w| w.dir).collect();
+    let sim = simulate(&scenario.polygon, &grasp, &config.sim, &dirs);
+    GraspRecord {
+        id,
+        grasp,
+        evaluation,
+        margin: grasp_margin(&evaluation, &grasp, &plan.frame),
+        measures,
+        wrenches,
+        sim,
+    }
+}
+
 /// Grasp `i` of a validation, with its id: the scenario's explicit grasp `i`, else sample
 /// grasp `i` of the seed (its id the index).
 pub fn validate_grasp(scenario: &Scenario, config: &ValidateConfig, i: u64) -> (String, Grasp) {
@@ -355,7 +364,6 @@ fn write_rows(
     config: &ValidateConfig,
     torque: &trigrasp_core::TorqueFrame,
 ) -> Result<(), Error> {
-    let (sim, band) = (&config.sim, config.band);
     let outcome = r.outcome();
     let worst = |f: fn(&crate::sim::Motion) -> f64| {
         r.sim
@@ -402,59 +410,73 @@ fn write_rows(
         r.sim.error().unwrap_or("").to_string(),
     ]);
     out.grasp_row(&row)?;
-    let mu = r.grasp.friction.mu();
-    let scale = sim.load_ratio * r.sim.force_limit;
-    for (k, (w, (o, m))) in r.wrenches.iter().zip(&r.sim.trials).enumerate() {
-        let f = &m.forces;
-        let prediction = w.prediction(scale, band);
-        let row = [
-            r.id.clone(),
-            k.to_string(),
-            w.kind.as_str().to_string(),
-            w.dir.x.to_string(),
-            w.dir.y.to_string(),
-            w.dir.z.to_string(),
-            (w.dir.x * scale).to_string(),
-            (w.dir.y * scale).to_string(),
-            (w.dir.z * scale * r.sim.rho).to_string(),
-            if w.resistible {
-                "resistible"
-            } else {
-                "unresistible"
-            }
-            .to_string(),
-            o.as_str().to_string(),
-            // Trials that were never simulated agree or disagree with nothing.
-            match o {
-                TrialOutcome::SlippedSettling | TrialOutcome::SimError => String::new(),
-                _ => (w.resistible == o.held()).to_string(),
-            },
-            m.displacement.to_string(),
-            m.rotation.to_string(),
-            m.steps.to_string(),
-            f[0].normal.to_string(),
-            f[0].tangent.to_string(),
-            f[1].normal.to_string(),
-            f[1].tangent.to_string(),
-            f[2].normal.to_string(),
-            f[2].tangent.to_string(),
-            m.cone_ratio(mu).to_string(),
-            m.in_cones(mu).to_string(),
-            m.extra_contacts().to_string(),
-            r.margin.to_string(),
-            r.evaluation.paper.to_string(),
-            r.sim.errors.get(k).cloned().flatten().unwrap_or_default(),
-            w.capacity.to_string(),
-            (scale / w.capacity).to_string(),
-            prediction.as_str().to_string(),
-            match (prediction, o) {
-                (_, TrialOutcome::SlippedSettling | TrialOutcome::SimError) => String::new(),
-                (Prediction::Borderline, _) => "borderline".to_string(),
-                (Prediction::Hold, _) => o.held().to_string(),
-                (Prediction::Slip, _) => (!o.held()).to_string(),
-            },
-        ];
+    for row in trial_fields(r, config) {
         out.trial_row(&row)?;
     }
     Ok(())
+}
+
+/// The rows of `trials.csv` for one grasp, in [`TRIAL_COLUMNS`] order: one per trial,
+/// as text that reads back bit for bit (an empty field where a trial was never
+/// simulated: `agrees`, `capacity_agrees`).
+pub fn trial_fields(r: &GraspRecord, config: &ValidateConfig) -> Vec<[String; 31]> {
+    let (sim, band) = (&config.sim, config.band);
+    let mu = r.grasp.friction.mu();
+    let scale = sim.load_ratio * r.sim.force_limit;
+    r.wrenches
+        .iter()
+        .zip(&r.sim.trials)
+        .enumerate()
+        .map(|(k, (w, (o, m)))| {
+            let f = &m.forces;
+            let prediction = w.prediction(scale, band);
+            [
+                r.id.clone(),
+                k.to_string(),
+                w.kind.as_str().to_string(),
+                w.dir.x.to_string(),
+                w.dir.y.to_string(),
+                w.dir.z.to_string(),
+                (w.dir.x * scale).to_string(),
+                (w.dir.y * scale).to_string(),
+                (w.dir.z * scale * r.sim.rho).to_string(),
+                if w.resistible {
+                    "resistible"
+                } else {
+                    "unresistible"
+                }
+                .to_string(),
+                o.as_str().to_string(),
+                // Trials that were never simulated agree or disagree with nothing.
+                match o {
+                    TrialOutcome::SlippedSettling | TrialOutcome::SimError => String::new(),
+                    _ => (w.resistible == o.held()).to_string(),
+                },
+                m.displacement.to_string(),
+                m.rotation.to_string(),
+                m.steps.to_string(),
+                f[0].normal.to_string(),
+                f[0].tangent.to_string(),
+                f[1].normal.to_string(),
+                f[1].tangent.to_string(),
+                f[2].normal.to_string(),
+                f[2].tangent.to_string(),
+                m.cone_ratio(mu).to_string(),
+                m.in_cones(mu).to_string(),
+                m.extra_contacts().to_string(),
+                r.margin.to_string(),
+                r.evaluation.paper.to_string(),
+                r.sim.errors.get(k).cloned().flatten().unwrap_or_default(),
+                w.capacity.to_string(),
+                (scale / w.capacity).to_string(),
+                prediction.as_str().to_string(),
+                match (prediction, o) {
+                    (_, TrialOutcome::SlippedSettling | TrialOutcome::SimError) => String::new(),
+                    (Prediction::Borderline, _) => "borderline".to_string(),
+                    (Prediction::Hold, _) => o.held().to_string(),
+                    (Prediction::Slip, _) => (!o.held()).to_string(),
+                },
+            ]
+        })
+        .collect()
 }
