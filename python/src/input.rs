@@ -1,0 +1,263 @@
+//! Grasps read from numpy arrays: shapes checked and every number validated at the door,
+//! with the CLI's messages, naming the argument and the first bad index.
+//!
+//! ```text
+//! points[i, f]   = (x, y) of finger f of grasp i        shape (N, 3, 2)
+//! normals[i, f]  = its inward normal, any length > 0    shape (N, 3, 2)
+//! half_angle     = degrees, in (0, 90)                   scalar or shape (N,)
+//! ```
+//!
+//! The arrays are read through strided views: nothing is copied, whatever the layout.
+
+use nalgebra::{Point2, Vector2};
+use numpy::ndarray::{ArrayView1, ArrayView2, ArrayView3, ArrayViewD, Ix1, Ix2, Ix3};
+use numpy::PyReadonlyArrayDyn;
+use pyo3::prelude::*;
+use trigrasp_core::{check_grasp_range, Contact, ContactError, Friction, Grasp, TorqueFrame};
+
+use crate::error::InputError;
+
+/// The shape of an array, as Python prints it: `(5, 3)`, `(4,)`, `()`.
+pub fn shape_text(shape: &[usize]) -> String {
+    match shape {
+        [one] => format!("({one},)"),
+        _ => format!(
+            "({})",
+            shape
+                .iter()
+                .map(ToString::to_string)
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    }
+}
+
+/// `name` as an (N, 3, 2) view.
+pub fn grasp_view<'a>(
+    name: &str,
+    a: &'a PyReadonlyArrayDyn<'_, f64>,
+) -> Result<ArrayView3<'a, f64>, InputError> {
+    let v: ArrayViewD<'a, f64> = a.as_array();
+    let shape = v.shape().to_vec();
+    if shape.len() != 3 || shape[1] != 3 || shape[2] != 2 {
+        return Err(InputError::new(
+            name,
+            format!("expected shape (N, 3, 2), got {}", shape_text(&shape)),
+        ));
+    }
+    Ok(v.into_dimensionality::<Ix3>().expect("shape checked"))
+}
+
+/// A scalar given once for all grasps, or one value per grasp.
+#[derive(Clone, Copy)]
+pub enum PerGrasp<'a> {
+    /// One value for every grasp.
+    Shared(f64),
+    /// Value `i` for grasp `i`.
+    Each(ArrayView1<'a, f64>),
+}
+
+impl<'a> PerGrasp<'a> {
+    /// `name` as a scalar (shape `()`) or a shape-(N,) array.
+    pub fn of(
+        name: &str,
+        a: &'a PyReadonlyArrayDyn<'_, f64>,
+        n: usize,
+    ) -> Result<Self, InputError> {
+        let v = a.as_array();
+        match v.shape() {
+            [] => Ok(Self::Shared(v[[]])),
+            [m] if *m == n => Ok(Self::Each(
+                v.into_dimensionality::<Ix1>().expect("shape checked"),
+            )),
+            s => Err(InputError::new(
+                name,
+                format!(
+                    "expected a scalar or shape (N,) with N = {n}, got {}",
+                    shape_text(s)
+                ),
+            )),
+        }
+    }
+
+    /// Value `i`, and the argument's name with the index that names it in errors.
+    fn at(&self, name: &str, i: usize) -> (f64, String) {
+        match self {
+            Self::Shared(x) => (*x, name.to_string()),
+            Self::Each(v) => (v[i], format!("{name}[{i}]")),
+        }
+    }
+}
+
+/// A torque reference point for all grasps, or one per grasp.
+#[derive(Clone, Copy)]
+pub enum References<'a> {
+    /// One point, shape (2,).
+    Shared(f64, f64),
+    /// Point `i` for grasp `i`, shape (N, 2).
+    Each(ArrayView2<'a, f64>),
+}
+
+impl<'a> References<'a> {
+    /// `name` as a shape-(2,) or shape-(N, 2) array.
+    pub fn of(
+        name: &str,
+        a: &'a PyReadonlyArrayDyn<'_, f64>,
+        n: usize,
+    ) -> Result<Self, InputError> {
+        let v = a.as_array();
+        match v.shape() {
+            [2] => Ok(Self::Shared(v[[0]], v[[1]])),
+            [m, 2] if *m == n => Ok(Self::Each(
+                v.into_dimensionality::<Ix2>().expect("shape checked"),
+            )),
+            s => Err(InputError::new(
+                name,
+                format!(
+                    "expected shape (2,) or (N, 2) with N = {n}, got {}",
+                    shape_text(s)
+                ),
+            )),
+        }
+    }
+
+    fn at(&self, name: &str, i: usize) -> (Point2<f64>, String) {
+        match self {
+            Self::Shared(x, y) => (Point2::new(*x, *y), name.to_string()),
+            Self::Each(v) => (Point2::new(v[[i, 0]], v[[i, 1]]), format!("{name}[{i}]")),
+        }
+    }
+}
+
+/// The friction of every grasp: validated once when shared.
+#[derive(Clone, Copy)]
+enum Frictions<'a> {
+    Shared(Friction),
+    Each(ArrayView1<'a, f64>),
+}
+
+/// N grasps as three views: `grasp(i)` validates and builds grasp `i`.
+#[derive(Clone, Copy)]
+pub struct GraspArrays<'a> {
+    points: ArrayView3<'a, f64>,
+    normals: ArrayView3<'a, f64>,
+    friction: Frictions<'a>,
+}
+
+impl<'a> GraspArrays<'a> {
+    /// The grasps of `points`, `normals` (shape (N, 3, 2) each) and `half_angle`.
+    ///
+    /// Edge cases: shapes that differ, and a shared half-angle out of (0°, 90°), are
+    /// errors here; a bad number of grasp `i` is an error of [`GraspArrays::grasp`].
+    pub fn new(
+        points: &'a PyReadonlyArrayDyn<'_, f64>,
+        normals: &'a PyReadonlyArrayDyn<'_, f64>,
+        half_angle: &'a PyReadonlyArrayDyn<'_, f64>,
+    ) -> Result<Self, InputError> {
+        let points = grasp_view("points", points)?;
+        let normals = grasp_view("normals", normals)?;
+        let n = points.shape()[0];
+        if normals.shape()[0] != n {
+            return Err(InputError::new(
+                "normals",
+                format!(
+                    "expected shape ({n}, 3, 2) like points, got {}",
+                    shape_text(normals.shape())
+                ),
+            ));
+        }
+        let friction = match PerGrasp::of("half_angle", half_angle, n)? {
+            PerGrasp::Shared(d) => Frictions::Shared(
+                Friction::from_half_angle_deg(d)
+                    .map_err(|e| InputError::new("half_angle", e.to_string()))?,
+            ),
+            PerGrasp::Each(v) => Frictions::Each(v),
+        };
+        Ok(Self {
+            points,
+            normals,
+            friction,
+        })
+    }
+
+    /// How many grasps.
+    pub fn len(&self) -> usize {
+        self.points.shape()[0]
+    }
+
+    /// Grasp `i`, validated as `analyze` validates a row: finite numbers, non-zero
+    /// normals, a half-angle in (0°, 90°), contacts within the exact range.
+    pub fn grasp(&self, i: usize) -> Result<Grasp, InputError> {
+        let contact = |f: usize| -> Result<Contact, InputError> {
+            let (p, n) = (&self.points, &self.normals);
+            let point = Point2::new(p[[i, f, 0]], p[[i, f, 1]]);
+            let normal = Vector2::new(n[[i, f, 0]], n[[i, f, 1]]);
+            Contact::new(point, normal).map_err(|e| {
+                let arg = match e {
+                    ContactError::NonFinite if !(point.x.is_finite() && point.y.is_finite()) => {
+                        "points"
+                    }
+                    _ => "normals",
+                };
+                InputError::new(format!("{arg}[{i}, {f}]"), e.to_string())
+            })
+        };
+        let contacts = [contact(0)?, contact(1)?, contact(2)?];
+        let friction = match self.friction {
+            Frictions::Shared(f) => f,
+            Frictions::Each(v) => Friction::from_half_angle_deg(v[i])
+                .map_err(|e| InputError::new(format!("half_angle[{i}]"), e.to_string()))?,
+        };
+        let grasp = Grasp::new(contacts, friction);
+        check_grasp_range(&grasp)
+            .map_err(|e| InputError::new(format!("points[{i}]"), e.to_string()))?;
+        Ok(grasp)
+    }
+}
+
+/// The torque frames of the measures: reference points and scales.
+#[derive(Clone, Copy)]
+pub struct Frames<'a> {
+    reference: Option<References<'a>>,
+    scale: PerGrasp<'a>,
+}
+
+impl<'a> Frames<'a> {
+    /// From the optional reference (`None`: the origin, as `analyze` without `ref_x`,
+    /// `ref_y`) and the scale.
+    pub fn new(reference: Option<References<'a>>, scale: PerGrasp<'a>) -> Self {
+        Self { reference, scale }
+    }
+
+    /// The frame of grasp `i`, validated as `analyze` validates `ref_x,ref_y` and
+    /// `torque_scale`.
+    pub fn at(&self, i: usize) -> Result<TorqueFrame, InputError> {
+        let (reference, ref_name) = match &self.reference {
+            Some(r) => r.at("ref", i),
+            None => (Point2::origin(), "ref".to_string()),
+        };
+        let (scale, scale_name) = self.scale.at("torque_scale", i);
+        TorqueFrame::new(reference, scale).map_err(|e| {
+            let name = match e {
+                trigrasp_core::TorqueFrameError::BadScale { .. } => scale_name,
+                _ => ref_name,
+            };
+            InputError::new(name, e.to_string())
+        })
+    }
+}
+
+/// `obj` as a float64 array, converted as the package converts every argument
+/// (`trigrasp._floats`: no copy of a float64 array; a `ValueError` naming `name` for
+/// anything numpy cannot read as numbers, ragged lists included).
+pub fn float_array<'py>(
+    py: Python<'py>,
+    name: &str,
+    obj: &Bound<'py, PyAny>,
+) -> PyResult<PyReadonlyArrayDyn<'py, f64>> {
+    let a = py
+        .import("trigrasp")?
+        .getattr("_floats")?
+        .call1((name, obj))?;
+    a.extract::<PyReadonlyArrayDyn<'py, f64>>()
+}
