@@ -180,3 +180,19 @@ def test_validate_on_arrays_is_validate_on_the_same_scenario(cli, tmp_path):
     assert list(table["grasp_id"]) == expected["grasp_id"]
     assert same_bits(table["load_over_capacity"], floats(expected["load_over_capacity"]))
     assert list(table["outcome"]) == expected["outcome"]
+
+
+def test_validate_returns_a_dataframe_only_with_pandas():
+    sc = tg.Scenario.load(SCENARIOS / "paper-fig8a.toml")
+    try:
+        import pandas
+    except ImportError:
+        pandas = None
+    table = tg.validate(sc, wrenches=1, grasps=1)
+    if pandas is None:
+        assert isinstance(table, dict)
+    else:
+        assert isinstance(table, pandas.DataFrame) and list(table.columns) == list(tg.TRIAL_COLUMNS)
+    plain = tg.validate(sc, wrenches=1, grasps=1, as_frame=False)
+    # Fig. 8(a) is force closure: one random wrench, no escape wrench.
+    assert isinstance(plain, dict) and list(plain["kind"]) == ["random"]
