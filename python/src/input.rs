@@ -13,7 +13,7 @@ use nalgebra::{Point2, Vector2};
 use numpy::ndarray::{ArrayView1, ArrayView2, ArrayView3, ArrayViewD, Ix1, Ix2, Ix3};
 use numpy::PyReadonlyArrayDyn;
 use pyo3::prelude::*;
-use trigrasp_core::{check_grasp_range, Contact, ContactError, Friction, Grasp, TorqueFrame};
+use trigrasp_core::{check_grasp_range, Contact, Friction, Grasp, TorqueFrame};
 
 use crate::error::InputError;
 
@@ -168,7 +168,7 @@ impl<'a> GraspArrays<'a> {
         }
         let friction = match PerGrasp::of("half_angle", half_angle, n)? {
             PerGrasp::Shared(d) => Frictions::Shared(
-                Friction::from_half_angle_deg(d)
+                Friction::from_half_angle_deg(finite(d, || "half_angle".into())?)
                     .map_err(|e| InputError::new("half_angle", e.to_string()))?,
             ),
             PerGrasp::Each(v) => Frictions::Each(v),
@@ -189,29 +189,41 @@ impl<'a> GraspArrays<'a> {
     /// normals, a half-angle in (0°, 90°), contacts within the exact range.
     pub fn grasp(&self, i: usize) -> Result<Grasp, InputError> {
         let contact = |f: usize| -> Result<Contact, InputError> {
+            let read = |a: &ArrayView3<'a, f64>, name: &str, k: usize| {
+                finite(a[[i, f, k]], || format!("{name}[{i}, {f}, {k}]"))
+            };
             let (p, n) = (&self.points, &self.normals);
-            let point = Point2::new(p[[i, f, 0]], p[[i, f, 1]]);
-            let normal = Vector2::new(n[[i, f, 0]], n[[i, f, 1]]);
-            Contact::new(point, normal).map_err(|e| {
-                let arg = match e {
-                    ContactError::NonFinite if !(point.x.is_finite() && point.y.is_finite()) => {
-                        "points"
-                    }
-                    _ => "normals",
-                };
-                InputError::new(format!("{arg}[{i}, {f}]"), e.to_string())
-            })
+            let point = Point2::new(read(p, "points", 0)?, read(p, "points", 1)?);
+            let normal = Vector2::new(read(n, "normals", 0)?, read(n, "normals", 1)?);
+            Contact::new(point, normal)
+                .map_err(|e| InputError::new(format!("normals[{i}, {f}]"), e.to_string()))
         };
         let contacts = [contact(0)?, contact(1)?, contact(2)?];
         let friction = match self.friction {
             Frictions::Shared(f) => f,
-            Frictions::Each(v) => Friction::from_half_angle_deg(v[i])
-                .map_err(|e| InputError::new(format!("half_angle[{i}]"), e.to_string()))?,
+            Frictions::Each(v) => {
+                let name = || format!("half_angle[{i}]");
+                Friction::from_half_angle_deg(finite(v[i], name)?)
+                    .map_err(|e| InputError::new(name(), e.to_string()))?
+            }
         };
         let grasp = Grasp::new(contacts, friction);
         check_grasp_range(&grasp)
             .map_err(|e| InputError::new(format!("points[{i}]"), e.to_string()))?;
         Ok(grasp)
+    }
+}
+
+/// `x` if it is finite; else the CLI's error for a non-finite field (`NaN is not a finite
+/// number`), naming the element `name()`.
+fn finite(x: f64, name: impl FnOnce() -> String) -> Result<f64, InputError> {
+    if x.is_finite() {
+        Ok(x)
+    } else {
+        Err(InputError::new(
+            name(),
+            format!("{x} is not a finite number"),
+        ))
     }
 }
 
@@ -237,6 +249,11 @@ impl<'a> Frames<'a> {
             None => (Point2::origin(), "ref".to_string()),
         };
         let (scale, scale_name) = self.scale.at("torque_scale", i);
+        let reference = Point2::new(
+            finite(reference.x, || format!("{ref_name}[0]").replace("][", ", "))?,
+            finite(reference.y, || format!("{ref_name}[1]").replace("][", ", "))?,
+        );
+        let scale = finite(scale, || scale_name.clone())?;
         TorqueFrame::new(reference, scale).map_err(|e| {
             let name = match e {
                 trigrasp_core::TorqueFrameError::BadScale { .. } => scale_name,

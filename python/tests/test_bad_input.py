@@ -49,12 +49,11 @@ def test_nan_and_infinity_name_the_first_bad_index(good):
     p, n = good
     p[7, 2, 1] = np.nan
     p[9, 0, 0] = np.nan
-    assert message(tg.verdicts, p, n, 10.0) == "points[7, 2]: the contact has a non-finite coordinate"
+    assert message(tg.verdicts, p, n, 10.0) == "points[7, 2, 1]: NaN is not a finite number"
     p, n = fresh()
     n[3, 1, 0] = -np.inf
-    assert message(tg.verdicts, p, n, 10.0, method="paper") == (
-        "normals[3, 1]: the contact has a non-finite coordinate"
-    )
+    assert message(tg.verdicts, p, n, 10.0, method="paper") == "normals[3, 1, 0]: -inf is not a finite number"
+    assert message(tg.verdicts, p, n, np.nan) == "half_angle: NaN is not a finite number"
 
 
 def test_zero_normal(good):
@@ -72,7 +71,7 @@ def test_half_angle_out_of_range(good, bad):
     half[[4, 8]] = bad
     assert message(tg.verdicts, p, n, half, method="both") == f"half_angle[4]: {expected}"
     half[4] = np.nan
-    assert message(tg.verdicts, p, n, half) == "half_angle[4]: the friction value is not a finite number"
+    assert message(tg.verdicts, p, n, half) == "half_angle[4]: NaN is not a finite number"
 
 
 def test_out_of_range_coordinates_and_frames(good):
@@ -88,8 +87,10 @@ def test_out_of_range_coordinates_and_frames(good):
     assert message(tg.measures, p, n, 10.0, torque_scale=scale).startswith("torque_scale[6]:")
     ref = np.zeros((N, 2))
     ref[1, 1] = np.inf
-    assert message(tg.measures, p, n, 10.0, ref=ref) == (
-        "ref[1]: the torque reference point has a non-finite coordinate"
+    assert message(tg.measures, p, n, 10.0, ref=ref) == "ref[1, 1]: inf is not a finite number"
+    assert message(tg.measures, p, n, 10.0, ref=[np.nan, 0]) == "ref[0]: NaN is not a finite number"
+    assert message(tg.measures, p, n, 10.0, ref=[1e101, 0]) == (
+        "ref: the torque reference point has a coordinate beyond ±1e100"
     )
 
 
@@ -118,6 +119,7 @@ def test_messages_are_the_clis(cli, tmp_path, good):
         ("nx1", 0.0, "ny1", 0.0, "normals[0, 0]", "field nx1,ny1"),
         ("half_angle_deg", 90.0, None, None, "half_angle[0]", "field half_angle_deg"),
         ("torque_scale", 0.0, None, None, "torque_scale[0]", "field torque_scale"),
+        ("x1", float("inf"), None, None, "points[0, 0, 0]", "field x1"),
     ]
     cols = ["id"] + [f"{c}{f}" for f in (1, 2, 3) for c in ("x", "y", "nx", "ny")]
     cols += ["half_angle_deg", "ref_x", "ref_y", "torque_scale"]
@@ -136,9 +138,12 @@ def test_messages_are_the_clis(cli, tmp_path, good):
         normals = n[:1].copy()
         if col == "nx1":
             normals[0, 0] = 0.0
+        points = p[:1].copy()
+        if col == "x1":
+            points[0, 0, 0] = np.inf
         half = np.array([90.0 if col == "half_angle_deg" else 10.0])
         scale = np.array([0.0 if col == "torque_scale" else 1.0])
-        got = message(tg.measures, p[:1], normals, half, ref=np.zeros((1, 2)), torque_scale=scale)
+        got = message(tg.measures, points, normals, half, ref=np.zeros((1, 2)), torque_scale=scale)
         assert got == f"{py_arg}: {cli_problem}"
 
 
