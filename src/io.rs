@@ -97,11 +97,16 @@ pub fn open_input(path: &str) -> Result<(Box<dyn Read + Send>, String), Error> {
 
 /// An output that appears only when finished: standard output for `-`, otherwise a
 /// temporary file beside the target, renamed over it by [`Output::commit`]. Dropped
-/// without a commit, it leaves nothing behind.
+/// without a commit, it leaves nothing behind; killed, it leaves a temporary file that
+/// the next start of any command writing into that directory removes (see
+/// [`crate::remove_stray_temps`]). An existing target that is not a regular file nor a
+/// directory (a device such as `/dev/null` or `/dev/stdout`, a FIFO) is written
+/// directly: only regular files are replaced.
 pub struct Output {
     target: Option<PathBuf>,
     temp: Option<BufWriter<NamedTempFile>>,
     stdout: Option<BufWriter<io::Stdout>>,
+    direct: Option<BufWriter<File>>,
 }
 
 impl Output {
@@ -112,29 +117,42 @@ impl Output {
                 target: None,
                 temp: None,
                 stdout: Some(BufWriter::with_capacity(1 << 16, io::stdout())),
+                direct: None,
+            });
+        }
+        if path.is_empty() {
+            return Err(Error::Usage {
+                option: "--output".into(),
+                problem: "an empty path is not a file (use - for standard output)".into(),
             });
         }
         let target = PathBuf::from(path);
+        // A device or a FIFO (symlinks followed: /dev/stdout) is written in place.
+        if let Ok(m) = std::fs::metadata(&target) {
+            if !m.is_file() && !m.is_dir() {
+                let f = std::fs::OpenOptions::new()
+                    .write(true)
+                    .open(&target)
+                    .map_err(|e| Error::io(&target, e))?;
+                return Ok(Self {
+                    target: Some(target),
+                    temp: None,
+                    stdout: None,
+                    direct: Some(BufWriter::with_capacity(1 << 16, f)),
+                });
+            }
+        }
         let dir = match target.parent() {
             Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
             _ => PathBuf::from("."),
         };
-        let temp = tempfile::Builder::new()
-            .prefix(".trigrasp-")
-            .suffix(".tmp")
-            .tempfile_in(&dir)
-            .map_err(|e| Error::io(&dir, e))?;
-        // A temporary file is private (0600); the finished output is an ordinary file.
-        #[cfg(unix)]
-        {
-            use std::os::unix::fs::PermissionsExt;
-            std::fs::set_permissions(temp.path(), std::fs::Permissions::from_mode(0o644))
-                .map_err(|e| Error::io(temp.path(), e))?;
-        }
+        crate::temp::remove_stray_temps(&dir, false)?;
+        let temp = crate::temp::locked_temp_file(&dir)?;
         Ok(Self {
             target: Some(target),
             temp: Some(BufWriter::with_capacity(1 << 16, temp)),
             stdout: None,
+            direct: None,
         })
     }
 
@@ -149,6 +167,9 @@ impl Output {
     pub fn commit(self) -> Result<(), Error> {
         let label = self.label();
         if let Some(mut out) = self.stdout {
+            return out.flush().map_err(|e| Error::io(label, e));
+        }
+        if let Some(mut out) = self.direct {
             return out.flush().map_err(|e| Error::io(label, e));
         }
         if let (Some(temp), Some(target)) = (self.temp, self.target) {
@@ -167,16 +188,18 @@ impl Output {
 
 impl Write for Output {
     fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
-        match (&mut self.temp, &mut self.stdout) {
-            (Some(t), _) => t.write(buf),
-            (_, Some(s)) => s.write(buf),
+        match (&mut self.temp, &mut self.stdout, &mut self.direct) {
+            (Some(t), _, _) => t.write(buf),
+            (_, Some(s), _) => s.write(buf),
+            (_, _, Some(d)) => d.write(buf),
             _ => Ok(buf.len()),
         }
     }
     fn flush(&mut self) -> io::Result<()> {
-        match (&mut self.temp, &mut self.stdout) {
-            (Some(t), _) => t.flush(),
-            (_, Some(s)) => s.flush(),
+        match (&mut self.temp, &mut self.stdout, &mut self.direct) {
+            (Some(t), _, _) => t.flush(),
+            (_, Some(s), _) => s.flush(),
+            (_, _, Some(d)) => d.flush(),
             _ => Ok(()),
         }
     }

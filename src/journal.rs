@@ -60,6 +60,8 @@ use std::path::{Path, PathBuf};
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
+use crate::checksum::{FileSum, SummedFile};
+use crate::temp::{locked_temp_file, no_locks_here, remove_stray_temps};
 use crate::Error;
 
 /// The hidden directory, inside the output directory, that holds the journal.
@@ -76,7 +78,9 @@ pub const RECORDS_FILE: &str = "records.jsonl";
 pub const SCENARIO_FILE: &str = "scenario.toml";
 
 /// The manifest format written by this version; another format is refused on resume.
-pub const MANIFEST_FORMAT: u32 = 1;
+/// Format 2 records a [`FileSum`] (length and BLAKE3) of every data file, where format 1
+/// had lengths only.
+pub const MANIFEST_FORMAT: u32 = 2;
 
 /// The largest manifest read back, in bytes.
 pub const MAX_MANIFEST_BYTES: u64 = 16 << 20;
@@ -169,9 +173,11 @@ pub struct Manifest {
     pub units_done: u64,
     /// Whether the run finished.
     pub complete: bool,
-    /// Committed length in bytes of each result file (paths relative to the output
-    /// directory) and of the records file.
-    pub files: BTreeMap<String, u64>,
+    /// Committed length and checksum of each data file (paths relative to the output
+    /// directory): the appended result files and the records file (their committed
+    /// prefix), and the side files written whole ([`Journal::write_side`],
+    /// [`Journal::seal`]). `merge` and `--resume` refuse a file that does not match.
+    pub files: BTreeMap<String, FileSum>,
     /// The command's own committed state (e.g. how many side files it has written).
     pub extra: serde_json::Value,
 }
@@ -276,7 +282,7 @@ pub fn claim(
 pub struct Journal {
     dir: PathBuf,
     manifest: Manifest,
-    writers: Vec<(String, BufWriter<File>)>,
+    writers: Vec<(String, BufWriter<SummedFile>)>,
     started: bool,
     _lock: RunLock,
 }
@@ -337,11 +343,46 @@ impl RunLock {
     }
 }
 
-/// Whether a lock error says that the file system has no locks.
-fn no_locks_here(e: &std::io::Error) -> bool {
-    // ENOSYS and EOPNOTSUPP are `Unsupported`; ENOLCK (37 on Linux) has no kind.
-    e.kind() == std::io::ErrorKind::Unsupported
-        || (cfg!(target_os = "linux") && e.raw_os_error() == Some(37))
+/// The start every command that writes a run directory shares (`validate`, `sweep`,
+/// `calibrate` through [`Journal::open`]; `sample --shard` and `merge` through
+/// [`crate::OutputDir::create`]), before it writes anything of its own:
+///
+/// ```text
+/// 1. refuse an empty path, a path that is not a directory, a symlink inside the run
+///    directory (--resume: a directory with no run)
+/// 2. create DIR/.trigrasp-run and take the run lock (a second writer is refused)
+/// 3. finish a replacement of the directory that a killed run had committed
+///    (crate::OutputDir's switch), and drop the staging a killed run left
+/// 4. claim: the directory may receive this run (one check for every command)
+/// ```
+///
+/// Returns the lock (held by the caller until its last write) and the manifest the
+/// directory holds, if any.
+pub(crate) fn open_run_dir(
+    dir: &Path,
+    command: &str,
+    mode: Mode,
+    resumable: bool,
+) -> Result<(RunLock, Option<Manifest>), Error> {
+    if dir.as_os_str().is_empty() {
+        return Err(usage("--output", "an empty path is not a directory".into()));
+    }
+    crate::nofollow::refuse_symlinks(dir)?;
+    if dir.exists() && !dir.is_dir() {
+        return Err(usage(
+            "--output",
+            format!("{} exists and is not a directory", dir.display()),
+        ));
+    }
+    if mode == Mode::Resume && !dir.join(JOURNAL_DIR).join(MANIFEST_FILE).is_file() {
+        return Err(no_run_to_resume(dir));
+    }
+    fs::create_dir_all(dir.join(JOURNAL_DIR)).map_err(|e| Error::io(dir, e))?;
+    // Everything from here on happens under the directory's lock, the check included.
+    let lock = RunLock::acquire(dir)?;
+    crate::outdir::recover(dir)?;
+    let old = claim(dir, command, mode, resumable)?;
+    Ok((lock, old))
 }
 
 impl Journal {
@@ -352,8 +393,8 @@ impl Journal {
     /// (after [`Journal::finish`]): a second writer is refused while this one runs.
     ///
     /// Edge cases: a directory in use, whatever [`claim`] refuses, and [`Mode::Resume`]
-    /// on a run of another
-    /// format, another identity, or with a file shorter than its committed length, are
+    /// on a run of another format, another identity, or with a data file that does not
+    /// match its recorded length and checksum (edited, cut, replaced), are
     /// [`Error::Usage`] errors naming `--output` / `--resume` (exit code 2), and change
     /// nothing.
     pub fn open(
@@ -362,19 +403,7 @@ impl Journal {
         files: &[&str],
         mode: Mode,
     ) -> Result<Self, Error> {
-        if dir.exists() && !dir.is_dir() {
-            return Err(usage(
-                "--output",
-                format!("{} exists and is not a directory", dir.display()),
-            ));
-        }
-        if mode == Mode::Resume && !dir.join(JOURNAL_DIR).join(MANIFEST_FILE).is_file() {
-            return Err(no_run_to_resume(dir));
-        }
-        fs::create_dir_all(dir.join(JOURNAL_DIR)).map_err(|e| Error::io(dir, e))?;
-        // Everything from here on happens under the directory's lock, the check included.
-        let lock = RunLock::acquire(dir)?;
-        let old = claim(dir, &identity.command, mode, true)?;
+        let (lock, old) = open_run_dir(dir, &identity.command, mode, true)?;
         let mut names: Vec<String> = files.iter().map(|s| s.to_string()).collect();
         names.push(format!("{JOURNAL_DIR}/{RECORDS_FILE}"));
         match mode {
@@ -405,37 +434,40 @@ impl Journal {
                         ),
                     ));
                 }
-                remove_stray_temps(dir)?;
-                remove_stray_temps(&dir.join(JOURNAL_DIR))?;
                 if manifest.units_done == 0 && !manifest.complete {
                     // Nothing of the run is committed, not even what it writes before its
                     // first unit (CSV headers): start it again, as a fresh run would.
                     return Self::start(dir, identity, &names, lock);
                 }
+                // Every committed byte is checked before anything changes: the appended
+                // files' committed prefixes, the side files whole.
+                let mut hashers = Vec::new();
+                for (n, sum) in &manifest.files {
+                    let whole = !names.contains(n);
+                    let h = crate::checksum::verify(&dir.join(n), sum, whole, "--resume")?;
+                    hashers.push((n.clone(), h));
+                }
+                remove_stray_temps(dir, true)?;
+                remove_stray_temps(&dir.join(JOURNAL_DIR), true)?;
                 let mut writers = Vec::new();
                 for n in &names {
-                    let committed = manifest.files.get(n).copied().ok_or_else(|| {
-                        usage("--resume", format!("the manifest does not list {n}"))
-                    })?;
+                    let (committed, hasher) = manifest
+                        .files
+                        .get(n)
+                        .zip(hashers.iter().find(|(m, _)| m == n).map(|(_, h)| h.clone()))
+                        .ok_or_else(|| {
+                            usage("--resume", format!("the manifest does not list {n}"))
+                        })?;
                     let p = dir.join(n);
+                    crate::nofollow::refuse_symlink(&p)?;
                     let f = OpenOptions::new()
                         .append(true)
                         .open(&p)
                         .map_err(|e| Error::io(&p, e))?;
-                    let len = f.metadata().map_err(|e| Error::io(&p, e))?.len();
-                    if len < committed {
-                        return Err(usage(
-                            "--resume",
-                            format!(
-                                "{} is shorter ({len} bytes) than its committed {committed} \
-                                 bytes: the directory was changed by hand",
-                                p.display()
-                            ),
-                        ));
-                    }
                     // Drop the torn tail of the batch that was being written.
-                    f.set_len(committed).map_err(|e| Error::io(&p, e))?;
-                    writers.push((n.clone(), BufWriter::with_capacity(1 << 16, f)));
+                    f.set_len(committed.len).map_err(|e| Error::io(&p, e))?;
+                    let file = SummedFile::new(f, hasher, committed.len);
+                    writers.push((n.clone(), BufWriter::with_capacity(1 << 16, file)));
                 }
                 Ok(Self {
                     dir: dir.to_path_buf(),
@@ -456,15 +488,18 @@ impl Journal {
         lock: RunLock,
     ) -> Result<Self, Error> {
         fs::create_dir_all(dir.join(JOURNAL_DIR)).map_err(|e| Error::io(dir, e))?;
-        remove_stray_temps(dir)?;
-        remove_stray_temps(&dir.join(JOURNAL_DIR))?;
+        remove_stray_temps(dir, true)?;
+        remove_stray_temps(&dir.join(JOURNAL_DIR), true)?;
         let manifest = Manifest {
             format: MANIFEST_FORMAT,
             identity_hash: identity.hash(),
             identity: identity.clone(),
             units_done: 0,
             complete: false,
-            files: names.iter().map(|n| (n.clone(), 0)).collect(),
+            files: names
+                .iter()
+                .map(|n| (n.clone(), FileSum::of(b"")))
+                .collect(),
             extra: serde_json::Value::Null,
         };
         // The manifest first: a crash between it and the truncation leaves a resumable
@@ -474,8 +509,10 @@ impl Journal {
         let mut writers = Vec::new();
         for n in names {
             let p = dir.join(n);
+            crate::nofollow::refuse_symlink(&p)?;
             let f = File::create(&p).map_err(|e| Error::io(&p, e))?;
-            writers.push((n.clone(), BufWriter::with_capacity(1 << 16, f)));
+            let file = SummedFile::new(f, blake3::Hasher::new(), 0);
+            writers.push((n.clone(), BufWriter::with_capacity(1 << 16, file)));
         }
         Ok(Self {
             dir: dir.to_path_buf(),
@@ -500,8 +537,33 @@ impl Journal {
 
     /// Keeps a copy of the scenario's bytes in the journal ([`SCENARIO_FILE`]), written
     /// atomically.
-    pub fn save_scenario(&self, source: &[u8]) -> Result<(), Error> {
-        write_file_atomic(&self.dir.join(JOURNAL_DIR).join(SCENARIO_FILE), source)
+    pub fn save_scenario(&mut self, source: &[u8]) -> Result<(), Error> {
+        self.write_side(&format!("{JOURNAL_DIR}/{SCENARIO_FILE}"), source)
+    }
+
+    /// Writes the side file `name` (a path relative to the directory: a disagreement
+    /// file, a chart…) atomically, and records its length and checksum for the next
+    /// commit.
+    pub fn write_side(&mut self, name: &str, bytes: &[u8]) -> Result<(), Error> {
+        write_file_atomic(&self.dir.join(name), bytes)?;
+        self.manifest
+            .files
+            .insert(name.to_string(), FileSum::of(bytes));
+        Ok(())
+    }
+
+    /// Records the length and checksum of the file `name` (relative to the directory),
+    /// written whole by the command itself, for the next commit.
+    pub fn seal(&mut self, name: &str) -> Result<(), Error> {
+        let sum = crate::checksum::sum_file(&self.dir.join(name))?;
+        self.manifest.files.insert(name.to_string(), sum);
+        Ok(())
+    }
+
+    /// Forgets the side file `name` (removed by the command): the next commit no longer
+    /// lists it.
+    pub fn forget(&mut self, name: &str) {
+        self.manifest.files.remove(name);
     }
 
     /// The records file's path.
@@ -526,12 +588,12 @@ impl Journal {
 
     /// The appending writer of result file `name` (one of those given to
     /// [`Journal::open`]).
-    pub fn writer(&mut self, name: &str) -> Result<&mut BufWriter<File>, Error> {
+    pub fn writer(&mut self, name: &str) -> Result<&mut dyn Write, Error> {
         let dir = self.dir.clone();
         self.writers
             .iter_mut()
             .find(|(n, _)| n == name)
-            .map(|(_, w)| w)
+            .map(|(_, w)| w as &mut dyn Write)
             .ok_or_else(|| Error::io(dir.join(name), std::io::Error::other("not a result file")))
     }
 
@@ -568,9 +630,8 @@ impl Journal {
             let p = self.dir.join(&*name);
             w.flush().map_err(|e| Error::io(&p, e))?;
             let f = w.get_ref();
-            f.sync_data().map_err(|e| Error::io(&p, e))?;
-            let len = f.metadata().map_err(|e| Error::io(&p, e))?.len();
-            self.manifest.files.insert(name.clone(), len);
+            f.file.sync_data().map_err(|e| Error::io(&p, e))?;
+            self.manifest.files.insert(name.clone(), f.sum());
         }
         self.manifest.units_done = units_done;
         self.manifest.extra = extra;
@@ -592,41 +653,11 @@ pub fn write_file_atomic(path: &Path, bytes: &[u8]) -> Result<(), Error> {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => PathBuf::from("."),
     };
-    let mut tmp = tempfile::Builder::new()
-        .prefix(".trigrasp-")
-        .suffix(".tmp")
-        .tempfile_in(&dir)
-        .map_err(|e| Error::io(&dir, e))?;
+    crate::nofollow::refuse_symlink(path)?;
+    let mut tmp = locked_temp_file(&dir)?;
     tmp.write_all(bytes).map_err(|e| Error::io(path, e))?;
     tmp.as_file().sync_data().map_err(|e| Error::io(path, e))?;
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        fs::set_permissions(tmp.path(), fs::Permissions::from_mode(0o644))
-            .map_err(|e| Error::io(path, e))?;
-    }
     tmp.persist(path).map_err(|e| Error::io(path, e.error))?;
-    Ok(())
-}
-
-/// Removes the temporary files (`.trigrasp-*.tmp`) that a run killed inside
-/// [`write_file_atomic`] left in `dir` (not recursive).
-pub(crate) fn remove_stray_temps(dir: &Path) -> Result<(), Error> {
-    let entries = match fs::read_dir(dir) {
-        Ok(e) => e,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
-        Err(e) => return Err(Error::io(dir, e)),
-    };
-    for entry in entries {
-        let entry = entry.map_err(|e| Error::io(dir, e))?;
-        let name = entry.file_name();
-        let name = name.to_string_lossy();
-        let is_file = entry.file_type().map_err(|e| Error::io(dir, e))?.is_file();
-        if is_file && name.starts_with(".trigrasp-") && name.ends_with(".tmp") {
-            let p = entry.path();
-            fs::remove_file(&p).map_err(|e| Error::io(&p, e))?;
-        }
-    }
     Ok(())
 }
 

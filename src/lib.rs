@@ -14,6 +14,7 @@ mod bench;
 mod bounded;
 mod calibrate;
 mod check;
+mod checksum;
 mod csvrow;
 mod error;
 mod evaluate;
@@ -23,6 +24,7 @@ pub mod journal;
 mod lp;
 mod measures;
 mod merge;
+mod nofollow;
 mod outdir;
 mod plot;
 mod progress;
@@ -36,6 +38,7 @@ pub mod sim;
 mod stats;
 mod sweep;
 mod tally;
+mod temp;
 mod validate;
 
 pub use agree::{agree, AgreeConfig, AgreeReport, Example, FamilyReport};
@@ -51,6 +54,7 @@ pub use calibrate::{
     MAX_DIRECTIONS, MAX_DRAWS_PER_GRASP, START_FACTOR, WORST_LISTED,
 };
 pub use check::{check, CheckReport, CheckedGrasp};
+pub use checksum::FileSum;
 pub use csvrow::{
     frame_fields, framed_grasp_columns, grasp_fields, Columns, GraspRow, GRASP_COLUMNS,
     OPTIONAL_COLUMNS,
@@ -90,6 +94,7 @@ pub use sweep::{
     SweepUnit, CRITICAL_COLUMNS, MAX_HALF_ANGLES, MAX_SWEEP_EVALUATIONS, SWEEP_BATCH, SWEEP_FILES,
 };
 pub use tally::{fraction, wilson_interval, Tally, Z95};
+pub use temp::{remove_stray_temps, TEMP_PREFIX, TEMP_SUFFIX};
 pub use validate::{
     check_validate_expect, convergence, disagreement_file_name, disagreement_scenario,
     grasp_csv_columns, grasp_margin, id_stream, plan_wrenches, validate, validate_grasp,

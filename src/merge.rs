@@ -2,7 +2,9 @@
 //! (`sample`'s directory form, `validate`, `sweep`).
 //!
 //! ```text
-//! 1. every DIR holds a finished run (its journal manifest says complete)
+//! 1. every DIR holds a finished run (its journal manifest says complete), and every
+//!    data file its manifest lists has the recorded length and BLAKE3 checksum (an
+//!    edited verdict, a cut shard, an edited journal record are refused)
 //! 2. they are one run: same version, command and parameters once the shard is removed
 //!    (scenario hash, seed, counts, physics…); their shard counts agree; their shard
 //!    indices are exactly 0..N, each once
@@ -50,6 +52,8 @@ pub struct ShardSet {
     pub source: String,
     /// The scenario.
     pub scenario: Scenario,
+    /// The data files each shard's manifest lists (checked), by shard index.
+    files: Vec<std::collections::BTreeMap<String, crate::FileSum>>,
 }
 
 fn refuse(problem: String) -> Error {
@@ -88,7 +92,7 @@ impl ShardSet {
         if dirs.is_empty() {
             return Err(refuse("no shard directories given".into()));
         }
-        let mut shards: Vec<(Shard, PathBuf)> = Vec::new();
+        let mut shards: Vec<(Shard, PathBuf, Manifest)> = Vec::new();
         let mut first: Option<(RunIdentity, PathBuf)> = None;
         for dir in dirs {
             let m = Manifest::read(dir)?.ok_or_else(|| {
@@ -118,25 +122,28 @@ impl ShardSet {
                 }
                 Some(_) => {}
             }
-            if let Some((s, d)) = shards.iter().find(|(s, _)| s.count != shard.count) {
+            for (name, sum) in &m.files {
+                crate::checksum::verify(&dir.join(name), sum, true, "merge")?;
+            }
+            if let Some((s, d, _)) = shards.iter().find(|(s, _, _)| s.count != shard.count) {
                 return Err(refuse(format!(
                     "{} is shard {s} but {} is shard {shard}: the shard counts differ",
                     d.display(),
                     dir.display()
                 )));
             }
-            if let Some((_, d)) = shards.iter().find(|(s, _)| s.index == shard.index) {
+            if let Some((_, d, _)) = shards.iter().find(|(s, _, _)| s.index == shard.index) {
                 return Err(refuse(format!(
                     "shard {shard} is given twice ({} and {})",
                     d.display(),
                     dir.display()
                 )));
             }
-            shards.push((shard, dir.clone()));
+            shards.push((shard, dir.clone(), m));
         }
         let count = shards[0].0.count;
         let missing: Vec<String> = (0..count)
-            .filter(|k| !shards.iter().any(|(s, _)| s.index == *k))
+            .filter(|k| !shards.iter().any(|(s, _, _)| s.index == *k))
             .map(|k| format!("{k}/{count}"))
             .collect();
         if !missing.is_empty() {
@@ -147,9 +154,10 @@ impl ShardSet {
                 shards.len()
             )));
         }
-        shards.sort_by_key(|(s, _)| s.index);
+        shards.sort_by_key(|(s, _, _)| s.index);
         let (identity, _) = first.ok_or_else(|| refuse("no shard directories given".into()))?;
-        let dirs: Vec<PathBuf> = shards.into_iter().map(|(_, d)| d).collect();
+        let (dirs, files): (Vec<PathBuf>, Vec<_>) =
+            shards.into_iter().map(|(_, d, m)| (d, m.files)).unzip();
         let path = dirs[0].join(JOURNAL_DIR).join(SCENARIO_FILE);
         let source = crate::io::read_bounded(&path, MAX_SCENARIO_BYTES)?;
         let hash = format!("{:016x}", fnv1a64(source.as_bytes()));
@@ -171,6 +179,7 @@ impl ShardSet {
             count,
             source,
             scenario,
+            files,
         })
     }
 
@@ -189,9 +198,24 @@ impl ShardSet {
             .map_err(|e| refuse(format!("the run's parameter {key} is damaged ({e})")))
     }
 
+    /// The path of the data file `name` of shard `k`, which its manifest must list
+    /// (so that [`ShardSet::open`] checked it).
+    pub(crate) fn data_file(&self, k: usize, name: &str) -> Result<PathBuf, Error> {
+        if !self.files[k].contains_key(name) {
+            return Err(refuse(format!(
+                "{}: its manifest lists no {name} (no checksum to check it by)",
+                self.dirs[k].display()
+            )));
+        }
+        Ok(self.dirs[k].join(name))
+    }
+
     /// The journal records of every shard, each read line by line in order.
     pub(crate) fn records(&self) -> Result<Vec<RecordLines>, Error> {
-        self.dirs.iter().map(|d| RecordLines::open(d)).collect()
+        let name = format!("{JOURNAL_DIR}/{RECORDS_FILE}");
+        (0..self.dirs.len())
+            .map(|k| RecordLines::open(&self.data_file(k, &name)?))
+            .collect()
     }
 }
 
@@ -203,8 +227,8 @@ pub(crate) struct RecordLines {
 }
 
 impl RecordLines {
-    fn open(dir: &Path) -> Result<Self, Error> {
-        let path = dir.join(JOURNAL_DIR).join(RECORDS_FILE);
+    fn open(path: &Path) -> Result<Self, Error> {
+        let path = path.to_path_buf();
         let f = File::open(&path).map_err(|e| Error::io(&path, e))?;
         Ok(Self {
             path,
@@ -237,6 +261,15 @@ impl RecordLines {
         match self.lines.next() {
             None => Ok(()),
             Some(_) => Err(self.damaged("more records than the run's units")),
+        }
+    }
+
+    /// An error found in the record just read (its problem), placed at this file and
+    /// line instead of wherever it was reported.
+    pub(crate) fn here(&self, e: Error) -> Error {
+        match e {
+            Error::Line { problem, .. } | Error::Field { problem, .. } => self.damaged(&problem),
+            e => e,
         }
     }
 
@@ -283,8 +316,7 @@ pub fn merge(dirs: &[PathBuf], output: &Path, mode: Mode) -> Result<Merged, Erro
             output.display()
         )));
     }
-    crate::journal::claim(output, &set.identity.command, mode, false)?;
-    let out = OutputDir::create(output, "merge")?;
+    let out = OutputDir::create(output, &set.identity.command, mode)?;
     match set.identity.command.as_str() {
         "sample" => merge_sample(&set, out).map(|s| Merged::Sample(Box::new(s))),
         "sweep" => merge_sweep(&set, out).map(|r| Merged::Sweep(Box::new(r))),

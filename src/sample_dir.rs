@@ -63,8 +63,9 @@ pub fn finish_sample_dir(
     let text = serde_json::to_string_pretty(summary)
         .map_err(|e| Error::io(&path, std::io::Error::other(e)))?
         + "\n";
-    crate::journal::write_file_atomic(&path, text.as_bytes())?;
-    let journal = Journal::open(dir, identity, &[], Mode::Fresh)?;
+    let mut journal = Journal::open(dir, identity, &[], Mode::Fresh)?;
+    journal.seal(SAMPLE_CSV)?;
+    journal.write_side(SAMPLE_SUMMARY, text.as_bytes())?;
     journal.save_scenario(source)?;
     journal.finish(units, serde_json::Value::Null)
 }

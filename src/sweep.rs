@@ -199,6 +199,9 @@ pub fn sweep_with(
     let torque = scenario.torque;
     while acc.grasps() < n {
         let start = acc.grasps();
+        if stop.load(Ordering::SeqCst) {
+            return Err(Error::Interrupted { done: start, total });
+        }
         let end = (start + SWEEP_BATCH).min(n);
         let batch: Vec<SweepUnit> = (start..end)
             .into_par_iter()
@@ -222,13 +225,16 @@ pub fn sweep_with(
             o.commit(end)?;
         }
         progress.inc(end - start);
-        if end < total && stop.load(Ordering::SeqCst) {
-            return Err(Error::Interrupted { done: end, total });
-        }
     }
     if let Some(s) = &config.sim {
         while acc.sims() < angles {
             let k = acc.sims();
+            if stop.load(Ordering::SeqCst) {
+                return Err(Error::Interrupted {
+                    done: n + k as u64,
+                    total,
+                });
+            }
             let counts = sim::simulate_at(scenario, frictions[k], config.seed, s, shard, progress)?;
             let u = SweepUnit::Sim(counts);
             acc.add(&u, "<sweep>")?;
@@ -236,9 +242,6 @@ pub fn sweep_with(
             if let Some(o) = out.as_deref_mut() {
                 o.record(&u)?;
                 o.commit(done)?;
-            }
-            if done < total && stop.load(Ordering::SeqCst) {
-                return Err(Error::Interrupted { done, total });
             }
         }
     }

@@ -251,8 +251,9 @@ pub const TRIAL_COLUMNS: [&str; 31] = [
 /// skipped (their summary contributions are read back from the journal) and the run goes
 /// on from there, to the same bytes.
 ///
-/// Edge cases: when `stop` becomes true (Ctrl-C), the batch under way is finished and
-/// committed and the run returns [`Error::Interrupted`] with the grasps done.
+/// Edge cases: when `stop` becomes true (SIGINT, SIGTERM), the batch under way is
+/// finished and committed and the run returns [`Error::Interrupted`] with the grasps
+/// done (before the first batch when `stop` is already true).
 pub fn validate(
     scenario: &Scenario,
     config: &ValidateConfig,
@@ -276,6 +277,11 @@ pub fn validate(
         progress.inc(start);
     }
     while start < total {
+        // Before each batch: a signal that came while the output was being opened, or
+        // during the last batch, stops the run with everything before it committed.
+        if stop.load(Ordering::SeqCst) {
+            return Err(Error::Interrupted { done: start, total });
+        }
         let end = (start + VALIDATE_BATCH as u64).min(total);
         let batch: Vec<GraspRecord> = (start..end)
             .into_par_iter()
@@ -316,9 +322,6 @@ pub fn validate(
         }
         progress.inc(end - start);
         start = end;
-        if start < total && stop.load(Ordering::SeqCst) {
-            return Err(Error::Interrupted { done: start, total });
-        }
     }
     if let Some(o) = out {
         summary.disagreement_files = o.disagreement_count();

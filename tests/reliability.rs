@@ -10,7 +10,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 
-use common::{tree, units_done};
+use common::{strace_works, traced, tree, units_done};
 use tempfile::TempDir;
 
 fn bin() -> Command {
@@ -682,31 +682,10 @@ fn an_output_that_is_one_of_the_inputs_is_refused_and_left_intact() {
 const WRITE_CALLS: &str =
     "write,pwrite64,writev,fdatasync,fsync,rename,renameat,renameat2,mkdir,mkdirat,ftruncate,unlink,unlinkat";
 
-/// Whether `strace` can be run here (the kill test needs it; `.ci/run` installs it).
-fn strace_works() -> bool {
-    Command::new("strace")
-        .args(["-o", "/dev/null", "true"])
-        .status()
-        .is_ok_and(|s| s.success())
-}
-
-/// `trigrasp args` in `cwd` under strace with `strace_args` (the main thread only: no
-/// -f, so that the calls counted and the calls killed are the same ones).
-fn traced(cwd: &Path, strace_args: &[&str], args: &[&str]) -> Output {
-    Command::new("strace")
-        .args(strace_args)
-        .arg("--")
-        .arg(env!("CARGO_BIN_EXE_trigrasp"))
-        .args(args)
-        .current_dir(cwd)
-        .stdin(Stdio::null())
-        .output()
-        .unwrap()
-}
-
-/// The first `n` write or sync calls of `args` run in a scratch directory, each as (the
-/// call's name, how many calls of that name it is): what `inject=NAME:when=K` stops at.
-fn write_calls(t: &Path, args: &[&str], n: usize) -> Vec<(String, u32)> {
+/// The first `n` write or sync calls of `args` run in a scratch directory, then `random`
+/// more drawn (seeded) from the rest, each as (the call's name, how many calls of that
+/// name it is): what `inject=NAME:when=K` stops at.
+fn write_calls(t: &Path, args: &[&str], n: usize, random: usize) -> Vec<(String, u32)> {
     let cwd = t.join("trace");
     fs::create_dir_all(&cwd).unwrap();
     let log = t.join("trace.log");
@@ -732,17 +711,22 @@ fn write_calls(t: &Path, args: &[&str], n: usize) -> Vec<(String, u32)> {
             *k += 1;
             (name, *k)
         })
-        .take(n)
         .collect();
     fs::remove_dir_all(&cwd).unwrap();
-    calls
+    let mut chosen: Vec<(String, u32)> = calls.iter().take(n).cloned().collect();
+    let mut x: u64 = 0x9e37_79b9_7f4a_7c15 ^ calls.len() as u64;
+    for _ in 0..random.min(calls.len().saturating_sub(n)) {
+        x = x.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+        chosen.push(calls[n + (x >> 33) as usize % (calls.len() - n)].clone());
+    }
+    chosen
 }
 
 /// Kills `args` (which write `out` in their working directory) at each of its first `n`
-/// write or sync calls, recovers as a user would (`--resume` when `resumable` and the
+/// write or sync calls and at `random` later ones (seeded), recovers as a user would (`--resume` when `resumable` and the
 /// directory holds a run, else the same command again when no output appeared) and
 /// checks that every file of `out` is byte for byte that of an uninterrupted run.
-fn kill_at_every_early_write(args: &[&str], resumable: bool, n: usize) {
+fn kill_at_every_early_write(args: &[&str], resumable: bool, n: usize, random: usize) {
     let t = TempDir::new().unwrap();
     let reference = t.path().join("reference");
     fs::create_dir_all(&reference).unwrap();
@@ -754,10 +738,10 @@ fn kill_at_every_early_write(args: &[&str], resumable: bool, n: usize) {
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let whole = tree(&reference.join("out"));
-    let calls = write_calls(t.path(), args, n);
+    let calls = write_calls(t.path(), args, n, random);
     assert_eq!(
         calls.len(),
-        n,
+        n + random,
         "the run makes fewer write calls than the test kills at"
     );
     let mut killed = 0;
@@ -780,9 +764,10 @@ fn kill_at_every_early_write(args: &[&str], resumable: bool, n: usize) {
         let what = format!("{} killed at {call} #{k} (write call {})", args[0], i + 1);
         killed += usize::from(!o.status.success());
         let out = cwd.join("out");
+        let finished = common::finished(&out);
         let again: Vec<&str> = if resumable && out.join(".trigrasp-run/manifest.json").is_file() {
             [args, &["--resume"]].concat()
-        } else if !out.exists() || resumable {
+        } else if resumable || !finished {
             args.to_vec()
         } else {
             vec![] // the run had finished
@@ -794,10 +779,13 @@ fn kill_at_every_early_write(args: &[&str], resumable: bool, n: usize) {
                 .stdin(Stdio::null())
                 .output()
                 .unwrap();
+            let err = String::from_utf8_lossy(&o.stderr);
+            // A run killed past its commit point (switch.json written) is finished by
+            // the next start, which then refuses to redo it.
+            let past_commit = !resumable && err.contains("holds a finished");
             assert!(
-                o.status.success(),
-                "{what}, then {again:?}: {}",
-                String::from_utf8_lossy(&o.stderr)
+                o.status.success() || past_commit,
+                "{what}, then {again:?}: {err}"
             );
         }
         let got = tree(&out);
@@ -812,7 +800,11 @@ fn kill_at_every_early_write(args: &[&str], resumable: bool, n: usize) {
         );
         fs::remove_dir_all(&cwd).unwrap();
     }
-    assert!(killed > n / 2, "strace killed only {killed} of {n} runs");
+    assert!(
+        killed > calls.len() / 2,
+        "strace killed only {killed} of {} runs",
+        calls.len()
+    );
 }
 
 #[test]
@@ -835,7 +827,7 @@ fn killed_at_any_early_write_then_resumed_every_file_is_the_uninterrupted_bytes(
         "--output",
         "out",
     ];
-    kill_at_every_early_write(&validate, true, 40);
+    kill_at_every_early_write(&validate, true, 40, 10);
     let sweep = [
         "sweep",
         sc,
@@ -846,11 +838,11 @@ fn killed_at_any_early_write_then_resumed_every_file_is_the_uninterrupted_bytes(
         "--output",
         "out",
     ];
-    kill_at_every_early_write(&sweep, true, 30);
+    kill_at_every_early_write(&sweep, true, 30, 10);
     let sample = [
         "sample", sc, "--grasps", "3000", "--shard", "1/2", "--output", "out",
     ];
-    kill_at_every_early_write(&sample, false, 20);
+    kill_at_every_early_write(&sample, false, 20, 15);
 }
 
 /// Sends `signal` (a name for kill(1)) to the child.
@@ -897,7 +889,21 @@ fn a_second_writer_of_a_run_directory_is_refused_while_the_first_runs() {
     .map(String::from);
     let resume = [long_args(&out), vec!["--resume".into()]].concat();
     let force = [long_args(&out), vec!["--force".into()]].concat();
-    for second in [&resume[..], &force[..], &sweep[..]] {
+    // sample --shard (and merge) take the same lock now: they wrote a temporary
+    // directory and renamed it over the one in use.
+    let sample = [
+        "sample",
+        sc.to_str().unwrap(),
+        "--grasps",
+        "300",
+        "--shard",
+        "0/2",
+        "--force",
+        "--output",
+        out.to_str().unwrap(),
+    ]
+    .map(String::from);
+    for second in [&resume[..], &force[..], &sweep[..], &sample[..]] {
         let o = common::run_owned(second);
         let err = String::from_utf8_lossy(&o.stderr);
         assert_eq!(o.status.code(), Some(2), "{second:?}: {err}");

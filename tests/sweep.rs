@@ -451,7 +451,12 @@ fn sweep_with_sim_resumes_by_half_angle_to_the_same_bytes() {
     let keep: usize = records.lines().take(301).map(|l| l.len() + 1).sum();
     v["units_done"] = 301.into();
     v["complete"] = false.into();
-    v["files"][".trigrasp-run/records.jsonl"] = keep.into();
+    // The committed prefix's length and checksum; the files written at the finish are
+    // not listed yet.
+    let sum = trigrasp::FileSum::of(&records.as_bytes()[..keep]);
+    v["files"][".trigrasp-run/records.jsonl"] = serde_json::to_value(sum).unwrap();
+    let files = v["files"].as_object_mut().unwrap();
+    files.retain(|k, _| k.starts_with(".trigrasp-run/"));
     fs::write(&m, serde_json::to_string_pretty(&v).unwrap() + "\n").unwrap();
     fs::remove_file(part.join("sweep.csv")).unwrap();
     let o = run_owned(&args(&part, &["--resume"]));

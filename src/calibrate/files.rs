@@ -2,12 +2,11 @@
 //! a [`Journal`] (so that a killed run resumes to the bytes of an uninterrupted one), and
 //! `calibration.svg`, written atomically when the run finishes.
 
-use std::io::Write;
 use std::path::Path;
 
 use super::grasp::GraspCalibration;
 use super::report::{CalibrateSummary, GraspEntry};
-use crate::journal::{write_file_atomic, Journal, Mode, RunIdentity};
+use crate::journal::{Journal, Mode, RunIdentity};
 use crate::{Error, PlotConfig};
 
 /// The result file written as the run goes.
@@ -77,7 +76,7 @@ impl CalibrateOutput {
         source: &[u8],
         mode: Mode,
     ) -> Result<Self, Error> {
-        let journal = Journal::open(dir, identity, &[CALIBRATION_CSV], mode)?;
+        let mut journal = Journal::open(dir, identity, &[CALIBRATION_CSV], mode)?;
         journal.save_scenario(source)?;
         let mut out = Self {
             journal,
@@ -166,9 +165,9 @@ impl CalibrateOutput {
 
     /// The last step: writes `calibration.svg` (atomically) from the whole run's
     /// `summary`, then marks the run complete.
-    pub fn finish(self, summary: &CalibrateSummary, plot: &PlotConfig) -> Result<(), Error> {
+    pub fn finish(mut self, summary: &CalibrateSummary, plot: &PlotConfig) -> Result<(), Error> {
         let svg = super::chart::calibration_svg(summary, plot)?;
-        write_file_atomic(&self.journal.dir().join(CALIBRATION_SVG), svg.as_bytes())?;
+        self.journal.write_side(CALIBRATION_SVG, svg.as_bytes())?;
         let done = self.journal.units_done();
         self.journal.finish(done, serde_json::Value::Null)
     }

@@ -25,8 +25,8 @@ pub fn merge_sample(set: &ShardSet, out: OutputDir) -> Result<SampleSummary, Err
         .and_then(|d| Friction::from_half_angle_deg(d).ok())
         .ok_or_else(|| refuse(format!("the run's half-angle {half:?} is damaged")))?;
     let mut readers = Vec::new();
-    for d in &set.dirs {
-        let p = d.join(SAMPLE_CSV);
+    for k in 0..set.dirs.len() {
+        let p = set.data_file(k, SAMPLE_CSV)?;
         let f = File::open(&p).map_err(|e| Error::io(&p, e))?;
         readers.push((
             p.display().to_string(),

@@ -38,7 +38,7 @@ pub fn merge_sweep(set: &ShardSet, out: OutputDir) -> Result<SweepReport, Error>
         if !matches!(unit, SweepUnit::Grasp(_)) {
             return Err(r.damaged("a simulation record among the grasps"));
         }
-        acc.add(&unit, "<merge>")?;
+        acc.add(&unit, "").map_err(|e| r.here(e))?;
         merged.record(&unit)?;
     }
     let mut units = config.grasps;
@@ -56,7 +56,7 @@ pub fn merge_sweep(set: &ShardSet, out: OutputDir) -> Result<SweepReport, Error>
                 }
             }
             let unit = SweepUnit::Sim(sum);
-            acc.add(&unit, "<merge>")?;
+            acc.add(&unit, "").map_err(|e| shards[0].here(e))?;
             merged.record(&unit)?;
             units += 1;
         }

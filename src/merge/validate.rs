@@ -20,7 +20,7 @@ struct Rows {
 
 impl Rows {
     fn open(set: &ShardSet, k: usize, name: &str) -> Result<Self, Error> {
-        let path = set.dirs[k].join(name);
+        let path = set.data_file(k, name)?;
         let f = File::open(&path).map_err(|e| Error::io(&path, e))?;
         Ok(Self {
             file: path.display().to_string(),

@@ -12,6 +12,7 @@
 mod config;
 mod decompose;
 mod distribution;
+mod pieces_cache;
 mod trial;
 mod world;
 

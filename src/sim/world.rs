@@ -11,7 +11,7 @@ use rapier2d_f64::prelude::{
 };
 use trigrasp_core::{Grasp, Polygon};
 
-use super::{convex_pieces, SimConfig};
+use super::SimConfig;
 
 /// Two contact normals more than this apart (radians) are different contacts: a finger
 /// whose solver contact normal differs this much from its intended normal (rotated with
@@ -218,11 +218,14 @@ impl GraspWorld {
         let shape = if polygon.is_convex() {
             SharedShape::convex_polyline((0..polygon.len()).map(local).collect())
         } else {
-            let parts: Vec<(Pose, SharedShape)> = convex_pieces(polygon)
-                .iter()
-                .filter_map(|p| SharedShape::convex_polyline(p.iter().map(|&i| local(i)).collect()))
-                .map(|s| (Pose::IDENTITY, s))
-                .collect();
+            let parts: Vec<(Pose, SharedShape)> =
+                super::pieces_cache::cached_convex_pieces(polygon)
+                    .iter()
+                    .filter_map(|p| {
+                        SharedShape::convex_polyline(p.iter().map(|&i| local(i)).collect())
+                    })
+                    .map(|s| (Pose::IDENTITY, s))
+                    .collect();
             Some(SharedShape::compound(parts))
         };
         let material = |b: ColliderBuilder| {

@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use super::{SweepReport, SweepRow, SweepUnit, CRITICAL_COLUMNS};
-use crate::journal::{write_file_atomic, Journal, Mode, RunIdentity};
+use crate::journal::{Journal, Mode, RunIdentity};
 use crate::{disagreement_svg, fc_fraction_svg, measures_svg, Distribution, Error, PlotConfig};
 
 /// Every file a sweep may write (`disagreement.svg` only with `--sim`).
@@ -122,7 +122,7 @@ impl SweepOutput {
         source: &[u8],
         mode: Mode,
     ) -> Result<Self, Error> {
-        let journal = Journal::open(dir, identity, &[], mode)?;
+        let mut journal = Journal::open(dir, identity, &[], mode)?;
         journal.save_scenario(source)?;
         if mode != Mode::Resume {
             // A replaced run's results must not stand beside the new, unfinished one.
@@ -158,12 +158,11 @@ impl SweepOutput {
     /// run that this one does not draw, and marks the run complete; returns the names
     /// written.
     pub fn finish(
-        self,
+        mut self,
         report: &SweepReport,
         plot: &PlotConfig,
     ) -> Result<Vec<&'static str>, Error> {
-        let dir = self.journal.dir().to_path_buf();
-        let names = write_results(&dir, report, plot)?;
+        let names = write_results(&mut self.journal, report, plot)?;
         let done = self.journal.units_done();
         self.journal.finish(done, serde_json::Value::Null)?;
         Ok(names)
@@ -173,10 +172,11 @@ impl SweepOutput {
 /// Writes `sweep.csv`, `critical.csv` and the charts of `report` into `dir`, each
 /// atomically, and removes the charts of an earlier run that this one does not draw.
 pub(crate) fn write_results(
-    dir: &Path,
+    journal: &mut Journal,
     report: &SweepReport,
     plot: &PlotConfig,
 ) -> Result<Vec<&'static str>, Error> {
+    let dir = &journal.dir().to_path_buf();
     let sim = report.rows.iter().all(|r| r.sim.is_some()) && !report.rows.is_empty();
     let mut files: Vec<(&'static str, Vec<u8>)> = vec![
         (
@@ -201,7 +201,7 @@ pub(crate) fn write_results(
         files.push(("disagreement.svg", svg.into_bytes()));
     }
     for (name, bytes) in &files {
-        write_file_atomic(&dir.join(name), bytes)?;
+        journal.write_side(name, bytes)?;
     }
     let names: Vec<&'static str> = files.iter().map(|(n, _)| *n).collect();
     for stale in SWEEP_FILES.iter().filter(|n| !names.contains(n)) {
@@ -209,6 +209,7 @@ pub(crate) fn write_results(
         if p.is_file() {
             std::fs::remove_file(&p).map_err(|e| Error::io(&p, e))?;
         }
+        journal.forget(stale);
     }
     Ok(names)
 }

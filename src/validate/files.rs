@@ -3,11 +3,10 @@
 //! run can be resumed (`--resume`) to exactly the bytes of an uninterrupted one.
 
 use std::fs;
-use std::io::Write;
 use std::path::Path;
 
 use super::{GraspRecord, SummaryEntry, ValidateConfig};
-use crate::journal::{write_file_atomic, Journal, Mode, RunIdentity};
+use crate::journal::{Journal, Mode, RunIdentity};
 use crate::{Error, Scenario};
 
 /// The result files, in the output directory.
@@ -41,7 +40,7 @@ impl ValidateOutput {
         source: &[u8],
         mode: Mode,
     ) -> Result<Self, Error> {
-        let journal = Journal::open(dir, identity, &FILES, mode)?;
+        let mut journal = Journal::open(dir, identity, &FILES, mode)?;
         journal.save_scenario(source)?;
         let ddir = dir.join(DISAGREEMENTS);
         // A fresh run, or a resumed one that had committed nothing (not even its
@@ -140,7 +139,9 @@ impl ValidateOutput {
         ] {
             let p = src.join(&a);
             let bytes = fs::read(&p).map_err(|e| Error::io(&p, e))?;
-            write_file_atomic(&dst.join(&b), &bytes)?;
+            debug_assert!(dst.ends_with(DISAGREEMENTS));
+            self.journal
+                .write_side(&format!("{DISAGREEMENTS}/{b}"), &bytes)?;
         }
         self.disagreements += 1;
         Ok(())
@@ -167,14 +168,14 @@ impl ValidateOutput {
         config: &ValidateConfig,
     ) -> Result<(), Error> {
         let name = disagreement_file_name(self.disagreements, &r.id);
-        let p = self.journal.dir().join(DISAGREEMENTS).join(&name);
-        write_file_atomic(&p, disagreement_scenario(r, scenario, config).as_bytes())?;
-        let svg = self
-            .journal
-            .dir()
-            .join(DISAGREEMENTS)
-            .join(name.replace(".toml", ".svg"));
-        write_file_atomic(&svg, disagreement_picture(r, scenario, config)?.as_bytes())?;
+        self.journal.write_side(
+            &format!("{DISAGREEMENTS}/{name}"),
+            disagreement_scenario(r, scenario, config).as_bytes(),
+        )?;
+        self.journal.write_side(
+            &format!("{DISAGREEMENTS}/{}", name.replace(".toml", ".svg")),
+            disagreement_picture(r, scenario, config)?.as_bytes(),
+        )?;
         self.disagreements += 1;
         Ok(())
     }

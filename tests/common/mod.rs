@@ -229,3 +229,34 @@ pub fn run_owned(args: &[String]) -> Output {
     let a: Vec<&str> = args.iter().map(String::as_str).collect();
     run(&a)
 }
+
+/// Whether `out` holds a finished run with no switch pending: its manifest says
+/// complete.
+pub fn finished(out: &Path) -> bool {
+    let m = fs::read_to_string(out.join(".trigrasp-run/manifest.json")).unwrap_or_default();
+    let v: serde_json::Value = serde_json::from_str(&m).unwrap_or_default();
+    v["complete"] == serde_json::Value::Bool(true)
+        && !out.join(".trigrasp-run/switch.json").exists()
+}
+
+/// Whether `strace` can be run here (the kill test needs it; `.ci/run` installs it).
+pub fn strace_works() -> bool {
+    Command::new("strace")
+        .args(["-o", "/dev/null", "true"])
+        .status()
+        .is_ok_and(|s| s.success())
+}
+
+/// `trigrasp args` in `cwd` under strace with `strace_args` (the main thread only: no
+/// -f, so that the calls counted and the calls killed are the same ones).
+pub fn traced(cwd: &Path, strace_args: &[&str], args: &[&str]) -> Output {
+    Command::new("strace")
+        .args(strace_args)
+        .arg("--")
+        .arg(env!("CARGO_BIN_EXE_trigrasp"))
+        .args(args)
+        .current_dir(cwd)
+        .stdin(Stdio::null())
+        .output()
+        .unwrap()
+}

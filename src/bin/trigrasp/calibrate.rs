@@ -20,12 +20,12 @@ pub(crate) fn run_calibrate(a: CalibrateArgs) -> anyhow::Result<Outcome> {
     let (grasps, _) = trigrasp::calibration_grasps(&sc, &config)?;
     let mode = mode(a.resume, a.force);
     let identity = trigrasp::calibrate_identity(source.as_bytes(), &config);
+    let stop = stop_on_signal();
     let mut out = a
         .output
         .as_deref()
         .map(|dir| trigrasp::CalibrateOutput::open(dir, &identity, source.as_bytes(), mode))
         .transpose()?;
-    let stop = stop_on_ctrl_c()?;
     let progress = Progress::new(Some(grasps.len() as u64), "calibrate");
     let result = trigrasp::calibrate(&sc, &config, out.as_mut(), &progress, &stop);
     progress.finish();

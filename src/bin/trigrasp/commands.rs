@@ -51,8 +51,7 @@ pub(crate) fn run_sample_dir(
         verdicts_only,
         shard,
     );
-    trigrasp::journal::claim(&dir, "sample", mode, false)?;
-    let out = trigrasp::OutputDir::create(&dir, "sample")?;
+    let out = trigrasp::OutputDir::create(&dir, "sample", mode)?;
     announce_shard(&choice, grasps);
     let csv_path = out.path(trigrasp::SAMPLE_CSV);
     let mut file = std::io::BufWriter::new(
@@ -147,6 +146,9 @@ pub(crate) fn run_validate(
         shard,
     };
     let identity = trigrasp::validate_identity(source.as_bytes(), &config);
+    // From here on a signal commits what is done and stops (nothing is lost by waiting
+    // for the output to open).
+    let stop = stop_on_signal();
     let mut out = output
         .as_deref()
         .map(|dir| trigrasp::ValidateOutput::open(dir, &identity, source.as_bytes(), mode))
@@ -156,8 +158,6 @@ pub(crate) fn run_validate(
     }
     announce_shard(&choice, trigrasp::validate_total(&sc, &config));
     let total = config.shard.len(trigrasp::validate_total(&sc, &config));
-    // Ctrl-C asks the run to stop after the batch under way, which is then committed.
-    let stop = stop_on_ctrl_c()?;
     let progress = Progress::new(Some(total), "validate");
     let result = trigrasp::validate(&sc, &config, out.as_mut(), &progress, &stop);
     progress.finish();

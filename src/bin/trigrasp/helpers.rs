@@ -1,6 +1,8 @@
-//! Small pieces the commands share: overrides, Ctrl-C, the resume hint.
+//! Small pieces the commands share: overrides, signals, the resume hint.
 
 use std::io::Write;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, OnceLock};
 
 use anyhow::Context;
 use trigrasp::{Error, Scenario};
@@ -16,13 +18,73 @@ pub(crate) fn mode(resume: bool, force: bool) -> trigrasp::journal::Mode {
     }
 }
 
-/// A flag that Ctrl-C sets: the run stops after the unit under way, which is committed.
-pub(crate) fn stop_on_ctrl_c() -> anyhow::Result<std::sync::Arc<std::sync::atomic::AtomicBool>> {
-    let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
-    let flag = stop.clone();
-    ctrlc::set_handler(move || flag.store(true, std::sync::atomic::Ordering::SeqCst))
-        .context("installing the Ctrl-C handler")?;
-    Ok(stop)
+/// What SIGINT (Ctrl-C) and SIGTERM (what Slurm and Kubernetes send on preemption) do,
+/// from the first instruction of `main` on:
+///
+/// ```text
+/// before a resumable run asks for them (stop_on_signal), or in any other command:
+///     exit at once, 130 (SIGINT) or 143 (SIGTERM): nothing was written that a next
+///     start cannot clean up (temporary files, a staging directory)
+/// during a resumable run (validate, sweep, calibrate):
+///     first signal:  finish and commit the unit under way, say how to --resume,
+///                    exit 130 or 143
+///     second signal: exit at once (what is committed stays committed)
+/// ```
+///
+/// The handlers only set atomic flags or exit (signal-hook's async-signal-safe
+/// actions); there is no `unsafe` code here.
+struct Signals {
+    /// Set by either signal: the run stops after the unit under way.
+    stop: Arc<AtomicBool>,
+    /// Set by SIGTERM: the exit code is 143 rather than 130.
+    term: Arc<AtomicBool>,
+    /// Whether a first signal ends the process at once (no run is committing).
+    immediate: Arc<AtomicBool>,
+}
+
+static SIGNALS: OnceLock<Signals> = OnceLock::new();
+
+/// Installs the handlers (see [`Signals`]); called first thing in `main`.
+pub(crate) fn install_signal_handlers() -> anyhow::Result<()> {
+    use signal_hook::consts::{SIGINT, SIGTERM};
+    use signal_hook::flag;
+    let s = Signals {
+        stop: Arc::new(AtomicBool::new(false)),
+        term: Arc::new(AtomicBool::new(false)),
+        immediate: Arc::new(AtomicBool::new(true)),
+    };
+    for (signal, code) in [(SIGINT, 130), (SIGTERM, 143)] {
+        // Actions run in the order registered: the two exits look at the flags as they
+        // were before this signal set `stop`.
+        flag::register_conditional_shutdown(signal, code, s.immediate.clone())
+            .and_then(|_| flag::register_conditional_shutdown(signal, code, s.stop.clone()))
+            .and_then(|_| flag::register(signal, s.stop.clone()))
+            .context("installing the SIGINT/SIGTERM handlers")?;
+    }
+    flag::register(SIGTERM, s.term.clone()).context("installing the SIGTERM handler")?;
+    let _ = SIGNALS.set(s);
+    Ok(())
+}
+
+/// The flag a resumable run polls between units: from now on a first SIGINT or SIGTERM
+/// asks the run to commit and stop instead of ending the process. A signal that came
+/// before is kept (the run stops at its first check).
+pub(crate) fn stop_on_signal() -> Arc<AtomicBool> {
+    match SIGNALS.get() {
+        Some(s) => {
+            s.immediate.store(false, Ordering::SeqCst);
+            s.stop.clone()
+        }
+        None => Arc::new(AtomicBool::new(false)),
+    }
+}
+
+/// 143 after SIGTERM, else 130 (SIGINT): 128 + the signal, the shell convention.
+pub(crate) fn interrupted_exit_code() -> u8 {
+    match SIGNALS.get() {
+        Some(s) if s.term.load(Ordering::SeqCst) => 143,
+        _ => 130,
+    }
 }
 
 /// Says what an interrupted run kept and how to continue it (the same command line with
@@ -193,9 +255,30 @@ pub(crate) fn is_broken_pipe(e: &anyhow::Error) -> bool {
     })
 }
 
+/// The longest error line printed, in bytes: a message that quotes a field of a hostile
+/// input (a megabyte of one CSV field) is cut there, saying how much was left out.
+pub(crate) const MAX_ERROR_BYTES: usize = 400;
+
+/// `msg` cut to at most [`MAX_ERROR_BYTES`] (on a character boundary), with the number of
+/// bytes left out.
+pub(crate) fn cut_message(msg: String) -> String {
+    if msg.len() <= MAX_ERROR_BYTES {
+        return msg;
+    }
+    let mut end = MAX_ERROR_BYTES;
+    while !msg.is_char_boundary(end) {
+        end -= 1;
+    }
+    format!("{}… ({} more bytes)", &msg[..end], msg.len() - end)
+}
+
 /// The error as one line: its causes joined by `: `, each said once (an I/O error's
-/// cause is already part of its message).
+/// cause is already part of its message), cut to [`MAX_ERROR_BYTES`].
 pub(crate) fn one_line(e: &anyhow::Error) -> String {
+    cut_message(joined(e))
+}
+
+fn joined(e: &anyhow::Error) -> String {
     let mut msg = String::new();
     for cause in e.chain() {
         let s = cause.to_string();

@@ -19,9 +19,6 @@ use args::*;
 use commands::*;
 use helpers::*;
 
-/// Exit code of a run stopped by Ctrl-C (128 + SIGINT, the shell convention).
-const EXIT_INTERRUPTED: u8 = 130;
-
 /// How a run ended.
 pub(crate) enum Outcome {
     Ok,
@@ -30,6 +27,10 @@ pub(crate) enum Outcome {
 }
 
 fn main() -> ExitCode {
+    if let Err(e) = install_signal_handlers() {
+        eprintln!("error: {}", one_line(&e));
+        return ExitCode::from(2);
+    }
     let cli = Cli::parse();
     // A panic inside a simulated trial is caught and recorded as sim_error; say nothing
     // about it here. Any other panic is reported as usual.
@@ -42,7 +43,7 @@ fn main() -> ExitCode {
     match run(cli) {
         Ok(Outcome::Ok) => ExitCode::SUCCESS,
         Ok(Outcome::GateFailed) => ExitCode::from(1),
-        Ok(Outcome::Interrupted) => ExitCode::from(EXIT_INTERRUPTED),
+        Ok(Outcome::Interrupted) => ExitCode::from(interrupted_exit_code()),
         // The reader went away (`trigrasp … | head`): what it read is all it wanted.
         Err(e) if is_broken_pipe(&e) => ExitCode::SUCCESS,
         Err(e) => {
@@ -304,6 +305,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             };
             config.check()?;
             let identity = trigrasp::sweep_identity(source.as_bytes(), &config);
+            let stop = stop_on_signal();
             let mut out = trigrasp::SweepOutput::open(
                 &output,
                 &identity,
@@ -318,7 +320,6 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
                 .sim
                 .as_ref()
                 .map_or(0, |s| config.shard.len(s.grasps) * angles);
-            let stop = stop_on_ctrl_c()?;
             let progress = Progress::new(Some(shard_grasps + sim_total), "sweep");
             let result = trigrasp::sweep_with(&sc, &config, Some(&mut out), &progress, &stop);
             progress.finish();
