@@ -190,6 +190,7 @@ pub fn calibrate(
     stop: &AtomicBool,
 ) -> Result<CalibrateSummary, Error> {
     config.check()?;
+    crate::sim::check_simulated_polygon(&scenario.polygon)?;
     let started = Instant::now();
     let (grasps, drawn) = calibration_grasps(scenario, config)?;
     let polygon = &scenario.polygon;

@@ -78,14 +78,16 @@ pub use render::{
 };
 pub use rng::{GraspRng, StreamKey};
 pub use sample::{
-    check_expect, random_contact, random_grasp, random_grasp_keyed, sample, sample_columns,
-    sample_shard, GateCheck, GateReport, SampleSummary, BATCH_GRASPS,
+    check_expect, check_sample_grasps, random_contact, random_grasp, random_grasp_keyed, sample,
+    sample_columns, sample_shard, GateCheck, GateReport, SampleSummary, BATCH_GRASPS,
+    MAX_MEASURED_GRASPS,
 };
 pub use sample_dir::{finish_sample_dir, sample_identity, SAMPLE_CSV, SAMPLE_SUMMARY};
 pub use scenario::{Expect, ExplicitGrasp, Sampling, Scenario, MAX_SCENARIO_BYTES};
 pub use shard::{Shard, ShardChoice, SHARD_ENV};
 pub use sim::{
-    characteristic_length, convex_pieces, FaultKind, InjectedFault, SimConfig, SimConfigError,
+    characteristic_length, check_simulated_polygon, convex_pieces, FaultKind, InjectedFault,
+    SimConfig, SimConfigError,
 };
 pub use stats::{quantile, rank_correlation, ranks, spearman};
 pub use sweep::{

@@ -16,6 +16,35 @@ use crate::{
 /// Grasps evaluated in parallel and written per batch.
 pub const BATCH_GRASPS: u64 = 65_536;
 
+/// The most grasps one `sample` process measures: the summary's quartiles keep the
+/// measures of every force-closure grasp (up to 64 bytes each), so memory grows with the
+/// run (at most about 1.3 GB here, 180 MB at the trapezoid's 14 % force closure). With
+/// `--verdicts-only` memory does not depend on the number of grasps, and there is no
+/// cap; a larger measured campaign is sharded (`--shard`, each shard under the cap).
+pub const MAX_MEASURED_GRASPS: u64 = 20_000_000;
+
+/// Refuses a measured sample of more than [`MAX_MEASURED_GRASPS`] grasps in one process
+/// (`grasps` of them; [`Error::Usage`] naming `--grasps`, exit code 2).
+///
+/// ```
+/// assert!(trigrasp::check_sample_grasps(20_000_000, false).is_ok());
+/// assert!(trigrasp::check_sample_grasps(20_000_001, false).is_err());
+/// assert!(trigrasp::check_sample_grasps(1 << 40, true).is_ok());
+/// ```
+pub fn check_sample_grasps(grasps: u64, verdicts_only: bool) -> Result<(), Error> {
+    if verdicts_only || grasps <= MAX_MEASURED_GRASPS {
+        return Ok(());
+    }
+    Err(Error::Usage {
+        option: "--grasps".into(),
+        problem: format!(
+            "{grasps} grasps with measures is more than {MAX_MEASURED_GRASPS} in one process \
+             (the quartiles keep every force-closure grasp's measures in memory); add \
+             --verdicts-only (constant memory), or run it in shards (--shard K/N)"
+        ),
+    })
+}
+
 /// Grasps evaluated together by one thread (the paper's batch path runs on all of them).
 pub const PIECE_GRASPS: u64 = 1024;
 
@@ -335,6 +364,7 @@ pub fn sample_shard(
     progress: &Progress,
 ) -> Result<SampleSummary, Error> {
     let grasps = shard.len(grasps);
+    check_sample_grasps(grasps, verdicts_only)?;
     let label = "<output>";
     let mut writer = out.as_mut().map(csv::Writer::from_writer);
     if let Some(w) = writer.as_mut() {

@@ -184,6 +184,9 @@ pub fn sweep_with(
 ) -> Result<SweepReport, Error> {
     let started = Instant::now();
     let frictions = frictions(config)?;
+    if config.sim.is_some() {
+        crate::sim::check_simulated_polygon(&scenario.polygon)?;
+    }
     let angles = frictions.len();
     let shard = config.shard;
     let n = shard.len(config.grasps);

@@ -252,8 +252,9 @@ pub const TRIAL_COLUMNS: [&str; 31] = [
 /// on from there, to the same bytes.
 ///
 /// Edge cases: when `stop` becomes true (SIGINT, SIGTERM), the batch under way is
-/// finished and committed and the run returns [`Error::Interrupted`] with the grasps
-/// done (before the first batch when `stop` is already true).
+/// finished and committed, up to the grasps under way when `stop` was seen (those not
+/// begun are left for a resume), and the run returns [`Error::Interrupted`] with the
+/// grasps done (none when `stop` is already true).
 pub fn validate(
     scenario: &Scenario,
     config: &ValidateConfig,
@@ -261,6 +262,7 @@ pub fn validate(
     progress: &Progress,
     stop: &AtomicBool,
 ) -> Result<ValidateSummary, Error> {
+    crate::sim::check_simulated_polygon(&scenario.polygon)?;
     let started = Instant::now();
     let polygon = &scenario.polygon;
     let shard = config.shard;
@@ -283,16 +285,22 @@ pub fn validate(
             return Err(Error::Interrupted { done: start, total });
         }
         let end = (start + VALIDATE_BATCH as u64).min(total);
-        let batch: Vec<GraspRecord> = (start..end)
+        let batch: Vec<Option<GraspRecord>> = (start..end)
             .into_par_iter()
             .map(|j| {
+                // A stop asked for during the batch skips the grasps not begun yet: it
+                // takes effect once the grasps under way (one per thread) are done,
+                // not after the whole batch.
+                if stop.load(Ordering::SeqCst) {
+                    return None;
+                }
                 let (id, grasp) = grasp_at(shard.global(j));
                 let (evaluation, measures) = Evaluation::measured(&grasp, &scenario.torque);
                 let fc = evaluation.wrench.is_force_closure();
                 let wrenches = plan_wrenches(&grasp, &id, fc, &plan);
                 let dirs: Vec<_> = wrenches.iter().map(|w| w.dir).collect();
                 let sim = simulate(polygon, &grasp, &config.sim, &dirs);
-                GraspRecord {
+                Some(GraspRecord {
                     id,
                     grasp,
                     evaluation,
@@ -300,10 +308,14 @@ pub fn validate(
                     measures,
                     wrenches,
                     sim,
-                }
+                })
             })
             .collect();
-        for r in &batch {
+        // The grasps done before the first skipped one are written and committed; the
+        // next check of `stop` ends the run there.
+        let done: Vec<GraspRecord> = batch.into_iter().map_while(|r| r).collect();
+        let end = start + done.len() as u64;
+        for r in &done {
             summary.add(r);
             if let Some(o) = out.as_deref_mut() {
                 write_rows(o, r, config, &scenario.torque)?;

@@ -589,3 +589,97 @@ fn the_record_bound_follows_the_parser_cr_only_files_are_read_and_errors_are_cut
         &e[..200.min(e.len())]
     );
 }
+
+#[test]
+fn a_non_convex_object_over_the_simulated_vertex_limit_is_refused_before_any_output() {
+    let t = TempDir::new().unwrap();
+    let star = |n: usize| {
+        let v: Vec<String> = (0..n)
+            .map(|i| {
+                let r = if i % 2 == 0 { 1.0 } else { 0.5 };
+                let a = i as f64 * std::f64::consts::TAU / n as f64;
+                format!("[{}, {}]", r * a.cos(), r * a.sin())
+            })
+            .collect();
+        let p = t.path().join(format!("star{n}.toml"));
+        let text = format!(
+            "name = \"star\"\n[object]\nvertices = [{}]\n[friction]\nhalf_angle_deg = 10.0\n\
+             [sampling]\ngrasps = 2\nseed = 1\n",
+            v.join(", ")
+        );
+        fs::write(&p, text).unwrap();
+        p
+    };
+    let big = star(1002);
+    for a in [
+        vec!["validate", s(&big), "--wrenches", "1", "--output", "v"],
+        vec![
+            "sweep",
+            s(&big),
+            "--half-angles",
+            "10:20:10",
+            "--grasps",
+            "2",
+            "--sim",
+            "--output",
+            "w",
+        ],
+        vec!["calibrate", s(&big), "--grasps", "1", "--output", "c"],
+    ] {
+        let o = bin_in(t.path(), &a);
+        let e = err(&o);
+        assert_eq!(o.status.code(), Some(2), "{a:?}: {e}");
+        assert!(
+            e.contains("1002 vertices") && e.contains("at most 1000"),
+            "{e}"
+        );
+        assert!(
+            !t.path().join(a[a.len() - 1]).exists(),
+            "{a:?} created its output"
+        );
+    }
+    // The analytic commands have only the polygon limit.
+    let o = bin_in(t.path(), &["sample", s(&big), "--grasps", "5"]);
+    assert_ne!(o.status.code(), Some(2), "{}", err(&o));
+    let ok = star(1000);
+    let o = bin_in(t.path(), &["validate", s(&ok), "--wrenches", "1"]);
+    assert_ne!(o.status.code(), Some(2), "{}", err(&o));
+}
+
+#[test]
+fn a_measured_sample_over_the_memory_cap_is_refused_before_any_output() {
+    let t = TempDir::new().unwrap();
+    let sc = scenario("paper-trapezoid");
+    for a in [
+        vec![
+            "sample",
+            s(&sc),
+            "--grasps",
+            "20000001",
+            "--output",
+            "f.csv",
+        ],
+        vec![
+            "sample",
+            s(&sc),
+            "--grasps",
+            "40000004",
+            "--shard",
+            "0/2",
+            "--output",
+            "d",
+        ],
+    ] {
+        let o = bin_in(t.path(), &a);
+        let e = err(&o);
+        assert_eq!(o.status.code(), Some(2), "{e}");
+        assert!(
+            e.starts_with("error: --grasps: ") && e.contains("--verdicts-only"),
+            "{e}"
+        );
+        assert!(
+            common::entries(t.path()).is_empty(),
+            "{a:?} wrote something"
+        );
+    }
+}

@@ -104,7 +104,9 @@ fn ctrl_c_commits_the_batch_says_how_to_resume_and_resumes_to_the_same_bytes() {
             "{err}"
         );
         let done = units_done(&stopped);
-        assert!(done.is_multiple_of(256) && done > 0, "{done}");
+        // Everything before the grasps under way is committed: not necessarily a
+        // whole batch, since the stop takes effect inside one.
+        assert!(done > 0, "{done}");
         let mut again = long_args(&stopped);
         again.push("--resume".into());
         let again: Vec<&str> = again.iter().map(String::as_str).collect();

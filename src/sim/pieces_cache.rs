@@ -7,6 +7,42 @@ use std::sync::{Arc, Mutex};
 use trigrasp_core::Polygon;
 
 use super::convex_pieces;
+use crate::Error;
+
+/// The most vertices of a non-convex object that is simulated (`validate`, `sweep --sim`,
+/// `calibrate`). Its convex decomposition ([`convex_pieces`]) grows as `n³`; measured on
+/// star polygons (one core): 500 vertices 0.19 s, 1,000 1.2 s, 2,000 9.6 s, 4,000 73 s
+/// (10,000, the polygon limit, would take about 20 minutes). A convex object is one
+/// piece and has only the polygon limit.
+pub const MAX_SIMULATED_VERTICES: usize = 1000;
+
+/// Refuses to simulate a non-convex object of more than [`MAX_SIMULATED_VERTICES`]
+/// vertices ([`Error::Usage`] naming `SCENARIO`, exit code 2).
+///
+/// ```
+/// use nalgebra::Point2;
+/// let star = |n: usize| trigrasp_core::Polygon::new((0..n).map(|i| {
+///     let (r, a) = (if i % 2 == 0 { 1.0 } else { 0.5 }, i as f64 * std::f64::consts::TAU / n as f64);
+///     Point2::new(r * a.cos(), r * a.sin())
+/// }).collect()).unwrap();
+/// assert!(trigrasp::check_simulated_polygon(&star(1000)).is_ok());
+/// let e = trigrasp::check_simulated_polygon(&star(1002)).unwrap_err().to_string();
+/// assert!(e.contains("1002 vertices") && e.contains("at most 1000"));
+/// ```
+pub fn check_simulated_polygon(polygon: &Polygon) -> Result<(), Error> {
+    if polygon.is_convex() || polygon.len() <= MAX_SIMULATED_VERTICES {
+        return Ok(());
+    }
+    Err(Error::Usage {
+        option: "SCENARIO".into(),
+        problem: format!(
+            "the object is non-convex with {} vertices; a simulated non-convex object may \
+             have at most {MAX_SIMULATED_VERTICES} (its convex decomposition grows as n³: \
+             1,000 vertices take about 1 s, 4,000 about 70 s): simplify the polygon",
+            polygon.len()
+        ),
+    })
+}
 
 /// A polygon's vertices, bit for bit: the cache key.
 type Key = Vec<[u64; 2]>;

@@ -16,6 +16,7 @@ pub(crate) fn run_calibrate(a: CalibrateArgs) -> anyhow::Result<Outcome> {
         sim: sc.simulation.clone(),
     };
     config.check()?;
+    trigrasp::check_simulated_polygon(&sc.polygon)?;
     // Refused before anything is written: a scenario without a force-closure grasp.
     let (grasps, _) = trigrasp::calibration_grasps(&sc, &config)?;
     let mode = mode(a.resume, a.force);

@@ -43,6 +43,7 @@ pub(crate) fn run_sample_dir(
     let seed = seed.unwrap_or(sc.sampling.seed);
     let choice = Some(shard);
     let shard = shard_of(&choice);
+    trigrasp::check_sample_grasps(shard.len(grasps), verdicts_only)?;
     let identity = trigrasp::sample_identity(
         source.as_bytes(),
         grasps,
@@ -114,6 +115,7 @@ pub(crate) fn run_validate(
     let source = trigrasp::io::read_bounded(&scenario, trigrasp::MAX_SCENARIO_BYTES)?;
     let sc = Scenario::parse(&source, &scenario.display().to_string())?;
     let sim = sim_config(&sc, load_ratio)?;
+    trigrasp::check_simulated_polygon(&sc.polygon)?;
     if !(0.0..1.0).contains(&band) {
         return Err(Error::Usage {
             option: "--band".into(),

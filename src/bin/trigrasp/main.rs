@@ -93,6 +93,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             let friction = friction_or(half_angle, sc.friction)?;
             let grasps = grasps.unwrap_or(sc.sampling.grasps);
             let seed = seed.unwrap_or(sc.sampling.seed);
+            trigrasp::check_sample_grasps(grasps, verdicts_only)?;
             if let (Some(o), Some(sc)) = (output.as_deref(), scenario.to_str()) {
                 refuse_output_over_input(o, "--output", &[("SCENARIO", sc)])?;
             }
@@ -304,6 +305,9 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
                 shard,
             };
             config.check()?;
+            if config.sim.is_some() {
+                trigrasp::check_simulated_polygon(&sc.polygon)?;
+            }
             let identity = trigrasp::sweep_identity(source.as_bytes(), &config);
             let stop = stop_on_signal();
             let mut out = trigrasp::SweepOutput::open(
