@@ -41,15 +41,23 @@ pub fn sample_identity(
 
 /// Completes a sample directory being written in `dir` (its `grasps.csv` already
 /// there): writes `summary.json` and the journal (manifest, scenario copy) marking the
-/// run complete with `units` grasps.
+/// run complete with `units` grasps, the length and checksum of `grasps.csv` and
+/// `summary.json` recorded in the manifest.
+///
+/// Edge cases: a missing `grasps.csv` is an [`Error::Io`].
 ///
 /// ```
 /// let d = tempfile::tempdir()?;
 /// let sc = trigrasp::Scenario::load(std::path::Path::new("scenarios/paper-trapezoid.toml"))?;
-/// let s = trigrasp::sample(&sc, sc.friction, 4, 1, true, None, &trigrasp::Progress::hidden())?;
+/// let mut csv = Vec::new();
+/// let out = Some(&mut csv as &mut dyn std::io::Write);
+/// let s = trigrasp::sample(&sc, sc.friction, 4, 1, true, out, &trigrasp::Progress::hidden())?;
+/// std::fs::write(d.path().join("grasps.csv"), &csv)?;
 /// let id = trigrasp::sample_identity(b"x", 4, 1, 10.0, true, trigrasp::Shard::WHOLE);
 /// trigrasp::finish_sample_dir(d.path(), &id, b"x", &s, 4)?;
 /// assert!(d.path().join("summary.json").is_file());
+/// let m = trigrasp::journal::Manifest::read(d.path())?.unwrap();
+/// assert_eq!(m.files["grasps.csv"].len, csv.len() as u64);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub fn finish_sample_dir(

@@ -86,7 +86,8 @@ fn still_named(tmp: &NamedTempFile) -> bool {
 /// Removes the temporary files (`.trigrasp-*.tmp`, regular files only, not recursive)
 /// that dead writers left in `dir`; those of live writers are kept. On a file system
 /// without locks they are removed only when `owned` (the caller holds the directory's
-/// run lock, so no other `trigrasp` writes there). A missing `dir` has none.
+/// run lock, so no other `trigrasp` writes there). Cleaning is best effort: a file that
+/// cannot be locked or removed (another user's) is left. A missing `dir` has none.
 ///
 /// ```
 /// let d = tempfile::tempdir()?;
@@ -95,7 +96,7 @@ fn still_named(tmp: &NamedTempFile) -> bool {
 /// trigrasp::remove_stray_temps(d.path(), false)?;
 /// assert!(!d.path().join(".trigrasp-dead.tmp").exists());
 /// assert!(d.path().join("kept.csv").exists());
-/// # Ok::<(), trigrasp::Error>(())
+/// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub fn remove_stray_temps(dir: &Path, owned: bool) -> Result<(), Error> {
     let entries = match fs::read_dir(dir) {
@@ -113,21 +114,25 @@ pub fn remove_stray_temps(dir: &Path, owned: bool) -> Result<(), Error> {
             continue;
         }
         let p = entry.path();
-        let Ok(f) = File::open(&p) else {
+        // Read-write where allowed (an exclusive lock on NFS needs it), else read-only
+        // (another user's file in a shared directory).
+        let Ok(f) = fs::OpenOptions::new()
+            .read(true)
+            .write(true)
+            .open(&p)
+            .or_else(|_| File::open(&p))
+        else {
             continue; // gone already (its writer renamed it)
         };
         let dead = match f.try_lock() {
             Ok(()) => true,
             Err(TryLockError::WouldBlock) => false,
-            Err(TryLockError::Error(e)) if no_locks_here(&e) => owned,
-            Err(TryLockError::Error(e)) => return Err(Error::io(&p, e)),
+            // Cannot tell: kept, unless no other trigrasp can be writing there.
+            Err(TryLockError::Error(e)) => owned && no_locks_here(&e),
         };
         if dead {
-            match fs::remove_file(&p) {
-                Ok(()) => {}
-                Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
-                Err(e) => return Err(Error::io(&p, e)),
-            }
+            // Best effort: a file that cannot be removed (another user's) is left.
+            let _ = fs::remove_file(&p);
         }
     }
     Ok(())
