@@ -683,3 +683,65 @@ fn a_measured_sample_over_the_memory_cap_is_refused_before_any_output() {
         );
     }
 }
+
+#[test]
+fn merge_never_writes_into_another_commands_run_directory_finished_or_not() {
+    let t = TempDir::new().unwrap();
+    let sc = scenario("paper-trapezoid");
+    let shards: Vec<String> = (0..2)
+        .map(|k| {
+            let d = t.path().join(format!("v{k}"));
+            let spec = format!("{k}/2");
+            let a = [
+                "validate",
+                s(&sc),
+                "--grasps",
+                "4",
+                "--wrenches",
+                "1",
+                "--shard",
+                &spec,
+                "--output",
+                s(&d),
+            ];
+            assert!(bin_in(t.path(), &a).status.success());
+            s(&d).to_string()
+        })
+        .collect();
+    let w = t.path().join("w");
+    let a = [
+        "sweep",
+        s(&sc),
+        "--half-angles",
+        "5:15:5",
+        "--grasps",
+        "50",
+        "--output",
+        s(&w),
+    ];
+    assert!(bin_in(t.path(), &a).status.success());
+    let m = w.join(".trigrasp-run/manifest.json");
+    for unfinished in [false, true] {
+        if unfinished {
+            let text = fs::read_to_string(&m).unwrap();
+            fs::write(
+                &m,
+                text.replace("\"complete\": true", "\"complete\": false"),
+            )
+            .unwrap();
+        }
+        let before = tree(&w);
+        for extra in [&[][..], &["--force"]] {
+            let mut a = vec!["merge", &shards[0], &shards[1], "--output", s(&w)];
+            a.extend(extra);
+            let o = bin_in(t.path(), &a);
+            let e = err(&o);
+            assert_eq!(o.status.code(), Some(2), "{e}");
+            assert!(e.contains("another command's run directory"), "{e}");
+            assert!(
+                tree(&w) == before,
+                "merge {extra:?} changed the sweep directory"
+            );
+        }
+    }
+}
