@@ -568,6 +568,15 @@ fn the_record_bound_follows_the_parser_cr_only_files_are_read_and_errors_are_cut
     let e = err(&o);
     assert_eq!(o.status.code(), Some(2), "{e}");
     assert!(e.contains("a record longer than 1048576 bytes"), "{e}");
+    // render --input reads through the same bound (it had none).
+    let svg = t.path().join("r.svg");
+    let o = bin_in(
+        t.path(),
+        &["render", "--input", s(&f), "--id", "9", "--output", s(&svg)],
+    );
+    let e = err(&o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(e.contains("a record longer than 1048576 bytes"), "{e}");
     // A field of 100 kB that is not a number: the message is cut to a few hundred bytes.
     let mut row: Vec<String> = text
         .lines()

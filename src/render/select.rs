@@ -65,7 +65,7 @@ pub fn grasp_from_csv(input: impl Read, file: &str, id: &str) -> Result<GraspRow
     let mut reader = csv::ReaderBuilder::new()
         .has_headers(true)
         .flexible(true)
-        .from_reader(input);
+        .from_reader(crate::RecordBound::new(input, crate::MAX_RECORD_BYTES));
     let header = reader.headers().map_err(|e| csv_error(file, &e))?.clone();
     let columns = Columns::from_header(&header, file)?;
     let id_column = header.iter().position(|h| h.trim() == "id").unwrap_or(0);
