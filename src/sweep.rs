@@ -238,7 +238,23 @@ pub fn sweep_with(
                     total,
                 });
             }
-            let counts = sim::simulate_at(scenario, frictions[k], config.seed, s, shard, progress)?;
+            let counts = match sim::simulate_at(
+                scenario,
+                frictions[k],
+                config.seed,
+                s,
+                shard,
+                progress,
+                stop,
+            ) {
+                Err(Error::Interrupted { .. }) => {
+                    return Err(Error::Interrupted {
+                        done: n + k as u64,
+                        total,
+                    })
+                }
+                r => r?,
+            };
             let u = SweepUnit::Sim(counts);
             acc.add(&u, "<sweep>")?;
             let done = n + k as u64 + 1;

@@ -101,6 +101,7 @@ pub(super) fn simulate_at(
     config: &SweepSim,
     shard: Shard,
     progress: &Progress,
+    stop: &std::sync::atomic::AtomicBool,
 ) -> Result<SimCounts, Error> {
     let mut sc = scenario.clone();
     sc.friction = friction;
@@ -114,8 +115,9 @@ pub(super) fn simulate_at(
         slide: crate::validate::DEFAULT_SLIDE,
         shard,
     };
-    let never = std::sync::atomic::AtomicBool::new(false);
-    let s = validate(&sc, &vc, None, progress, &never)?;
+    // A stop inside the half-angle's simulations ends them at once (validate checks it
+    // per grasp); the half-angle is not committed and a resume simulates it again.
+    let s = validate(&sc, &vc, None, progress, stop)?;
     let m = s.methods.wrench.per_grasp;
     Ok(SimCounts {
         grasps: s.grasps,
