@@ -12,6 +12,7 @@
 //!             finished run while it changes
 //!          2. each old entry out, each staged entry in (grasps.csv, disagreements/,
 //!             .trigrasp-run/records.jsonl, …), one rename each
+//!             fsync the directory and its journal
 //!          3. the new manifest in (one rename), fsync the directory and its journal
 //!          4. switch.json removed, fsync; next/ and old/ removed
 //! ```
@@ -244,6 +245,9 @@ fn apply(dir: &Path, switch: &Switch) -> Result<(), Error> {
             rename(&staging.join(rel), &live)?;
         }
     }
+    // Every entry's rename is durable before the manifest that vouches for them.
+    sync_dir(dir)?;
+    sync_dir(&journal)?;
     // 3. The new manifest in: the directory holds the new finished run.
     if manifest_pending {
         rename(&staging.join(&manifest), &dir.join(&manifest))?;
