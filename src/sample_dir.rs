@@ -41,15 +41,23 @@ pub fn sample_identity(
 
 /// Completes a sample directory being written in `dir` (its `grasps.csv` already
 /// there): writes `summary.json` and the journal (manifest, scenario copy) marking the
-/// run complete with `units` grasps.
+/// run complete with `units` grasps, the length and checksum of `grasps.csv` and
+/// `summary.json` recorded in the manifest.
+///
+/// Edge cases: a missing `grasps.csv` is an [`Error::Io`].
 ///
 /// ```
 /// let d = tempfile::tempdir()?;
 /// let sc = trigrasp::Scenario::load(std::path::Path::new("scenarios/paper-trapezoid.toml"))?;
-/// let s = trigrasp::sample(&sc, sc.friction, 4, 1, true, None, &trigrasp::Progress::hidden())?;
+/// let mut csv = Vec::new();
+/// let out = Some(&mut csv as &mut dyn std::io::Write);
+/// let s = trigrasp::sample(&sc, sc.friction, 4, 1, true, out, &trigrasp::Progress::hidden())?;
+/// std::fs::write(d.path().join("grasps.csv"), &csv)?;
 /// let id = trigrasp::sample_identity(b"x", 4, 1, 10.0, true, trigrasp::Shard::WHOLE);
 /// trigrasp::finish_sample_dir(d.path(), &id, b"x", &s, 4)?;
 /// assert!(d.path().join("summary.json").is_file());
+/// let m = trigrasp::journal::Manifest::read(d.path())?.unwrap();
+/// assert_eq!(m.files["grasps.csv"].len, csv.len() as u64);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub fn finish_sample_dir(
@@ -63,8 +71,9 @@ pub fn finish_sample_dir(
     let text = serde_json::to_string_pretty(summary)
         .map_err(|e| Error::io(&path, std::io::Error::other(e)))?
         + "\n";
-    crate::journal::write_file_atomic(&path, text.as_bytes())?;
-    let journal = Journal::open(dir, identity, &[], Mode::Fresh)?;
+    let mut journal = Journal::open(dir, identity, &[], Mode::Fresh)?;
+    journal.seal(SAMPLE_CSV)?;
+    journal.write_side(SAMPLE_SUMMARY, text.as_bytes())?;
     journal.save_scenario(source)?;
     journal.finish(units, serde_json::Value::Null)
 }

@@ -184,6 +184,9 @@ pub fn sweep_with(
 ) -> Result<SweepReport, Error> {
     let started = Instant::now();
     let frictions = frictions(config)?;
+    if config.sim.is_some() {
+        crate::sim::check_simulated_polygon(&scenario.polygon)?;
+    }
     let angles = frictions.len();
     let shard = config.shard;
     let n = shard.len(config.grasps);
@@ -199,6 +202,9 @@ pub fn sweep_with(
     let torque = scenario.torque;
     while acc.grasps() < n {
         let start = acc.grasps();
+        if stop.load(Ordering::SeqCst) {
+            return Err(Error::Interrupted { done: start, total });
+        }
         let end = (start + SWEEP_BATCH).min(n);
         let batch: Vec<SweepUnit> = (start..end)
             .into_par_iter()
@@ -222,23 +228,39 @@ pub fn sweep_with(
             o.commit(end)?;
         }
         progress.inc(end - start);
-        if end < total && stop.load(Ordering::SeqCst) {
-            return Err(Error::Interrupted { done: end, total });
-        }
     }
     if let Some(s) = &config.sim {
         while acc.sims() < angles {
             let k = acc.sims();
-            let counts = sim::simulate_at(scenario, frictions[k], config.seed, s, shard, progress)?;
+            if stop.load(Ordering::SeqCst) {
+                return Err(Error::Interrupted {
+                    done: n + k as u64,
+                    total,
+                });
+            }
+            let counts = match sim::simulate_at(
+                scenario,
+                frictions[k],
+                config.seed,
+                s,
+                shard,
+                progress,
+                stop,
+            ) {
+                Err(Error::Interrupted { .. }) => {
+                    return Err(Error::Interrupted {
+                        done: n + k as u64,
+                        total,
+                    })
+                }
+                r => r?,
+            };
             let u = SweepUnit::Sim(counts);
             acc.add(&u, "<sweep>")?;
             let done = n + k as u64 + 1;
             if let Some(o) = out.as_deref_mut() {
                 o.record(&u)?;
                 o.commit(done)?;
-            }
-            if done < total && stop.load(Ordering::SeqCst) {
-                return Err(Error::Interrupted { done, total });
             }
         }
     }

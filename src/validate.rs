@@ -251,8 +251,10 @@ pub const TRIAL_COLUMNS: [&str; 31] = [
 /// skipped (their summary contributions are read back from the journal) and the run goes
 /// on from there, to the same bytes.
 ///
-/// Edge cases: when `stop` becomes true (Ctrl-C), the batch under way is finished and
-/// committed and the run returns [`Error::Interrupted`] with the grasps done.
+/// Edge cases: when `stop` becomes true (SIGINT, SIGTERM), the batch under way is
+/// finished and committed, up to the grasps under way when `stop` was seen (those not
+/// begun are left for a resume), and the run returns [`Error::Interrupted`] with the
+/// grasps done (none when `stop` is already true).
 pub fn validate(
     scenario: &Scenario,
     config: &ValidateConfig,
@@ -260,6 +262,7 @@ pub fn validate(
     progress: &Progress,
     stop: &AtomicBool,
 ) -> Result<ValidateSummary, Error> {
+    crate::sim::check_simulated_polygon(&scenario.polygon)?;
     let started = Instant::now();
     let polygon = &scenario.polygon;
     let shard = config.shard;
@@ -275,12 +278,29 @@ pub fn validate(
         progress.inc(start);
     }
     while start < total {
+        // Before each batch: a signal that came while the output was being opened, or
+        // during the last batch, stops the run with everything before it committed.
+        if stop.load(Ordering::SeqCst) {
+            return Err(Error::Interrupted { done: start, total });
+        }
         let end = (start + VALIDATE_BATCH as u64).min(total);
-        let batch: Vec<GraspRecord> = (start..end)
+        let batch: Vec<Option<GraspRecord>> = (start..end)
             .into_par_iter()
-            .map(|j| validate_record(scenario, config, &plan, shard.global(j)))
+            .map(|j| {
+                // A stop asked for during the batch skips the grasps not begun yet: it
+                // takes effect once the grasps under way (one per thread) are done,
+                // not after the whole batch.
+                if stop.load(Ordering::SeqCst) {
+                    return None;
+                }
+                Some(validate_record(scenario, config, &plan, shard.global(j)))
+            })
             .collect();
-        for r in &batch {
+        // The grasps done before the first skipped one are written and committed; the
+        // next check of `stop` ends the run there.
+        let done: Vec<GraspRecord> = batch.into_iter().map_while(|r| r).collect();
+        let end = start + done.len() as u64;
+        for r in &done {
             summary.add(r);
             if let Some(o) = out.as_deref_mut() {
                 write_rows(o, r, config, &scenario.torque)?;
@@ -299,9 +319,6 @@ pub fn validate(
         }
         progress.inc(end - start);
         start = end;
-        if start < total && stop.load(Ordering::SeqCst) {
-            return Err(Error::Interrupted { done: start, total });
-        }
     }
     if let Some(o) = out {
         summary.disagreement_files = o.disagreement_count();

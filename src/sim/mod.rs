@@ -12,12 +12,14 @@
 mod config;
 mod decompose;
 mod distribution;
+mod pieces_cache;
 mod trial;
 mod world;
 
 pub use config::{FaultKind, InjectedFault, SimConfig, SimConfigError};
 pub use decompose::convex_pieces;
 pub use distribution::{ForceDistribution, MIN_SQUEEZE_MARGIN};
+pub use pieces_cache::{check_simulated_polygon, MAX_SIMULATED_VERTICES};
 pub use trial::{hold, hold_load, settle, Motion, Settled, TrialOutcome, CONE_SLACK};
 pub use world::{
     characteristic_length, place_fingers, FingerForce, FingerPlacement, GraspWorld,

@@ -1,0 +1,100 @@
+//! The convex pieces of the object, computed once per polygon rather than once per
+//! simulated world: a world is built for every grasp, and [`convex_pieces`] costs
+//! `O(n³)` on an `n`-vertex polygon (a 10,000-vertex star took 384 s for one grasp).
+
+use std::sync::{Arc, Mutex};
+
+use trigrasp_core::Polygon;
+
+use super::convex_pieces;
+use crate::Error;
+
+/// The most vertices of a non-convex object that is simulated (`validate`, `sweep --sim`,
+/// `calibrate`). Its convex decomposition ([`convex_pieces`]) grows as `n³`; measured on
+/// star polygons (one core): 500 vertices 0.19 s, 1,000 1.2 s, 2,000 9.6 s, 4,000 73 s
+/// (10,000, the polygon limit, would take about 20 minutes). A convex object is one
+/// piece and has only the polygon limit.
+pub const MAX_SIMULATED_VERTICES: usize = 1000;
+
+/// Refuses to simulate a non-convex object of more than [`MAX_SIMULATED_VERTICES`]
+/// vertices ([`Error::Usage`] naming `SCENARIO`, exit code 2).
+///
+/// ```
+/// use nalgebra::Point2;
+/// let star = |n: usize| trigrasp_core::Polygon::new((0..n).map(|i| {
+///     let (r, a) = (if i % 2 == 0 { 1.0 } else { 0.5 }, i as f64 * std::f64::consts::TAU / n as f64);
+///     Point2::new(r * a.cos(), r * a.sin())
+/// }).collect()).unwrap();
+/// assert!(trigrasp::check_simulated_polygon(&star(1000)).is_ok());
+/// let e = trigrasp::check_simulated_polygon(&star(1002)).unwrap_err().to_string();
+/// assert!(e.contains("1002 vertices") && e.contains("at most 1000"));
+/// ```
+pub fn check_simulated_polygon(polygon: &Polygon) -> Result<(), Error> {
+    if polygon.is_convex() || polygon.len() <= MAX_SIMULATED_VERTICES {
+        return Ok(());
+    }
+    Err(Error::Usage {
+        option: "SCENARIO".into(),
+        problem: format!(
+            "the object is non-convex with {} vertices; a simulated non-convex object may \
+             have at most {MAX_SIMULATED_VERTICES} (its convex decomposition grows as n³: \
+             1,000 vertices take about 1 s, 4,000 about 70 s): simplify the polygon",
+            polygon.len()
+        ),
+    })
+}
+
+/// A polygon's vertices, bit for bit: the cache key.
+type Key = Vec<[u64; 2]>;
+
+/// Convex pieces, as lists of vertex indices.
+type Pieces = Arc<Vec<Vec<usize>>>;
+
+/// The last polygon decomposed and its pieces (a run simulates one polygon).
+static LAST: Mutex<Option<(Key, Pieces)>> = Mutex::new(None);
+
+/// [`convex_pieces`] of `polygon`, decomposed once for as long as the same polygon
+/// (the same vertices, bit for bit) is simulated; threads asking meanwhile wait for it.
+pub(crate) fn cached_convex_pieces(polygon: &Polygon) -> Pieces {
+    let key: Key = polygon
+        .vertices()
+        .iter()
+        .map(|p| [p.x.to_bits(), p.y.to_bits()])
+        .collect();
+    // A panic while holding the lock (none is expected) leaves the cache usable.
+    let mut last = LAST.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some((k, pieces)) = last.as_ref() {
+        if *k == key {
+            return pieces.clone();
+        }
+    }
+    let pieces = Arc::new(convex_pieces(polygon));
+    *last = Some((key, pieces.clone()));
+    pieces
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Point2;
+
+    #[test]
+    fn a_polygon_is_decomposed_once_and_another_one_anew() {
+        let l = |s: f64| {
+            Polygon::new(vec![
+                Point2::new(0.0, 0.0),
+                Point2::new(2.0 * s, 0.0),
+                Point2::new(2.0 * s, s),
+                Point2::new(s, s),
+                Point2::new(s, 2.0 * s),
+                Point2::new(0.0, 2.0 * s),
+            ])
+            .unwrap()
+        };
+        let a = cached_convex_pieces(&l(1.0));
+        assert!(Arc::ptr_eq(&a, &cached_convex_pieces(&l(1.0))));
+        let b = cached_convex_pieces(&l(2.0));
+        assert!(!Arc::ptr_eq(&a, &b));
+        assert_eq!(*b, convex_pieces(&l(2.0)));
+    }
+}
