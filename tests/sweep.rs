@@ -78,38 +78,82 @@ fn the_row_at_10_degrees_is_what_sample_says_at_10_degrees() {
     assert_eq!(num(8), m["epsilon"]["median"].as_f64().unwrap());
 }
 
-#[test]
-fn critical_csv_gives_the_exact_fraction_at_every_swept_half_angle() {
-    let t = TempDir::new().unwrap();
-    let dir = sweep_into(&t, "1:45:1", "2000", &[]);
+/// critical.csv's implied count at every swept half-angle equals sweep.csv's, exactly:
+/// also at the ties where many grasps are exactly marginal (30° on the trapezoid, 18° and
+/// 54° on a regular pentagon), which a critical angle rounded a unit below the tie used to
+/// count as closing (0.32913 against 0.30516 at 30° on the README's sweep).
+fn assert_critical_matches_sweep(dir: &Path, grasps: u64, tie: f64) {
     let file = dir.join("critical.csv");
     let table = trigrasp::CriticalTable::read(fs::File::open(&file).unwrap(), "critical.csv")
         .expect("critical.csv reads back");
-    assert_eq!(table.grasps(), 2000);
+    assert_eq!(table.grasps(), grasps);
     let angles = column(&dir.join("sweep.csv"), "half_angle_deg");
     let wrench = column(&dir.join("sweep.csv"), "fc_fraction_wrench");
-    assert_eq!(angles.len(), 45);
     for (a, f) in angles.iter().zip(&wrench) {
-        let from_sweep = (f * 2000.0).round() as u64;
-        // Grasps whose critical angle is this half-angle (to rounding) may go either way.
-        let at_boundary: u64 = table
-            .rows()
-            .iter()
-            .filter(|r| (r.critical_half_angle_deg - a).abs() < 1e-9)
-            .map(|r| r.grasps)
-            .sum();
+        let from_sweep = (f * grasps as f64).round() as u64;
         let implied = table.fc_count_at(*a);
-        assert!(
-            implied.abs_diff(from_sweep) <= at_boundary,
+        assert_eq!(
+            implied, from_sweep,
             "at {a}°: critical.csv implies {implied} force-closure grasps, sweep.csv {from_sweep}"
         );
     }
+    // The tie is a real one: many grasps have their critical angle there.
+    let at_tie: u64 = table
+        .rows()
+        .iter()
+        .filter(|r| (r.critical_half_angle_deg - tie).abs() < 1e-9)
+        .map(|r| r.grasps)
+        .sum();
+    assert!(
+        at_tie * 50 > grasps,
+        "{at_tie} of {grasps} grasps at {tie}°"
+    );
     // The fraction column is the cumulative count over the grasps.
     let (_, rows) = read_csv(&file);
     for (r, row) in table.rows().iter().zip(&rows) {
         let above: f64 = row[3].parse().unwrap();
-        assert_eq!(above, r.cumulative_grasps as f64 / 2000.0);
+        assert_eq!(above, r.cumulative_grasps as f64 / grasps as f64);
     }
+}
+
+#[test]
+fn critical_csv_gives_the_exact_fraction_at_every_swept_half_angle() {
+    let t = TempDir::new().unwrap();
+    let dir = sweep_into(&t, "1:45:1", "2000", &[]);
+    assert_eq!(column(&dir.join("sweep.csv"), "half_angle_deg").len(), 45);
+    assert_critical_matches_sweep(&dir, 2000, 30.0);
+}
+
+#[test]
+fn critical_csv_gives_the_exact_fraction_at_the_ties_of_a_regular_pentagon() {
+    let t = TempDir::new().unwrap();
+    let vertices: Vec<String> = (0..5)
+        .map(|k| {
+            let a = std::f64::consts::TAU * k as f64 / 5.0;
+            format!("[{:?}, {:?}]", a.cos(), a.sin())
+        })
+        .collect();
+    let file = t.path().join("pentagon.toml");
+    fs::write(
+        &file,
+        format!(
+            "name = \"pentagon\"\n[object]\nvertices = [{}]\n[friction]\nhalf_angle_deg = 10.0\n",
+            vertices.join(", ")
+        ),
+    )
+    .unwrap();
+    let dir = t.path().join("out");
+    ok(&[
+        "sweep",
+        s(&file),
+        "--half-angles",
+        "2:88:2",
+        "--grasps",
+        "2000",
+        "--output",
+        s(&dir),
+    ]);
+    assert_critical_matches_sweep(&dir, 2000, 18.0);
 }
 
 #[test]

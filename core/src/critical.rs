@@ -38,8 +38,18 @@ const MAX_ROOTS: usize = 60;
 /// bit. The root is then checked with two more exact tests, [`VERIFY_STEP_DEG`] on either
 /// side; where the rounded cubics misplaced or missed a root (wrenches spanning many
 /// orders of magnitude), bisection between the two probes that bracket it decides, to
-/// [`FALLBACK_TOLERANCE_DEG`]. The answer is therefore always consistent with the exact
-/// test to within [`VERIFY_STEP_DEG`].
+/// [`FALLBACK_TOLERANCE_DEG`]. Last, the answer is moved to the exact test's own
+/// decision: the largest `f64` half-angle at which the exact test does not close the
+/// grasp (a few more exact tests, by doubling steps and bisection on the `f64`s). So for
+/// every half-angle `a`, ties included,
+///
+/// ```text
+/// critical < a   ⇔   wrench_verdict(grasp at a) = force closure
+/// ```
+///
+/// where a root rounded a unit in the last place below a tie (30° on the paper's
+/// trapezoid, 18° on a regular pentagon) would otherwise count the grasp as closing at
+/// the tie itself.
 ///
 /// Edge cases: `0.0` when arbitrarily little friction closes the grasp (the first
 /// interval already does: the paper's Fig. 8(a), whose normal forces alone balance),
@@ -108,12 +118,13 @@ pub fn critical_half_angle_deg(grasp: &Grasp) -> f64 {
     if lo > n {
         return if force_closure_at(grasp, MAX_PROBED_HALF_ANGLE_DEG) {
             // A root was missed above the last probe: bisect what is left.
-            bisect(
+            let near = bisect(
                 grasp,
                 below,
                 MAX_PROBED_HALF_ANGLE_DEG,
                 FALLBACK_TOLERANCE_DEG,
-            )
+            );
+            last_open_half_angle(grasp, near, below, MAX_PROBED_HALF_ANGLE_DEG)
         } else {
             f64::INFINITY
         };
@@ -124,11 +135,73 @@ pub fn critical_half_angle_deg(grasp: &Grasp) -> f64 {
     // magnitude, and then bisection between the two probes decides.
     let not_below = c - VERIFY_STEP_DEG <= below || !force_closure_at(grasp, c - VERIFY_STEP_DEG);
     let closes_above = c + VERIFY_STEP_DEG >= above || force_closure_at(grasp, c + VERIFY_STEP_DEG);
-    if not_below && closes_above {
+    let near = if not_below && closes_above {
         c
     } else {
         bisect(grasp, below, above, FALLBACK_TOLERANCE_DEG)
+    };
+    last_open_half_angle(grasp, near, below, above)
+}
+
+/// The exact decision at the critical angle: the largest `f64` half-angle in
+/// `[below, above)` at which the exact test does not close the grasp, found from `near`
+/// (a root or a bisection result a few units in the last place off) by doubling steps
+/// outward, then bisection on the `f64`s between the two last probes.
+///
+/// ```text
+/// returns c:  not force closure at c,  force closure at next_up(c)
+/// ```
+///
+/// The exact verdict is monotone in the half-angle (the grasp frame makes two contacts'
+/// wrenches exact), so every half-angle `a` then has `c < a ⇔ force closure at a`, ties
+/// included: a half-angle at which the grasp is exactly marginal (30° for two contacts
+/// on sides of the paper's trapezoid meeting at 60°) gives a critical angle of at least
+/// that half-angle, never one rounded just below it. `below` is known not to close (or
+/// is 0) and `above` to close; a `near` of 0 stays 0.
+fn last_open_half_angle(grasp: &Grasp, near: f64, below: f64, above: f64) -> f64 {
+    if near <= 0.0 {
+        return near;
     }
+    let ulp = |x: f64| next_up(x) - x;
+    let (mut lo, mut hi);
+    if force_closure_at(grasp, near) {
+        hi = near;
+        let mut step = ulp(near);
+        loop {
+            lo = (near - step).max(below);
+            if lo <= below || !force_closure_at(grasp, lo) {
+                break;
+            }
+            hi = lo;
+            step *= 2.0;
+        }
+    } else {
+        lo = near;
+        let mut step = ulp(near);
+        loop {
+            hi = (near + step).min(above);
+            if hi >= above || force_closure_at(grasp, hi) {
+                break;
+            }
+            lo = hi;
+            step *= 2.0;
+        }
+    }
+    // Bisection on the bit patterns (positive floats are ordered as their bits).
+    while next_up(lo) < hi {
+        let mid = f64::from_bits(lo.to_bits() + (hi.to_bits() - lo.to_bits()) / 2);
+        if force_closure_at(grasp, mid) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    lo
+}
+
+/// The next `f64` above a non-negative finite `x`.
+fn next_up(x: f64) -> f64 {
+    f64::from_bits(x.to_bits() + 1)
 }
 
 /// Bisection on the exact test between `lo` (known not to close, or 0) and `hi` (known to
