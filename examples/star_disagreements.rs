@@ -75,6 +75,7 @@ fn main() {
                 grasps: vec![ExplicitGrasp {
                     id: id.clone(),
                     contacts: g.contacts,
+                    expect: None,
                 }],
                 expect: Default::default(),
                 simulation: SimConfig::default(),

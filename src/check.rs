@@ -1,7 +1,7 @@
 //! `trigrasp check`: the verdicts and measures of a scenario's explicit grasps.
 
 use serde::Serialize;
-use trigrasp_core::{Friction, Grasp};
+use trigrasp_core::{Friction, Grasp, Verdict};
 
 use crate::csvrow::{framed_grasp_columns, grasp_fields};
 use crate::{Error, Evaluation, Measures, Scenario, MEASURE_COLUMNS};
@@ -20,6 +20,50 @@ pub struct CheckedGrasp {
     /// The four measures.
     #[serde(flatten)]
     pub measures: Measures,
+    /// The exact verdict its `[[grasps]]` entry expects, if it says.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub expect: Option<Verdict>,
+}
+
+/// The per-grasp gate of `check`: every grasp whose `[[grasps]]` entry says `expect =
+/// "…"` has that exact (wrench) verdict.
+#[derive(Clone, Debug, Serialize)]
+pub struct VerdictGate {
+    /// Whether every grasp has its expected verdict.
+    pub passed: bool,
+    /// The grasps that say what they expect, in scenario order.
+    pub checks: Vec<VerdictCheck>,
+}
+
+/// One grasp's expected verdict and what the exact test says.
+#[derive(Clone, Debug, Serialize)]
+pub struct VerdictCheck {
+    /// The grasp's id.
+    pub id: String,
+    /// The verdict its entry expects.
+    pub expected: Verdict,
+    /// The exact test's verdict.
+    pub wrench: Verdict,
+    /// Whether they are equal.
+    pub passed: bool,
+}
+
+impl VerdictGate {
+    /// One line per grasp checked.
+    pub fn to_text(&self) -> String {
+        self.checks
+            .iter()
+            .map(|c| {
+                format!(
+                    "  expect {} wrench = {}: {} ({})\n",
+                    c.id,
+                    c.expected,
+                    c.wrench,
+                    if c.passed { "ok" } else { "FAILED" }
+                )
+            })
+            .collect()
+    }
 }
 
 /// What `check` reports.
@@ -35,9 +79,13 @@ pub struct CheckReport {
     pub torque_scale: f64,
     /// The grasps, in scenario order.
     pub grasps: Vec<CheckedGrasp>,
+    /// The per-grasp gate (`None` when no grasp says `expect`, or with `--no-expect`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub expect: Option<VerdictGate>,
 }
 
-/// Evaluates every `[[grasps]]` entry of the scenario with `friction`.
+/// Evaluates every `[[grasps]]` entry of the scenario with `friction`, and the gate of the
+/// entries that say `expect` ([`CheckReport::expect`]).
 ///
 /// Errors when the scenario has no explicit grasps.
 pub fn check(scenario: &Scenario, friction: Friction, file: &str) -> Result<CheckReport, Error> {
@@ -59,15 +107,32 @@ pub fn check(scenario: &Scenario, friction: Friction, file: &str) -> Result<Chec
                 grasp,
                 evaluation,
                 measures,
+                expect: g.expect,
             }
         })
+        .collect::<Vec<CheckedGrasp>>();
+    let checks: Vec<VerdictCheck> = grasps
+        .iter()
+        .filter_map(|g| {
+            g.expect.map(|expected| VerdictCheck {
+                id: g.id.clone(),
+                expected,
+                wrench: g.evaluation.wrench,
+                passed: g.evaluation.wrench == expected,
+            })
+        })
         .collect();
+    let expect = (!checks.is_empty()).then(|| VerdictGate {
+        passed: checks.iter().all(|c| c.passed),
+        checks,
+    });
     Ok(CheckReport {
         scenario: scenario.name.clone(),
         half_angle_deg: friction.half_angle_deg(),
         torque_reference: [scenario.torque.reference.x, scenario.torque.reference.y],
         torque_scale: scenario.torque.scale,
         grasps,
+        expect,
     })
 }
 
@@ -134,6 +199,9 @@ impl CheckReport {
                 m.epsilon_linf,
                 m.critical_half_angle_deg
             );
+        }
+        if let Some(g) = &self.expect {
+            s += &g.to_text();
         }
         s
     }

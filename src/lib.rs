@@ -50,7 +50,7 @@ pub use calibrate::{
     CALIBRATION_COLUMNS, CALIBRATION_CSV, CALIBRATION_SVG, CAP_FACTOR, MAX_CALIBRATE_GRASPS,
     MAX_DIRECTIONS, MAX_DRAWS_PER_GRASP, START_FACTOR, WORST_LISTED,
 };
-pub use check::{check, CheckReport, CheckedGrasp};
+pub use check::{check, CheckReport, CheckedGrasp, VerdictCheck, VerdictGate};
 pub use csvrow::{
     frame_fields, framed_grasp_columns, grasp_fields, Columns, GraspRow, GRASP_COLUMNS,
     OPTIONAL_COLUMNS,

@@ -5,7 +5,7 @@ use std::path::Path;
 
 use nalgebra::Point2;
 use serde::{Deserialize, Serialize};
-use trigrasp_core::{Contact, Friction, Polygon, TorqueFrame};
+use trigrasp_core::{Contact, Friction, Polygon, TorqueFrame, Verdict};
 
 use crate::{Error, SimConfig};
 
@@ -68,6 +68,9 @@ pub struct ExplicitGrasp {
     pub id: String,
     /// The three contacts.
     pub contacts: [Contact; 3],
+    /// The exact test's verdict this grasp must have (`expect = "force_closure"`,
+    /// `"marginal"` or `"none"` in its `[[grasps]]` entry): `check` exits 1 otherwise.
+    pub expect: Option<Verdict>,
 }
 
 /// A validated scenario.
@@ -138,6 +141,7 @@ struct FrictionTable {
 struct GraspTable {
     id: Option<String>,
     contacts: [[f64; 2]; 3],
+    expect: Option<String>,
 }
 
 impl Scenario {
@@ -215,9 +219,18 @@ impl Scenario {
                 })
                 .collect::<Result<Vec<Contact>, Error>>()?;
             let contacts = [contacts[0], contacts[1], contacts[2]];
+            let expect = g
+                .expect
+                .as_deref()
+                .map(|v| {
+                    v.parse::<Verdict>()
+                        .map_err(|e| key(&format!("[[grasps]] #{} expect", n + 1), e.to_string()))
+                })
+                .transpose()?;
             grasps.push(ExplicitGrasp {
                 id: g.id.clone().unwrap_or_else(|| format!("grasp-{}", n + 1)),
                 contacts,
+                expect,
             });
         }
         for (name, bounds) in [

@@ -39,8 +39,9 @@ pub(crate) enum Command {
     },
     /// Random grasps on a scenario's polygon, both verdicts, the measures and a summary.
     ///
-    /// Random grasps on a scenario's polygon (uniform by arc length), both verdicts, and a
-    /// summary. Exit code 1 when the scenario's [expect] gate fails.
+    /// The grasps are uniform by arc length. Exit code 1 when the scenario's [expect]
+    /// gate (fc_fraction, wrench_fc_fraction, max_disagreements) fails; its validate
+    /// keys are not checked (said on standard error).
     #[command(after_help = CONVENTION)]
     Sample {
         /// The scenario file (TOML).
@@ -64,6 +65,10 @@ pub(crate) enum Command {
         /// Compute the two verdicts only (no margin, no measures): the fastest mode.
         #[arg(long)]
         verdicts_only: bool,
+        /// Do not check the scenario's [expect] gate (exit 0 whatever it says): for runs
+        /// whose overrides (--half-angle, --grasps, --seed…) the gate was not written for.
+        #[arg(long)]
+        no_expect: bool,
         /// With a shard: replace the finished sample run in --output DIR (without it
         /// such a directory is refused, exit 2).
         #[arg(long)]
@@ -74,6 +79,11 @@ pub(crate) enum Command {
         shard: ShardArgs,
     },
     /// Verdicts and measures of a scenario's explicit [[grasps]]: a table, or CSV/JSON.
+    ///
+    /// A [[grasps]] entry with `expect = "force_closure"` (or "marginal", "none") makes
+    /// check a CI gate: exit 1 when the exact (wrench) verdict differs. The scenario's
+    /// [expect] table is sample's and validate's gate; check says on standard error that
+    /// it does not check it.
     #[command(after_help = CONVENTION)]
     Check {
         /// The scenario file (TOML), with [[grasps]].
@@ -88,6 +98,9 @@ pub(crate) enum Command {
         /// Print one JSON object.
         #[arg(long)]
         json: bool,
+        /// Do not check the grasps' `expect` verdicts (exit 0 whatever they say).
+        #[arg(long)]
+        no_expect: bool,
     },
     /// A quick measurement of what each test and measure costs per grasp here, and of
     /// the simulation's throughput (a few seconds).
@@ -172,6 +185,10 @@ pub(crate) enum Command {
         /// twice the substeps, and report how many trial outcomes flip.
         #[arg(long)]
         convergence: bool,
+        /// Do not check the scenario's [expect] gate (exit 0 whatever it says): for runs
+        /// whose overrides (--half-angle, --grasps, --seed…) the gate was not written for.
+        #[arg(long)]
+        no_expect: bool,
         /// Write grasps.csv, trials.csv and disagreements/*.toml into this directory,
         /// batch by batch as grasps finish (committed in .trigrasp-run/manifest.json).
         #[arg(long, short, value_name = "DIR")]
@@ -198,8 +215,8 @@ pub(crate) enum Command {
     Calibrate(CalibrateArgs),
     /// Force closure and the measures against friction, with SVG plots.
     ///
-    /// The same random grasps (as
-    /// `sample` draws them) at every half-angle. Journals each grasp (and, with --sim,
+    /// The same random grasps (as `sample` draws them) at every half-angle. No [expect]
+    /// gate is checked (said on standard error when the scenario has one). Journals each grasp (and, with --sim,
     /// each simulated half-angle) in DIR/.trigrasp-run as it finishes, so that a killed
     /// run can be resumed; when the run finishes, writes DIR/sweep.csv (one row per
     /// half-angle), DIR/critical.csv (the distribution of the grasps' critical
@@ -252,8 +269,8 @@ pub(crate) enum Command {
     },
     /// Combines the shards of one run into exactly the unsharded output.
     ///
-    /// Combines the output directories of the shards of one `validate`, `sweep` or `sample` run
-    /// (`--shard K/N`) into exactly what the unsharded run writes: rows in global order,
+    /// The shards are the output directories of one `validate`, `sweep` or `sample` run
+    /// (`--shard K/N`); the result is exactly what the unsharded run writes: rows in global order,
     /// summaries and charts recomputed, disagreement files renumbered. Refuses (exit 2)
     /// shards of different runs, missing, duplicated or unfinished shards. Prints the
     /// summary as the unsharded run does; exit 1 when a validate [expect] gate fails.
@@ -268,6 +285,9 @@ pub(crate) enum Command {
         /// is refused, exit 2).
         #[arg(long)]
         force: bool,
+        /// Do not check the run's [expect] gate (exit 0 whatever it says).
+        #[arg(long)]
+        no_expect: bool,
         /// Print the summary as one JSON object.
         #[arg(long)]
         json: bool,

@@ -21,7 +21,7 @@ pub(crate) fn run_sample_dir(
     seed: Option<u64>,
     half_angle: Option<f64>,
     output: Option<String>,
-    json: bool,
+    (json, no_expect): (bool, bool),
     verdicts_only: bool,
     shard: trigrasp::ShardChoice,
     mode: trigrasp::journal::Mode,
@@ -73,8 +73,9 @@ pub(crate) fn run_sample_dir(
     file.flush()
         .with_context(|| format!("writing {}", dir.display()))?;
     drop(file);
-    if shard.is_whole() {
+    if shard.is_whole() && !no_expect {
         summary.expect = trigrasp::check_expect(&sc.expect, &summary);
+        note_unchecked(&sc.expect, &SAMPLE_GATE_KEYS, "sample");
     }
     let staging = out.path("");
     trigrasp::finish_sample_dir(
@@ -110,7 +111,7 @@ pub(crate) fn run_validate(
     output: Option<PathBuf>,
     (resume, mode): (bool, trigrasp::journal::Mode),
     shard: Option<trigrasp::ShardChoice>,
-    json: bool,
+    (json, no_expect): (bool, bool),
 ) -> anyhow::Result<Outcome> {
     let source = trigrasp::io::read_bounded(&scenario, trigrasp::MAX_SCENARIO_BYTES)?;
     let sc = Scenario::parse(&source, &scenario.display().to_string())?;
@@ -175,8 +176,9 @@ pub(crate) fn run_validate(
         summary.convergence = Some(trigrasp::convergence(&sc, &config));
     }
     // A shard of several is part of the run: its gate is checked by `merge`.
-    if shard.is_whole() {
+    if shard.is_whole() && !no_expect {
         summary.expect = trigrasp::check_validate_expect(&sc.expect, &summary);
+        note_unchecked(&sc.expect, &VALIDATE_GATE_KEYS, "validate");
     }
     print_out(&report_text(&summary, |r| r.to_text(), json)?)?;
     Ok(gate_outcome(

@@ -60,12 +60,12 @@ pub(crate) fn sim_config(
     Ok(sim)
 }
 
-/// `--wrenches`, at most 65536.
+/// `--wrenches`, 1 to 65536 (0 would simulate no trial at all).
 pub(crate) fn checked_wrenches(wrenches: usize) -> Result<usize, Error> {
-    if wrenches > 1 << 16 {
+    if wrenches == 0 || wrenches > 1 << 16 {
         return Err(Error::Usage {
             option: "--wrenches".into(),
-            problem: format!("at most 65536, got {wrenches}"),
+            problem: format!("must be in 1..=65536, got {wrenches}"),
         });
     }
     Ok(wrenches)
@@ -155,7 +155,7 @@ pub(crate) fn report_text<T: serde::Serialize>(
 pub(crate) fn gate_outcome(gate: Option<&trigrasp::GateReport>, what: &str) -> crate::Outcome {
     match gate {
         Some(g) if !g.passed => {
-            eprintln!("error: the [expect] gate of {what} failed");
+            eprintln!("error: the [expect] gate of {what} failed (--no-expect turns it off)");
             crate::Outcome::GateFailed
         }
         _ => crate::Outcome::Ok,
@@ -208,4 +208,46 @@ pub(crate) fn one_line(e: &anyhow::Error) -> String {
         msg.push_str(&s);
     }
     msg
+}
+
+/// The `[expect]` keys `sample` (and a merged sample) checks.
+pub(crate) const SAMPLE_GATE_KEYS: [&str; 3] =
+    ["fc_fraction", "wrench_fc_fraction", "max_disagreements"];
+
+/// The `[expect]` keys `validate` (and a merged validate run) checks.
+pub(crate) const VALIDATE_GATE_KEYS: [&str; 3] = [
+    "max_disagreement_rate",
+    "max_wrench_disagreement_rate",
+    "max_capacity_disagreement_rate",
+];
+
+/// Says on standard error which of the scenario's `[expect]` keys `command` does not
+/// check (those not in `checked`), so that a gate is never silently ignored.
+pub(crate) fn note_unchecked(expect: &trigrasp::Expect, checked: &[&str], command: &str) {
+    let Ok(serde_json::Value::Object(set)) = serde_json::to_value(expect) else {
+        return;
+    };
+    let unchecked: Vec<&str> = set
+        .keys()
+        .map(String::as_str)
+        .filter(|k| !checked.contains(k))
+        .collect();
+    if unchecked.is_empty() {
+        return;
+    }
+    let list: Vec<String> = unchecked
+        .iter()
+        .map(|k| {
+            let owner = if SAMPLE_GATE_KEYS.contains(k) {
+                "sample"
+            } else {
+                "validate"
+            };
+            format!("{k} ({owner}'s gate)")
+        })
+        .collect();
+    eprintln!(
+        "note: {command} does not check [expect] {}",
+        list.join(", ")
+    );
 }

@@ -72,6 +72,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             output,
             json,
             verdicts_only,
+            no_expect,
             force,
             shard,
         } => {
@@ -82,7 +83,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
                     seed,
                     half_angle,
                     output,
-                    json,
+                    (json, no_expect),
                     verdicts_only,
                     shard,
                     mode(false, force),
@@ -111,7 +112,10 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             if let Some(o) = out {
                 o.commit()?;
             }
-            summary.expect = trigrasp::check_expect(&sc.expect, &summary);
+            if !no_expect {
+                summary.expect = trigrasp::check_expect(&sc.expect, &summary);
+                note_unchecked(&sc.expect, &SAMPLE_GATE_KEYS, "sample");
+            }
             let text = report_text(&summary, |s| s.to_text(), json)?;
             if to_stdout {
                 eprint!("{text}");
@@ -128,10 +132,16 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             half_angle,
             csv,
             json,
+            no_expect,
         } => {
             let sc = Scenario::load(&scenario)?;
             let friction = friction_or(half_angle, sc.friction)?;
-            let report = trigrasp::check(&sc, friction, &scenario.display().to_string())?;
+            let mut report = trigrasp::check(&sc, friction, &scenario.display().to_string())?;
+            if no_expect {
+                report.expect = None;
+            } else {
+                note_unchecked(&sc.expect, &[], "check");
+            }
             if json {
                 print_out(&(serde_json::to_string_pretty(&report)? + "\n"))?;
             } else if csv {
@@ -144,7 +154,16 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             } else {
                 print_out(&report.to_text())?;
             }
-            Ok(Outcome::Ok)
+            Ok(match &report.expect {
+                Some(g) if !g.passed => {
+                    eprintln!(
+                        "error: the expected verdicts of {} failed (--no-expect turns them off)",
+                        scenario.display()
+                    );
+                    Outcome::GateFailed
+                }
+                _ => Outcome::Ok,
+            })
         }
         Command::Bench {
             grasps,
@@ -222,6 +241,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             band,
             slide,
             convergence,
+            no_expect,
             output,
             resume,
             force,
@@ -239,18 +259,22 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             output,
             (resume, mode(resume, force)),
             shard.resolve()?,
-            json,
+            (json, no_expect),
         ),
         Command::Calibrate(args) => calibrate::run_calibrate(args),
         Command::Merge {
             dirs,
             output,
             force,
+            no_expect,
             json,
         } => {
             let merged = trigrasp::merge(&dirs, &output, mode(false, force))?;
             match merged {
-                trigrasp::Merged::Sample(s) => {
+                trigrasp::Merged::Sample(mut s) => {
+                    if no_expect {
+                        s.expect = None;
+                    }
                     print_out(&report_text(&s, |r| r.to_text(), json)?)?;
                     Ok(gate_outcome(s.expect.as_ref(), "the merged run"))
                 }
@@ -258,7 +282,10 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
                     print_out(&report_text(&r, |r| r.to_text(), json)?)?;
                     Ok(Outcome::Ok)
                 }
-                trigrasp::Merged::Validate(s) => {
+                trigrasp::Merged::Validate(mut s) => {
+                    if no_expect {
+                        s.expect = None;
+                    }
                     print_out(&report_text(&s, |r| r.to_text(), json)?)?;
                     Ok(gate_outcome(s.expect.as_ref(), "the merged run"))
                 }
@@ -312,6 +339,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             )?;
             record_command(&output, shard, mode(resume, force))?;
             announce_shard(&choice, grasps);
+            note_unchecked(&sc.expect, &[], "sweep");
             let angles = config.half_angles.len() as u64;
             let shard_grasps = config.shard.len(grasps);
             let sim_total = config
