@@ -51,6 +51,16 @@ pub enum Error {
         /// The cause.
         source: std::io::Error,
     },
+    /// An output named by a command-line option could not be created or written.
+    #[error("{option} {}: {source}", path.display())]
+    Output {
+        /// The option (`--output`, `--examples`).
+        option: String,
+        /// The path.
+        path: PathBuf,
+        /// The cause (said once: its own message names no path).
+        source: std::io::Error,
+    },
     /// The run was stopped (Ctrl-C) after committing `done` of `total` units; it can be
     /// continued with `--resume`.
     #[error("interrupted after {done} of {total} units of the run")]

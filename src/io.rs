@@ -95,43 +95,88 @@ pub fn open_input(path: &str) -> Result<(Box<dyn Read + Send>, String), Error> {
     }
 }
 
+/// The directory an output file or directory `target` goes into, created (with its
+/// parents) when missing, as `validate` and `sweep` do for their directories; errors are
+/// [`Error::Output`] naming `option`.
+///
+/// ```
+/// let d = tempfile::tempdir()?;
+/// let target = d.path().join("a/b/out.csv");
+/// let parent = trigrasp::io::output_parent(&target, "--output")?;
+/// assert!(parent.is_dir() && parent.ends_with("a/b"));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn output_parent(target: &Path, option: &str) -> Result<PathBuf, Error> {
+    let dir = match target.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    if let Some(file) = dir.ancestors().find(|a| a.is_file()) {
+        let problem = format!("{} is not a directory", file.display());
+        let e = io::Error::new(io::ErrorKind::NotADirectory, problem);
+        return Err(output_error(option, target, e));
+    }
+    std::fs::create_dir_all(&dir).map_err(|e| output_error(option, target, e))?;
+    Ok(dir)
+}
+
+/// [`Error::Output`], with the cause reduced to its operating-system message (the
+/// `tempfile` crate's errors repeat the path).
+pub(crate) fn output_error(option: &str, path: &Path, e: io::Error) -> Error {
+    let source = match e.raw_os_error() {
+        Some(code) => io::Error::from_raw_os_error(code),
+        None => e,
+    };
+    Error::Output {
+        option: option.into(),
+        path: path.to_path_buf(),
+        source,
+    }
+}
+
 /// An output that appears only when finished: standard output for `-`, otherwise a
 /// temporary file beside the target, renamed over it by [`Output::commit`]. Dropped
 /// without a commit, it leaves nothing behind.
 pub struct Output {
+    option: String,
     target: Option<PathBuf>,
     temp: Option<BufWriter<NamedTempFile>>,
     stdout: Option<BufWriter<io::Stdout>>,
 }
 
 impl Output {
-    /// Opens `path` (`-` for standard output) for writing.
+    /// Opens `path` (`-` for standard output) for writing, given by `--output`.
     pub fn create(path: &str) -> Result<Self, Error> {
+        Self::create_for(path, "--output")
+    }
+
+    /// Opens `path` (`-` for standard output) for writing; `option` names it in errors.
+    /// A missing parent directory is created.
+    pub fn create_for(path: &str, option: &str) -> Result<Self, Error> {
         if path == "-" {
             return Ok(Self {
+                option: option.into(),
                 target: None,
                 temp: None,
                 stdout: Some(BufWriter::with_capacity(1 << 16, io::stdout())),
             });
         }
         let target = PathBuf::from(path);
-        let dir = match target.parent() {
-            Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-            _ => PathBuf::from("."),
-        };
+        let dir = output_parent(&target, option)?;
         let temp = tempfile::Builder::new()
             .prefix(".trigrasp-")
             .suffix(".tmp")
             .tempfile_in(&dir)
-            .map_err(|e| Error::io(&dir, e))?;
+            .map_err(|e| output_error(option, &target, e))?;
         // A temporary file is private (0600); the finished output is an ordinary file.
         #[cfg(unix)]
         {
             use std::os::unix::fs::PermissionsExt;
             std::fs::set_permissions(temp.path(), std::fs::Permissions::from_mode(0o644))
-                .map_err(|e| Error::io(temp.path(), e))?;
+                .map_err(|e| output_error(option, &target, e))?;
         }
         Ok(Self {
+            option: option.into(),
             target: Some(target),
             temp: Some(BufWriter::with_capacity(1 << 16, temp)),
             stdout: None,
@@ -151,15 +196,16 @@ impl Output {
         if let Some(mut out) = self.stdout {
             return out.flush().map_err(|e| Error::io(label, e));
         }
+        let option = self.option;
         if let (Some(temp), Some(target)) = (self.temp, self.target) {
             let temp = temp
                 .into_inner()
-                .map_err(|e| Error::io(&target, e.into_error()))?;
+                .map_err(|e| output_error(&option, &target, e.into_error()))?;
             temp.as_file()
                 .sync_all()
-                .map_err(|e| Error::io(&target, e))?;
+                .map_err(|e| output_error(&option, &target, e))?;
             temp.persist(&target)
-                .map_err(|e| Error::io(&target, e.error))?;
+                .map_err(|e| output_error(&option, &target, e.error))?;
         }
         Ok(())
     }

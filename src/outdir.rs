@@ -40,14 +40,11 @@ impl OutputDir {
                 problem: format!("{} exists and is not a directory", dir.display()),
             });
         }
-        let parent = match dir.parent() {
-            Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-            _ => PathBuf::from("."),
-        };
+        let parent = crate::io::output_parent(dir, "--output")?;
         let temp = tempfile::Builder::new()
             .prefix(&format!(".trigrasp-{what}-"))
             .tempdir_in(&parent)
-            .map_err(|e| Error::io(&parent, e))?;
+            .map_err(|e| crate::io::output_error("--output", dir, e))?;
         Ok(Self {
             target: dir.to_path_buf(),
             temp,

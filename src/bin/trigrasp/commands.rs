@@ -231,14 +231,17 @@ pub(crate) fn run_render(
         .and_then(|p| p.to_str())
         .map(str::to_string);
     let input_name = input.clone();
-    let picture = match (scenario, input) {
+    let (picture, title) = match (scenario, input) {
         (Some(path), _) => {
             let sc = Scenario::load(&path)?;
             let friction = friction_or(half_angle, sc.friction)?;
             let seed = seed.unwrap_or(sc.sampling.seed);
             let (id, g) = trigrasp::grasp_from_scenario(&sc, grasp.as_deref(), seed, friction)?;
             let title = format!("{}, grasp {id}", sc.name);
-            trigrasp::GraspPicture::new(&title, &g, Some(&sc.polygon), &sc.torque)
+            (
+                trigrasp::GraspPicture::new(&title, &g, Some(&sc.polygon), &sc.torque),
+                title,
+            )
         }
         (None, Some(file)) => {
             let id = id.ok_or_else(|| Error::Usage {
@@ -250,7 +253,10 @@ pub(crate) fn run_render(
             let friction = friction_or(half_angle, row.grasp.friction)?;
             let title = format!("{label}, row {id}");
             let g = row.grasp.with_friction(friction);
-            trigrasp::GraspPicture::new(&title, &g, None, &row.torque)
+            (
+                trigrasp::GraspPicture::new(&title, &g, None, &row.torque),
+                title,
+            )
         }
         (None, None) => {
             return Err(Error::Usage {
@@ -269,9 +275,23 @@ pub(crate) fn run_render(
     .filter_map(|(o, p)| p.map(|p| (o, p)))
     .collect();
     trigrasp::io::refuse_output_over_input(output, "--output", &inputs)?;
+    // render writes SVG only: a `.png` name would hold SVG text under a raster name.
+    let svg_name = std::path::Path::new(output)
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("svg"));
+    if output != "-" && !svg_name {
+        return Err(Error::Usage {
+            option: "--output".into(),
+            problem: format!("{output}: render writes SVG only; give a name ending in .svg (or - for standard output)"),
+        }
+        .into());
+    }
     let mut out = Output::create(output)?;
     out.write_all(svg.as_bytes())
         .with_context(|| format!("writing {output}"))?;
     out.commit()?;
+    if output != "-" {
+        eprintln!("wrote {output} ({title})");
+    }
     Ok(Outcome::Ok)
 }

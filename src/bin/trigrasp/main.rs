@@ -219,7 +219,10 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
                 examples: keep,
                 ..AgreeConfig::default()
             };
-            let mut out = examples.as_deref().map(Output::create).transpose()?;
+            let mut out = examples
+                .as_deref()
+                .map(|e| Output::create_for(e, "--examples"))
+                .transpose()?;
             let progress = Progress::new(Some(4 * grasps), "agree");
             let report = trigrasp::agree(&config, &progress);
             progress.finish();
