@@ -178,9 +178,9 @@ impl CheckReport {
         let mut s = format!(
             "{}: friction half-angle {}° (apex {}°); ε with torque about ({rx:.4}, {ry:.4}) / {}\n",
             self.scenario,
-            self.half_angle_deg,
-            2.0 * self.half_angle_deg,
-            self.torque_scale
+            crate::short(self.half_angle_deg),
+            crate::short(2.0 * self.half_angle_deg),
+            crate::short(self.torque_scale)
         );
         let w = self.grasps.iter().map(|g| g.id.len()).fold(2, usize::max);
         s += &format!(

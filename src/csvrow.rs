@@ -76,15 +76,24 @@ pub struct GraspRow {
 pub struct Columns {
     required: [usize; 14],
     optional: [Option<usize>; 3],
+    /// Whether the friction column (`required[13]`) is `mu` instead of
+    /// `half_angle_deg`.
+    mu: bool,
 }
+
+/// The friction coefficient column, read instead of `half_angle_deg` (exactly one of
+/// the two): `mu = tan(half-angle)`.
+pub const MU_COLUMN: &str = "mu";
 
 impl Columns {
     /// Finds the columns by name. The columns of trigrasp's own outputs (verdicts,
     /// measures, simulation results) are accepted and ignored.
     ///
-    /// Edge cases: a missing required column, a column given twice, and a column that
-    /// is neither read nor written by trigrasp (e.g. `ref_X`) are [`Error::Line`] errors
-    /// on line 1 naming it.
+    /// The friction is `half_angle_deg` or `mu` (exactly one of the two).
+    ///
+    /// Edge cases: a missing required column, a column given twice, both or neither of
+    /// `half_angle_deg` and `mu`, and a column that is neither read nor written by
+    /// trigrasp (e.g. `ref_X`) are [`Error::Line`] errors on line 1 naming it.
     pub fn from_header(header: &csv::StringRecord, file: &str) -> Result<Self, Error> {
         let find = |name: &str| header.iter().position(|h| h.trim() == name);
         let header_error = |problem: String| Error::Line {
@@ -97,7 +106,8 @@ impl Columns {
             if header.iter().take(i).any(|e| e.trim() == h) {
                 return Err(header_error(format!("column {h:?} appears twice")));
             }
-            let read = GRASP_COLUMNS.contains(&h) || OPTIONAL_COLUMNS.contains(&h);
+            let read =
+                GRASP_COLUMNS.contains(&h) || OPTIONAL_COLUMNS.contains(&h) || h == MU_COLUMN;
             if !read && !is_output_column(h) {
                 let lower = h.to_ascii_lowercase();
                 let hint = GRASP_COLUMNS
@@ -114,12 +124,31 @@ impl Columns {
         }
         let mut required = [0; 14];
         let mut missing = Vec::new();
-        for (slot, name) in required.iter_mut().zip(GRASP_COLUMNS) {
+        for (slot, name) in required.iter_mut().zip(&GRASP_COLUMNS[..13]) {
             match find(name) {
                 Some(i) => *slot = i,
-                None => missing.push(name),
+                None => missing.push(*name),
             }
         }
+        let mu = match (find(GRASP_COLUMNS[13]), find(MU_COLUMN)) {
+            (Some(i), None) => {
+                required[13] = i;
+                false
+            }
+            (None, Some(i)) => {
+                required[13] = i;
+                true
+            }
+            (Some(_), Some(_)) => {
+                return Err(header_error(
+                    "columns half_angle_deg and mu both given: give exactly one".into(),
+                ))
+            }
+            (None, None) => {
+                missing.push("half_angle_deg (or mu)");
+                false
+            }
+        };
         if !missing.is_empty() {
             return Err(Error::Line {
                 file: file.to_string(),
@@ -130,6 +159,7 @@ impl Columns {
         Ok(Self {
             required,
             optional: OPTIONAL_COLUMNS.map(find),
+            mu,
         })
     }
 
@@ -170,8 +200,13 @@ impl Columns {
             })
         };
         let contacts = [contact(0)?, contact(1)?, contact(2)?];
-        let friction = Friction::from_half_angle_deg(number(13)?)
-            .map_err(|e| bad("half_angle_deg", e.to_string()))?;
+        let friction = if self.mu {
+            let mu = parse(MU_COLUMN, text(self.required[13]))?;
+            Friction::from_mu(mu).map_err(|e| bad(MU_COLUMN, e.to_string()))?
+        } else {
+            Friction::from_half_angle_deg(number(13)?)
+                .map_err(|e| bad("half_angle_deg", e.to_string()))?
+        };
         let grasp = Grasp::new(contacts, friction);
         trigrasp_core::check_grasp_range(&grasp).map_err(|e| bad("x1..y3", e.to_string()))?;
         let optional = |k: usize, default: f64| match self.optional[k].map(text) {

@@ -23,6 +23,7 @@ pub mod journal;
 mod lp;
 mod measures;
 mod merge;
+mod numfmt;
 mod outdir;
 mod plot;
 mod progress;
@@ -61,6 +62,7 @@ pub use families::{trapezoid, Family};
 pub use lp::{lp_capacity, lp_test, LP_TOLERANCE};
 pub use measures::{Distribution, MeasureCollector, MeasureSummary, Measures, MEASURE_COLUMNS};
 pub use merge::{merge, merge_sample, merge_sweep, merge_validate, Merged, ShardSet};
+pub use numfmt::{short, SHORT_DIGITS};
 pub use outdir::OutputDir;
 pub use plot::{
     disagreement_series, disagreement_svg, fc_fraction_series, fc_fraction_svg, measure_series,

@@ -167,8 +167,8 @@ impl SampleSummary {
             self.scenario,
             self.grasps,
             self.seed,
-            self.half_angle_deg,
-            2.0 * self.half_angle_deg
+            crate::short(self.half_angle_deg),
+            crate::short(2.0 * self.half_angle_deg)
         );
         s += &format!(
             "  paper:  {} force closure ({:.4} ± {:.4}), {} marginal\n",
@@ -238,7 +238,7 @@ impl GateReport {
                 "  expect {} {}: {} ({})\n",
                 c.key,
                 c.bound,
-                c.value,
+                crate::short(c.value),
                 if c.passed { "ok" } else { "FAILED" }
             );
         }

@@ -550,8 +550,8 @@ impl ValidateSummary {
             self.grasps,
             self.wrenches_per_grasp,
             self.seed,
-            self.half_angle_deg,
-            self.simulation.load_ratio
+            crate::short(self.half_angle_deg),
+            crate::short(self.simulation.load_ratio)
         );
         s += &format!("  paper  per grasp: {}\n", g(&self.methods.paper));
         s += &format!("  wrench per grasp: {}\n", g(&self.methods.wrench));

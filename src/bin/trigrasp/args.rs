@@ -52,9 +52,9 @@ pub(crate) enum Command {
         /// The seed (default: the scenario's [sampling] seed).
         #[arg(long)]
         seed: Option<u64>,
-        /// Friction half-angle in degrees, overriding the scenario's [friction].
-        #[arg(long, value_name = "DEG")]
-        half_angle: Option<f64>,
+        /// The friction: --half-angle DEG or --mu MU, overriding the scenario's.
+        #[command(flatten)]
+        half_angle: FrictionArgs,
         /// Write the grasps with their verdicts to this CSV (`-` for standard output, in
         /// which case the summary goes to standard error).
         #[arg(long, short)]
@@ -88,9 +88,9 @@ pub(crate) enum Command {
     Check {
         /// The scenario file (TOML), with [[grasps]].
         scenario: PathBuf,
-        /// Friction half-angle in degrees, overriding the scenario's [friction].
-        #[arg(long, value_name = "DEG")]
-        half_angle: Option<f64>,
+        /// The friction: --half-angle DEG or --mu MU, overriding the scenario's.
+        #[command(flatten)]
+        half_angle: FrictionArgs,
         /// Print CSV (the `analyze` input columns with the torque frame, verdicts and
         /// measures: `analyze` of it gives the same verdicts and measures).
         #[arg(long, conflicts_with = "json")]
@@ -164,6 +164,10 @@ pub(crate) enum Command {
         /// Random wrenches per grasp.
         #[arg(long, default_value_t = 16)]
         wrenches: usize,
+        /// The friction: --half-angle DEG or --mu MU, overriding the scenario's (not
+        /// with a shard: merge reads the friction from the scenario file).
+        #[command(flatten)]
+        half_angle: FrictionArgs,
         /// The seed of the sampling and of the wrench streams (default: the scenario's
         /// [sampling] seed).
         #[arg(long)]
@@ -226,9 +230,23 @@ pub(crate) enum Command {
     Sweep {
         /// The scenario file (TOML).
         scenario: PathBuf,
-        /// The half-angles, degrees: FROM:TO:STEP with 0 < FROM <= TO < 90 (e.g. 1:45:1).
-        #[arg(long, value_name = "FROM:TO:STEP", allow_hyphen_values = true)]
-        half_angles: String,
+        /// The half-angles, degrees: FROM:TO:STEP with 0 < FROM <= TO < 90 (e.g. 1:45:1),
+        /// or a strictly ascending list A,B,C (e.g. 5,10,30).
+        #[arg(
+            long,
+            value_name = "FROM:TO:STEP|A,B,C",
+            allow_hyphen_values = true,
+            required_unless_present = "mu"
+        )]
+        half_angles: Option<String>,
+        /// Or the friction coefficients mu = tan(half-angle), FROM:TO:STEP or A,B,C.
+        #[arg(
+            long,
+            value_name = "FROM:TO:STEP|A,B,C",
+            allow_hyphen_values = true,
+            conflicts_with = "half_angles"
+        )]
+        mu: Option<String>,
         /// Grasps per half-angle (default: the scenario's [sampling] grasps).
         #[arg(long)]
         grasps: Option<u64>,
@@ -313,9 +331,10 @@ pub(crate) enum Command {
         /// The seed of sampled grasps (default: the scenario's [sampling] seed).
         #[arg(long, conflicts_with = "input")]
         seed: Option<u64>,
-        /// Friction half-angle in degrees, overriding the scenario's (or the row's).
-        #[arg(long, value_name = "DEG")]
-        half_angle: Option<f64>,
+        /// The friction: --half-angle DEG or --mu MU, overriding the scenario's (or the
+        /// row's).
+        #[command(flatten)]
+        half_angle: FrictionArgs,
         /// The SVG file to write (atomically).
         #[arg(long, short, value_name = "FILE.svg")]
         output: String,
@@ -402,5 +421,29 @@ impl ShardArgs {
         trigrasp::Shard::resolve(self.shard.as_deref(), self.shards, |k| {
             std::env::var(k).ok()
         })
+    }
+}
+
+/// `--half-angle DEG` or `--mu MU` (at most one), overriding a scenario's friction.
+#[derive(clap::Args, Clone, Copy)]
+pub(crate) struct FrictionArgs {
+    /// Friction half-angle in degrees, 0 < DEG < 90 (mu = tan(DEG)), overriding the
+    /// scenario's [friction]. Default: the scenario's.
+    #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
+    pub(crate) half_angle: Option<f64>,
+    /// The friction as a coefficient mu = tan(half-angle) > 0 instead of --half-angle.
+    #[arg(
+        long,
+        value_name = "MU",
+        conflicts_with = "half_angle",
+        allow_negative_numbers = true
+    )]
+    pub(crate) mu: Option<f64>,
+}
+
+impl FrictionArgs {
+    /// Whether an override is given.
+    pub(crate) fn given(&self) -> bool {
+        self.half_angle.is_some() || self.mu.is_some()
     }
 }

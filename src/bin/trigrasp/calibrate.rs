@@ -1,14 +1,13 @@
 //! `trigrasp calibrate`: parses, opens the run directory, runs the library, prints.
 
-use trigrasp::{CalibrateConfig, Error, Progress, Scenario};
+use trigrasp::{CalibrateConfig, Error, Progress};
 
 use crate::args::CalibrateArgs;
 use crate::helpers::*;
 use crate::Outcome;
 
 pub(crate) fn run_calibrate(a: CalibrateArgs) -> anyhow::Result<Outcome> {
-    let source = trigrasp::io::read_bounded(&a.scenario, trigrasp::MAX_SCENARIO_BYTES)?;
-    let sc = Scenario::parse(&source, &a.scenario.display().to_string())?;
+    let (sc, source) = load_scenario(&a.scenario)?;
     let config = CalibrateConfig {
         grasps: a.grasps,
         directions: a.directions,

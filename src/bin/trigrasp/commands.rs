@@ -6,7 +6,7 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 use trigrasp::io::{open_input, Output};
-use trigrasp::{Error, Progress, Scenario};
+use trigrasp::{Error, Progress};
 
 use crate::helpers::*;
 use crate::Outcome;
@@ -19,7 +19,7 @@ pub(crate) fn run_sample_dir(
     scenario: PathBuf,
     grasps: Option<u64>,
     seed: Option<u64>,
-    half_angle: Option<f64>,
+    half_angle: crate::args::FrictionArgs,
     output: Option<String>,
     (json, no_expect): (bool, bool),
     verdicts_only: bool,
@@ -36,8 +36,7 @@ pub(crate) fn run_sample_dir(
             .into())
         }
     };
-    let source = trigrasp::io::read_bounded(&scenario, trigrasp::MAX_SCENARIO_BYTES)?;
-    let sc = Scenario::parse(&source, &scenario.display().to_string())?;
+    let (sc, source) = load_scenario(&scenario)?;
     let friction = friction_or(half_angle, sc.friction)?;
     let grasps = grasps.unwrap_or(sc.sampling.grasps);
     let seed = seed.unwrap_or(sc.sampling.seed);
@@ -102,7 +101,7 @@ pub(crate) fn run_sample_dir(
 pub(crate) fn run_validate(
     scenario: PathBuf,
     grasps: Option<u64>,
-    wrenches: usize,
+    (wrenches, friction): (usize, crate::args::FrictionArgs),
     seed: Option<u64>,
     load_ratio: Option<f64>,
     band: f64,
@@ -113,8 +112,22 @@ pub(crate) fn run_validate(
     shard: Option<trigrasp::ShardChoice>,
     (json, no_expect): (bool, bool),
 ) -> anyhow::Result<Outcome> {
-    let source = trigrasp::io::read_bounded(&scenario, trigrasp::MAX_SCENARIO_BYTES)?;
-    let sc = Scenario::parse(&source, &scenario.display().to_string())?;
+    let (mut sc, source) = load_scenario(&scenario)?;
+    sc.friction = friction_or(friction, sc.friction)?;
+    if friction.given() && shard.as_ref().is_some_and(|c| !c.shard.is_whole()) {
+        return Err(Error::Usage {
+            option: if friction.mu.is_some() {
+                "--mu"
+            } else {
+                "--half-angle"
+            }
+            .into(),
+            problem: "not with a shard: merge takes the friction from the scenario file; \
+                      put it in the scenario's [friction] instead"
+                .into(),
+        }
+        .into());
+    }
     let sim = sim_config(&sc, load_ratio)?;
     if !(0.0..1.0).contains(&band) {
         return Err(Error::Usage {
@@ -147,7 +160,11 @@ pub(crate) fn run_validate(
         slide,
         shard,
     };
-    let identity = trigrasp::validate_identity(source.as_bytes(), &config);
+    let mut identity = trigrasp::validate_identity(source.as_bytes(), &config);
+    if friction.given() {
+        // The override is a parameter of the run: a resume with another one is refused.
+        identity.params["half_angle_deg_override"] = sc.friction.half_angle_deg().into();
+    }
     let mut out = output
         .as_deref()
         .map(|dir| trigrasp::ValidateOutput::open(dir, &identity, source.as_bytes(), mode))
@@ -223,7 +240,7 @@ pub(crate) fn run_render(
     id: Option<String>,
     grasp: Option<String>,
     seed: Option<u64>,
-    half_angle: Option<f64>,
+    half_angle: crate::args::FrictionArgs,
     output: &str,
 ) -> anyhow::Result<Outcome> {
     let scenario_name = scenario
@@ -233,7 +250,7 @@ pub(crate) fn run_render(
     let input_name = input.clone();
     let (picture, title) = match (scenario, input) {
         (Some(path), _) => {
-            let sc = Scenario::load(&path)?;
+            let (sc, _) = load_scenario(&path)?;
             let friction = friction_or(half_angle, sc.friction)?;
             let seed = seed.unwrap_or(sc.sampling.seed);
             let (id, g) = trigrasp::grasp_from_scenario(&sc, grasp.as_deref(), seed, friction)?;

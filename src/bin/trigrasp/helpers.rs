@@ -71,15 +71,56 @@ pub(crate) fn checked_wrenches(wrenches: usize) -> Result<usize, Error> {
     Ok(wrenches)
 }
 
-/// The `--half-angle` override, validated, or the scenario's friction.
-pub(crate) fn friction_or(half_angle: Option<f64>, default: Friction) -> Result<Friction, Error> {
-    match half_angle {
-        Some(d) => Friction::from_half_angle_deg(d).map_err(|e| Error::Usage {
-            option: "--half-angle".into(),
-            problem: e.to_string(),
-        }),
-        None => Ok(default),
+/// The `--half-angle` or `--mu` override, validated, or `default` (the scenario's or the
+/// row's friction). A half-angle below 1° is accepted with a warning: it looks like a
+/// friction coefficient given as degrees.
+pub(crate) fn friction_or(
+    args: crate::args::FrictionArgs,
+    default: Friction,
+) -> Result<Friction, Error> {
+    let usage = |option: &str, e: trigrasp_core::FrictionError| Error::Usage {
+        option: option.into(),
+        problem: e.to_string(),
+    };
+    match (args.half_angle, args.mu) {
+        (Some(d), _) => {
+            let f = Friction::from_half_angle_deg(d).map_err(|e| usage("--half-angle", e))?;
+            warn_small_half_angle("--half-angle", d);
+            Ok(f)
+        }
+        (None, Some(mu)) => Friction::from_mu(mu).map_err(|e| usage("--mu", e)),
+        (None, None) => Ok(default),
     }
+}
+
+/// The half-angle below which a value given in degrees looks like a friction coefficient.
+pub(crate) const SMALL_HALF_ANGLE_DEG: f64 = 1.0;
+
+/// Warns on standard error when a half-angle given in degrees (`what`) is below
+/// [`SMALL_HALF_ANGLE_DEG`]: `0.5` is more likely mu = 0.5 (26.6°) than half a degree.
+pub(crate) fn warn_small_half_angle(what: &str, degrees: f64) {
+    if degrees > 0.0 && degrees < SMALL_HALF_ANGLE_DEG {
+        eprintln!(
+            "warning: {what} {degrees} is a half-angle in degrees, below 1°; if it is a \
+             friction coefficient, give mu = {degrees} (a half-angle of {}°) instead",
+            trigrasp::short(degrees.atan().to_degrees())
+        );
+    }
+}
+
+/// Loads a scenario, warning when its `[friction] half_angle_deg` is below 1° (see
+/// [`warn_small_half_angle`]).
+pub(crate) fn load_scenario(path: &std::path::Path) -> Result<(Scenario, String), Error> {
+    let source = trigrasp::io::read_bounded(path, trigrasp::MAX_SCENARIO_BYTES)?;
+    let sc = Scenario::parse(&source, &path.display().to_string())?;
+    let given = source
+        .parse::<toml::Table>()
+        .ok()
+        .and_then(|t| t.get("friction")?.get("half_angle_deg")?.as_float());
+    if let Some(d) = given {
+        warn_small_half_angle(&format!("{}: [friction] half_angle_deg", path.display()), d);
+    }
+    Ok((sc, source))
 }
 
 /// The shard asked for, or the whole run.

@@ -12,7 +12,7 @@ use std::io::Write;
 use anyhow::Context;
 use clap::Parser;
 use trigrasp::io::{open_input, refuse_output_over_input, Output};
-use trigrasp::{AgreeConfig, Error, Progress, Scenario};
+use trigrasp::{AgreeConfig, Error, Progress};
 use trigrasp_core::Friction;
 
 use args::*;
@@ -89,7 +89,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
                     mode(false, force),
                 );
             }
-            let sc = Scenario::load(&scenario)?;
+            let (sc, _) = load_scenario(&scenario)?;
             let friction = friction_or(half_angle, sc.friction)?;
             let grasps = grasps.unwrap_or(sc.sampling.grasps);
             let seed = seed.unwrap_or(sc.sampling.seed);
@@ -134,7 +134,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             json,
             no_expect,
         } => {
-            let sc = Scenario::load(&scenario)?;
+            let (sc, _) = load_scenario(&scenario)?;
             let friction = friction_or(half_angle, sc.friction)?;
             let mut report = trigrasp::check(&sc, friction, &scenario.display().to_string())?;
             if no_expect {
@@ -240,6 +240,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             grasps,
             wrenches,
             seed,
+            half_angle,
             load_ratio,
             band,
             slide,
@@ -253,7 +254,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
         } => run_validate(
             scenario,
             grasps,
-            wrenches,
+            (wrenches, half_angle),
             seed,
             load_ratio,
             band,
@@ -297,6 +298,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
         Command::Sweep {
             scenario,
             half_angles,
+            mu,
             grasps,
             seed,
             sim,
@@ -310,9 +312,22 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             json,
         } => {
             let shard = shard.resolve()?;
-            let half_angles = trigrasp::HalfAngles::parse(&half_angles)?;
-            let source = trigrasp::io::read_bounded(&scenario, trigrasp::MAX_SCENARIO_BYTES)?;
-            let sc = Scenario::parse(&source, &scenario.display().to_string())?;
+            let half_angles = match (half_angles, mu) {
+                (Some(spec), _) => {
+                    let h = trigrasp::HalfAngles::parse(&spec)?;
+                    warn_small_half_angle("--half-angles", h.values()[0]);
+                    h
+                }
+                (None, Some(spec)) => trigrasp::HalfAngles::parse_mu(&spec)?,
+                (None, None) => {
+                    return Err(Error::Usage {
+                        option: "--half-angles".into(),
+                        problem: "give --half-angles or --mu".into(),
+                    }
+                    .into())
+                }
+            };
+            let (sc, source) = load_scenario(&scenario)?;
             let grasps = grasps.unwrap_or(sc.sampling.grasps);
             let choice = shard;
             let shard = shard_of(&choice);
