@@ -11,6 +11,7 @@
 mod agree;
 mod analyze;
 mod bench;
+mod boundary;
 mod bounded;
 mod calibrate;
 mod check;

@@ -140,8 +140,25 @@ struct FrictionTable {
 #[serde(deny_unknown_fields)]
 struct GraspTable {
     id: Option<String>,
-    contacts: [[f64; 2]; 3],
+    contacts: [ContactSpec; 3],
     expect: Option<String>,
+}
+
+/// A contact of `[[grasps]]`: a point `[x, y]` on the boundary, or `{ edge = i, t = s }`,
+/// the point `a + s·(b − a)` of edge `i` (1-based: edge `i` runs from vertex `i` to vertex
+/// `i + 1`, the last one back to vertex 1) with `0 < s < 1`.
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum ContactSpec {
+    Point([f64; 2]),
+    Edge(EdgeParameter),
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct EdgeParameter {
+    edge: usize,
+    t: f64,
 }
 
 impl Scenario {
@@ -186,8 +203,9 @@ impl Scenario {
             .iter()
             .map(|v| Point2::new(v[0], v[1]))
             .collect();
+        let listed: Vec<Point2<f64>> = vertices;
         let polygon =
-            Polygon::new(vertices).map_err(|e| key("[object] vertices", e.to_string()))?;
+            Polygon::new(listed.clone()).map_err(|e| key("[object] vertices", e.to_string()))?;
         let friction = match (raw.friction.half_angle_deg, raw.friction.mu) {
             (Some(d), None) => Friction::from_half_angle_deg(d)
                 .map_err(|e| key("[friction] half_angle_deg", e.to_string()))?,
@@ -207,15 +225,10 @@ impl Scenario {
                 .contacts
                 .iter()
                 .enumerate()
-                .map(|(c, p)| {
-                    polygon
-                        .contact_at_point(Point2::new(p[0], p[1]))
-                        .map_err(|e| {
-                            key(
-                                &format!("[[grasps]] #{} contact {}", n + 1, c + 1),
-                                format!("{e} (point ({}, {}))", p[0], p[1]),
-                            )
-                        })
+                .map(|(c, spec)| {
+                    crate::boundary::contact(&polygon, &listed, spec_point(spec)).map_err(
+                        |problem| key(&format!("[[grasps]] #{} contact {}", n + 1, c + 1), problem),
+                    )
                 })
                 .collect::<Result<Vec<Contact>, Error>>()?;
             let contacts = [contacts[0], contacts[1], contacts[2]];
@@ -312,6 +325,23 @@ fn toml_error(file: &str, text: &str, e: &toml::de::Error) -> Error {
     Error::Key {
         file: file.to_string(),
         key: format!("line {line}, column {col}"),
-        problem: e.message().replace('\n', " "),
+        problem: if e.message().contains("untagged enum ContactSpec") {
+            "a contact is a point [x, y] or { edge = i, t = s } (edge i from vertex i to \
+             vertex i + 1, counted from 1; 0 < s < 1)"
+                .into()
+        } else {
+            e.message().replace('\n', " ")
+        },
+    }
+}
+
+/// A contact spec as the boundary module takes it.
+fn spec_point(spec: &ContactSpec) -> crate::boundary::Spec {
+    match spec {
+        ContactSpec::Point([x, y]) => crate::boundary::Spec::Point(Point2::new(*x, *y)),
+        ContactSpec::Edge(e) => crate::boundary::Spec::Edge {
+            edge: e.edge,
+            t: e.t,
+        },
     }
 }

@@ -1,4 +1,7 @@
 //! Typed errors for everything that enters the core from a user.
+//!
+//! Messages count vertices, edges and contacts from 1 (edge i runs from vertex i to vertex
+//! i + 1); the fields hold 0-based indices.
 
 use thiserror::Error;
 
@@ -24,13 +27,13 @@ pub enum PolygonError {
         max: usize,
     },
     /// A coordinate is NaN or infinite.
-    #[error("vertex {index} has a non-finite coordinate")]
+    #[error("vertex {} has a non-finite coordinate", index + 1)]
     NonFiniteVertex {
         /// The vertex.
         index: usize,
     },
     /// Two consecutive vertices (cyclically, so also the last and the first) coincide.
-    #[error("vertices {index} and {next} coincide (do not repeat the first vertex at the end)")]
+    #[error("vertices {} and {} coincide (do not repeat the first vertex at the end)", index + 1, next + 1)]
     RepeatedVertex {
         /// The first of the two.
         index: usize,
@@ -38,7 +41,7 @@ pub enum PolygonError {
         next: usize,
     },
     /// Two edges cross, touch or overlap.
-    #[error("the polygon is not simple: edges {first} and {second} intersect")]
+    #[error("the polygon is not simple: edges {} and {} intersect (edge i from vertex i to vertex i + 1)", first + 1, second + 1)]
     SelfIntersecting {
         /// The lower edge index.
         first: usize,
@@ -49,7 +52,7 @@ pub enum PolygonError {
     #[error("the polygon has zero area")]
     ZeroArea,
     /// A coordinate's magnitude exceeds [`crate::MAX_COORDINATE`].
-    #[error("vertex {index} has a coordinate beyond ±{max:e}, outside the exact range (rescale the units)", max = crate::MAX_COORDINATE)]
+    #[error("vertex {} has a coordinate beyond ±{max:e}, outside the exact range (rescale the units)", index + 1, max = crate::MAX_COORDINATE)]
     CoordinateOutOfRange {
         /// The vertex.
         index: usize,
@@ -114,7 +117,7 @@ pub enum ContactError {
     ZeroNormal,
     /// The point is (within [`crate::BOUNDARY_TOLERANCE`]) a vertex of the polygon, where
     /// the normal is not defined.
-    #[error("the contact is at vertex {vertex}, where the normal is undefined")]
+    #[error("the contact is at vertex {}, where the normal is undefined", vertex + 1)]
     AtVertex {
         /// The vertex index.
         vertex: usize,
