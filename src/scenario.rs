@@ -197,6 +197,15 @@ impl Scenario {
         if raw.name.trim().is_empty() {
             return Err(key("name", "must not be empty".into()));
         }
+        // Names and ids reach the terminal and the pictures' XML as they are.
+        let printable = |k: &str, s: &str| match s.chars().find(|c| c.is_control()) {
+            Some(c) => Err(key(
+                k,
+                format!("{s:?} holds the control character {c:?}; use printable text"),
+            )),
+            None => Ok(()),
+        };
+        printable("name", &raw.name)?;
         let vertices = raw
             .object
             .vertices
@@ -240,8 +249,20 @@ impl Scenario {
                         .map_err(|e| key(&format!("[[grasps]] #{} expect", n + 1), e.to_string()))
                 })
                 .transpose()?;
+            let id = g.id.clone().unwrap_or_else(|| format!("grasp-{}", n + 1));
+            let here = format!("[[grasps]] #{} id", n + 1);
+            printable(&here, &id)?;
+            if let Some(k) = grasps.iter().position(|e: &ExplicitGrasp| e.id == id) {
+                return Err(key(
+                    &here,
+                    format!("{id:?} is also the id of [[grasps]] #{}", k + 1),
+                ));
+            }
+            // The range and coincidence checks that `analyze` applies to a CSV row.
+            trigrasp_core::check_grasp_range(&trigrasp_core::Grasp::new(contacts, friction))
+                .map_err(|e| key(&format!("[[grasps]] #{}", n + 1), e.to_string()))?;
             grasps.push(ExplicitGrasp {
-                id: g.id.clone().unwrap_or_else(|| format!("grasp-{}", n + 1)),
+                id,
                 contacts,
                 expect,
             });

@@ -7,7 +7,10 @@ use trigrasp::{AgreeConfig, Error};
 
 pub(crate) const CONVENTION: &str =
     "Friction is given as the cone HALF-angle in degrees (mu = tan(half-angle)); \
-the paper's \"friction cone of 20°\" is the apex angle, i.e. half-angle 10.";
+the paper's \"friction cone of 20°\" is the apex angle, i.e. half-angle 10.
+
+Exit codes: 0 ok; 1 a scenario's [expect] gate (or a grasp's expect) failed; 2 bad input \
+or usage; 130 stopped by Ctrl-C (validate, sweep, calibrate: resumable with --resume).";
 
 #[derive(Parser)]
 #[command(name = "trigrasp", version, about = "Three-finger force closure of planar polygons: \
@@ -263,8 +266,13 @@ pub(crate) enum Command {
         #[arg(long, default_value_t = 16, requires = "sim")]
         wrenches: usize,
         /// With --sim: the load as a fraction of the fingers' force limit F,
-        /// overriding [simulation] load_ratio.
-        #[arg(long, value_name = "RATIO", requires = "sim")]
+        /// overriding [simulation] load_ratio (default 0.1).
+        #[arg(
+            long,
+            value_name = "RATIO",
+            requires = "sim",
+            allow_negative_numbers = true
+        )]
         load_ratio: Option<f64>,
         /// The output directory.
         #[arg(long, short, value_name = "DIR")]

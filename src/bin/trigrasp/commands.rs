@@ -38,7 +38,7 @@ pub(crate) fn run_sample_dir(
     };
     let (sc, source) = load_scenario(&scenario)?;
     let friction = friction_or(half_angle, sc.friction)?;
-    let grasps = grasps.unwrap_or(sc.sampling.grasps);
+    let grasps = checked_grasps(grasps.unwrap_or(sc.sampling.grasps))?;
     let seed = seed.unwrap_or(sc.sampling.seed);
     let choice = Some(shard);
     let shard = shard_of(&choice);
@@ -152,7 +152,7 @@ pub(crate) fn run_validate(
     let choice = shard;
     let shard = shard_of(&choice);
     let config = trigrasp::ValidateConfig {
-        grasps: grasps.unwrap_or(default_grasps),
+        grasps: checked_grasps(grasps.unwrap_or(default_grasps))?,
         wrenches,
         seed: seed.unwrap_or(sc.sampling.seed),
         sim,

@@ -292,3 +292,15 @@ pub(crate) fn note_unchecked(expect: &trigrasp::Expect, checked: &[&str], comman
         list.join(", ")
     );
 }
+
+/// `--grasps` (or the scenario's `[sampling] grasps`), at least 1: a run of no grasps
+/// has no fraction to report and would pass any gate.
+pub(crate) fn checked_grasps(grasps: u64) -> Result<u64, Error> {
+    if grasps == 0 {
+        return Err(Error::Usage {
+            option: "--grasps".into(),
+            problem: "must be at least 1".into(),
+        });
+    }
+    Ok(grasps)
+}

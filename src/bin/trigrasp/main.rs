@@ -91,7 +91,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             }
             let (sc, _) = load_scenario(&scenario)?;
             let friction = friction_or(half_angle, sc.friction)?;
-            let grasps = grasps.unwrap_or(sc.sampling.grasps);
+            let grasps = checked_grasps(grasps.unwrap_or(sc.sampling.grasps))?;
             let seed = seed.unwrap_or(sc.sampling.seed);
             if let (Some(o), Some(sc)) = (output.as_deref(), scenario.to_str()) {
                 refuse_output_over_input(o, "--output", &[("SCENARIO", sc)])?;
