@@ -342,6 +342,23 @@ fn the_slurm_array_script_runs_under_a_fake_task_loop_and_merges_to_the_single_r
         }
         assert!(tree(&shard2) == before, "SEED={seed} changed the shard");
     }
+    // Resubmitting one index (`sbatch --array=3`: SLURM_ARRAY_TASK_COUNT=1) runs shard 3
+    // of the campaign's 4, taken from the campaign, not from the array's size.
+    let shard3 = campaign.join("shards/3");
+    let before = tree(&shard3);
+    let mut cmd = Command::new("bash");
+    cmd.arg(example("sweep.slurm"))
+        .env("SLURM_ARRAY_TASK_ID", "3")
+        .env("SLURM_ARRAY_TASK_COUNT", "1");
+    env(&mut cmd);
+    let o = cmd.output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(0), "{err}");
+    assert!(err.contains("shard 3 of the campaign's 4"), "{err}");
+    assert!(
+        tree(&shard3) == before,
+        "the resubmitted index changed its shard"
+    );
     let mut cmd = Command::new("bash");
     cmd.arg(example("merge.slurm"));
     env(&mut cmd);
@@ -574,4 +591,31 @@ fn shard_auto_reads_slurm_or_kubernetes_says_so_on_stderr_and_needs_them() {
         assert_eq!(err.trim_end().lines().count(), 1, "{err}");
         assert!(!d.exists(), "nothing is written");
     }
+}
+
+/// The Slurm scripts keep a requeued task's log (`--open-mode=append`), and the README's
+/// submit commands give the merge job the binary too (it failed with exit 127,
+/// `trigrasp: not found`, when TRIGRASP was exported to the sweep job only).
+#[test]
+fn the_slurm_scripts_append_their_logs_and_the_readme_exports_trigrasp_to_both_jobs() {
+    for name in ["sweep.slurm", "merge.slurm"] {
+        let text = std::fs::read_to_string(example(name)).unwrap();
+        assert!(text.contains("#SBATCH --open-mode=append"), "{name}");
+    }
+    let readme =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md")).unwrap();
+    assert!(
+        !readme.contains("--export=ALL,TRIGRASP="),
+        "the README exports TRIGRASP to the sweep job only"
+    );
+    let export = readme
+        .lines()
+        .position(|l| l.trim_start().starts_with("export TRIGRASP="))
+        .expect("an export line");
+    let merge = readme
+        .lines()
+        .position(|l| l.contains("sbatch --dependency=afterok:$jid examples/cluster/merge.slurm"))
+        .expect("the merge submit");
+    assert!(export < merge);
+    assert!(readme.contains("DependencyNeverSatisfied"));
 }
