@@ -183,21 +183,40 @@ impl CheckReport {
             crate::short(self.torque_scale)
         );
         let w = self.grasps.iter().map(|g| g.id.len()).fold(2, usize::max);
+        // The headings are the CSV's column names (`--csv`).
         s += &format!(
-            "{:<w$}  {:<13}  {:<13}  {:>9}  {:>8}  {:>8}  {:>12}\n",
-            "id", "paper", "wrench", "alpha_deg", "epsilon", "eps_linf", "critical_deg"
+            "{:<w$}  {:<13}  {:<13}  {:>11}  {:>8}  {:>12}  {:>23}\n",
+            "id",
+            "paper",
+            "wrench",
+            "measure_deg",
+            "epsilon",
+            "epsilon_linf",
+            "critical_half_angle_deg"
         );
+        // Rounded to the digits shown, without a `-0`.
+        let fixed = |x: f64, d: usize| {
+            let t = format!("{x:.d$}");
+            if t.trim_start_matches('-')
+                .chars()
+                .all(|c| c == '0' || c == '.')
+            {
+                t.trim_start_matches('-').to_string()
+            } else {
+                t
+            }
+        };
         for g in &self.grasps {
             let (e, m) = (&g.evaluation, &g.measures);
             s += &format!(
-                "{:<w$}  {:<13}  {:<13}  {:>9.4}  {:>8.4}  {:>8.4}  {:>12.6}\n",
+                "{:<w$}  {:<13}  {:<13}  {:>11}  {:>8}  {:>12}  {:>23}\n",
                 g.id,
                 e.paper.to_string(),
                 e.wrench.to_string(),
-                m.measure_deg,
-                m.epsilon,
-                m.epsilon_linf,
-                m.critical_half_angle_deg
+                fixed(m.measure_deg, 4),
+                fixed(m.epsilon, 4),
+                fixed(m.epsilon_linf, 4),
+                fixed(m.critical_half_angle_deg, 6)
             );
         }
         if let Some(g) = &self.expect {

@@ -49,17 +49,18 @@ pub(crate) enum Command {
     Sample {
         /// The scenario file (TOML).
         scenario: PathBuf,
-        /// How many grasps (default: the scenario's [sampling] grasps).
+        /// How many grasps (default: the scenario's [sampling] grasps, 10000 without one).
         #[arg(long)]
         grasps: Option<u64>,
-        /// The seed (default: the scenario's [sampling] seed).
+        /// The seed (default: the scenario's [sampling] seed, 1 without one).
         #[arg(long)]
         seed: Option<u64>,
         /// The friction: --half-angle DEG or --mu MU, overriding the scenario's.
         #[command(flatten)]
         half_angle: FrictionArgs,
         /// Write the grasps with their verdicts to this CSV (`-` for standard output, in
-        /// which case the summary goes to standard error).
+        /// which case the summary goes to standard error). With --shard or --shards it
+        /// names a directory (grasps.csv, summary.json and the run manifest).
         #[arg(long, short)]
         output: Option<String>,
         /// Print the summary as one JSON object.
@@ -250,7 +251,8 @@ pub(crate) enum Command {
             conflicts_with = "half_angles"
         )]
         mu: Option<String>,
-        /// Grasps per half-angle (default: the scenario's [sampling] grasps).
+        /// Grasps per half-angle (default: the scenario's [sampling] grasps, 10000 without
+        /// one).
         #[arg(long)]
         grasps: Option<u64>,
         /// The seed (default: the scenario's [sampling] seed).
