@@ -264,7 +264,8 @@ fn hostile_grasp_ids_and_names_never_escape_the_output_directory() {
         "/etc/passwd",
         "..",
         ".",
-        "a\\u0000b",
+        // (a control character such as "a\\u0000b" is refused at the door: tests/door.rs)
+        "a<b>:c|d?*",
         "CON",
         "nul.txt",
         "C:\\\\Windows\\\\x",
