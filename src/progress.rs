@@ -9,10 +9,10 @@ use indicatif::{ProgressBar, ProgressState, ProgressStyle};
 
 /// Seconds between two heartbeat lines when standard error is not a terminal (CI logs,
 /// Slurm `.out` files); the environment variable `TRIGRASP_HEARTBEAT_SECS` overrides it.
-pub const HEARTBEAT_SECS: u64 = 10;
+pub(crate) const HEARTBEAT_SECS: u64 = 10;
 
 /// Progress for a long run. On a terminal, a bar (rates with 3 significant digits);
-/// otherwise, at most one line every [`HEARTBEAT_SECS`] seconds,
+/// otherwise, at most one line every `HEARTBEAT_SECS` (10) seconds,
 ///
 /// ```text
 /// validate: 1200/5000 grasps (24%), 310 /s, eta 12 s
