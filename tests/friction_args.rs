@@ -234,3 +234,22 @@ fn friction_from_mu_prints_with_sensible_digits() {
         "{first}"
     );
 }
+
+#[test]
+fn sweep_says_that_it_does_not_sweep_explicit_grasps() {
+    let t = TempDir::new().unwrap();
+    let dir = t.path().join("s");
+    let out = run(&[
+        "sweep",
+        s(&scenario("paper-fig8a")),
+        "--half-angles",
+        "10",
+        "--grasps",
+        "20",
+        "--output",
+        s(&dir),
+    ]);
+    assert_eq!(out.status.code(), Some(0));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("4 explicit [[grasps]] are not swept"), "{err}");
+}

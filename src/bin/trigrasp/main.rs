@@ -358,6 +358,14 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             record_command(&output, shard, mode(resume, force))?;
             announce_shard(&choice, grasps);
             note_unchecked(&sc.expect, &[], "sweep");
+            if !sc.grasps.is_empty() {
+                eprintln!(
+                    "note: sweep runs random grasps (as sample draws them), with --sim too; \
+                     the scenario's {} explicit [[grasps]] are not swept (validate and check \
+                     take them)",
+                    sc.grasps.len()
+                );
+            }
             let angles = config.half_angles.len() as u64;
             let shard_grasps = config.shard.len(grasps);
             let sim_total = config
