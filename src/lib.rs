@@ -11,6 +11,7 @@
 mod agree;
 mod analyze;
 mod bench;
+mod boundary;
 mod bounded;
 mod calibrate;
 mod check;
@@ -25,6 +26,7 @@ mod lp;
 mod measures;
 mod merge;
 mod nofollow;
+mod numfmt;
 mod outdir;
 mod plot;
 mod progress;
@@ -53,7 +55,7 @@ pub use calibrate::{
     CALIBRATION_COLUMNS, CALIBRATION_CSV, CALIBRATION_SVG, CAP_FACTOR, MAX_CALIBRATE_GRASPS,
     MAX_DIRECTIONS, MAX_DRAWS_PER_GRASP, START_FACTOR, WORST_LISTED,
 };
-pub use check::{check, CheckReport, CheckedGrasp};
+pub use check::{check, CheckReport, CheckedGrasp, VerdictCheck, VerdictGate};
 pub use checksum::FileSum;
 pub use csvrow::{
     frame_fields, framed_grasp_columns, grasp_fields, Columns, GraspRow, GRASP_COLUMNS,
@@ -65,6 +67,7 @@ pub use families::{trapezoid, Family};
 pub use lp::{lp_capacity, lp_test, LP_TOLERANCE};
 pub use measures::{Distribution, MeasureCollector, MeasureSummary, Measures, MEASURE_COLUMNS};
 pub use merge::{merge, merge_sample, merge_sweep, merge_validate, Merged, ShardSet};
+pub use numfmt::{short, SHORT_DIGITS};
 pub use outdir::OutputDir;
 pub use plot::{
     disagreement_series, disagreement_svg, fc_fraction_series, fc_fraction_svg, measure_series,

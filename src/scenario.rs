@@ -5,7 +5,7 @@ use std::path::Path;
 
 use nalgebra::Point2;
 use serde::{Deserialize, Serialize};
-use trigrasp_core::{Contact, Friction, Polygon, TorqueFrame};
+use trigrasp_core::{Contact, Friction, Polygon, TorqueFrame, Verdict};
 
 use crate::{Error, SimConfig};
 
@@ -68,6 +68,9 @@ pub struct ExplicitGrasp {
     pub id: String,
     /// The three contacts.
     pub contacts: [Contact; 3],
+    /// The exact test's verdict this grasp must have (`expect = "force_closure"`,
+    /// `"marginal"` or `"none"` in its `[[grasps]]` entry): `check` exits 1 otherwise.
+    pub expect: Option<Verdict>,
 }
 
 /// A validated scenario.
@@ -137,7 +140,25 @@ struct FrictionTable {
 #[serde(deny_unknown_fields)]
 struct GraspTable {
     id: Option<String>,
-    contacts: [[f64; 2]; 3],
+    contacts: [ContactSpec; 3],
+    expect: Option<String>,
+}
+
+/// A contact of `[[grasps]]`: a point `[x, y]` on the boundary, or `{ edge = i, t = s }`,
+/// the point `a + s·(b − a)` of edge `i` (1-based: edge `i` runs from vertex `i` to vertex
+/// `i + 1`, the last one back to vertex 1) with `0 < s < 1`.
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum ContactSpec {
+    Point([f64; 2]),
+    Edge(EdgeParameter),
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct EdgeParameter {
+    edge: usize,
+    t: f64,
 }
 
 impl Scenario {
@@ -176,14 +197,24 @@ impl Scenario {
         if raw.name.trim().is_empty() {
             return Err(key("name", "must not be empty".into()));
         }
+        // Names and ids reach the terminal and the pictures' XML as they are.
+        let printable = |k: &str, s: &str| match s.chars().find(|c| c.is_control()) {
+            Some(c) => Err(key(
+                k,
+                format!("{s:?} holds the control character {c:?}; use printable text"),
+            )),
+            None => Ok(()),
+        };
+        printable("name", &raw.name)?;
         let vertices = raw
             .object
             .vertices
             .iter()
             .map(|v| Point2::new(v[0], v[1]))
             .collect();
+        let listed: Vec<Point2<f64>> = vertices;
         let polygon =
-            Polygon::new(vertices).map_err(|e| key("[object] vertices", e.to_string()))?;
+            Polygon::new(listed.clone()).map_err(|e| key("[object] vertices", e.to_string()))?;
         let friction = match (raw.friction.half_angle_deg, raw.friction.mu) {
             (Some(d), None) => Friction::from_half_angle_deg(d)
                 .map_err(|e| key("[friction] half_angle_deg", e.to_string()))?,
@@ -203,21 +234,37 @@ impl Scenario {
                 .contacts
                 .iter()
                 .enumerate()
-                .map(|(c, p)| {
-                    polygon
-                        .contact_at_point(Point2::new(p[0], p[1]))
-                        .map_err(|e| {
-                            key(
-                                &format!("[[grasps]] #{} contact {}", n + 1, c + 1),
-                                format!("{e} (point ({}, {}))", p[0], p[1]),
-                            )
-                        })
+                .map(|(c, spec)| {
+                    crate::boundary::contact(&polygon, &listed, spec_point(spec)).map_err(
+                        |problem| key(&format!("[[grasps]] #{} contact {}", n + 1, c + 1), problem),
+                    )
                 })
                 .collect::<Result<Vec<Contact>, Error>>()?;
             let contacts = [contacts[0], contacts[1], contacts[2]];
+            let expect = g
+                .expect
+                .as_deref()
+                .map(|v| {
+                    v.parse::<Verdict>()
+                        .map_err(|e| key(&format!("[[grasps]] #{} expect", n + 1), e.to_string()))
+                })
+                .transpose()?;
+            let id = g.id.clone().unwrap_or_else(|| format!("grasp-{}", n + 1));
+            let here = format!("[[grasps]] #{} id", n + 1);
+            printable(&here, &id)?;
+            if let Some(k) = grasps.iter().position(|e: &ExplicitGrasp| e.id == id) {
+                return Err(key(
+                    &here,
+                    format!("{id:?} is also the id of [[grasps]] #{}", k + 1),
+                ));
+            }
+            // The range and coincidence checks that `analyze` applies to a CSV row.
+            trigrasp_core::check_grasp_range(&trigrasp_core::Grasp::new(contacts, friction))
+                .map_err(|e| key(&format!("[[grasps]] #{}", n + 1), e.to_string()))?;
             grasps.push(ExplicitGrasp {
-                id: g.id.clone().unwrap_or_else(|| format!("grasp-{}", n + 1)),
+                id,
                 contacts,
+                expect,
             });
         }
         for (name, bounds) in [
@@ -299,6 +346,23 @@ fn toml_error(file: &str, text: &str, e: &toml::de::Error) -> Error {
     Error::Key {
         file: file.to_string(),
         key: format!("line {line}, column {col}"),
-        problem: e.message().replace('\n', " "),
+        problem: if e.message().contains("untagged enum ContactSpec") {
+            "a contact is a point [x, y] or { edge = i, t = s } (edge i from vertex i to \
+             vertex i + 1, counted from 1; 0 < s < 1)"
+                .into()
+        } else {
+            e.message().replace('\n', " ")
+        },
+    }
+}
+
+/// A contact spec as the boundary module takes it.
+fn spec_point(spec: &ContactSpec) -> crate::boundary::Spec {
+    match spec {
+        ContactSpec::Point([x, y]) => crate::boundary::Spec::Point(Point2::new(*x, *y)),
+        ContactSpec::Edge(e) => crate::boundary::Spec::Edge {
+            edge: e.edge,
+            t: e.t,
+        },
     }
 }

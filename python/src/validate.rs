@@ -184,6 +184,7 @@ pub fn arrays_scenario(
         grasps.push(ExplicitGrasp {
             id: format!("grasp-{}", i + 1),
             contacts: [contact(0)?, contact(1)?, contact(2)?],
+            expect: None,
         });
     }
     let torque = TorqueFrame::new(poly.centroid(), 1.0)

@@ -7,7 +7,11 @@ use trigrasp::{AgreeConfig, Error};
 
 pub(crate) const CONVENTION: &str =
     "Friction is given as the cone HALF-angle in degrees (mu = tan(half-angle)); \
-the paper's \"friction cone of 20°\" is the apex angle, i.e. half-angle 10.";
+the paper's \"friction cone of 20°\" is the apex angle, i.e. half-angle 10.
+
+Exit codes: 0 ok; 1 a scenario's [expect] gate (or a grasp's expect) failed; 2 bad input \
+or usage; 130 / 143 stopped by SIGINT (Ctrl-C) / SIGTERM (validate, sweep, calibrate: \
+resumable with --resume).";
 
 #[derive(Parser)]
 #[command(name = "trigrasp", version, about = "Three-finger force closure of planar polygons: \
@@ -39,23 +43,25 @@ pub(crate) enum Command {
     },
     /// Random grasps on a scenario's polygon, both verdicts, the measures and a summary.
     ///
-    /// Random grasps on a scenario's polygon (uniform by arc length), both verdicts, and a
-    /// summary. Exit code 1 when the scenario's [expect] gate fails.
+    /// The grasps are uniform by arc length. Exit code 1 when the scenario's [expect]
+    /// gate (fc_fraction, wrench_fc_fraction, max_disagreements) fails; its validate
+    /// keys are not checked (said on standard error).
     #[command(after_help = CONVENTION)]
     Sample {
         /// The scenario file (TOML).
         scenario: PathBuf,
-        /// How many grasps (default: the scenario's [sampling] grasps).
+        /// How many grasps (default: the scenario's [sampling] grasps, 10000 without one).
         #[arg(long)]
         grasps: Option<u64>,
-        /// The seed (default: the scenario's [sampling] seed).
+        /// The seed (default: the scenario's [sampling] seed, 1 without one).
         #[arg(long)]
         seed: Option<u64>,
-        /// Friction half-angle in degrees, overriding the scenario's [friction].
-        #[arg(long, value_name = "DEG")]
-        half_angle: Option<f64>,
+        /// The friction: --half-angle DEG or --mu MU, overriding the scenario's.
+        #[command(flatten)]
+        half_angle: FrictionArgs,
         /// Write the grasps with their verdicts to this CSV (`-` for standard output, in
-        /// which case the summary goes to standard error).
+        /// which case the summary goes to standard error). With --shard or --shards it
+        /// names a directory (grasps.csv, summary.json and the run manifest).
         #[arg(long, short)]
         output: Option<String>,
         /// Print the summary as one JSON object.
@@ -64,6 +70,10 @@ pub(crate) enum Command {
         /// Compute the two verdicts only (no margin, no measures): the fastest mode.
         #[arg(long)]
         verdicts_only: bool,
+        /// Do not check the scenario's [expect] gate (exit 0 whatever it says): for runs
+        /// whose overrides (--half-angle, --grasps, --seed…) the gate was not written for.
+        #[arg(long)]
+        no_expect: bool,
         /// With a shard: replace the finished sample run in --output DIR (without it
         /// such a directory is refused, exit 2).
         #[arg(long)]
@@ -74,13 +84,18 @@ pub(crate) enum Command {
         shard: ShardArgs,
     },
     /// Verdicts and measures of a scenario's explicit [[grasps]]: a table, or CSV/JSON.
+    ///
+    /// A [[grasps]] entry with `expect = "force_closure"` (or "marginal", "none") makes
+    /// check a CI gate: exit 1 when the exact (wrench) verdict differs. The scenario's
+    /// [expect] table is sample's and validate's gate; check says on standard error that
+    /// it does not check it.
     #[command(after_help = CONVENTION)]
     Check {
         /// The scenario file (TOML), with [[grasps]].
         scenario: PathBuf,
-        /// Friction half-angle in degrees, overriding the scenario's [friction].
-        #[arg(long, value_name = "DEG")]
-        half_angle: Option<f64>,
+        /// The friction: --half-angle DEG or --mu MU, overriding the scenario's.
+        #[command(flatten)]
+        half_angle: FrictionArgs,
         /// Print CSV (the `analyze` input columns with the torque frame, verdicts and
         /// measures: `analyze` of it gives the same verdicts and measures).
         #[arg(long, conflicts_with = "json")]
@@ -88,6 +103,9 @@ pub(crate) enum Command {
         /// Print one JSON object.
         #[arg(long)]
         json: bool,
+        /// Do not check the grasps' `expect` verdicts (exit 0 whatever they say).
+        #[arg(long)]
+        no_expect: bool,
     },
     /// A quick measurement of what each test and measure costs per grasp here, and of
     /// the simulation's throughput (a few seconds).
@@ -151,6 +169,10 @@ pub(crate) enum Command {
         /// Random wrenches per grasp.
         #[arg(long, default_value_t = 16)]
         wrenches: usize,
+        /// The friction: --half-angle DEG or --mu MU, overriding the scenario's (not
+        /// with a shard: merge reads the friction from the scenario file).
+        #[command(flatten)]
+        half_angle: FrictionArgs,
         /// The seed of the sampling and of the wrench streams (default: the scenario's
         /// [sampling] seed).
         #[arg(long)]
@@ -172,6 +194,10 @@ pub(crate) enum Command {
         /// twice the substeps, and report how many trial outcomes flip.
         #[arg(long)]
         convergence: bool,
+        /// Do not check the scenario's [expect] gate (exit 0 whatever it says): for runs
+        /// whose overrides (--half-angle, --grasps, --seed…) the gate was not written for.
+        #[arg(long)]
+        no_expect: bool,
         /// Write grasps.csv, trials.csv and disagreements/*.toml into this directory,
         /// batch by batch as grasps finish (committed in .trigrasp-run/manifest.json).
         #[arg(long, short, value_name = "DIR")]
@@ -198,8 +224,8 @@ pub(crate) enum Command {
     Calibrate(CalibrateArgs),
     /// Force closure and the measures against friction, with SVG plots.
     ///
-    /// The same random grasps (as
-    /// `sample` draws them) at every half-angle. Journals each grasp (and, with --sim,
+    /// The same random grasps (as `sample` draws them) at every half-angle. No [expect]
+    /// gate is checked (said on standard error when the scenario has one). Journals each grasp (and, with --sim,
     /// each simulated half-angle) in DIR/.trigrasp-run as it finishes, so that a killed
     /// run can be resumed; when the run finishes, writes DIR/sweep.csv (one row per
     /// half-angle), DIR/critical.csv (the distribution of the grasps' critical
@@ -209,10 +235,25 @@ pub(crate) enum Command {
     Sweep {
         /// The scenario file (TOML).
         scenario: PathBuf,
-        /// The half-angles, degrees: FROM:TO:STEP with 0 < FROM <= TO < 90 (e.g. 1:45:1).
-        #[arg(long, value_name = "FROM:TO:STEP", allow_hyphen_values = true)]
-        half_angles: String,
-        /// Grasps per half-angle (default: the scenario's [sampling] grasps).
+        /// The half-angles, degrees: FROM:TO:STEP with 0 < FROM <= TO < 90 (e.g. 1:45:1),
+        /// or a strictly ascending list A,B,C (e.g. 5,10,30).
+        #[arg(
+            long,
+            value_name = "FROM:TO:STEP|A,B,C",
+            allow_hyphen_values = true,
+            required_unless_present = "mu"
+        )]
+        half_angles: Option<String>,
+        /// Or the friction coefficients mu = tan(half-angle), FROM:TO:STEP or A,B,C.
+        #[arg(
+            long,
+            value_name = "FROM:TO:STEP|A,B,C",
+            allow_hyphen_values = true,
+            conflicts_with = "half_angles"
+        )]
+        mu: Option<String>,
+        /// Grasps per half-angle (default: the scenario's [sampling] grasps, 10000 without
+        /// one).
         #[arg(long)]
         grasps: Option<u64>,
         /// The seed (default: the scenario's [sampling] seed).
@@ -228,8 +269,13 @@ pub(crate) enum Command {
         #[arg(long, default_value_t = 16, requires = "sim")]
         wrenches: usize,
         /// With --sim: the load as a fraction of the fingers' force limit F,
-        /// overriding [simulation] load_ratio.
-        #[arg(long, value_name = "RATIO", requires = "sim")]
+        /// overriding [simulation] load_ratio (default 0.1).
+        #[arg(
+            long,
+            value_name = "RATIO",
+            requires = "sim",
+            allow_negative_numbers = true
+        )]
         load_ratio: Option<f64>,
         /// The output directory.
         #[arg(long, short, value_name = "DIR")]
@@ -252,8 +298,8 @@ pub(crate) enum Command {
     },
     /// Combines the shards of one run into exactly the unsharded output.
     ///
-    /// Combines the output directories of the shards of one `validate`, `sweep` or `sample` run
-    /// (`--shard K/N`) into exactly what the unsharded run writes: rows in global order,
+    /// The shards are the output directories of one `validate`, `sweep` or `sample` run
+    /// (`--shard K/N`); the result is exactly what the unsharded run writes: rows in global order,
     /// summaries and charts recomputed, disagreement files renumbered. Refuses (exit 2)
     /// shards of different runs, missing, duplicated or unfinished shards. Prints the
     /// summary as the unsharded run does; exit 1 when a validate [expect] gate fails.
@@ -268,6 +314,9 @@ pub(crate) enum Command {
         /// is refused, exit 2).
         #[arg(long)]
         force: bool,
+        /// Do not check the run's [expect] gate (exit 0 whatever it says).
+        #[arg(long)]
+        no_expect: bool,
         /// Print the summary as one JSON object.
         #[arg(long)]
         json: bool,
@@ -293,9 +342,10 @@ pub(crate) enum Command {
         /// The seed of sampled grasps (default: the scenario's [sampling] seed).
         #[arg(long, conflicts_with = "input")]
         seed: Option<u64>,
-        /// Friction half-angle in degrees, overriding the scenario's (or the row's).
-        #[arg(long, value_name = "DEG")]
-        half_angle: Option<f64>,
+        /// The friction: --half-angle DEG or --mu MU, overriding the scenario's (or the
+        /// row's).
+        #[command(flatten)]
+        half_angle: FrictionArgs,
         /// The SVG file to write (atomically).
         #[arg(long, short, value_name = "FILE.svg")]
         output: String,
@@ -324,7 +374,8 @@ DIR/.trigrasp-run, resumable) and, when the run finishes, DIR/calibration.svg (b
 load against capacity, both over F, with the line y = x), each atomically. Prints the \
 summary: the Spearman rank correlation, the ratio's median and quartiles, the pairs \
 below 0.9 and above 1.1 capacities. Exit 2 for bad input, or when the scenario has no \
-force-closure grasp; 130 when interrupted (Ctrl-C commits the batch under way).";
+force-closure grasp; 130 / 143 when stopped by SIGINT / SIGTERM (the batch under way is \
+committed).";
 
 /// `trigrasp calibrate`'s flags.
 #[derive(clap::Args)]
@@ -382,5 +433,29 @@ impl ShardArgs {
         trigrasp::Shard::resolve(self.shard.as_deref(), self.shards, |k| {
             std::env::var(k).ok()
         })
+    }
+}
+
+/// `--half-angle DEG` or `--mu MU` (at most one), overriding a scenario's friction.
+#[derive(clap::Args, Clone, Copy)]
+pub(crate) struct FrictionArgs {
+    /// Friction half-angle in degrees, 0 < DEG < 90 (mu = tan(DEG)), overriding the
+    /// scenario's [friction]. Default: the scenario's.
+    #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
+    pub(crate) half_angle: Option<f64>,
+    /// The friction as a coefficient mu = tan(half-angle) > 0 instead of --half-angle.
+    #[arg(
+        long,
+        value_name = "MU",
+        conflicts_with = "half_angle",
+        allow_negative_numbers = true
+    )]
+    pub(crate) mu: Option<f64>,
+}
+
+impl FrictionArgs {
+    /// Whether an override is given.
+    pub(crate) fn given(&self) -> bool {
+        self.half_angle.is_some() || self.mu.is_some()
     }
 }

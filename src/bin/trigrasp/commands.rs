@@ -6,7 +6,7 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 use trigrasp::io::{open_input, Output};
-use trigrasp::{Error, Progress, Scenario};
+use trigrasp::{Error, Progress};
 
 use crate::helpers::*;
 use crate::Outcome;
@@ -19,9 +19,9 @@ pub(crate) fn run_sample_dir(
     scenario: PathBuf,
     grasps: Option<u64>,
     seed: Option<u64>,
-    half_angle: Option<f64>,
+    half_angle: crate::args::FrictionArgs,
     output: Option<String>,
-    json: bool,
+    (json, no_expect): (bool, bool),
     verdicts_only: bool,
     shard: trigrasp::ShardChoice,
     mode: trigrasp::journal::Mode,
@@ -36,10 +36,9 @@ pub(crate) fn run_sample_dir(
             .into())
         }
     };
-    let source = trigrasp::io::read_bounded(&scenario, trigrasp::MAX_SCENARIO_BYTES)?;
-    let sc = Scenario::parse(&source, &scenario.display().to_string())?;
+    let (sc, source) = load_scenario(&scenario)?;
     let friction = friction_or(half_angle, sc.friction)?;
-    let grasps = grasps.unwrap_or(sc.sampling.grasps);
+    let grasps = checked_grasps(grasps.unwrap_or(sc.sampling.grasps))?;
     let seed = seed.unwrap_or(sc.sampling.seed);
     let choice = Some(shard);
     let shard = shard_of(&choice);
@@ -73,8 +72,9 @@ pub(crate) fn run_sample_dir(
     file.flush()
         .with_context(|| format!("writing {}", dir.display()))?;
     drop(file);
-    if shard.is_whole() {
+    if shard.is_whole() && !no_expect {
         summary.expect = trigrasp::check_expect(&sc.expect, &summary);
+        note_unchecked(&sc.expect, &SAMPLE_GATE_KEYS, "sample");
     }
     let staging = out.path("");
     trigrasp::finish_sample_dir(
@@ -101,7 +101,7 @@ pub(crate) fn run_sample_dir(
 pub(crate) fn run_validate(
     scenario: PathBuf,
     grasps: Option<u64>,
-    wrenches: usize,
+    (wrenches, friction): (usize, crate::args::FrictionArgs),
     seed: Option<u64>,
     load_ratio: Option<f64>,
     band: f64,
@@ -110,10 +110,24 @@ pub(crate) fn run_validate(
     output: Option<PathBuf>,
     (resume, mode): (bool, trigrasp::journal::Mode),
     shard: Option<trigrasp::ShardChoice>,
-    json: bool,
+    (json, no_expect): (bool, bool),
 ) -> anyhow::Result<Outcome> {
-    let source = trigrasp::io::read_bounded(&scenario, trigrasp::MAX_SCENARIO_BYTES)?;
-    let sc = Scenario::parse(&source, &scenario.display().to_string())?;
+    let (mut sc, source) = load_scenario(&scenario)?;
+    sc.friction = friction_or(friction, sc.friction)?;
+    if friction.given() && shard.as_ref().is_some_and(|c| !c.shard.is_whole()) {
+        return Err(Error::Usage {
+            option: if friction.mu.is_some() {
+                "--mu"
+            } else {
+                "--half-angle"
+            }
+            .into(),
+            problem: "not with a shard: merge takes the friction from the scenario file; \
+                      put it in the scenario's [friction] instead"
+                .into(),
+        }
+        .into());
+    }
     let sim = sim_config(&sc, load_ratio)?;
     trigrasp::check_simulated_polygon(&sc.polygon)?;
     if !(0.0..1.0).contains(&band) {
@@ -139,7 +153,7 @@ pub(crate) fn run_validate(
     let choice = shard;
     let shard = shard_of(&choice);
     let config = trigrasp::ValidateConfig {
-        grasps: grasps.unwrap_or(default_grasps),
+        grasps: checked_grasps(grasps.unwrap_or(default_grasps))?,
         wrenches,
         seed: seed.unwrap_or(sc.sampling.seed),
         sim,
@@ -147,7 +161,11 @@ pub(crate) fn run_validate(
         slide,
         shard,
     };
-    let identity = trigrasp::validate_identity(source.as_bytes(), &config);
+    let mut identity = trigrasp::validate_identity(source.as_bytes(), &config);
+    if friction.given() {
+        // The override is a parameter of the run: a resume with another one is refused.
+        identity.params["half_angle_deg_override"] = sc.friction.half_angle_deg().into();
+    }
     // From here on a signal commits what is done and stops (nothing is lost by waiting
     // for the output to open).
     let stop = stop_on_signal();
@@ -177,8 +195,9 @@ pub(crate) fn run_validate(
         summary.convergence = Some(trigrasp::convergence(&sc, &config));
     }
     // A shard of several is part of the run: its gate is checked by `merge`.
-    if shard.is_whole() {
+    if shard.is_whole() && !no_expect {
         summary.expect = trigrasp::check_validate_expect(&sc.expect, &summary);
+        note_unchecked(&sc.expect, &VALIDATE_GATE_KEYS, "validate");
     }
     print_out(&report_text(&summary, |r| r.to_text(), json)?)?;
     Ok(gate_outcome(
@@ -223,7 +242,7 @@ pub(crate) fn run_render(
     id: Option<String>,
     grasp: Option<String>,
     seed: Option<u64>,
-    half_angle: Option<f64>,
+    half_angle: crate::args::FrictionArgs,
     output: &str,
 ) -> anyhow::Result<Outcome> {
     let scenario_name = scenario
@@ -231,14 +250,17 @@ pub(crate) fn run_render(
         .and_then(|p| p.to_str())
         .map(str::to_string);
     let input_name = input.clone();
-    let picture = match (scenario, input) {
+    let (picture, title) = match (scenario, input) {
         (Some(path), _) => {
-            let sc = Scenario::load(&path)?;
+            let (sc, _) = load_scenario(&path)?;
             let friction = friction_or(half_angle, sc.friction)?;
             let seed = seed.unwrap_or(sc.sampling.seed);
             let (id, g) = trigrasp::grasp_from_scenario(&sc, grasp.as_deref(), seed, friction)?;
             let title = format!("{}, grasp {id}", sc.name);
-            trigrasp::GraspPicture::new(&title, &g, Some(&sc.polygon), &sc.torque)
+            (
+                trigrasp::GraspPicture::new(&title, &g, Some(&sc.polygon), &sc.torque),
+                title,
+            )
         }
         (None, Some(file)) => {
             let id = id.ok_or_else(|| Error::Usage {
@@ -250,7 +272,10 @@ pub(crate) fn run_render(
             let friction = friction_or(half_angle, row.grasp.friction)?;
             let title = format!("{label}, row {id}");
             let g = row.grasp.with_friction(friction);
-            trigrasp::GraspPicture::new(&title, &g, None, &row.torque)
+            (
+                trigrasp::GraspPicture::new(&title, &g, None, &row.torque),
+                title,
+            )
         }
         (None, None) => {
             return Err(Error::Usage {
@@ -269,9 +294,23 @@ pub(crate) fn run_render(
     .filter_map(|(o, p)| p.map(|p| (o, p)))
     .collect();
     trigrasp::io::refuse_output_over_input(output, "--output", &inputs)?;
+    // render writes SVG only: a `.png` name would hold SVG text under a raster name.
+    let svg_name = std::path::Path::new(output)
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("svg"));
+    if output != "-" && !svg_name {
+        return Err(Error::Usage {
+            option: "--output".into(),
+            problem: format!("{output}: render writes SVG only; give a name ending in .svg (or - for standard output)"),
+        }
+        .into());
+    }
     let mut out = Output::create(output)?;
     out.write_all(svg.as_bytes())
         .with_context(|| format!("writing {output}"))?;
     out.commit()?;
+    if output != "-" {
+        eprintln!("wrote {output} ({title})");
+    }
     Ok(Outcome::Ok)
 }

@@ -122,26 +122,67 @@ pub(crate) fn sim_config(
     Ok(sim)
 }
 
-/// `--wrenches`, at most 65536.
+/// `--wrenches`, 1 to 65536 (0 would simulate no trial at all).
 pub(crate) fn checked_wrenches(wrenches: usize) -> Result<usize, Error> {
-    if wrenches > 1 << 16 {
+    if wrenches == 0 || wrenches > 1 << 16 {
         return Err(Error::Usage {
             option: "--wrenches".into(),
-            problem: format!("at most 65536, got {wrenches}"),
+            problem: format!("must be in 1..=65536, got {wrenches}"),
         });
     }
     Ok(wrenches)
 }
 
-/// The `--half-angle` override, validated, or the scenario's friction.
-pub(crate) fn friction_or(half_angle: Option<f64>, default: Friction) -> Result<Friction, Error> {
-    match half_angle {
-        Some(d) => Friction::from_half_angle_deg(d).map_err(|e| Error::Usage {
-            option: "--half-angle".into(),
-            problem: e.to_string(),
-        }),
-        None => Ok(default),
+/// The `--half-angle` or `--mu` override, validated, or `default` (the scenario's or the
+/// row's friction). A half-angle below 1° is accepted with a warning: it looks like a
+/// friction coefficient given as degrees.
+pub(crate) fn friction_or(
+    args: crate::args::FrictionArgs,
+    default: Friction,
+) -> Result<Friction, Error> {
+    let usage = |option: &str, e: trigrasp_core::FrictionError| Error::Usage {
+        option: option.into(),
+        problem: e.to_string(),
+    };
+    match (args.half_angle, args.mu) {
+        (Some(d), _) => {
+            let f = Friction::from_half_angle_deg(d).map_err(|e| usage("--half-angle", e))?;
+            warn_small_half_angle("--half-angle", d);
+            Ok(f)
+        }
+        (None, Some(mu)) => Friction::from_mu(mu).map_err(|e| usage("--mu", e)),
+        (None, None) => Ok(default),
     }
+}
+
+/// The half-angle below which a value given in degrees looks like a friction coefficient.
+pub(crate) const SMALL_HALF_ANGLE_DEG: f64 = 1.0;
+
+/// Warns on standard error when a half-angle given in degrees (`what`) is below
+/// [`SMALL_HALF_ANGLE_DEG`]: `0.5` is more likely mu = 0.5 (26.6°) than half a degree.
+pub(crate) fn warn_small_half_angle(what: &str, degrees: f64) {
+    if degrees > 0.0 && degrees < SMALL_HALF_ANGLE_DEG {
+        eprintln!(
+            "warning: {what} {degrees} is a half-angle in degrees, below 1°; if it is a \
+             friction coefficient, give mu = {degrees} (a half-angle of {}°) instead",
+            trigrasp::short(degrees.atan().to_degrees())
+        );
+    }
+}
+
+/// Loads a scenario, warning when its `[friction] half_angle_deg` is below 1° (see
+/// [`warn_small_half_angle`]).
+pub(crate) fn load_scenario(path: &std::path::Path) -> Result<(Scenario, String), Error> {
+    let source = trigrasp::io::read_bounded(path, trigrasp::MAX_SCENARIO_BYTES)?;
+    let sc = Scenario::parse(&source, &path.display().to_string())?;
+    let given = source
+        .parse::<toml::Table>()
+        .ok()
+        .and_then(|t| t.get("friction")?.get("half_angle_deg")?.as_float());
+    if let Some(d) = given {
+        warn_small_half_angle(&format!("{}: [friction] half_angle_deg", path.display()), d);
+    }
+    Ok((sc, source))
 }
 
 /// The shard asked for, or the whole run.
@@ -217,7 +258,7 @@ pub(crate) fn report_text<T: serde::Serialize>(
 pub(crate) fn gate_outcome(gate: Option<&trigrasp::GateReport>, what: &str) -> crate::Outcome {
     match gate {
         Some(g) if !g.passed => {
-            eprintln!("error: the [expect] gate of {what} failed");
+            eprintln!("error: the [expect] gate of {what} failed (--no-expect turns it off)");
             crate::Outcome::GateFailed
         }
         _ => crate::Outcome::Ok,
@@ -291,4 +332,58 @@ fn joined(e: &anyhow::Error) -> String {
         msg.push_str(&s);
     }
     msg
+}
+
+/// The `[expect]` keys `sample` (and a merged sample) checks.
+pub(crate) const SAMPLE_GATE_KEYS: [&str; 3] =
+    ["fc_fraction", "wrench_fc_fraction", "max_disagreements"];
+
+/// The `[expect]` keys `validate` (and a merged validate run) checks.
+pub(crate) const VALIDATE_GATE_KEYS: [&str; 3] = [
+    "max_disagreement_rate",
+    "max_wrench_disagreement_rate",
+    "max_capacity_disagreement_rate",
+];
+
+/// Says on standard error which of the scenario's `[expect]` keys `command` does not
+/// check (those not in `checked`), so that a gate is never silently ignored.
+pub(crate) fn note_unchecked(expect: &trigrasp::Expect, checked: &[&str], command: &str) {
+    let Ok(serde_json::Value::Object(set)) = serde_json::to_value(expect) else {
+        return;
+    };
+    let unchecked: Vec<&str> = set
+        .keys()
+        .map(String::as_str)
+        .filter(|k| !checked.contains(k))
+        .collect();
+    if unchecked.is_empty() {
+        return;
+    }
+    let list: Vec<String> = unchecked
+        .iter()
+        .map(|k| {
+            let owner = if SAMPLE_GATE_KEYS.contains(k) {
+                "sample"
+            } else {
+                "validate"
+            };
+            format!("{k} ({owner}'s gate)")
+        })
+        .collect();
+    eprintln!(
+        "note: {command} does not check [expect] {}",
+        list.join(", ")
+    );
+}
+
+/// `--grasps` (or the scenario's `[sampling] grasps`), at least 1: a run of no grasps
+/// has no fraction to report and would pass any gate.
+pub(crate) fn checked_grasps(grasps: u64) -> Result<u64, Error> {
+    if grasps == 0 {
+        return Err(Error::Usage {
+            option: "--grasps".into(),
+            problem: "must be at least 1".into(),
+        });
+    }
+    Ok(grasps)
 }

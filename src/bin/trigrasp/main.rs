@@ -12,7 +12,7 @@ use std::io::Write;
 use anyhow::Context;
 use clap::Parser;
 use trigrasp::io::{open_input, refuse_output_over_input, Output};
-use trigrasp::{AgreeConfig, Error, Progress, Scenario};
+use trigrasp::{AgreeConfig, Error, Progress};
 use trigrasp_core::Friction;
 
 use args::*;
@@ -73,6 +73,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             output,
             json,
             verdicts_only,
+            no_expect,
             force,
             shard,
         } => {
@@ -83,15 +84,15 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
                     seed,
                     half_angle,
                     output,
-                    json,
+                    (json, no_expect),
                     verdicts_only,
                     shard,
                     mode(false, force),
                 );
             }
-            let sc = Scenario::load(&scenario)?;
+            let (sc, _) = load_scenario(&scenario)?;
             let friction = friction_or(half_angle, sc.friction)?;
-            let grasps = grasps.unwrap_or(sc.sampling.grasps);
+            let grasps = checked_grasps(grasps.unwrap_or(sc.sampling.grasps))?;
             let seed = seed.unwrap_or(sc.sampling.seed);
             trigrasp::check_sample_grasps(grasps, verdicts_only)?;
             if let (Some(o), Some(sc)) = (output.as_deref(), scenario.to_str()) {
@@ -113,7 +114,10 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             if let Some(o) = out {
                 o.commit()?;
             }
-            summary.expect = trigrasp::check_expect(&sc.expect, &summary);
+            if !no_expect {
+                summary.expect = trigrasp::check_expect(&sc.expect, &summary);
+                note_unchecked(&sc.expect, &SAMPLE_GATE_KEYS, "sample");
+            }
             let text = report_text(&summary, |s| s.to_text(), json)?;
             if to_stdout {
                 eprint!("{text}");
@@ -130,10 +134,16 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             half_angle,
             csv,
             json,
+            no_expect,
         } => {
-            let sc = Scenario::load(&scenario)?;
+            let (sc, _) = load_scenario(&scenario)?;
             let friction = friction_or(half_angle, sc.friction)?;
-            let report = trigrasp::check(&sc, friction, &scenario.display().to_string())?;
+            let mut report = trigrasp::check(&sc, friction, &scenario.display().to_string())?;
+            if no_expect {
+                report.expect = None;
+            } else {
+                note_unchecked(&sc.expect, &[], "check");
+            }
             if json {
                 print_out(&(serde_json::to_string_pretty(&report)? + "\n"))?;
             } else if csv {
@@ -146,7 +156,16 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             } else {
                 print_out(&report.to_text())?;
             }
-            Ok(Outcome::Ok)
+            Ok(match &report.expect {
+                Some(g) if !g.passed => {
+                    eprintln!(
+                        "error: the expected verdicts of {} failed (--no-expect turns them off)",
+                        scenario.display()
+                    );
+                    Outcome::GateFailed
+                }
+                _ => Outcome::Ok,
+            })
         }
         Command::Bench {
             grasps,
@@ -202,7 +221,10 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
                 examples: keep,
                 ..AgreeConfig::default()
             };
-            let mut out = examples.as_deref().map(Output::create).transpose()?;
+            let mut out = examples
+                .as_deref()
+                .map(|e| Output::create_for(e, "--examples"))
+                .transpose()?;
             let progress = Progress::new(Some(4 * grasps), "agree");
             let report = trigrasp::agree(&config, &progress);
             progress.finish();
@@ -220,10 +242,12 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             grasps,
             wrenches,
             seed,
+            half_angle,
             load_ratio,
             band,
             slide,
             convergence,
+            no_expect,
             output,
             resume,
             force,
@@ -232,7 +256,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
         } => run_validate(
             scenario,
             grasps,
-            wrenches,
+            (wrenches, half_angle),
             seed,
             load_ratio,
             band,
@@ -241,18 +265,22 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             output,
             (resume, mode(resume, force)),
             shard.resolve()?,
-            json,
+            (json, no_expect),
         ),
         Command::Calibrate(args) => calibrate::run_calibrate(args),
         Command::Merge {
             dirs,
             output,
             force,
+            no_expect,
             json,
         } => {
             let merged = trigrasp::merge(&dirs, &output, mode(false, force))?;
             match merged {
-                trigrasp::Merged::Sample(s) => {
+                trigrasp::Merged::Sample(mut s) => {
+                    if no_expect {
+                        s.expect = None;
+                    }
                     print_out(&report_text(&s, |r| r.to_text(), json)?)?;
                     Ok(gate_outcome(s.expect.as_ref(), "the merged run"))
                 }
@@ -260,7 +288,10 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
                     print_out(&report_text(&r, |r| r.to_text(), json)?)?;
                     Ok(Outcome::Ok)
                 }
-                trigrasp::Merged::Validate(s) => {
+                trigrasp::Merged::Validate(mut s) => {
+                    if no_expect {
+                        s.expect = None;
+                    }
                     print_out(&report_text(&s, |r| r.to_text(), json)?)?;
                     Ok(gate_outcome(s.expect.as_ref(), "the merged run"))
                 }
@@ -269,6 +300,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
         Command::Sweep {
             scenario,
             half_angles,
+            mu,
             grasps,
             seed,
             sim,
@@ -282,9 +314,22 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             json,
         } => {
             let shard = shard.resolve()?;
-            let half_angles = trigrasp::HalfAngles::parse(&half_angles)?;
-            let source = trigrasp::io::read_bounded(&scenario, trigrasp::MAX_SCENARIO_BYTES)?;
-            let sc = Scenario::parse(&source, &scenario.display().to_string())?;
+            let half_angles = match (half_angles, mu) {
+                (Some(spec), _) => {
+                    let h = trigrasp::HalfAngles::parse(&spec)?;
+                    warn_small_half_angle("--half-angles", h.values()[0]);
+                    h
+                }
+                (None, Some(spec)) => trigrasp::HalfAngles::parse_mu(&spec)?,
+                (None, None) => {
+                    return Err(Error::Usage {
+                        option: "--half-angles".into(),
+                        problem: "give --half-angles or --mu".into(),
+                    }
+                    .into())
+                }
+            };
+            let (sc, source) = load_scenario(&scenario)?;
             let grasps = grasps.unwrap_or(sc.sampling.grasps);
             let choice = shard;
             let shard = shard_of(&choice);
@@ -318,6 +363,15 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             )?;
             record_command(&output, shard, mode(resume, force))?;
             announce_shard(&choice, grasps);
+            note_unchecked(&sc.expect, &[], "sweep");
+            if !sc.grasps.is_empty() {
+                eprintln!(
+                    "note: sweep runs random grasps (as sample draws them), with --sim too; \
+                     the scenario's {} explicit [[grasps]] are not swept (validate and check \
+                     take them)",
+                    sc.grasps.len()
+                );
+            }
             let angles = config.half_angles.len() as u64;
             let shard_grasps = config.shard.len(grasps);
             let sim_total = config
