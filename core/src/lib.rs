@@ -41,6 +41,7 @@
 mod capacity;
 mod cone;
 mod contact;
+mod contact_regions;
 mod critical;
 mod disposition;
 mod epsilon;
@@ -55,6 +56,7 @@ mod polygon;
 mod predicate;
 mod range;
 mod region;
+mod region_box;
 mod resist;
 mod trapezoid;
 mod verdict;
@@ -64,6 +66,7 @@ mod wrench_cone;
 pub use capacity::{ForceLimit, WorstCapacity, WrenchCapacity, CAPACITY_ROUNDING};
 pub use cone::{ConeEdge, FrictionCone};
 pub use contact::Contact;
+pub use contact_regions::{contact_regions, ContactRegions, RegionsError, REGION_RESOLUTION};
 pub use critical::{
     critical_half_angle_by_bisection, critical_half_angle_deg, FALLBACK_TOLERANCE_DEG,
     MAX_PROBED_HALF_ANGLE_DEG, VERIFY_STEP_DEG,
@@ -90,6 +93,7 @@ pub use range::{
     MAX_COORDINATE, MIN_EXTENT,
 };
 pub use region::{region_pieces, RegionPiece};
+pub use region_box::{BoxVerdict, EdgeGrasp, MAX_SPLIT_DEPTH};
 pub use resist::{escape_wrench, resists};
 pub use trapezoid::paper_trapezoid;
 pub use verdict::{ParseVerdictError, Verdict};
