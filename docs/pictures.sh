@@ -7,6 +7,7 @@ cargo build --release --quiet
 bin=${CARGO_TARGET_DIR:-target}/release/trigrasp
 "$bin" render scenarios/paper-fig8a.toml --output docs/fig8a.svg
 "$bin" render scenarios/paper-fig8a.toml --grasp fig7b-kind --output docs/fig7b-kind.svg
+"$bin" render scenarios/paper-fig8a.toml --regions --output docs/fig8a-regions.svg
 # critical.csv (2.5 MB for 100,000 grasps) stays in target/sweep.
 "$bin" sweep scenarios/paper-trapezoid.toml --half-angles 1:45:1 --grasps 100000 \
   --output target/sweep --force

@@ -26,6 +26,7 @@ mod merge;
 mod outdir;
 mod plot;
 mod progress;
+mod regions;
 mod render;
 mod rng;
 mod sample;
@@ -68,9 +69,13 @@ pub use plot::{
     REFERENCE_RGB, SIM_RGB, WRENCH_RGB,
 };
 pub use progress::Progress;
+pub use regions::{
+    edge_intervals, edge_of, grasp_regions, regions, EdgeInterval, GraspRegions, RegionsReport,
+};
 pub use render::{
     clip_segment, grasp_from_csv, grasp_from_scenario, render_svg, GraspPicture, RenderConfig,
-    Scene, CONE_RGB, CONTACT_RGB, LINE_RGB, POLYGON_RGB, REGION_RGB, TRIMMED_RGB, WEDGE_ARC_STEPS,
+    Scene, CONE_RGB, CONTACT_RGB, INTERVAL_RGB, LINE_RGB, POLYGON_RGB, REGION_RGB, TRIMMED_RGB,
+    WEDGE_ARC_STEPS,
 };
 pub use rng::{GraspRng, StreamKey};
 pub use sample::{

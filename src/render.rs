@@ -10,7 +10,9 @@ use trigrasp_core::{paper_test, CandidatePoint, Grasp, PaperOutcome, Polygon, To
 
 use crate::{Evaluation, Measures};
 
-pub use draw::{render_svg, CONE_RGB, CONTACT_RGB, LINE_RGB, POLYGON_RGB, REGION_RGB, TRIMMED_RGB};
+pub use draw::{
+    render_svg, CONE_RGB, CONTACT_RGB, INTERVAL_RGB, LINE_RGB, POLYGON_RGB, REGION_RGB, TRIMMED_RGB,
+};
 pub use scene::{clip_segment, Scene, WEDGE_ARC_STEPS};
 pub use select::{grasp_from_csv, grasp_from_scenario};
 
@@ -70,6 +72,9 @@ pub struct GraspPicture {
     pub evaluation: Evaluation,
     /// The four measures.
     pub measures: Measures,
+    /// Intervals to draw on the edges (the independent contact regions), empty unless
+    /// set with [`GraspPicture::with_intervals`].
+    pub intervals: Vec<(Point2<f64>, Point2<f64>)>,
 }
 
 impl GraspPicture {
@@ -89,7 +94,14 @@ impl GraspPicture {
             paper: paper_test(grasp),
             evaluation,
             measures,
+            intervals: Vec::new(),
         }
+    }
+
+    /// The same picture with these intervals drawn on the edges.
+    pub fn with_intervals(mut self, intervals: Vec<(Point2<f64>, Point2<f64>)>) -> Self {
+        self.intervals = intervals;
+        self
     }
 
     /// The candidate point that decided the paper's verdict (the first satisfying (6) for

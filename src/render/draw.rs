@@ -18,6 +18,8 @@ pub const REGION_RGB: [u8; 3] = [253, 141, 60];
 pub const LINE_RGB: [u8; 3] = [150, 150, 150];
 /// The contacts.
 pub const CONTACT_RGB: [u8; 3] = [0, 0, 0];
+/// The independent contact regions' intervals.
+pub const INTERVAL_RGB: [u8; 3] = [0, 158, 115];
 /// The certifying candidate point.
 const CERTIFICATE_RGB: [u8; 3] = [200, 0, 0];
 
@@ -122,6 +124,17 @@ fn draw_scene(area: &DrawingArea<SVGBackend, Shift>, s: &Scene, margin: u32) -> 
         pa.draw(&Polygon::new(pts(w), rgb(TRIMMED_RGB).mix(0.7).filled()))
             .map_err(plot_error)?;
     }
+    for (a, b) in &s.intervals {
+        pa.draw(&PathElement::new(
+            vec![(a.x, a.y), (b.x, b.y)],
+            rgb(INTERVAL_RGB).stroke_width(7),
+        ))
+        .map_err(plot_error)?;
+        for p in [a, b] {
+            pa.draw(&Circle::new((p.x, p.y), 4, rgb(INTERVAL_RGB).filled()))
+                .map_err(plot_error)?;
+        }
+    }
     let font = ("sans-serif", 18).into_font();
     for (k, c) in s.contacts.iter().enumerate() {
         pa.draw(&Circle::new((c.x, c.y), 5, rgb(CONTACT_RGB).filled()))
@@ -167,6 +180,9 @@ fn draw_caption(
         ("double-cone lines", LINE_RGB, 0.9),
         ("S", REGION_RGB, 0.45),
     ];
+    if !s.intervals.is_empty() {
+        legend.push(("regions", INTERVAL_RGB, 1.0));
+    }
     if s.certificate.is_some() {
         legend.push(("B: certifying candidate", CERTIFICATE_RGB, 1.0));
     }

@@ -27,6 +27,8 @@ pub struct Scene {
     pub contacts: [Point2<f64>; 3],
     /// The certifying candidate point, when it is in the view.
     pub certificate: Option<Point2<f64>>,
+    /// The independent contact regions' intervals, when drawn.
+    pub intervals: Vec<(Point2<f64>, Point2<f64>)>,
 }
 
 impl GraspPicture {
@@ -121,6 +123,7 @@ impl GraspPicture {
             region: region_pieces(&trimmed, view.0, view.1),
             contacts: self.grasp.contacts.map(|c| c.point),
             certificate: self.certificate().filter(inside),
+            intervals: self.intervals.clone(),
         }
     }
 }

@@ -299,8 +299,42 @@ pub(crate) enum Command {
         /// The SVG file to write (atomically).
         #[arg(long, short, value_name = "FILE.svg")]
         output: String,
+        /// Also draw the grasp's independent contact regions (as `regions` finds them)
+        /// on its edges; the grasp must be force closure.
+        #[arg(long, conflicts_with = "input")]
+        regions: bool,
+    },
+    /// Independent contact regions of a scenario's explicit grasps.
+    #[command(long_about = REGIONS_ABOUT, after_help = CONVENTION)]
+    Regions {
+        /// The scenario file (TOML); it must have [[grasps]].
+        scenario: PathBuf,
+        /// Friction half-angle in degrees, overriding the scenario's [friction].
+        #[arg(long, value_name = "DEG")]
+        half_angle: Option<f64>,
+        /// Print one JSON object.
+        #[arg(long)]
+        json: bool,
+        /// Write DIR/regions.json and one picture per grasp, DIR/<id>.svg (atomically).
+        #[arg(long, short, value_name = "DIR")]
+        output: Option<PathBuf>,
     },
 }
+
+const REGIONS_ABOUT: &str = "Independent contact regions of a scenario's explicit grasps.
+
+For each [[grasps]] entry, three intervals, one on each contact's edge and containing its \
+contact, such that every choice of one point per interval is force closure by the exact \
+test. Certified, not sampled: on fixed edges every determinant the exact test signs is \
+affine in the three contact positions, so a box of positions is proved by its corners \
+(split into smaller boxes when needed). Maximal in this sense: first the largest uniform \
+fraction of every edge around the contacts, then each interval's ends, one at a time, \
+moved outward until the box can no longer be certified (to 2^-17 of the edge). Edges are \
+0-based: edge i runs from vertex i to vertex i + 1. A grasp that is not force closure is \
+reported with no regions. JSON: {\"grasps\": [{\"id\", \"wrench\", \"regions\": \
+[{\"edge\", \"from\": [x, y], \"to\": [x, y]} x3], \"min_fraction\", \"uniform_fraction\"}]} \
+(min_fraction: the shortest interval over its edge's length). Exit 2 for bad input, \
+including a scenario without [[grasps]]; nothing is written then.";
 
 const CALIBRATE_ABOUT: &str = "Breaking loads of force-closure grasps in the simulation \
 against their bounded-force capacity.

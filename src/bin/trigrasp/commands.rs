@@ -221,7 +221,7 @@ pub(crate) fn run_render(
     id: Option<String>,
     grasp: Option<String>,
     seed: Option<u64>,
-    half_angle: Option<f64>,
+    (half_angle, regions): (Option<f64>, bool),
     output: &str,
 ) -> anyhow::Result<Outcome> {
     let scenario_name = scenario
@@ -236,7 +236,12 @@ pub(crate) fn run_render(
             let seed = seed.unwrap_or(sc.sampling.seed);
             let (id, g) = trigrasp::grasp_from_scenario(&sc, grasp.as_deref(), seed, friction)?;
             let title = format!("{}, grasp {id}", sc.name);
-            trigrasp::GraspPicture::new(&title, &g, Some(&sc.polygon), &sc.torque)
+            let picture = trigrasp::GraspPicture::new(&title, &g, Some(&sc.polygon), &sc.torque);
+            if regions {
+                picture.with_intervals(crate::regions::intervals_of(&sc, &g, &id)?)
+            } else {
+                picture
+            }
         }
         (None, Some(file)) => {
             let id = id.ok_or_else(|| Error::Usage {

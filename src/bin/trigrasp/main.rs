@@ -4,6 +4,7 @@ mod args;
 mod calibrate;
 mod commands;
 mod helpers;
+mod regions;
 
 use std::process::ExitCode;
 
@@ -18,6 +19,7 @@ use trigrasp_core::Friction;
 use args::*;
 use commands::*;
 use helpers::*;
+use regions::run_regions;
 
 /// Exit code of a run stopped by Ctrl-C (128 + SIGINT, the shell convention).
 const EXIT_INTERRUPTED: u8 = 130;
@@ -341,6 +343,21 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             seed,
             half_angle,
             output,
-        } => run_render(scenario, input, id, grasp, seed, half_angle, &output),
+            regions,
+        } => run_render(
+            scenario,
+            input,
+            id,
+            grasp,
+            seed,
+            (half_angle, regions),
+            &output,
+        ),
+        Command::Regions {
+            scenario,
+            half_angle,
+            json,
+            output,
+        } => run_regions(scenario, half_angle, json, output),
     }
 }
