@@ -93,4 +93,7 @@ pub use region::{region_pieces, RegionPiece};
 pub use resist::{escape_wrench, resists};
 pub use trapezoid::paper_trapezoid;
 pub use verdict::{ParseVerdictError, Verdict};
-pub use wrench::{grasp_frame, primitive_wrenches, wrench_test, wrench_verdict, WrenchOutcome};
+pub use wrench::{
+    grasp_frame, primitive_wrenches, wrench_test, wrench_verdict, WrenchOutcome,
+    MARGIN_PLANE_MIN_SINE,
+};

@@ -18,6 +18,11 @@
 use nalgebra::{Point2, Vector2, Vector3};
 use robust::{orient2d, orient3d, Coord, Coord3D};
 
+mod expansion;
+mod wrench_signs;
+
+pub(crate) use wrench_signs::WrenchSigns;
+
 /// Relative distance within which a user-given point counts as lying on a polygon edge
 /// (or at a vertex), as a fraction of the polygon's diameter.
 ///

@@ -2,7 +2,7 @@
 
 use nalgebra::{Point2, Vector2, Vector3};
 
-use crate::predicate::{cross_sign, det3_sign, orient4_sign, Sign, SpanPlane};
+use crate::predicate::{cross_sign, Sign, WrenchSigns};
 use crate::{Grasp, Verdict};
 
 /// The 15 unordered pairs of the six primitive wrenches. The three same-finger pairs come
@@ -109,8 +109,14 @@ pub fn grasp_frame(grasp: &Grasp) -> (Point2<f64>, f64) {
 /// The exact reference: is the origin strictly inside the convex hull of the six
 /// primitive wrenches?
 ///
-/// The wrenches are taken in the grasp's own frame ([`grasp_frame`]); the verdict does
-/// not depend on the frame, the margin is invariant under rigid motion and scaling.
+/// **Exact on the inputs as given.** The wrenches are the unit cone edges exactly as
+/// [`crate::FrictionCone::new`] rounds them, acting at the contact points as given, with
+/// torques `p × f` about the origin of the user's coordinates; every sign the test takes
+/// is the exact sign of a determinant of those (the torque entering as the exact product,
+/// see the predicate kernel), with no rounded change of frame before it. The verdict
+/// therefore does not depend on the torque reference or on finger order, and
+/// translating the grasp by an amount that rounds no coordinate, scaling it by a power
+/// of two or rotating it by 90° changes no verdict.
 ///
 /// ```text
 /// force closure  ⇔  the six wrenches positively span R³
@@ -124,14 +130,20 @@ pub fn grasp_frame(grasp: &Grasp) -> (Point2<f64>, f64) {
 /// margin = min over pairs (a, b) of  min( max_w u·ŵ , −min_w u·ŵ ),   u = (a×b)/|a×b|
 /// ```
 ///
-/// The margin is the smallest, over the planes through two wrenches, of how far the less
-/// occupied side is occupied (as the sine of an angle, with the wrenches normalised):
-/// positive exactly when every such plane has wrenches strictly on both sides.
+/// The margin is a floating-point measure, taken in the grasp's own frame
+/// ([`grasp_frame`], so that it is invariant under rigid motion and scaling): the
+/// smallest, over the planes through two wrenches, of how far the less occupied side is
+/// occupied (as the sine of an angle, with the wrenches normalised). Planes of two
+/// wrenches within [`MARGIN_PLANE_MIN_SINE`] of parallel are left out (their rounded
+/// normal is meaningless). Its **sign is the verdict's, exactly**: positive for force
+/// closure, `0.0` for marginal, negative for none; where the rounded value has another
+/// sign (it is then within rounding of 0) or none can be formed, it is reported as
+/// `±f64::MIN_POSITIVE`.
 ///
 /// Edge cases: a plane with the other wrenches strictly on one side proves `None` at
 /// once; only when every supporting plane also contains a third wrench is the
-/// Carathéodory enumeration run. Coincident contacts give zero torques: never force
-/// closure.
+/// Carathéodory enumeration run. Coincident contacts give wrenches in one plane through
+/// the origin: never force closure.
 ///
 /// ```
 /// use nalgebra::{Point2, Vector2};
@@ -145,19 +157,46 @@ pub fn grasp_frame(grasp: &Grasp) -> (Point2<f64>, f64) {
 /// let out = wrench_test(&g);
 /// assert_eq!(out.verdict, Verdict::ForceClosure);
 /// assert!(out.margin > 0.0);
+/// // Three contacts on one line pushing the same way: none, and a negative margin.
+/// let line = Grasp::new(
+///     [c(0.0, 0.0, 0.0, 1.0), c(1.0, 0.0, 0.0, 1.0), c(2.0, 0.0, 0.0, 1.0)],
+///     Friction::from_half_angle_deg(10.0).unwrap(),
+/// );
+/// assert_eq!(wrench_test(&line).verdict, Verdict::None);
+/// assert!(wrench_test(&line).margin < 0.0);
 /// ```
 pub fn wrench_test(grasp: &Grasp) -> WrenchOutcome {
+    let verdict = classify(&exact_wrenches(grasp), false);
     let w = frame_wrenches(grasp);
-    let verdict = classify(&w, false);
     let inv = w.map(|x| 1.0 / x.norm());
     let margin = PAIRS
         .iter()
-        .filter(|&&(a, b)| !parallel(w[a], w[b]))
-        .map(|&(a, b)| plane_margin(&w, &inv, a, b))
+        .filter_map(|&(a, b)| plane_margin(&w, &inv, a, b))
         .fold(f64::INFINITY, f64::min);
     WrenchOutcome {
         verdict,
-        margin: if margin.is_finite() { margin } else { 0.0 },
+        margin: signed_like(margin, verdict),
+    }
+}
+
+/// Two wrenches whose normalised cross product is shorter than this span no plane for
+/// [`wrench_test`]'s margin: the rounded normal of such a pair is off by about
+/// `ε / sine`, so at `1e-8` a plane's margin is still good to about `1e-8`.
+///
+/// ```text
+/// |w_a × w_b| ≤ MARGIN_PLANE_MIN_SINE · |w_a|·|w_b|   →   the plane (a, b) is left out
+/// ```
+pub const MARGIN_PLANE_MIN_SINE: f64 = 1e-8;
+
+/// The margin `m` with the sign of `verdict`: unchanged when it agrees, else the
+/// smallest normal double of the right sign (`0.0` for marginal).
+fn signed_like(m: f64, verdict: Verdict) -> f64 {
+    match verdict {
+        Verdict::ForceClosure if m > 0.0 && m.is_finite() => m,
+        Verdict::ForceClosure => f64::MIN_POSITIVE,
+        Verdict::Marginal => 0.0,
+        _ if m < 0.0 => m,
+        _ => -f64::MIN_POSITIVE,
     }
 }
 
@@ -175,7 +214,7 @@ pub fn wrench_test(grasp: &Grasp) -> WrenchOutcome {
 /// assert_eq!(wrench_verdict(&g), wrench_test(&g).verdict);
 /// ```
 pub fn wrench_verdict(grasp: &Grasp) -> Verdict {
-    classify(&frame_wrenches(grasp), true)
+    classify(&exact_wrenches(grasp), true)
 }
 
 fn frame_wrenches(grasp: &Grasp) -> [Vector3<f64>; 6] {
@@ -183,22 +222,31 @@ fn frame_wrenches(grasp: &Grasp) -> [Vector3<f64>; 6] {
     primitive_wrenches(grasp, o, l)
 }
 
+/// The wrenches for exact signs: the rounded cone edges at the given points; the
+/// filter's torques about the contacts' centroid (any double would do: see the kernel).
+fn exact_wrenches(grasp: &Grasp) -> WrenchSigns {
+    let p = grasp.contacts.map(|c| c.point);
+    let o = Point2::from((p[0].coords + p[1].coords + p[2].coords) / 3.0);
+    let edges = grasp.cones().map(|c| c.edges.map(|e| e.dir));
+    WrenchSigns::new(p, edges, o)
+}
+
 /// The verdict from the pair planes; with `early`, returns `None` at the first plane that
 /// has the other four wrenches strictly on one side.
-fn classify(w: &[Vector3<f64>; 6], early: bool) -> Verdict {
+fn classify(w: &WrenchSigns, early: bool) -> Verdict {
     let mut force_closure = true;
     let mut strictly_supported = false;
     for (a, b) in PAIRS {
-        if parallel(w[a], w[b]) {
+        if w.parallel(a, b) {
             continue;
         }
         let (mut pos, mut neg, mut zero) = (false, false, false);
-        let plane = SpanPlane::new(w[a], w[b]);
-        for (c, wc) in w.iter().enumerate() {
+        let plane = w.plane(a, b);
+        for c in 0..6 {
             if c == a || c == b {
                 continue;
             }
-            match plane.side(*wc) {
+            match plane.side(w, c) {
                 Sign::Positive => pos = true,
                 Sign::Negative => neg = true,
                 Sign::Zero => zero = true,
@@ -217,24 +265,28 @@ fn classify(w: &[Vector3<f64>; 6], early: bool) -> Verdict {
     }
     if force_closure {
         Verdict::ForceClosure
-    } else if !strictly_supported && origin_in_hull(w) {
+    } else if !strictly_supported && w.origin_in_hull() {
         Verdict::Marginal
     } else {
         Verdict::None
     }
 }
 
-/// Whether `a × b = 0` exactly (each 2×2 minor is zero).
+/// Whether `a × b = 0` exactly for two rounded wrenches (each 2×2 minor is zero); the
+/// bounded-force capacity's facets use it on their own wrenches.
 pub(crate) fn parallel(a: Vector3<f64>, b: Vector3<f64>) -> bool {
     let minor = |i: usize, j: usize| cross_sign(Vector2::new(a[i], a[j]), Vector2::new(b[i], b[j]));
     minor(0, 1) == Sign::Zero && minor(1, 2) == Sign::Zero && minor(0, 2) == Sign::Zero
 }
 
-fn plane_margin(w: &[Vector3<f64>; 6], inv_norm: &[f64; 6], a: usize, b: usize) -> f64 {
+/// The margin of the plane through wrenches `a` and `b`; `None` when they are within
+/// [`MARGIN_PLANE_MIN_SINE`] of parallel.
+fn plane_margin(w: &[Vector3<f64>; 6], inv_norm: &[f64; 6], a: usize, b: usize) -> Option<f64> {
     let n = w[a].cross(&w[b]);
     let len = n.norm();
-    if len.is_nan() || len <= 0.0 {
-        return f64::INFINITY;
+    let sine = len * inv_norm[a] * inv_norm[b];
+    if sine.is_nan() || sine <= MARGIN_PLANE_MIN_SINE {
+        return None;
     }
     let u = n / len;
     let (mut hi, mut lo) = (f64::NEG_INFINITY, f64::INFINITY);
@@ -245,72 +297,5 @@ fn plane_margin(w: &[Vector3<f64>; 6], inv_norm: &[f64; 6], a: usize, b: usize) 
             lo = lo.min(v);
         }
     }
-    hi.min(-lo)
-}
-
-/// Whether the origin is in the closed convex hull of the wrenches, by Carathéodory:
-/// it is then in a segment, a triangle or a tetrahedron of them, each tested exactly.
-fn origin_in_hull(w: &[Vector3<f64>; 6]) -> bool {
-    let z = Vector3::zeros();
-    let n = w.len();
-    for a in 0..n {
-        for b in a + 1..n {
-            if in_segment(w[a], w[b]) {
-                return true;
-            }
-            for c in b + 1..n {
-                if in_triangle(w[a], w[b], w[c]) {
-                    return true;
-                }
-                for d in c + 1..n {
-                    let full = orient4_sign(w[a], w[b], w[c], w[d]);
-                    if full == Sign::Zero {
-                        continue;
-                    }
-                    let ok = |s: Sign| s == full || s == Sign::Zero;
-                    if ok(orient4_sign(z, w[b], w[c], w[d]))
-                        && ok(orient4_sign(w[a], z, w[c], w[d]))
-                        && ok(orient4_sign(w[a], w[b], z, w[d]))
-                        && ok(orient4_sign(w[a], w[b], w[c], z))
-                    {
-                        return true;
-                    }
-                }
-            }
-        }
-    }
-    false
-}
-
-/// The origin lies on the segment `ab` (with `a ≠ 0 ≠ b`): they are exactly parallel and
-/// point opposite ways.
-fn in_segment(a: Vector3<f64>, b: Vector3<f64>) -> bool {
-    if !parallel(a, b) {
-        return false;
-    }
-    // Exactly parallel: compare the signs of a non-zero component.
-    (0..3).any(|i| a[i] != 0.0 && b[i] != 0.0 && (a[i] > 0.0) != (b[i] > 0.0))
-}
-
-/// The origin lies in the triangle `abc` (non-degenerate and in a plane through 0): in
-/// the coordinate plane where the triangle's shadow is non-degenerate, the origin's
-/// barycentric signs are those of the shadow's orientation.
-fn in_triangle(a: Vector3<f64>, b: Vector3<f64>, c: Vector3<f64>) -> bool {
-    if det3_sign(a, b, c) != Sign::Zero {
-        return false;
-    }
-    for (i, j) in [(0, 1), (1, 2), (0, 2)] {
-        let p = |v: Vector3<f64>| Vector2::new(v[i], v[j]);
-        let (pa, pb, pc) = (p(a), p(b), p(c));
-        let full = crate::predicate::orient(pa.into(), pb.into(), pc.into());
-        if full == Sign::Zero {
-            continue;
-        }
-        let ok = |s: Sign| s == full || s == Sign::Zero;
-        let o = Point2::origin();
-        return ok(crate::predicate::orient(o, pb.into(), pc.into()))
-            && ok(crate::predicate::orient(pa.into(), o, pc.into()))
-            && ok(crate::predicate::orient(pa.into(), pb.into(), o));
-    }
-    false
+    Some(hi.min(-lo))
 }
