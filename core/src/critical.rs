@@ -44,7 +44,10 @@ const MAX_ROOTS: usize = 60;
 /// Edge cases: `0.0` when arbitrarily little friction closes the grasp (the first
 /// interval already does: the paper's Fig. 8(a), whose normal forces alone balance),
 /// `f64::INFINITY` when no half-angle below 90° does. At the critical angle itself the
-/// grasp is at most marginal: the set of closing half-angles is open.
+/// grasp is at most marginal: the set of closing half-angles is open. The answer agrees
+/// exactly with the exact test at the grasp's own half-angle `a`: below `a` exactly when
+/// [`crate::wrench_verdict`] says force closure there (a root within rounding of `a` is
+/// put on the side the exact test decides).
 ///
 /// ```
 /// use nalgebra::{Point2, Vector2};
@@ -64,6 +67,28 @@ const MAX_ROOTS: usize = 60;
 /// assert_ne!(at(a - 1e-6), Verdict::ForceClosure);
 /// ```
 pub fn critical_half_angle_deg(grasp: &Grasp) -> f64 {
+    consistent_with_own_angle(grasp, critical_from_roots(grasp))
+}
+
+/// `critical` moved, if need be, to agree with the exact verdict at the grasp's own
+/// half-angle `a` (the rounded roots may put a critical angle within
+/// [`VERIFY_STEP_DEG`] on the wrong side of `a`):
+///
+/// ```text
+/// force closure at a,  critical ≥ a   →  the largest double below a
+/// not force closure,   critical < a   →  a
+/// ```
+fn consistent_with_own_angle(grasp: &Grasp, critical: f64) -> f64 {
+    let own = grasp.friction.half_angle_deg();
+    let closes = wrench_verdict(grasp) == Verdict::ForceClosure;
+    match (closes, critical < own) {
+        (true, false) => own.next_down(),
+        (false, true) => own,
+        _ => critical,
+    }
+}
+
+fn critical_from_roots(grasp: &Grasp) -> f64 {
     let mut roots = [0.0; MAX_ROOTS + 1];
     let found = positive_roots(grasp, &mut roots[1..]);
     // Cut points in degrees: 0, then the distinct roots in (0°, MAX_PROBED_HALF_ANGLE_DEG]

@@ -83,9 +83,13 @@ pub struct Epsilon {
 /// No side test is needed; a wrongly rounded candidate can only raise its h(u), never
 /// lower the minimum below ε.
 ///
-/// Edge cases: both are 0 unless the exact test says force closure (ε is then positive);
-/// ε depends on the reference point and the scale, while the verdict does not. ε is
-/// invariant under rigid motion when the reference moves with the grasp.
+/// Edge cases: both are 0 unless the exact test says force closure, and then both are
+/// **positive**: ε is computed in floating point, and where its rounded value is not
+/// positive (the true ε, positive since the verdict is exact, is then below the
+/// rounding of the computation, about `1e-16` of the wrenches' size) it is reported as
+/// [`EPSILON_BELOW_ROUNDING`]. ε depends on the reference point and the scale, while the
+/// verdict does not. ε is invariant under rigid motion when the reference moves with
+/// the grasp.
 ///
 /// ```
 /// use nalgebra::{Point2, Vector2};
@@ -130,11 +134,25 @@ pub fn ferrari_canny_with_verdict(
         return Epsilon::default();
     }
     let w = primitive_wrenches(grasp, torque.reference, torque.scale);
+    let positive = |e: f64| if e > 0.0 { e } else { EPSILON_BELOW_ROUNDING };
     Epsilon {
-        l1: epsilon_l1(&w).max(0.0),
-        linf: epsilon_linf(&w).max(0.0),
+        l1: positive(epsilon_l1(&w)),
+        linf: positive(epsilon_linf(&w)),
     }
 }
+
+/// The ε reported for a force-closure grasp whose rounded ε is not positive: the
+/// smallest normal double, standing for "positive, below the rounding of the
+/// computation" (not a proved lower bound: the exact verdict proves only ε > 0).
+///
+/// ```text
+/// verdict = force closure,  fl(ε) ≤ 0   →   ε := EPSILON_BELOW_ROUNDING = 2^-1022
+/// ```
+///
+/// ```
+/// assert_eq!(trigrasp_core::EPSILON_BELOW_ROUNDING, 2f64.powi(-1022));
+/// ```
+pub const EPSILON_BELOW_ROUNDING: f64 = f64::MIN_POSITIVE;
 
 /// min over candidate normals of the L1 support function.
 fn epsilon_l1(w: &[Vector3<f64>; 6]) -> f64 {

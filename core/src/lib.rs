@@ -69,7 +69,9 @@ pub use critical::{
     MAX_PROBED_HALF_ANGLE_DEG, VERIFY_STEP_DEG,
 };
 pub use disposition::{dispose, Disposition, MAX_PASSES};
-pub use epsilon::{ferrari_canny, ferrari_canny_with_verdict, Epsilon, TorqueFrame};
+pub use epsilon::{
+    ferrari_canny, ferrari_canny_with_verdict, Epsilon, TorqueFrame, EPSILON_BELOW_ROUNDING,
+};
 pub use error::{
     CapacityError, ContactError, FrictionError, GraspRangeError, PolygonError, TorqueFrameError,
 };
