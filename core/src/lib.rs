@@ -15,7 +15,8 @@
 //! - [`Polygon`], [`Contact`], [`Friction`]: validated inputs, with typed errors.
 //!
 //! Every sign decision goes through one predicate kernel ([`side`], [`orient`],
-//! [`cross_sign`], [`det3_sign`]), exact on its floating-point inputs.
+//! [`cross_sign`], [`det3_sign`]), exact on its floating-point inputs; the wrench test's
+//! verdict is exact on the grasp as given (see [`wrench_test`]).
 //!
 //! **Friction convention.** Inputs are the cone *half-angle* `a` (or `mu = tan a`). The
 //! paper's "friction cone of 20°" is the apex angle: half-angle 10°.

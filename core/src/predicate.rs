@@ -6,11 +6,17 @@
 //! predicate (the `robust` crate), so the sign returned is the sign of the real
 //! determinant of the stored doubles, never a rounded guess.
 //!
-//! Exactness is about the inputs as stored. Rotated cone edges and line intersections
-//! are themselves rounded, so two grasps that differ by less than a few ulps of their
-//! coordinates may still get different verdicts; what the kernel guarantees is that one
-//! input always gets one answer, that `side(p, q, v)` and `side(q, p, v)` are exact
-//! opposites, and that the fixpoint loops built on it terminate.
+//! Exactness is about the inputs as stored. The wrench test's determinants are signed
+//! exactly on the user's doubles (contact points, and cone edges as rounded once by
+//! [`crate::FrictionCone::new`]): the torque `p × f` enters as an exact product
+//! ([`WrenchSigns`], with expansions from [`expansion`]), so that verdict is exact for
+//! those inputs. The paper's test signs quantities it has rounded first (line
+//! intersections, the directions of trimmed edges), so two grasps that differ by less
+//! than a few ulps may still get different paper verdicts; what the kernel guarantees
+//! there is that one input always gets one answer, that `side(p, q, v)` and
+//! `side(q, p, v)` are exact opposites, and that the fixpoint loops built on it
+//! terminate. Expansion arithmetic is exact while no product of two doubles underflows
+//! below about `2^-969` (subnormal coordinates or edge components can break that).
 //!
 //! The one tolerance of the crate, [`BOUNDARY_TOLERANCE`], is not a sign: it decides
 //! whether a point given by a user is on a polygon's boundary.
