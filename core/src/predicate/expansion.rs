@@ -76,6 +76,13 @@ impl Expansion {
         }
     }
 
+    /// Expansion-Sum in place: `self + f` (`f`'s components grown in one by one).
+    pub(crate) fn add(&mut self, f: &Expansion) {
+        for &x in f.components() {
+            self.grow(x);
+        }
+    }
+
     /// Grow-Expansion in place: `self + b`. At step `i` at most `i` outputs have been
     /// written, so writing over the components already read is safe.
     fn grow(&mut self, b: f64) {
@@ -128,9 +135,7 @@ pub(crate) fn product_difference(a: f64, b: f64, c: f64, d: f64) -> Expansion {
 /// `e + f` exactly (Expansion-Sum: `f`'s components grown into `e` one by one).
 pub(crate) fn sum(e: &Expansion, f: &Expansion) -> Expansion {
     let mut out = *e;
-    for &x in f.components() {
-        out.grow(x);
-    }
+    out.add(f);
     out
 }
 
@@ -165,9 +170,11 @@ pub(crate) fn scale(e: &Expansion, b: f64) -> Expansion {
 
 /// `e · f` exactly: the sum of `e` scaled by each component of `f`.
 pub(crate) fn multiply(e: &Expansion, f: &Expansion) -> Expansion {
-    f.components()
-        .iter()
-        .fold(Expansion::zero(), |acc, &x| sum(&acc, &scale(e, x)))
+    let mut out = Expansion::zero();
+    for &x in f.components() {
+        out.add(&scale(e, x));
+    }
+    out
 }
 
 /// The sign of an expansion's value: that of its largest (last) component.

@@ -152,7 +152,7 @@ impl WrenchSigns {
                 continue;
             }
             let cross = expansion::product_difference(f[u].x, f[v].y, f[u].y, f[v].x);
-            det = expansion::sum(&det, &expansion::multiply(&self.torque(z), &cross));
+            det.add(&expansion::multiply(&self.torque(z), &cross));
         }
         expansion::sign(&det)
     }
