@@ -15,7 +15,8 @@
 //! - [`Polygon`], [`Contact`], [`Friction`]: validated inputs, with typed errors.
 //!
 //! Every sign decision goes through one predicate kernel ([`side`], [`orient`],
-//! [`cross_sign`], [`det3_sign`]), exact on its floating-point inputs.
+//! [`cross_sign`], [`det3_sign`]), exact on its floating-point inputs; the wrench test's
+//! verdict is exact on the grasp as given (see [`wrench_test`]).
 //!
 //! **Friction convention.** Inputs are the cone *half-angle* `a` (or `mu = tan a`). The
 //! paper's "friction cone of 20°" is the apex angle: half-angle 10°.
@@ -72,7 +73,9 @@ pub use critical::{
     MAX_PROBED_HALF_ANGLE_DEG, VERIFY_STEP_DEG,
 };
 pub use disposition::{dispose, Disposition, MAX_PASSES};
-pub use epsilon::{ferrari_canny, ferrari_canny_with_verdict, Epsilon, TorqueFrame};
+pub use epsilon::{
+    ferrari_canny, ferrari_canny_with_verdict, Epsilon, TorqueFrame, EPSILON_BELOW_ROUNDING,
+};
 pub use error::{
     CapacityError, ContactError, FrictionError, GraspRangeError, PolygonError, TorqueFrameError,
 };
@@ -97,4 +100,7 @@ pub use region_box::{BoxVerdict, EdgeGrasp, MAX_SPLIT_DEPTH};
 pub use resist::{escape_wrench, resists};
 pub use trapezoid::paper_trapezoid;
 pub use verdict::{ParseVerdictError, Verdict};
-pub use wrench::{grasp_frame, primitive_wrenches, wrench_test, wrench_verdict, WrenchOutcome};
+pub use wrench::{
+    grasp_frame, primitive_wrenches, wrench_test, wrench_verdict, WrenchOutcome,
+    MARGIN_PLANE_MIN_SINE,
+};
