@@ -3,27 +3,10 @@
 use nalgebra::{Point2, Vector2, Vector3};
 
 use crate::predicate::{cross_sign, Sign, SpanPlane};
-use crate::wrench::primitive_wrenches;
+// The 15 unordered pairs of the six primitive wrenches (finger `i` owns `2i`, `2i + 1`),
+// in the exact test's order: one table for both.
+use crate::wrench::{primitive_wrenches, PAIRS};
 use crate::{wrench_verdict, Contact, Grasp, Verdict};
-
-/// The 15 unordered pairs of the six primitive wrenches (finger `i` owns `2i`, `2i + 1`).
-const PAIRS: [(usize, usize); 15] = [
-    (0, 1),
-    (2, 3),
-    (4, 5),
-    (0, 2),
-    (0, 3),
-    (0, 4),
-    (0, 5),
-    (1, 2),
-    (1, 3),
-    (1, 4),
-    (1, 5),
-    (2, 4),
-    (2, 5),
-    (3, 4),
-    (3, 5),
-];
 
 /// How many times a box is halved (along its widest side) before an undecided box is
 /// given up as not certified: at most `2^MAX_SPLIT_DEPTH` leaf boxes (262,144; in practice

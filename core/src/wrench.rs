@@ -9,7 +9,7 @@ use crate::{Grasp, Verdict};
 /// first: their plane holds every wrench of a force at that finger, and the other fingers'
 /// wrenches all on one side of it (all moments about the finger of one sign) is the most
 /// common way to fail, so the verdict-only test usually stops at once.
-const PAIRS: [(usize, usize); 15] = [
+pub(crate) const PAIRS: [(usize, usize); 15] = [
     (0, 1),
     (2, 3),
     (4, 5),
