@@ -117,13 +117,19 @@ pub fn ferrari_canny(grasp: &Grasp, torque: &TorqueFrame) -> Epsilon {
 /// use nalgebra::{Point2, Vector2};
 /// use trigrasp_core::*;
 /// let c = |x, y, nx, ny| Contact::new(Point2::new(x, y), Vector2::new(nx, ny)).unwrap();
+/// let h = 3.0 * 3f64.sqrt() / 2.0;
 /// let g = Grasp::new(
-///     [c(1.5, 0.0, 0.0, 1.0), c(4.5, 0.0, 0.0, 1.0), c(3.0, 2.6, 0.0, -1.0)],
+///     [c(1.5, 0.0, 0.0, 1.0), c(4.5, 0.0, 0.0, 1.0), c(3.0, h, 0.0, -1.0)],
 ///     Friction::from_half_angle_deg(10.0).unwrap(),
 /// );
-/// let frame = TorqueFrame::default();
+/// // The paper's Fig. 8(a) about the trapezoid's centroid: ε = sin 10°.
+/// let frame = TorqueFrame::new(Point2::new(3.0, 4.0 * h / 9.0), 1.0).unwrap();
 /// let v = wrench_test(&g).verdict;
-/// assert_eq!(ferrari_canny_with_verdict(&g, &frame, v), ferrari_canny(&g, &frame));
+/// assert_eq!(v, Verdict::ForceClosure);
+/// let e = ferrari_canny_with_verdict(&g, &frame, v);
+/// assert!((e.l1 - 10f64.to_radians().sin()).abs() < 1e-12);
+/// // A verdict other than force closure means no ball: ε = 0, nothing computed.
+/// assert_eq!(ferrari_canny_with_verdict(&g, &frame, Verdict::None).l1, 0.0);
 /// ```
 pub fn ferrari_canny_with_verdict(
     grasp: &Grasp,

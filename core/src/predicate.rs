@@ -307,9 +307,14 @@ pub fn det3_sign(a: Vector3<f64>, b: Vector3<f64>, c: Vector3<f64>) -> Sign {
 ///
 /// ```
 /// use nalgebra::Vector3;
-/// use trigrasp_core::{det3_sign, SpanPlane};
-/// let (a, b, c) = (Vector3::new(1.0, 2.0, 0.5), Vector3::new(-0.3, 1.0, 2.0), Vector3::z());
-/// assert_eq!(SpanPlane::new(a, b).side(c), det3_sign(a, b, c));
+/// use trigrasp_core::{det3_sign, SpanPlane, Sign};
+/// let (a, b) = (Vector3::new(1.0, 2.0, 0.5), Vector3::new(-0.3, 1.0, 2.0));
+/// let plane = SpanPlane::new(a, b);
+/// // det(a, b, z) = a.x·b.y − a.y·b.x = 1 + 0.6 > 0.
+/// assert_eq!(plane.side(Vector3::z()), Sign::Positive);
+/// assert_eq!(plane.side(-Vector3::z()), Sign::Negative);
+/// assert_eq!(plane.side(a * 2.0), Sign::Zero); // in the plane
+/// assert_eq!(plane.side(Vector3::z()), det3_sign(a, b, Vector3::z()));
 /// ```
 #[derive(Clone, Copy, Debug)]
 pub struct SpanPlane {
