@@ -180,8 +180,10 @@ fn first_force_closure(
 /// opened with [`crate::journal::Mode::Resume`], the committed grasps are read back from
 /// the journal and the run goes on from there, to the same bytes.
 ///
-/// Edge cases: when `stop` becomes true (Ctrl-C), the batch under way is finished and
-/// committed and the run returns [`Error::Interrupted`] with the grasps done.
+/// Edge cases: when `stop` becomes true (SIGINT, SIGTERM), the grasps under way are
+/// finished and committed with those before them (the batch's others are left for a
+/// resume), and the run returns [`Error::Interrupted`] with the grasps done (none when
+/// `stop` is already true).
 pub fn calibrate(
     scenario: &Scenario,
     config: &CalibrateConfig,
@@ -208,15 +210,28 @@ pub fn calibrate(
     }
     let mut trials = 0;
     while start < total {
+        // A signal that came while the output was opened, or during the last batch,
+        // stops the run with everything before it committed.
+        if stop.load(Ordering::SeqCst) {
+            return Err(Error::Interrupted { done: start, total });
+        }
         let end = (start + CALIBRATE_BATCH as u64).min(total);
-        let batch: Vec<GraspCalibration> = grasps[start as usize..end as usize]
+        let batch: Vec<Option<GraspCalibration>> = grasps[start as usize..end as usize]
             .par_iter()
             .map(|(id, g)| {
+                // A stop during the batch skips the grasps not begun yet (as validate
+                // does): it takes effect once the grasps under way are done.
+                if stop.load(Ordering::SeqCst) {
+                    return None;
+                }
                 let c = calibrate_grasp(polygon, id, g, &plan, &config.sim);
                 progress.inc(1);
-                c
+                Some(c)
             })
             .collect();
+        // The grasps before the first skipped one are written and committed.
+        let batch: Vec<GraspCalibration> = batch.into_iter().map_while(|c| c).collect();
+        let end = start + batch.len() as u64;
         for g in &batch {
             trials += g.pairs.iter().map(PairRecord::trials).sum::<u64>();
             if let Some(o) = out.as_deref_mut() {
@@ -228,9 +243,6 @@ pub fn calibrate(
             o.commit(end)?;
         }
         start = end;
-        if start < total && stop.load(Ordering::SeqCst) {
-            return Err(Error::Interrupted { done: start, total });
-        }
     }
     summary.finish(started.elapsed().as_secs_f64(), trials);
     Ok(summary)

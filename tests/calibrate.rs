@@ -263,7 +263,8 @@ fn the_bytes_are_the_same_across_runs_thread_counts_kills_and_ctrl_c() {
     assert_eq!(strip(calibrate_ok(&resume, &[])), whole);
     assert!(tree(&killed) == reference, "SIGKILL then --resume");
 
-    // Ctrl-C: the batch is committed, exit 130 with the resume hint.
+    // Ctrl-C: what is done is committed (the grasps under way and those before them,
+    // not necessarily a whole batch), exit 130 with the resume hint.
     let stopped = t.path().join("stopped");
     let child = start_and_wait(&args("stopped"), &stopped, 5);
     assert!(Command::new("kill")
@@ -279,10 +280,7 @@ fn the_bytes_are_the_same_across_runs_thread_counts_kills_and_ctrl_c() {
             "{err}"
         );
         let done = units_done(&stopped);
-        assert!(
-            done > 0 && done.is_multiple_of(trigrasp::CALIBRATE_BATCH as u64),
-            "{done}"
-        );
+        assert!(done > 0, "{done}");
         assert!(!stopped.join("calibration.svg").exists());
         let mut resume = args("stopped");
         resume.push("--resume".into());
