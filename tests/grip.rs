@@ -462,3 +462,49 @@ fn bad_band_slide_and_load_ratio_are_refused_naming_the_flag() {
         assert!(!out.exists(), "{flag} {value}: output written");
     }
 }
+
+#[test]
+fn a_scene_outside_the_simulated_size_range_is_refused_before_any_output() {
+    // At scale 1e-12 the trapezoid held none of its force-closure grasps, with no
+    // warning: rapier's absolute tolerances. Scale 1e-9 (ρ ≈ 3e-9) is refused, 1e6 runs.
+    let t = TempDir::new().unwrap();
+    let h = 3.0 * 3f64.sqrt() / 2.0;
+    for (scale, ok) in [(1e-9, false), (1e6, true)] {
+        let v = [[0.0, 0.0], [6.0, 0.0], [4.5, h], [1.5, h]].map(|[x, y]| [x * scale, y * scale]);
+        let s = t.path().join(format!("trap-{scale}.toml"));
+        std::fs::write(
+            &s,
+            format!(
+                "name = \"t\"\n[object]\nvertices = {v:?}\n[friction]\nhalf_angle_deg = 10.0\n"
+            ),
+        )
+        .unwrap();
+        let out = t.path().join(format!("out-{scale}"));
+        let o = run(&[
+            "validate",
+            s.to_str().unwrap(),
+            "--grasps",
+            "20",
+            "--wrenches",
+            "2",
+            "--output",
+            out.to_str().unwrap(),
+        ]);
+        if ok {
+            assert_eq!(
+                o.status.code(),
+                Some(0),
+                "{}",
+                String::from_utf8_lossy(&o.stderr)
+            );
+        } else {
+            let err = String::from_utf8_lossy(&o.stderr);
+            assert_eq!(o.status.code(), Some(2), "{err}");
+            assert!(
+                err.contains("outside the range") && err.contains("1e-6"),
+                "{err}"
+            );
+            assert!(!out.exists());
+        }
+    }
+}

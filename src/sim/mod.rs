@@ -19,7 +19,7 @@ mod world;
 pub use config::{FaultKind, InjectedFault, SimConfig, SimConfigError};
 pub use decompose::convex_pieces;
 pub use distribution::{ForceDistribution, MIN_SQUEEZE_MARGIN};
-pub use pieces_cache::{check_simulated_polygon, MAX_SIMULATED_VERTICES};
+pub use pieces_cache::{check_simulated_polygon, MAX_SIMULATED_VERTICES, SIMULATED_SIZE_RANGE};
 pub use trial::{hold, hold_load, settle, Motion, Settled, TrialOutcome, CONE_SLACK};
 pub use world::{
     characteristic_length, place_fingers, FingerForce, FingerPlacement, GraspWorld,

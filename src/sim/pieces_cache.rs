@@ -16,8 +16,17 @@ use crate::Error;
 /// piece and has only the polygon limit.
 pub const MAX_SIMULATED_VERTICES: usize = 1000;
 
+/// The range of object sizes `ρ` ([`super::characteristic_length`]) the simulation is
+/// accurate in. Every parameter is relative to `ρ`, but rapier and parry keep a few
+/// absolute tolerances: measured on the trapezoid scaled by `s` (300 grasps × 8
+/// wrenches, outcomes against `s = 1`), every outcome is the same for `ρ` from 3.2e-7 to
+/// 3.2e11, and 296 of 2,663 change at 3.2e-8 and at 3.2e12 (no force-closure grasp
+/// holds). The bounds keep a factor of 3 or more inside the measured range.
+pub const SIMULATED_SIZE_RANGE: (f64, f64) = (1e-6, 1e11);
+
 /// Refuses to simulate a non-convex object of more than [`MAX_SIMULATED_VERTICES`]
-/// vertices ([`Error::Usage`] naming `SCENARIO`, exit code 2).
+/// vertices, or an object whose size `ρ` is outside [`SIMULATED_SIZE_RANGE`]
+/// ([`Error::Usage`] naming `SCENARIO`, exit code 2).
 ///
 /// ```
 /// use nalgebra::Point2;
@@ -28,8 +37,25 @@ pub const MAX_SIMULATED_VERTICES: usize = 1000;
 /// assert!(trigrasp::check_simulated_polygon(&star(1000)).is_ok());
 /// let e = trigrasp::check_simulated_polygon(&star(1002)).unwrap_err().to_string();
 /// assert!(e.contains("1002 vertices") && e.contains("at most 1000"));
+/// let tiny = trigrasp_core::Polygon::new(vec![
+///     Point2::new(0.0, 0.0), Point2::new(1e-9, 0.0), Point2::new(0.0, 1e-9),
+/// ]).unwrap();
+/// let e = trigrasp::check_simulated_polygon(&tiny).unwrap_err().to_string();
+/// assert!(e.contains("outside") && e.contains("1e-6"));
 /// ```
 pub fn check_simulated_polygon(polygon: &Polygon) -> Result<(), Error> {
+    let rho = super::characteristic_length(polygon);
+    let (lo, hi) = SIMULATED_SIZE_RANGE;
+    if !(lo..=hi).contains(&rho) {
+        return Err(Error::Usage {
+            option: "SCENARIO".into(),
+            problem: format!(
+                "the object's size (largest centroid-to-vertex distance) is {rho:e}, \
+                 outside the range the simulation is accurate in, {lo:e} to {hi:e}: \
+                 rescale the scenario's units"
+            ),
+        });
+    }
     if polygon.is_convex() || polygon.len() <= MAX_SIMULATED_VERTICES {
         return Ok(());
     }
