@@ -71,12 +71,21 @@ impl Measures {
     }
 }
 
-/// Mean and quartiles of one measure over a set of grasps.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+/// Mean and quartiles of one measure over a set of grasps. Serialised (`--json`), the
+/// mean and quartiles of no value are `null`, not 0.
+///
+/// ```
+/// let none = serde_json::to_value(trigrasp::Distribution::of(vec![])).unwrap();
+/// assert_eq!(none["count"], 0);
+/// assert!(none["mean"].is_null() && none["median"].is_null());
+/// let one = serde_json::to_value(trigrasp::Distribution::of(vec![0.0])).unwrap();
+/// assert_eq!(one["mean"], 0.0);
+/// ```
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Distribution {
     /// How many values.
     pub count: u64,
-    /// Their mean (0 when there are none).
+    /// Their mean (0 in memory when there are none; `null` serialised).
     pub mean: f64,
     /// First quartile.
     pub q1: f64,
@@ -84,6 +93,21 @@ pub struct Distribution {
     pub median: f64,
     /// Third quartile.
     pub q3: f64,
+}
+
+impl Serialize for Distribution {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        // A statistic over no value does not exist: null, never a made-up 0.
+        let stat = |v: f64| (self.count > 0).then_some(v);
+        let mut st = s.serialize_struct("Distribution", 5)?;
+        st.serialize_field("count", &self.count)?;
+        st.serialize_field("mean", &stat(self.mean))?;
+        st.serialize_field("q1", &stat(self.q1))?;
+        st.serialize_field("median", &stat(self.median))?;
+        st.serialize_field("q3", &stat(self.q3))?;
+        st.end()
+    }
 }
 
 impl Distribution {

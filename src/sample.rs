@@ -130,17 +130,17 @@ pub struct SampleSummary {
     pub force_closure: u64,
     /// Marginal grasps by the paper's method.
     pub marginal: u64,
-    /// `force_closure / grasps`.
+    /// `force_closure / grasps`. NaN (`null` in `--json`) over no grasp (a shard with none).
     pub fc_fraction: f64,
-    /// Its binomial standard error.
+    /// Its binomial standard error. NaN (`null` in `--json`) over no grasp (a shard with none).
     pub fc_stderr: f64,
     /// Force-closure grasps by the exact wrench test.
     pub wrench_force_closure: u64,
     /// Marginal grasps by the exact wrench test.
     pub wrench_marginal: u64,
-    /// `wrench_force_closure / grasps`.
+    /// `wrench_force_closure / grasps`. NaN (`null` in `--json`) over no grasp (a shard with none).
     pub wrench_fc_fraction: f64,
-    /// Its binomial standard error.
+    /// Its binomial standard error. NaN (`null` in `--json`) over no grasp (a shard with none).
     pub wrench_fc_stderr: f64,
     /// Grasps where the two verdicts differ.
     pub disagreements: u64,
@@ -171,8 +171,17 @@ impl SampleSummary {
         let n = t.grasps();
         let fc = t.paper(Verdict::ForceClosure);
         let wfc = t.wrench(Verdict::ForceClosure);
-        let (fc_fraction, fc_stderr) = fraction(fc, n);
-        let (wrench_fc_fraction, wrench_fc_stderr) = fraction(wfc, n);
+        // A fraction of no grasp does not exist: NaN here, `null` in the JSON (serde_json
+        // writes a non-finite number as null), never a made-up 0.
+        let of = |k: u64| {
+            if n == 0 {
+                (f64::NAN, f64::NAN)
+            } else {
+                fraction(k, n)
+            }
+        };
+        let (fc_fraction, fc_stderr) = of(fc);
+        let (wrench_fc_fraction, wrench_fc_stderr) = of(wfc);
         Self {
             scenario: scenario.to_string(),
             grasps: n,

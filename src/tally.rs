@@ -16,7 +16,9 @@ fn slot(v: Verdict) -> usize {
 }
 
 /// The 3×3 confusion matrix of paper verdicts (rows) against wrench verdicts (columns),
-/// in the order force closure, marginal, none.
+/// in the order force closure, marginal, none. Serialised (`sweep --json`), it says so:
+/// `{"rows": "paper", "columns": "wrench", "order": ["force_closure", "marginal",
+/// "none"], "matrix": [[…], […], […]]}`.
 ///
 /// ```
 /// use trigrasp::{Evaluation, Tally};
@@ -25,8 +27,12 @@ fn slot(v: Verdict) -> usize {
 /// t.add(&Evaluation { paper: Verdict::ForceClosure, wrench: Verdict::None, wrench_margin: -0.1 });
 /// assert_eq!((t.grasps(), t.disagreements()), (1, 1));
 /// assert_eq!(t.kinds()["paper=force_closure,wrench=none"], 1);
+/// let v = serde_json::to_value(t).unwrap();
+/// assert_eq!((v["rows"].as_str(), v["columns"].as_str()), (Some("paper"), Some("wrench")));
+/// assert_eq!(v["order"][2], "none");
+/// assert_eq!(v["matrix"][0][2], 1); // paper force closure, wrench none
 /// ```
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Tally {
     /// `matrix[paper][wrench]`.
     pub matrix: [[u64; 3]; 3],
@@ -79,6 +85,23 @@ impl Tally {
             }
         }
         out
+    }
+}
+
+impl Serialize for Tally {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        // The label of each row and column, placed where `slot` counts it.
+        let mut order = [""; 3];
+        for v in Verdict::ALL {
+            order[slot(v)] = v.as_str();
+        }
+        let mut st = s.serialize_struct("Tally", 4)?;
+        st.serialize_field("rows", "paper")?;
+        st.serialize_field("columns", "wrench")?;
+        st.serialize_field("order", &order)?;
+        st.serialize_field("matrix", &self.matrix)?;
+        st.end()
     }
 }
 

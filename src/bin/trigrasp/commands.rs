@@ -38,6 +38,7 @@ pub(crate) fn run_sample_dir(
     };
     let (sc, source) = load_scenario(&scenario)?;
     let friction = friction_or(half_angle, sc.friction)?;
+    note_grasps_beside_explicit("sample", grasps, &sc);
     let grasps = checked_grasps(grasps.unwrap_or(sc.sampling.grasps))?;
     let seed = seed.unwrap_or(sc.sampling.seed);
     let choice = Some(shard);
@@ -145,6 +146,7 @@ pub(crate) fn run_validate(
         .into());
     }
     let wrenches = checked_wrenches(wrenches)?;
+    note_grasps_beside_explicit("validate", grasps, &sc);
     let default_grasps = if sc.grasps.is_empty() {
         sc.sampling.grasps
     } else {

@@ -345,6 +345,38 @@ pub(crate) const VALIDATE_GATE_KEYS: [&str; 3] = [
     "max_capacity_disagreement_rate",
 ];
 
+/// Explains on standard error what `--grasps N` means beside a scenario's explicit
+/// `[[grasps]]` (the README's "The CLI" section states the rule): `validate` runs the
+/// first `N` of them (all of them when `N` is larger), `sample` draws `N` random grasps
+/// and leaves them out. Silent without `--grasps`, without explicit grasps, and when
+/// `validate` is asked for exactly as many as there are.
+pub(crate) fn note_grasps_beside_explicit(
+    command: &str,
+    grasps: Option<u64>,
+    sc: &trigrasp::Scenario,
+) {
+    let (Some(n), m) = (grasps, sc.grasps.len() as u64) else {
+        return;
+    };
+    if m == 0 {
+        return;
+    }
+    match command {
+        "validate" if n < m => eprintln!(
+            "note: --grasps {n}: validate runs the first {n} of the scenario's {m} explicit [[grasps]]"
+        ),
+        "validate" if n > m => eprintln!(
+            "note: --grasps {n}: the scenario has {m} explicit [[grasps]]; validate runs those {m} \
+             (--grasps draws random grasps only for a scenario without [[grasps]])"
+        ),
+        "validate" => {}
+        _ => eprintln!(
+            "note: --grasps {n}: {command} draws {n} random grasps; the scenario's {m} explicit \
+             [[grasps]] are not among them (check and validate take them)"
+        ),
+    }
+}
+
 /// Says on standard error which of the scenario's `[expect]` keys `command` does not
 /// check (those not in `checked`), so that a gate is never silently ignored.
 pub(crate) fn note_unchecked(expect: &trigrasp::Expect, checked: &[&str], command: &str) {

@@ -94,6 +94,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             }
             let (sc, _) = load_scenario(&scenario)?;
             let friction = friction_or(half_angle, sc.friction)?;
+            note_grasps_beside_explicit("sample", grasps, &sc);
             let grasps = checked_grasps(grasps.unwrap_or(sc.sampling.grasps))?;
             let seed = seed.unwrap_or(sc.sampling.seed);
             trigrasp::check_sample_grasps(grasps, verdicts_only)?;
