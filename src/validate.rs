@@ -188,7 +188,7 @@ impl GraspRecord {
 /// The columns of `grasps.csv`.
 pub fn grasp_csv_columns() -> Vec<&'static str> {
     let mut c = framed_grasp_columns();
-    c.extend(["paper", "wrench", "margin"]);
+    c.extend(["paper", "wrench", "sim_margin"]);
     c.extend(MEASURE_COLUMNS);
     c.extend([
         "sim",
@@ -231,7 +231,7 @@ pub const TRIAL_COLUMNS: [&str; 31] = [
     "cone_ratio",
     "in_cones",
     "extra_contacts",
-    "margin",
+    "sim_margin",
     "paper",
     "error",
     "capacity",

@@ -202,7 +202,7 @@ fn validate_is_deterministic_across_runs_and_thread_counts() {
     let grasps = String::from_utf8(a.0).unwrap();
     assert_eq!(grasps.lines().count(), 41);
     assert!(grasps.starts_with(
-        "id,x1,y1,nx1,ny1,x2,y2,nx2,ny2,x3,y3,nx3,ny3,half_angle_deg,ref_x,ref_y,torque_scale,paper,wrench,margin,\
+        "id,x1,y1,nx1,ny1,x2,y2,nx2,ny2,x3,y3,nx3,ny3,half_angle_deg,ref_x,ref_y,torque_scale,paper,wrench,sim_margin,\
          measure_deg,epsilon,epsilon_linf,critical_half_angle_deg,sim,"
     ));
     // Every disagreement is a scenario that loads again, inside the directory, with its

@@ -272,7 +272,7 @@ pub fn disagreement_scenario(
         scenario.name, r.id
     );
     s += &format!(
-        "# paper: {}, wrench: {}, margin {}; simulation: {}.\n",
+        "# paper: {}, wrench: {}, sim_margin {}; simulation: {}.\n",
         r.evaluation.paper,
         r.evaluation.wrench,
         r.margin,

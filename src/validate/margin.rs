@@ -9,7 +9,9 @@ use crate::Evaluation;
 /// its size `ρ`, the coordinates `(f_x, f_y, τ/ρ)` of the loads — for grasps the exact
 /// test calls force closure, and the exact test's signed margin (≤ 0) for the others, so
 /// that the force-closure bins are quantiles of ε and every other grasp sorts below them.
-/// (The ε column of `grasps.csv` is in the scenario's `[measures]` frame instead.)
+/// (The ε column of `grasps.csv` is in the scenario's `[measures]` frame instead.) It
+/// is the `sim_margin` column of `grasps.csv` and `trials.csv`: for a force-closure grasp
+/// not `analyze`'s `wrench_margin`, the exact test's plane margin in the grasp's own frame.
 ///
 /// ```
 /// use nalgebra::{Point2, Vector2};
