@@ -43,3 +43,38 @@ fn check_table_headings_are_its_csv_columns() {
     }
     assert_eq!(headings.len(), 7);
 }
+
+#[test]
+fn simulating_commands_help_lists_every_simulation_key_with_its_default() {
+    // Every field of SimConfig as serialised (what a [simulation] table may set), not
+    // the help's own list: a field added to SimConfig and not to the help fails here.
+    let defaults = serde_json::to_value(trigrasp::SimConfig::default()).unwrap();
+    let fields = defaults.as_object().unwrap();
+    assert!(fields.len() >= 24, "{fields:?}");
+    for cmd in ["validate", "calibrate"] {
+        let help = ok(&[cmd, "--help"]);
+        for (key, value) in fields {
+            let line = help
+                .lines()
+                .find(|l| l.trim_start().starts_with(&format!("{key} = ")))
+                .unwrap_or_else(|| panic!("{cmd} --help does not list [simulation] {key}"));
+            let shown: f64 = line.split(" = ").nth(1).unwrap().trim().parse().unwrap();
+            assert_eq!(shown, value.as_f64().unwrap(), "{cmd}: {line}");
+        }
+        // A few defaults as the README states them, worked by hand.
+        for line in [
+            "load_ratio = 0.1",
+            "force_limit = 400.0",
+            "squeeze_fraction = 0.5",
+            "dt = 0.004166666666666667",
+            "substeps = 4",
+            "stabilization_iterations = 4",
+        ] {
+            assert!(help.contains(line), "{cmd} --help lacks {line:?}");
+        }
+        assert!(
+            help.contains("Exit codes: 0 ok"),
+            "{cmd}: the footer is kept"
+        );
+    }
+}

@@ -5,13 +5,13 @@ mod calibrate;
 mod commands;
 mod helpers;
 mod regions;
+mod sim_help;
 
 use std::process::ExitCode;
 
 use std::io::Write;
 
 use anyhow::Context;
-use clap::Parser;
 use trigrasp::io::{open_input, refuse_output_over_input, Output};
 use trigrasp::{AgreeConfig, Error, Progress};
 use trigrasp_core::Friction;
@@ -33,7 +33,7 @@ fn main() -> ExitCode {
         eprintln!("error: {}", one_line(&e));
         return ExitCode::from(2);
     }
-    let cli = Cli::parse();
+    let cli = sim_help::parse_cli();
     // A panic inside a simulated trial is caught and recorded as sim_error; say nothing
     // about it here. Any other panic is reported as usual.
     let default_hook = std::panic::take_hook();
