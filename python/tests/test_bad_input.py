@@ -149,7 +149,8 @@ def test_messages_are_the_clis(cli, tmp_path, good):
 
 def test_polygon_and_scenario_errors(tmp_path):
     assert message(tg.Polygon, [[0, 0], [1, 0]]) == "vertices: a polygon needs at least 3 vertices, got 2"
-    assert message(tg.Polygon, [[0, 0], [1, 0], [np.nan, 1]]) == "vertices: vertex 2 has a non-finite coordinate"
+    # The core counts vertices from 1 in its messages, as every CLI message does.
+    assert message(tg.Polygon, [[0, 0], [1, 0], [np.nan, 1]]) == "vertices: vertex 3 has a non-finite coordinate"
     assert message(tg.Polygon, [0, 1, 2]) == "vertices: expected shape (M, 2), got (3,)"
     assert message(tg.Polygon.trapezoid().normals_at, [[3, 1]]).startswith(
         "points[0]: the contact is not on the polygon boundary"
