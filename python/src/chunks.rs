@@ -28,3 +28,22 @@ pub fn map_chunks<T: Send>(
     }
     Ok(out)
 }
+
+/// `f` on the chunks of `out` (`CHUNK` elements each, chunk `c` holding the results of
+/// grasps `c * CHUNK..`), in parallel, each call with a scratch value made by `init` once
+/// per rayon job and reused by its chunks; the error of the first chunk that has one
+/// (the lowest bad index, as [`map_chunks`]).
+pub fn fill_chunks<T: Send, S>(
+    out: &mut [T],
+    init: impl Fn() -> S + Sync + Send,
+    f: impl Fn(&mut S, Range<usize>, &mut [T]) -> Result<(), InputError> + Sync + Send,
+) -> Result<(), InputError> {
+    let parts: Vec<Result<(), InputError>> = out
+        .par_chunks_mut(CHUNK)
+        .enumerate()
+        .map_init(init, |scratch, (c, o)| {
+            f(scratch, c * CHUNK..c * CHUNK + o.len(), o)
+        })
+        .collect();
+    parts.into_iter().collect()
+}

@@ -9,6 +9,8 @@
 //!
 //! The arrays are read through strided views: nothing is copied, whatever the layout.
 
+use std::ops::Range;
+
 use nalgebra::{Point2, Vector2};
 use numpy::ndarray::{ArrayView1, ArrayView2, ArrayView3, ArrayViewD, Ix1, Ix2, Ix3};
 use numpy::PyReadonlyArrayDyn;
@@ -211,6 +213,58 @@ impl<'a> GraspArrays<'a> {
         check_grasp_range(&grasp)
             .map_err(|e| InputError::new(format!("points[{i}]"), e.to_string()))?;
         Ok(grasp)
+    }
+}
+
+impl GraspArrays<'_> {
+    /// Grasps `range`, appended to `out` (cleared first): the grasps of
+    /// [`GraspArrays::grasp`], bit for bit, or its error for the lowest bad index.
+    ///
+    /// When both arrays are C-contiguous their rows are read as slices and each contact
+    /// is checked once, by [`Contact::new`]; the first grasp it (or the friction, or the
+    /// range check) refuses is read again by [`GraspArrays::grasp`], which names the bad
+    /// element. Other layouts go through [`GraspArrays::grasp`] for every grasp.
+    pub fn grasps_into(&self, range: Range<usize>, out: &mut Vec<Grasp>) -> Result<(), InputError> {
+        out.clear();
+        let (Some(points), Some(normals)) = (self.points.as_slice(), self.normals.as_slice())
+        else {
+            for i in range {
+                out.push(self.grasp(i)?);
+            }
+            return Ok(());
+        };
+        let rows = 6 * range.start..6 * range.end;
+        let points = points[rows.clone()].chunks_exact(6);
+        let normals = normals[rows].chunks_exact(6);
+        for (i, (p, n)) in range.zip(points.zip(normals)) {
+            // A refused grasp is refused again, by the checks that name the element.
+            let grasp = match self.contiguous_grasp(i, p, n) {
+                Some(g) => g,
+                None => self.grasp(i)?,
+            };
+            out.push(grasp);
+        }
+        Ok(())
+    }
+
+    /// Grasp `i` from its rows `p`, `n` (six numbers each), `None` if any check refuses it.
+    #[inline]
+    fn contiguous_grasp(&self, i: usize, p: &[f64], n: &[f64]) -> Option<Grasp> {
+        let contact = |f: usize| {
+            Contact::new(
+                Point2::new(p[2 * f], p[2 * f + 1]),
+                Vector2::new(n[2 * f], n[2 * f + 1]),
+            )
+            .ok()
+        };
+        let contacts = [contact(0)?, contact(1)?, contact(2)?];
+        let friction = match self.friction {
+            Frictions::Shared(f) => f,
+            Frictions::Each(v) => Friction::from_half_angle_deg(v[i]).ok()?,
+        };
+        let grasp = Grasp::new(contacts, friction);
+        check_grasp_range(&grasp).ok()?;
+        Some(grasp)
     }
 }
 

@@ -7,7 +7,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 use trigrasp_core::{paper_verdicts, wrench_verdict, Verdict};
 
-use crate::chunks::map_chunks;
+use crate::chunks::{fill_chunks, CHUNK};
 use crate::input::GraspArrays;
 
 /// A verdict as an int8: 1 force closure, 0 marginal, -1 none.
@@ -49,29 +49,35 @@ pub fn verdicts<'py>(
         }
     };
     let grasps = GraspArrays::new(&points, &normals, &half_angle)?;
-    let codes = py.detach(|| {
-        map_chunks(grasps.len(), |range| {
-            let gs = range
-                .map(|i| grasps.grasp(i))
-                .collect::<Result<Vec<_>, _>>()?;
-            let mut paper = vec![Verdict::None; gs.len()];
-            if method != Method::Wrench {
-                paper_verdicts(&gs, &mut paper);
-            }
-            Ok(gs
-                .iter()
-                .zip(paper)
-                .map(|(g, p)| {
-                    let w = match method {
-                        Method::Paper => Verdict::None,
-                        _ => wrench_verdict(g),
-                    };
-                    (verdict_code(p), verdict_code(w))
-                })
-                .collect())
-        })
+    // One [paper, wrench] pair per grasp, written in place; grasps and verdicts of a
+    // chunk in buffers reused by the chunks of a rayon job.
+    let mut codes = vec![[0i8; 2]; grasps.len()];
+    py.detach(|| {
+        fill_chunks(
+            &mut codes,
+            || (Vec::with_capacity(CHUNK), vec![Verdict::None; CHUNK]),
+            |(gs, paper), range, out| {
+                grasps.grasps_into(range, gs)?;
+                let paper = &mut paper[..gs.len()];
+                if method != Method::Wrench {
+                    paper_verdicts(gs, paper);
+                }
+                for ((o, g), p) in out.iter_mut().zip(gs.iter()).zip(paper.iter()) {
+                    o[0] = verdict_code(*p);
+                    if method != Method::Paper {
+                        o[1] = verdict_code(wrench_verdict(g));
+                    }
+                }
+                Ok(())
+            },
+        )
     })?;
-    let (paper, wrench): (Vec<i8>, Vec<i8>) = codes.into_iter().unzip();
+    let column = |k: usize| codes.iter().map(|c| c[k]).collect::<Vec<i8>>();
+    let (paper, wrench) = match method {
+        Method::Wrench => (Vec::new(), column(1)),
+        Method::Paper => (column(0), Vec::new()),
+        Method::Both => (column(0), column(1)),
+    };
     Ok(match method {
         Method::Wrench => wrench.into_pyarray(py).into_any(),
         Method::Paper => paper.into_pyarray(py).into_any(),
