@@ -46,6 +46,48 @@ impl Contact {
             normal: unit(normal).ok_or(ContactError::ZeroNormal)?,
         })
     }
+
+    /// [`Contact::new`] of `N` contacts at once, contact `l` at `(px[l], py[l])` with
+    /// normal along `(nx[l], ny[l])`: the same contacts bit for bit (the same operations,
+    /// lane by lane, so that the compiler vectorises the normalisation across lanes).
+    ///
+    /// Edge cases: `None` if [`Contact::new`] refuses any of the `N` (a non-finite
+    /// number or a zero normal); ask it which one and why.
+    ///
+    /// ```
+    /// use nalgebra::Vector2;
+    /// use trigrasp_core::Contact;
+    /// let [a, b] = Contact::new_lanes(&[1.0, 0.0], &[2.0, 0.0], &[3.0, 0.0], &[4.0, -2.0]).unwrap();
+    /// assert_eq!((a.point.x, a.point.y, a.normal), (1.0, 2.0, Vector2::new(0.6, 0.8)));
+    /// assert_eq!(b.normal, Vector2::new(0.0, -1.0));
+    /// assert!(Contact::new_lanes(&[1.0, 0.0], &[2.0, 0.0], &[3.0, 0.0], &[4.0, 0.0]).is_none());
+    /// assert!(Contact::new_lanes(&[f64::NAN], &[2.0], &[3.0], &[4.0]).is_none());
+    /// ```
+    #[inline]
+    #[allow(clippy::needless_range_loop)]
+    pub fn new_lanes<const N: usize>(
+        px: &[f64; N],
+        py: &[f64; N],
+        nx: &[f64; N],
+        ny: &[f64; N],
+    ) -> Option<[Self; N]> {
+        let (ux, uy) = unit_lanes(nx, ny);
+        // As `new` and `unit`: refused iff a number is not finite or a normal is zero,
+        // that is iff a lane has a NaN here (x · 0 is ±0, NaN for ±∞ and NaN; a zero or
+        // non-finite normal has a NaN component, 0/0 or ∞/∞, in `unit_lanes`; a valid
+        // one is within [-1, 1]). Float arithmetic over all lanes, so that it vectorises.
+        let mut sum = [0.0; N];
+        for l in 0..N {
+            sum[l] = (px[l] * 0.0 + py[l] * 0.0) + (ux[l] + uy[l]);
+        }
+        if sum.iter().any(|s| s.is_nan()) {
+            return None;
+        }
+        Some(std::array::from_fn(|l| Self {
+            point: Point2::new(px[l], py[l]),
+            normal: Vector2::new(ux[l], uy[l]),
+        }))
+    }
 }
 
 /// `v / |v|`, computed without overflow or underflow; `None` for the zero vector. A vector
@@ -142,5 +184,46 @@ mod tests {
         }
         let lanes = unit_lanes(&[3.0, 0.6, -1.0], &[4.0, 0.8, 0.0]);
         assert_eq!(lanes, ([0.6, 0.6, -1.0], [0.8, 0.8, 0.0]));
+    }
+
+    #[test]
+    fn new_lanes_gives_news_contacts_and_refusals() {
+        let mut bits = 0x2545_f491_4f6c_dd1du64;
+        let mut next_bits = move || {
+            bits ^= bits << 13;
+            bits ^= bits >> 7;
+            bits ^= bits << 17;
+            bits
+        };
+        let mut next = crate::predicate::tests::stream(0x0bad_5eed_1234_5678);
+        for n in 0..50_000 {
+            let mut lane = [[0.0; 4]; 8];
+            for (l, c) in lane.iter_mut().enumerate() {
+                *c = [next(), next(), next(), next()].map(|x| x * 10f64.powf(40.0 * next()));
+                // Some lanes with a zero normal, a non-finite number, any bit pattern.
+                match (n + l) % 97 {
+                    0 => (c[2], c[3]) = (0.0, -0.0),
+                    1 => c[l % 4] = [f64::NAN, f64::INFINITY, f64::NEG_INFINITY][n % 3],
+                    2..=5 => *c = [(); 4].map(|_| f64::from_bits(next_bits())),
+                    _ => {}
+                }
+            }
+            let col = |k: usize| lane.map(|c| c[k]);
+            let lanes = Contact::new_lanes(&col(0), &col(1), &col(2), &col(3));
+            let one_by_one: Result<Vec<_>, _> = lane
+                .iter()
+                .map(|c| Contact::new(Point2::new(c[0], c[1]), Vector2::new(c[2], c[3])))
+                .collect();
+            let bits = |cs: &[Contact]| {
+                cs.iter()
+                    .map(|c| [c.point.x, c.point.y, c.normal.x, c.normal.y].map(f64::to_bits))
+                    .collect::<Vec<_>>()
+            };
+            match (lanes, one_by_one) {
+                (Some(a), Ok(b)) => assert_eq!(bits(&a), bits(&b), "{lane:?}"),
+                (None, Err(_)) => {}
+                (a, b) => panic!("{lane:?}: lanes {a:?}, one by one {b:?}"),
+            }
+        }
     }
 }

@@ -76,6 +76,7 @@ pub fn coordinate_in_range(x: f64) -> bool {
 /// let tiny = Grasp::new([c(0.0), c(1e-150), c(2e-150)], f);
 /// assert!(matches!(check_grasp_range(&tiny), Err(GraspRangeError::TooSmall { .. })));
 /// ```
+#[inline]
 pub fn check_grasp_range(grasp: &Grasp) -> Result<(), GraspRangeError> {
     let p = grasp.contacts.map(|c| c.point);
     for (finger, q) in p.iter().enumerate() {

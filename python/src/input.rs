@@ -234,17 +234,58 @@ impl GraspArrays<'_> {
             return Ok(());
         };
         let rows = 6 * range.start..6 * range.end;
-        let points = points[rows.clone()].chunks_exact(6);
-        let normals = normals[rows].chunks_exact(6);
-        for (i, (p, n)) in range.zip(points.zip(normals)) {
-            // A refused grasp is refused again, by the checks that name the element.
-            let grasp = match self.contiguous_grasp(i, p, n) {
+        let (points, normals) = (&points[rows.clone()], &normals[rows]);
+        let mut i = range.start;
+        let lanes = points.chunks(6 * LANE).zip(normals.chunks(6 * LANE));
+        for (p, n) in lanes {
+            match <&[f64; 6 * LANE]>::try_from(p).ok().zip(n.try_into().ok()) {
+                Some((p, n)) => self.lane_into(i, p, n, out)?,
+                None => {
+                    for (k, (p, n)) in p.chunks_exact(6).zip(n.chunks_exact(6)).enumerate() {
+                        out.push(self.row_grasp(i + k, p, n)?);
+                    }
+                }
+            }
+            i += p.len() / 6;
+        }
+        Ok(())
+    }
+
+    /// Grasps `i..i + LANE` from their rows `p`, `n`, their contacts built together by
+    /// [`Contact::new_lanes`]; when it refuses one, grasp by grasp.
+    fn lane_into(
+        &self,
+        i: usize,
+        p: &[f64; 6 * LANE],
+        n: &[f64; 6 * LANE],
+        out: &mut Vec<Grasp>,
+    ) -> Result<(), InputError> {
+        let even = |a: &[f64; 6 * LANE]| std::array::from_fn::<f64, { 3 * LANE }, _>(|c| a[2 * c]);
+        let odd =
+            |a: &[f64; 6 * LANE]| std::array::from_fn::<f64, { 3 * LANE }, _>(|c| a[2 * c + 1]);
+        let Some(contacts) = Contact::new_lanes(&even(p), &odd(p), &even(n), &odd(n)) else {
+            for k in 0..LANE {
+                out.push(self.row_grasp(i + k, &p[6 * k..6 * k + 6], &n[6 * k..6 * k + 6])?);
+            }
+            return Ok(());
+        };
+        for (k, c) in contacts.chunks_exact(3).enumerate() {
+            let grasp = match self.checked_grasp(i + k, [c[0], c[1], c[2]]) {
                 Some(g) => g,
-                None => self.grasp(i)?,
+                None => self.grasp(i + k)?,
             };
             out.push(grasp);
         }
         Ok(())
+    }
+
+    /// Grasp `i` from its rows `p`, `n` (six numbers each).
+    fn row_grasp(&self, i: usize, p: &[f64], n: &[f64]) -> Result<Grasp, InputError> {
+        // A refused grasp is refused again, by the checks that name the element.
+        match self.contiguous_grasp(i, p, n) {
+            Some(g) => Ok(g),
+            None => self.grasp(i),
+        }
     }
 
     /// Grasp `i` from its rows `p`, `n` (six numbers each), `None` if any check refuses it.
@@ -257,7 +298,12 @@ impl GraspArrays<'_> {
             )
             .ok()
         };
-        let contacts = [contact(0)?, contact(1)?, contact(2)?];
+        self.checked_grasp(i, [contact(0)?, contact(1)?, contact(2)?])
+    }
+
+    /// Grasp `i` of valid `contacts`, `None` if its friction or its range is refused.
+    #[inline]
+    fn checked_grasp(&self, i: usize, contacts: [Contact; 3]) -> Option<Grasp> {
         let friction = match self.friction {
             Frictions::Shared(f) => f,
             Frictions::Each(v) => Friction::from_half_angle_deg(v[i]).ok()?,
@@ -267,6 +313,10 @@ impl GraspArrays<'_> {
         Some(grasp)
     }
 }
+
+/// Grasps read together from C-contiguous rows: their 3 × `LANE` contacts normalised
+/// side by side (vectorised).
+const LANE: usize = 8;
 
 /// `x` if it is finite; else the CLI's error for a non-finite field (`NaN is not a finite
 /// number`), naming the element `name()`.
