@@ -9,6 +9,8 @@
 //!
 //! The arrays are read through strided views: nothing is copied, whatever the layout.
 
+use std::ops::Range;
+
 use nalgebra::{Point2, Vector2};
 use numpy::ndarray::{ArrayView1, ArrayView2, ArrayView3, ArrayViewD, Ix1, Ix2, Ix3};
 use numpy::PyReadonlyArrayDyn;
@@ -213,6 +215,108 @@ impl<'a> GraspArrays<'a> {
         Ok(grasp)
     }
 }
+
+impl GraspArrays<'_> {
+    /// Grasps `range`, appended to `out` (cleared first): the grasps of
+    /// [`GraspArrays::grasp`], bit for bit, or its error for the lowest bad index.
+    ///
+    /// When both arrays are C-contiguous their rows are read as slices and each contact
+    /// is checked once, by [`Contact::new`]; the first grasp it (or the friction, or the
+    /// range check) refuses is read again by [`GraspArrays::grasp`], which names the bad
+    /// element. Other layouts go through [`GraspArrays::grasp`] for every grasp.
+    pub fn grasps_into(&self, range: Range<usize>, out: &mut Vec<Grasp>) -> Result<(), InputError> {
+        out.clear();
+        let (Some(points), Some(normals)) = (self.points.as_slice(), self.normals.as_slice())
+        else {
+            for i in range {
+                out.push(self.grasp(i)?);
+            }
+            return Ok(());
+        };
+        let rows = 6 * range.start..6 * range.end;
+        let (points, normals) = (&points[rows.clone()], &normals[rows]);
+        let mut i = range.start;
+        let lanes = points.chunks(6 * LANE).zip(normals.chunks(6 * LANE));
+        for (p, n) in lanes {
+            match <&[f64; 6 * LANE]>::try_from(p).ok().zip(n.try_into().ok()) {
+                Some((p, n)) => self.lane_into(i, p, n, out)?,
+                None => {
+                    for (k, (p, n)) in p.chunks_exact(6).zip(n.chunks_exact(6)).enumerate() {
+                        out.push(self.row_grasp(i + k, p, n)?);
+                    }
+                }
+            }
+            i += p.len() / 6;
+        }
+        Ok(())
+    }
+
+    /// Grasps `i..i + LANE` from their rows `p`, `n`, their contacts built together by
+    /// [`Contact::new_lanes`]; when it refuses one, grasp by grasp.
+    fn lane_into(
+        &self,
+        i: usize,
+        p: &[f64; 6 * LANE],
+        n: &[f64; 6 * LANE],
+        out: &mut Vec<Grasp>,
+    ) -> Result<(), InputError> {
+        let even = |a: &[f64; 6 * LANE]| std::array::from_fn::<f64, { 3 * LANE }, _>(|c| a[2 * c]);
+        let odd =
+            |a: &[f64; 6 * LANE]| std::array::from_fn::<f64, { 3 * LANE }, _>(|c| a[2 * c + 1]);
+        let Some(contacts) = Contact::new_lanes(&even(p), &odd(p), &even(n), &odd(n)) else {
+            for k in 0..LANE {
+                out.push(self.row_grasp(i + k, &p[6 * k..6 * k + 6], &n[6 * k..6 * k + 6])?);
+            }
+            return Ok(());
+        };
+        for (k, c) in contacts.chunks_exact(3).enumerate() {
+            let grasp = match self.checked_grasp(i + k, [c[0], c[1], c[2]]) {
+                Some(g) => g,
+                None => self.grasp(i + k)?,
+            };
+            out.push(grasp);
+        }
+        Ok(())
+    }
+
+    /// Grasp `i` from its rows `p`, `n` (six numbers each).
+    fn row_grasp(&self, i: usize, p: &[f64], n: &[f64]) -> Result<Grasp, InputError> {
+        // A refused grasp is refused again, by the checks that name the element.
+        match self.contiguous_grasp(i, p, n) {
+            Some(g) => Ok(g),
+            None => self.grasp(i),
+        }
+    }
+
+    /// Grasp `i` from its rows `p`, `n` (six numbers each), `None` if any check refuses it.
+    #[inline]
+    fn contiguous_grasp(&self, i: usize, p: &[f64], n: &[f64]) -> Option<Grasp> {
+        let contact = |f: usize| {
+            Contact::new(
+                Point2::new(p[2 * f], p[2 * f + 1]),
+                Vector2::new(n[2 * f], n[2 * f + 1]),
+            )
+            .ok()
+        };
+        self.checked_grasp(i, [contact(0)?, contact(1)?, contact(2)?])
+    }
+
+    /// Grasp `i` of valid `contacts`, `None` if its friction or its range is refused.
+    #[inline]
+    fn checked_grasp(&self, i: usize, contacts: [Contact; 3]) -> Option<Grasp> {
+        let friction = match self.friction {
+            Frictions::Shared(f) => f,
+            Frictions::Each(v) => Friction::from_half_angle_deg(v[i]).ok()?,
+        };
+        let grasp = Grasp::new(contacts, friction);
+        check_grasp_range(&grasp).ok()?;
+        Some(grasp)
+    }
+}
+
+/// Grasps read together from C-contiguous rows: their 3 × `LANE` contacts normalised
+/// side by side (vectorised).
+const LANE: usize = 8;
 
 /// `x` if it is finite; else the CLI's error for a non-finite field (`NaN is not a finite
 /// number`), naming the element `name()`.
