@@ -156,7 +156,7 @@ def test_polygon_and_scenario_errors(tmp_path):
         "points[0]: the contact is not on the polygon boundary"
     )
     assert message(tg.Polygon.trapezoid().normals_at, [[[1, 0], [6, 0], [2, 0]]]) == (
-        "points[0, 1]: the contact is at vertex 1, where the normal is undefined"
+        "points[0, 1]: the contact is at vertex 2, where the normal is undefined"
     )
     bad = tmp_path / "bad.toml"
     bad.write_text('name = "x"\n[object]\nvertices = [[0, 0], [1, 0], [1, 1]]\n[friction]\nhalf_angle_deg = 95\n')
