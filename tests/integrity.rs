@@ -85,18 +85,7 @@ fn a_replacement_killed_at_any_write_leaves_the_old_run_or_finishes_to_the_new_o
         &new_args,
     );
     assert!(o.status.success(), "{}", err(&o));
-    let mut seen: std::collections::BTreeMap<String, u32> = Default::default();
-    let points: Vec<(String, u32)> = fs::read_to_string(&log)
-        .unwrap()
-        .lines()
-        .filter_map(|l| l.split_once('(').map(|(n, _)| n.trim().to_string()))
-        .filter(|n| calls.split(',').any(|c| c == n))
-        .map(|n| {
-            let k = seen.entry(n.clone()).or_default();
-            *k += 1;
-            (n, *k)
-        })
-        .collect();
+    let points = common::traced_calls(&log, calls);
     assert!(points.len() > 20, "{} calls", points.len());
     let (mut kept_old, mut pending, mut got_new) = (0, 0, 0);
     for (call, k) in &points {

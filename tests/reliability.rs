@@ -703,18 +703,7 @@ fn write_calls(t: &Path, args: &[&str], n: usize, random: usize) -> Vec<(String,
         args,
     );
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let mut seen: std::collections::BTreeMap<String, u32> = Default::default();
-    let calls: Vec<(String, u32)> = fs::read_to_string(&log)
-        .unwrap()
-        .lines()
-        .filter_map(|l| l.split_once('(').map(|(name, _)| name.trim().to_string()))
-        .filter(|name| WRITE_CALLS.split(',').any(|c| c == name))
-        .map(|name| {
-            let k = seen.entry(name.clone()).or_default();
-            *k += 1;
-            (name, *k)
-        })
-        .collect();
+    let calls = common::traced_calls(&log, WRITE_CALLS);
     fs::remove_dir_all(&cwd).unwrap();
     let mut chosen: Vec<(String, u32)> = calls.iter().take(n).cloned().collect();
     let mut x: u64 = 0x9e37_79b9_7f4a_7c15 ^ calls.len() as u64;

@@ -260,3 +260,20 @@ pub fn traced(cwd: &Path, strace_args: &[&str], args: &[&str]) -> Output {
         .output()
         .unwrap()
 }
+
+/// The calls named in `calls` (comma-separated) of a strace log, in order, each as (its
+/// name, how many calls of that name it is): what `inject=NAME:when=K` stops at.
+pub fn traced_calls(log: &Path, calls: &str) -> Vec<(String, u32)> {
+    let mut seen: BTreeMap<String, u32> = Default::default();
+    fs::read_to_string(log)
+        .unwrap()
+        .lines()
+        .filter_map(|l| l.split_once('(').map(|(name, _)| name.trim().to_string()))
+        .filter(|name| calls.split(',').any(|c| c == name))
+        .map(|name| {
+            let k = seen.entry(name.clone()).or_default();
+            *k += 1;
+            (name, *k)
+        })
+        .collect()
+}
