@@ -216,21 +216,17 @@ pub fn calibrate(
             return Err(Error::Interrupted { done: start, total });
         }
         let end = (start + CALIBRATE_BATCH as u64).min(total);
-        let batch: Vec<Option<GraspCalibration>> = grasps[start as usize..end as usize]
-            .par_iter()
-            .map(|(id, g)| {
-                // A stop during the batch skips the grasps not begun yet (as validate
-                // does): it takes effect once the grasps under way are done.
-                if stop.load(Ordering::SeqCst) {
-                    return None;
-                }
+        // A stop during the batch skips the grasps not begun yet (as in validate); those
+        // before the first skipped one are written and committed.
+        let batch = crate::stop::until_stopped(
+            grasps[start as usize..end as usize].par_iter(),
+            stop,
+            |(id, g)| {
                 let c = calibrate_grasp(polygon, id, g, &plan, &config.sim);
                 progress.inc(1);
-                Some(c)
-            })
-            .collect();
-        // The grasps before the first skipped one are written and committed.
-        let batch: Vec<GraspCalibration> = batch.into_iter().map_while(|c| c).collect();
+                c
+            },
+        );
         let end = start + batch.len() as u64;
         for g in &batch {
             trials += g.pairs.iter().map(PairRecord::trials).sum::<u64>();

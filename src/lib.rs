@@ -39,6 +39,7 @@ mod scenario;
 mod shard;
 pub mod sim;
 mod stats;
+mod stop;
 mod sweep;
 mod tally;
 mod temp;

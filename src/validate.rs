@@ -284,21 +284,11 @@ pub fn validate(
             return Err(Error::Interrupted { done: start, total });
         }
         let end = (start + VALIDATE_BATCH as u64).min(total);
-        let batch: Vec<Option<GraspRecord>> = (start..end)
-            .into_par_iter()
-            .map(|j| {
-                // A stop asked for during the batch skips the grasps not begun yet: it
-                // takes effect once the grasps under way (one per thread) are done,
-                // not after the whole batch.
-                if stop.load(Ordering::SeqCst) {
-                    return None;
-                }
-                Some(validate_record(scenario, config, &plan, shard.global(j)))
-            })
-            .collect();
-        // The grasps done before the first skipped one are written and committed; the
-        // next check of `stop` ends the run there.
-        let done: Vec<GraspRecord> = batch.into_iter().map_while(|r| r).collect();
+        // A stop during the batch skips the grasps not begun yet; those done before the
+        // first skipped one are written and committed, and the next check ends the run.
+        let done = crate::stop::until_stopped((start..end).into_par_iter(), stop, |j| {
+            validate_record(scenario, config, &plan, shard.global(j))
+        });
         let end = start + done.len() as u64;
         for r in &done {
             summary.add(r);
