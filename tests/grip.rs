@@ -376,9 +376,10 @@ fn trial_outcomes(
 
 #[test]
 fn one_substep_changes_few_outcomes_against_four() {
-    // Friction is solved in the stabilization passes: at rapier's default of one, one
-    // substep held 1.57% of these trials that four substeps let slip (0.58% outside the
-    // borderline band); at the default of four, 0.87% and 0.10%.
+    // Friction is solved in the stabilization passes, and the outcomes follow the passes
+    // per step: one substep at 4 iterations (4 passes) held 0.87% of these 2,176 trials
+    // that four substeps × 4 let slip (0.09% outside the borderline band); at the
+    // default of 16 passes (one substep × 16 iterations), 0.41% and 0.05%.
     let t = TempDir::new().unwrap();
     let four = trial_outcomes(t.path(), "");
     let one = trial_outcomes(t.path(), "substeps = 1");
@@ -397,11 +398,11 @@ fn one_substep_changes_few_outcomes_against_four() {
     }
     assert!(trials > 2000, "{trials}");
     assert!(
-        (flips as f64) < 0.012 * trials as f64,
+        (flips as f64) < 0.006 * trials as f64,
         "{flips} of {trials}"
     );
     assert!(
-        (decided_flips as f64) < 0.003 * decided as f64,
+        (decided_flips as f64) < 0.002 * decided as f64,
         "{decided_flips} of {decided}"
     );
 }

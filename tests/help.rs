@@ -68,7 +68,7 @@ fn simulating_commands_help_lists_every_simulation_key_with_its_default() {
             "squeeze_fraction = 0.5",
             "dt = 0.004166666666666667",
             "substeps = 4",
-            "stabilization_iterations = 4",
+            "friction_passes = 16",
         ] {
             assert!(help.contains(line), "{cmd} --help lacks {line:?}");
         }

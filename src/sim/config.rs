@@ -53,8 +53,13 @@ use serde::{Deserialize, Serialize};
 /// assert_eq!(c.force_limit(2.0), 800.0); // F = 400 · mass 1 · ρ 2
 /// let bad = trigrasp::SimConfig { dt: 0.0, ..c.clone() };
 /// assert_eq!(bad.validate().unwrap_err().key, "simulation.dt");
-/// let bad = trigrasp::SimConfig { stabilization_iterations: 0, ..c };
-/// assert_eq!(bad.validate().unwrap_err().key, "simulation.stabilization_iterations");
+/// assert_eq!(c.stabilization_iterations(), 4); // 16 friction passes over 4 substeps
+/// let one = trigrasp::SimConfig { substeps: 1, ..c.clone() };
+/// assert_eq!(one.stabilization_iterations(), 16);
+/// let three = trigrasp::SimConfig { substeps: 3, ..c.clone() };
+/// assert_eq!(three.stabilization_iterations(), 6); // at least 16: 18 passes
+/// let bad = trigrasp::SimConfig { friction_passes: 0, ..c };
+/// assert_eq!(bad.validate().unwrap_err().key, "simulation.friction_passes");
 /// ```
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -88,19 +93,20 @@ pub struct SimConfig {
     pub dt: f64,
     /// Solver substeps per step (rapier's `num_solver_iterations`). Default 4.
     pub substeps: usize,
-    /// Stabilization (relax) iterations per substep (rapier's
-    /// `num_internal_stabilization_iterations`), the passes in which friction is
-    /// solved (not in the biased pass, as in rapier). Default 4.
+    /// Friction passes per step: rapier solves friction in the stabilization (relax)
+    /// iterations of each substep (`num_internal_stabilization_iterations`, not in the
+    /// biased pass), and each substep runs enough of them for at least this many passes
+    /// in a step. Default 16 (4 substeps × 4 iterations).
     ///
     /// ```text
-    /// friction passes per step = substeps · stabilization_iterations
+    /// stabilization iterations per substep = ⌈friction_passes / substeps⌉
     /// ```
     ///
-    /// At rapier's default (1, friction only in the relax pass) one substep solved
-    /// friction once per step and held 1.7% of trials that four substeps let slip
-    /// (3,000 trapezoid grasps, load 0.1); at 4 that change is 0.9%, and 4 → 8
-    /// changes 2 trials in 7,216 (README, "Stability").
-    pub stabilization_iterations: usize,
+    /// The outcomes follow the passes per step, not the substeps: at a fixed 4
+    /// iterations per substep (4 passes a step), one substep held 0.90% of trials that
+    /// four substeps let slip (3,000 trapezoid grasps, load 0.1); at 16 passes, 0.50%
+    /// (README, "Stability"). Edge cases: 1..=256.
+    pub friction_passes: usize,
     /// How long the fingers squeeze before any load, s. Default 0.1.
     pub settle_time: f64,
     /// How long the load takes to rise from 0 to its full size, s. Default 0.1.
@@ -184,7 +190,7 @@ impl Default for SimConfig {
             contact_damping_ratio: 1.0,
             dt: 1.0 / 240.0,
             substeps: 4,
-            stabilization_iterations: 4,
+            friction_passes: 16,
             settle_time: 0.1,
             ramp_time: 0.1,
             dwell_time: 0.05,
@@ -307,10 +313,10 @@ impl SimConfig {
                 format!("must be in 1..=64, got {}", self.substeps),
             );
         }
-        if !(1..=64).contains(&self.stabilization_iterations) {
+        if !(1..=256).contains(&self.friction_passes) {
             return err(
-                "simulation.stabilization_iterations",
-                format!("must be in 1..=64, got {}", self.stabilization_iterations),
+                "simulation.friction_passes",
+                format!("must be in 1..=256, got {}", self.friction_passes),
             );
         }
         if self.dt > 0.1 {
@@ -369,6 +375,12 @@ impl SimConfig {
     /// Consecutive steps at rest that make the object at rest (at least 1).
     pub fn dwell_steps(&self) -> u64 {
         ((self.dwell_time / self.dt).round() as u64).max(1)
+    }
+
+    /// Rapier's stabilization iterations per substep, `⌈friction_passes / substeps⌉`
+    /// (at least 1).
+    pub fn stabilization_iterations(&self) -> usize {
+        self.friction_passes.div_ceil(self.substeps.max(1)).max(1)
     }
 
     /// The fingers' force limit `F` for an object of size `rho`.

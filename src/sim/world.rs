@@ -197,7 +197,7 @@ impl GraspWorld {
         let params = IntegrationParameters {
             dt: config.dt,
             num_solver_iterations: config.substeps,
-            num_internal_stabilization_iterations: config.stabilization_iterations,
+            num_internal_stabilization_iterations: config.stabilization_iterations(),
             // Friction stays out of the biased pass (rapier's default): solved there too,
             // it reacted to the penetration-correcting velocities at the L-shape's
             // convex-piece seams and let 22 of 6,898 predicted holds slip.
