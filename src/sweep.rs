@@ -44,8 +44,13 @@ pub struct SweepConfig {
     pub half_angles: Vec<f64>,
     /// Grasps drawn (the same ones at every half-angle).
     pub grasps: u64,
-    /// The campaign seed: grasp i is `sample`'s grasp i.
+    /// The campaign seed: grasp i is `sample`'s grasp i (with [`SweepConfig::explicit`],
+    /// it seeds the simulated wrenches only).
     pub seed: u64,
+    /// Sweep the scenario's explicit `[[grasps]]` (the first [`SweepConfig::grasps`] of
+    /// them, which must be at most their number) instead of random ones; with `sim`, they
+    /// are also the simulated ones. Default false.
+    pub explicit: bool,
     /// The validator at each half-angle (`--sim`), if wanted.
     pub sim: Option<SweepSim>,
     /// The grasps of this shard only (`--shard K/N`; the whole run by default).
@@ -58,6 +63,7 @@ impl Default for SweepConfig {
             half_angles: vec![10.0],
             grasps: 10_000,
             seed: 1,
+            explicit: false,
             sim: None,
             shard: Shard::WHOLE,
         }
@@ -106,6 +112,8 @@ pub struct SweepReport {
     pub grasps: u64,
     /// The seed.
     pub seed: u64,
+    /// Whether the grasps are the scenario's explicit `[[grasps]]` (else random ones).
+    pub explicit: bool,
     /// The torque reference point of ε, `[x, y]`.
     pub torque_reference: [f64; 2],
     /// The torque scale of ε.
@@ -126,11 +134,12 @@ pub struct SweepReport {
     pub elapsed_s: f64,
 }
 
-/// Sweeps the scenario's random grasps (as `sample` draws them; explicit `[[grasps]]` are
-/// ignored) over the half-angles, on all cores.
+/// Sweeps the scenario's random grasps (as `sample` draws them), or with
+/// [`SweepConfig::explicit`] its explicit `[[grasps]]`, over the half-angles, on all cores.
 ///
 /// ```text
 /// grasp i: contacts from random_grasp(polygon, ·, seed, i), drawn once
+///          (explicit: the contacts of the scenario's [[grasps]] entry i)
 /// at each half-angle a: paper_test, wrench_test, α (paper fc), ε (exact fc)
 /// once per grasp: the critical half-angle, for critical.csv
 /// ```
@@ -147,6 +156,9 @@ pub struct SweepReport {
 /// assert_eq!(r.rows.len(), 2);
 /// assert!(r.rows[0].fc_fraction_wrench() <= r.rows[1].fc_fraction_wrench());
 /// assert_eq!(r.critical.fc_count_at(10.0), r.rows[1].tally.wrench(trigrasp_core::Verdict::ForceClosure));
+/// // More explicit grasps than the scenario has (here none) is an error.
+/// let explicit = trigrasp::SweepConfig { explicit: true, ..config };
+/// assert!(trigrasp::sweep(&sc, &explicit, &trigrasp::Progress::hidden()).is_err());
 /// # Ok::<(), trigrasp::Error>(())
 /// ```
 pub fn sweep(
@@ -184,6 +196,16 @@ pub fn sweep_with(
 ) -> Result<SweepReport, Error> {
     let started = Instant::now();
     let frictions = frictions(config)?;
+    if config.explicit && config.grasps > scenario.grasps.len() as u64 {
+        return Err(Error::Usage {
+            option: "--grasps".into(),
+            problem: format!(
+                "{} explicit grasps asked for, the scenario has {}",
+                config.grasps,
+                scenario.grasps.len()
+            ),
+        });
+    }
     if config.sim.is_some() {
         crate::sim::check_simulated_polygon(&scenario.polygon)?;
     }
@@ -210,7 +232,11 @@ pub fn sweep_with(
             .into_par_iter()
             .map(|j| {
                 let i = shard.global(j);
-                let g = random_grasp(&scenario.polygon, frictions[0], config.seed, i);
+                let g = if config.explicit {
+                    Grasp::new(scenario.grasps[i as usize].contacts, frictions[0])
+                } else {
+                    random_grasp(&scenario.polygon, frictions[0], config.seed, i)
+                };
                 let points: Vec<_> = frictions
                     .iter()
                     .map(|&f| evaluate(&g.with_friction(f), &torque))
@@ -238,15 +264,7 @@ pub fn sweep_with(
                     total,
                 });
             }
-            let counts = match sim::simulate_at(
-                scenario,
-                frictions[k],
-                config.seed,
-                s,
-                shard,
-                progress,
-                stop,
-            ) {
+            let counts = match sim::simulate_at(scenario, frictions[k], config, s, progress, stop) {
                 Err(Error::Interrupted { .. }) => {
                     return Err(Error::Interrupted {
                         done: n + k as u64,

@@ -507,3 +507,108 @@ fn sweep_with_sim_resumes_by_half_angle_to_the_same_bytes() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(tree(&part) == tree(&whole), "resumed bytes differ");
 }
+
+/// The paper trapezoid's scenario with `sample`'s first `n` grasps written out as its
+/// explicit `[[grasps]]`, each with its index as id (the id seeds a grasp's wrenches, as
+/// the index does for a random grasp).
+fn trapezoid_with_sampled_grasps(t: &TempDir, n: usize) -> std::path::PathBuf {
+    let trapezoid = scenario("paper-trapezoid");
+    let csv = t.path().join("sampled.csv");
+    ok(&[
+        "sample",
+        s(&trapezoid),
+        "--grasps",
+        &n.to_string(),
+        "--output",
+        s(&csv),
+    ]);
+    let text = fs::read_to_string(&trapezoid).unwrap();
+    let mut text = text[..text.find("[expect]").unwrap()].to_string();
+    let (header, rows) = read_csv(&csv);
+    let col =
+        |r: &Vec<String>, name: &str| r[header.iter().position(|h| h == name).unwrap()].clone();
+    for r in &rows {
+        text += &format!(
+            "\n[[grasps]]\nid = \"{}\"\ncontacts = [[{}, {}], [{}, {}], [{}, {}]]\n",
+            col(r, "id"),
+            col(r, "x1"),
+            col(r, "y1"),
+            col(r, "x2"),
+            col(r, "y2"),
+            col(r, "x3"),
+            col(r, "y3")
+        );
+    }
+    let path = t.path().join("explicit.toml");
+    fs::write(&path, text).unwrap();
+    path
+}
+
+#[test]
+fn explicit_grasps_sweep_like_the_random_grasps_they_copy() {
+    let t = TempDir::new().unwrap();
+    let sc = trapezoid_with_sampled_grasps(&t, 40);
+    let sweep = |dir: &str, extra: &[&str]| {
+        let out = t.path().join(dir);
+        let mut args = vec![
+            "sweep",
+            s(&sc),
+            "--half-angles",
+            "10,30",
+            "--sim",
+            "--wrenches",
+            "2",
+            "--output",
+            s(&out),
+        ];
+        args.extend(extra);
+        (ok(&args), out)
+    };
+    let (text, explicit) = sweep("explicit", &["--explicit"]);
+    assert!(text.contains("40 explicit grasps per half-angle"), "{text}");
+    let (_, random) = sweep("random", &["--grasps", "40"]);
+    for f in ["sweep.csv", "critical.csv"] {
+        assert_eq!(
+            fs::read(explicit.join(f)).unwrap(),
+            fs::read(random.join(f)).unwrap(),
+            "{f}"
+        );
+    }
+    // With --sim, the explicit grasps are validate's: its held grasps at each half-angle.
+    let held = column(&explicit.join("sweep.csv"), "sim_held_fraction");
+    for (k, a) in ["10", "30"].iter().enumerate() {
+        let v = json(&ok(&[
+            "validate",
+            s(&sc),
+            "--half-angle",
+            a,
+            "--wrenches",
+            "2",
+            "--output",
+            s(&t.path().join(format!("v{a}"))),
+            "--json",
+        ]));
+        let m = &v["methods"]["wrench"]["per_grasp"];
+        let n = m["fc_held"].as_u64().unwrap() + m["nonfc_held"].as_u64().unwrap();
+        assert_eq!(held[k] * 40.0, n as f64, "{a}°");
+    }
+}
+
+#[test]
+fn explicit_sweep_without_explicit_grasps_exits_2_and_leaves_nothing() {
+    let t = TempDir::new().unwrap();
+    let dir = t.path().join("out");
+    fails_with(
+        &[
+            "sweep",
+            s(&scenario("paper-trapezoid")),
+            "--explicit",
+            "--half-angles",
+            "10",
+            "--output",
+            s(&dir),
+        ],
+        "--explicit",
+    );
+    assert!(entries(t.path()).is_empty());
+}

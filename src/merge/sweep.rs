@@ -24,6 +24,7 @@ pub fn merge_sweep(set: &ShardSet, out: OutputDir) -> Result<SweepReport, Error>
         half_angles,
         grasps: set.param("grasps")?,
         seed: set.param("seed")?,
+        explicit: set.param::<Option<bool>>("explicit")?.unwrap_or(false),
         sim: set.param::<Option<SweepSim>>("sim")?,
         shard: crate::Shard::WHOLE,
     };

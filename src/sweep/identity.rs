@@ -5,7 +5,8 @@ use crate::journal::{fnv1a64, RunIdentity};
 
 /// The identity of a `sweep` run: the scenario file's bytes (as a hash), the
 /// half-angles (as text, so they compare exactly), the counts, the seed, the `--sim`
-/// settings, and the shard (absent for the whole run). `--json` and the thread count
+/// settings, `explicit` (absent for random grasps), and the shard (absent for the whole
+/// run). `--json` and the thread count
 /// change nothing written and are not part of it.
 ///
 /// ```
@@ -23,6 +24,9 @@ pub fn sweep_identity(scenario_source: &[u8], config: &SweepConfig) -> RunIdenti
         "seed": config.seed,
         "sim": serde_json::to_value(&config.sim).unwrap_or_default(),
     });
+    if config.explicit {
+        params["explicit"] = serde_json::Value::Bool(true);
+    }
     crate::shard::add_to_params(&mut params, config.shard);
     RunIdentity::new("sweep", params)
 }

@@ -207,6 +207,7 @@ impl Accumulator {
             scenario: scenario.name.clone(),
             grasps,
             seed: config.seed,
+            explicit: config.explicit,
             torque_reference: [torque.reference.x, torque.reference.y],
             torque_scale: torque.scale,
             paper_trapezoid: is_paper_trapezoid(scenario),

@@ -4,7 +4,7 @@ use serde::{Deserialize, Serialize};
 use trigrasp_core::Friction;
 
 use crate::{
-    validate, wilson_interval, Error, Progress, Scenario, Shard, SimConfig, ValidateConfig,
+    validate, wilson_interval, Error, Progress, Scenario, SimConfig, SweepConfig, ValidateConfig,
 };
 
 /// What `--sim` runs at each half-angle.
@@ -91,29 +91,30 @@ impl SimCounts {
     }
 }
 
-/// Runs the validator on the scenario's first `config.grasps` random grasps with
-/// `friction` (explicit `[[grasps]]` are ignored, as everywhere in a sweep), those of
-/// `shard` only.
+/// Runs the validator on the sweep's first `config.grasps` grasps with `friction` (its
+/// random grasps, or with `sweep.explicit` the scenario's explicit ones), those of the
+/// sweep's shard only.
 pub(super) fn simulate_at(
     scenario: &Scenario,
     friction: Friction,
-    seed: u64,
+    sweep: &SweepConfig,
     config: &SweepSim,
-    shard: Shard,
     progress: &Progress,
     stop: &std::sync::atomic::AtomicBool,
 ) -> Result<SimCounts, Error> {
     let mut sc = scenario.clone();
     sc.friction = friction;
-    sc.grasps.clear();
+    if !sweep.explicit {
+        sc.grasps.clear();
+    }
     let vc = ValidateConfig {
         grasps: config.grasps,
         wrenches: config.wrenches,
-        seed,
+        seed: sweep.seed,
         sim: config.sim.clone(),
         band: crate::validate::DEFAULT_BAND,
         slide: crate::validate::DEFAULT_SLIDE,
-        shard,
+        shard: sweep.shard,
     };
     // A stop inside the half-angle's simulations ends them at once (validate checks it
     // per grasp); the half-angle is not committed and a resume simulates it again.

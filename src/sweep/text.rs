@@ -6,9 +6,10 @@ impl SweepReport {
     /// A table, one line per half-angle.
     pub fn to_text(&self) -> String {
         let mut s = format!(
-            "{}: {} grasps per half-angle, seed {}, {} half-angles in {:.2} s\n",
+            "{}: {} {}grasps per half-angle, seed {}, {} half-angles in {:.2} s\n",
             self.scenario,
             self.grasps,
+            if self.explicit { "explicit " } else { "" },
             self.seed,
             self.rows.len(),
             self.elapsed_s

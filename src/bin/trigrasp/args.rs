@@ -253,10 +253,16 @@ pub(crate) enum Command {
         )]
         mu: Option<String>,
         /// Grasps per half-angle (default: the scenario's [sampling] grasps, 10000 without
-        /// one).
+        /// one; with --explicit, all the explicit grasps).
         #[arg(long)]
         grasps: Option<u64>,
-        /// The seed (default: the scenario's [sampling] seed).
+        /// Sweep the scenario's explicit [[grasps]] instead of random ones (the first N
+        /// with --grasps N, all of them when N is larger); with --sim they are the
+        /// simulated ones too, as `validate` takes them. Exit 2 when the scenario has none.
+        #[arg(long)]
+        explicit: bool,
+        /// The seed (default: the scenario's [sampling] seed; with --explicit it seeds
+        /// the simulated wrenches only).
         #[arg(long)]
         seed: Option<u64>,
         /// Also run the rapier2d validator at each half-angle.

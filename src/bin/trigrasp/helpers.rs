@@ -346,10 +346,11 @@ pub(crate) const VALIDATE_GATE_KEYS: [&str; 3] = [
 ];
 
 /// Explains on standard error what `--grasps N` means beside a scenario's explicit
-/// `[[grasps]]` (the README's "The CLI" section states the rule): `validate` runs the
-/// first `N` of them (all of them when `N` is larger), `sample` draws `N` random grasps
-/// and leaves them out. Silent without `--grasps`, without explicit grasps, and when
-/// `validate` is asked for exactly as many as there are.
+/// `[[grasps]]` (the README's "The CLI" section states the rule): `validate` and `sweep
+/// --explicit` run the first `N` of them (all of them when `N` is larger), `sample` and
+/// `sweep` draw `N` random grasps and leave them out. Silent without `--grasps`, without
+/// explicit grasps, and when the explicit grasps are asked for exactly as many as there
+/// are.
 pub(crate) fn note_grasps_beside_explicit(
     command: &str,
     grasps: Option<u64>,
@@ -361,20 +362,36 @@ pub(crate) fn note_grasps_beside_explicit(
     if m == 0 {
         return;
     }
+    let takes_explicit = matches!(command, "validate" | "sweep --explicit");
     match command {
-        "validate" if n < m => eprintln!(
-            "note: --grasps {n}: validate runs the first {n} of the scenario's {m} explicit [[grasps]]"
+        _ if takes_explicit && n < m => eprintln!(
+            "note: --grasps {n}: {command} runs the first {n} of the scenario's {m} explicit [[grasps]]"
         ),
-        "validate" if n > m => eprintln!(
-            "note: --grasps {n}: the scenario has {m} explicit [[grasps]]; validate runs those {m} \
+        _ if takes_explicit && n > m => eprintln!(
+            "note: --grasps {n}: the scenario has {m} explicit [[grasps]]; {command} runs those {m} \
              (--grasps draws random grasps only for a scenario without [[grasps]])"
         ),
-        "validate" => {}
+        _ if takes_explicit => {}
         _ => eprintln!(
             "note: --grasps {n}: {command} draws {n} random grasps; the scenario's {m} explicit \
              [[grasps]] are not among them (check and validate take them)"
         ),
     }
+}
+
+/// How many explicit grasps `sweep --explicit` runs: `--grasps N` (at least 1), at most
+/// the scenario's explicit grasps, all of them by default; a usage error naming
+/// `--explicit` when the scenario has none.
+pub(crate) fn explicit_count(sc: &trigrasp::Scenario, grasps: Option<u64>) -> Result<u64, Error> {
+    let m = sc.grasps.len() as u64;
+    if m == 0 {
+        return Err(Error::Usage {
+            option: "--explicit".into(),
+            problem: "the scenario has no [[grasps]] to sweep".into(),
+        });
+    }
+    note_grasps_beside_explicit("sweep --explicit", grasps, sc);
+    Ok(checked_grasps(grasps.unwrap_or(m))?.min(m))
 }
 
 /// Says on standard error which of the scenario's `[expect]` keys `command` does not

@@ -305,6 +305,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             half_angles,
             mu,
             grasps,
+            explicit,
             seed,
             sim,
             sim_grasps,
@@ -333,7 +334,11 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
                 }
             };
             let (sc, source) = load_scenario(&scenario)?;
-            let grasps = grasps.unwrap_or(sc.sampling.grasps);
+            let grasps = if explicit {
+                explicit_count(&sc, grasps)?
+            } else {
+                grasps.unwrap_or(sc.sampling.grasps)
+            };
             let choice = shard;
             let shard = shard_of(&choice);
             let sim = if sim {
@@ -349,6 +354,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
                 half_angles: half_angles.values().to_vec(),
                 grasps,
                 seed: seed.unwrap_or(sc.sampling.seed),
+                explicit,
                 sim,
                 shard,
             };
@@ -367,11 +373,11 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             record_command(&output, shard, mode(resume, force))?;
             announce_shard(&choice, grasps);
             note_unchecked(&sc.expect, &[], "sweep");
-            if !sc.grasps.is_empty() {
+            if !sc.grasps.is_empty() && !explicit {
                 eprintln!(
                     "note: sweep runs random grasps (as sample draws them), with --sim too; \
-                     the scenario's {} explicit [[grasps]] are not swept (validate and check \
-                     take them)",
+                     the scenario's {} explicit [[grasps]] are not swept (--explicit sweeps \
+                     them)",
                     sc.grasps.len()
                 );
             }
