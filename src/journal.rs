@@ -180,6 +180,11 @@ pub struct Manifest {
     pub files: BTreeMap<String, FileSum>,
     /// The command's own committed state (e.g. how many side files it has written).
     pub extra: serde_json::Value,
+    /// Whether the finished run's records file was dropped
+    /// ([`Journal::drop_records_at_finish`]): its results are final, and it can be
+    /// neither resumed nor merged. Absent (false) otherwise.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub journal_dropped: bool,
 }
 
 /// Whether to start a run or continue one.
@@ -284,6 +289,8 @@ pub struct Journal {
     manifest: Manifest,
     writers: Vec<(String, BufWriter<SummedFile>)>,
     started: bool,
+    keep_records: bool,
+    write_records: bool,
     _lock: RunLock,
 }
 
@@ -434,6 +441,16 @@ impl Journal {
                         ),
                     ));
                 }
+                if manifest.journal_dropped {
+                    return Err(usage(
+                        "--resume",
+                        format!(
+                            "{} holds a finished run whose journal was dropped: its results \
+                             are final and there is nothing to resume (--force makes it again)",
+                            dir.display()
+                        ),
+                    ));
+                }
                 if manifest.units_done == 0 && !manifest.complete {
                     // Nothing of the run is committed, not even what it writes before its
                     // first unit (CSV headers): start it again, as a fresh run would.
@@ -474,6 +491,8 @@ impl Journal {
                     manifest,
                     writers,
                     started: false,
+                    keep_records: true,
+                    write_records: true,
                     _lock: lock,
                 })
             }
@@ -501,6 +520,7 @@ impl Journal {
                 .map(|n| (n.clone(), FileSum::of(b"")))
                 .collect(),
             extra: serde_json::Value::Null,
+            journal_dropped: false,
         };
         // The manifest first: a crash between it and the truncation leaves a resumable
         // empty run (which a resume starts again), never a "complete" one with truncated
@@ -519,6 +539,8 @@ impl Journal {
             manifest,
             writers,
             started: true,
+            keep_records: true,
+            write_records: true,
             _lock: lock,
         })
     }
@@ -599,6 +621,9 @@ impl Journal {
 
     /// Appends one state record (one JSON line) for a finished unit.
     pub fn record<T: Serialize>(&mut self, value: &T) -> Result<(), Error> {
+        if !self.write_records {
+            return Ok(());
+        }
         let name = format!("{JOURNAL_DIR}/{RECORDS_FILE}");
         let path = self.dir.join(&name);
         let w = self.writer(&name)?;
@@ -638,10 +663,49 @@ impl Journal {
         write_manifest(&self.dir, &self.manifest)
     }
 
-    /// The last commit: as [`Journal::commit`], and marks the run complete.
+    /// The last commit: as [`Journal::commit`], and marks the run complete; then, after
+    /// [`Journal::drop_records_at_finish`], drops the records file.
+    ///
+    /// ```text
+    /// dropping: 1. the complete manifest with its records (a finished run as any other)
+    ///           2. the manifest without them, journal_dropped (atomic rename, fsync)
+    ///           3. the records file unlinked
+    /// ```
+    ///
+    /// A kill between 2 and 3 leaves an unlisted records file, which nothing reads (a
+    /// resume and a merge of the run are refused, whatever its bytes).
     pub fn finish(mut self, units_done: u64, extra: serde_json::Value) -> Result<(), Error> {
         self.manifest.complete = true;
-        self.commit(units_done, extra)
+        self.commit(units_done, extra)?;
+        if self.keep_records {
+            return Ok(());
+        }
+        let name = format!("{JOURNAL_DIR}/{RECORDS_FILE}");
+        self.manifest.files.remove(&name);
+        self.manifest.journal_dropped = true;
+        write_manifest(&self.dir, &self.manifest)?;
+        self.writers.retain(|(n, _)| *n != name);
+        let path = self.dir.join(&name);
+        match fs::remove_file(&path) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(Error::io(&path, e)),
+            _ => Ok(()),
+        }
+    }
+
+    /// Makes [`Journal::finish`] drop the records file of the finished run, for a run
+    /// nobody will resume or merge (a merged run, a whole run that need not be kept
+    /// resumable): its results and their checksums stay; the records, about 15 bytes
+    /// per grasp and half-angle of a sweep and 560 per grasp of a validate run, go.
+    pub fn drop_records_at_finish(&mut self) {
+        self.keep_records = false;
+    }
+
+    /// Writes no records at all ([`Journal::record`] does nothing) and drops the empty
+    /// records file at [`Journal::finish`]: for a run written in one go into a staging
+    /// directory that a crash discards (a merge), never for one that may be resumed.
+    pub fn skip_records(&mut self) {
+        self.keep_records = false;
+        self.write_records = false;
     }
 }
 

@@ -1,4 +1,4 @@
-//! `trigrasp merge`: shard outputs combined into exactly what one unsharded run writes
+//! `trigrasp merge`: shard outputs combined into exactly the results one unsharded run writes
 //! (`sample`'s directory form, `validate`, `sweep`).
 //!
 //! ```text
@@ -12,7 +12,9 @@
 //!    (i div N)-th of shard i mod N), and everything derived (summaries, quantiles,
 //!    critical.csv, charts, disagreement numbering) is recomputed by the code paths of
 //!    the unsharded run, from the same records
-//! 4. all of it goes to a temporary directory beside --output, renamed into place
+//! 4. all of it goes to a temporary directory beside --output, renamed into place;
+//!    the merged run's own journal records only with keep_journal (otherwise the
+//!    shards keep theirs and the merged run is final: neither resumable nor mergeable)
 //! ```
 //!
 //! Any refusal is an [`Error::Usage`] (exit code 2) and writes nothing.
@@ -101,6 +103,14 @@ impl ShardSet {
                     dir.display()
                 ))
             })?;
+            if m.journal_dropped {
+                return Err(refuse(format!(
+                    "{} is a finished {} run whose journal was dropped: it cannot be merged \
+                     (a shard keeps its journal until merged)",
+                    dir.display(),
+                    m.identity.command
+                )));
+            }
             if !m.complete {
                 return Err(refuse(format!(
                     "{} is an unfinished {} shard ({} units done); finish it with --resume first",
@@ -300,15 +310,24 @@ pub enum Merged {
 /// ```
 /// let d = tempfile::tempdir()?;
 /// let out = d.path().join("out");
-/// let err = trigrasp::merge(&[d.path().to_path_buf()], &out, Mode::Fresh).unwrap_err();
+/// let err = trigrasp::merge(&[d.path().to_path_buf()], &out, Mode::Fresh, false).unwrap_err();
 /// assert!(err.to_string().contains("holds no trigrasp run"));
 /// # use trigrasp::journal::Mode;
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 ///
 /// `mode` is [`Mode::Fresh`], or [`Mode::Force`] to replace a merged run already in
-/// `output` (see [`crate::journal::claim`], which refuses the rest).
-pub fn merge(dirs: &[PathBuf], output: &Path, mode: Mode) -> Result<Merged, Error> {
+/// `output` (see [`crate::journal::claim`], which refuses the rest). Without
+/// `keep_journal` the merged `sweep` or `validate` run has no records file (the shards
+/// hold them; see [`crate::journal::Journal::drop_records_at_finish`]): its results are
+/// the unsharded run's, byte for byte, but it can be neither resumed nor merged again.
+/// With it, the merged directory is the unsharded run's whole, journal included.
+pub fn merge(
+    dirs: &[PathBuf],
+    output: &Path,
+    mode: Mode,
+    keep_journal: bool,
+) -> Result<Merged, Error> {
     let set = ShardSet::open(dirs)?;
     if dirs.iter().any(|d| same_path(d, output)) {
         return Err(refuse(format!(
@@ -319,8 +338,10 @@ pub fn merge(dirs: &[PathBuf], output: &Path, mode: Mode) -> Result<Merged, Erro
     let out = OutputDir::create(output, &set.identity.command, mode)?;
     match set.identity.command.as_str() {
         "sample" => merge_sample(&set, out).map(|s| Merged::Sample(Box::new(s))),
-        "sweep" => merge_sweep(&set, out).map(|r| Merged::Sweep(Box::new(r))),
-        "validate" => merge_validate(&set, out).map(|s| Merged::Validate(Box::new(s))),
+        "sweep" => merge_sweep(&set, out, keep_journal).map(|r| Merged::Sweep(Box::new(r))),
+        "validate" => {
+            merge_validate(&set, out, keep_journal).map(|s| Merged::Validate(Box::new(s)))
+        }
         other => Err(refuse(format!("cannot merge {other} runs"))),
     }
 }

@@ -76,6 +76,15 @@ fn run_tree(dir: &Path) -> std::collections::BTreeMap<String, Vec<u8>> {
     t
 }
 
+/// The results of a run directory: [`run_tree`] without the journal's records and the
+/// manifest that lists them (a merge without `--keep-journal` drops the records).
+fn results_tree(dir: &Path) -> std::collections::BTreeMap<String, Vec<u8>> {
+    let mut t = run_tree(dir);
+    t.remove(".trigrasp-run/records.jsonl");
+    t.remove(".trigrasp-run/manifest.json");
+    t
+}
+
 /// Merges `dirs` into `out`; returns (exit code, stdout, stderr).
 fn merge(dirs: &[PathBuf], out: &Path, extra: &[&str]) -> (Option<i32>, String, String) {
     let mut a = vec!["merge".to_string()];
@@ -114,13 +123,22 @@ fn four_sweep_shards_merge_to_the_bytes_of_the_single_run() {
         dirs.push(d);
     }
     let merged = t.path().join("merged");
-    let (code, stdout, err) = merge(&dirs, &merged, &["--json"]);
+    let (code, stdout, err) = merge(&dirs, &merged, &["--json", "--keep-journal"]);
     assert_eq!(code, Some(0), "{err}");
     assert!(
         run_tree(&merged) == run_tree(&single),
         "merged bytes differ"
     );
     assert!(!merged.join(".trigrasp-run/command.json").exists());
+    // Without --keep-journal: the same results, and no second copy of the records.
+    let lean = t.path().join("lean");
+    let (code, _, err) = merge(&dirs, &lean, &[]);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(
+        results_tree(&lean) == results_tree(&single),
+        "merged results differ"
+    );
+    assert!(!lean.join(".trigrasp-run/records.jsonl").exists());
     assert_eq!(
         untimed(&stdout),
         untimed(&String::from_utf8_lossy(&o.stdout))
@@ -165,7 +183,7 @@ fn four_validate_shards_from_flags_slurm_and_kubernetes_merge_to_the_single_run(
         dirs.push(d);
     }
     let merged = t.path().join("merged");
-    let (code, stdout, err) = merge(&dirs, &merged, &["--json"]);
+    let (code, stdout, err) = merge(&dirs, &merged, &["--json", "--keep-journal"]);
     assert_eq!(code, Some(0), "{err}");
     assert!(
         !entries(&single.join("disagreements")).is_empty(),
@@ -179,6 +197,26 @@ fn four_validate_shards_from_flags_slurm_and_kubernetes_merge_to_the_single_run(
         untimed(&stdout),
         untimed(&String::from_utf8_lossy(&o.stdout))
     );
+    let lean = t.path().join("lean");
+    let (code, _, err) = merge(&dirs, &lean, &[]);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(
+        results_tree(&lean) == results_tree(&single),
+        "merged results differ"
+    );
+    assert!(!lean.join(".trigrasp-run/records.jsonl").exists());
+    // A whole validate run drops its own records with --drop-journal, results unchanged.
+    let dropped = t.path().join("dropped");
+    let a: Vec<String> = validate_args(&dropped, "1")
+        .into_iter()
+        .chain(owned(&["--drop-journal"]))
+        .collect();
+    run_args(&a, &[]);
+    assert!(
+        results_tree(&dropped) == results_tree(&single),
+        "dropped results differ"
+    );
+    assert!(!dropped.join(".trigrasp-run/records.jsonl").exists());
 }
 
 /// Four finished validate shards of seed 1 in `t`, and shard 1 of seed 2.
@@ -379,7 +417,7 @@ fn the_slurm_array_script_runs_under_a_fake_task_loop_and_merges_to_the_single_r
     ]);
     run_args(&a, &[]);
     assert!(
-        run_tree(&campaign.join("merged")) == run_tree(&single),
+        results_tree(&campaign.join("merged")) == results_tree(&single),
         "merged bytes differ"
     );
 }

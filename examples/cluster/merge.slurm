@@ -3,7 +3,8 @@
 #   sbatch --dependency=afterok:<array job id> examples/cluster/merge.slurm
 # (TRIGRASP and OUT must reach this job too: export them before both sbatch commands, as
 # sbatch passes the submitting shell's environment by default).
-# combines $OUT/shards/* into $OUT/merged, byte for byte what one unsharded sweep writes.
+# combines $OUT/shards/* into $OUT/merged: the results one unsharded sweep writes, byte for
+# byte, without a second copy of the shards' journals (add --keep-journal for one).
 # It refuses (exit 2, nothing written) a missing, duplicated or unfinished shard.
 #SBATCH --job-name=trigrasp-merge
 #SBATCH --cpus-per-task=1

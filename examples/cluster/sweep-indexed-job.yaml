@@ -2,7 +2,7 @@
 # (--shards N: trigrasp reads K from JOB_COMPLETION_INDEX, which Kubernetes sets, and N
 # from the flag; without --shards the variable is ignored) into /data/shards/K on a
 # shared volume; the merge Job waits until all N shards are complete and writes
-# /data/merged, byte for byte what one unsharded sweep writes.
+# /data/merged: the results one unsharded sweep writes, byte for byte.
 #
 #   kubectl apply -f examples/cluster/sweep-indexed-job.yaml
 #   kubectl wait --for=condition=complete job/trigrasp-merge --timeout=24h

@@ -12,7 +12,11 @@ use crate::{
 /// Merges the shards of a sweep into `out`: the grasp records interleaved by global
 /// index, the simulation counts summed per half-angle, then the report, `sweep.csv`,
 /// `critical.csv` and the charts rebuilt from them as the unsharded run builds them.
-pub fn merge_sweep(set: &ShardSet, out: OutputDir) -> Result<SweepReport, Error> {
+pub fn merge_sweep(
+    set: &ShardSet,
+    out: OutputDir,
+    keep_journal: bool,
+) -> Result<SweepReport, Error> {
     let started = Instant::now();
     let half_angles: Vec<String> = set.param("half_angles")?;
     let half_angles = half_angles
@@ -31,6 +35,9 @@ pub fn merge_sweep(set: &ShardSet, out: OutputDir) -> Result<SweepReport, Error>
     let frictions = frictions(&config)?;
     let target = out.path("");
     let mut merged = SweepOutput::open(&target, &set.identity, set.source.as_bytes(), Mode::Fresh)?;
+    if !keep_journal {
+        merged.skip_journal();
+    }
     let mut acc = Accumulator::new(frictions.len());
     let mut shards = set.records()?;
     for i in 0..config.grasps {

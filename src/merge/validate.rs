@@ -57,7 +57,11 @@ impl Rows {
 /// Merges the shards of a validation into `out`: `grasps.csv`, `trials.csv` and the
 /// journal records interleaved by global index, the disagreement files renumbered in
 /// global order, and the summary rebuilt from the records as the unsharded run builds it.
-pub fn merge_validate(set: &ShardSet, out: OutputDir) -> Result<ValidateSummary, Error> {
+pub fn merge_validate(
+    set: &ShardSet,
+    out: OutputDir,
+    keep_journal: bool,
+) -> Result<ValidateSummary, Error> {
     let started = Instant::now();
     let config = ValidateConfig {
         grasps: set.param("grasps")?,
@@ -72,6 +76,9 @@ pub fn merge_validate(set: &ShardSet, out: OutputDir) -> Result<ValidateSummary,
     let target = out.path("");
     let mut merged =
         ValidateOutput::open(&target, &set.identity, set.source.as_bytes(), Mode::Fresh)?;
+    if !keep_journal {
+        merged.skip_journal();
+    }
     let mut records = set.records()?;
     let n = set.dirs.len();
     let mut grasps = (0..n)

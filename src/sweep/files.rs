@@ -110,6 +110,19 @@ pub struct SweepOutput {
 }
 
 impl SweepOutput {
+    /// Drops the journal's records file when the run finishes (see
+    /// [`Journal::drop_records_at_finish`]): a finished run that cannot be resumed or
+    /// merged, without its largest file.
+    pub fn drop_journal_at_finish(&mut self) {
+        self.journal.drop_records_at_finish();
+    }
+
+    /// Writes no journal records at all (see [`Journal::skip_records`]): for a merge,
+    /// written in one go into a staging directory.
+    pub fn skip_journal(&mut self) {
+        self.journal.skip_records();
+    }
+
     /// Opens the output directory `dir` for the run `identity` (created if absent; see
     /// [`crate::journal::claim`] for the directories refused; a replaced run's results
     /// are removed at once, other files kept), and

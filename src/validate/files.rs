@@ -26,6 +26,19 @@ pub struct ValidateOutput {
 }
 
 impl ValidateOutput {
+    /// Drops the journal's records file when the run finishes (see
+    /// [`Journal::drop_records_at_finish`]): a finished run that cannot be resumed or
+    /// merged, without its largest file.
+    pub fn drop_journal_at_finish(&mut self) {
+        self.journal.drop_records_at_finish();
+    }
+
+    /// Writes no journal records at all (see [`Journal::skip_records`]): for a merge,
+    /// written in one go into a staging directory.
+    pub fn skip_journal(&mut self) {
+        self.journal.skip_records();
+    }
+
     /// Opens `dir` for the run `identity`, keeping a copy of the scenario's `source` in
     /// the journal (for `merge`): [`Mode::Fresh`] starts it (creating `dir` if
     /// absent; an existing directory holding no run keeps its other files),

@@ -211,6 +211,11 @@ pub(crate) enum Command {
         /// without it such a directory is refused (exit 2).
         #[arg(long, requires = "output", conflicts_with = "resume")]
         force: bool,
+        /// When the run finishes, drop its journal's records (DIR/.trigrasp-run/records.jsonl,
+        /// about 560 bytes a grasp with 2 wrenches): the results stay, but the run can be
+        /// neither resumed nor merged. Not with a shard (merge needs its journal).
+        #[arg(long, requires = "output")]
+        drop_journal: bool,
         /// Sharding (see `ShardArgs`).
         #[command(flatten)]
         shard: ShardArgs,
@@ -295,6 +300,11 @@ pub(crate) enum Command {
         /// without it such a directory is refused (exit 2).
         #[arg(long, conflicts_with = "resume")]
         force: bool,
+        /// When the run finishes, drop its journal's records (DIR/.trigrasp-run/records.jsonl,
+        /// about 15 bytes a grasp and half-angle): the results stay, but the run can be
+        /// neither resumed nor merged. Not with a shard (merge needs its journal).
+        #[arg(long)]
+        drop_journal: bool,
         /// Sharding (see `ShardArgs`).
         #[command(flatten)]
         shard: ShardArgs,
@@ -320,6 +330,12 @@ pub(crate) enum Command {
         /// is refused, exit 2).
         #[arg(long)]
         force: bool,
+        /// Also write the merged run's journal (the shards' records interleaved), so that
+        /// the merged directory is the unsharded run's, byte for byte, and can itself be
+        /// resumed or merged. Without it a merged sweep or validate run has no records
+        /// file: the shards keep theirs, and the journal is not duplicated.
+        #[arg(long)]
+        keep_journal: bool,
         /// Do not check the run's [expect] gate (exit 0 whatever it says).
         #[arg(long)]
         no_expect: bool,

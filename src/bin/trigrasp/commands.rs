@@ -111,7 +111,7 @@ pub(crate) fn run_validate(
     output: Option<PathBuf>,
     (resume, mode): (bool, trigrasp::journal::Mode),
     shard: Option<trigrasp::ShardChoice>,
-    (json, no_expect): (bool, bool),
+    (json, no_expect, drop_journal): (bool, bool, bool),
 ) -> anyhow::Result<Outcome> {
     let (mut sc, source) = load_scenario(&scenario)?;
     sc.friction = friction_or(friction, sc.friction)?;
@@ -154,6 +154,7 @@ pub(crate) fn run_validate(
     };
     let choice = shard;
     let shard = shard_of(&choice);
+    refuse_dropped_shard_journal(drop_journal, shard)?;
     let config = trigrasp::ValidateConfig {
         grasps: checked_grasps(grasps.unwrap_or(default_grasps))?,
         wrenches,
@@ -175,6 +176,9 @@ pub(crate) fn run_validate(
         .as_deref()
         .map(|dir| trigrasp::ValidateOutput::open(dir, &identity, source.as_bytes(), mode))
         .transpose()?;
+    if let (Some(o), true) = (out.as_mut(), drop_journal) {
+        o.drop_journal_at_finish();
+    }
     if let Some(dir) = output.as_deref() {
         record_command(dir, shard, mode)?;
     }

@@ -436,3 +436,17 @@ pub(crate) fn checked_grasps(grasps: u64) -> Result<u64, Error> {
     }
     Ok(grasps)
 }
+
+/// `--drop-journal` with a shard is a usage error: `merge` needs each shard's journal.
+pub(crate) fn refuse_dropped_shard_journal(
+    drop_journal: bool,
+    shard: trigrasp::Shard,
+) -> Result<(), Error> {
+    if drop_journal && !shard.is_whole() {
+        return Err(Error::Usage {
+            option: "--drop-journal".into(),
+            problem: "not with a shard: merge needs each shard's journal".into(),
+        });
+    }
+    Ok(())
+}

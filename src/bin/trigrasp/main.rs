@@ -254,6 +254,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             output,
             resume,
             force,
+            drop_journal,
             shard,
             json,
         } => run_validate(
@@ -268,17 +269,18 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             output,
             (resume, mode(resume, force)),
             shard.resolve()?,
-            (json, no_expect),
+            (json, no_expect, drop_journal),
         ),
         Command::Calibrate(args) => calibrate::run_calibrate(args),
         Command::Merge {
             dirs,
             output,
             force,
+            keep_journal,
             no_expect,
             json,
         } => {
-            let merged = trigrasp::merge(&dirs, &output, mode(false, force))?;
+            let merged = trigrasp::merge(&dirs, &output, mode(false, force), keep_journal)?;
             match merged {
                 trigrasp::Merged::Sample(mut s) => {
                     if no_expect {
@@ -314,6 +316,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             output,
             resume,
             force,
+            drop_journal,
             shard,
             json,
         } => {
@@ -341,6 +344,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             };
             let choice = shard;
             let shard = shard_of(&choice);
+            refuse_dropped_shard_journal(drop_journal, shard)?;
             let sim = if sim {
                 Some(trigrasp::SweepSim {
                     grasps: sim_grasps.unwrap_or(grasps).min(grasps),
@@ -371,6 +375,9 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
                 mode(resume, force),
             )?;
             record_command(&output, shard, mode(resume, force))?;
+            if drop_journal {
+                out.drop_journal_at_finish();
+            }
             announce_shard(&choice, grasps);
             note_unchecked(&sc.expect, &[], "sweep");
             if !sc.grasps.is_empty() && !explicit {
