@@ -14,20 +14,19 @@ use tempfile::TempDir;
 
 const RECORDS: &str = ".trigrasp-run/records.jsonl";
 
-fn sweep(out: &Path, extra: &[&str]) -> std::process::Output {
+/// `sweep` of 300 trapezoid grasps at 5° and 10° into `out`, then `extra`.
+fn sweep_args(out: &Path, extra: &[&str]) -> Vec<String> {
     let trapezoid = scenario("paper-trapezoid");
-    let mut a = vec![
-        "sweep",
-        s(&trapezoid),
-        "--half-angles",
-        "5,10",
-        "--grasps",
-        "300",
-        "--output",
-        s(out),
-    ];
-    a.extend(extra);
-    run(&a)
+    ["sweep", s(&trapezoid), "--half-angles", "5,10"]
+        .into_iter()
+        .chain(["--grasps", "300", "--output", s(out)])
+        .chain(extra.iter().copied())
+        .map(String::from)
+        .collect()
+}
+
+fn sweep(out: &Path, extra: &[&str]) -> std::process::Output {
+    run_owned(&sweep_args(out, extra))
 }
 
 /// The run's results: its tree without the records, the manifest that lists them and
@@ -99,24 +98,12 @@ fn drop_journal_with_a_shard_is_refused_and_leaves_nothing() {
 /// Kills `sweep --drop-journal` at the system call `name` number `when` (the main
 /// thread's); returns whether it was killed.
 fn killed_at(dir: &Path, out: &Path, name: &str, when: u32) -> bool {
-    let trapezoid = scenario("paper-trapezoid");
     let inject = format!("inject={name}:signal=SIGKILL:when={when}");
-    let o = traced(
-        dir,
-        &["-o", "/dev/null", "-e", &inject],
-        &[
-            "sweep",
-            s(&trapezoid),
-            "--half-angles",
-            "5,10",
-            "--grasps",
-            "300",
-            "--output",
-            s(out),
-            "--drop-journal",
-        ],
-    );
-    !o.status.success()
+    let args = sweep_args(out, &["--drop-journal"]);
+    let a: Vec<&str> = args.iter().map(String::as_str).collect();
+    !traced(dir, &["-o", "/dev/null", "-e", &inject], &a)
+        .status
+        .success()
 }
 
 #[test]
@@ -132,26 +119,10 @@ fn a_run_killed_while_dropping_its_journal_keeps_its_finished_results() {
     // records) and the unlink of the records after it.
     let log = t.path().join("log");
     let traced_out = t.path().join("traced");
-    let o = traced(
-        t.path(),
-        &[
-            "-o",
-            s(&log),
-            "-e",
-            "trace=rename,renameat,renameat2,unlink,unlinkat",
-        ],
-        &[
-            "sweep",
-            s(&scenario("paper-trapezoid")),
-            "--half-angles",
-            "5,10",
-            "--grasps",
-            "300",
-            "--output",
-            s(&traced_out),
-            "--drop-journal",
-        ],
-    );
+    let args = sweep_args(&traced_out, &["--drop-journal"]);
+    let a: Vec<&str> = args.iter().map(String::as_str).collect();
+    let calls_traced = "trace=rename,renameat,renameat2,unlink,unlinkat";
+    let o = traced(t.path(), &["-o", s(&log), "-e", calls_traced], &a);
     assert!(o.status.success());
     let text = fs::read_to_string(&log).unwrap();
     let calls = traced_calls(&log, "rename,renameat,renameat2,unlink,unlinkat");

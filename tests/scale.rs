@@ -85,6 +85,18 @@ fn results_tree(dir: &Path) -> std::collections::BTreeMap<String, Vec<u8>> {
     t
 }
 
+/// A merge of `dirs` into `lean` without `--keep-journal`: the results of `single`, and
+/// no second copy of the records.
+fn assert_lean_merge(dirs: &[PathBuf], lean: &Path, single: &Path) {
+    let (code, _, err) = merge(dirs, lean, &[]);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(
+        results_tree(lean) == results_tree(single),
+        "merged results differ"
+    );
+    assert!(!lean.join(".trigrasp-run/records.jsonl").exists());
+}
+
 /// Merges `dirs` into `out`; returns (exit code, stdout, stderr).
 fn merge(dirs: &[PathBuf], out: &Path, extra: &[&str]) -> (Option<i32>, String, String) {
     let mut a = vec!["merge".to_string()];
@@ -130,15 +142,7 @@ fn four_sweep_shards_merge_to_the_bytes_of_the_single_run() {
         "merged bytes differ"
     );
     assert!(!merged.join(".trigrasp-run/command.json").exists());
-    // Without --keep-journal: the same results, and no second copy of the records.
-    let lean = t.path().join("lean");
-    let (code, _, err) = merge(&dirs, &lean, &[]);
-    assert_eq!(code, Some(0), "{err}");
-    assert!(
-        results_tree(&lean) == results_tree(&single),
-        "merged results differ"
-    );
-    assert!(!lean.join(".trigrasp-run/records.jsonl").exists());
+    assert_lean_merge(&dirs, &t.path().join("lean"), &single);
     assert_eq!(
         untimed(&stdout),
         untimed(&String::from_utf8_lossy(&o.stdout))
@@ -197,14 +201,7 @@ fn four_validate_shards_from_flags_slurm_and_kubernetes_merge_to_the_single_run(
         untimed(&stdout),
         untimed(&String::from_utf8_lossy(&o.stdout))
     );
-    let lean = t.path().join("lean");
-    let (code, _, err) = merge(&dirs, &lean, &[]);
-    assert_eq!(code, Some(0), "{err}");
-    assert!(
-        results_tree(&lean) == results_tree(&single),
-        "merged results differ"
-    );
-    assert!(!lean.join(".trigrasp-run/records.jsonl").exists());
+    assert_lean_merge(&dirs, &t.path().join("lean"), &single);
     // A whole validate run drops its own records with --drop-journal, results unchanged.
     let dropped = t.path().join("dropped");
     let a: Vec<String> = validate_args(&dropped, "1")
