@@ -4,7 +4,7 @@
 use nalgebra::Point2;
 
 use crate::contact::unit;
-use crate::predicate::Sign;
+use crate::predicate::{edge_moment, EdgeKind, ExactEdge, Sign};
 use crate::{ConeEdge, FrictionCone};
 
 /// The ordered pairs `(i, j)` with `k` the third contact, in the order they are applied
@@ -57,10 +57,14 @@ pub struct Disposition {
 /// possible edge directions are finitely many (the two original edges and the four
 /// directions to the other contacts), so this terminates; [`MAX_PASSES`] is a safety
 /// bound far above what that argument allows. Moved edges are tagged with the contact
-/// they point at, so their moment about it is exactly zero.
+/// they point at, so their moment about it is exactly zero; their moment about the third
+/// contact is signed exactly on the difference `C_t − C_c` (an orientation of three
+/// contacts), never on the rounded unit direction stored for drawing.
 ///
 /// Edge cases: a cone with both edges on the line `C_kC_i` (a ray through `C_k`) gives no
-/// sign σ and trims nothing; coincident contacts give zero moments and trim nothing. When
+/// sign σ and trims nothing. Coincident contacts (where the paper is silent: it assumes
+/// three distinct points) give exactly zero moments about each other, so a pivot that
+/// coincides with a contact trims nothing: H is literally applied and blind there. When
 /// the other edge of cone `j` already lies on the line, the cone becomes that ray.
 ///
 /// ```
@@ -134,11 +138,44 @@ fn moment(
 ) -> [Sign; 2] {
     *moments[i][k].get_or_insert_with(|| {
         let pivot = cones[k].apex;
-        [
-            cones[i].moment_sign(0, pivot, k),
-            cones[i].moment_sign(1, pivot, k),
-        ]
+        [0, 1].map(|b| edge_moment(&exact_edge(cones, i, b), pivot))
     })
+}
+
+/// Edge `b` of cone `c` as the paper's test signs it, exactly: an untrimmed edge as
+/// given, a trimmed one (tagged `t`) as the difference `±(C_t − C_c)` itself, never its
+/// rounded unit direction.
+///
+/// ```text
+/// along = None      → Given(dir)
+/// along = Some(t)   → Toward { to: C_t, forward }, forward ⇔ dir points the way of C_t − C_c
+/// ```
+///
+/// Every tagged edge lies exactly on the line `C_c C_t` with `C_t ≠ C_c` (H trims only
+/// against a non-zero moment about `C_t`, and a ray keeps an edge whose moment about `C_t`
+/// is exactly zero), so the sense is read off exactly from the signs of the larger
+/// component of the rounded difference `fl(C_t − C_c)` and of the stored direction
+/// (rounding never changes the sign of a difference, and `unit` keeps component signs).
+pub(crate) fn exact_edge(cones: &[FrictionCone; 3], c: usize, b: usize) -> ExactEdge {
+    let cone = &cones[c];
+    let e = cone.edges[b];
+    let kind = match e.along {
+        None => EdgeKind::Given(e.dir),
+        Some(t) => {
+            let to = cones[t].apex;
+            let d = to - cone.apex;
+            let forward = if d.x.abs() >= d.y.abs() {
+                (d.x > 0.0) == (e.dir.x > 0.0)
+            } else {
+                (d.y > 0.0) == (e.dir.y > 0.0)
+            };
+            EdgeKind::Toward { to, forward }
+        }
+    };
+    ExactEdge {
+        apex: cone.apex,
+        kind,
+    }
 }
 
 /// `Some(σ)` when every force of a cone, whose edges have these moment signs about a

@@ -85,7 +85,9 @@ pub use measure::{
     paper_measure, AngularSpans, ContactMeasure, PaperMeasure, MAX_SPANS, MEASURE_LENGTH_TOLERANCE,
     SPAN_MERGE_DEG,
 };
-pub use paper::{paper_test, paper_verdict, Candidate, CandidatePoint, PaperOutcome, PaperTrace};
+pub use paper::{
+    paper_test, paper_verdict, Candidate, CandidatePoint, Degenerate, PaperOutcome, PaperTrace,
+};
 pub use paper_batch::{paper_verdicts, BATCH_LANES};
 pub use polygon::Polygon;
 pub use predicate::{

@@ -2,22 +2,26 @@
 
 use nalgebra::Point2;
 
-use crate::predicate::{cross_sign, orient, side, Sign};
+use crate::disposition::exact_edge;
+use crate::predicate::{edge_cross, edge_moment, line_det, orient, Sign};
 use crate::{dispose, Disposition, FrictionCone, Grasp, Verdict};
 
-/// The contact pairs `(j, k)` whose edge lines are crossed, with the third contact `i`.
-const PAIRS: [(usize, usize, usize); 3] = [(0, 1, 2), (0, 2, 1), (1, 2, 0)];
+/// The contact pairs `(j, k)` whose edge lines are crossed, with the third contact `i`
+/// (the batch path's candidate stage follows the same order).
+pub(crate) const PAIRS: [(usize, usize, usize); 3] = [(0, 1, 2), (0, 2, 1), (1, 2, 0)];
 
 /// Where two edge lines of different double cones cross.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum CandidatePoint {
-    /// The lines are parallel (or the same line), or cross beyond the range of `f64`: no
-    /// finite point.
+    /// The lines are exactly parallel (or the same line): no finite point.
     Parallel,
     /// Exactly the contact point with this index (a trimmed edge line passes through it).
     Contact(usize),
-    /// A computed crossing point.
+    /// A crossing point, rounded, for drawing and for the measures: the signs of the
+    /// test are decided exactly from the two lines, never from this rounded point. A
+    /// crossing beyond [`crate::MAX_CANDIDATE_COORDINATE`] is drawn on its line at that
+    /// distance.
     At(Point2<f64>),
 }
 
@@ -35,18 +39,60 @@ pub struct Candidate {
     pub point: CandidatePoint,
     /// `Sgn(C_iB × n_i1)` and `Sgn(C_iB × n_i2)` (both `Zero` for a parallel pair).
     pub signs: [Sign; 2],
+    /// `B` is the third contact itself (`B = C_i`, exactly): `C_iB` is the zero vector,
+    /// where the paper's signs mean nothing (see [`Degenerate::CandidateAtThirdContact`]).
+    pub at_third_contact: bool,
 }
 
 impl Candidate {
-    /// Inequality (4): `B` is not outside the double cone at `C_i`.
+    /// Inequality (4): `B` is not outside the double cone at `C_i` (never for a
+    /// degenerate candidate, `B = C_i`).
     pub fn satisfies_4(&self) -> bool {
-        self.point != CandidatePoint::Parallel && self.signs[0].as_i8() * self.signs[1].as_i8() <= 0
+        self.counts() && self.signs[0].as_i8() * self.signs[1].as_i8() <= 0
     }
 
-    /// Inequality (6): `B` is strictly inside the double cone at `C_i`.
+    /// Inequality (6): `B` is strictly inside the double cone at `C_i` (never for a
+    /// degenerate candidate).
     pub fn satisfies_6(&self) -> bool {
-        self.point != CandidatePoint::Parallel && self.signs[0].as_i8() * self.signs[1].as_i8() < 0
+        self.counts() && self.signs[0].as_i8() * self.signs[1].as_i8() < 0
     }
+
+    /// Whether the candidate takes part in (4) and (6): a finite point other than `C_i`.
+    fn counts(&self) -> bool {
+        self.point != CandidatePoint::Parallel && !self.at_third_contact
+    }
+}
+
+/// Where the paper's construction is silent (it assumes three distinct contacts and a
+/// candidate point apart from the contact it is tested at), and what this implementation
+/// does there, deterministically (`docs/spec.md` §2.3).
+///
+/// Edge cases: only the first degeneracy is reported (coincident contacts before a
+/// candidate at its third contact); three identical contacts report the pair `(0, 1)`
+/// and, every candidate being the common point, get verdict `None`.
+///
+/// ```
+/// use nalgebra::{Point2, Vector2};
+/// use trigrasp_core::{paper_test, Contact, Degenerate, Friction, Grasp, Verdict};
+/// let c = Contact::new(Point2::new(1.0, 2.0), Vector2::new(0.0, 1.0)).unwrap();
+/// let p = paper_test(&Grasp::new([c; 3], Friction::from_half_angle_deg(30.0).unwrap()));
+/// assert_eq!(p.trace.degenerate, Some(Degenerate::CoincidentContacts(0, 1)));
+/// assert_eq!(p.verdict, Verdict::None);
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
+pub enum Degenerate {
+    /// Contacts `a < b` are the same point. Disposition H is applied literally: the
+    /// moments about a pivot that coincides with a contact are exactly zero, so that
+    /// pivot trims nothing; the four edge lines of the pair `(a, b)` all pass through the
+    /// common point, which is their candidate point (unless they are parallel).
+    CoincidentContacts(usize, usize),
+    /// Candidate `n` (an index into [`PaperTrace::candidates`]) is its third contact:
+    /// `B = C_i`, so `C_iB = 0` and `Sgn(C_iB × n_i)` is `Sgn(0)` for both edges, which
+    /// the paper never considers. Decided: such a candidate satisfies neither (4) nor (6)
+    /// (the lines of action of `f_j` and `f_k` meeting at `C_i` say nothing about `f_i`).
+    CandidateAtThirdContact(usize),
 }
 
 /// What the paper's test did, for drawing and for explaining a verdict.
@@ -60,6 +106,9 @@ pub struct PaperTrace {
     /// The index of the first candidate that decided the verdict: the first satisfying
     /// (6) for force closure, else the first satisfying (4) for marginal.
     pub certificate: Option<usize>,
+    /// Where the paper is silent on this grasp, if anywhere: the first coincident pair
+    /// of contacts, else the first candidate at its third contact.
+    pub degenerate: Option<Degenerate>,
 }
 
 /// The paper's verdict with its trace.
@@ -83,14 +132,23 @@ pub struct PaperOutcome {
 ///    otherwise, or if H emptied a cone                         →  none
 /// ```
 ///
-/// Every sign is exact (see the predicate kernel). The method is kept as the paper gives
+/// Every sign is exact on the inputs as given (the contact points, and the cone edges as
+/// `FrictionCone::new` rounds them): a trimmed edge is the difference `±(C_t − C_c)`,
+/// never its rounded unit direction, and a candidate point is never rounded — its side
+/// of an edge line is the sign of a ratio of two exact polynomials (see the predicate
+/// kernel's `paper_signs`). So the verdict does not depend on the frame: translating a
+/// grasp by an amount that rounds no coordinate, scaling it by a power of two, rotating
+/// it by 90° or mirroring it changes no verdict. The method is kept as the paper gives
 /// it, even where it disagrees with the exact wrench-space test; the disagreements are
 /// findings, documented in the README.
 ///
-/// Edge cases: parallel edge lines give no point; a trimmed edge line passes through
-/// another contact, and its crossing with that contact's lines is that contact exactly.
-/// The paper's Proposition 2 wants three non-zero forces, so a cone emptied by H gives
-/// `None` even where a two-finger equilibrium exists.
+/// Edge cases: exactly parallel edge lines give no point; a trimmed edge line passes
+/// through another contact, and its crossing with that contact's lines is that contact
+/// exactly. The paper's Proposition 2 wants three non-zero forces, so a cone emptied by
+/// H gives `None` even where a two-finger equilibrium exists. Where the paper is silent
+/// (coincident contacts, a candidate at its own third contact) the trace says so
+/// ([`Degenerate`]); a candidate `B = C_i` satisfies neither (4) nor (6), so three
+/// identical contacts (no equilibrium) give `None`.
 ///
 /// ```
 /// use nalgebra::{Point2, Vector2};
@@ -106,6 +164,11 @@ pub struct PaperOutcome {
 /// ```
 pub fn paper_test(grasp: &Grasp) -> PaperOutcome {
     let disposition = dispose(grasp.cones());
+    let cones = &disposition.cones;
+    let coincident = PAIRS
+        .iter()
+        .find(|&&(j, k, _)| cones[j].apex == cones[k].apex)
+        .map(|&(j, k, _)| Degenerate::CoincidentContacts(j, k));
     if disposition.emptied.is_some() {
         return PaperOutcome {
             verdict: Verdict::None,
@@ -113,35 +176,30 @@ pub fn paper_test(grasp: &Grasp) -> PaperOutcome {
                 disposition,
                 candidates: None,
                 certificate: None,
+                degenerate: coincident,
             },
         };
     }
-    let cones = &disposition.cones;
     let mut candidates = [Candidate {
         pair: (0, 0),
         edges: (0, 0),
         third: 0,
         point: CandidatePoint::Parallel,
         signs: [Sign::Zero; 2],
+        at_third_contact: false,
     }; 12];
     let mut n = 0;
     for (j, k, i) in PAIRS {
         for bj in 0..2 {
             for bk in 0..2 {
-                let point = crossing(cones, (j, bj), (k, bk), i);
-                let signs = match point {
-                    CandidatePoint::Parallel => [Sign::Zero; 2],
-                    _ => [
-                        sign_in_cone(cones, i, 0, point),
-                        sign_in_cone(cones, i, 1, point),
-                    ],
-                };
+                let (point, signs, at_third_contact) = candidate(cones, (j, bj), (k, bk), i);
                 candidates[n] = Candidate {
                     pair: (j, k),
                     edges: (bj, bk),
                     third: i,
                     point,
                     signs,
+                    at_third_contact,
                 };
                 n += 1;
             }
@@ -155,12 +213,17 @@ pub fn paper_test(grasp: &Grasp) -> PaperOutcome {
     } else {
         (Verdict::None, None)
     };
+    let at_third = candidates
+        .iter()
+        .position(|c| c.at_third_contact)
+        .map(Degenerate::CandidateAtThirdContact);
     PaperOutcome {
         verdict,
         trace: PaperTrace {
             disposition,
             candidates: Some(candidates),
             certificate,
+            degenerate: coincident.or(at_third),
         },
     }
 }
@@ -189,12 +252,11 @@ pub fn paper_verdict(grasp: &Grasp) -> Verdict {
     for (j, k, i) in PAIRS {
         for bj in 0..2 {
             for bk in 0..2 {
-                let point = crossing(cones, (j, bj), (k, bk), i);
-                if point == CandidatePoint::Parallel {
+                let (point, signs, at_third_contact) = candidate(cones, (j, bj), (k, bk), i);
+                if point == CandidatePoint::Parallel || at_third_contact {
                     continue;
                 }
-                let product = sign_in_cone(cones, i, 0, point).as_i8()
-                    * sign_in_cone(cones, i, 1, point).as_i8();
+                let product = signs[0].as_i8() * signs[1].as_i8();
                 if product < 0 {
                     return Verdict::ForceClosure;
                 }
@@ -209,63 +271,88 @@ pub fn paper_verdict(grasp: &Grasp) -> Verdict {
     }
 }
 
-/// The crossing of edge line `bj` of cone `j` with edge line `bk` of cone `k`; `i` is the
-/// third contact.
-fn crossing(
+/// The candidate point where edge line `bj` of cone `j` crosses edge line `bk` of cone
+/// `k`, its two signs against cone `i` (the third contact), and whether it is `C_i`
+/// itself, all exact.
+///
+/// ```text
+/// edge j tagged k      → B = C_k (none if the two lines are one)
+/// edge k tagged j      → B = C_j, likewise
+/// both tagged i        → B = C_i (none if C_i, C_j, C_k are collinear)
+/// e_j × e_k = 0        → none (parallel)
+/// otherwise            → Sgn((B − C_i) × e_ib) = −Sgn(det[w_ib; w_j; w_k])·Sgn(e_j × e_k)
+/// B = C_i  ⇔  both lines pass through C_i (both moments about C_i zero)
+/// ```
+fn candidate(
     cones: &[FrictionCone; 3],
     (j, bj): (usize, usize),
     (k, bk): (usize, usize),
     i: usize,
-) -> CandidatePoint {
-    let (cj, ck) = (&cones[j], &cones[k]);
-    let (ej, ek) = (cj.edges[bj], ck.edges[bk]);
+) -> (CandidatePoint, [Sign; 2], bool) {
+    let (cj, ck, ci) = (&cones[j], &cones[k], &cones[i]);
+    let (ej, ek) = (exact_edge(cones, j, bj), exact_edge(cones, k, bk));
+    let ei = [exact_edge(cones, i, 0), exact_edge(cones, i, 1)];
+    let parallel = (CandidatePoint::Parallel, [Sign::Zero; 2], false);
     // A tagged line passes through the contact it is tagged with. The two lines are the
     // same line exactly when the other one has zero moment about this one's apex.
-    if ej.along == Some(k) {
-        return if ck.moment_sign(bk, cj.apex, j) == Sign::Zero {
-            CandidatePoint::Parallel
+    let at_contact = |m: usize| {
+        let signs = ei.map(|e| {
+            if m == i {
+                Sign::Zero
+            } else {
+                // (C_m − C_i) × e = −(C_i − C_m) × e, the edge's moment about C_m.
+                edge_moment(&e, cones[m].apex).flip()
+            }
+        });
+        (CandidatePoint::Contact(m), signs, cones[m].apex == ci.apex)
+    };
+    if cj.edges[bj].along == Some(k) {
+        return if edge_moment(&ek, cj.apex) == Sign::Zero {
+            parallel
         } else {
-            CandidatePoint::Contact(k)
+            at_contact(k)
         };
     }
-    if ek.along == Some(j) {
-        return if cj.moment_sign(bj, ck.apex, k) == Sign::Zero {
-            CandidatePoint::Parallel
+    if ck.edges[bk].along == Some(j) {
+        return if edge_moment(&ej, ck.apex) == Sign::Zero {
+            parallel
         } else {
-            CandidatePoint::Contact(j)
+            at_contact(j)
         };
     }
-    if ej.along == Some(i) && ek.along == Some(i) {
-        return if orient(cj.apex, ck.apex, cones[i].apex) == Sign::Zero {
-            CandidatePoint::Parallel
+    if cj.edges[bj].along == Some(i) && ck.edges[bk].along == Some(i) {
+        return if orient(cj.apex, ck.apex, ci.apex) == Sign::Zero {
+            parallel
         } else {
-            CandidatePoint::Contact(i)
+            at_contact(i)
         };
     }
-    if cross_sign(ej.dir, ek.dir) == Sign::Zero {
-        return CandidatePoint::Parallel;
+    let cross = edge_cross(&ej, &ek);
+    if cross == Sign::Zero {
+        return parallel;
     }
-    // C_j + t·e_j with t = ((C_k − C_j) × e_k) / (e_j × e_k).
-    // Nearly parallel lines can put the point beyond MAX_CANDIDATE_COORDINATE (or the
-    // range of f64, or give NaN): it is then a point at infinity, as for parallel lines.
-    let t = (ck.apex - cj.apex).perp(&ek.dir) / ej.dir.perp(&ek.dir);
-    let p = cj.apex + ej.dir * t;
-    let far = crate::MAX_CANDIDATE_COORDINATE;
-    if p.x.abs() <= far && p.y.abs() <= far {
-        CandidatePoint::At(p)
-    } else {
-        CandidatePoint::Parallel
-    }
+    let signs = ei.map(|e| line_det(&e, &ej, &ek).flip().times(cross));
+    let at_third = signs == [Sign::Zero; 2]
+        && edge_moment(&ej, ci.apex) == Sign::Zero
+        && edge_moment(&ek, ci.apex) == Sign::Zero;
+    (
+        CandidatePoint::At(drawn_crossing(cj, bj, ck, bk)),
+        signs,
+        at_third,
+    )
 }
 
-/// `Sgn(C_iB × n_ib)` for the candidate point `B`.
-fn sign_in_cone(cones: &[FrictionCone; 3], i: usize, b: usize, point: CandidatePoint) -> Sign {
-    let ci = &cones[i];
-    match point {
-        CandidatePoint::Parallel => Sign::Zero,
-        CandidatePoint::Contact(m) if m == i => Sign::Zero,
-        // (C_m − C_i) × e = −(C_i − C_m) × e, the edge's moment about C_m (tag-aware).
-        CandidatePoint::Contact(m) => ci.moment_sign(b, cones[m].apex, m).flip(),
-        CandidatePoint::At(p) => side(p, ci.apex, ci.edges[b].dir),
-    }
+/// The crossing of two edge lines known not to be parallel, rounded, for drawing and the
+/// measures (no sign is decided on it):
+///
+/// ```text
+/// B = C_j + t·e_j,   t = ((C_k − C_j) × e_k) / (e_j × e_k),
+/// |t| clamped to MAX_CANDIDATE_COORDINATE (NaN → that bound too) so that B stays finite
+/// ```
+fn drawn_crossing(cj: &FrictionCone, bj: usize, ck: &FrictionCone, bk: usize) -> Point2<f64> {
+    let (ej, ek) = (cj.edges[bj].dir, ck.edges[bk].dir);
+    let far = crate::MAX_CANDIDATE_COORDINATE;
+    let t = (ck.apex - cj.apex).perp(&ek) / ej.perp(&ek);
+    let t = if t.is_nan() { far } else { t.clamp(-far, far) };
+    cj.apex + ej * t
 }

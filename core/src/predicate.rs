@@ -25,8 +25,12 @@ use nalgebra::{Point2, Vector2, Vector3};
 use robust::{orient2d, orient3d, Coord, Coord3D};
 
 mod expansion;
+mod paper_signs;
 mod wrench_signs;
 
+pub(crate) use paper_signs::{
+    edge_cross, edge_cross_filter, edge_moment, line_det, line_det_filter, EdgeKind, ExactEdge,
+};
 pub(crate) use wrench_signs::WrenchSigns;
 
 /// Relative distance within which a user-given point counts as lying on a polygon edge
@@ -78,6 +82,15 @@ impl Sign {
             Sign::Negative => Sign::Positive,
             Sign::Zero => Sign::Zero,
             Sign::Positive => Sign::Negative,
+        }
+    }
+
+    /// The sign of a product: `self · other`.
+    pub(crate) const fn times(self, other: Sign) -> Sign {
+        match (self, other) {
+            (Sign::Zero, _) | (_, Sign::Zero) => Sign::Zero,
+            (a, b) if a.same_as(b) => Sign::Positive,
+            _ => Sign::Negative,
         }
     }
 
@@ -589,7 +602,7 @@ fn pow2(x: f64, k: i32) -> f64 {
 /// det, bound as in `side` / `orient`;   |det| > bound → det,   otherwise → NaN
 /// ```
 pub(crate) mod lanes {
-    use super::{side_filter, EPSILON, ORIENT2_BOUND};
+    use super::{EPSILON, ORIENT2_BOUND};
 
     /// The margin, relative to `L²` (`L` the largest coordinate difference between three
     /// contacts), by which their orientation must clear zero for [`trim_orientation`]:
@@ -615,22 +628,7 @@ pub(crate) mod lanes {
         }
     }
 
-    /// Lane form of [`super::side`]: the sign of `(p − q) × v`.
-    #[inline(always)]
-    pub(crate) fn side(px: f64, py: f64, qx: f64, qy: f64, vx: f64, vy: f64) -> f64 {
-        let (det, bound) = side_filter(px, py, qx, qy, vx, vy);
-        filtered(det, bound)
-    }
-
-    /// Lane form of [`super::orient`]: the sign of `(b − a) × (c − a)`, by Shewchuk's
-    /// `orient2d` filter (which evaluates `(a − c) × (b − c)`, the same determinant).
-    #[inline(always)]
-    pub(crate) fn orient(ax: f64, ay: f64, bx: f64, by: f64, cx: f64, cy: f64) -> f64 {
-        let (det, bound) = orient_filter(ax, ay, bx, by, cx, cy);
-        filtered(det, bound)
-    }
-
-    /// `orient2d`'s floating-point determinant and error bound, shared by [`orient`] and
+    /// `orient2d`'s floating-point determinant and error bound, for
     /// [`trim_orientation`].
     #[inline(always)]
     fn orient_filter(ax: f64, ay: f64, bx: f64, by: f64, cx: f64, cy: f64) -> (f64, f64) {
@@ -695,6 +693,27 @@ pub(crate) mod lanes {
     /// `|dx| + |dy|`. Scale-free; near-zero moments are undecided (the scalar test then
     /// decides the grasp).
     pub(crate) const EDGE_MOMENT_BOUND: f64 = 16.0 * EPSILON;
+
+    /// Lane form of the paper's exact cross product of two edges (`paper_signs`): the
+    /// filter forces are the untrimmed edges or `±fl(C_t − C_c)`.
+    #[inline(always)]
+    pub(crate) fn edge_cross(ax: f64, ay: f64, bx: f64, by: f64) -> f64 {
+        let (det, bound) = super::edge_cross_filter(ax, ay, bx, by);
+        filtered(det, bound)
+    }
+
+    /// Lane form of the paper's determinant of three edge lines (`paper_signs`), by the
+    /// scalar predicate's filter and bound.
+    #[inline(always)]
+    pub(crate) fn line_det(
+        ci: (f64, f64),
+        fi: (f64, f64),
+        rj: (f64, f64, f64, f64),
+        rk: (f64, f64, f64, f64),
+    ) -> f64 {
+        let (det, bound) = super::line_det_filter(ci, fi, rj, rk);
+        filtered(det, bound)
+    }
 
     /// Whether a lane sign is decided and positive.
     #[inline(always)]
@@ -789,22 +808,47 @@ pub(crate) mod tests {
             true
         };
         let (mut decided, mut undecided) = (0, 0);
-        for n in 0..200_000 {
+        for n in 0..100_000 {
             let (u, w) = (Vector2::new(next(), next()), Vector2::new(next(), next()));
             let (p, q) = (Point2::from(u * 1e3), Point2::from(w));
-            // On the line (rounded), nearly on it, and general.
+            // Nearly parallel, exactly parallel (rounded) and general directions; the
+            // trimmed edge `p → q` far from the origin half the time.
+            let shift = if n % 2 == 0 { 0.0 } else { 2f64.powi(40) };
+            let (p, q) = (p + Vector2::repeat(shift), q + Vector2::repeat(shift));
+            let toward = ExactEdge {
+                apex: p,
+                kind: EdgeKind::Toward {
+                    to: q,
+                    forward: n % 4 < 2,
+                },
+            };
+            let f = toward.force();
             let dir = match n % 3 {
-                0 => (p - q) * (1.0 + 1e-16 * next()),
-                1 => (p - q) + Vector2::new(next(), next()) * 1e-14,
+                0 => f * (1.0 + 1e-16 * next()),
+                1 => f + Vector2::new(next(), next()) * 1e-14,
                 _ => Vector2::new(next(), next()),
             };
             let c = q + (p - q) * next();
+            let given = |at: Point2<f64>, v: Vector2<f64>| ExactEdge {
+                apex: at,
+                kind: EdgeKind::Given(v),
+            };
+            let (i, k) = (given(c, Vector2::new(next(), next())), given(q, dir));
+            let fi = i.force();
             for ok in [
                 check(
-                    lanes::side(p.x, p.y, q.x, q.y, dir.x, dir.y),
-                    side(p, q, dir),
+                    lanes::edge_cross(f.x, f.y, dir.x, dir.y),
+                    edge_cross(&toward, &k),
                 ),
-                check(lanes::orient(p.x, p.y, q.x, q.y, c.x, c.y), orient(p, q, c)),
+                check(
+                    lanes::line_det(
+                        (c.x, c.y),
+                        (fi.x, fi.y),
+                        (p.x, p.y, f.x, f.y),
+                        (q.x, q.y, dir.x, dir.y),
+                    ),
+                    line_det(&i, &toward, &k),
+                ),
             ] {
                 if ok {
                     decided += 1
@@ -815,11 +859,11 @@ pub(crate) mod tests {
         }
         // The general cases are decided; the degenerate ones are left to the exact path.
         assert!(
-            decided > 60_000 && undecided > 100_000,
+            decided > 60_000 && undecided > 5_000,
             "{decided} {undecided}"
         );
         assert!(
-            lanes::side(0.0, 0.0, 1.0, 0.0, 1.0, 0.0).is_nan(),
+            lanes::edge_cross(1.0, 2.0, 2.0, 4.0).is_nan(),
             "exact zero: undecided"
         );
     }

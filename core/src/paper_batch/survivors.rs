@@ -5,13 +5,12 @@ use super::candidates::candidates;
 use super::cones::{o, other, sign_bit, ConeLanes, FirstPass, MomentLanes};
 use super::table::{target, trimmed_moment, Disposition, DISPOSITIONS, ORIENTATION_BIT, UNTRIMMED};
 use super::{Lane, BATCH_LANES};
-use crate::contact::unit_lanes;
 use crate::predicate::Sign;
 use crate::{paper_verdict, Grasp, Verdict};
 
 /// The tag of an edge that H did not move (tags are stored as doubles, so that every
 /// array is a lane of doubles).
-const UNTAGGED: f64 = 3.0;
+pub(super) const UNTAGGED: f64 = 3.0;
 
 /// Grasps that H did not empty, waiting for the candidate stage: each one's index and
 /// sign pattern. Queuing copies two words; the cones are rebuilt from the grasps when
@@ -111,7 +110,7 @@ impl Survivors {
     ///
     /// ```text
     /// untrimmed edge:                   the stage-1 signs (the pattern's bits)
-    /// edge ±unit(C_t − C_c) tagged t:   moment 0 about C_t,
+    /// edge ±(C_t − C_c) tagged t:       moment 0 about C_t,
     ///                                   ±orient(C_p, C_c, C_t) about the third contact C_p
     /// ```
     #[inline(always)]
@@ -163,15 +162,11 @@ fn trim_lane(
                 continue;
             }
             let (t, forward) = target(c, e);
-            let toward = (
-                [cones.x[t][l] - cones.x[c][l]],
-                [cones.y[t][l] - cones.y[c][l]],
-            );
-            // The orientation is decided, so the contacts are distinct: `unit` is defined.
-            let ([ux], [uy]) = unit_lanes(&toward.0, &toward.1);
+            // The filter force of the edge ±(C_t − C_c): the rounded difference itself
+            // (the exact predicates never use the rounded unit direction).
             let sense = if forward { 1.0 } else { -1.0 };
-            cones.ex[c][b][l] = sense * ux;
-            cones.ey[c][b][l] = sense * uy;
+            cones.ex[c][b][l] = sense * (cones.x[t][l] - cones.x[c][l]);
+            cones.ey[c][b][l] = sense * (cones.y[t][l] - cones.y[c][l]);
             tag[c][b][l] = t as f64;
             // trimmed_moment: 0 about C_t (the tag), tabulated about the third contact.
             m[c][b][o(c, t)][l] = 0.0;

@@ -25,8 +25,11 @@ use super::Sign;
 /// length bounded by its construction (zero elimination only shortens): a product 2, a
 /// difference of products 4, a torque times a cross product `4·2·4 = 32`, a wrench
 /// determinant `3·32 = 96`, a minor of two wrench coordinates `2·32 = 64`, the
-/// orientation of a shadow triangle `3·64 = 192`.
-pub(crate) const CAPACITY: usize = 192;
+/// orientation of a shadow triangle `3·64 = 192`, the paper's determinant of three edge
+/// lines with edges moved by disposition H (differences of two points: a cross product
+/// of two such `2·(2·2·2) = 16`, times a torque of 4, `2·4·16 = 128`, three of them
+/// `384`, see `paper_signs`).
+pub(crate) const CAPACITY: usize = 384;
 
 /// An exact value: non-overlapping components, increasing magnitude, no zeros, on the
 /// stack (the analytic paths allocate nothing).

@@ -1,0 +1,364 @@
+//! Exact signs of the paper's test, on the inputs as given.
+//!
+//! The paper's test works with cone edges and the lines they span. An edge is either a
+//! cone edge as [`crate::FrictionCone::new`] rounds it (an input, exact as a double), or
+//! an edge that disposition H moved onto the line to another contact: mathematically the
+//! unnormalised difference `±(C_t − C_c)` of two contact points, which is what this module
+//! uses (its stored unit direction is rounded and never decides a sign here). Every sign
+//! that depends on an edge only through its direction is unchanged when the edge is
+//! scaled by a positive number, so `unit(C_t − C_c)` and `C_t − C_c` give the same sign.
+//!
+//! A candidate point `B = L_j ∩ L_k` (the edge lines through `C_j` along `e_j` and through
+//! `C_k` along `e_k`) is never rounded either. With the torques `τ = C × e` of the three
+//! edges taken as forces at their contacts,
+//!
+//! ```text
+//! B = C_j + t·e_j,   t = ((C_k − C_j) × e_k) / (e_j × e_k)
+//! (B − C_i) × e_i = −det[w_i; w_j; w_k] / (e_j × e_k),     w = (e.x, e.y, C × e)
+//! det[w_i; w_j; w_k] = τ_i·(e_j × e_k) + τ_j·(e_k × e_i) + τ_k·(e_i × e_j)
+//! ```
+//!
+//! (the 2-D identity `(P×a)(b×c) + (P×b)(c×a) + (P×c)(a×b) = 0` turns the left side into
+//! the determinant), so the side of `B` is a sign of a ratio of two polynomials of the
+//! given doubles: `−sign(det)·sign(e_j × e_k)`. Each sign is first computed by a
+//! floating-point filter with a proved bound ([`LINE_DET_BOUND`], [`EDGE_CROSS_BOUND`]),
+//! then, only when the filter cannot decide, exactly with expansions. The filter takes
+//! torques about `C_i` (the determinant does not depend on the reference point, and `τ_i`
+//! is then 0): sharp far from the origin. The exact path takes them about the origin,
+//! each row scaled by a power of two (exact; the sign of a determinant does not change
+//! when a row is scaled by a positive number) so that nothing overflows.
+
+use nalgebra::{Point2, Vector2};
+
+use super::expansion::{self, Expansion};
+use super::{cross_sign, filtered, orient, side, Sign, EPSILON};
+
+/// One edge of a friction cone, as the paper's test uses it exactly.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct ExactEdge {
+    /// The contact the edge acts at.
+    pub(crate) apex: Point2<f64>,
+    /// Its direction.
+    pub(crate) kind: EdgeKind,
+}
+
+/// The direction of an [`ExactEdge`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum EdgeKind {
+    /// A cone edge as given (rounded once by `FrictionCone::new`): exact as a double.
+    Given(Vector2<f64>),
+    /// `+(to − apex)` (`forward`) or `−(to − apex)`, exactly: an edge disposition H moved
+    /// onto the line to the contact at `to` (`to ≠ apex`).
+    Toward {
+        /// The contact the line goes to.
+        to: Point2<f64>,
+        /// Whether the edge points at `to`.
+        forward: bool,
+    },
+}
+
+impl ExactEdge {
+    /// The filter's force: the given edge, or `±fl(to − apex)` (each component within
+    /// one rounding of the exact difference).
+    #[inline(always)]
+    pub(crate) fn force(&self) -> Vector2<f64> {
+        match self.kind {
+            EdgeKind::Given(v) => v,
+            EdgeKind::Toward { to, forward } => {
+                let d = to - self.apex;
+                if forward {
+                    d
+                } else {
+                    -d
+                }
+            }
+        }
+    }
+
+    /// The exact force components, each row scaled by the same power of two `2^-k`
+    /// (`k ≥ 0` chosen so that a difference of coordinates is at most about 1), and the
+    /// exact torque `C × e` about the origin with the same scale.
+    fn exact(&self) -> [Expansion; 3] {
+        let c = self.apex;
+        match self.kind {
+            EdgeKind::Given(v) => [
+                Expansion::of(v.x),
+                Expansion::of(v.y),
+                expansion::product_difference(c.x, v.y, c.y, v.x),
+            ],
+            EdgeKind::Toward { to, forward } => {
+                // C × (T − C) = C × T.
+                let mut row = [
+                    expansion::sum(&Expansion::of(to.x), &Expansion::of(-c.x)),
+                    expansion::sum(&Expansion::of(to.y), &Expansion::of(-c.y)),
+                    expansion::product_difference(c.x, to.y, c.y, to.x),
+                ];
+                let d = to - c;
+                let scale = down_scale(d.x.abs().max(d.y.abs()));
+                for e in &mut row {
+                    *e = expansion::scale(e, if forward { scale } else { -scale });
+                }
+                row
+            }
+        }
+    }
+}
+
+/// `2^-k` with `2^k ≤ m` the largest such power (`1.0` for `m < 2`): dividing a row by
+/// it is exact and brings its force components to at most 2 in magnitude.
+fn down_scale(m: f64) -> f64 {
+    if m < 2.0 || !m.is_finite() {
+        return 1.0;
+    }
+    let k = ((m.to_bits() >> 52) & 0x7ff) as i64 - 1023; // m ≥ 2: a normal double
+    f64::from_bits(((1023 - k) as u64) << 52)
+}
+
+/// The filter's error bound for [`line_det_filter`], relative to its permanent `P`:
+///
+/// ```text
+/// inputs:  d = fl(C_r − C_i) (1 rounding), trimmed force ±fl(T − C) (1 rounding)
+/// τ_r  = fl(fl(d.x·f.y) − fl(d.y·f.x))            ≤ 4 roundings on any monomial
+/// X_ab = fl(fl(a.x·b.y) − fl(a.y·b.x))            ≤ 4
+/// det  = fl(fl(τ_j·X_ki) + fl(τ_k·X_ij))           ≤ 4 + 4 + 1 + 1 = 10
+/// |det~ − det| ≤ γ_10·P_exact ≤ γ_10/(1 − γ_10)·P~  < 10.01ε·P~
+/// ```
+///
+/// with `P~` the same sums with every product replaced by its magnitude (computed from
+/// the rounded quantities, within a factor `1 ± γ_10` of the exact one). `12ε` leaves room
+/// for the rounding of the bound itself. Underflow is covered by [`UNDERFLOW_UNIT`].
+pub(crate) const LINE_DET_BOUND: f64 = 12.0 * EPSILON;
+
+/// The filter's error bound for [`edge_cross_filter`], relative to `|a.x·b.y| + |a.y·b.x|`:
+/// each force within one rounding, a product and a difference: `γ_4`, and `6ε` leaves
+/// room for the rounding of the bound.
+pub(crate) const EDGE_CROSS_BOUND: f64 = 6.0 * EPSILON;
+
+/// `2^-1072 = 8η`, `η = 2^-1075` the largest error of a product that underflows: added,
+/// times one plus the magnitudes that multiply such an error later, to the filters'
+/// bounds, so that underflowing products never decide a sign (see [`line_det_filter`]).
+pub(crate) const UNDERFLOW_UNIT: f64 = f64::from_bits(4); // 4 · 2^-1074
+
+/// The floating-point `det[w_i; w_j; w_k]` (torques about `C_i`, so `τ_i = 0`) of the
+/// forces `fi` at `ci`, `fj` at `cj`, `fk` at `ck`, and its error bound:
+///
+/// ```text
+/// det~ = τ_j·(f_k × f_i) + τ_k·(f_i × f_j),   τ_r = (C_r − C_i) × f_r
+/// bound = LINE_DET_BOUND·P + UNDERFLOW_UNIT·(1 + T_j + T_k + X_ki + X_ij)
+/// ```
+///
+/// (an underflowing product is off by at most `η`; the ones inside `τ_r` are multiplied
+/// by `X` later, those inside `X` by `T`, so the underflow error is at most
+/// `4η·(1 + T + X)`). Shared by the scalar predicate and the batch path's lanes.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn line_det_filter(
+    (cix, ciy): (f64, f64),
+    (fix, fiy): (f64, f64),
+    (cjx, cjy, fjx, fjy): (f64, f64, f64, f64),
+    (ckx, cky, fkx, fky): (f64, f64, f64, f64),
+) -> (f64, f64) {
+    let (djx, djy) = (cjx - cix, cjy - ciy);
+    let (dkx, dky) = (ckx - cix, cky - ciy);
+    let (jl, jr) = (djx * fjy, djy * fjx);
+    let (kl, kr) = (dkx * fky, dky * fkx);
+    let (tj, tk) = (jl - jr, kl - kr);
+    let (tja, tka) = (jl.abs() + jr.abs(), kl.abs() + kr.abs());
+    let (kil, kir) = (fkx * fiy, fky * fix);
+    let (ijl, ijr) = (fix * fjy, fiy * fjx);
+    let (xki, xij) = (kil - kir, ijl - ijr);
+    let (xkia, xija) = (kil.abs() + kir.abs(), ijl.abs() + ijr.abs());
+    let det = tj * xki + tk * xij;
+    let perm = tja * xkia + tka * xija;
+    let under = UNDERFLOW_UNIT * (1.0 + tja + tka + xkia + xija);
+    (det, LINE_DET_BOUND * perm + under)
+}
+
+/// The floating-point `a × b` of two filter forces and its error bound
+/// ([`EDGE_CROSS_BOUND`], plus [`UNDERFLOW_UNIT`] for the two products).
+#[inline(always)]
+pub(crate) fn edge_cross_filter(ax: f64, ay: f64, bx: f64, by: f64) -> (f64, f64) {
+    let (l, r) = (ax * by, ay * bx);
+    (
+        l - r,
+        EDGE_CROSS_BOUND * (l.abs() + r.abs()) + UNDERFLOW_UNIT,
+    )
+}
+
+/// The exact sign of the moment about `pivot` of edge `e` acting at its apex:
+/// `(apex − pivot) × e`.
+///
+/// ```text
+/// given e:            side(apex, pivot, e)
+/// e = ±(T − apex):    (apex − pivot) × (T − apex) = ±orient(pivot, apex, T)
+/// ```
+pub(crate) fn edge_moment(e: &ExactEdge, pivot: Point2<f64>) -> Sign {
+    match e.kind {
+        EdgeKind::Given(v) => side(e.apex, pivot, v),
+        EdgeKind::Toward { to, forward } => {
+            let s = orient(pivot, e.apex, to);
+            if forward {
+                s
+            } else {
+                s.flip()
+            }
+        }
+    }
+}
+
+/// The exact sign of `a × b` (zero exactly when the edge lines are parallel).
+pub(crate) fn edge_cross(a: &ExactEdge, b: &ExactEdge) -> Sign {
+    if let (EdgeKind::Given(u), EdgeKind::Given(v)) = (a.kind, b.kind) {
+        return cross_sign(u, v);
+    }
+    let (u, v) = (a.force(), b.force());
+    let (det, bound) = edge_cross_filter(u.x, u.y, v.x, v.y);
+    filtered(det, bound).unwrap_or_else(|| edge_cross_exact(a, b))
+}
+
+#[cold]
+fn edge_cross_exact(a: &ExactEdge, b: &ExactEdge) -> Sign {
+    let (u, v) = (a.exact(), b.exact());
+    expansion::sign(&cross(&u, &v))
+}
+
+/// The exact `u × v` of two exact rows' force components.
+fn cross(u: &[Expansion; 3], v: &[Expansion; 3]) -> Expansion {
+    let l = expansion::multiply(&u[0], &v[1]);
+    let r = expansion::multiply(&u[1], &v[0]);
+    expansion::sum(&l, &expansion::negate(&r))
+}
+
+/// The exact sign of `det[w_i; w_j; w_k]` (see the module's text): with
+/// `e_j × e_k ≠ 0`, the side of `B = L_j ∩ L_k` about edge `i` is
+/// `(B − C_i) × e_i = −sign(det)·sign(e_j × e_k)`.
+pub(crate) fn line_det(i: &ExactEdge, j: &ExactEdge, k: &ExactEdge) -> Sign {
+    let (fi, fj, fk) = (i.force(), j.force(), k.force());
+    let (det, bound) = line_det_filter(
+        (i.apex.x, i.apex.y),
+        (fi.x, fi.y),
+        (j.apex.x, j.apex.y, fj.x, fj.y),
+        (k.apex.x, k.apex.y, fk.x, fk.y),
+    );
+    filtered(det, bound).unwrap_or_else(|| line_det_exact(i, j, k))
+}
+
+/// [`line_det`]'s exact path: `Σ τ_a·(f_b × f_c)` over the cyclic rotations, each row
+/// exact and scaled (at most `3 · 2·4·16 = 384` components: [`expansion::CAPACITY`]).
+#[cold]
+fn line_det_exact(i: &ExactEdge, j: &ExactEdge, k: &ExactEdge) -> Sign {
+    let rows = [i.exact(), j.exact(), k.exact()];
+    let mut det = Expansion::zero();
+    for (a, b, c) in [(0, 1, 2), (1, 2, 0), (2, 0, 1)] {
+        let x = cross(&rows[b], &rows[c]);
+        det.add(&expansion::multiply(&x, &rows[a][2]));
+    }
+    expansion::sign(&det)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn given(x: f64, y: f64, ex: f64, ey: f64) -> ExactEdge {
+        ExactEdge {
+            apex: Point2::new(x, y),
+            kind: EdgeKind::Given(Vector2::new(ex, ey)),
+        }
+    }
+
+    fn toward(x: f64, y: f64, tx: f64, ty: f64, forward: bool) -> ExactEdge {
+        ExactEdge {
+            apex: Point2::new(x, y),
+            kind: EdgeKind::Toward {
+                to: Point2::new(tx, ty),
+                forward,
+            },
+        }
+    }
+
+    /// The side of `B` from rounded arithmetic, where it is clear.
+    fn rounded_side(i: &ExactEdge, j: &ExactEdge, k: &ExactEdge) -> f64 {
+        let (ej, ek, ei) = (j.force(), k.force(), i.force());
+        let t = (k.apex - j.apex).perp(&ek) / ej.perp(&ek);
+        let b = j.apex + ej * t;
+        (b - i.apex).perp(&ei) / (ei.norm() * (b - i.apex).norm())
+    }
+
+    #[test]
+    fn the_side_of_b_is_minus_det_times_the_cross_on_clear_cases() {
+        let mut next = crate::predicate::tests::stream(0x51de_0fb0);
+        let mut checked = 0;
+        for n in 0..20_000 {
+            let mut p = || Point2::new(next(), next());
+            let (ci, cj, ck, t) = (p(), p(), p(), p());
+            let mut v = || Vector2::new(next(), next());
+            let edge = |c: Point2<f64>, v: Vector2<f64>, m: usize| {
+                if n % 3 == m {
+                    toward(c.x, c.y, t.x, t.y, n % 2 == 0)
+                } else {
+                    given(c.x, c.y, v.x, v.y)
+                }
+            };
+            let (i, j, k) = (edge(ci, v(), 0), edge(cj, v(), 1), edge(ck, v(), 2));
+            let r = rounded_side(&i, &j, &k);
+            if !r.is_finite() || r.abs() < 1e-6 {
+                continue;
+            }
+            let s = line_det(&i, &j, &k).flip().as_i8() * edge_cross(&j, &k).as_i8();
+            assert_eq!(f64::from(s), r.signum(), "{i:?} {j:?} {k:?}");
+            assert_eq!(line_det(&i, &j, &k), line_det_exact(&i, &j, &k));
+            assert_eq!(edge_cross(&j, &k), edge_cross_exact(&j, &k));
+            checked += 1;
+        }
+        assert!(checked > 15_000, "{checked}");
+    }
+
+    #[test]
+    fn exact_zeros_far_from_the_origin() {
+        // B = (1, 1) + 2^45 on the line through C_i along e_i: exactly zero, though no
+        // rounded intersection would say so.
+        let s = 2f64.powi(45);
+        let i = given(s + 3.0, s + 3.0, 1.0, 1.0);
+        let j = toward(s, s + 1.0, s + 1.0, s + 1.0, true);
+        let k = given(s + 1.0, s + 0.1, 0.0, 3.0);
+        assert_eq!(line_det(&i, &j, &k), Sign::Zero);
+        // Nudged by one ulp of 0.1, the point leaves the line: not zero.
+        let k2 = given(s + 1.0 + 2f64.powi(-7), s + 0.1, 0.0, 3.0);
+        assert_ne!(line_det(&i, &j, &k2), Sign::Zero);
+        // Parallel lines: the cross is exactly zero.
+        let a = toward(s, s, s + 3.0, s + 1.0, false);
+        let b = given(7.0, 8.0, 3.0, 1.0);
+        assert_eq!(edge_cross(&a, &b), Sign::Zero);
+        assert_eq!(edge_moment(&a, Point2::new(s - 3.0, s - 1.0)), Sign::Zero);
+        assert_eq!(edge_moment(&a, Point2::new(s, s + 1.0)), Sign::Negative);
+    }
+
+    #[test]
+    fn huge_rows_do_not_overflow() {
+        let i = toward(-1e100, 3e99, 1e100, -2e99, true);
+        let j = toward(1e100, -2e99, -1e100, 1e100, false);
+        let k = toward(5e99, 5e99, -3e100, 7e99, true);
+        // The filter overflows (its bound is infinite); the exact path decides.
+        let (det, bound) = line_det_filter(
+            (i.apex.x, i.apex.y),
+            (i.force().x, i.force().y),
+            (j.apex.x, j.apex.y, j.force().x, j.force().y),
+            (k.apex.x, k.apex.y, k.force().x, k.force().y),
+        );
+        assert!(filtered(det, bound).is_none());
+        let scaled = |e: &ExactEdge| ExactEdge {
+            apex: e.apex * 2f64.powi(-330),
+            kind: match e.kind {
+                EdgeKind::Toward { to, forward } => EdgeKind::Toward {
+                    to: to * 2f64.powi(-330),
+                    forward,
+                },
+                g => g,
+            },
+        };
+        let want = line_det(&scaled(&i), &scaled(&j), &scaled(&k));
+        assert_ne!(want, Sign::Zero);
+        assert_eq!(line_det(&i, &j, &k), want);
+    }
+}
