@@ -280,6 +280,7 @@ pub fn paper_verdict(grasp: &Grasp) -> Verdict {
 /// edge k tagged j      → B = C_j, likewise
 /// both tagged i        → B = C_i (none if C_i, C_j, C_k are collinear)
 /// e_j × e_k = 0        → none (parallel)
+/// e_ib, e_j tagged each other (or e_ib, e_k): one line   → Sgn((B − C_i) × e_ib) = 0
 /// otherwise            → Sgn((B − C_i) × e_ib) = −Sgn(det[w_ib; w_j; w_k])·Sgn(e_j × e_k)
 /// B = C_i  ⇔  both lines pass through C_i (both moments about C_i zero)
 /// ```
@@ -331,7 +332,15 @@ fn candidate(
     if cross == Sign::Zero {
         return parallel;
     }
-    let signs = ei.map(|e| line_det(&e, &ej, &ek).flip().times(cross));
+    let signs = [0, 1].map(|b| {
+        // B lies on L_j and L_k: on the edge line of i exactly when that line is one of
+        // them, which the tags show at once for edges moved onto the line C_iC_m from
+        // both ends (the frequent case; any other zero is found by the predicate).
+        if on_one_line(cones, (i, b), (j, bj)) || on_one_line(cones, (i, b), (k, bk)) {
+            return Sign::Zero;
+        }
+        line_det(&ei[b], &ej, &ek).flip().times(cross)
+    });
     let at_third = signs == [Sign::Zero; 2]
         && edge_moment(&ej, ci.apex) == Sign::Zero
         && edge_moment(&ek, ci.apex) == Sign::Zero;
@@ -340,6 +349,13 @@ fn candidate(
         signs,
         at_third,
     )
+}
+
+/// Whether edge `a.1` of cone `a.0` and edge `m.1` of cone `m.0` were both moved by H
+/// onto the line through their two contacts, each pointing at the other's contact: then
+/// they span the same line `C_a C_m` (exact, from the tags alone).
+pub(crate) fn on_one_line(cones: &[FrictionCone; 3], a: (usize, usize), m: (usize, usize)) -> bool {
+    cones[a.0].edges[a.1].along == Some(m.0) && cones[m.0].edges[m.1].along == Some(a.0)
 }
 
 /// The crossing of two edge lines known not to be parallel, rounded, for drawing and the

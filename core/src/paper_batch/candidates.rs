@@ -18,7 +18,9 @@ use crate::predicate::lanes;
 /// both tagged i     → B = C_i, or none: never (4) or (6) (a degenerate candidate)
 /// otherwise         → none if e_j × e_k = 0; else (6) ⇔ det[w_i0; w_j; w_k] and
 ///                     det[w_i1; w_j; w_k] have opposite signs (the side of B about
-///                     edge b is −Sgn(det_b)·Sgn(e_j × e_k): the cross cancels)
+///                     edge b is −Sgn(det_b)·Sgn(e_j × e_k): the cross cancels);
+///                     det_b = 0 by the tags when edge b of i and e_j (e_k) were moved
+///                     onto one line from both ends; (4) for a zero beside a non-zero
 /// ```
 ///
 /// The contacts of these lanes are distinct (every stage-1 moment is non-zero), so a
@@ -50,8 +52,15 @@ pub(super) fn candidates(
                     let ci = (s.x[i][l], s.y[i][l]);
                     let rj = (s.x[j][l], s.y[j][l], ejx, ejy);
                     let rk = (s.x[k][l], s.y[k][l], ekx, eky);
+                    // An edge of i moved onto C_iC_k (C_iC_j) while e_k (e_j) was moved onto
+                    // the same line from the other end: B is on it, a zero (`on_one_line`).
+                    let (ti0, ti1) = (tag[i][0][l], tag[i][1][l]);
+                    let back = (tk == ii, tj == ii);
+                    let one0 = ((ti0 == ki) & back.0) | ((ti0 == ji) & back.1);
+                    let one1 = ((ti1 == ki) & back.0) | ((ti1 == ji) & back.1);
                     let d0 = lanes::line_det(ci, (s.ex[i][0][l], s.ey[i][0][l]), rj, rk);
                     let d1 = lanes::line_det(ci, (s.ex[i][1][l], s.ey[i][1][l]), rj, rk);
+                    let (d0, d1) = (if one0 { 0.0 } else { d0 }, if one1 { 0.0 } else { d1 });
                     let opposite = (lanes::is_positive(d0) & lanes::is_negative(d1))
                         | (lanes::is_negative(d0) & lanes::is_positive(d1));
                     let alike = (lanes::is_positive(d0) & lanes::is_positive(d1))
@@ -67,11 +76,19 @@ pub(super) fn candidates(
                     let pj = m[i][0][o(i, j)][l] * m[i][1][o(i, j)][l];
                     fc[l] |=
                         (at_k & (pk < 0.0)) | (at_j & (pj < 0.0)) | (generic & crosses & opposite);
-                    marginal[l] |= (at_k & (pk == 0.0)) | (at_j & (pj == 0.0));
+                    // A zero (only ever from `one_line`) beside a decided determinant: B is
+                    // on a boundary line of cone i and is not C_i, so (4) holds there.
+                    let (n0, n1) = (d0.abs() > 0.0, d1.abs() > 0.0); // decided: not 0, not NaN
+                    let on_edge = ((d0 == 0.0) & n1) | ((d1 == 0.0) & n0);
+                    marginal[l] |=
+                        (at_k & (pk == 0.0)) | (at_j & (pj == 0.0)) | (generic & crosses & on_edge);
                     // Same-sign determinants settle the candidate whether or not the
-                    // lines cross; anything else undecided goes to the scalar test.
+                    // lines cross; anything else undecided (or two zeros: B = C_i?) goes to
+                    // the scalar test.
                     unsure[l] |= generic
-                        & ((cross.is_nan() & !alike) | (crosses & (d0.is_nan() | d1.is_nan())));
+                        & ((cross.is_nan() & !alike)
+                            | (crosses
+                                & (d0.is_nan() | d1.is_nan() | ((d0 == 0.0) & (d1 == 0.0)))));
                 }
             }
         }
