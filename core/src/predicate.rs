@@ -29,7 +29,8 @@ mod paper_signs;
 mod wrench_signs;
 
 pub(crate) use paper_signs::{
-    edge_cross, edge_cross_filter, edge_moment, line_det, line_det_filter, EdgeKind, ExactEdge,
+    cross_terms, edge_cross, edge_cross_filter, edge_moment, line_det, line_det_terms,
+    moment_terms, EdgeKind, ExactEdge,
 };
 pub(crate) use wrench_signs::WrenchSigns;
 
@@ -703,7 +704,9 @@ pub(crate) mod lanes {
     }
 
     /// Lane form of the paper's determinant of three edge lines (`paper_signs`), by the
-    /// scalar predicate's filter and bound.
+    /// scalar predicate's filter and bound (the batch path shares its parts instead:
+    /// [`line_det_of`]).
+    #[cfg(test)]
     #[inline(always)]
     pub(crate) fn line_det(
         ci: (f64, f64),
@@ -711,7 +714,20 @@ pub(crate) mod lanes {
         rj: (f64, f64, f64, f64),
         rk: (f64, f64, f64, f64),
     ) -> f64 {
-        let (det, bound) = super::line_det_filter(ci, fi, rj, rk);
+        let (det, bound) = super::paper_signs::line_det_filter(ci, fi, rj, rk);
+        filtered(det, bound)
+    }
+
+    /// [`line_det`] from the parts the batch path shares between candidates
+    /// (`paper_signs::line_det_terms`: the same arithmetic and bound).
+    #[inline(always)]
+    pub(crate) fn line_det_of(
+        tj: (f64, f64),
+        xki: (f64, f64),
+        tk: (f64, f64),
+        xij: (f64, f64),
+    ) -> f64 {
+        let (det, bound) = super::line_det_terms(tj, xki, tk, xij);
         filtered(det, bound)
     }
 

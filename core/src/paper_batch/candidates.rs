@@ -4,7 +4,7 @@ use super::cones::{o, ConeLanes, MomentLanes};
 use super::survivors::UNTAGGED;
 use super::{Lane, BATCH_LANES};
 use crate::paper::PAIRS;
-use crate::predicate::lanes;
+use crate::predicate::{cross_terms, lanes, moment_terms};
 
 /// Stage 3: the 12 candidate points of every lane and inequalities (4), (6), following
 /// the cases of [`crate::paper_test`]'s `candidate`. Per lane: whether some candidate
@@ -38,6 +38,28 @@ pub(super) fn candidates(
     let mut unsure = [false; BATCH_LANES];
     for (j, k, i) in PAIRS {
         let (ki, ji, ii) = (k as f64, j as f64, i as f64);
+        // The parts of det[w_ib; w_j; w_k] (torques about C_i), each shared by several
+        // of the pair's candidates: τ of every edge of j and k, f_i × f_j and f_k × f_i.
+        let z = [[[0.0; BATCH_LANES]; 2]; 2];
+        // [j or k][edge], [edge of i][edge of j], [edge of i][edge of k]; values and
+        // magnitude sums apart, so that every array is a lane of doubles.
+        let (mut tau, mut tau_abs, mut xij, mut xij_abs, mut xki, mut xki_abs) = (z, z, z, z, z, z);
+        for e in 0..2 {
+            for l in 0..BATCH_LANES {
+                let ci = (s.x[i][l], s.y[i][l]);
+                let (fj, fk) = (
+                    (s.ex[j][e][l], s.ey[j][e][l]),
+                    (s.ex[k][e][l], s.ey[k][e][l]),
+                );
+                (tau[0][e][l], tau_abs[0][e][l]) = moment_terms(ci, (s.x[j][l], s.y[j][l]), fj);
+                (tau[1][e][l], tau_abs[1][e][l]) = moment_terms(ci, (s.x[k][l], s.y[k][l]), fk);
+                for b in 0..2 {
+                    let fi = (s.ex[i][b][l], s.ey[i][b][l]);
+                    (xij[b][e][l], xij_abs[b][e][l]) = cross_terms(fi, fj);
+                    (xki[b][e][l], xki_abs[b][e][l]) = cross_terms(fk, fi);
+                }
+            }
+        }
         for bj in 0..2 {
             for bk in 0..2 {
                 for l in 0..BATCH_LANES {
@@ -49,17 +71,28 @@ pub(super) fn candidates(
                     let opposed = (ejx == -ekx) & (ejy == -eky);
                     let cross = lanes::edge_cross(ejx, ejy, ekx, eky);
                     let cross = if given & (same | opposed) { 0.0 } else { cross };
-                    let ci = (s.x[i][l], s.y[i][l]);
-                    let rj = (s.x[j][l], s.y[j][l], ejx, ejy);
-                    let rk = (s.x[k][l], s.y[k][l], ekx, eky);
                     // An edge of i moved onto C_iC_k (C_iC_j) while e_k (e_j) was moved onto
                     // the same line from the other end: B is on it, a zero (`on_one_line`).
                     let (ti0, ti1) = (tag[i][0][l], tag[i][1][l]);
                     let back = (tk == ii, tj == ii);
                     let one0 = ((ti0 == ki) & back.0) | ((ti0 == ji) & back.1);
                     let one1 = ((ti1 == ki) & back.0) | ((ti1 == ji) & back.1);
-                    let d0 = lanes::line_det(ci, (s.ex[i][0][l], s.ey[i][0][l]), rj, rk);
-                    let d1 = lanes::line_det(ci, (s.ex[i][1][l], s.ey[i][1][l]), rj, rk);
+                    let (tj_, tk_) = (
+                        (tau[0][bj][l], tau_abs[0][bj][l]),
+                        (tau[1][bk][l], tau_abs[1][bk][l]),
+                    );
+                    let (x0, x1) = (
+                        (
+                            (xki[0][bk][l], xki_abs[0][bk][l]),
+                            (xij[0][bj][l], xij_abs[0][bj][l]),
+                        ),
+                        (
+                            (xki[1][bk][l], xki_abs[1][bk][l]),
+                            (xij[1][bj][l], xij_abs[1][bj][l]),
+                        ),
+                    );
+                    let d0 = lanes::line_det_of(tj_, x0.0, tk_, x0.1);
+                    let d1 = lanes::line_det_of(tj_, x1.0, tk_, x1.1);
                     let (d0, d1) = (if one0 { 0.0 } else { d0 }, if one1 { 0.0 } else { d1 });
                     let opposite = (lanes::is_positive(d0) & lanes::is_negative(d1))
                         | (lanes::is_negative(d0) & lanes::is_positive(d1));

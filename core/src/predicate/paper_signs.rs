@@ -75,9 +75,9 @@ impl ExactEdge {
         }
     }
 
-    /// The exact force components, each row scaled by the same power of two `2^-k`
-    /// (`k ≥ 0` chosen so that a difference of coordinates is at most about 1), and the
-    /// exact torque `C × e` about the origin with the same scale.
+    /// The exact force components and the exact torque `C × e` about the origin, a
+    /// moved edge's row scaled by a power of two ([`normalising_scale`]: its largest
+    /// force component in `[1, 4)`).
     fn exact(&self) -> [Expansion; 3] {
         let c = self.apex;
         match self.kind {
@@ -94,7 +94,7 @@ impl ExactEdge {
                     expansion::product_difference(c.x, to.y, c.y, to.x),
                 ];
                 let d = to - c;
-                let scale = down_scale(d.x.abs().max(d.y.abs()));
+                let scale = normalising_scale(d.x.abs().max(d.y.abs()));
                 for e in &mut row {
                     *e = expansion::scale(e, if forward { scale } else { -scale });
                 }
@@ -104,13 +104,19 @@ impl ExactEdge {
     }
 }
 
-/// `2^-k` with `2^k ≤ m` the largest such power (`1.0` for `m < 2`): dividing a row by
-/// it is exact and brings its force components to at most 2 in magnitude.
-fn down_scale(m: f64) -> f64 {
-    if m < 2.0 || !m.is_finite() {
+/// `2^-k` with `2^k ≤ m < 2^(k+1)` (`m` a positive normal double, else `1.0`): scaling a
+/// row by it is exact (within the range of `crate::range` nothing leaves the normal
+/// doubles) and brings its largest force component into `[1, 4)`, whether the contacts
+/// are far apart (no overflow of the products of three rows) or very close (no underflow).
+fn normalising_scale(m: f64) -> f64 {
+    if !(m.is_normal() && m > 0.0) {
         return 1.0;
     }
-    let k = ((m.to_bits() >> 52) & 0x7ff) as i64 - 1023; // m ≥ 2: a normal double
+    let k = ((m.to_bits() >> 52) & 0x7ff) as i64 - 1023; // m = 1.f · 2^k
+                                                         // 2^-k is normal for k in −1022..=1022; beyond, keep the row as it is.
+    if !(-1022..=1022).contains(&k) {
+        return 1.0;
+    }
     f64::from_bits(((1023 - k) as u64) << 52)
 }
 
@@ -134,10 +140,14 @@ pub(crate) const LINE_DET_BOUND: f64 = 12.0 * EPSILON;
 /// room for the rounding of the bound.
 pub(crate) const EDGE_CROSS_BOUND: f64 = 6.0 * EPSILON;
 
-/// `2^-1072 = 8η`, `η = 2^-1075` the largest error of a product that underflows: added,
-/// times one plus the magnitudes that multiply such an error later, to the filters'
-/// bounds, so that underflowing products never decide a sign (see [`line_det_filter`]).
-pub(crate) const UNDERFLOW_UNIT: f64 = f64::from_bits(4); // 4 · 2^-1074
+/// `2^-1022`, the smallest normal double, far above `4η` (`η = 2^-1075`, the largest error
+/// of a product that underflows): added, times one plus the magnitudes that multiply
+/// such an error later, to the filters' bounds, so that underflowing products never
+/// decide a sign (see [`line_det_filter`]). A normal number, not the tighter `2^-1072`:
+/// a product with a subnormal operand or result costs a microcode assist on x86 (about
+/// a hundred cycles), which every lane of the batch path would pay; the looser bound
+/// only leaves determinants below about `10^-307` to the exact path.
+pub(crate) const UNDERFLOW_UNIT: f64 = f64::MIN_POSITIVE;
 
 /// The floating-point `det[w_i; w_j; w_k]` (torques about `C_i`, so `τ_i = 0`) of the
 /// forces `fi` at `ci`, `fj` at `cj`, `fk` at `ck`, and its error bound:
@@ -149,25 +159,51 @@ pub(crate) const UNDERFLOW_UNIT: f64 = f64::from_bits(4); // 4 · 2^-1074
 ///
 /// (an underflowing product is off by at most `η`; the ones inside `τ_r` are multiplied
 /// by `X` later, those inside `X` by `T`, so the underflow error is at most
-/// `4η·(1 + T + X)`). Shared by the scalar predicate and the batch path's lanes.
+/// `4η·(1 + T + X)`, within [`UNDERFLOW_UNIT`]`·(1 + …)`). Shared by the scalar predicate
+/// and the batch path's lanes.
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
 pub(crate) fn line_det_filter(
     (cix, ciy): (f64, f64),
     (fix, fiy): (f64, f64),
     (cjx, cjy, fjx, fjy): (f64, f64, f64, f64),
     (ckx, cky, fkx, fky): (f64, f64, f64, f64),
 ) -> (f64, f64) {
-    let (djx, djy) = (cjx - cix, cjy - ciy);
-    let (dkx, dky) = (ckx - cix, cky - ciy);
-    let (jl, jr) = (djx * fjy, djy * fjx);
-    let (kl, kr) = (dkx * fky, dky * fkx);
-    let (tj, tk) = (jl - jr, kl - kr);
-    let (tja, tka) = (jl.abs() + jr.abs(), kl.abs() + kr.abs());
-    let (kil, kir) = (fkx * fiy, fky * fix);
-    let (ijl, ijr) = (fix * fjy, fiy * fjx);
-    let (xki, xij) = (kil - kir, ijl - ijr);
-    let (xkia, xija) = (kil.abs() + kir.abs(), ijl.abs() + ijr.abs());
+    line_det_terms(
+        moment_terms((cix, ciy), (cjx, cjy), (fjx, fjy)),
+        cross_terms((fkx, fky), (fix, fiy)),
+        moment_terms((cix, ciy), (ckx, cky), (fkx, fky)),
+        cross_terms((fix, fiy), (fjx, fjy)),
+    )
+}
+
+/// The filter's torque `τ = fl(C − P) × f` of force `f` at `C` about the pivot `P`, with
+/// the sum of the magnitudes of its two products (for [`line_det_terms`]'s bound).
+#[inline(always)]
+pub(crate) fn moment_terms(
+    (px, py): (f64, f64),
+    (cx, cy): (f64, f64),
+    (fx, fy): (f64, f64),
+) -> (f64, f64) {
+    let (l, r) = ((cx - px) * fy, (cy - py) * fx);
+    (l - r, l.abs() + r.abs())
+}
+
+/// The filter's `a × b` of two forces, with the sum of the magnitudes of its products.
+#[inline(always)]
+pub(crate) fn cross_terms((ax, ay): (f64, f64), (bx, by): (f64, f64)) -> (f64, f64) {
+    let (l, r) = (ax * by, ay * bx);
+    (l - r, l.abs() + r.abs())
+}
+
+/// [`line_det_filter`] from its parts (the batch path computes each part once for the
+/// candidates that share it): `τ_j·X_ki + τ_k·X_ij` and its bound.
+#[inline(always)]
+pub(crate) fn line_det_terms(
+    (tj, tja): (f64, f64),
+    (xki, xkia): (f64, f64),
+    (tk, tka): (f64, f64),
+    (xij, xija): (f64, f64),
+) -> (f64, f64) {
     let det = tj * xki + tk * xij;
     let perm = tja * xkia + tka * xija;
     let under = UNDERFLOW_UNIT * (1.0 + tja + tka + xkia + xija);
@@ -332,6 +368,41 @@ mod tests {
         assert_eq!(edge_cross(&a, &b), Sign::Zero);
         assert_eq!(edge_moment(&a, Point2::new(s - 3.0, s - 1.0)), Sign::Zero);
         assert_eq!(edge_moment(&a, Point2::new(s, s + 1.0)), Sign::Negative);
+    }
+
+    #[test]
+    fn tiny_rows_do_not_underflow() {
+        // Three moved edges whose lines meet at (1.5, 1.5), in a scene of extent ~2^-338
+        // (within crate::range): the exact determinant is a product of three rows of
+        // size ~2^-338 each, far below the doubles unless each row is normalised.
+        let t = 2f64.powi(-340);
+        let (i, j, k) = (
+            toward(0.0, 0.0, t, t, true),
+            toward(3.0 * t, 0.0, 0.0, 3.0 * t, true),
+            toward(1.5 * t, 5.0 * t, 1.5 * t, -t, false),
+        );
+        assert_eq!(line_det(&i, &j, &k), Sign::Zero);
+        // Moved by one ulp of the vertical line's x: no longer through the crossing, and
+        // the sign is the one of the same grasp at unit scale.
+        let nudge = |e: ExactEdge, s: f64| ExactEdge {
+            apex: Point2::new(f64::from_bits((1.5 * s).to_bits() + 1), 5.0 * s),
+            kind: match e.kind {
+                EdgeKind::Toward { forward, .. } => EdgeKind::Toward {
+                    to: Point2::new(f64::from_bits((1.5 * s).to_bits() + 1), -s),
+                    forward,
+                },
+                g => g,
+            },
+        };
+        let unit = [
+            toward(0.0, 0.0, 1.0, 1.0, true),
+            toward(3.0, 0.0, 0.0, 3.0, true),
+            nudge(k, 1.0),
+        ];
+        let want = line_det(&unit[0], &unit[1], &unit[2]);
+        assert_ne!(want, Sign::Zero);
+        assert_eq!(line_det(&i, &j, &nudge(k, t)), want);
+        assert_eq!(line_det_exact(&i, &j, &nudge(k, t)), want);
     }
 
     #[test]
