@@ -67,9 +67,10 @@ impl Candidate {
 /// candidate point apart from the contact it is tested at), and what this implementation
 /// does there, deterministically (`docs/spec.md` §2.3).
 ///
-/// Edge cases: only the first degeneracy is reported (coincident contacts before a
-/// candidate at its third contact); three identical contacts report the pair `(0, 1)`
-/// and, every candidate being the common point, get verdict `None`.
+/// Edge cases: only the first degeneracy is reported (coincident contacts, then three
+/// distinct contacts on one line, then a candidate at its third contact); three
+/// identical contacts report the pair `(0, 1)` and, every candidate being the common
+/// point, get verdict `None`.
 ///
 /// ```
 /// use nalgebra::{Point2, Vector2};
@@ -83,11 +84,22 @@ impl Candidate {
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[non_exhaustive]
 pub enum Degenerate {
-    /// Contacts `a < b` are the same point. Disposition H is applied literally: the
+    /// Contacts `a < b` are the same point `P`. Disposition H is applied literally: the
     /// moments about a pivot that coincides with a contact are exactly zero, so that
-    /// pivot trims nothing; the four edge lines of the pair `(a, b)` all pass through the
-    /// common point, which is their candidate point (unless they are parallel).
+    /// pivot trims nothing; the four edge lines of the pair `(a, b)` all pass through `P`,
+    /// which is their candidate point (unless they are parallel). A candidate of a pair
+    /// `(a, c)` lies on an edge line through `P` and is tested against the cone at `b`,
+    /// also at `P`: where the two cones share that edge (equal normals) it is on the
+    /// boundary, so (4) holds (`Marginal`), and where the edge's direction is strictly
+    /// inside the double cone at `b`, (6) holds (`ForceClosure`), although no torque
+    /// about `P` comes from `a` or `b`; the exact test may say less in both cases.
     CoincidentContacts(usize, usize),
+    /// The three contacts are distinct and lie on one line `L` (exactly: their orientation
+    /// is zero). The paper's construction is applied literally: H moves edges onto `L`,
+    /// and a candidate point on `L` lies on the boundary of every double cone with an
+    /// edge moved onto `L`, so (4) can hold on lines of action alone, without the
+    /// forces balancing (a `Marginal` where the exact test says `None`).
+    CollinearContacts,
     /// Candidate `n` (an index into [`PaperTrace::candidates`]) is its third contact:
     /// `B = C_i`, so `C_iB = 0` and `Sgn(C_iB × n_i)` is `Sgn(0)` for both edges, which
     /// the paper never considers. Decided: such a candidate satisfies neither (4) nor (6)
@@ -107,7 +119,8 @@ pub struct PaperTrace {
     /// (6) for force closure, else the first satisfying (4) for marginal.
     pub certificate: Option<usize>,
     /// Where the paper is silent on this grasp, if anywhere: the first coincident pair
-    /// of contacts, else the first candidate at its third contact.
+    /// of contacts, else three collinear contacts, else the first candidate at its third
+    /// contact.
     pub degenerate: Option<Degenerate>,
 }
 
@@ -146,7 +159,8 @@ pub struct PaperOutcome {
 /// through another contact, and its crossing with that contact's lines is that contact
 /// exactly. The paper's Proposition 2 wants three non-zero forces, so a cone emptied by
 /// H gives `None` even where a two-finger equilibrium exists. Where the paper is silent
-/// (coincident contacts, a candidate at its own third contact) the trace says so
+/// (coincident contacts, three contacts on a line, a candidate at its own third
+/// contact) the trace says so
 /// ([`Degenerate`]); a candidate `B = C_i` satisfies neither (4) nor (6), so three
 /// identical contacts (no equilibrium) give `None`.
 ///
@@ -168,7 +182,11 @@ pub fn paper_test(grasp: &Grasp) -> PaperOutcome {
     let coincident = PAIRS
         .iter()
         .find(|&&(j, k, _)| cones[j].apex == cones[k].apex)
-        .map(|&(j, k, _)| Degenerate::CoincidentContacts(j, k));
+        .map(|&(j, k, _)| Degenerate::CoincidentContacts(j, k))
+        .or_else(|| {
+            let [a, b, c] = cones.each_ref().map(|c| c.apex);
+            (orient(a, b, c) == Sign::Zero).then_some(Degenerate::CollinearContacts)
+        });
     if disposition.emptied.is_some() {
         return PaperOutcome {
             verdict: Verdict::None,
