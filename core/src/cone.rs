@@ -66,7 +66,9 @@ impl FrictionCone {
 
     /// Sign of the moment about `pivot` of edge `b` acting at this cone's apex: the sign
     /// of `(apex − pivot) × e_b`, exactly zero when the edge is tagged as lying on the line
-    /// to the contact with index `pivot_index`.
+    /// to the contact with index `pivot_index`. For an edge moved by disposition H this
+    /// signs its stored (rounded) unit direction; the paper's test itself signs the exact
+    /// difference of the two contacts instead (`docs/spec.md` §2.2).
     pub fn moment_sign(&self, b: usize, pivot: Point2<f64>, pivot_index: usize) -> Sign {
         let e = self.edges[b];
         if e.along == Some(pivot_index) {

@@ -44,6 +44,7 @@ mod cone;
 mod contact;
 mod contact_regions;
 mod critical;
+mod degenerate;
 mod disposition;
 mod epsilon;
 mod error;
@@ -72,6 +73,7 @@ pub use critical::{
     critical_half_angle_by_bisection, critical_half_angle_deg, FALLBACK_TOLERANCE_DEG,
     MAX_PROBED_HALF_ANGLE_DEG, VERIFY_STEP_DEG,
 };
+pub use degenerate::Degenerate;
 pub use disposition::{dispose, Disposition, MAX_PASSES};
 pub use epsilon::{
     ferrari_canny, ferrari_canny_with_verdict, Epsilon, TorqueFrame, EPSILON_BELOW_ROUNDING,
@@ -85,9 +87,7 @@ pub use measure::{
     paper_measure, AngularSpans, ContactMeasure, PaperMeasure, MAX_SPANS, MEASURE_LENGTH_TOLERANCE,
     SPAN_MERGE_DEG,
 };
-pub use paper::{
-    paper_test, paper_verdict, Candidate, CandidatePoint, Degenerate, PaperOutcome, PaperTrace,
-};
+pub use paper::{paper_test, paper_verdict, Candidate, CandidatePoint, PaperOutcome, PaperTrace};
 pub use paper_batch::{paper_verdicts, BATCH_LANES};
 pub use polygon::Polygon;
 pub use predicate::{

@@ -9,19 +9,22 @@
 //! |x|, |y| ≤ MAX_COORDINATE = 1e100        every contact point, vertex, torque reference
 //! extent  ≥ MIN_EXTENT     = 1e-100        polygon bounding-box diagonal; the spread of a
 //!                                          grasp's contacts (0, all coincident, is allowed)
-//! |B|    ≤ MAX_CANDIDATE_COORDINATE = 1e200  a candidate point of the paper's test farther
-//!                                          out is a point at infinity (as for parallel lines)
+//! |B|    ≤ MAX_CANDIDATE_COORDINATE = 1e200  a candidate point of the paper's test is drawn
+//!                                          at most this far out (its signs never use it)
 //! torque scale ∈ [MIN_EXTENT, MAX_COORDINATE]
 //! closest distinct contacts ≥ spread / MAX_ASPECT_RATIO (1e8)   (wrench torques are
 //!                                          rounded relative to the spread)
 //! ```
 //!
 //! With these bounds a product of two coordinate differences is at most ≈ 4e200 (no
-//! overflow), candidate points give products at most ≈ 1e200 · 1, and the smallest
+//! overflow), and the smallest
 //! non-zero difference of two coordinates of a scene of extent ≥ 1e-100 is ≥ 2^-52 ·
 //! 1e-100 ≈ 1e-116, so products of two are ≥ 1e-232 and their rounding errors (× 2^-53)
 //! ≥ 1e-248, far above the subnormal range (< 2.2e-308): the adaptive predicates stay
-//! exact. Coordinates beyond the range are rejected with a typed error (rescale the
+//! exact. The paper's line determinants (degree up to four in the coordinates) are
+//! filtered in floating point and, where the filter overflows or cannot decide, evaluated
+//! with each moved edge's row scaled by a power of two (`predicate/paper_signs.rs`), so
+//! that they stay within the doubles too. Coordinates beyond the range are rejected with a typed error (rescale the
 //! units); subnormal coordinates inside a scene of normal extent are accepted (they are
 //! just very near 0).
 
@@ -41,10 +44,10 @@ pub const MIN_EXTENT: f64 = 1e-100;
 /// the geometry is still eight digits above the rounding.
 pub const MAX_ASPECT_RATIO: f64 = 1e8;
 
-/// A candidate point of the paper's test with a coordinate beyond this magnitude is
-/// treated as a point at infinity, exactly as the crossing of two parallel lines is.
-/// Such a point only arises from edge lines within about `1e-100` rad of parallel, far
-/// below the rounding of the cone edges themselves (≈ 1e-16).
+/// The farthest a candidate point of the paper's test is drawn along its line, so that
+/// the rounded point of the trace (`CandidatePoint::At`) stays finite. The test's signs
+/// never use that point: a crossing farther out, of edge lines within about `1e-100` rad
+/// of parallel, is still a finite point for the test, signed exactly.
 pub const MAX_CANDIDATE_COORDINATE: f64 = 1e200;
 
 /// Whether `x` is a finite coordinate within [`MAX_COORDINATE`].

@@ -232,7 +232,14 @@ fn coincident_contacts_at_45_degrees_below_their_critical_angle_are_not_force_cl
     // leg, at 45°; the exact critical angle is 46.996°. The rounded candidate points
     // used to land strictly inside the third double cone.
     let t = trapezoid();
-    for (a, b) in [(7.0, 12.5), (12.5, 7.0), (8.5, 14.0), (14.0, 8.5)] {
+    // The literal construction's verdicts (docs/spec.md §2.3): `marginal` where the
+    // coincident cones share the edge line the candidate lies on; mirror images alike.
+    for (a, b, want) in [
+        (7.0, 12.5, Verdict::None),
+        (12.5, 7.0, Verdict::Marginal),
+        (8.5, 14.0, Verdict::Marginal),
+        (14.0, 8.5, Verdict::None),
+    ] {
         let (ca, cb) = (t.contact_at_arc(a).unwrap(), t.contact_at_arc(b).unwrap());
         for g in [
             Grasp::new([ca, ca, cb], friction(45.0)),
@@ -240,28 +247,20 @@ fn coincident_contacts_at_45_degrees_below_their_critical_angle_are_not_force_cl
             Grasp::new([cb, ca, ca], friction(45.0)),
         ] {
             let crit = critical_half_angle_deg(&g);
-            if (crit - 46.996).abs() > 1e-3 {
-                continue;
-            }
+            approx::assert_abs_diff_eq!(crit, 46.996, epsilon = 1e-3);
             assert_ne!(wrench_test(&g).verdict, Verdict::ForceClosure);
             let p = paper_test(&g);
-            assert_ne!(p.verdict, Verdict::ForceClosure, "{g:?}");
+            assert_eq!(p.verdict, want, "{g:?}");
+            if want == Verdict::Marginal {
+                // The certificate lies on an edge line of the third cone.
+                let c = p.trace.candidates.unwrap()[p.trace.certificate.unwrap()];
+                assert!(c.signs.contains(&trigrasp_core::Sign::Zero), "{c:?}");
+            }
             assert!(matches!(
                 p.trace.degenerate,
                 Some(Degenerate::CoincidentContacts(..))
             ));
         }
-    }
-}
-
-#[test]
-fn coincident_contacts_at_45_degrees_exist_in_the_regression() {
-    // The grasp of the test above, found by arc length (guards the guard).
-    let t = trapezoid();
-    for (a, b) in [(7.0, 12.5), (8.5, 14.0)] {
-        let (ca, cb) = (t.contact_at_arc(a).unwrap(), t.contact_at_arc(b).unwrap());
-        let crit = critical_half_angle_deg(&Grasp::new([ca, ca, cb], friction(45.0)));
-        approx::assert_abs_diff_eq!(crit, 46.996, epsilon = 1e-3);
     }
 }
 
