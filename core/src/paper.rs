@@ -3,7 +3,7 @@
 use nalgebra::Point2;
 
 use crate::disposition::exact_edge;
-use crate::predicate::{edge_cross, edge_moment, line_det, orient, Sign};
+use crate::predicate::{edge_cross, edge_moment, orient, PairDets, Sign};
 use crate::{dispose, Degenerate, Disposition, FrictionCone, Grasp, Verdict};
 
 /// The contact pairs `(j, k)` whose edge lines are crossed, with the third contact `i`
@@ -164,9 +164,17 @@ pub fn paper_test(grasp: &Grasp) -> PaperOutcome {
     }; 12];
     let mut n = 0;
     for (j, k, i) in PAIRS {
+        let dets = pair_dets(cones, j, k, i);
         for bj in 0..2 {
             for bk in 0..2 {
-                let (point, signs, at_third_contact) = candidate(cones, (j, bj), (k, bk), i);
+                let (found, signs, at_third_contact) = candidate(cones, &dets, (j, bj), (k, bk), i);
+                let point = match found {
+                    Found::Parallel => CandidatePoint::Parallel,
+                    Found::Contact(m) => CandidatePoint::Contact(m),
+                    Found::Crossing => {
+                        CandidatePoint::At(drawn_crossing(&cones[j], bj, &cones[k], bk))
+                    }
+                };
                 candidates[n] = Candidate {
                     pair: (j, k),
                     edges: (bj, bk),
@@ -224,10 +232,11 @@ pub fn paper_verdict(grasp: &Grasp) -> Verdict {
     let cones = &disposition.cones;
     let mut marginal = false;
     for (j, k, i) in PAIRS {
+        let dets = pair_dets(cones, j, k, i);
         for bj in 0..2 {
             for bk in 0..2 {
-                let (point, signs, at_third_contact) = candidate(cones, (j, bj), (k, bk), i);
-                if point == CandidatePoint::Parallel || at_third_contact {
+                let (found, signs, at_third_contact) = candidate(cones, &dets, (j, bj), (k, bk), i);
+                if found == Found::Parallel || at_third_contact {
                     continue;
                 }
                 let product = signs[0].as_i8() * signs[1].as_i8();
@@ -260,14 +269,15 @@ pub fn paper_verdict(grasp: &Grasp) -> Verdict {
 /// ```
 fn candidate(
     cones: &[FrictionCone; 3],
+    dets: &PairDets,
     (j, bj): (usize, usize),
     (k, bk): (usize, usize),
     i: usize,
-) -> (CandidatePoint, [Sign; 2], bool) {
+) -> (Found, [Sign; 2], bool) {
     let (cj, ck, ci) = (&cones[j], &cones[k], &cones[i]);
-    let (ej, ek) = (exact_edge(cones, j, bj), exact_edge(cones, k, bk));
-    let ei = [exact_edge(cones, i, 0), exact_edge(cones, i, 1)];
-    let parallel = (CandidatePoint::Parallel, [Sign::Zero; 2], false);
+    let [ei, ej, ek] = &dets.edges;
+    let (ej, ek) = (&ej[bj], &ek[bk]);
+    let parallel = (Found::Parallel, [Sign::Zero; 2], false);
     // A tagged line passes through the contact it is tagged with. The two lines are the
     // same line exactly when the other one has zero moment about this one's apex.
     let at_contact = |m: usize| {
@@ -279,17 +289,17 @@ fn candidate(
                 edge_moment(&e, cones[m].apex).flip()
             }
         });
-        (CandidatePoint::Contact(m), signs, cones[m].apex == ci.apex)
+        (Found::Contact(m), signs, cones[m].apex == ci.apex)
     };
     if cj.edges[bj].along == Some(k) {
-        return if edge_moment(&ek, cj.apex) == Sign::Zero {
+        return if edge_moment(ek, cj.apex) == Sign::Zero {
             parallel
         } else {
             at_contact(k)
         };
     }
     if ck.edges[bk].along == Some(j) {
-        return if edge_moment(&ej, ck.apex) == Sign::Zero {
+        return if edge_moment(ej, ck.apex) == Sign::Zero {
             parallel
         } else {
             at_contact(j)
@@ -302,7 +312,7 @@ fn candidate(
             at_contact(i)
         };
     }
-    let cross = edge_cross(&ej, &ek);
+    let cross = edge_cross(ej, ek);
     if cross == Sign::Zero {
         return parallel;
     }
@@ -313,16 +323,30 @@ fn candidate(
         if on_one_line(cones, (i, b), (j, bj)) || on_one_line(cones, (i, b), (k, bk)) {
             return Sign::Zero;
         }
-        line_det(&ei[b], &ej, &ek).flip().times(cross)
+        dets.sign(b, bj, bk).flip().times(cross)
     });
     let at_third = signs == [Sign::Zero; 2]
-        && edge_moment(&ej, ci.apex) == Sign::Zero
-        && edge_moment(&ek, ci.apex) == Sign::Zero;
-    (
-        CandidatePoint::At(drawn_crossing(cj, bj, ck, bk)),
-        signs,
-        at_third,
-    )
+        && edge_moment(ej, ci.apex) == Sign::Zero
+        && edge_moment(ek, ci.apex) == Sign::Zero;
+    (Found::Crossing, signs, at_third)
+}
+
+/// What [`candidate`] found where two edge lines cross (the point itself is drawn only
+/// for the trace).
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Found {
+    /// No point: parallel lines, or one line.
+    Parallel,
+    /// Exactly this contact.
+    Contact(usize),
+    /// A crossing away from the contacts' tagged lines.
+    Crossing,
+}
+
+/// The exact edges of cones `i`, `j`, `k` and the filter parts of their four line
+/// determinants.
+fn pair_dets(cones: &[FrictionCone; 3], j: usize, k: usize, i: usize) -> PairDets {
+    PairDets::new([i, j, k].map(|c| [0, 1].map(|b| exact_edge(cones, c, b))))
 }
 
 /// Whether edge `a.1` of cone `a.0` and edge `m.1` of cone `m.0` were both moved by H

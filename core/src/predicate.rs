@@ -28,9 +28,11 @@ mod expansion;
 mod paper_signs;
 mod wrench_signs;
 
+#[cfg(test)]
+pub(crate) use paper_signs::line_det;
 pub(crate) use paper_signs::{
-    cross_terms, edge_cross, edge_cross_filter, edge_moment, line_det, line_det_terms,
-    moment_terms, EdgeKind, ExactEdge,
+    cross_terms, edge_cross, edge_cross_filter, edge_moment, line_det_terms, moment_terms,
+    underflow_allowance, EdgeKind, ExactEdge, PairDets,
 };
 pub(crate) use wrench_signs::WrenchSigns;
 
@@ -251,8 +253,7 @@ pub fn side(p: Point2<f64>, q: Point2<f64>, v: Vector2<f64>) -> Sign {
     side_exact(p, q, v)
 }
 
-/// The floating-point value of `(p − q) × v` and its error bound, shared by [`side`] and
-/// its lane form ([`lanes::side`]).
+/// The floating-point value of `(p − q) × v` and its error bound, for [`side`].
 #[inline(always)]
 fn side_filter(px: f64, py: f64, qx: f64, qy: f64, vx: f64, vy: f64) -> (f64, f64) {
     let (dx, dy) = (px - qx, py - qy);
@@ -637,7 +638,7 @@ pub(crate) mod lanes {
         (l - r, ORIENT2_BOUND * (l.abs() + r.abs()))
     }
 
-    /// The orientation of three contacts `(b − a) × (c − a)`, as [`orient`] (the lane
+    /// The orientation of three contacts `(b − a) × (c − a)`, as [`super::orient`] (the lane
     /// form), decided only when it also clears [`TRIM_ORIENTATION_MARGIN`]: then, for
     /// every permutation `(p, q, t)` of the three points, the sign of `(q − p) × u` with
     /// `u` the crate's rounded `unit(t − q)` is the sign of the orientation of `(p, q, t)`.
@@ -718,7 +719,7 @@ pub(crate) mod lanes {
         filtered(det, bound)
     }
 
-    /// [`line_det`] from the parts the batch path shares between candidates
+    /// The lane form of `line_det` from the parts the batch path shares between candidates
     /// (`paper_signs::line_det_terms`: the same arithmetic and bound).
     #[inline(always)]
     pub(crate) fn line_det_of(
@@ -726,8 +727,9 @@ pub(crate) mod lanes {
         xki: (f64, f64),
         tk: (f64, f64),
         xij: (f64, f64),
+        under: f64,
     ) -> f64 {
-        let (det, bound) = super::line_det_terms(tj, xki, tk, xij);
+        let (det, bound) = super::line_det_terms(tj, xki, tk, xij, under);
         filtered(det, bound)
     }
 

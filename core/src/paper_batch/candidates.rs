@@ -4,7 +4,7 @@ use super::cones::{o, ConeLanes, MomentLanes};
 use super::survivors::UNTAGGED;
 use super::{Lane, BATCH_LANES};
 use crate::paper::PAIRS;
-use crate::predicate::{cross_terms, lanes, moment_terms};
+use crate::predicate::{cross_terms, lanes, moment_terms, underflow_allowance};
 
 /// Stage 3: the 12 candidate points of every lane and inequalities (4), (6), following
 /// the cases of [`crate::paper_test`]'s `candidate`. Per lane: whether some candidate
@@ -60,6 +60,18 @@ pub(super) fn candidates(
                 }
             }
         }
+        // One underflow allowance for the pair's determinants, from all their parts.
+        let mut under = [0.0; BATCH_LANES];
+        for (l, u) in under.iter_mut().enumerate() {
+            let mut m = 0.0;
+            for e in 0..2 {
+                m += tau_abs[0][e][l] + tau_abs[1][e][l];
+                for b in 0..2 {
+                    m += xij_abs[b][e][l] + xki_abs[b][e][l];
+                }
+            }
+            *u = underflow_allowance(m);
+        }
         for bj in 0..2 {
             for bk in 0..2 {
                 for l in 0..BATCH_LANES {
@@ -91,8 +103,8 @@ pub(super) fn candidates(
                             (xij[1][bj][l], xij_abs[1][bj][l]),
                         ),
                     );
-                    let d0 = lanes::line_det_of(tj_, x0.0, tk_, x0.1);
-                    let d1 = lanes::line_det_of(tj_, x1.0, tk_, x1.1);
+                    let d0 = lanes::line_det_of(tj_, x0.0, tk_, x0.1, under[l]);
+                    let d1 = lanes::line_det_of(tj_, x1.0, tk_, x1.1, under[l]);
                     let (d0, d1) = (if one0 { 0.0 } else { d0 }, if one1 { 0.0 } else { d1 });
                     let opposite = (lanes::is_positive(d0) & lanes::is_negative(d1))
                         | (lanes::is_negative(d0) & lanes::is_positive(d1));

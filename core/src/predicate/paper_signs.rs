@@ -120,7 +120,7 @@ fn normalising_scale(m: f64) -> f64 {
     f64::from_bits(((1023 - k) as u64) << 52)
 }
 
-/// The filter's error bound for [`line_det_filter`], relative to its permanent `P`:
+/// The filter's error bound for `line_det_filter`, relative to its permanent `P`:
 ///
 /// ```text
 /// inputs:  d = fl(C_r − C_i) (1 rounding), trimmed force ±fl(T − C) (1 rounding)
@@ -143,7 +143,7 @@ pub(crate) const EDGE_CROSS_BOUND: f64 = 6.0 * EPSILON;
 /// `2^-1022`, the smallest normal double, far above `4η` (`η = 2^-1075`, the largest error
 /// of a product that underflows): added, times one plus the magnitudes that multiply
 /// such an error later, to the filters' bounds, so that underflowing products never
-/// decide a sign (see [`line_det_filter`]). A normal number, not the tighter `2^-1072`:
+/// decide a sign (see `line_det_filter`). A normal number, not the tighter `2^-1072`:
 /// a product with a subnormal operand or result costs a microcode assist on x86 (about
 /// a hundred cycles), which every lane of the batch path would pay; the looser bound
 /// only leaves determinants below about `10^-307` to the exact path.
@@ -161,6 +161,7 @@ pub(crate) const UNDERFLOW_UNIT: f64 = f64::MIN_POSITIVE;
 /// by `X` later, those inside `X` by `T`, so the underflow error is at most
 /// `4η·(1 + T + X)`, within [`UNDERFLOW_UNIT`]`·(1 + …)`). Shared by the scalar predicate
 /// and the batch path's lanes.
+#[cfg(test)]
 #[inline(always)]
 pub(crate) fn line_det_filter(
     (cix, ciy): (f64, f64),
@@ -168,12 +169,16 @@ pub(crate) fn line_det_filter(
     (cjx, cjy, fjx, fjy): (f64, f64, f64, f64),
     (ckx, cky, fkx, fky): (f64, f64, f64, f64),
 ) -> (f64, f64) {
-    line_det_terms(
+    let (tj, xki) = (
         moment_terms((cix, ciy), (cjx, cjy), (fjx, fjy)),
         cross_terms((fkx, fky), (fix, fiy)),
+    );
+    let (tk, xij) = (
         moment_terms((cix, ciy), (ckx, cky), (fkx, fky)),
         cross_terms((fix, fiy), (fjx, fjy)),
-    )
+    );
+    let under = underflow_allowance(tj.1 + tk.1 + xki.1 + xij.1);
+    line_det_terms(tj, xki, tk, xij, under)
 }
 
 /// The filter's torque `τ = fl(C − P) × f` of force `f` at `C` about the pivot `P`, with
@@ -195,19 +200,88 @@ pub(crate) fn cross_terms((ax, ay): (f64, f64), (bx, by): (f64, f64)) -> (f64, f
     (l - r, l.abs() + r.abs())
 }
 
-/// [`line_det_filter`] from its parts (the batch path computes each part once for the
-/// candidates that share it): `τ_j·X_ki + τ_k·X_ij` and its bound.
+/// The underflow allowance `UNDERFLOW_UNIT·(1 + m)` of a filter whose products are
+/// multiplied later by magnitudes summing to at most `m` (any larger `m` is valid too:
+/// the candidates of one pair share one, from the sum over all their parts).
+#[inline(always)]
+pub(crate) fn underflow_allowance(m: f64) -> f64 {
+    UNDERFLOW_UNIT * (1.0 + m)
+}
+
+/// `line_det_filter` from its parts (computed once for the candidates that share them)
+/// and an underflow allowance at least [`underflow_allowance`]`(T_j + T_k + X_ki + X_ij)`:
+/// `τ_j·X_ki + τ_k·X_ij` and its bound.
 #[inline(always)]
 pub(crate) fn line_det_terms(
     (tj, tja): (f64, f64),
     (xki, xkia): (f64, f64),
     (tk, tka): (f64, f64),
     (xij, xija): (f64, f64),
+    under: f64,
 ) -> (f64, f64) {
     let det = tj * xki + tk * xij;
     let perm = tja * xkia + tka * xija;
-    let under = UNDERFLOW_UNIT * (1.0 + tja + tka + xkia + xija);
     (det, LINE_DET_BOUND * perm + under)
+}
+
+/// The four determinants `det[w_ib; w_j,bj; w_k,bk]` of one pair of cones `(j, k)` about
+/// the third cone `i`, for the scalar test: their filter parts computed once (the
+/// torques of the four crossed edges about `C_i`, the eight cross products with the
+/// edges of `i`, one underflow allowance for all), the exact path per determinant.
+pub(crate) struct PairDets {
+    /// The edges of cones `i`, `j` and `k`.
+    pub(crate) edges: [[ExactEdge; 2]; 3],
+    tau: [[(f64, f64); 2]; 2],
+    xij: [[(f64, f64); 2]; 2],
+    xki: [[(f64, f64); 2]; 2],
+    under: f64,
+}
+
+impl PairDets {
+    /// The parts for the edges of `i` (apex `C_i`), `j` and `k`.
+    pub(crate) fn new(edges: [[ExactEdge; 2]; 3]) -> Self {
+        let ci = edges[0][0].apex;
+        let ci = (ci.x, ci.y);
+        let f = edges.map(|c| c.map(|e| (e.force().x, e.force().y)));
+        let (mut tau, mut xij, mut xki) = (
+            [[(0.0, 0.0); 2]; 2],
+            [[(0.0, 0.0); 2]; 2],
+            [[(0.0, 0.0); 2]; 2],
+        );
+        let mut sum = 0.0;
+        for e in 0..2 {
+            for (r, t) in tau.iter_mut().enumerate() {
+                let apex = edges[r + 1][e].apex;
+                t[e] = moment_terms(ci, (apex.x, apex.y), f[r + 1][e]);
+                sum += t[e].1;
+            }
+            for b in 0..2 {
+                xij[b][e] = cross_terms(f[0][b], f[1][e]);
+                xki[b][e] = cross_terms(f[2][e], f[0][b]);
+                sum += xij[b][e].1 + xki[b][e].1;
+            }
+        }
+        Self {
+            edges,
+            tau,
+            xij,
+            xki,
+            under: underflow_allowance(sum),
+        }
+    }
+
+    /// The exact sign of `det[w_ib; w_j,bj; w_k,bk]` (as `line_det`).
+    pub(crate) fn sign(&self, b: usize, bj: usize, bk: usize) -> Sign {
+        let (t, x) = (
+            (self.tau[0][bj], self.tau[1][bk]),
+            (self.xki[b][bk], self.xij[b][bj]),
+        );
+        let (det, bound) = line_det_terms(t.0, x.0, t.1, x.1, self.under);
+        filtered(det, bound).unwrap_or_else(|| {
+            let [i, j, k] = &self.edges;
+            line_det_exact(&i[b], &j[bj], &k[bk])
+        })
+    }
 }
 
 /// The floating-point `a × b` of two filter forces and its error bound
@@ -268,6 +342,7 @@ fn cross(u: &[Expansion; 3], v: &[Expansion; 3]) -> Expansion {
 /// The exact sign of `det[w_i; w_j; w_k]` (see the module's text): with
 /// `e_j × e_k ≠ 0`, the side of `B = L_j ∩ L_k` about edge `i` is
 /// `(B − C_i) × e_i = −sign(det)·sign(e_j × e_k)`.
+#[cfg(test)]
 pub(crate) fn line_det(i: &ExactEdge, j: &ExactEdge, k: &ExactEdge) -> Sign {
     let (fi, fj, fk) = (i.force(), j.force(), k.force());
     let (det, bound) = line_det_filter(
@@ -279,7 +354,7 @@ pub(crate) fn line_det(i: &ExactEdge, j: &ExactEdge, k: &ExactEdge) -> Sign {
     filtered(det, bound).unwrap_or_else(|| line_det_exact(i, j, k))
 }
 
-/// [`line_det`]'s exact path: `Σ τ_a·(f_b × f_c)` over the cyclic rotations, each row
+/// `line_det`'s exact path: `Σ τ_a·(f_b × f_c)` over the cyclic rotations, each row
 /// exact and scaled (at most `3 · 2·4·16 = 384` components: [`expansion::CAPACITY`]).
 #[cold]
 fn line_det_exact(i: &ExactEdge, j: &ExactEdge, k: &ExactEdge) -> Sign {

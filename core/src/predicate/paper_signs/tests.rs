@@ -126,6 +126,9 @@ proptest::proptest! {
         let [i, j, k] = pts.map(|(c, t, kind)| lattice_edge(shift, c, t, kind));
         let want = det_i128(pts);
         proptest::prop_assert_eq!(line_det(&i, &j, &k).as_i8() as i128, want.signum());
+        // The scalar test's shared filter parts give the same sign.
+        let dets = PairDets::new([[i, i], [j, j], [k, k]]);
+        proptest::prop_assert_eq!(dets.sign(1, 0, 1), line_det(&i, &j, &k));
         let f = |(c, t, kind): LatticeEdge| match kind {
             0 => (t.0 as i128, t.1 as i128),
             1 => ((t.0 - c.0) as i128, (t.1 - c.1) as i128),
