@@ -138,7 +138,16 @@ fn moment(
 ) -> [Sign; 2] {
     *moments[i][k].get_or_insert_with(|| {
         let pivot = cones[k].apex;
-        [0, 1].map(|b| edge_moment(&exact_edge(cones, i, b), pivot))
+        // An edge moved onto the line to C_k has moment exactly 0 about it (the tag says
+        // so at once); any other edge is signed exactly.
+        let sign = |b: usize| {
+            if cones[i].edges[b].along == Some(k) {
+                Sign::Zero
+            } else {
+                edge_moment(&exact_edge(cones, i, b), pivot)
+            }
+        };
+        [sign(0), sign(1)]
     })
 }
 
@@ -156,6 +165,7 @@ fn moment(
 /// is exactly zero), so the sense is read off exactly from the signs of the larger
 /// component of the rounded difference `fl(C_t − C_c)` and of the stored direction
 /// (rounding never changes the sign of a difference, and `unit` keeps component signs).
+#[inline]
 pub(crate) fn exact_edge(cones: &[FrictionCone; 3], c: usize, b: usize) -> ExactEdge {
     let cone = &cones[c];
     let e = cone.edges[b];

@@ -346,7 +346,8 @@ enum Found {
 /// The exact edges of cones `i`, `j`, `k` and the filter parts of their four line
 /// determinants.
 fn pair_dets(cones: &[FrictionCone; 3], j: usize, k: usize, i: usize) -> PairDets {
-    PairDets::new([i, j, k].map(|c| [0, 1].map(|b| exact_edge(cones, c, b))))
+    let edges = |c: usize| [exact_edge(cones, c, 0), exact_edge(cones, c, 1)];
+    PairDets::new([edges(i), edges(j), edges(k)])
 }
 
 /// Whether edge `a.1` of cone `a.0` and edge `m.1` of cone `m.0` were both moved by H

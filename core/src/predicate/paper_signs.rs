@@ -288,11 +288,8 @@ impl PairDets {
 /// ([`EDGE_CROSS_BOUND`], plus [`UNDERFLOW_UNIT`] for the two products).
 #[inline(always)]
 pub(crate) fn edge_cross_filter(ax: f64, ay: f64, bx: f64, by: f64) -> (f64, f64) {
-    let (l, r) = (ax * by, ay * bx);
-    (
-        l - r,
-        EDGE_CROSS_BOUND * (l.abs() + r.abs()) + UNDERFLOW_UNIT,
-    )
+    let (x, x_abs) = cross_terms((ax, ay), (bx, by));
+    (x, EDGE_CROSS_BOUND * x_abs + UNDERFLOW_UNIT)
 }
 
 /// The exact sign of the moment about `pivot` of edge `e` acting at its apex:
@@ -302,6 +299,7 @@ pub(crate) fn edge_cross_filter(ax: f64, ay: f64, bx: f64, by: f64) -> (f64, f64
 /// given e:            side(apex, pivot, e)
 /// e = ±(T − apex):    (apex − pivot) × (T − apex) = ±orient(pivot, apex, T)
 /// ```
+#[inline]
 pub(crate) fn edge_moment(e: &ExactEdge, pivot: Point2<f64>) -> Sign {
     match e.kind {
         EdgeKind::Given(v) => side(e.apex, pivot, v),
