@@ -4,23 +4,25 @@
 use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use trigrasp::{lp_test, random_grasp, trapezoid};
+use trigrasp::evaluate::lp_test;
+use trigrasp::grasps::random_grasp;
 use trigrasp_core::{
-    critical_half_angle_deg, ferrari_canny, paper_measure, paper_test, paper_verdict,
-    paper_verdicts, wrench_test, wrench_verdict, Friction, Grasp, TorqueFrame, Verdict,
+    critical_half_angle_deg, ferrari_canny, paper_measure, paper_test, paper_trapezoid,
+    paper_verdict, paper_verdicts, wrench_test, wrench_verdict, Friction, Grasp, TorqueFrame,
+    Verdict,
 };
 
 const GRASPS: u64 = 4096;
 
 fn grasps() -> Vec<Grasp> {
-    let p = trapezoid();
+    let p = paper_trapezoid();
     let f = Friction::from_half_angle_deg(10.0).expect("10° is valid");
     (0..GRASPS).map(|i| random_grasp(&p, f, 1, i)).collect()
 }
 
 fn analytic(c: &mut Criterion) {
     let gs = grasps();
-    let frame = TorqueFrame::new(trapezoid().centroid(), 1.0).expect("finite");
+    let frame = TorqueFrame::new(paper_trapezoid().centroid(), 1.0).expect("finite");
     let outcomes: Vec<_> = gs.iter().map(|g| (*g, paper_test(g))).collect();
     let mut group = c.benchmark_group("per_grasp");
     group.throughput(Throughput::Elements(GRASPS));

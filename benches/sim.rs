@@ -2,14 +2,15 @@
 //! settled once, then 16 hold trials. `cargo bench --bench sim`.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use trigrasp::campaign::validate::{plan_wrenches, WrenchPlan};
+use trigrasp::grasps::random_grasp;
 use trigrasp::sim::{simulate, SimConfig};
-use trigrasp::{plan_wrenches, random_grasp, trapezoid, WrenchPlan};
-use trigrasp_core::{wrench_verdict, Friction, Verdict};
+use trigrasp_core::{paper_trapezoid, wrench_verdict, Friction, Verdict};
 
 const WRENCHES: usize = 16;
 
 fn sim(c: &mut Criterion) {
-    let p = trapezoid();
+    let p = paper_trapezoid();
     let f = Friction::from_half_angle_deg(10.0).expect("10° is valid");
     let g = (0..)
         .map(|i| random_grasp(&p, f, 1, i))

@@ -12,7 +12,9 @@
 
 use trigrasp::sim::SimConfig;
 use trigrasp::{
-    plan_wrenches, AgreeConfig, Evaluation, ExplicitGrasp, Family, Scenario, WrenchPlan,
+    campaign::agree::AgreeConfig, campaign::validate::plan_wrenches,
+    campaign::validate::WrenchPlan, evaluate::Evaluation, grasps::Family, input::ExplicitGrasp,
+    input::Scenario,
 };
 
 fn main() {
@@ -49,7 +51,7 @@ fn main() {
             let escape = w
                 .iter()
                 .zip(&s.trials)
-                .find(|(w, _)| w.kind == trigrasp::WrenchKind::Escape)
+                .find(|(w, _)| w.kind == trigrasp::campaign::validate::WrenchKind::Escape)
                 .map_or("none", |(_, (o, _))| o.as_str());
             println!(
                 "{i},{},{},{},{},{load_ratio},{},{held},{},{escape}",
@@ -68,7 +70,7 @@ fn main() {
                 description: None,
                 polygon: polygon.clone(),
                 friction: g.friction,
-                sampling: trigrasp::Sampling {
+                sampling: trigrasp::input::Sampling {
                     grasps: 1,
                     seed: a.seed,
                 },

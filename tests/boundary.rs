@@ -3,7 +3,7 @@
 //! `{ edge = i, t = s }`; messages count vertices and edges from 1, in the order the
 //! scenario lists them.
 
-use trigrasp::Scenario;
+use trigrasp::input::Scenario;
 
 const H: &str = "2.598076211353316";
 

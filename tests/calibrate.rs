@@ -106,7 +106,7 @@ fn a_small_run_writes_a_csv_a_summary_and_a_chart_that_agree() {
     assert_eq!(j["grasps"], 6);
     assert_eq!(j["directions"], 3);
     let (header, _) = read_csv(&out.join("calibration.csv"));
-    assert_eq!(header, trigrasp::CALIBRATION_COLUMNS);
+    assert_eq!(header, trigrasp::campaign::calibrate::CALIBRATION_COLUMNS);
     let rows = rows(&out.join("calibration.csv"));
     assert_eq!(rows.len(), 18);
     let f = j["force_limit"].as_f64().unwrap();
@@ -159,12 +159,12 @@ fn a_small_run_writes_a_csv_a_summary_and_a_chart_that_agree() {
     let breaks: Vec<f64> = rows.iter().map(|r| num(r, "breaking_load")).collect();
     assert_eq!(
         j["spearman"].as_f64().unwrap(),
-        trigrasp::spearman(&caps, &breaks)
+        trigrasp::campaign::spearman(&caps, &breaks)
     );
     // One point per pair, an affine image of (capacity/F, breaking/F), in row order.
     let svg = common::svg_text(&out.join("calibration.svg"));
-    let normal = circles(&svg, &common::hex(trigrasp::SIM_RGB));
-    let capped = circles(&svg, &common::hex(trigrasp::REFERENCE_RGB));
+    let normal = circles(&svg, &common::hex(trigrasp::picture::SIM_RGB));
+    let capped = circles(&svg, &common::hex(trigrasp::picture::REFERENCE_RGB));
     assert_eq!(normal.len() + capped.len(), 18);
     assert!(capped.is_empty());
     common::assert_affine(&normal, &points);
@@ -314,8 +314,8 @@ fn failed_trials_are_recorded_with_their_reason_and_left_out_of_the_statistics()
     assert_eq!(j["rows"].as_u64(), Some(3 * g));
     let svg = common::svg_text(&out.join("calibration.svg"));
     assert_eq!(
-        circles(&svg, &common::hex(trigrasp::SIM_RGB)).len() as u64
-            + circles(&svg, &common::hex(trigrasp::REFERENCE_RGB)).len() as u64,
+        circles(&svg, &common::hex(trigrasp::picture::SIM_RGB)).len() as u64
+            + circles(&svg, &common::hex(trigrasp::picture::REFERENCE_RGB)).len() as u64,
         2 * g
     );
     for r in rows(&out.join("calibration.csv")) {
@@ -345,7 +345,7 @@ fn failed_trials_are_recorded_with_their_reason_and_left_out_of_the_statistics()
         assert!(r["error"].contains("step budget of 5"), "{r:?}");
     }
     let svg = common::svg_text(&out.join("calibration.svg"));
-    assert!(circles(&svg, &common::hex(trigrasp::SIM_RGB)).is_empty());
+    assert!(circles(&svg, &common::hex(trigrasp::picture::SIM_RGB)).is_empty());
 }
 
 #[test]

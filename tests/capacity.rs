@@ -1,11 +1,13 @@
 //! The bounded-force capacity against an independent linear program
-//! ([`trigrasp::lp_capacity`]): the same value wherever the LP's tolerance can resolve it,
+//! ([`trigrasp::evaluate::lp_capacity`]): the same value wherever the LP's tolerance can resolve it,
 //! zero exactly where the LP finds nothing, on 20,000+ (grasp, direction) pairs per model.
 
 use nalgebra::{Matrix3, Point2, Vector2, Vector3};
 use rand_chacha::rand_core::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use trigrasp::{lp_capacity, random_grasp, trapezoid, LP_TOLERANCE};
+use trigrasp::evaluate::{lp_capacity, LP_TOLERANCE};
+use trigrasp::grasps::random_grasp;
+use trigrasp_core::paper_trapezoid;
 use trigrasp_core::{
     escape_wrench, primitive_wrenches, wrench_test, Contact, ForceLimit, Friction, Grasp,
     TorqueFrame, Verdict, WrenchCapacity,
@@ -90,7 +92,7 @@ fn friction(deg: f64) -> Friction {
 /// grasps (random points in the unit square, random unit normals, half-angle 2°–60°)
 /// about a random reference with a random scale.
 fn cases(rng: &mut Rand) -> Vec<(Grasp, TorqueFrame)> {
-    let t = trapezoid();
+    let t = paper_trapezoid();
     let centroid = TorqueFrame::new(t.centroid(), 1.0).unwrap();
     let mut out = Vec::new();
     for i in 0..GRASPS {

@@ -5,7 +5,7 @@
 use nalgebra::{Point2, Vector2};
 use num_bigint::BigInt;
 use num_traits::{Signed, Zero};
-use trigrasp::{lp_test, LP_TOLERANCE};
+use trigrasp::{evaluate::lp_test, evaluate::LP_TOLERANCE};
 use trigrasp_core::{
     critical_half_angle_deg, ferrari_canny, wrench_test, wrench_verdict, Contact, Friction,
     FrictionCone, Grasp, TorqueFrame, Verdict,

@@ -15,7 +15,9 @@ use tempfile::TempDir;
 use trigrasp::sim::{
     characteristic_length, hold_load, settled, simulate, ForceDistribution, SimConfig,
 };
-use trigrasp::{plan_wrenches, random_grasp, WrenchPlan};
+use trigrasp::{
+    campaign::validate::plan_wrenches, campaign::validate::WrenchPlan, grasps::random_grasp,
+};
 use trigrasp_core::{
     paper_trapezoid, wrench_verdict, Friction, Grasp, Polygon, Verdict, WrenchCapacity,
 };
@@ -190,7 +192,9 @@ fn a_finger_that_would_touch_a_second_edge_is_not_simulated() {
     // than a finger ball's radius: the ball would touch the notch's floor too.
     let path = scenario("l-shape");
     let text = std::fs::read_to_string(&path).unwrap();
-    let l = trigrasp::Scenario::parse(&text, &path).unwrap().polygon;
+    let l = trigrasp::input::Scenario::parse(&text, &path)
+        .unwrap()
+        .polygon;
     let at = |x, y| l.contact_at_point(Point2::new(x, y)).unwrap();
     let g = Grasp::new(
         [at(0.0, 0.838), at(3.628, 1.0), at(1.0, 1.0117)],

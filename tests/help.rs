@@ -48,7 +48,7 @@ fn check_table_headings_are_its_csv_columns() {
 fn simulating_commands_help_lists_every_simulation_key_with_its_default() {
     // Every field of SimConfig as serialised (what a [simulation] table may set), not
     // the help's own list: a field added to SimConfig and not to the help fails here.
-    let defaults = serde_json::to_value(trigrasp::SimConfig::default()).unwrap();
+    let defaults = serde_json::to_value(trigrasp::sim::SimConfig::default()).unwrap();
     let fields = defaults.as_object().unwrap();
     assert!(fields.len() >= 24, "{fields:?}");
     for cmd in ["validate", "calibrate"] {

@@ -270,7 +270,7 @@ fn sweep_merge_errors_name_the_shard_file_and_its_line() {
     let mut man: serde_json::Value =
         serde_json::from_str(&fs::read_to_string(&m).unwrap()).unwrap();
     man["files"][".trigrasp-run/records.jsonl"] =
-        serde_json::to_value(trigrasp::FileSum::of(new.as_bytes())).unwrap();
+        serde_json::to_value(trigrasp::output::FileSum::of(new.as_bytes())).unwrap();
     fs::write(&m, serde_json::to_string_pretty(&man).unwrap()).unwrap();
     let o = bin_in(t.path(), &["merge", &dirs[0], &dirs[1], "--output", "m"]);
     let e = err(&o);

@@ -112,19 +112,19 @@ fn every_column_every_writer_emits_is_in_the_readme_reference() {
     let names = |c: &[&str]| c.iter().map(|s| s.to_string()).collect::<Vec<_>>();
     emitted.push((
         "calibration.csv".into(),
-        names(&trigrasp::CALIBRATION_COLUMNS),
+        names(&trigrasp::campaign::calibrate::CALIBRATION_COLUMNS),
     ));
     emitted.push((
         "sample --verdicts-only".into(),
-        names(&trigrasp::sample_columns(true)),
+        names(&trigrasp::campaign::sample::sample_columns(true)),
     ));
     emitted.push((
         "grasps.csv (lib)".into(),
-        names(&trigrasp::grasp_csv_columns()),
+        names(&trigrasp::campaign::validate::grasp_csv_columns()),
     ));
     emitted.push((
         "sweep.csv (lib)".into(),
-        names(&trigrasp::sweep_columns(true)),
+        names(&trigrasp::campaign::sweep::sweep_columns(true)),
     ));
     let mut missing = Vec::new();
     for (file, columns) in &emitted {
@@ -204,12 +204,12 @@ fn every_scenario_key_in_the_readme_reference_is_one_the_parser_takes() {
             }
             Some(t) => toml += &format!("{t}\n{key} = {value}\n"),
         }
-        trigrasp::Scenario::parse(&toml, "t.toml")
+        trigrasp::input::Scenario::parse(&toml, "t.toml")
             .unwrap_or_else(|e| panic!("README key {table:?} {key} refused: {e}\n{toml}"));
     }
     // And the parser refuses a key the reference does not list.
     let bad = format!("{base}[friction]\nhalf_angle_deg = 10.0\n[sampling]\ngrasp = 3\n");
-    assert!(trigrasp::Scenario::parse(&bad, "t.toml").is_err());
+    assert!(trigrasp::input::Scenario::parse(&bad, "t.toml").is_err());
     for k in [
         "name",
         "vertices",

@@ -10,7 +10,7 @@ use std::fs;
 use common::*;
 use nalgebra::Point2;
 use tempfile::TempDir;
-use trigrasp::Scenario;
+use trigrasp::input::Scenario;
 use trigrasp_core::{wrench_verdict, BoxVerdict, Contact, EdgeGrasp, Grasp, Verdict};
 
 /// Random points per grasp.
@@ -103,7 +103,7 @@ fn every_point_of_the_regions_is_force_closure() {
     for sc in scenarios() {
         for e in &sc.grasps {
             let g = Grasp::new(e.contacts, sc.friction);
-            let (edges, r) = trigrasp::grasp_regions(&sc.polygon, &g)
+            let (edges, r) = trigrasp::evaluate::grasp_regions(&sc.polygon, &g)
                 .unwrap()
                 .unwrap_or_else(|| panic!("{} {} is force closure", sc.name, e.id));
             grasps += 1;
@@ -141,7 +141,9 @@ fn one_percent_beyond_any_end_is_not_certified_and_mostly_not_force_closure() {
     for sc in scenarios() {
         for e in &sc.grasps {
             let g = Grasp::new(e.contacts, sc.friction);
-            let (edges, r) = trigrasp::grasp_regions(&sc.polygon, &g).unwrap().unwrap();
+            let (edges, r) = trigrasp::evaluate::grasp_regions(&sc.polygon, &g)
+                .unwrap()
+                .unwrap();
             let eg = EdgeGrasp {
                 edges: edges.map(|k| sc.polygon.edge(k)),
                 grasp: g,
@@ -267,7 +269,7 @@ fn output_dir_has_the_json_and_a_picture_per_grasp_with_its_intervals() {
         &svg,
         "polyline",
         "stroke",
-        &hex(trigrasp::INTERVAL_RGB),
+        &hex(trigrasp::picture::INTERVAL_RGB),
         None,
     );
     assert_eq!(lines.len(), 3, "three intervals drawn");
@@ -284,7 +286,7 @@ fn render_regions_draws_three_intervals_and_refuses_a_grasp_without_them() {
         &svg,
         "polyline",
         "stroke",
-        &hex(trigrasp::INTERVAL_RGB),
+        &hex(trigrasp::picture::INTERVAL_RGB),
         None,
     );
     assert_eq!(lines.len(), 3);
@@ -295,7 +297,7 @@ fn render_regions_draws_three_intervals_and_refuses_a_grasp_without_them() {
         &plain,
         "polyline",
         "stroke",
-        &hex(trigrasp::INTERVAL_RGB),
+        &hex(trigrasp::picture::INTERVAL_RGB),
         None
     )
     .is_empty());
@@ -307,7 +309,8 @@ fn render_regions_draws_three_intervals_and_refuses_a_grasp_without_them() {
         .map(|n| n.to_string())
         .find(|n| {
             let sc = Scenario::load(&tri).unwrap();
-            let (_, g) = trigrasp::grasp_from_scenario(&sc, Some(n), 1, sc.friction).unwrap();
+            let (_, g) =
+                trigrasp::picture::grasp_from_scenario(&sc, Some(n), 1, sc.friction).unwrap();
             !fc(&g)
         })
         .unwrap();

@@ -18,10 +18,22 @@ fn fig8a_has_the_polygon_three_cones_s_and_the_caption() {
     ok(&["render", s(&sc), "--output", s(&out)]);
     let svg = svg_text(&out);
     let count = |rgb| shapes(&svg, "polygon", "fill", &hex(rgb), None);
-    assert_eq!(count(trigrasp::POLYGON_RGB).len(), 1, "the trapezoid");
-    assert_eq!(count(trigrasp::CONE_RGB).len(), 3, "three friction cones");
-    assert_eq!(count(trigrasp::TRIMMED_RGB).len(), 3, "three trimmed cones");
-    let region = count(trigrasp::REGION_RGB);
+    assert_eq!(
+        count(trigrasp::picture::POLYGON_RGB).len(),
+        1,
+        "the trapezoid"
+    );
+    assert_eq!(
+        count(trigrasp::picture::CONE_RGB).len(),
+        3,
+        "three friction cones"
+    );
+    assert_eq!(
+        count(trigrasp::picture::TRIMMED_RGB).len(),
+        3,
+        "three trimmed cones"
+    );
+    let region = count(trigrasp::picture::REGION_RGB);
     assert!(!region.is_empty(), "S is drawn");
     let texts = texts(&svg);
     assert!(texts.iter().any(|t| t.contains("α = 20.00°")), "{texts:?}");
@@ -34,10 +46,12 @@ fn fig8a_has_the_polygon_three_cones_s_and_the_caption() {
         assert!(texts.iter().any(|t| t == c), "label {c}");
     }
     // The same picture through the library: its scene has as many pieces of S as drawn.
-    let scenario = trigrasp::Scenario::load(&sc).unwrap();
-    let (_, g) = trigrasp::grasp_from_scenario(&scenario, None, 1, scenario.friction).unwrap();
-    let p = trigrasp::GraspPicture::new("x", &g, Some(&scenario.polygon), &scenario.torque);
-    let config = trigrasp::RenderConfig::default();
+    let scenario = trigrasp::input::Scenario::load(&sc).unwrap();
+    let (_, g) =
+        trigrasp::picture::grasp_from_scenario(&scenario, None, 1, scenario.friction).unwrap();
+    let p =
+        trigrasp::picture::GraspPicture::new("x", &g, Some(&scenario.polygon), &scenario.torque);
+    let config = trigrasp::picture::RenderConfig::default();
     let view = p.view_box(
         f64::from(config.width - 2 * config.margin),
         f64::from(config.height - config.caption_height - 2 * config.margin),
@@ -77,9 +91,23 @@ fn a_csv_row_draws_without_a_polygon() {
         s(&out),
     ]);
     let svg = svg_text(&out);
-    assert!(shapes(&svg, "polygon", "fill", &hex(trigrasp::POLYGON_RGB), None).is_empty());
+    assert!(shapes(
+        &svg,
+        "polygon",
+        "fill",
+        &hex(trigrasp::picture::POLYGON_RGB),
+        None
+    )
+    .is_empty());
     assert_eq!(
-        shapes(&svg, "polygon", "fill", &hex(trigrasp::CONE_RGB), None).len(),
+        shapes(
+            &svg,
+            "polygon",
+            "fill",
+            &hex(trigrasp::picture::CONE_RGB),
+            None
+        )
+        .len(),
         3
     );
     assert!(texts(&svg).iter().any(|t| t.contains("α = 20.00°")));

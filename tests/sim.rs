@@ -13,7 +13,9 @@ use approx::assert_relative_eq;
 use nalgebra::{Point2, Vector2, Vector3};
 use tempfile::TempDir;
 use trigrasp::sim::{simulate, SimConfig, TrialOutcome};
-use trigrasp::{plan_wrenches, random_grasp, WrenchPlan};
+use trigrasp::{
+    campaign::validate::plan_wrenches, campaign::validate::WrenchPlan, grasps::random_grasp,
+};
 use trigrasp_core::{wrench_test, Friction, Grasp, Polygon, Verdict};
 
 const H: f64 = 2.598_076_211_353_316;
@@ -211,7 +213,7 @@ fn validate_is_deterministic_across_runs_and_thread_counts() {
         let p = e.unwrap().path();
         match p.extension().unwrap().to_str().unwrap() {
             "toml" => {
-                trigrasp::Scenario::load(&p).expect("a replayable scenario");
+                trigrasp::input::Scenario::load(&p).expect("a replayable scenario");
                 let svg = fs::read_to_string(p.with_extension("svg")).expect("its picture");
                 assert!(svg.starts_with("<svg") && svg.contains("disagree with the simulation"));
             }

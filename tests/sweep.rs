@@ -84,8 +84,11 @@ fn the_row_at_10_degrees_is_what_sample_says_at_10_degrees() {
 /// count as closing (0.32913 against 0.30516 at 30° on the README's sweep).
 fn assert_critical_matches_sweep(dir: &Path, grasps: u64, tie: f64) {
     let file = dir.join("critical.csv");
-    let table = trigrasp::CriticalTable::read(fs::File::open(&file).unwrap(), "critical.csv")
-        .expect("critical.csv reads back");
+    let table = trigrasp::campaign::sweep::CriticalTable::read(
+        fs::File::open(&file).unwrap(),
+        "critical.csv",
+    )
+    .expect("critical.csv reads back");
     assert_eq!(table.grasps(), grasps);
     let angles = column(&dir.join("sweep.csv"), "half_angle_deg");
     let wrench = column(&dir.join("sweep.csv"), "fc_fraction_wrench");
@@ -171,8 +174,8 @@ fn the_charts_are_svg_and_plot_the_csv_numbers() {
     };
     let fc = svg_text(&dir.join("fc_fraction.svg"));
     for (colour, name) in [
-        (trigrasp::PAPER_RGB, "fc_fraction_paper"),
-        (trigrasp::WRENCH_RGB, "fc_fraction_wrench"),
+        (trigrasp::picture::PAPER_RGB, "fc_fraction_paper"),
+        (trigrasp::picture::WRENCH_RGB, "fc_fraction_wrench"),
     ] {
         let line = longest(shapes(&fc, "polyline", "stroke", &hex(colour), None));
         assert_affine(&line, &pairs(name));
@@ -194,7 +197,7 @@ fn the_charts_are_svg_and_plot_the_csv_numbers() {
         &m,
         "polyline",
         "stroke",
-        &hex(trigrasp::ALPHA_RGB),
+        &hex(trigrasp::picture::ALPHA_RGB),
         Some("3"),
     ));
     assert_affine(&alpha, &pairs("mean_measure_deg"));
@@ -202,7 +205,7 @@ fn the_charts_are_svg_and_plot_the_csv_numbers() {
         &m,
         "polyline",
         "stroke",
-        &hex(trigrasp::EPSILON_RGB),
+        &hex(trigrasp::picture::EPSILON_RGB),
         Some("1"),
     ));
     assert_affine(&eps, &pairs("median_epsilon"));
@@ -215,15 +218,16 @@ fn the_charts_are_svg_and_plot_the_csv_numbers() {
 
 #[test]
 fn the_series_are_the_rows() {
-    let sc = trigrasp::Scenario::load(&scenario("paper-trapezoid")).unwrap();
-    let config = trigrasp::SweepConfig {
+    let sc = trigrasp::input::Scenario::load(&scenario("paper-trapezoid")).unwrap();
+    let config = trigrasp::campaign::sweep::SweepConfig {
         half_angles: vec![3.0, 9.0, 27.0],
         grasps: 800,
         ..Default::default()
     };
-    let r = trigrasp::sweep(&sc, &config, &trigrasp::Progress::hidden()).unwrap();
-    let [paper, wrench] = trigrasp::fc_fraction_series(&r.rows);
-    let [mean_a, _, _, median_e] = trigrasp::measure_series(&r.rows);
+    let r = trigrasp::campaign::sweep::sweep(&sc, &config, &trigrasp::output::Progress::hidden())
+        .unwrap();
+    let [paper, wrench] = trigrasp::picture::fc_fraction_series(&r.rows);
+    let [mean_a, _, _, median_e] = trigrasp::picture::measure_series(&r.rows);
     for (k, row) in r.rows.iter().enumerate() {
         let f = row.fields();
         let at = |i: usize| f[i].parse::<f64>().unwrap();
@@ -362,7 +366,7 @@ fn with_sim_the_rates_come_with_a_wilson_band() {
                 .unwrap()
         };
         assert_eq!(v("sim_grasps"), 12.0);
-        let (lo, hi) = trigrasp::wilson_interval(v("sim_disagreements") as u64, 12);
+        let (lo, hi) = trigrasp::campaign::wilson_interval(v("sim_disagreements") as u64, 12);
         assert_eq!(
             (v("disagreement_rate_lo"), v("disagreement_rate_hi")),
             (lo, hi)
@@ -370,7 +374,13 @@ fn with_sim_the_rates_come_with_a_wilson_band() {
         assert!(lo <= v("disagreement_rate") && v("disagreement_rate") <= hi);
     }
     let svg = svg_text(&dir.join("disagreement.svg"));
-    let band = shapes(&svg, "polygon", "fill", &hex(trigrasp::SIM_RGB), None);
+    let band = shapes(
+        &svg,
+        "polygon",
+        "fill",
+        &hex(trigrasp::picture::SIM_RGB),
+        None,
+    );
     assert!(
         band.iter().any(|b| b.len() == 2 * rows.len()),
         "a band with both edges"
@@ -380,7 +390,7 @@ fn with_sim_the_rates_come_with_a_wilson_band() {
         &svg,
         "polyline",
         "stroke",
-        &hex(trigrasp::SIM_RGB),
+        &hex(trigrasp::picture::SIM_RGB),
         Some("3"),
     );
     let rate = rate.into_iter().max_by_key(Vec::len).unwrap();
@@ -497,7 +507,7 @@ fn sweep_with_sim_resumes_by_half_angle_to_the_same_bytes() {
     v["complete"] = false.into();
     // The committed prefix's length and checksum; the files written at the finish are
     // not listed yet.
-    let sum = trigrasp::FileSum::of(&records.as_bytes()[..keep]);
+    let sum = trigrasp::output::FileSum::of(&records.as_bytes()[..keep]);
     v["files"][".trigrasp-run/records.jsonl"] = serde_json::to_value(sum).unwrap();
     let files = v["files"].as_object_mut().unwrap();
     files.retain(|k, _| k.starts_with(".trigrasp-run/"));

@@ -6,7 +6,7 @@
 //!
 //! | target | input | a finding is |
 //! |---|---|---|
-//! | `csv` | bytes fed to `trigrasp::analyze` | a panic |
+//! | `csv` | bytes fed to `trigrasp::evaluate::analyze` | a panic |
 //! | `scenario` | bytes parsed as a scenario file | a panic |
 //! | `polygon` | arbitrary `f64` vertex lists | a panic, or an accepted polygon with a non-finite area, perimeter or centroid |
 //! | `analytic` | arbitrary `f64` grasps | a panic, a NaN measure, a convex-polygon grasp where the paper and wrench verdicts differ, or a verdict that changes under exact power-of-two scaling |

@@ -1,6 +1,6 @@
 //! Seeded input generation: mutations of seed inputs and hostile numbers.
 
-use trigrasp::GraspRng;
+use trigrasp::grasps::GraspRng;
 
 /// Tokens that break parsers and numerics, inserted by [`Mutator::text`].
 const TOKENS: [&str; 24] = [

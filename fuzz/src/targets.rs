@@ -68,9 +68,9 @@ pub fn run_target(target: Target, seed: u64, iteration: u64) -> Finding {
     let r = catch_unwind(AssertUnwindSafe(|| match target {
         Target::Csv => {
             let input = m.text(CSV.as_bytes(), &[CSV.as_bytes()]);
-            let progress = trigrasp::Progress::new(None, "fuzz");
+            let progress = trigrasp::output::Progress::new(None, "fuzz");
             let mut out = Vec::new();
-            let _ = trigrasp::analyze(&input[..], "<fuzz>", &mut out, &progress);
+            let _ = trigrasp::evaluate::analyze(&input[..], "<fuzz>", &mut out, &progress);
             Ok(None)
         }
         Target::Scenario => {
@@ -78,7 +78,7 @@ pub fn run_target(target: Target, seed: u64, iteration: u64) -> Finding {
             let pick = m.below(seeds.len());
             let input = m.text(seeds[pick], &seeds);
             if let Ok(text) = std::str::from_utf8(&input) {
-                let _ = trigrasp::Scenario::parse(text, "<fuzz>");
+                let _ = trigrasp::input::Scenario::parse(text, "<fuzz>");
             }
             Ok(None)
         }

@@ -28,7 +28,10 @@ fn _trigrasp(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(validate::arrays_scenario, m)?)?;
     m.add_class::<polygon::PyPolygon>()?;
     m.add_class::<scenario::PyScenario>()?;
-    m.add("TRIAL_COLUMNS", trigrasp::TRIAL_COLUMNS.to_vec())?;
+    m.add(
+        "TRIAL_COLUMNS",
+        trigrasp::campaign::validate::TRIAL_COLUMNS.to_vec(),
+    )?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

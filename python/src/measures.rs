@@ -6,7 +6,7 @@ use numpy::{IntoPyArray, PyArray2, PyReadonlyArrayDyn};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use trigrasp::Evaluation;
+use trigrasp::evaluate::Evaluation;
 use trigrasp_core::{ForceLimit, WrenchCapacity};
 
 use crate::chunks::map_chunks;

@@ -5,7 +5,7 @@ use numpy::PyArray3;
 use pyo3::exceptions::{PyMemoryError, PyValueError};
 use pyo3::prelude::*;
 use rayon::prelude::*;
-use trigrasp::{random_grasp_keyed, StreamKey};
+use trigrasp::{grasps::random_grasp_keyed, grasps::StreamKey};
 use trigrasp_core::Friction;
 
 use crate::chunks::CHUNK;

@@ -15,14 +15,14 @@ use crate::polygon::PyPolygon;
 #[pyclass(name = "Scenario", module = "trigrasp", frozen)]
 pub struct PyScenario {
     /// The scenario as the CLI reads it.
-    pub inner: trigrasp::Scenario,
+    pub inner: trigrasp::input::Scenario,
 }
 
 /// Contact coordinates (`field` 0: points, 1: normals) of the explicit grasps, shape
 /// (K, 3, 2).
 fn explicit<'py>(
     py: Python<'py>,
-    sc: &trigrasp::Scenario,
+    sc: &trigrasp::input::Scenario,
     field: usize,
 ) -> Bound<'py, PyArray3<f64>> {
     let pick = |c: &Contact, k: usize| match field {
@@ -41,7 +41,7 @@ impl PyScenario {
     /// file and the key, `OSError` when it cannot be read).
     #[staticmethod]
     fn load(path: PathBuf) -> PyResult<Self> {
-        let inner = trigrasp::Scenario::load(&path).map_err(library_error)?;
+        let inner = trigrasp::input::Scenario::load(&path).map_err(library_error)?;
         Ok(Self { inner })
     }
 

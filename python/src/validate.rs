@@ -7,8 +7,10 @@ use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt};
 use rayon::prelude::*;
 use trigrasp::{
-    trial_fields, validate_record, validate_total, Expect, ExplicitGrasp, Sampling, Scenario,
-    Shard, SimConfig, ValidateConfig, TRIAL_COLUMNS,
+    campaign::validate::trial_fields, campaign::validate::validate_record,
+    campaign::validate::validate_total, campaign::validate::ValidateConfig,
+    campaign::validate::TRIAL_COLUMNS, input::Expect, input::ExplicitGrasp, input::Sampling,
+    input::Scenario, output::Shard, sim::SimConfig,
 };
 use trigrasp_core::{Friction, TorqueFrame};
 
@@ -101,7 +103,7 @@ fn column<'py>(py: Python<'py>, name: &str, values: Vec<String>) -> PyResult<Bou
 /// The native `validate` on a loaded scenario (see `trigrasp.validate`).
 #[pyfunction]
 #[allow(clippy::too_many_arguments)]
-#[pyo3(signature = (scenario, grasps = None, wrenches = 16, seed = None, band = trigrasp::DEFAULT_BAND, slide = trigrasp::DEFAULT_SLIDE, sim = None))]
+#[pyo3(signature = (scenario, grasps = None, wrenches = 16, seed = None, band = trigrasp::campaign::validate::DEFAULT_BAND, slide = trigrasp::campaign::validate::DEFAULT_SLIDE, sim = None))]
 pub fn validate<'py>(
     py: Python<'py>,
     scenario: &PyScenario,

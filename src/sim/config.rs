@@ -48,17 +48,17 @@ use serde::{Deserialize, Serialize};
 /// reported with its key (`simulation.<key>`).
 ///
 /// ```
-/// let c = trigrasp::SimConfig::default();
+/// let c = trigrasp::sim::SimConfig::default();
 /// assert!(c.validate().is_ok());
 /// assert_eq!(c.force_limit(2.0), 800.0); // F = 400 · mass 1 · ρ 2
-/// let bad = trigrasp::SimConfig { dt: 0.0, ..c.clone() };
+/// let bad = trigrasp::sim::SimConfig { dt: 0.0, ..c.clone() };
 /// assert_eq!(bad.validate().unwrap_err().key, "simulation.dt");
 /// assert_eq!(c.stabilization_iterations(), 4); // 16 friction passes over 4 substeps
-/// let one = trigrasp::SimConfig { substeps: 1, ..c.clone() };
+/// let one = trigrasp::sim::SimConfig { substeps: 1, ..c.clone() };
 /// assert_eq!(one.stabilization_iterations(), 16);
-/// let three = trigrasp::SimConfig { substeps: 3, ..c.clone() };
+/// let three = trigrasp::sim::SimConfig { substeps: 3, ..c.clone() };
 /// assert_eq!(three.stabilization_iterations(), 6); // at least 16: 18 passes
-/// let bad = trigrasp::SimConfig { friction_passes: 0, ..c };
+/// let bad = trigrasp::sim::SimConfig { friction_passes: 0, ..c };
 /// assert_eq!(bad.validate().unwrap_err().key, "simulation.friction_passes");
 /// ```
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

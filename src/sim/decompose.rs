@@ -26,7 +26,7 @@ use trigrasp_core::{orient, Polygon, Sign};
 ///
 /// ```
 /// use nalgebra::Point2;
-/// use trigrasp::convex_pieces;
+/// use trigrasp::sim::convex_pieces;
 /// use trigrasp_core::Polygon;
 /// let l = Polygon::new(vec![
 ///     Point2::new(0.0, 0.0), Point2::new(2.0, 0.0), Point2::new(2.0, 1.0),

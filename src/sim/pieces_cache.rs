@@ -34,13 +34,13 @@ pub const SIMULATED_SIZE_RANGE: (f64, f64) = (1e-6, 1e11);
 ///     let (r, a) = (if i % 2 == 0 { 1.0 } else { 0.5 }, i as f64 * std::f64::consts::TAU / n as f64);
 ///     Point2::new(r * a.cos(), r * a.sin())
 /// }).collect()).unwrap();
-/// assert!(trigrasp::check_simulated_polygon(&star(1000)).is_ok());
-/// let e = trigrasp::check_simulated_polygon(&star(1002)).unwrap_err().to_string();
+/// assert!(trigrasp::sim::check_simulated_polygon(&star(1000)).is_ok());
+/// let e = trigrasp::sim::check_simulated_polygon(&star(1002)).unwrap_err().to_string();
 /// assert!(e.contains("1002 vertices") && e.contains("at most 1000"));
 /// let tiny = trigrasp_core::Polygon::new(vec![
 ///     Point2::new(0.0, 0.0), Point2::new(1e-9, 0.0), Point2::new(0.0, 1e-9),
 /// ]).unwrap();
-/// let e = trigrasp::check_simulated_polygon(&tiny).unwrap_err().to_string();
+/// let e = trigrasp::sim::check_simulated_polygon(&tiny).unwrap_err().to_string();
 /// assert!(e.contains("outside") && e.contains("1e-6"));
 /// ```
 pub fn check_simulated_polygon(polygon: &Polygon) -> Result<(), Error> {

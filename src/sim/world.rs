@@ -36,7 +36,7 @@ pub const FORCE_TRACKING_GAIN: f64 = 0.1;
 /// let sq = Polygon::new(vec![
 ///     Point2::new(0.0, 0.0), Point2::new(2.0, 0.0), Point2::new(2.0, 2.0), Point2::new(0.0, 2.0),
 /// ]).unwrap();
-/// assert!((trigrasp::characteristic_length(&sq) - 2f64.sqrt()).abs() < 1e-15);
+/// assert!((trigrasp::sim::characteristic_length(&sq) - 2f64.sqrt()).abs() < 1e-15);
 /// ```
 pub fn characteristic_length(polygon: &Polygon) -> f64 {
     let c = polygon.centroid();

@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use clap::{ArgGroup, Parser, Subcommand};
-use trigrasp::{AgreeConfig, Error};
+use trigrasp::{campaign::agree::AgreeConfig, Error};
 
 pub(crate) const CONVENTION: &str =
     "Friction is given as the cone HALF-angle in degrees (mu = tan(half-angle)); \
@@ -111,10 +111,10 @@ pub(crate) enum Command {
     /// the simulation's throughput (a few seconds).
     Bench {
         /// Pre-generated trapezoid grasps to time each method on.
-        #[arg(long, default_value_t = trigrasp::BenchConfig::default().grasps)]
+        #[arg(long, default_value_t = trigrasp::campaign::bench::BenchConfig::default().grasps)]
         grasps: u64,
         /// The LP test runs on at most this many of them.
-        #[arg(long, default_value_t = trigrasp::BenchConfig::default().lp_grasps)]
+        #[arg(long, default_value_t = trigrasp::campaign::bench::BenchConfig::default().lp_grasps)]
         lp_grasps: u64,
         /// Print the report as one JSON object.
         #[arg(long)]
@@ -182,13 +182,13 @@ pub(crate) enum Command {
         #[arg(long, value_name = "RATIO", allow_negative_numbers = true)]
         load_ratio: Option<f64>,
         /// The relative band around the capacity whose trials are borderline, in [0, 1).
-        #[arg(long, default_value_t = trigrasp::DEFAULT_BAND, allow_negative_numbers = true)]
+        #[arg(long, default_value_t = trigrasp::campaign::validate::DEFAULT_BAND, allow_negative_numbers = true)]
         band: f64,
         /// How far each contact may slide along its edge, as a fraction of the object's
         /// size ρ, in the prediction: a trial is predicted to hold only when the grasp
         /// resists its load with its contacts slid anywhere that far, to slip only when
         /// it resists it nowhere.
-        #[arg(long, default_value_t = trigrasp::DEFAULT_SLIDE, allow_negative_numbers = true)]
+        #[arg(long, default_value_t = trigrasp::campaign::validate::DEFAULT_SLIDE, allow_negative_numbers = true)]
         slide: f64,
         /// Also simulate the run's first 200 grasps again with half the time step and
         /// twice the substeps, and report how many trial outcomes flip.
@@ -485,8 +485,8 @@ pub(crate) struct ShardArgs {
 impl ShardArgs {
     /// The shard asked for by the flags (reading the environment only when they say
     /// so); `None` when none is.
-    pub(crate) fn resolve(&self) -> Result<Option<trigrasp::ShardChoice>, Error> {
-        trigrasp::Shard::resolve(self.shard.as_deref(), self.shards, |k| {
+    pub(crate) fn resolve(&self) -> Result<Option<trigrasp::output::ShardChoice>, Error> {
+        trigrasp::output::Shard::resolve(self.shard.as_deref(), self.shards, |k| {
             std::env::var(k).ok()
         })
     }

@@ -5,8 +5,8 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use anyhow::Context;
-use trigrasp::io::{open_input, Output};
-use trigrasp::{Error, Progress};
+use trigrasp::output::io::{open_input, Output};
+use trigrasp::{output::Progress, Error};
 
 use crate::helpers::*;
 use crate::Outcome;
@@ -23,8 +23,8 @@ pub(crate) fn run_sample_dir(
     output: Option<String>,
     (json, no_expect): (bool, bool),
     verdicts_only: bool,
-    shard: trigrasp::ShardChoice,
-    mode: trigrasp::journal::Mode,
+    shard: trigrasp::output::ShardChoice,
+    mode: trigrasp::output::journal::Mode,
 ) -> anyhow::Result<Outcome> {
     let dir = match output.as_deref() {
         Some(d) if d != "-" => PathBuf::from(d),
@@ -43,8 +43,8 @@ pub(crate) fn run_sample_dir(
     let seed = seed.unwrap_or(sc.sampling.seed);
     let choice = Some(shard);
     let shard = shard_of(&choice);
-    trigrasp::check_sample_grasps(shard.len(grasps), verdicts_only)?;
-    let identity = trigrasp::sample_identity(
+    trigrasp::campaign::sample::check_sample_grasps(shard.len(grasps), verdicts_only)?;
+    let identity = trigrasp::campaign::sample::sample_identity(
         source.as_bytes(),
         grasps,
         seed,
@@ -52,14 +52,14 @@ pub(crate) fn run_sample_dir(
         verdicts_only,
         shard,
     );
-    let out = trigrasp::OutputDir::create(&dir, "sample", mode)?;
+    let out = trigrasp::output::OutputDir::create(&dir, "sample", mode)?;
     announce_shard(&choice, grasps);
-    let csv_path = out.path(trigrasp::SAMPLE_CSV);
+    let csv_path = out.path(trigrasp::campaign::sample::SAMPLE_CSV);
     let mut file = std::io::BufWriter::new(
         std::fs::File::create(&csv_path).with_context(|| format!("creating {}", dir.display()))?,
     );
     let progress = Progress::new(Some(shard.len(grasps)), "sample");
-    let mut summary = trigrasp::sample_shard(
+    let mut summary = trigrasp::campaign::sample::sample_shard(
         &sc,
         friction,
         grasps,
@@ -74,11 +74,11 @@ pub(crate) fn run_sample_dir(
         .with_context(|| format!("writing {}", dir.display()))?;
     drop(file);
     if shard.is_whole() && !no_expect {
-        summary.expect = trigrasp::check_expect(&sc.expect, &summary);
+        summary.expect = trigrasp::campaign::check_expect(&sc.expect, &summary);
         note_unchecked(&sc.expect, &SAMPLE_GATE_KEYS, "sample");
     }
     let staging = out.path("");
-    trigrasp::finish_sample_dir(
+    trigrasp::campaign::sample::finish_sample_dir(
         &staging,
         &identity,
         source.as_bytes(),
@@ -87,9 +87,9 @@ pub(crate) fn run_sample_dir(
     )?;
     record_command(&staging, shard, mode)?;
     out.commit(&[
-        trigrasp::SAMPLE_CSV,
-        trigrasp::SAMPLE_SUMMARY,
-        trigrasp::journal::JOURNAL_DIR,
+        trigrasp::campaign::sample::SAMPLE_CSV,
+        trigrasp::campaign::sample::SAMPLE_SUMMARY,
+        trigrasp::output::journal::JOURNAL_DIR,
     ])?;
     print_out(&report_text(&summary, |r| r.to_text(), json)?)?;
     Ok(gate_outcome(
@@ -109,8 +109,8 @@ pub(crate) fn run_validate(
     slide: f64,
     convergence: bool,
     output: Option<PathBuf>,
-    (resume, mode): (bool, trigrasp::journal::Mode),
-    shard: Option<trigrasp::ShardChoice>,
+    (resume, mode): (bool, trigrasp::output::journal::Mode),
+    shard: Option<trigrasp::output::ShardChoice>,
     (json, no_expect, drop_journal): (bool, bool, bool),
 ) -> anyhow::Result<Outcome> {
     let (mut sc, source) = load_scenario(&scenario)?;
@@ -130,7 +130,7 @@ pub(crate) fn run_validate(
         .into());
     }
     let sim = sim_config(&sc, load_ratio)?;
-    trigrasp::check_simulated_polygon(&sc.polygon)?;
+    trigrasp::sim::check_simulated_polygon(&sc.polygon)?;
     if !(0.0..1.0).contains(&band) {
         return Err(Error::Usage {
             option: "--band".into(),
@@ -155,7 +155,7 @@ pub(crate) fn run_validate(
     let choice = shard;
     let shard = shard_of(&choice);
     refuse_dropped_shard_journal(drop_journal, shard)?;
-    let config = trigrasp::ValidateConfig {
+    let config = trigrasp::campaign::validate::ValidateConfig {
         grasps: checked_grasps(grasps.unwrap_or(default_grasps))?,
         wrenches,
         seed: seed.unwrap_or(sc.sampling.seed),
@@ -164,7 +164,7 @@ pub(crate) fn run_validate(
         slide,
         shard,
     };
-    let mut identity = trigrasp::validate_identity(source.as_bytes(), &config);
+    let mut identity = trigrasp::campaign::validate::validate_identity(source.as_bytes(), &config);
     if friction.given() {
         // The override is a parameter of the run: a resume with another one is refused.
         identity.params["half_angle_deg_override"] = sc.friction.half_angle_deg().into();
@@ -174,7 +174,14 @@ pub(crate) fn run_validate(
     let stop = stop_on_signal();
     let mut out = output
         .as_deref()
-        .map(|dir| trigrasp::ValidateOutput::open(dir, &identity, source.as_bytes(), mode))
+        .map(|dir| {
+            trigrasp::campaign::validate::ValidateOutput::open(
+                dir,
+                &identity,
+                source.as_bytes(),
+                mode,
+            )
+        })
         .transpose()?;
     if let (Some(o), true) = (out.as_mut(), drop_journal) {
         o.drop_journal_at_finish();
@@ -182,10 +189,16 @@ pub(crate) fn run_validate(
     if let Some(dir) = output.as_deref() {
         record_command(dir, shard, mode)?;
     }
-    announce_shard(&choice, trigrasp::validate_total(&sc, &config));
-    let total = config.shard.len(trigrasp::validate_total(&sc, &config));
+    announce_shard(
+        &choice,
+        trigrasp::campaign::validate::validate_total(&sc, &config),
+    );
+    let total = config
+        .shard
+        .len(trigrasp::campaign::validate::validate_total(&sc, &config));
     let progress = Progress::new(Some(total), "validate");
-    let result = trigrasp::validate(&sc, &config, out.as_mut(), &progress, &stop);
+    let result =
+        trigrasp::campaign::validate::validate(&sc, &config, out.as_mut(), &progress, &stop);
     progress.finish();
     let mut summary = match result {
         Err(Error::Interrupted { done, total }) => {
@@ -198,11 +211,11 @@ pub(crate) fn run_validate(
         o.finish(total)?;
     }
     if convergence {
-        summary.convergence = Some(trigrasp::convergence(&sc, &config));
+        summary.convergence = Some(trigrasp::campaign::validate::convergence(&sc, &config));
     }
     // A shard of several is part of the run: its gate is checked by `merge`.
     if shard.is_whole() && !no_expect {
-        summary.expect = trigrasp::check_validate_expect(&sc.expect, &summary);
+        summary.expect = trigrasp::campaign::validate::check_validate_expect(&sc.expect, &summary);
         note_unchecked(&sc.expect, &VALIDATE_GATE_KEYS, "validate");
     }
     print_out(&report_text(&summary, |r| r.to_text(), json)?)?;
@@ -214,19 +227,19 @@ pub(crate) fn run_validate(
 
 pub(crate) fn write_examples(
     out: &mut Output,
-    report: &trigrasp::AgreeReport,
+    report: &trigrasp::campaign::agree::AgreeReport,
 ) -> anyhow::Result<()> {
     let mut w = csv::Writer::from_writer(out);
     // The verdicts do not depend on a torque frame; the default one is written so that
     // the file, like every grasp CSV trigrasp writes, states it.
-    let mut header = trigrasp::framed_grasp_columns();
+    let mut header = trigrasp::input::framed_grasp_columns();
     header.extend(["family", "paper", "wrench", "wrench_margin"]);
-    let frame = trigrasp::frame_fields(&trigrasp_core::TorqueFrame::default());
+    let frame = trigrasp::input::frame_fields(&trigrasp_core::TorqueFrame::default());
     w.write_record(&header)?;
     for f in &report.families {
         for e in &f.examples {
             let mut row = vec![format!("{}-{}", f.family.name(), e.index)];
-            row.extend(trigrasp::grasp_fields(&e.grasp));
+            row.extend(trigrasp::input::grasp_fields(&e.grasp));
             row.extend(frame.iter().cloned());
             row.extend([
                 f.family.name().to_string(),
@@ -261,9 +274,11 @@ pub(crate) fn run_render(
             let (sc, _) = load_scenario(&path)?;
             let friction = friction_or(half_angle, sc.friction)?;
             let seed = seed.unwrap_or(sc.sampling.seed);
-            let (id, g) = trigrasp::grasp_from_scenario(&sc, grasp.as_deref(), seed, friction)?;
+            let (id, g) =
+                trigrasp::picture::grasp_from_scenario(&sc, grasp.as_deref(), seed, friction)?;
             let title = format!("{}, grasp {id}", sc.name);
-            let picture = trigrasp::GraspPicture::new(&title, &g, Some(&sc.polygon), &sc.torque);
+            let picture =
+                trigrasp::picture::GraspPicture::new(&title, &g, Some(&sc.polygon), &sc.torque);
             let picture = if regions {
                 picture.with_intervals(crate::regions::intervals_of(&sc, &g, &id)?)
             } else {
@@ -277,12 +292,12 @@ pub(crate) fn run_render(
                 problem: "--input needs the --id of the row to draw".into(),
             })?;
             let (reader, label) = open_input(&file)?;
-            let row = trigrasp::grasp_from_csv(reader, &label, &id)?;
+            let row = trigrasp::picture::grasp_from_csv(reader, &label, &id)?;
             let friction = friction_or(half_angle, row.grasp.friction)?;
             let title = format!("{label}, row {id}");
             let g = row.grasp.with_friction(friction);
             (
-                trigrasp::GraspPicture::new(&title, &g, None, &row.torque),
+                trigrasp::picture::GraspPicture::new(&title, &g, None, &row.torque),
                 title,
             )
         }
@@ -294,7 +309,7 @@ pub(crate) fn run_render(
             .into())
         }
     };
-    let svg = trigrasp::render_svg(&picture, &trigrasp::RenderConfig::default())?;
+    let svg = trigrasp::picture::render_svg(&picture, &trigrasp::picture::RenderConfig::default())?;
     let inputs: Vec<(&str, &str)> = [
         ("SCENARIO", scenario_name.as_deref()),
         ("--input", input_name.as_deref()),
@@ -302,7 +317,7 @@ pub(crate) fn run_render(
     .into_iter()
     .filter_map(|(o, p)| p.map(|p| (o, p)))
     .collect();
-    trigrasp::io::refuse_output_over_input(output, "--output", &inputs)?;
+    trigrasp::output::io::refuse_output_over_input(output, "--output", &inputs)?;
     // render writes SVG only: a `.png` name would hold SVG text under a raster name.
     let svg_name = std::path::Path::new(output)
         .extension()

@@ -5,12 +5,12 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, OnceLock};
 
 use anyhow::Context;
-use trigrasp::{Error, Scenario};
+use trigrasp::{input::Scenario, Error};
 use trigrasp_core::Friction;
 
 /// `Mode::Resume` with `--resume`, `Mode::Force` with `--force`, else `Mode::Fresh`.
-pub(crate) fn mode(resume: bool, force: bool) -> trigrasp::journal::Mode {
-    use trigrasp::journal::Mode;
+pub(crate) fn mode(resume: bool, force: bool) -> trigrasp::output::journal::Mode {
+    use trigrasp::output::journal::Mode;
     match (resume, force) {
         (true, _) => Mode::Resume,
         (false, true) => Mode::Force,
@@ -110,7 +110,7 @@ pub(crate) fn interrupted(done: u64, total: u64, resume: bool, kept: bool) {
 pub(crate) fn sim_config(
     sc: &Scenario,
     load_ratio: Option<f64>,
-) -> Result<trigrasp::SimConfig, Error> {
+) -> Result<trigrasp::sim::SimConfig, Error> {
     let mut sim = sc.simulation.clone();
     if let Some(r) = load_ratio {
         sim.load_ratio = r;
@@ -165,7 +165,7 @@ pub(crate) fn warn_small_half_angle(what: &str, degrees: f64) {
         eprintln!(
             "warning: {what} {degrees} is a half-angle in degrees, below 1°; if it is a \
              friction coefficient, give mu = {degrees} (a half-angle of {}°) instead",
-            trigrasp::short(degrees.atan().to_degrees())
+            trigrasp::output::short(degrees.atan().to_degrees())
         );
     }
 }
@@ -173,7 +173,7 @@ pub(crate) fn warn_small_half_angle(what: &str, degrees: f64) {
 /// Loads a scenario, warning when its `[friction] half_angle_deg` is below 1° (see
 /// [`warn_small_half_angle`]).
 pub(crate) fn load_scenario(path: &std::path::Path) -> Result<(Scenario, String), Error> {
-    let source = trigrasp::io::read_bounded(path, trigrasp::MAX_SCENARIO_BYTES)?;
+    let source = trigrasp::output::io::read_bounded(path, trigrasp::input::MAX_SCENARIO_BYTES)?;
     let sc = Scenario::parse(&source, &path.display().to_string())?;
     let given = source
         .parse::<toml::Table>()
@@ -186,14 +186,16 @@ pub(crate) fn load_scenario(path: &std::path::Path) -> Result<(Scenario, String)
 }
 
 /// The shard asked for, or the whole run.
-pub(crate) fn shard_of(choice: &Option<trigrasp::ShardChoice>) -> trigrasp::Shard {
-    choice.as_ref().map_or(trigrasp::Shard::WHOLE, |c| c.shard)
+pub(crate) fn shard_of(choice: &Option<trigrasp::output::ShardChoice>) -> trigrasp::output::Shard {
+    choice
+        .as_ref()
+        .map_or(trigrasp::output::Shard::WHOLE, |c| c.shard)
 }
 
 /// Says on standard error that the run is one shard (which, how it was chosen, how many
 /// of the run's `total` grasps it runs); nothing for an unsharded run. Called once the
 /// output is open, so that a refused run prints its one error line only.
-pub(crate) fn announce_shard(choice: &Option<trigrasp::ShardChoice>, total: u64) {
+pub(crate) fn announce_shard(choice: &Option<trigrasp::output::ShardChoice>, total: u64) {
     let Some(c) = choice else {
         return;
     };
@@ -219,13 +221,13 @@ pub(crate) fn announce_shard(choice: &Option<trigrasp::ShardChoice>, total: u64)
 /// directory is byte for byte that of an uninterrupted run.
 pub(crate) fn record_command(
     dir: &std::path::Path,
-    shard: trigrasp::Shard,
-    mode: trigrasp::journal::Mode,
+    shard: trigrasp::output::Shard,
+    mode: trigrasp::output::journal::Mode,
 ) -> anyhow::Result<()> {
     let path = dir
-        .join(trigrasp::journal::JOURNAL_DIR)
+        .join(trigrasp::output::journal::JOURNAL_DIR)
         .join("command.json");
-    if shard.is_whole() || (mode == trigrasp::journal::Mode::Resume && path.is_file()) {
+    if shard.is_whole() || (mode == trigrasp::output::journal::Mode::Resume && path.is_file()) {
         return Ok(());
     }
     // The command that starts the run: a resume (which writes this file when the run
@@ -236,7 +238,7 @@ pub(crate) fn record_command(
         "shard": shard.to_string(),
         "version": env!("CARGO_PKG_VERSION"),
     }))? + "\n";
-    trigrasp::journal::write_file_atomic(&path, text.as_bytes())?;
+    trigrasp::output::journal::write_file_atomic(&path, text.as_bytes())?;
     Ok(())
 }
 
@@ -255,7 +257,10 @@ pub(crate) fn report_text<T: serde::Serialize>(
 
 /// How a run with an optional `[expect]` gate ends: a failed gate is said on standard
 /// error, naming `what` was gated, and exits 1.
-pub(crate) fn gate_outcome(gate: Option<&trigrasp::GateReport>, what: &str) -> crate::Outcome {
+pub(crate) fn gate_outcome(
+    gate: Option<&trigrasp::campaign::GateReport>,
+    what: &str,
+) -> crate::Outcome {
     match gate {
         Some(g) if !g.passed => {
             eprintln!("error: the [expect] gate of {what} failed (--no-expect turns it off)");
@@ -354,7 +359,7 @@ pub(crate) const VALIDATE_GATE_KEYS: [&str; 3] = [
 pub(crate) fn note_grasps_beside_explicit(
     command: &str,
     grasps: Option<u64>,
-    sc: &trigrasp::Scenario,
+    sc: &trigrasp::input::Scenario,
 ) {
     let (Some(n), m) = (grasps, sc.grasps.len() as u64) else {
         return;
@@ -382,7 +387,10 @@ pub(crate) fn note_grasps_beside_explicit(
 /// How many explicit grasps `sweep --explicit` runs: `--grasps N` (at least 1), at most
 /// the scenario's explicit grasps, all of them by default; a usage error naming
 /// `--explicit` when the scenario has none.
-pub(crate) fn explicit_count(sc: &trigrasp::Scenario, grasps: Option<u64>) -> Result<u64, Error> {
+pub(crate) fn explicit_count(
+    sc: &trigrasp::input::Scenario,
+    grasps: Option<u64>,
+) -> Result<u64, Error> {
     let m = sc.grasps.len() as u64;
     if m == 0 {
         return Err(Error::Usage {
@@ -396,7 +404,7 @@ pub(crate) fn explicit_count(sc: &trigrasp::Scenario, grasps: Option<u64>) -> Re
 
 /// Says on standard error which of the scenario's `[expect]` keys `command` does not
 /// check (those not in `checked`), so that a gate is never silently ignored.
-pub(crate) fn note_unchecked(expect: &trigrasp::Expect, checked: &[&str], command: &str) {
+pub(crate) fn note_unchecked(expect: &trigrasp::input::Expect, checked: &[&str], command: &str) {
     let Ok(serde_json::Value::Object(set)) = serde_json::to_value(expect) else {
         return;
     };
@@ -440,7 +448,7 @@ pub(crate) fn checked_grasps(grasps: u64) -> Result<u64, Error> {
 /// `--drop-journal` with a shard is a usage error: `merge` needs each shard's journal.
 pub(crate) fn refuse_dropped_shard_journal(
     drop_journal: bool,
-    shard: trigrasp::Shard,
+    shard: trigrasp::output::Shard,
 ) -> Result<(), Error> {
     if drop_journal && !shard.is_whole() {
         return Err(Error::Usage {

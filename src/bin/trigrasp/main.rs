@@ -12,8 +12,8 @@ use std::process::ExitCode;
 use std::io::Write;
 
 use anyhow::Context;
-use trigrasp::io::{open_input, refuse_output_over_input, Output};
-use trigrasp::{AgreeConfig, Error, Progress};
+use trigrasp::output::io::{open_input, refuse_output_over_input, Output};
+use trigrasp::{campaign::agree::AgreeConfig, output::Progress, Error};
 use trigrasp_core::Friction;
 
 use args::*;
@@ -62,7 +62,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             let (reader, label) = open_input(&input)?;
             let mut out = Output::create(&output)?;
             let progress = Progress::new(None, "analyze");
-            trigrasp::analyze(reader, &label, &mut out, &progress)?;
+            trigrasp::evaluate::analyze(reader, &label, &mut out, &progress)?;
             progress.finish();
             out.commit()?;
             Ok(Outcome::Ok)
@@ -97,14 +97,14 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             note_grasps_beside_explicit("sample", grasps, &sc);
             let grasps = checked_grasps(grasps.unwrap_or(sc.sampling.grasps))?;
             let seed = seed.unwrap_or(sc.sampling.seed);
-            trigrasp::check_sample_grasps(grasps, verdicts_only)?;
+            trigrasp::campaign::sample::check_sample_grasps(grasps, verdicts_only)?;
             if let (Some(o), Some(sc)) = (output.as_deref(), scenario.to_str()) {
                 refuse_output_over_input(o, "--output", &[("SCENARIO", sc)])?;
             }
             let mut out = output.as_deref().map(Output::create).transpose()?;
             let to_stdout = output.as_deref() == Some("-");
             let progress = Progress::new(Some(grasps), "sample");
-            let mut summary = trigrasp::sample(
+            let mut summary = trigrasp::campaign::sample::sample(
                 &sc,
                 friction,
                 grasps,
@@ -118,7 +118,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
                 o.commit()?;
             }
             if !no_expect {
-                summary.expect = trigrasp::check_expect(&sc.expect, &summary);
+                summary.expect = trigrasp::campaign::check_expect(&sc.expect, &summary);
                 note_unchecked(&sc.expect, &SAMPLE_GATE_KEYS, "sample");
             }
             let text = report_text(&summary, |s| s.to_text(), json)?;
@@ -141,7 +141,8 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
         } => {
             let (sc, _) = load_scenario(&scenario)?;
             let friction = friction_or(half_angle, sc.friction)?;
-            let mut report = trigrasp::check(&sc, friction, &scenario.display().to_string())?;
+            let mut report =
+                trigrasp::evaluate::check(&sc, friction, &scenario.display().to_string())?;
             if no_expect {
                 report.expect = None;
             } else {
@@ -151,7 +152,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
                 print_out(&(serde_json::to_string_pretty(&report)? + "\n"))?;
             } else if csv {
                 let mut w = csv::Writer::from_writer(Vec::new());
-                w.write_record(trigrasp::CheckReport::csv_columns())?;
+                w.write_record(trigrasp::evaluate::CheckReport::csv_columns())?;
                 for row in report.csv_rows() {
                     w.write_record(&row)?;
                 }
@@ -182,12 +183,12 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
                 }
                 .into());
             }
-            let config = trigrasp::BenchConfig {
+            let config = trigrasp::campaign::bench::BenchConfig {
                 grasps,
                 lp_grasps,
-                ..trigrasp::BenchConfig::default()
+                ..trigrasp::campaign::bench::BenchConfig::default()
             };
-            let report = trigrasp::bench(&config);
+            let report = trigrasp::campaign::bench::bench(&config);
             print_out(&report_text(&report, |r| r.to_text(), json)?)?;
             Ok(Outcome::Ok)
         }
@@ -229,7 +230,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
                 .map(|e| Output::create_for(e, "--examples"))
                 .transpose()?;
             let progress = Progress::new(Some(4 * grasps), "agree");
-            let report = trigrasp::agree(&config, &progress);
+            let report = trigrasp::campaign::agree::agree(&config, &progress);
             progress.finish();
             if let Some(o) = out.as_mut() {
                 write_examples(o, &report).context("writing the examples")?;
@@ -280,20 +281,20 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             no_expect,
             json,
         } => {
-            let merged = trigrasp::merge(&dirs, &output, mode(false, force), keep_journal)?;
+            let merged = trigrasp::output::merge(&dirs, &output, mode(false, force), keep_journal)?;
             match merged {
-                trigrasp::Merged::Sample(mut s) => {
+                trigrasp::output::Merged::Sample(mut s) => {
                     if no_expect {
                         s.expect = None;
                     }
                     print_out(&report_text(&s, |r| r.to_text(), json)?)?;
                     Ok(gate_outcome(s.expect.as_ref(), "the merged run"))
                 }
-                trigrasp::Merged::Sweep(r) => {
+                trigrasp::output::Merged::Sweep(r) => {
                     print_out(&report_text(&r, |r| r.to_text(), json)?)?;
                     Ok(Outcome::Ok)
                 }
-                trigrasp::Merged::Validate(mut s) => {
+                trigrasp::output::Merged::Validate(mut s) => {
                     if no_expect {
                         s.expect = None;
                     }
@@ -323,11 +324,11 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             let shard = shard.resolve()?;
             let half_angles = match (half_angles, mu) {
                 (Some(spec), _) => {
-                    let h = trigrasp::HalfAngles::parse(&spec)?;
+                    let h = trigrasp::campaign::sweep::HalfAngles::parse(&spec)?;
                     warn_small_half_angle("--half-angles", h.values()[0]);
                     h
                 }
-                (None, Some(spec)) => trigrasp::HalfAngles::parse_mu(&spec)?,
+                (None, Some(spec)) => trigrasp::campaign::sweep::HalfAngles::parse_mu(&spec)?,
                 (None, None) => {
                     return Err(Error::Usage {
                         option: "--half-angles".into(),
@@ -346,7 +347,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             let shard = shard_of(&choice);
             refuse_dropped_shard_journal(drop_journal, shard)?;
             let sim = if sim {
-                Some(trigrasp::SweepSim {
+                Some(trigrasp::campaign::sweep::SweepSim {
                     grasps: sim_grasps.unwrap_or(grasps).min(grasps),
                     wrenches: checked_wrenches(wrenches)?,
                     sim: sim_config(&sc, load_ratio)?,
@@ -354,7 +355,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             } else {
                 None
             };
-            let config = trigrasp::SweepConfig {
+            let config = trigrasp::campaign::sweep::SweepConfig {
                 half_angles: half_angles.values().to_vec(),
                 grasps,
                 seed: seed.unwrap_or(sc.sampling.seed),
@@ -364,11 +365,11 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             };
             config.check()?;
             if config.sim.is_some() {
-                trigrasp::check_simulated_polygon(&sc.polygon)?;
+                trigrasp::sim::check_simulated_polygon(&sc.polygon)?;
             }
-            let identity = trigrasp::sweep_identity(source.as_bytes(), &config);
+            let identity = trigrasp::campaign::sweep::sweep_identity(source.as_bytes(), &config);
             let stop = stop_on_signal();
-            let mut out = trigrasp::SweepOutput::open(
+            let mut out = trigrasp::campaign::sweep::SweepOutput::open(
                 &output,
                 &identity,
                 source.as_bytes(),
@@ -395,7 +396,13 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
                 .as_ref()
                 .map_or(0, |s| config.shard.len(s.grasps) * angles);
             let progress = Progress::new(Some(shard_grasps + sim_total), "sweep");
-            let result = trigrasp::sweep_with(&sc, &config, Some(&mut out), &progress, &stop);
+            let result = trigrasp::campaign::sweep::sweep_with(
+                &sc,
+                &config,
+                Some(&mut out),
+                &progress,
+                &stop,
+            );
             progress.finish();
             let report = match result {
                 Err(Error::Interrupted { done, total }) => {
@@ -404,7 +411,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
                 }
                 r => r?,
             };
-            out.finish(&report, &trigrasp::PlotConfig::default())?;
+            out.finish(&report, &trigrasp::picture::PlotConfig::default())?;
             print_out(&report_text(&report, |r| r.to_text(), json)?)?;
             Ok(Outcome::Ok)
         }

@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use nalgebra::Point2;
-use trigrasp::{Error, Scenario};
+use trigrasp::{input::Scenario, Error};
 use trigrasp_core::Grasp;
 
 use crate::helpers::{friction_or, print_out, report_text};
@@ -16,15 +16,16 @@ pub(crate) fn intervals_of(
     grasp: &Grasp,
     id: &str,
 ) -> anyhow::Result<Vec<(Point2<f64>, Point2<f64>)>> {
-    let found = trigrasp::grasp_regions(&sc.polygon, grasp).map_err(|e| Error::Usage {
-        option: "--regions".into(),
-        problem: format!("grasp {id}: {e}"),
-    })?;
+    let found =
+        trigrasp::evaluate::grasp_regions(&sc.polygon, grasp).map_err(|e| Error::Usage {
+            option: "--regions".into(),
+            problem: format!("grasp {id}: {e}"),
+        })?;
     let (edges, r) = found.ok_or_else(|| Error::Usage {
         option: "--regions".into(),
         problem: format!("grasp {id} is not force closure, so it has no independent regions"),
     })?;
-    Ok(trigrasp::edge_intervals(&sc.polygon, edges, &r)
+    Ok(trigrasp::evaluate::edge_intervals(&sc.polygon, edges, &r)
         .iter()
         .map(|i| (Point2::from(i.from), Point2::from(i.to)))
         .collect())
@@ -40,11 +41,15 @@ pub(crate) fn run_regions(
     let sc = Scenario::load(&scenario)?;
     let friction = friction_or(half_angle, sc.friction)?;
     let file = scenario.display().to_string();
-    let report = trigrasp::regions(&sc, friction, &file)?;
+    let report = trigrasp::evaluate::regions(&sc, friction, &file)?;
     if let Some(dir) = output {
         // Like a file output, a regions directory is replaced as `>` would (another
         // command's run there is still refused).
-        let out = trigrasp::OutputDir::create(&dir, "regions", trigrasp::journal::Mode::Force)?;
+        let out = trigrasp::output::OutputDir::create(
+            &dir,
+            "regions",
+            trigrasp::output::journal::Mode::Force,
+        )?;
         let mut names = vec!["regions.json".to_string()];
         out.write(
             "regions.json",
@@ -57,14 +62,17 @@ pub(crate) fn run_regions(
             let grasp = Grasp::new(explicit.contacts, friction);
             let title = format!("{}, grasp {} with its independent regions", sc.name, g.id);
             let picture =
-                trigrasp::GraspPicture::new(&title, &grasp, Some(&sc.polygon), &sc.torque)
+                trigrasp::picture::GraspPicture::new(&title, &grasp, Some(&sc.polygon), &sc.torque)
                     .with_intervals(
                         g.regions
                             .iter()
                             .map(|i| (Point2::from(i.from), Point2::from(i.to)))
                             .collect(),
                     );
-            let svg = trigrasp::render_svg(&picture, &trigrasp::RenderConfig::default())?;
+            let svg = trigrasp::picture::render_svg(
+                &picture,
+                &trigrasp::picture::RenderConfig::default(),
+            )?;
             let name = format!("{}.svg", file_safe(&g.id));
             out.write(&name, svg.as_bytes())?;
             names.push(name);

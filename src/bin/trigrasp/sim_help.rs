@@ -12,7 +12,7 @@ const SIMULATING: [&str; 2] = ["validate", "calibrate"];
 /// scenario file writes it), in `SimConfig`'s field order. The testing-only
 /// `inject_fault` has no default and is left out.
 pub(crate) fn simulation_defaults() -> String {
-    let table = toml::to_string(&trigrasp::SimConfig::default())
+    let table = toml::to_string(&trigrasp::sim::SimConfig::default())
         .expect("SimConfig's default is plain numbers, always TOML");
     let mut s = String::from(
         "[simulation] keys and their defaults (lengths in units of ρ, the largest \

@@ -1,0 +1,237 @@
+//! `trigrasp sample`: random grasps on a polygon, both verdicts, and a summary.
+
+mod dir;
+mod summary;
+
+use std::io::Write;
+
+use rayon::prelude::*;
+use trigrasp_core::{paper_verdicts, Friction, Grasp, Verdict};
+
+use crate::input::csvrow::{frame_fields, framed_grasp_columns, grasp_fields};
+use crate::{
+    campaign::Tally, evaluate::Evaluation, evaluate::MeasureCollector, evaluate::Measures,
+    evaluate::MEASURE_COLUMNS, grasps::random_grasp_keyed, grasps::StreamKey, input::Scenario,
+    output::Progress, Error,
+};
+
+pub use dir::{finish_sample_dir, sample_identity, SAMPLE_CSV, SAMPLE_SUMMARY};
+pub use summary::SampleSummary;
+/// Grasps evaluated in parallel and written per batch.
+pub const BATCH_GRASPS: u64 = 65_536;
+
+/// The most grasps one `sample` process measures: the summary's quartiles keep the
+/// measures of every force-closure grasp (up to 64 bytes each), so memory grows with the
+/// run (at most about 1.3 GB here, 180 MB at the trapezoid's 14 % force closure). With
+/// `--verdicts-only` memory does not depend on the number of grasps, and there is no
+/// cap; a larger measured campaign is sharded (`--shard`, each shard under the cap).
+pub const MAX_MEASURED_GRASPS: u64 = 20_000_000;
+
+/// Refuses a measured sample of more than [`MAX_MEASURED_GRASPS`] grasps in one process
+/// (`grasps` of them; [`Error::Usage`] naming `--grasps`, exit code 2).
+///
+/// ```
+/// assert!(trigrasp::campaign::sample::check_sample_grasps(20_000_000, false).is_ok());
+/// assert!(trigrasp::campaign::sample::check_sample_grasps(20_000_001, false).is_err());
+/// assert!(trigrasp::campaign::sample::check_sample_grasps(1 << 40, true).is_ok());
+/// ```
+pub fn check_sample_grasps(grasps: u64, verdicts_only: bool) -> Result<(), Error> {
+    if verdicts_only || grasps <= MAX_MEASURED_GRASPS {
+        return Ok(());
+    }
+    Err(Error::Usage {
+        option: "--grasps".into(),
+        problem: format!(
+            "{grasps} grasps with measures is more than {MAX_MEASURED_GRASPS} in one process \
+             (the quartiles keep every force-closure grasp's measures in memory); add \
+             --verdicts-only (constant memory), or run it in shards (--shard K/N)"
+        ),
+    })
+}
+
+/// Grasps evaluated together by one thread (the paper's batch path runs on all of them).
+pub const PIECE_GRASPS: u64 = 1024;
+
+/// The output columns of `sample`: the `analyze` input columns with the torque frame of
+/// the measures ([`framed_grasp_columns`]), then the verdicts, then (unless
+/// `verdicts_only`) the exact test's margin and the measures.
+pub fn sample_columns(verdicts_only: bool) -> Vec<&'static str> {
+    let mut c = framed_grasp_columns();
+    c.extend(["paper", "wrench"]);
+    if !verdicts_only {
+        c.push("wrench_margin");
+        c.extend(MEASURE_COLUMNS);
+    }
+    c
+}
+
+/// Draws `grasps` grasps on the scenario's polygon (with `friction`, the scenario's or an
+/// override), evaluates both methods and the measures on all cores, writes one CSV row per
+/// grasp to `out` (in index order) when given, and returns the summary. With
+/// `verdicts_only`, only the two verdicts are computed (the verdict-only fast paths, no
+/// margin, no measures): the mode for very large campaigns.
+///
+/// The output is byte-identical for the same inputs whatever the thread count: each
+/// grasp has its own random stream, and rows are written in index order.
+pub fn sample(
+    scenario: &Scenario,
+    friction: Friction,
+    grasps: u64,
+    seed: u64,
+    verdicts_only: bool,
+    out: Option<&mut dyn Write>,
+    progress: &Progress,
+) -> Result<SampleSummary, Error> {
+    let whole = crate::output::Shard::WHOLE;
+    sample_shard(
+        scenario,
+        friction,
+        grasps,
+        seed,
+        verdicts_only,
+        whole,
+        out,
+        progress,
+    )
+}
+
+/// [`sample`], for the grasps of `shard` only (global indices `K, K+N, …`; each row's
+/// `id` is its global index, and each grasp is the same whatever N).
+///
+/// ```
+/// let sc = trigrasp::input::Scenario::load(std::path::Path::new("scenarios/paper-trapezoid.toml"))?;
+/// let shard = trigrasp::output::Shard::parse("2/3")?;
+/// let p = trigrasp::output::Progress::hidden();
+/// let s = trigrasp::campaign::sample::sample_shard(&sc, sc.friction, 10, 1, true, shard, None, &p)?;
+/// assert_eq!(s.grasps, 3); // grasps 2, 5, 8
+/// # Ok::<(), trigrasp::Error>(())
+/// ```
+#[allow(clippy::too_many_arguments)]
+pub fn sample_shard(
+    scenario: &Scenario,
+    friction: Friction,
+    grasps: u64,
+    seed: u64,
+    verdicts_only: bool,
+    shard: crate::output::Shard,
+    mut out: Option<&mut dyn Write>,
+    progress: &Progress,
+) -> Result<SampleSummary, Error> {
+    let grasps = shard.len(grasps);
+    check_sample_grasps(grasps, verdicts_only)?;
+    let label = "<output>";
+    let mut writer = out.as_mut().map(csv::Writer::from_writer);
+    if let Some(w) = writer.as_mut() {
+        w.write_record(sample_columns(verdicts_only))
+            .map_err(|e| Error::io(label, e.into()))?;
+    }
+    let mut start = 0;
+    let key = StreamKey::new(seed);
+    // Grasps `lo..hi` (shard-local), evaluated together: with verdicts only, the paper's
+    // test runs on all of them at once by the batch path.
+    let evaluate = |lo: u64, hi: u64| -> Vec<(Grasp, Evaluation, Measures)> {
+        let gs: Vec<Grasp> = (lo..hi)
+            .map(|j| random_grasp_keyed(&scenario.polygon, friction, &key, shard.global(j)))
+            .collect();
+        if verdicts_only {
+            let mut paper = vec![Verdict::None; gs.len()];
+            paper_verdicts(&gs, &mut paper);
+            gs.into_iter()
+                .zip(paper)
+                .map(|(g, paper)| {
+                    let e = Evaluation::verdicts_with_paper(&g, paper);
+                    (g, e, Measures::default())
+                })
+                .collect()
+        } else {
+            gs.into_iter()
+                .map(|g| {
+                    let (e, m) = Evaluation::measured(&g, &scenario.torque);
+                    (g, e, m)
+                })
+                .collect()
+        }
+    };
+    // The pieces of `start..end`, as (lo, hi).
+    let pieces = |start: u64, end: u64| {
+        (0..(end - start).div_ceil(PIECE_GRASPS))
+            .into_par_iter()
+            .map(move |p| {
+                (
+                    start + p * PIECE_GRASPS,
+                    (start + (p + 1) * PIECE_GRASPS).min(end),
+                )
+            })
+    };
+    let record = |(t, c): &mut (Tally, MeasureCollector), e: &Evaluation, m: &Measures| {
+        t.add(e);
+        if !verdicts_only {
+            c.add(
+                m,
+                e.paper == Verdict::ForceClosure,
+                e.wrench == Verdict::ForceClosure,
+            );
+        }
+    };
+    let mut acc = (Tally::default(), MeasureCollector::default());
+    let frame = frame_fields(&scenario.torque);
+    while start < grasps {
+        let end = (start + BATCH_GRASPS).min(grasps);
+        if let Some(w) = writer.as_mut() {
+            // Rows in index order: evaluate the batch in parallel, then write it.
+            let batch: Vec<Vec<(Grasp, Evaluation, Measures)>> = pieces(start, end)
+                .map(|(lo, hi)| evaluate(lo, hi))
+                .collect();
+            for (j, (g, e, m)) in (start..end).zip(batch.iter().flatten()) {
+                record(&mut acc, e, m);
+                let mut row = vec![shard.global(j).to_string()];
+                row.extend(grasp_fields(g));
+                row.extend(frame.iter().cloned());
+                row.extend([e.paper.to_string(), e.wrench.to_string()]);
+                if !verdicts_only {
+                    row.push(e.wrench_margin.to_string());
+                    row.extend(m.fields());
+                }
+                w.write_record(&row)
+                    .map_err(|e| Error::io(label, e.into()))?;
+            }
+        } else {
+            // Nothing to write: reduce in parallel (counts add up and the measure
+            // summary sorts its values, so the result does not depend on the threads).
+            let part = pieces(start, end)
+                .fold(
+                    || (Tally::default(), MeasureCollector::default()),
+                    |mut a, (lo, hi)| {
+                        for (_, e, m) in evaluate(lo, hi) {
+                            record(&mut a, &e, &m);
+                        }
+                        a
+                    },
+                )
+                .reduce(
+                    || (Tally::default(), MeasureCollector::default()),
+                    |mut a, b| {
+                        a.0.merge(&b.0);
+                        a.1.merge(b.1);
+                        a
+                    },
+                );
+            acc.0.merge(&part.0);
+            acc.1.merge(part.1);
+        }
+        progress.inc(end - start);
+        start = end;
+    }
+    let (tally, collector) = acc;
+    if let Some(mut w) = writer {
+        w.flush().map_err(|e| Error::io(label, e))?;
+    }
+    Ok(SampleSummary::new(
+        &scenario.name,
+        seed,
+        friction,
+        &tally,
+        &scenario.torque,
+        (!verdicts_only).then(|| collector.finish()),
+    ))
+}

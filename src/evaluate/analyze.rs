@@ -1,0 +1,133 @@
+//! `trigrasp analyze`: verdicts for every row of a grasp CSV, streamed in order.
+
+use std::io::{Read, Write};
+
+use rayon::prelude::*;
+
+use crate::input::csvrow::Columns;
+use crate::{evaluate::Evaluation, output::Progress, Error};
+
+/// Rows read, evaluated in parallel and written per batch: memory stays bounded by the
+/// batch, whatever the file's length.
+pub const BATCH_ROWS: usize = 16_384;
+
+/// The output columns of `analyze`: the id, both verdicts, the exact test's margin, then
+/// [`crate::evaluate::MEASURE_COLUMNS`].
+pub const ANALYZE_OUTPUT_COLUMNS: [&str; 8] = [
+    "id",
+    "paper",
+    "wrench",
+    "wrench_margin",
+    "measure_deg",
+    "epsilon",
+    "epsilon_linf",
+    "critical_half_angle_deg",
+];
+
+/// Reads grasp rows from `input` and writes one output row per input row, in input order.
+///
+/// Stops at the first bad row with an error naming `file`, the line and the field;
+/// returns the number of rows written otherwise.
+pub fn analyze(
+    input: impl Read,
+    file: &str,
+    output: impl Write,
+    progress: &Progress,
+) -> Result<u64, Error> {
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(true)
+        .flexible(true)
+        .from_reader(crate::input::RecordBound::new(
+            input,
+            crate::input::MAX_RECORD_BYTES,
+        ));
+    let header = reader.headers().map_err(|e| csv_error(file, &e))?.clone();
+    let columns = Columns::from_header(&header, file)?;
+    let mut writer = csv::Writer::from_writer(output);
+    let out_label = "<output>";
+    writer
+        .write_record(ANALYZE_OUTPUT_COLUMNS)
+        .map_err(|e| Error::io(out_label, e.into()))?;
+    let mut batch: Vec<(u64, csv::StringRecord)> = Vec::with_capacity(BATCH_ROWS);
+    let mut written = 0u64;
+    let mut done = false;
+    while !done {
+        batch.clear();
+        while batch.len() < BATCH_ROWS {
+            let mut record = csv::StringRecord::new();
+            match reader.read_record(&mut record) {
+                Ok(true) => {
+                    let line = record.position().map_or(0, |p| p.line());
+                    batch.push((line, record));
+                }
+                Ok(false) => {
+                    done = true;
+                    break;
+                }
+                Err(e) => return Err(csv_error(file, &e)),
+            }
+        }
+        let results: Vec<Result<Vec<String>, Error>> = batch
+            .par_iter()
+            .map(|(line, record)| {
+                if record.len() != header.len() {
+                    return Err(Error::Line {
+                        file: file.to_string(),
+                        line: *line,
+                        problem: format!(
+                            "{} fields, the header has {}",
+                            record.len(),
+                            header.len()
+                        ),
+                    });
+                }
+                let row = columns.parse(record, file, *line)?;
+                let (e, m) = Evaluation::measured(&row.grasp, &row.torque);
+                let mut out = vec![
+                    row.id,
+                    e.paper.to_string(),
+                    e.wrench.to_string(),
+                    e.wrench_margin.to_string(),
+                ];
+                out.extend(m.fields());
+                Ok(out)
+            })
+            .collect();
+        for r in results {
+            writer
+                .write_record(&r?)
+                .map_err(|e| Error::io(out_label, e.into()))?;
+            written += 1;
+        }
+        progress.inc(batch.len() as u64);
+    }
+    writer.flush().map_err(|e| Error::io(out_label, e))?;
+    Ok(written)
+}
+
+/// One line from a CSV reader error.
+pub(crate) fn csv_error(file: &str, e: &csv::Error) -> Error {
+    if let csv::ErrorKind::Io(io) = e.kind() {
+        if let Some(t) = io
+            .get_ref()
+            .and_then(|x| x.downcast_ref::<crate::input::RecordTooLong>())
+        {
+            return Error::Line {
+                file: file.to_string(),
+                line: t.line,
+                problem: format!("a record longer than {} bytes", t.max),
+            };
+        }
+    }
+    let line = e.position().map_or(0, |p| p.line());
+    let problem = match e.kind() {
+        csv::ErrorKind::Utf8 { .. } => "invalid UTF-8".to_string(),
+        csv::ErrorKind::Io(io) => io.to_string(),
+        _ => e.to_string(),
+    };
+    Error::Line {
+        file: file.to_string(),
+        line,
+        problem,
+    }
+}

@@ -1,0 +1,132 @@
+//! Families of random grasps for the agreement study.
+
+use std::f64::consts::TAU;
+
+use nalgebra::{Point2, Vector2};
+use serde::Serialize;
+use trigrasp_core::{Contact, Friction, Grasp, Polygon};
+
+use crate::{grasps::random_contact, grasps::GraspRng};
+
+/// A family of random grasps.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Family {
+    /// The paper's isosceles trapezoid with sides 3, 3, 3, 6.
+    Trapezoid,
+    /// A random convex polygon per grasp: 3–12 vertices on the unit circle.
+    Convex,
+    /// A random star-shaped polygon per grasp: 5–16 vertices at sorted angles, radii in
+    /// [0.3, 1] (almost always non-convex).
+    Star,
+    /// No polygon: three points uniform in the unit square with uniform random normals.
+    Free,
+}
+
+impl Family {
+    /// All four, in report order.
+    pub const ALL: [Family; 4] = [
+        Family::Trapezoid,
+        Family::Convex,
+        Family::Star,
+        Family::Free,
+    ];
+
+    /// The family's name in reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            Family::Trapezoid => "trapezoid",
+            Family::Convex => "convex",
+            Family::Star => "star",
+            Family::Free => "free",
+        }
+    }
+
+    /// Grasp `index` of this family, with a half-angle uniform in `[lo_deg, hi_deg)`.
+    /// Deterministic in `(seed, index)`.
+    ///
+    /// ```
+    /// use trigrasp::grasps::Family;
+    /// let a = Family::Star.grasp(3, 17, 1.0, 60.0);
+    /// assert_eq!(a, Family::Star.grasp(3, 17, 1.0, 60.0));
+    /// let d = a.friction.half_angle_deg();
+    /// assert!((1.0..60.0).contains(&d));
+    /// ```
+    pub fn grasp(self, seed: u64, index: u64, lo_deg: f64, hi_deg: f64) -> Grasp {
+        // Each family has its own key so that the families are independent.
+        let mut rng = GraspRng::new(
+            seed ^ (0x9e37_79b9_7f4a_7c15u64.wrapping_mul(self as u64 + 1)),
+            index,
+        );
+        let friction = loop {
+            if let Ok(f) = Friction::from_half_angle_deg(rng.range(lo_deg, hi_deg)) {
+                break f;
+            }
+        };
+        let contacts = match self {
+            Family::Free => [(); 3].map(|_| {
+                let p = Point2::new(rng.uniform(), rng.uniform());
+                let t = rng.range(0.0, TAU);
+                Contact::new(p, Vector2::new(t.cos(), t.sin())).unwrap_or(Contact {
+                    point: p,
+                    normal: Vector2::y(),
+                })
+            }),
+            _ => {
+                let polygon = self.polygon(&mut rng);
+                [(); 3].map(|_| random_contact(&polygon, &mut rng))
+            }
+        };
+        Grasp::new(contacts, friction)
+    }
+
+    /// The polygon that [`Family::grasp`] draws its contacts on for grasp `index` (the
+    /// same stream, replayed); `None` for [`Family::Free`], which has no polygon. Lets a
+    /// disagreeing grasp of the study be simulated on its object.
+    pub fn polygon_of(self, seed: u64, index: u64, lo_deg: f64, hi_deg: f64) -> Option<Polygon> {
+        if self == Family::Free {
+            return None;
+        }
+        let mut rng = GraspRng::new(
+            seed ^ (0x9e37_79b9_7f4a_7c15u64.wrapping_mul(self as u64 + 1)),
+            index,
+        );
+        while Friction::from_half_angle_deg(rng.range(lo_deg, hi_deg)).is_err() {}
+        Some(self.polygon(&mut rng))
+    }
+
+    fn polygon(self, rng: &mut GraspRng) -> Polygon {
+        loop {
+            let v = match self {
+                Family::Trapezoid => return trigrasp_core::paper_trapezoid(),
+                Family::Convex => {
+                    let n = 3 + rng.below(10) as usize;
+                    ring(rng, n, |_| 1.0)
+                }
+                _ => {
+                    let n = 5 + rng.below(12) as usize;
+                    ring(rng, n, |r| r.range(0.3, 1.0))
+                }
+            };
+            if let Ok(p) = Polygon::new(v) {
+                return p;
+            }
+        }
+    }
+}
+
+fn ring(
+    rng: &mut GraspRng,
+    n: usize,
+    mut radius: impl FnMut(&mut GraspRng) -> f64,
+) -> Vec<Point2<f64>> {
+    let mut angles: Vec<f64> = (0..n).map(|_| rng.range(0.0, TAU)).collect();
+    angles.sort_by(f64::total_cmp);
+    angles
+        .into_iter()
+        .map(|t| {
+            let r = radius(rng);
+            Point2::new(r * t.cos(), r * t.sin())
+        })
+        .collect()
+}

@@ -1,0 +1,122 @@
+//! A reader that refuses CSV records longer than a bound, before the CSV parser buffers
+//! them: the parser keeps a whole record in memory, so an endless line would otherwise
+//! take all of it. Where a record ends is decided by the CSV parser itself (`csv_core`,
+//! configured as `analyze`'s reader is), so that no quoting trick (a stray `"` inside an
+//! unquoted field) makes the bound count other records than the parser buffers, and
+//! every terminator the parser accepts (`\n`, `\r\n`, a lone `\r`) ends a record.
+
+use std::io::{self, Read};
+
+/// The longest CSV record `analyze` reads, in bytes (a grasp row is about 300).
+pub const MAX_RECORD_BYTES: u64 = 1 << 20;
+
+/// The error inside the `io::Error` that [`RecordBound`] returns.
+#[derive(Debug, thiserror::Error)]
+#[error("line {line}: a record longer than {max} bytes")]
+pub struct RecordTooLong {
+    /// The 1-based line where the record starts.
+    pub line: u64,
+    /// The bound.
+    pub max: u64,
+}
+
+/// Passes bytes through, counting the bytes of the current CSV record as the CSV parser
+/// delimits it (a newline inside a quoted field does not end it; a `"` inside an
+/// unquoted field is an ordinary byte), and fails with [`RecordTooLong`] as soon as one
+/// exceeds `max`.
+///
+/// ```
+/// use std::io::Read;
+/// let mut r = trigrasp::input::RecordBound::new(&b"a,b\n\"x\ny\",2\n"[..], 8);
+/// let mut s = String::new();
+/// assert!(r.read_to_string(&mut s).is_ok());
+/// let mut long = trigrasp::input::RecordBound::new(&b"a,b\n123456789\n"[..], 8);
+/// assert!(long.read_to_string(&mut s).is_err());
+/// // Records ended by a lone CR (old Mac files) are records too.
+/// let mut cr = trigrasp::input::RecordBound::new(&b"a,b\r1234,5\r6789,0\r"[..], 8);
+/// assert!(cr.read_to_string(&mut s).is_ok());
+/// ```
+pub struct RecordBound<R> {
+    inner: R,
+    max: u64,
+    len: u64,
+    parser: csv_core::Reader,
+    line: u64,
+    record_line: u64,
+}
+
+impl<R: Read> RecordBound<R> {
+    /// Wraps `inner`, refusing records over `max` bytes.
+    pub fn new(inner: R, max: u64) -> Self {
+        Self {
+            inner,
+            max,
+            len: 0,
+            parser: csv_core::Reader::new(),
+            line: 1,
+            record_line: 1,
+        }
+    }
+}
+
+impl<R: Read> Read for RecordBound<R> {
+    fn read(&mut self, buf: &mut [u8]) -> io::Result<usize> {
+        let n = self.inner.read(buf)?;
+        let mut input = &buf[..n];
+        // The fields themselves are not kept: only where records end matters.
+        let (mut out, mut ends) = ([0u8; 4096], [0usize; 64]);
+        while !input.is_empty() {
+            let (res, nin, _, _) = self.parser.read_record(input, &mut out, &mut ends);
+            self.line += input[..nin].iter().filter(|&&b| b == b'\n').count() as u64;
+            self.len += nin as u64;
+            input = &input[nin..];
+            if self.len > self.max {
+                return Err(io::Error::new(
+                    io::ErrorKind::InvalidData,
+                    RecordTooLong {
+                        line: self.record_line,
+                        max: self.max,
+                    },
+                ));
+            }
+            match res {
+                csv_core::ReadRecordResult::Record => {
+                    self.len = 0;
+                    self.record_line = self.line;
+                }
+                csv_core::ReadRecordResult::InputEmpty | csv_core::ReadRecordResult::End => break,
+                _ => {}
+            }
+        }
+        Ok(n)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_stray_quote_in_an_unquoted_field_does_not_hide_a_long_record() {
+        // `x"` (a stray quote) then a quoted field spanning ten lines: a quote-toggling
+        // count was out of step with the parser after the stray quote, and restarted
+        // at every newline while the parser buffered one ever longer record.
+        let mut data = b"a,b\nx\",1\n\"".to_vec();
+        for _ in 0..10 {
+            data.extend(std::iter::repeat_n(b'9', 40));
+            data.push(b'\n');
+        }
+        let mut s = Vec::new();
+        let e = RecordBound::new(&data[..], 50)
+            .read_to_end(&mut s)
+            .unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("line 3: a record longer than 50 bytes"),
+            "{e}"
+        );
+        // The same records, each short: accepted.
+        let ok = b"a,b\nx\",1\n9,9\n";
+        assert!(RecordBound::new(&ok[..], 50).read_to_end(&mut s).is_ok());
+    }
+}

@@ -1,0 +1,90 @@
+//! Which grasp to draw: one of a scenario's, or one row of a grasp CSV.
+
+use std::io::Read;
+
+use trigrasp_core::{Friction, Grasp};
+
+use crate::evaluate::analyze::csv_error;
+use crate::{grasps::random_grasp, input::Columns, input::GraspRow, input::Scenario, Error};
+
+/// A scenario's grasp: the explicit grasp with id `which`; else, when `which` is a
+/// number N, grasp N of the scenario's random sample (what `sample` writes with id N,
+/// from `seed`); with no `which`, the first explicit grasp, else sample grasp 0. Returns
+/// the id and the grasp with `friction`.
+///
+/// ```
+/// let sc = trigrasp::input::Scenario::load(std::path::Path::new("scenarios/paper-fig8a.toml"))?;
+/// let (id, _) = trigrasp::picture::grasp_from_scenario(&sc, None, 1, sc.friction)?;
+/// assert_eq!(id, "fig8a");
+/// let (id, _) = trigrasp::picture::grasp_from_scenario(&sc, Some("17"), 1, sc.friction)?;
+/// assert_eq!(id, "17");
+/// assert!(trigrasp::picture::grasp_from_scenario(&sc, Some("nope"), 1, sc.friction).is_err());
+/// # Ok::<(), trigrasp::Error>(())
+/// ```
+pub fn grasp_from_scenario(
+    scenario: &Scenario,
+    which: Option<&str>,
+    seed: u64,
+    friction: Friction,
+) -> Result<(String, Grasp), Error> {
+    let explicit =
+        |g: &crate::input::ExplicitGrasp| (g.id.clone(), Grasp::new(g.contacts, friction));
+    let sampled = |n: u64| {
+        (
+            n.to_string(),
+            random_grasp(&scenario.polygon, friction, seed, n),
+        )
+    };
+    match which {
+        None => Ok(scenario.grasps.first().map_or_else(|| sampled(0), explicit)),
+        Some(w) => {
+            if let Some(g) = scenario.grasps.iter().find(|g| g.id == w) {
+                return Ok(explicit(g));
+            }
+            w.parse::<u64>().map(sampled).map_err(|_| Error::Usage {
+                option: "--grasp".into(),
+                problem: format!(
+                    "{w:?} is neither the id of one of the scenario's [[grasps]] nor a sample index"
+                ),
+            })
+        }
+    }
+}
+
+/// The row with id `id` of a grasp CSV in `analyze`'s input format (only that row is
+/// parsed; the file is read until it is found).
+///
+/// ```
+/// let csv = "id,x1,y1,nx1,ny1,x2,y2,nx2,ny2,x3,y3,nx3,ny3,half_angle_deg\n\
+///            a,1.5,0,0,1,4.5,0,0,1,3,2.598,0,-1,10\n";
+/// let row = trigrasp::picture::grasp_from_csv(csv.as_bytes(), "in.csv", "a")?;
+/// assert_eq!(row.grasp.contacts[2].normal.y, -1.0);
+/// assert!(trigrasp::picture::grasp_from_csv(csv.as_bytes(), "in.csv", "b").is_err());
+/// # Ok::<(), trigrasp::Error>(())
+/// ```
+pub fn grasp_from_csv(input: impl Read, file: &str, id: &str) -> Result<GraspRow, Error> {
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(true)
+        .flexible(true)
+        .from_reader(crate::input::RecordBound::new(
+            input,
+            crate::input::MAX_RECORD_BYTES,
+        ));
+    let header = reader.headers().map_err(|e| csv_error(file, &e))?.clone();
+    let columns = Columns::from_header(&header, file)?;
+    let id_column = header.iter().position(|h| h.trim() == "id").unwrap_or(0);
+    let mut record = csv::StringRecord::new();
+    while reader
+        .read_record(&mut record)
+        .map_err(|e| csv_error(file, &e))?
+    {
+        if record.get(id_column).map(str::trim) == Some(id) {
+            let line = record.position().map_or(0, |p| p.line());
+            return columns.parse(&record, file, line);
+        }
+    }
+    Err(Error::Usage {
+        option: "--id".into(),
+        problem: format!("{file} has no row with id {id:?}"),
+    })
+}
