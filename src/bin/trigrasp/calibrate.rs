@@ -2,11 +2,50 @@
 
 use trigrasp::{campaign::calibrate::CalibrateConfig, output::Progress, Error};
 
-use crate::args::CalibrateArgs;
-use crate::helpers::*;
+use std::path::PathBuf;
+
+use crate::overrides::load_scenario;
+use crate::print::{print_out, report_text};
+use crate::run_dir::mode;
+use crate::signals::{interrupted, stop_on_signal};
 use crate::Outcome;
 
-pub(crate) fn run_calibrate(a: CalibrateArgs) -> anyhow::Result<Outcome> {
+/// `trigrasp calibrate`'s flags.
+#[derive(clap::Args)]
+pub(crate) struct CalibrateArgs {
+    /// The scenario file (TOML).
+    pub(crate) scenario: PathBuf,
+    /// How many force-closure grasps (the first ones).
+    #[arg(long, default_value_t = 200)]
+    pub(crate) grasps: u64,
+    /// Directions per grasp (validate's first K random wrenches of each grasp).
+    #[arg(long, default_value_t = 8)]
+    pub(crate) directions: usize,
+    /// The seed of the sampling and of the wrench streams (default: the scenario's
+    /// [sampling] seed).
+    #[arg(long)]
+    pub(crate) seed: Option<u64>,
+    /// Write calibration.csv and calibration.svg into this directory (committed in
+    /// .trigrasp-run/manifest.json batch by batch).
+    #[arg(long, short, value_name = "DIR")]
+    pub(crate) output: Option<PathBuf>,
+    /// Continue the interrupted run in --output DIR (same command, same scenario file):
+    /// completed grasps are skipped, and the result is byte for byte that of an
+    /// uninterrupted run.
+    #[arg(long, requires = "output")]
+    pub(crate) resume: bool,
+    /// Replace the finished (or unfinished) run of this command in --output DIR;
+    /// without it such a directory is refused (exit 2).
+    #[arg(long, requires = "output", conflicts_with = "resume")]
+    pub(crate) force: bool,
+    /// Print the summary as one JSON object.
+    #[arg(long)]
+    pub(crate) json: bool,
+}
+
+/// Bisects the breaking loads (committed batch by batch, resumable) and prints the
+/// summary; 130 / 143 when stopped.
+pub(crate) fn run(a: CalibrateArgs) -> anyhow::Result<Outcome> {
     let (sc, source) = load_scenario(&a.scenario)?;
     let config = CalibrateConfig {
         grasps: a.grasps,

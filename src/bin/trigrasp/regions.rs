@@ -6,8 +6,26 @@ use nalgebra::Point2;
 use trigrasp::{input::Scenario, Error};
 use trigrasp_core::Grasp;
 
-use crate::helpers::{friction_or, print_out, report_text};
+use crate::args::FrictionArgs;
+use crate::overrides::friction_or;
+use crate::print::{print_out, report_text};
 use crate::Outcome;
+
+/// `trigrasp regions`'s flags.
+#[derive(clap::Args)]
+pub(crate) struct RegionsArgs {
+    /// The scenario file (TOML); it must have [[grasps]].
+    pub(crate) scenario: PathBuf,
+    /// The friction: --half-angle DEG or --mu MU, overriding the scenario's.
+    #[command(flatten)]
+    pub(crate) half_angle: FrictionArgs,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub(crate) json: bool,
+    /// Write DIR/regions.json and one picture per grasp, DIR/<id>.svg (atomically).
+    #[arg(long, short, value_name = "DIR")]
+    pub(crate) output: Option<PathBuf>,
+}
 
 /// The regions' intervals of one grasp as segments, or a usage error naming the grasp
 /// when it has none.
@@ -31,13 +49,15 @@ pub(crate) fn intervals_of(
         .collect())
 }
 
-/// `trigrasp regions SCENARIO [--half-angle DEG] [--json] [--output DIR]`.
-pub(crate) fn run_regions(
-    scenario: PathBuf,
-    half_angle: crate::args::FrictionArgs,
-    json: bool,
-    output: Option<PathBuf>,
-) -> anyhow::Result<Outcome> {
+/// Finds the regions, writes `--output DIR` (regions.json, one picture per grasp) and
+/// prints the report.
+pub(crate) fn run(a: RegionsArgs) -> anyhow::Result<Outcome> {
+    let RegionsArgs {
+        scenario,
+        half_angle,
+        json,
+        output,
+    } = a;
     let sc = Scenario::load(&scenario)?;
     let friction = friction_or(half_angle, sc.friction)?;
     let file = scenario.display().to_string();
