@@ -15,6 +15,6 @@ pub mod sweep;
 pub(crate) mod tally;
 pub mod validate;
 
-pub use gates::{check_expect, GateCheck, GateReport};
+pub use gates::{GateCheck, GateReport};
 pub use stats::{quantile, rank_correlation, ranks, spearman};
 pub use tally::{fraction, wilson_interval, Tally, Z95};

@@ -8,28 +8,14 @@ mod common;
 use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::{Command, Stdio};
 
-use common::{strace_works, traced, tree, units_done};
+use common::{bin, run, scenario, strace_works, traced, tree, units_done};
 use tempfile::TempDir;
-
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_trigrasp"))
-}
-
-fn scenario(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("scenarios")
-        .join(name)
-}
-
-fn run(args: &[&str]) -> Output {
-    bin().args(args).stdin(Stdio::null()).output().unwrap()
-}
 
 /// The run that is interrupted: long enough (8 batches) to be killed part-way.
 fn long_args(out: &Path) -> Vec<String> {
-    let s = scenario("paper-trapezoid.toml");
+    let s = scenario("paper-trapezoid");
     [
         "validate",
         s.to_str().unwrap(),
@@ -58,11 +44,15 @@ fn sigkill_then_resume_gives_the_bytes_of_an_uninterrupted_run() {
     let args: Vec<&str> = args.iter().map(String::as_str).collect();
     assert!(run(&args).status.success());
 
+    // Killed once its journal has committed a first batch: how far it got by then is up
+    // to the machine (a fast one may even have finished), so nothing below depends on
+    // it. Every kill point leaves a directory that --resume turns into the uninterrupted
+    // run's bytes; the kills at chosen points are kill_at_every_early_write's.
     let mut child = start_and_wait(&killed, 42);
     child.kill().unwrap(); // SIGKILL
     child.wait().unwrap();
     let done = units_done(&killed);
-    assert!(done > 0 && done < 2048, "killed after {done} grasps");
+    assert!((1..=2048).contains(&done), "killed after {done} grasps");
 
     // Without --resume the unfinished directory is refused, and left alone.
     let before = tree(&killed);
@@ -132,7 +122,7 @@ fn ctrl_c_commits_the_batch_says_how_to_resume_and_resumes_to_the_same_bytes() {
 fn resume_refuses_a_directory_of_another_run() {
     let t = TempDir::new().unwrap();
     let out = t.path().join("out");
-    let s = scenario("paper-trapezoid.toml");
+    let s = scenario("paper-trapezoid");
     let base = |extra: &[&str]| {
         let mut a = vec!["validate", s.to_str().unwrap(), "--grasps", "8"];
         a.extend(["--wrenches", "2", "--output", out.to_str().unwrap()]);
@@ -156,7 +146,7 @@ fn resume_refuses_a_directory_of_another_run() {
         assert_eq!(tree(&out), made);
     }
     // Another scenario file.
-    let hex = scenario("hexagon.toml");
+    let hex = scenario("hexagon");
     let o = run(&[
         "validate",
         hex.to_str().unwrap(),
@@ -184,7 +174,7 @@ fn resume_refuses_a_directory_of_another_run() {
 }
 
 fn fault_scenario(dir: &Path, simulation: &str) -> PathBuf {
-    let text = fs::read_to_string(scenario("paper-fig8a.toml")).unwrap();
+    let text = fs::read_to_string(scenario("paper-fig8a")).unwrap();
     let p = dir.join("faulty.toml");
     fs::write(&p, format!("{text}\n[simulation]\n{simulation}\n")).unwrap();
     p
@@ -481,7 +471,7 @@ fn run_into(args: &[&str], out: &Path, extra: &[&str]) -> (Option<i32>, String) 
 #[test]
 fn a_finished_run_directory_is_refused_unless_resumed_or_forced() {
     let t = TempDir::new().unwrap();
-    let s = scenario("paper-trapezoid.toml");
+    let s = scenario("paper-trapezoid");
     let s = s.to_str().unwrap();
     let validate = ["validate", s, "--grasps", "8", "--wrenches", "2"];
     let sweep = ["sweep", s, "--half-angles", "5:15:5", "--grasps", "300"];
@@ -559,7 +549,7 @@ fn a_finished_run_directory_is_refused_unless_resumed_or_forced() {
 #[test]
 fn a_run_directory_of_another_command_is_refused_even_with_force() {
     let t = TempDir::new().unwrap();
-    let s = scenario("paper-trapezoid.toml");
+    let s = scenario("paper-trapezoid");
     let s = s.to_str().unwrap();
     let validate = ["validate", s, "--grasps", "8", "--wrenches", "2"];
     let sweep = ["sweep", s, "--half-angles", "5:15:5", "--grasps", "300"];
@@ -612,7 +602,7 @@ fn a_run_directory_of_another_command_is_refused_even_with_force() {
 #[test]
 fn an_output_that_is_one_of_the_inputs_is_refused_and_left_intact() {
     let t = TempDir::new().unwrap();
-    let sc = scenario("paper-trapezoid.toml");
+    let sc = scenario("paper-trapezoid");
     let f = t.path().join("f.csv");
     let o = run(&[
         "sample",
@@ -805,7 +795,7 @@ fn killed_at_any_early_write_then_resumed_every_file_is_the_uninterrupted_bytes(
         println!("skipped: strace is not installed (apt-get install strace; .ci/run does)");
         return;
     }
-    let sc = scenario("paper-trapezoid.toml");
+    let sc = scenario("paper-trapezoid");
     let sc = sc.to_str().unwrap();
     let validate = [
         "validate",
@@ -867,7 +857,7 @@ fn a_second_writer_of_a_run_directory_is_refused_while_the_first_runs() {
     // Held still (SIGSTOP) while it holds the directory, so that it cannot finish first.
     signal(reap.0.as_ref().unwrap(), "STOP");
     let held = tree(&out);
-    let sc = scenario("paper-trapezoid.toml");
+    let sc = scenario("paper-trapezoid");
     let sweep = [
         "sweep",
         sc.to_str().unwrap(),

@@ -1,10 +1,8 @@
-//! The `[expect]` gate of a scenario: one check per bound, and `sample`'s reading of the
-//! table (validate's keys are checked by `campaign::validate::check_validate_expect`).
+//! The `[expect]` gate of a scenario, as every campaign reports it: one check per bound
+//! (`sample`'s keys are read by `campaign::sample::check_expect`, validate's by
+//! `campaign::validate::check_validate_expect`).
 
 use serde::Serialize;
-
-use crate::campaign::sample::SampleSummary;
-use crate::input::Expect;
 
 /// One `[expect]` bound and whether it held.
 #[derive(Clone, Debug, Serialize)]
@@ -43,40 +41,4 @@ impl GateReport {
         }
         s
     }
-}
-
-/// Checks the summary against `[expect]`; `None` when the table sets nothing.
-pub fn check_expect(expect: &Expect, s: &SampleSummary) -> Option<GateReport> {
-    let mut checks = Vec::new();
-    let mut interval = |key: &str, b: Option<[f64; 2]>, v: f64| {
-        if let Some([lo, hi]) = b {
-            checks.push(GateCheck {
-                key: key.into(),
-                bound: format!("in [{lo}, {hi}]"),
-                value: v,
-                passed: v >= lo && v <= hi,
-            });
-        }
-    };
-    interval("fc_fraction", expect.fc_fraction, s.fc_fraction);
-    interval(
-        "wrench_fc_fraction",
-        expect.wrench_fc_fraction,
-        s.wrench_fc_fraction,
-    );
-    if let Some(max) = expect.max_disagreements {
-        checks.push(GateCheck {
-            key: "max_disagreements".into(),
-            bound: format!("<= {max}"),
-            value: s.disagreements as f64,
-            passed: s.disagreements <= max,
-        });
-    }
-    if checks.is_empty() {
-        return None;
-    }
-    Some(GateReport {
-        passed: checks.iter().all(|c| c.passed),
-        checks,
-    })
 }

@@ -1,6 +1,7 @@
 //! `trigrasp sample`: random grasps on a polygon, both verdicts, and a summary.
 
 mod dir;
+mod gate;
 mod summary;
 
 use std::io::Write;
@@ -16,6 +17,7 @@ use crate::{
 };
 
 pub use dir::{finish_sample_dir, sample_identity, SAMPLE_CSV, SAMPLE_SUMMARY};
+pub use gate::check_expect;
 pub use summary::SampleSummary;
 /// Grasps evaluated in parallel and written per batch.
 pub const BATCH_GRASPS: u64 = 65_536;
@@ -82,17 +84,30 @@ pub fn sample(
     out: Option<&mut dyn Write>,
     progress: &Progress,
 ) -> Result<SampleSummary, Error> {
-    let whole = crate::output::Shard::WHOLE;
-    sample_shard(
-        scenario,
+    let draw = SampleDraw {
         friction,
         grasps,
         seed,
         verdicts_only,
-        whole,
-        out,
-        progress,
-    )
+        shard: crate::output::Shard::WHOLE,
+    };
+    sample_shard(scenario, &draw, out, progress)
+}
+
+/// What one `sample` process draws and evaluates: the friction, the whole run's grasp
+/// count and seed, whether only the verdicts are computed, and the shard of the run.
+#[derive(Clone, Copy, Debug)]
+pub struct SampleDraw {
+    /// The friction (the scenario's, or an override).
+    pub friction: Friction,
+    /// Grasps in the whole run (the shard takes its share of them).
+    pub grasps: u64,
+    /// The seed of the grasps' streams.
+    pub seed: u64,
+    /// Compute the two verdicts only (no margin, no measures).
+    pub verdicts_only: bool,
+    /// The shard evaluated ([`crate::output::Shard::WHOLE`] for the whole run).
+    pub shard: crate::output::Shard,
 }
 
 /// [`sample`], for the grasps of `shard` only (global indices `K, K+N, …`; each row's
@@ -102,21 +117,26 @@ pub fn sample(
 /// let sc = trigrasp::input::Scenario::load(std::path::Path::new("scenarios/paper-trapezoid.toml"))?;
 /// let shard = trigrasp::output::Shard::parse("2/3")?;
 /// let p = trigrasp::output::Progress::hidden();
-/// let s = trigrasp::campaign::sample::sample_shard(&sc, sc.friction, 10, 1, true, shard, None, &p)?;
+/// let draw = trigrasp::campaign::sample::SampleDraw {
+///     friction: sc.friction, grasps: 10, seed: 1, verdicts_only: true, shard,
+/// };
+/// let s = trigrasp::campaign::sample::sample_shard(&sc, &draw, None, &p)?;
 /// assert_eq!(s.grasps, 3); // grasps 2, 5, 8
 /// # Ok::<(), trigrasp::Error>(())
 /// ```
-#[allow(clippy::too_many_arguments)]
 pub fn sample_shard(
     scenario: &Scenario,
-    friction: Friction,
-    grasps: u64,
-    seed: u64,
-    verdicts_only: bool,
-    shard: crate::output::Shard,
+    draw: &SampleDraw,
     mut out: Option<&mut dyn Write>,
     progress: &Progress,
 ) -> Result<SampleSummary, Error> {
+    let SampleDraw {
+        friction,
+        grasps,
+        seed,
+        verdicts_only,
+        shard,
+    } = *draw;
     let grasps = shard.len(grasps);
     check_sample_grasps(grasps, verdicts_only)?;
     let label = "<output>";

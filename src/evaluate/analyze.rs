@@ -4,6 +4,7 @@ use std::io::{Read, Write};
 
 use rayon::prelude::*;
 
+use crate::input::bounded::csv_error;
 use crate::input::csvrow::Columns;
 use crate::{evaluate::Evaluation, output::Progress, Error};
 
@@ -103,31 +104,4 @@ pub fn analyze(
     }
     writer.flush().map_err(|e| Error::io(out_label, e))?;
     Ok(written)
-}
-
-/// One line from a CSV reader error.
-pub(crate) fn csv_error(file: &str, e: &csv::Error) -> Error {
-    if let csv::ErrorKind::Io(io) = e.kind() {
-        if let Some(t) = io
-            .get_ref()
-            .and_then(|x| x.downcast_ref::<crate::input::RecordTooLong>())
-        {
-            return Error::Line {
-                file: file.to_string(),
-                line: t.line,
-                problem: format!("a record longer than {} bytes", t.max),
-            };
-        }
-    }
-    let line = e.position().map_or(0, |p| p.line());
-    let problem = match e.kind() {
-        csv::ErrorKind::Utf8 { .. } => "invalid UTF-8".to_string(),
-        csv::ErrorKind::Io(io) => io.to_string(),
-        _ => e.to_string(),
-    };
-    Error::Line {
-        file: file.to_string(),
-        line,
-        problem,
-    }
 }

@@ -52,10 +52,10 @@ impl StreamKey {
 ///
 /// ```
 /// use trigrasp::grasps::GraspRng;
-/// let a = GraspRng::new(7, 3).uniform();
-/// let b = GraspRng::new(7, 3).uniform();
-/// assert_eq!(a, b);
-/// assert!((0.0..1.0).contains(&a));
+/// let mut rng = GraspRng::new(7, 3); // stream 3 of seed 7
+/// assert_eq!(rng.uniform(), 0.18154186395125538); // its first draw, on every machine
+/// let next = rng.uniform();
+/// assert!((0.0..1.0).contains(&next) && next != 0.18154186395125538);
 /// ```
 #[derive(Clone, Debug)]
 pub struct GraspRng {

@@ -7,6 +7,8 @@
 
 use std::io::{self, Read};
 
+use crate::Error;
+
 /// The longest CSV record `analyze` reads, in bytes (a grasp row is about 300).
 pub const MAX_RECORD_BYTES: u64 = 1 << 20;
 
@@ -89,6 +91,30 @@ impl<R: Read> Read for RecordBound<R> {
             }
         }
         Ok(n)
+    }
+}
+
+/// One line from a CSV reader error.
+pub(crate) fn csv_error(file: &str, e: &csv::Error) -> Error {
+    if let csv::ErrorKind::Io(io) = e.kind() {
+        if let Some(t) = io.get_ref().and_then(|x| x.downcast_ref::<RecordTooLong>()) {
+            return Error::Line {
+                file: file.to_string(),
+                line: t.line,
+                problem: format!("a record longer than {} bytes", t.max),
+            };
+        }
+    }
+    let line = e.position().map_or(0, |p| p.line());
+    let problem = match e.kind() {
+        csv::ErrorKind::Utf8 { .. } => "invalid UTF-8".to_string(),
+        csv::ErrorKind::Io(io) => io.to_string(),
+        _ => e.to_string(),
+    };
+    Error::Line {
+        file: file.to_string(),
+        line,
+        problem,
     }
 }
 

@@ -12,6 +12,8 @@
 mod config;
 mod decompose;
 mod distribution;
+mod fingers;
+mod outcome;
 mod pieces_cache;
 mod trial;
 mod world;
@@ -19,12 +21,11 @@ mod world;
 pub use config::{FaultKind, InjectedFault, SimConfig, SimConfigError};
 pub use decompose::convex_pieces;
 pub use distribution::{ForceDistribution, MIN_SQUEEZE_MARGIN};
+pub use fingers::{characteristic_length, place_fingers, FingerForce, FingerPlacement};
+pub use outcome::{Motion, TrialOutcome};
 pub use pieces_cache::{check_simulated_polygon, MAX_SIMULATED_VERTICES, SIMULATED_SIZE_RANGE};
-pub use trial::{hold, hold_load, settle, Motion, Settled, TrialOutcome, CONE_SLACK};
-pub use world::{
-    characteristic_length, place_fingers, FingerForce, FingerPlacement, GraspWorld,
-    EXTRA_CONTACT_ANGLE, FORCE_TRACKING_GAIN,
-};
+pub use trial::{hold, hold_load, settle, Settled, CONE_SLACK};
+pub use world::{GraspWorld, EXTRA_CONTACT_ANGLE, FORCE_TRACKING_GAIN};
 
 use nalgebra::Vector3;
 use rapier2d_f64::prelude::PhysicsPipeline;

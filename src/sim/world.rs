@@ -5,12 +5,13 @@ use nalgebra::{Point2, Vector2};
 use rapier2d_f64::prelude::{
     CCDSolver, CoefficientCombineRule, ColliderBuilder, ColliderHandle, ColliderSet,
     DefaultBroadPhase, Group, ImpulseJointHandle, ImpulseJointSet, IntegrationParameters,
-    InteractionGroups, InteractionTestMode, IslandManager, JointAxis, MotorModel,
-    MultibodyJointSet, NarrowPhase, PhysicsPipeline, Pose, PrismaticJointBuilder, RigidBodyBuilder,
-    RigidBodyHandle, RigidBodySet, SharedShape, SoftBodySet, SpringCoefficients, Vector,
+    InteractionGroups, InteractionTestMode, IslandManager, MotorModel, MultibodyJointSet,
+    NarrowPhase, PhysicsPipeline, Pose, PrismaticJointBuilder, RigidBodyBuilder, RigidBodyHandle,
+    RigidBodySet, SharedShape, SoftBodySet, SpringCoefficients, Vector,
 };
 use trigrasp_core::{Grasp, Polygon};
 
+use super::fingers::{characteristic_length, FingerForce, FingerPlacement};
 use super::SimConfig;
 
 /// Two contact normals more than this apart (radians) are different contacts: a finger
@@ -26,117 +27,7 @@ pub const EXTRA_CONTACT_ANGLE: f64 = 0.05;
 /// the rolling mode of grasps with two contacts on one edge line grow.
 pub const FORCE_TRACKING_GAIN: f64 = 0.1;
 
-/// The characteristic length `ρ` of a polygon: the largest distance from its area
-/// centroid to a vertex. Every length of [`SimConfig`] is relative to it, and torques are
-/// divided by it to compare them with forces.
-///
-/// ```
-/// use nalgebra::Point2;
-/// use trigrasp_core::Polygon;
-/// let sq = Polygon::new(vec![
-///     Point2::new(0.0, 0.0), Point2::new(2.0, 0.0), Point2::new(2.0, 2.0), Point2::new(0.0, 2.0),
-/// ]).unwrap();
-/// assert!((trigrasp::sim::characteristic_length(&sq) - 2f64.sqrt()).abs() < 1e-15);
-/// ```
-pub fn characteristic_length(polygon: &Polygon) -> f64 {
-    let c = polygon.centroid();
-    polygon
-        .vertices()
-        .iter()
-        .map(|v| (v - c).norm())
-        .fold(0.0, f64::max)
-}
-
-/// Where a finger ball sits, and how close it comes to any other feature of the object.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct FingerPlacement {
-    /// The ball's centre (world frame) when it just touches the contact: `C − r·n`.
-    pub centre: Point2<f64>,
-    /// The intended inward normal: the finger's joint axis.
-    pub normal: Vector2<f64>,
-    /// The smallest gap between the ball and any other edge, or between the contact and
-    /// the ends of its own edge less the hold tolerance, relative to `ρ`; at most 0 means
-    /// an extra contact, or the contact sliding off its edge, is possible.
-    pub clearance: f64,
-    /// Whether the ball, touching its contact, already touches another edge of the object
-    /// (at a reflex vertex, or across a thin part): then the simulated grasp has more
-    /// contacts than the analysed one, and is not simulated.
-    pub touches_another_edge: bool,
-}
-
-/// Places the three finger balls of a grasp, touching their contacts, and measures
-/// their clearance.
-///
-/// ```text
-/// centre_i = C_i − r·n_i
-/// clearance_i = min( min over other edges e of dist(centre_i, e) − r,
-///                    dist(C_i, ends of its own edge) − hold_tolerance·ρ ) / ρ
-/// touches another edge ⇔ min over other edges e of dist(centre_i, e) ≤ r
-/// ```
-///
-/// The own edge is the edge nearest to the contact whose inward normal is the contact's.
-pub fn place_fingers(polygon: &Polygon, grasp: &Grasp, config: &SimConfig) -> [FingerPlacement; 3] {
-    let rho = characteristic_length(polygon);
-    let r = config.finger_radius * rho;
-    grasp.contacts.map(|c| {
-        let centre = c.point - c.normal * r;
-        let own = (0..polygon.len())
-            .filter(|&i| polygon.inward_normal(i).dot(&c.normal) > 1.0 - 1e-9)
-            .min_by(|&i, &j| {
-                let (a, b) = polygon.edge(i);
-                let (p, q) = polygon.edge(j);
-                segment_distance(c.point, a, b).total_cmp(&segment_distance(c.point, p, q))
-            });
-        let slide = config.hold_tolerance * rho;
-        let (mut ends, mut others) = (f64::INFINITY, f64::INFINITY);
-        for i in 0..polygon.len() {
-            let (a, b) = polygon.edge(i);
-            if Some(i) == own {
-                ends = ends.min((c.point - a).norm().min((c.point - b).norm()) - slide);
-            } else {
-                others = others.min(segment_distance(centre, a, b) - r);
-            }
-        }
-        FingerPlacement {
-            centre,
-            normal: c.normal,
-            clearance: ends.min(others) / rho,
-            touches_another_edge: others <= 0.0,
-        }
-    })
-}
-
-fn segment_distance(p: Point2<f64>, a: Point2<f64>, b: Point2<f64>) -> f64 {
-    let d = b - a;
-    let t = ((p - a).dot(&d) / d.norm_squared()).clamp(0.0, 1.0);
-    (p - (a + d * t)).norm()
-}
-
-/// The force one finger exerts on the object during the last step, read back from the
-/// solver's impulses: `force = impulse / dt`.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct FingerForce {
-    /// Normal force (along the solver's contact normal, into the object), ≥ 0.
-    pub normal: f64,
-    /// Tangential (friction) force, signed along the normal turned by +90°.
-    pub tangent: f64,
-    /// Solver contact manifolds of this finger whose normal is more than
-    /// [`EXTRA_CONTACT_ANGLE`] from the intended one.
-    pub extra_contacts: u32,
-}
-
-impl FingerForce {
-    /// `|tangent| / (mu · normal)`: at most 1 inside the friction cone; 0 for no force.
-    pub fn cone_ratio(&self, mu: f64) -> f64 {
-        if self.normal > 0.0 {
-            self.tangent.abs() / (mu * self.normal)
-        } else if self.tangent == 0.0 {
-            0.0
-        } else {
-            f64::INFINITY
-        }
-    }
-}
+mod control;
 
 /// The state of one simulated grasp: a rapier2d world with the object and three fingers.
 ///
@@ -300,94 +191,6 @@ impl GraspWorld {
             normals: grasp.contacts.map(|c| c.normal),
             origin,
             mu,
-        }
-    }
-
-    /// Force mode: finger `k`'s motor pushes it towards the object with exactly
-    /// `force[k]` (a velocity motor towards the object whose force saturates at that
-    /// value while the finger is blocked by the object), whatever the finger's position.
-    pub fn press(&mut self, force: [f64; 3], rho: f64) {
-        for (k, &f) in force.iter().enumerate() {
-            if let Some(j) = self.impulse_joints.get_mut(self.joints[k], true) {
-                // Target speed one object size per second, with a gain that saturates the
-                // motor at its force for any speed error above 1e-3 of that.
-                let speed = rho;
-                j.data
-                    .set_motor_velocity(JointAxis::LinX, speed, 1e3 * f / speed)
-                    .set_motor_max_force(JointAxis::LinX, f);
-            }
-        }
-    }
-
-    /// Impedance mode: from now on finger `k` is held about where it is now, `x_k`, by a
-    /// spring of stiffness `stiffness` and damping `damping` whose force there is
-    /// `force[k]`, never more than `limit`:
-    ///
-    /// ```text
-    /// motor force = clamp( stiffness · (x_k + o_k − x) − damping · ẋ,  ±limit ),  o_k = force_k / stiffness
-    /// ```
-    ///
-    /// The contact is a spring in series with the motor's: the contact compliance is
-    /// estimated here as the travel since it first touched per unit of force (`x_j /
-    /// force_j`) of the finger `j` that presses hardest, and [`GraspWorld::track_forces`] then moves `o_k` to
-    /// make the force read back follow a command.
-    pub fn hold_fingers(&mut self, force: [f64; 3], stiffness: f64, damping: f64, limit: f64) {
-        let at: [f64; 3] = std::array::from_fn(|k| self.finger_position(k));
-        // The three contacts are alike (same ball, same mass): the compliance is read off
-        // the finger that presses hardest, whose travel is measured best.
-        let j = (0..3).fold(0, |j, k| if force[k] > force[j] { k } else { j });
-        let contact = (at[j] / force[j]).clamp(0.0, 1e3 / stiffness);
-        let compliance = [1.0 / stiffness + contact; 3];
-        self.hold = Some(Hold {
-            at,
-            base: force,
-            offset: force.map(|f| f / stiffness),
-            trim: [0.0; 3],
-            compliance,
-            stiffness,
-            damping,
-            limit,
-        });
-        self.apply_hold();
-    }
-
-    /// In impedance mode, moves each finger's spring so that the finger presses with
-    /// `force`: a feed-forward part moves the spring's rest point by the change of force
-    /// from the hold's, times the series compliance of the motor's spring and the contact
-    /// (the contact's estimated by [`GraspWorld::hold_fingers`]), and a slow integral
-    /// part trims it by [`FORCE_TRACKING_GAIN`] of the remaining force error per call. The fingers stay position-held at high frequency: a fast force
-    /// loop would leave the object free to roll wherever two contacts share an edge
-    /// line. Does nothing before [`GraspWorld::hold_fingers`].
-    ///
-    /// ```text
-    /// rest point_k = x_k + base_k / stiffness + (force_k − base_k) · c + trim_k,
-    /// trim_k += g · (force_k − N_k) · c,   base_k the force at the hold, N_k read back
-    /// ```
-    pub fn track_forces(&mut self, force: [f64; 3]) {
-        let Some(mut h) = self.hold else { return };
-        let now = self.finger_forces();
-        for k in 0..3 {
-            h.trim[k] += FORCE_TRACKING_GAIN * (force[k] - now[k].normal) * h.compliance[k];
-            h.offset[k] =
-                h.base[k] / h.stiffness + (force[k] - h.base[k]) * h.compliance[k] + h.trim[k];
-        }
-        self.hold = Some(h);
-        self.apply_hold();
-    }
-
-    fn apply_hold(&mut self) {
-        let Some(h) = self.hold else { return };
-        for k in 0..3 {
-            if let Some(j) = self.impulse_joints.get_mut(self.joints[k], true) {
-                j.data
-                    .set_motor_position(
-                        JointAxis::LinX,
-                        h.at[k] + h.offset[k],
-                        h.stiffness,
-                        h.damping,
-                    )
-                    .set_motor_max_force(JointAxis::LinX, h.limit);
-            }
         }
     }
 

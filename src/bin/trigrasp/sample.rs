@@ -5,10 +5,9 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use anyhow::Context;
-use trigrasp::campaign::check_expect;
 use trigrasp::campaign::sample::{
-    check_sample_grasps, finish_sample_dir, sample, sample_identity, sample_shard, SAMPLE_CSV,
-    SAMPLE_SUMMARY,
+    check_expect, check_sample_grasps, finish_sample_dir, sample, sample_identity, sample_shard,
+    SampleDraw, SAMPLE_CSV, SAMPLE_SUMMARY,
 };
 use trigrasp::output::io::{refuse_output_over_input, Output};
 use trigrasp::output::journal::{Mode, JOURNAL_DIR};
@@ -168,16 +167,14 @@ fn run_dir(a: SampleArgs, shard: ShardChoice, mode: Mode) -> anyhow::Result<Outc
         std::fs::File::create(&csv_path).with_context(|| format!("creating {}", dir.display()))?,
     );
     let progress = Progress::new(Some(shard.len(grasps)), "sample");
-    let mut summary = sample_shard(
-        &sc,
+    let draw = SampleDraw {
         friction,
         grasps,
         seed,
         verdicts_only,
         shard,
-        Some(&mut file as &mut dyn Write),
-        &progress,
-    )?;
+    };
+    let mut summary = sample_shard(&sc, &draw, Some(&mut file as &mut dyn Write), &progress)?;
     progress.finish();
     file.flush()
         .with_context(|| format!("writing {}", dir.display()))?;

@@ -132,7 +132,7 @@ impl CriticalTable {
         let mut rows: Vec<CriticalRow> = Vec::new();
         for (k, record) in reader.records().enumerate() {
             let line = k as u64 + 2;
-            let record = record.map_err(|e| crate::evaluate::analyze::csv_error(file, &e))?;
+            let record = record.map_err(|e| crate::input::bounded::csv_error(file, &e))?;
             let field = |i: usize| record.get(i).unwrap_or("");
             let bad = |i: usize| Error::Field {
                 file: file.to_string(),

@@ -123,8 +123,10 @@ impl Prediction {
 /// replayed from a disagreement file (same id, same seed) gets the same wrenches.
 ///
 /// ```
-/// assert_eq!(trigrasp::campaign::validate::id_stream("17"), trigrasp::campaign::validate::id_stream("17"));
-/// assert_ne!(trigrasp::campaign::validate::id_stream("17"), trigrasp::campaign::validate::id_stream("71"));
+/// use trigrasp::campaign::validate::id_stream;
+/// assert_eq!(id_stream(""), 0xcbf2_9ce4_8422_2325); // FNV-1a's offset basis
+/// assert_eq!(id_stream("a"), 0xaf63_dc4c_8601_ec8c);
+/// assert_ne!(id_stream("17"), id_stream("71")); // the order of the bytes counts
 /// ```
 pub fn id_stream(id: &str) -> u64 {
     id.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| {

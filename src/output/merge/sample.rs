@@ -7,9 +7,9 @@ use trigrasp_core::{Friction, Verdict};
 
 use super::{refuse, ShardSet};
 use crate::{
-    campaign::check_expect, campaign::sample::sample_columns, campaign::sample::SampleSummary,
-    campaign::sample::SAMPLE_CSV, campaign::Tally, evaluate::Evaluation,
-    evaluate::MeasureCollector, evaluate::Measures, output::OutputDir, Error,
+    campaign::sample::check_expect, campaign::sample::sample_columns,
+    campaign::sample::SampleSummary, campaign::sample::SAMPLE_CSV, campaign::Tally,
+    evaluate::Evaluation, evaluate::MeasureCollector, evaluate::Measures, output::OutputDir, Error,
 };
 
 /// Merges the shards of a `sample` run into `out`: `grasps.csv` interleaved by global
@@ -51,7 +51,7 @@ pub fn merge_sample(set: &ShardSet, out: OutputDir) -> Result<SampleSummary, Err
         };
         if !r
             .read_record(&mut row)
-            .map_err(|e| crate::evaluate::analyze::csv_error(file, &e))?
+            .map_err(|e| crate::input::bounded::csv_error(file, &e))?
         {
             return Err(bad("fewer rows than the shard's grasps"));
         }
@@ -85,7 +85,7 @@ pub fn merge_sample(set: &ShardSet, out: OutputDir) -> Result<SampleSummary, Err
     }
     for (file, r) in &mut readers {
         if r.read_record(&mut row)
-            .map_err(|e| crate::evaluate::analyze::csv_error(file, &e))?
+            .map_err(|e| crate::input::bounded::csv_error(file, &e))?
         {
             return Err(Error::Line {
                 file: file.clone(),

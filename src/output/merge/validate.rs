@@ -39,7 +39,7 @@ impl Rows {
                 line: self.reader.position().line(),
                 problem: "fewer rows than the journal records".into(),
             }),
-            Err(e) => Err(crate::evaluate::analyze::csv_error(&self.file, &e)),
+            Err(e) => Err(crate::input::bounded::csv_error(&self.file, &e)),
         }
     }
 
@@ -51,7 +51,7 @@ impl Rows {
                 line: self.reader.position().line(),
                 problem: "more rows than the journal records".into(),
             }),
-            Err(e) => Err(crate::evaluate::analyze::csv_error(&self.file, &e)),
+            Err(e) => Err(crate::input::bounded::csv_error(&self.file, &e)),
         }
     }
 }

@@ -63,19 +63,32 @@ type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
 pub(crate) type Chart<'b, 'a> =
     ChartContext<'b, SVGBackend<'a>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
-/// A line chart on `area`: the axes, then each series `(series, colour, width, hollow
-/// markers)` as a line (with markers when few); draw more on it, then [`legend`].
-#[allow(clippy::too_many_arguments)]
-fn line_chart<'b, 'a>(
-    area: &'b Area<'a>,
-    title: Option<&str>,
-    x_desc: &str,
-    y_desc: &str,
+/// A chart's frame: its title (if any), what each axis shows, and its ranges (x from
+/// `x.0` to `x.1`, y from 0 to `y_max`).
+#[derive(Clone, Copy)]
+struct Axes<'s> {
+    title: Option<&'s str>,
+    x_desc: &'s str,
+    y_desc: &'s str,
     x: (f64, f64),
     y_max: f64,
+}
+
+/// A line chart on `area`: the axes, then each series `(series, colour, width, hollow
+/// markers)` as a line (with markers when few); draw more on it, then [`legend`].
+fn line_chart<'b, 'a>(
+    area: &'b Area<'a>,
+    axes: &Axes,
     lines: &[(&Series, [u8; 3], u32, bool)],
     what: &'static str,
 ) -> Result<Chart<'b, 'a>, Error> {
+    let Axes {
+        title,
+        x_desc,
+        y_desc,
+        x,
+        y_max,
+    } = *axes;
     let err = draw_error(what);
     let mut builder = ChartBuilder::on(area);
     if let Some(t) = title {
@@ -191,11 +204,13 @@ pub fn fc_fraction_svg(report: &SweepReport, config: &PlotConfig) -> Result<Stri
         root.fill(&WHITE).map_err(|e| err(&e))?;
         let mut chart = line_chart(
             &root,
-            Some(&title),
-            X_DESC,
-            "force-closure fraction of random grasps",
-            x,
-            y_max,
+            &Axes {
+                title: Some(&title),
+                x_desc: X_DESC,
+                y_desc: "force-closure fraction of random grasps",
+                x,
+                y_max,
+            },
             &[
                 (&wrench, WRENCH_RGB, 6, false),
                 (&paper, PAPER_RGB, 2, true),
@@ -261,11 +276,13 @@ pub fn measures_svg(report: &SweepReport, config: &PlotConfig) -> Result<String,
         let (top, bottom) = root.split_vertically(root.dim_in_pixel().1 / 2);
         let mut chart = line_chart(
             &top,
-            None,
-            X_DESC,
-            "α (degrees, apex convention)",
-            x,
-            y_top(&[&mean_a, &median_a], 0.01),
+            &Axes {
+                title: None,
+                x_desc: X_DESC,
+                y_desc: "α (degrees, apex convention)",
+                x,
+                y_max: y_top(&[&mean_a, &median_a], 0.01),
+            },
             &[
                 (&mean_a, ALPHA_RGB, 3, false),
                 (&median_a, ALPHA_RGB, 1, true),
@@ -276,14 +293,16 @@ pub fn measures_svg(report: &SweepReport, config: &PlotConfig) -> Result<String,
         let [r0, r1] = report.torque_reference;
         let mut chart = line_chart(
             &bottom,
-            None,
-            X_DESC,
-            &format!(
-                "ε (L1; torque about ({r0:.2}, {r1:.2}) / {})",
-                report.torque_scale
-            ),
-            x,
-            y_top(&[&mean_e, &median_e], 0.001),
+            &Axes {
+                title: None,
+                x_desc: X_DESC,
+                y_desc: &format!(
+                    "ε (L1; torque about ({r0:.2}, {r1:.2}) / {})",
+                    report.torque_scale
+                ),
+                x,
+                y_max: y_top(&[&mean_e, &median_e], 0.001),
+            },
             &[
                 (&mean_e, EPSILON_RGB, 3, false),
                 (&median_e, EPSILON_RGB, 1, true),
@@ -344,11 +363,13 @@ pub fn disagreement_svg(
             .collect();
         let mut chart = line_chart(
             &root,
-            Some(&title),
-            X_DESC,
-            "fraction of simulated grasps",
-            x,
-            y_top(&[&hi, &held], 0.05).min(1.05),
+            &Axes {
+                title: Some(&title),
+                x_desc: X_DESC,
+                y_desc: "fraction of simulated grasps",
+                x,
+                y_max: y_top(&[&hi, &held], 0.05).min(1.05),
+            },
             &[
                 (&rate, SIM_RGB, 3, false),
                 (&held, [110, 110, 110], 1, true),

@@ -4,7 +4,7 @@ use std::io::Read;
 
 use trigrasp_core::{Friction, Grasp};
 
-use crate::evaluate::analyze::csv_error;
+use crate::input::bounded::csv_error;
 use crate::{grasps::random_grasp, input::Columns, input::GraspRow, input::Scenario, Error};
 
 /// A scenario's grasp: the explicit grasp with id `which`; else, when `which` is a
