@@ -1,13 +1,12 @@
 //! Campaigns: many grasps, their trials and tallies, and the gates on them. One module
 //! per campaign (`sample`, `validate`, `sweep`, `calibrate`, `agree`, `bench`), and what
 //! they share: the verdict tally and its intervals, rank statistics, the `[expect]`
-//! gate, the run identity, stopping on a signal.
+//! gate, stopping on a signal.
 
 pub mod agree;
 pub mod bench;
 pub mod calibrate;
 pub(crate) mod gates;
-pub(crate) mod identity;
 pub mod sample;
 pub(crate) mod stats;
 pub(crate) mod stop;

@@ -19,8 +19,11 @@
 //!
 //! Each item has one path (`trigrasp::campaign::validate::ValidateConfig`,
 //! `trigrasp::sim::SimConfig`); the crate root holds only [`Error`]. The library never
-//! prints; the binary (`src/bin/trigrasp/`, one file per command) does the talking and
-//! words the errors.
+//! prints. The binary, `src/bin/trigrasp/`, does the talking: `main.rs` dispatches,
+//! `args.rs` is the grammar, one file per command (`sample.rs`, `validate.rs`, …) holds
+//! its flags and composes the stages above, and the files it shares say what they do
+//! (`overrides.rs`, `run_dir.rs`, `gates.rs`, `print.rs`, `message.rs`, `signals.rs`,
+//! `sim_help.rs`).
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 

@@ -2,7 +2,8 @@
 //! one function of the sweep's rows, so that what is plotted is what `sweep.csv` says.
 
 mod charts;
-pub(crate) use charts::{draw_error, legend, rgb};
+mod frame;
+pub(crate) use frame::{draw_error, legend, rgb};
 
 use serde::{Deserialize, Serialize};
 
