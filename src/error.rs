@@ -89,6 +89,14 @@ pub enum Error {
 }
 
 impl Error {
+    /// [`Error::Usage`]: `option` (a flag, `SCENARIO`) and what is wrong with it.
+    pub(crate) fn usage(option: &str, problem: String) -> Self {
+        Error::Usage {
+            option: option.into(),
+            problem,
+        }
+    }
+
     pub(crate) fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
         Error::Io {
             path: path.into(),

@@ -160,8 +160,8 @@ pub struct SweepReport {
 /// assert!(r.rows[0].fc_fraction_wrench() <= r.rows[1].fc_fraction_wrench());
 /// assert_eq!(r.critical.fc_count_at(10.0), r.rows[1].tally.wrench(trigrasp_core::Verdict::ForceClosure));
 /// // More explicit grasps than the scenario has (here none) is an error.
-/// let explicit = trigrasp::SweepConfig { explicit: true, ..config };
-/// assert!(trigrasp::sweep(&sc, &explicit, &trigrasp::Progress::hidden()).is_err());
+/// let explicit = trigrasp::campaign::sweep::SweepConfig { explicit: true, ..config };
+/// assert!(trigrasp::campaign::sweep::sweep(&sc, &explicit, &trigrasp::output::Progress::hidden()).is_err());
 /// # Ok::<(), trigrasp::Error>(())
 /// ```
 pub fn sweep(

@@ -54,13 +54,6 @@ pub const SHARD_ENV: [&str; 3] = [
     "JOB_COMPLETION_INDEX",
 ];
 
-fn usage(option: &str, problem: String) -> Error {
-    Error::Usage {
-        option: option.into(),
-        problem,
-    }
-}
-
 impl Shard {
     /// The whole run: shard 0 of 1.
     pub const WHOLE: Shard = Shard { index: 0, count: 1 };
@@ -68,10 +61,13 @@ impl Shard {
     /// Shard `index` of `count`; `option` names the source in errors (exit code 2).
     pub fn new(index: u64, count: u64, option: &str) -> Result<Self, Error> {
         if count == 0 {
-            return Err(usage(option, "the shard count N must be at least 1".into()));
+            return Err(Error::usage(
+                option,
+                "the shard count N must be at least 1".into(),
+            ));
         }
         if index >= count {
-            return Err(usage(
+            return Err(Error::usage(
                 option,
                 format!("shard index {index} is not below the shard count {count}"),
             ));
@@ -81,7 +77,7 @@ impl Shard {
 
     /// Parses `K/N` (errors name `--shard`).
     pub fn parse(spec: &str) -> Result<Self, Error> {
-        let bad = || usage("--shard", format!("{spec:?} is not K/N (e.g. 3/8) or auto"));
+        let bad = || Error::usage("--shard", format!("{spec:?} is not K/N (e.g. 3/8) or auto"));
         let (k, n) = spec.split_once('/').ok_or_else(bad)?;
         let k: u64 = k.trim().parse().map_err(|_| bad())?;
         let n: u64 = n.trim().parse().map_err(|_| bad())?;
@@ -134,7 +130,7 @@ impl Shard {
             Some("auto") => true,
             Some(spec) => {
                 if shards.is_some() {
-                    return Err(usage(
+                    return Err(Error::usage(
                         "--shards",
                         "give --shard K/N or --shards N, not both".into(),
                     ));
@@ -153,7 +149,7 @@ impl Shard {
                     .trim()
                     .parse()
                     .map(Some)
-                    .map_err(|_| usage(var, format!("{v:?} is not a whole number"))),
+                    .map_err(|_| Error::usage(var, format!("{v:?} is not a whole number"))),
             }
         };
         if let Some(n) = shards {
@@ -162,7 +158,7 @@ impl Shard {
                 None => (
                     SHARD_ENV[0],
                     num(SHARD_ENV[0])?.ok_or_else(|| {
-                        usage(
+                        Error::usage(
                             "--shards",
                             "needs the shard index in JOB_COMPLETION_INDEX or \
                              SLURM_ARRAY_TASK_ID (or give --shard K/N)"
@@ -184,19 +180,19 @@ impl Shard {
                 shard: Self::new(k, n, "--shard")?,
                 source: format!("--shard auto: {}={k}, {}={n}", SHARD_ENV[0], SHARD_ENV[1]),
             })),
-            (Some(_), None) => Err(usage(
+            (Some(_), None) => Err(Error::usage(
                 "--shard",
                 "auto: SLURM_ARRAY_TASK_ID is set but SLURM_ARRAY_TASK_COUNT is not; \
                  give --shards N"
                     .into(),
             )),
-            _ if num(SHARD_ENV[2])?.is_some() => Err(usage(
+            _ if num(SHARD_ENV[2])?.is_some() => Err(Error::usage(
                 "--shard",
                 "auto: JOB_COMPLETION_INDEX (a Kubernetes Indexed Job) gives the shard \
                  index but not the count; add --shards N"
                     .into(),
             )),
-            _ => Err(usage(
+            _ => Err(Error::usage(
                 "--shard",
                 "auto: no scheduler shard in the environment (a Slurm job array sets \
                  SLURM_ARRAY_TASK_ID and SLURM_ARRAY_TASK_COUNT; a Kubernetes Indexed Job \

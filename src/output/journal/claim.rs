@@ -49,7 +49,7 @@ pub fn claim(
     resumable: bool,
 ) -> Result<Option<Manifest>, Error> {
     if dir.exists() && !dir.is_dir() {
-        return Err(usage(
+        return Err(Error::usage(
             "--output",
             format!("{} exists and is not a directory", dir.display()),
         ));
@@ -67,7 +67,7 @@ pub fn claim(
         "an unfinished"
     };
     if m.identity.command != command {
-        return Err(usage(
+        return Err(Error::usage(
             "--output",
             format!(
                 "{} holds {state} {} run; {command} does not write into another command's \
@@ -99,24 +99,17 @@ pub fn claim(
                 m.units_done
             )
         };
-        return Err(usage("--output", problem));
+        return Err(Error::usage("--output", problem));
     }
     Ok(Some(m))
 }
 
 pub(super) fn no_run_to_resume(dir: &Path) -> Error {
-    usage(
+    Error::usage(
         "--resume",
         format!(
             "{} holds no run to resume (no {JOURNAL_DIR}/{MANIFEST_FILE})",
             dir.display()
         ),
     )
-}
-
-pub(super) fn usage(option: &str, problem: String) -> Error {
-    Error::Usage {
-        option: option.into(),
-        problem,
-    }
 }

@@ -7,7 +7,7 @@ use std::path::Path;
 use crate::output::temp::no_locks_here;
 use crate::Error;
 
-use super::claim::{claim, no_run_to_resume, usage, Mode};
+use super::claim::{claim, no_run_to_resume, Mode};
 use super::manifest::Manifest;
 use super::{JOURNAL_DIR, LOCK_FILE, MANIFEST_FILE};
 
@@ -50,7 +50,7 @@ impl RunLock {
             .map_err(|e| Error::io(&path, e))?;
         match file.try_lock() {
             Ok(()) => Ok(Self { _file: Some(file) }),
-            Err(fs::TryLockError::WouldBlock) => Err(usage(
+            Err(fs::TryLockError::WouldBlock) => Err(Error::usage(
                 "--output",
                 format!(
                     "{} is in use by another trigrasp run (it holds {JOURNAL_DIR}/{LOCK_FILE}); \
@@ -86,11 +86,14 @@ pub(crate) fn open_run_dir(
     resumable: bool,
 ) -> Result<(RunLock, Option<Manifest>), Error> {
     if dir.as_os_str().is_empty() {
-        return Err(usage("--output", "an empty path is not a directory".into()));
+        return Err(Error::usage(
+            "--output",
+            "an empty path is not a directory".into(),
+        ));
     }
     crate::output::nofollow::refuse_symlinks(dir)?;
     if dir.exists() && !dir.is_dir() {
-        return Err(usage(
+        return Err(Error::usage(
             "--output",
             format!("{} exists and is not a directory", dir.display()),
         ));

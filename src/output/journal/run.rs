@@ -12,7 +12,7 @@ use crate::output::checksum::{FileSum, SummedFile};
 use crate::output::temp::remove_stray_temps;
 use crate::Error;
 
-use super::claim::{no_run_to_resume, usage, Mode};
+use super::claim::{no_run_to_resume, Mode};
 use super::identity::RunIdentity;
 use super::lock::{open_run_dir, RunLock};
 use super::manifest::{write_file_atomic, write_manifest, Manifest};
@@ -57,7 +57,7 @@ impl Journal {
                     return Err(no_run_to_resume(dir));
                 };
                 if manifest.format != MANIFEST_FORMAT {
-                    return Err(usage(
+                    return Err(Error::usage(
                         "--resume",
                         format!(
                             "{} was written in journal format {}, this trigrasp writes {}",
@@ -68,7 +68,7 @@ impl Journal {
                     ));
                 }
                 if manifest.identity != *identity || manifest.identity_hash != identity.hash() {
-                    return Err(usage(
+                    return Err(Error::usage(
                         "--resume",
                         format!(
                             "{} was made by a different run ({} differs); rerun it without \
@@ -79,7 +79,7 @@ impl Journal {
                     ));
                 }
                 if manifest.journal_dropped {
-                    return Err(usage(
+                    return Err(Error::usage(
                         "--resume",
                         format!(
                             "{} holds a finished run whose journal was dropped: its results \
@@ -110,7 +110,7 @@ impl Journal {
                         .get(n)
                         .zip(hashers.iter().find(|(m, _)| m == n).map(|(_, h)| h.clone()))
                         .ok_or_else(|| {
-                            usage("--resume", format!("the manifest does not list {n}"))
+                            Error::usage("--resume", format!("the manifest does not list {n}"))
                         })?;
                     let p = dir.join(n);
                     crate::output::nofollow::refuse_symlink(&p)?;
