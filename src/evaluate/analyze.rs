@@ -5,7 +5,7 @@ use std::io::{Read, Write};
 use rayon::prelude::*;
 
 use crate::input::bounded::csv_error;
-use crate::input::csvrow::Columns;
+use crate::input::csvrow::GraspCsv;
 use crate::{evaluate::Evaluation, output::Progress, Error};
 
 /// Rows read, evaluated in parallel and written per batch: memory stays bounded by the
@@ -35,15 +35,11 @@ pub fn analyze(
     output: impl Write,
     progress: &Progress,
 ) -> Result<u64, Error> {
-    let mut reader = csv::ReaderBuilder::new()
-        .has_headers(true)
-        .flexible(true)
-        .from_reader(crate::input::RecordBound::new(
-            input,
-            crate::input::MAX_RECORD_BYTES,
-        ));
-    let header = reader.headers().map_err(|e| csv_error(file, &e))?.clone();
-    let columns = Columns::from_header(&header, file)?;
+    let GraspCsv {
+        mut reader,
+        header,
+        columns,
+    } = GraspCsv::open(input, file)?;
     let mut writer = csv::Writer::from_writer(output);
     let out_label = "<output>";
     writer

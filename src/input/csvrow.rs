@@ -85,6 +85,42 @@ pub struct Columns {
 /// the two): `mu = tan(half-angle)`.
 pub const MU_COLUMN: &str = "mu";
 
+/// A grasp CSV opened for reading: records bounded by
+/// [`crate::input::MAX_RECORD_BYTES`], rows of any length (a short row is an error of
+/// [`Columns::parse`], naming it), and its header and [`Columns`] read and checked.
+pub(crate) struct GraspCsv<R: std::io::Read> {
+    /// The reader, positioned after the header.
+    pub(crate) reader: csv::Reader<crate::input::RecordBound<R>>,
+    /// The header row.
+    pub(crate) header: csv::StringRecord,
+    /// Where the grasp's fields are.
+    pub(crate) columns: Columns,
+}
+
+impl<R: std::io::Read> GraspCsv<R> {
+    /// Opens `input` (named `file` in errors) and checks its header
+    /// ([`Columns::from_header`]).
+    pub(crate) fn open(input: R, file: &str) -> Result<Self, Error> {
+        let mut reader = csv::ReaderBuilder::new()
+            .has_headers(true)
+            .flexible(true)
+            .from_reader(crate::input::RecordBound::new(
+                input,
+                crate::input::MAX_RECORD_BYTES,
+            ));
+        let header = reader
+            .headers()
+            .map_err(|e| crate::input::bounded::csv_error(file, &e))?
+            .clone();
+        let columns = Columns::from_header(&header, file)?;
+        Ok(Self {
+            reader,
+            header,
+            columns,
+        })
+    }
+}
+
 impl Columns {
     /// Finds the columns by name. The columns of trigrasp's own outputs (verdicts,
     /// measures, simulation results) are accepted and ignored.

@@ -5,7 +5,8 @@ use std::io::Read;
 use trigrasp_core::{Friction, Grasp};
 
 use crate::input::bounded::csv_error;
-use crate::{grasps::random_grasp, input::Columns, input::GraspRow, input::Scenario, Error};
+use crate::input::csvrow::GraspCsv;
+use crate::{grasps::random_grasp, input::GraspRow, input::Scenario, Error};
 
 /// A scenario's grasp: the explicit grasp with id `which`; else, when `which` is a
 /// number N, grasp N of the scenario's random sample (what `sample` writes with id N,
@@ -63,15 +64,11 @@ pub fn grasp_from_scenario(
 /// # Ok::<(), trigrasp::Error>(())
 /// ```
 pub fn grasp_from_csv(input: impl Read, file: &str, id: &str) -> Result<GraspRow, Error> {
-    let mut reader = csv::ReaderBuilder::new()
-        .has_headers(true)
-        .flexible(true)
-        .from_reader(crate::input::RecordBound::new(
-            input,
-            crate::input::MAX_RECORD_BYTES,
-        ));
-    let header = reader.headers().map_err(|e| csv_error(file, &e))?.clone();
-    let columns = Columns::from_header(&header, file)?;
+    let GraspCsv {
+        mut reader,
+        header,
+        columns,
+    } = GraspCsv::open(input, file)?;
     let id_column = header.iter().position(|h| h.trim() == "id").unwrap_or(0);
     let mut record = csv::StringRecord::new();
     while reader
