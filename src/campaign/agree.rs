@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 
 use rayon::prelude::*;
 use serde::Serialize;
-use trigrasp_core::{Grasp, Verdict};
+use trigrasp_core::{paper_test, Degenerate, Grasp, Verdict};
 
 use crate::{campaign::Tally, evaluate::Evaluation, grasps::Family, output::Progress};
 
@@ -83,8 +83,10 @@ pub struct FamilyReport {
     pub disagreements: u64,
     /// By kind (`paper=…,wrench=…`).
     pub kinds: BTreeMap<String, u64>,
-    /// By geometric cause (`edges_in_half_plane` or `edges_span_plane`).
+    /// By cause (see [`cause`]).
     pub causes: BTreeMap<String, u64>,
+    /// By kind, then cause: which causes make up each kind.
+    pub causes_by_kind: BTreeMap<String, BTreeMap<String, u64>>,
     /// The confusion matrix, `[paper][wrench]` in the order force closure, marginal, none.
     pub matrix: [[u64; 3]; 3],
     /// By half-angle band.
@@ -107,11 +109,17 @@ impl AgreeReport {
     pub fn to_text(&self) -> String {
         let c = &self.config;
         let mut s = format!(
-            "agreement of paper vs wrench verdicts, {} grasps per family, half-angle uniform in [{}°, {}°), seed {}\n",
-            c.grasps, c.min_half_angle_deg, c.max_half_angle_deg, c.seed
+            "agreement of paper vs wrench verdicts, {} grasps per family, half-angle uniform in [{}°, {}°) \
+             (lattice families: 10°, 30°, 45° or 60° in [{}°, {}°]), seed {}\n",
+            c.grasps,
+            c.min_half_angle_deg,
+            c.max_half_angle_deg,
+            c.min_half_angle_deg,
+            c.max_half_angle_deg,
+            c.seed
         );
         s += &format!(
-            "{:<10} {:>10} {:>10} {:>10} {:>8}  kinds; causes\n",
+            "{:<17} {:>10} {:>10} {:>10} {:>8}  kinds; causes\n",
             "family", "grasps", "paper_fc", "wrench_fc", "disagree"
         );
         for f in &self.families {
@@ -122,7 +130,7 @@ impl AgreeReport {
                 .map(|(k, n)| format!("{k}: {n}"))
                 .collect();
             s += &format!(
-                "{:<10} {:>10} {:>10} {:>10} {:>8}  {}\n",
+                "{:<17} {:>10} {:>10} {:>10} {:>8}  {}\n",
                 f.family.name(),
                 f.grasps,
                 f.paper_force_closure,
@@ -151,18 +159,44 @@ pub fn agree(config: &AgreeConfig, progress: &Progress) -> AgreeReport {
     }
 }
 
-/// The geometric cause of a disagreement, as one of two names:
+/// The cause of a disagreement, as one name. First, where the paper is silent (the
+/// paper trace's [`Degenerate`], `docs/spec.md` §2.3):
+///
+/// - `three_coincident_contacts` (all three contacts at one point), `coincident_contacts`
+///   (two), `collinear_contacts`, `candidate_at_third_contact`;
+///
+/// otherwise, the geometric cause:
 ///
 /// - `edges_in_half_plane`: the six cone edges lie in one closed half-plane, so no
 ///   positive contact forces can balance (Proposition 2 fails) although three lines of
 ///   action meet (the paper's double-cone reading of Proposition 3);
 /// - `edges_span_plane`: the edges do span the plane, but no three forces whose lines
 ///   meet in a point balance with positive magnitudes.
+///
+/// ```
+/// use nalgebra::{Point2, Vector2};
+/// use trigrasp::campaign::agree::cause;
+/// use trigrasp_core::{Contact, Friction, Grasp};
+/// let f = Friction::from_half_angle_deg(30.0).unwrap();
+/// let at = |x: f64, y: f64, nx: f64, ny: f64| {
+///     Contact::new(Point2::new(x, y), Vector2::new(nx, ny)).unwrap()
+/// };
+/// // Three normals within 60° of +y: every cone edge points up.
+/// let up = Grasp::new([at(0.0, 0.0, 0.0, 1.0), at(1.0, 0.0, 0.3, 1.0), at(2.0, 0.0, -0.3, 1.0)], f);
+/// assert_eq!(cause(&up), "collinear_contacts");
+/// let up = Grasp::new([at(0.0, 0.0, 0.0, 1.0), at(1.0, 0.5, 0.3, 1.0), at(2.0, 0.0, -0.3, 1.0)], f);
+/// assert_eq!(cause(&up), "edges_in_half_plane");
+/// ```
 pub fn cause(grasp: &Grasp) -> &'static str {
-    if grasp.edges_span_plane() {
-        "edges_span_plane"
-    } else {
-        "edges_in_half_plane"
+    let [a, b, c] = grasp.contacts.map(|c| c.point);
+    match paper_test(grasp).trace.degenerate {
+        Some(Degenerate::CoincidentContacts(..)) if a == b && b == c => "three_coincident_contacts",
+        Some(Degenerate::CoincidentContacts(..)) => "coincident_contacts",
+        Some(Degenerate::CollinearContacts) => "collinear_contacts",
+        Some(Degenerate::CandidateAtThirdContact(_)) => "candidate_at_third_contact",
+        Some(_) => "degenerate",
+        None if grasp.edges_span_plane() => "edges_span_plane",
+        None => "edges_in_half_plane",
     }
 }
 
@@ -181,6 +215,7 @@ fn run_family(family: Family, c: &AgreeConfig, progress: &Progress) -> FamilyRep
     let mut examples: Vec<Example> = Vec::new();
     let mut per_kind: BTreeMap<(Verdict, Verdict), usize> = BTreeMap::new();
     let mut causes: BTreeMap<String, u64> = BTreeMap::new();
+    let mut causes_by_kind: BTreeMap<String, BTreeMap<String, u64>> = BTreeMap::new();
     let chunk = 1 << 16;
     let mut start = 0;
     while start < c.grasps {
@@ -199,7 +234,13 @@ fn run_family(family: Family, c: &AgreeConfig, progress: &Progress) -> FamilyRep
             band.wrench_force_closure += u64::from(e.wrench == Verdict::ForceClosure);
             if !e.agrees() {
                 band.disagreements += 1;
-                *causes.entry(cause(&grasp).to_string()).or_default() += 1;
+                let why = cause(&grasp);
+                *causes.entry(why.to_string()).or_default() += 1;
+                *causes_by_kind
+                    .entry(kind(e.paper, e.wrench))
+                    .or_default()
+                    .entry(why.to_string())
+                    .or_default() += 1;
                 let kept = per_kind.entry((e.paper, e.wrench)).or_default();
                 if *kept < c.examples {
                     *kept += 1;
@@ -223,8 +264,14 @@ fn run_family(family: Family, c: &AgreeConfig, progress: &Progress) -> FamilyRep
         disagreements: tally.disagreements(),
         kinds: tally.kinds(),
         causes,
+        causes_by_kind,
         matrix: tally.matrix,
         bands,
         examples,
     }
+}
+
+/// The name of a disagreement's kind, as [`Tally::kinds`] spells it.
+fn kind(paper: Verdict, wrench: Verdict) -> String {
+    format!("paper={paper},wrench={wrench}")
 }

@@ -21,15 +21,47 @@ pub enum Family {
     Star,
     /// No polygon: three points uniform in the unit square with uniform random normals.
     Free,
+    /// Degenerate grasps on the paper's trapezoid: each contact at an arc length that is
+    /// a multiple of 0.5 (vertices skipped), so contacts repeat and share edges; the
+    /// half-angle one of [`LATTICE_HALF_ANGLES_DEG`].
+    TrapezoidLattice,
+    /// Degenerate grasps without a polygon: integer points in [-3, 3]² with axis or
+    /// diagonal normals (rounded once by `Contact::new`); a contact repeats an earlier
+    /// one's point a quarter of the time and its normal an eighth of the time; the
+    /// half-angle one of [`LATTICE_HALF_ANGLES_DEG`].
+    FreeLattice,
 }
 
+/// The half-angles of the lattice families, degrees: where cone edges of axis and
+/// diagonal normals align with each other and with the lattice's lines. A lattice grasp
+/// takes one of those in the study's closed range `[min, max]` (uniformly), or the range's
+/// lower end when none lies in it.
+pub const LATTICE_HALF_ANGLES_DEG: [f64; 4] = [10.0, 30.0, 45.0, 60.0];
+
+/// The arc-length step of [`Family::TrapezoidLattice`].
+const LATTICE_ARC_STEP: f64 = 0.5;
+
+/// The eight axis and diagonal normals of [`Family::FreeLattice`] (unnormalised).
+const LATTICE_NORMALS: [(f64, f64); 8] = [
+    (1.0, 0.0),
+    (1.0, 1.0),
+    (0.0, 1.0),
+    (-1.0, 1.0),
+    (-1.0, 0.0),
+    (-1.0, -1.0),
+    (0.0, -1.0),
+    (1.0, -1.0),
+];
+
 impl Family {
-    /// All four, in report order.
-    pub const ALL: [Family; 4] = [
+    /// All six, in report order.
+    pub const ALL: [Family; 6] = [
         Family::Trapezoid,
         Family::Convex,
         Family::Star,
         Family::Free,
+        Family::TrapezoidLattice,
+        Family::FreeLattice,
     ];
 
     /// The family's name in reports.
@@ -39,10 +71,13 @@ impl Family {
             Family::Convex => "convex",
             Family::Star => "star",
             Family::Free => "free",
+            Family::TrapezoidLattice => "trapezoid_lattice",
+            Family::FreeLattice => "free_lattice",
         }
     }
 
-    /// Grasp `index` of this family, with a half-angle uniform in `[lo_deg, hi_deg)`.
+    /// Grasp `index` of this family, with a half-angle uniform in `[lo_deg, hi_deg)` (the
+    /// lattice families: one of [`LATTICE_HALF_ANGLES_DEG`] in `[lo_deg, hi_deg]`).
     /// Deterministic in `(seed, index)`.
     ///
     /// ```
@@ -58,6 +93,9 @@ impl Family {
             seed ^ (0x9e37_79b9_7f4a_7c15u64.wrapping_mul(self as u64 + 1)),
             index,
         );
+        if let Some(g) = self.lattice_grasp(&mut rng, lo_deg, hi_deg) {
+            return g;
+        }
         let friction = loop {
             if let Ok(f) = Friction::from_half_angle_deg(rng.range(lo_deg, hi_deg)) {
                 break f;
@@ -84,8 +122,10 @@ impl Family {
     /// same stream, replayed); `None` for [`Family::Free`], which has no polygon. Lets a
     /// disagreeing grasp of the study be simulated on its object.
     pub fn polygon_of(self, seed: u64, index: u64, lo_deg: f64, hi_deg: f64) -> Option<Polygon> {
-        if self == Family::Free {
-            return None;
+        match self {
+            Family::Free | Family::FreeLattice => return None,
+            Family::TrapezoidLattice => return Some(trigrasp_core::paper_trapezoid()),
+            _ => {}
         }
         let mut rng = GraspRng::new(
             seed ^ (0x9e37_79b9_7f4a_7c15u64.wrapping_mul(self as u64 + 1)),
@@ -93,6 +133,55 @@ impl Family {
         );
         while Friction::from_half_angle_deg(rng.range(lo_deg, hi_deg)).is_err() {}
         Some(self.polygon(&mut rng))
+    }
+
+    /// A grasp of a lattice family (`None` for the random families).
+    fn lattice_grasp(self, rng: &mut GraspRng, lo_deg: f64, hi_deg: f64) -> Option<Grasp> {
+        let contacts = match self {
+            Family::TrapezoidLattice => {
+                let t = trigrasp_core::paper_trapezoid();
+                let steps = (t.perimeter() / LATTICE_ARC_STEP) as u64;
+                [(); 3].map(|_| loop {
+                    // Arc lengths at vertices have no normal: draw again.
+                    if let Ok(c) = t.contact_at_arc(rng.below(steps) as f64 * LATTICE_ARC_STEP) {
+                        break c;
+                    }
+                })
+            }
+            Family::FreeLattice => {
+                let mut c: Vec<Contact> = Vec::with_capacity(3);
+                for n in 0..3 {
+                    let (nx, ny) = LATTICE_NORMALS[rng.below(8) as usize];
+                    let point = if n > 0 && rng.uniform() < 0.25 {
+                        c[rng.below(n as u64) as usize].point
+                    } else {
+                        let mut coordinate = || rng.below(7) as f64 - 3.0;
+                        Point2::new(coordinate(), coordinate())
+                    };
+                    let normal = if n > 0 && rng.uniform() < 0.125 {
+                        c[rng.below(n as u64) as usize].normal
+                    } else {
+                        Vector2::new(nx, ny)
+                    };
+                    // Axis and diagonal normals are never zero.
+                    c.push(Contact::new(point, normal).unwrap_or(Contact { point, normal }));
+                }
+                [c[0], c[1], c[2]]
+            }
+            _ => return None,
+        };
+        let angles: Vec<f64> = LATTICE_HALF_ANGLES_DEG
+            .into_iter()
+            .filter(|a| (lo_deg..=hi_deg).contains(a))
+            .collect();
+        let deg = if angles.is_empty() {
+            lo_deg
+        } else {
+            angles[rng.below(angles.len() as u64) as usize]
+        };
+        // The study's range is validated before any grasp is drawn.
+        let friction = Friction::from_half_angle_deg(deg).ok()?;
+        Some(Grasp::new(contacts, friction))
     }
 
     fn polygon(self, rng: &mut GraspRng) -> Polygon {

@@ -2,6 +2,7 @@
 
 use anyhow::Context;
 use trigrasp::campaign::agree::{agree, AgreeConfig, AgreeReport};
+use trigrasp::grasps::Family;
 use trigrasp::output::io::Output;
 use trigrasp::output::Progress;
 use trigrasp::Error;
@@ -19,7 +20,8 @@ pub(crate) struct AgreeArgs {
     /// The seed.
     #[arg(long, default_value_t = AgreeConfig::default().seed)]
     pub(crate) seed: u64,
-    /// Smallest half-angle drawn, degrees.
+    /// Smallest half-angle drawn, degrees (the lattice families take 10, 30, 45 or 60
+    /// within [min, max], or min when none lies there).
     #[arg(long, default_value_t = AgreeConfig::default().min_half_angle_deg)]
     pub(crate) min_half_angle: f64,
     /// Largest half-angle drawn, degrees.
@@ -75,7 +77,7 @@ pub(crate) fn run(a: AgreeArgs) -> anyhow::Result<Outcome> {
         .as_deref()
         .map(|e| Output::create_for(e, "--examples"))
         .transpose()?;
-    let progress = Progress::new(Some(4 * grasps), "agree");
+    let progress = Progress::new(Some(Family::ALL.len() as u64 * grasps), "agree");
     let report = agree(&config, &progress);
     progress.finish();
     if let Some(o) = out.as_mut() {

@@ -51,7 +51,7 @@ pub(crate) enum Command {
     /// the simulation's throughput (a few seconds).
     Bench(crate::bench::BenchArgs),
     /// The agreement study: paper vs exact verdicts on the trapezoid, random convex and
-    /// star-shaped polygons, and free contacts.
+    /// star-shaped polygons, free contacts, and two degenerate lattices.
     #[command(after_help = CONVENTION)]
     Agree(crate::agree::AgreeArgs),
     /// Checks both methods against rapier2d physics.
