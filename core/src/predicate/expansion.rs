@@ -21,36 +21,37 @@
 
 use super::Sign;
 
-/// The most components an [`Expansion`] holds. Every expansion the kernel forms has a
-/// length bounded by its construction (zero elimination only shortens): a product 2, a
-/// difference of products 4, a torque times a cross product `4·2·4 = 32`, a wrench
-/// determinant `3·32 = 96`, a minor of two wrench coordinates `2·32 = 64`, the
-/// orientation of a shadow triangle `3·64 = 192`, the paper's determinant of three edge
-/// lines with edges moved by disposition H (differences of two points: a cross product
-/// of two such `2·(2·2·2) = 16`, times a torque of 4, `2·4·16 = 128`, three of them
-/// `384`, see `paper_signs`).
-pub(crate) const CAPACITY: usize = 384;
-
 /// An exact value: non-overlapping components, increasing magnitude, no zeros, on the
-/// stack (the analytic paths allocate nothing).
+/// stack (the analytic paths allocate nothing), with room for `N` components.
+///
+/// Every expansion the kernel forms has a length bounded by its construction (zero
+/// elimination only shortens), and the capacities are those bounds, checked when the
+/// code is compiled: [`sum`] and [`multiply`] refuse (a `const` assertion) an output
+/// capacity below `A + B` and `2AB`. A product is 2 components, a difference
+/// of products 4, a torque times a cross product `2·4·4 = 32`, a wrench determinant
+/// `3·32 = 96`, a minor of two wrench coordinates `2·(2·4·4) = 64`, the orientation of a
+/// shadow triangle `3·64 = 192`, and the paper's determinant of three edge lines (a cross
+/// product of two force rows of 2 `2·(2·2·2) = 16`, times a torque of 4, `2·16·4 = 128`,
+/// three of them `384`, see `paper_signs`). Only in-place accumulation ([`Expansion::add`]
+/// in a loop) is bounded by the caller's count, which each caller states.
 #[derive(Clone, Copy)]
-pub(crate) struct Expansion {
+pub(crate) struct Expansion<const N: usize> {
     len: usize,
-    c: [f64; CAPACITY],
+    c: [f64; N],
 }
 
-impl std::fmt::Debug for Expansion {
+impl<const N: usize> std::fmt::Debug for Expansion<N> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_list().entries(self.components()).finish()
     }
 }
 
-impl Expansion {
+impl<const N: usize> Expansion<N> {
     /// Exactly zero.
     pub(crate) const fn zero() -> Self {
         Self {
             len: 0,
-            c: [0.0; CAPACITY],
+            c: [0.0; N],
         }
     }
 
@@ -79,8 +80,9 @@ impl Expansion {
         }
     }
 
-    /// Expansion-Sum in place: `self + f` (`f`'s components grown in one by one).
-    pub(crate) fn add(&mut self, f: &Expansion) {
+    /// Expansion-Sum in place: `self + f` (`f`'s components grown in one by one). The
+    /// result must fit: at most `N` components (the caller's bound).
+    pub(crate) fn add<const B: usize>(&mut self, f: &Expansion<B>) {
         for &x in f.components() {
             self.grow(x);
         }
@@ -102,6 +104,26 @@ impl Expansion {
         self.len = k;
         self.push(q);
     }
+
+    /// The same value with room for `M ≥ N` components.
+    fn widen<const M: usize>(&self) -> Expansion<M> {
+        const { assert!(M >= N, "an expansion cannot shrink") };
+        let mut out = Expansion::<M>::zero();
+        out.c[..self.len].copy_from_slice(self.components());
+        out.len = self.len;
+        out
+    }
+
+    /// `self · 2^k` exactly, for a power of two `p = 2^k` that moves no component out
+    /// of the normal doubles (the caller's range); the length is unchanged, since every
+    /// product is exact.
+    pub(crate) fn scaled_by_power_of_two(&self, p: f64) -> Self {
+        let mut out = *self;
+        for x in &mut out.c[..out.len] {
+            *x *= p;
+        }
+        out
+    }
 }
 
 /// Knuth's TwoSum: `a + b = s + e` exactly with `s = fl(a + b)`.
@@ -122,7 +144,7 @@ pub(crate) fn two_product(a: f64, b: f64) -> (f64, f64) {
 }
 
 /// The exact product `a · b`.
-pub(crate) fn product(a: f64, b: f64) -> Expansion {
+pub(crate) fn product(a: f64, b: f64) -> Expansion<2> {
     let (p, e) = two_product(a, b);
     let mut out = Expansion::zero();
     out.push(e);
@@ -131,19 +153,24 @@ pub(crate) fn product(a: f64, b: f64) -> Expansion {
 }
 
 /// The exact `a·b − c·d`.
-pub(crate) fn product_difference(a: f64, b: f64, c: f64, d: f64) -> Expansion {
+pub(crate) fn product_difference(a: f64, b: f64, c: f64, d: f64) -> Expansion<4> {
     sum(&product(a, b), &product(-c, d))
 }
 
-/// `e + f` exactly (Expansion-Sum: `f`'s components grown into `e` one by one).
-pub(crate) fn sum(e: &Expansion, f: &Expansion) -> Expansion {
-    let mut out = *e;
+/// `e + f` exactly (Expansion-Sum: `f`'s components grown into `e` one by one), with
+/// room for `C ≥ A + B` components.
+pub(crate) fn sum<const A: usize, const B: usize, const C: usize>(
+    e: &Expansion<A>,
+    f: &Expansion<B>,
+) -> Expansion<C> {
+    const { assert!(C >= A + B, "a sum needs A + B components") };
+    let mut out = e.widen::<C>();
     out.add(f);
     out
 }
 
 /// `−e` exactly.
-pub(crate) fn negate(e: &Expansion) -> Expansion {
+pub(crate) fn negate<const A: usize>(e: &Expansion<A>) -> Expansion<A> {
     let mut out = *e;
     for x in &mut out.c[..out.len] {
         *x = -*x;
@@ -151,11 +178,13 @@ pub(crate) fn negate(e: &Expansion) -> Expansion {
     out
 }
 
-/// Shewchuk's Scale-Expansion with zero elimination: `e · b` exactly.
-pub(crate) fn scale(e: &Expansion, b: f64) -> Expansion {
-    let mut out = Expansion::zero();
+/// Shewchuk's Scale-Expansion with zero elimination: `e · b` exactly, into `out` (its old
+/// value overwritten; its room `C ≥ 2A` is the caller's assertion), so that a loop
+/// reuses one buffer.
+fn scale_into<const A: usize, const C: usize>(e: &Expansion<A>, b: f64, out: &mut Expansion<C>) {
+    out.len = 0;
     let Some((&first, rest)) = e.components().split_first() else {
-        return out;
+        return;
     };
     let (mut q, low) = two_product(first, b);
     out.push(low);
@@ -168,20 +197,27 @@ pub(crate) fn scale(e: &Expansion, b: f64) -> Expansion {
         q = t;
     }
     out.push(q);
-    out
 }
 
-/// `e · f` exactly: the sum of `e` scaled by each component of `f`.
-pub(crate) fn multiply(e: &Expansion, f: &Expansion) -> Expansion {
+/// `e · f` exactly: the sum of `e` scaled by each component of `f` (each at most `2A`
+/// components, `B` of them), with room for `C ≥ 2AB` components.
+pub(crate) fn multiply<const A: usize, const B: usize, const C: usize>(
+    e: &Expansion<A>,
+    f: &Expansion<B>,
+) -> Expansion<C> {
+    const { assert!(C >= 2 * A * B, "a product needs 2AB components") };
     let mut out = Expansion::zero();
+    // One buffer for every partial product (at most 2A ≤ C components each).
+    let mut part = Expansion::<C>::zero();
     for &x in f.components() {
-        out.add(&scale(e, x));
+        scale_into(e, x, &mut part);
+        out.add(&part);
     }
     out
 }
 
 /// The sign of an expansion's value: that of its largest (last) component.
-pub(crate) fn sign(e: &Expansion) -> Sign {
+pub(crate) fn sign<const A: usize>(e: &Expansion<A>) -> Sign {
     match e.components().last() {
         None => Sign::Zero,
         Some(&x) if x > 0.0 => Sign::Positive,
@@ -194,7 +230,7 @@ mod tests {
     use super::*;
 
     /// The value of a small expansion as an i128 multiple of `2^-k` (the test's oracle).
-    fn as_int(e: &Expansion, k: i32) -> i128 {
+    fn as_int<const N: usize>(e: &Expansion<N>, k: i32) -> i128 {
         e.components()
             .iter()
             .map(|&x| {
@@ -220,7 +256,7 @@ mod tests {
             let want = big(a) * big(b) - big(c) * big(d);
             assert_eq!(as_int(&e, 30), want);
             rounded += usize::from((a * b - c * d) * 2f64.powi(30) != want as f64);
-            let m = multiply(&e, &product(a, c));
+            let m = multiply::<4, 2, 16>(&e, &product(a, c));
             assert_eq!(as_int(&m, 60), want * big(a) * big(c));
             assert_eq!(sign(&m), Sign::of((want * big(a) * big(c)) as f64));
             let mut g = m;
@@ -231,6 +267,17 @@ mod tests {
             }
         }
         assert!(rounded > 5_000, "{rounded}");
+        // Scaling by powers of two keeps the value exact and the length.
+        let e = product_difference(3.0 + 2f64.powi(-40), 5.0, 7.0, 1.0 / 3.0);
+        for k in [-60, -1, 0, 3, 200] {
+            let p = 2f64.powi(k);
+            let s = e.scaled_by_power_of_two(p);
+            assert_eq!(s.components().len(), e.components().len());
+            for (x, y) in s.components().iter().zip(e.components()) {
+                assert_eq!(*x, y * p);
+            }
+            assert_eq!(sign(&e.scaled_by_power_of_two(-p)), Sign::Negative);
+        }
         assert!(product_difference(3.0, 5.0, 5.0, 3.0).is_zero());
         assert_eq!(sign(&negate(&product(2.0, 3.0))), Sign::Negative);
     }

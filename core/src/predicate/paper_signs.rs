@@ -78,30 +78,39 @@ impl ExactEdge {
     /// The exact force components and the exact torque `C × e` about the origin, a
     /// moved edge's row scaled by a power of two ([`normalising_scale`]: its largest
     /// force component in `[1, 4)`).
-    fn exact(&self) -> [Expansion; 3] {
+    fn exact(&self) -> ExactRow {
         let c = self.apex;
         match self.kind {
-            EdgeKind::Given(v) => [
-                Expansion::of(v.x),
-                Expansion::of(v.y),
-                expansion::product_difference(c.x, v.y, c.y, v.x),
-            ],
+            EdgeKind::Given(v) => ExactRow {
+                force: [Expansion::of(v.x), Expansion::of(v.y)],
+                torque: expansion::product_difference(c.x, v.y, c.y, v.x),
+            },
             EdgeKind::Toward { to, forward } => {
                 // C × (T − C) = C × T.
-                let mut row = [
-                    expansion::sum(&Expansion::of(to.x), &Expansion::of(-c.x)),
-                    expansion::sum(&Expansion::of(to.y), &Expansion::of(-c.y)),
-                    expansion::product_difference(c.x, to.y, c.y, to.x),
-                ];
                 let d = to - c;
                 let scale = normalising_scale(d.x.abs().max(d.y.abs()));
-                for e in &mut row {
-                    *e = expansion::scale(e, if forward { scale } else { -scale });
+                let p = if forward { scale } else { -scale };
+                let difference = |t: f64, c: f64| {
+                    expansion::sum(&Expansion::<1>::of(t), &Expansion::<1>::of(-c))
+                };
+                ExactRow {
+                    force: [
+                        difference(to.x, c.x).scaled_by_power_of_two(p),
+                        difference(to.y, c.y).scaled_by_power_of_two(p),
+                    ],
+                    torque: expansion::product_difference(c.x, to.y, c.y, to.x)
+                        .scaled_by_power_of_two(p),
                 }
-                row
             }
         }
     }
+}
+
+/// An edge's wrench `(e.x, e.y, C × e)`, exactly: force components of at most 2
+/// components (a double, or a difference of two), a torque of at most 4.
+struct ExactRow {
+    force: [Expansion<2>; 2],
+    torque: Expansion<4>,
 }
 
 /// `2^-k` with `2^k ≤ m < 2^(k+1)` (`m` a positive normal double, else `1.0`): scaling a
@@ -330,10 +339,10 @@ fn edge_cross_exact(a: &ExactEdge, b: &ExactEdge) -> Sign {
     expansion::sign(&cross(&u, &v))
 }
 
-/// The exact `u × v` of two exact rows' force components.
-fn cross(u: &[Expansion; 3], v: &[Expansion; 3]) -> Expansion {
-    let l = expansion::multiply(&u[0], &v[1]);
-    let r = expansion::multiply(&u[1], &v[0]);
+/// The exact `u × v` of two exact rows' force components (`2·(2·2·2) = 16` components).
+fn cross(u: &ExactRow, v: &ExactRow) -> Expansion<16> {
+    let l = expansion::multiply::<2, 2, 8>(&u.force[0], &v.force[1]);
+    let r = expansion::multiply::<2, 2, 8>(&u.force[1], &v.force[0]);
     expansion::sum(&l, &expansion::negate(&r))
 }
 
@@ -353,14 +362,15 @@ pub(crate) fn line_det(i: &ExactEdge, j: &ExactEdge, k: &ExactEdge) -> Sign {
 }
 
 /// `line_det`'s exact path: `Σ τ_a·(f_b × f_c)` over the cyclic rotations, each row
-/// exact and scaled (at most `3 · 2·4·16 = 384` components: [`expansion::CAPACITY`]).
+/// exact and scaled (at most `3 · 2·16·4 = 384` components).
 #[cold]
 fn line_det_exact(i: &ExactEdge, j: &ExactEdge, k: &ExactEdge) -> Sign {
     let rows = [i.exact(), j.exact(), k.exact()];
-    let mut det = Expansion::zero();
+    // Three terms of at most 128 components each.
+    let mut det = Expansion::<384>::zero();
     for (a, b, c) in [(0, 1, 2), (1, 2, 0), (2, 0, 1)] {
         let x = cross(&rows[b], &rows[c]);
-        det.add(&expansion::multiply(&x, &rows[a][2]));
+        det.add(&expansion::multiply::<16, 4, 128>(&x, &rows[a].torque));
     }
     expansion::sign(&det)
 }

@@ -113,13 +113,13 @@ impl WrenchSigns {
     }
 
     /// The exact torque `p × f` about the origin.
-    fn torque(&self, a: usize) -> Expansion {
+    fn torque(&self, a: usize) -> Expansion<4> {
         let (p, f) = (self.p[a], self.f[a]);
         expansion::product_difference(p.x, f.y, p.y, f.x)
     }
 
     /// Coordinate `i` (x, y, torque) of wrench `a`, exactly.
-    fn coord(&self, a: usize, i: usize) -> Expansion {
+    fn coord(&self, a: usize, i: usize) -> Expansion<4> {
         match i {
             0 => Expansion::of(self.f[a].x),
             1 => Expansion::of(self.f[a].y),
@@ -128,9 +128,9 @@ impl WrenchSigns {
     }
 
     /// The exact `u_i·v_j − u_j·v_i` of wrenches `u`, `v`.
-    fn minor(&self, u: usize, v: usize, i: usize, j: usize) -> Expansion {
-        let l = expansion::multiply(&self.coord(u, i), &self.coord(v, j));
-        let r = expansion::multiply(&self.coord(u, j), &self.coord(v, i));
+    fn minor(&self, u: usize, v: usize, i: usize, j: usize) -> Expansion<64> {
+        let l = expansion::multiply::<4, 4, 32>(&self.coord(u, i), &self.coord(v, j));
+        let r = expansion::multiply::<4, 4, 32>(&self.coord(u, j), &self.coord(v, i));
         expansion::sum(&l, &expansion::negate(&r))
     }
 
@@ -146,13 +146,14 @@ impl WrenchSigns {
         if zero.iter().all(|&z| z) {
             return Sign::Zero;
         }
-        let mut det = Expansion::zero();
+        // Three terms of at most 32 components each.
+        let mut det = Expansion::<96>::zero();
         for (k, (z, u, v)) in [(a, b, c), (b, c, a), (c, a, b)].into_iter().enumerate() {
             if zero[k] {
                 continue;
             }
             let cross = expansion::product_difference(f[u].x, f[v].y, f[u].y, f[v].x);
-            det.add(&expansion::multiply(&self.torque(z), &cross));
+            det.add(&expansion::multiply::<4, 4, 32>(&self.torque(z), &cross));
         }
         expansion::sign(&det)
     }
@@ -255,7 +256,8 @@ impl WrenchSigns {
                 self.minor(c, a, i, j),
                 self.minor(a, b, i, j),
             ];
-            let full = expansion::sum(&expansion::sum(&parts[0], &parts[1]), &parts[2]);
+            let pair = expansion::sum::<64, 64, 128>(&parts[0], &parts[1]);
+            let full = expansion::sum::<128, 64, 192>(&pair, &parts[2]);
             if full.is_zero() {
                 continue;
             }
