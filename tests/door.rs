@@ -95,7 +95,18 @@ fn a_negative_load_ratio_gets_a_proper_message() {
 #[test]
 fn every_help_footer_states_the_exit_codes() {
     for cmd in [
-        "sample", "check", "validate", "sweep", "analyze", "render", "agree",
+        "sample",
+        "check",
+        "validate",
+        "sweep",
+        "analyze",
+        "render",
+        "agree",
+        "regions",
+        "best",
+        "calibrate",
+        "merge",
+        "bench",
     ] {
         let help = ok(&[cmd, "--help"]);
         assert!(help.contains("Exit codes: 0 ok; 1"), "{cmd}: {help}");

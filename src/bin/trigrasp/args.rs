@@ -49,6 +49,7 @@ pub(crate) enum Command {
     Check(crate::check::CheckArgs),
     /// A quick measurement of what each test and measure costs per grasp here, and of
     /// the simulation's throughput (a few seconds).
+    #[command(after_help = CONVENTION)]
     Bench(crate::bench::BenchArgs),
     /// The agreement study: paper vs exact verdicts on the trapezoid, random convex and
     /// star-shaped polygons, free contacts, and two degenerate lattices.
@@ -90,6 +91,7 @@ pub(crate) enum Command {
     /// summaries and charts recomputed, disagreement files renumbered. Refuses (exit 2)
     /// shards of different runs, missing, duplicated or unfinished shards. Prints the
     /// summary as the unsharded run does; exit 1 when a validate [expect] gate fails.
+    #[command(after_help = CONVENTION)]
     Merge(crate::merge::MergeArgs),
     /// Draws one grasp as the paper's Figs. 7 and 8 do (SVG): the object, the friction
     /// cones, the cones trimmed by disposition H, the double-cone lines, the region S, the
@@ -99,7 +101,27 @@ pub(crate) enum Command {
     /// Independent contact regions of a scenario's explicit grasps.
     #[command(long_about = REGIONS_ABOUT, after_help = CONVENTION)]
     Regions(crate::regions::RegionsArgs),
+    /// The grasp of a scenario's polygon that maximises an objective, over every triple
+    /// of edges.
+    #[command(long_about = BEST_ABOUT, after_help = CONVENTION)]
+    Best(crate::best::BestArgs),
 }
+
+const BEST_ABOUT: &str = "The grasp of a scenario's polygon that maximises an objective, over \
+every triple of edges.
+
+Objectives: epsilon (Ferrari-Canny epsilon at the scenario's friction, in its [measures] torque \
+frame), critical (the smallest critical friction half-angle; ties broken by epsilon), region \
+(the largest independent contact regions: their shortest interval over its edge; ties broken \
+by epsilon). Exhaustive over edge triples (with repetition, finger order ignored); within a \
+triple, a GRID^3 grid of contact positions, then a pattern search (26 directions) from its \
+best STARTS points to a step of TOLERANCE of each edge: a local optimum of each triple, not a proof of the global \
+one. Deterministic. The certificate: the exact verdict, epsilon, the critical half-angle and \
+the regions of the grasp found. Edges are 0-based: edge i runs from vertex i to vertex i + 1. \
+JSON: {\"objective\", \"grasp\": {\"contacts\": [[x, y] x3], \"edges\", \"parameters\"}, \
+\"value\", \"wrench\", \"epsilon\", \"critical_half_angle_deg\", \"regions\", \"min_fraction\", \
+\"triples\", \"evaluations\", \"seconds\"} (grasp and value null when no grasp is found). \
+Exit 2 for bad input.";
 
 const REGIONS_ABOUT: &str = "Independent contact regions of a scenario's explicit grasps.
 

@@ -6,6 +6,7 @@ mod agree;
 mod analyze;
 mod args;
 mod bench;
+mod best;
 mod calibrate;
 mod check;
 mod gates;
@@ -77,5 +78,6 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
         Command::Sweep(a) => sweep::run(a),
         Command::Render(a) => render::run(a),
         Command::Regions(a) => regions::run(a),
+        Command::Best(a) => best::run(a),
     }
 }

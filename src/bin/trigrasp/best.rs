@@ -1,0 +1,98 @@
+//! `trigrasp best`: the best grasp of a scenario's polygon.
+
+use std::path::PathBuf;
+
+use anyhow::Context;
+use trigrasp::evaluate::{best, BestConfig, Objective};
+use trigrasp::input::Scenario;
+use trigrasp::Error;
+
+use crate::args::FrictionArgs;
+use crate::overrides::friction_or;
+use crate::print::{print_out, report_text};
+use crate::Outcome;
+
+/// The objectives as the command line names them.
+#[derive(Clone, Copy, clap::ValueEnum)]
+pub(crate) enum ObjectiveArg {
+    /// Ferrari–Canny ε at the scenario's friction.
+    Epsilon,
+    /// The smallest critical friction half-angle.
+    Critical,
+    /// The largest independent contact regions.
+    Region,
+}
+
+/// `trigrasp best`'s flags.
+#[derive(clap::Args)]
+pub(crate) struct BestArgs {
+    /// The scenario file (TOML): its polygon, friction and [measures] torque frame.
+    pub(crate) scenario: PathBuf,
+    /// What the grasp maximises.
+    #[arg(long, value_enum, default_value = "epsilon")]
+    pub(crate) objective: ObjectiveArg,
+    /// The friction: --half-angle DEG or --mu MU, overriding the scenario's.
+    #[command(flatten)]
+    pub(crate) half_angle: FrictionArgs,
+    /// Grid points per edge of the first stage (GRID^3 grasps per edge triple), at least 1.
+    #[arg(long, default_value_t = BestConfig::default().grid)]
+    pub(crate) grid: usize,
+    /// Grid points refined per triple, best first, at least 1.
+    #[arg(long, default_value_t = BestConfig::default().starts)]
+    pub(crate) starts: usize,
+    /// The pattern search's final step, as a fraction of each edge, in (0, 0.5).
+    #[arg(long, default_value_t = BestConfig::default().tolerance, allow_negative_numbers = true)]
+    pub(crate) tolerance: f64,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub(crate) json: bool,
+}
+
+/// Searches and prints the report.
+pub(crate) fn run(a: BestArgs) -> anyhow::Result<Outcome> {
+    let BestArgs {
+        scenario,
+        objective,
+        half_angle,
+        grid,
+        starts,
+        tolerance,
+        json,
+    } = a;
+    let usage = |option: &str, problem: String| Error::Usage {
+        option: option.into(),
+        problem,
+    };
+    if grid == 0 {
+        return Err(usage("--grid", "must be at least 1, got 0".into()).into());
+    }
+    if starts == 0 {
+        return Err(usage("--starts", "must be at least 1, got 0".into()).into());
+    }
+    if !(tolerance > 0.0 && tolerance < 0.5) {
+        return Err(usage(
+            "--tolerance",
+            format!("must be in (0, 0.5), got {tolerance}"),
+        )
+        .into());
+    }
+    let sc = Scenario::load(&scenario)?;
+    let friction = friction_or(half_angle, sc.friction)?;
+    let config = BestConfig {
+        objective: match objective {
+            ObjectiveArg::Epsilon => Objective::Epsilon,
+            ObjectiveArg::Critical => Objective::Critical,
+            ObjectiveArg::Region => Objective::Region,
+        },
+        grid,
+        starts,
+        tolerance,
+    };
+    let n = sc.polygon.len() as u64;
+    let progress = trigrasp::output::Progress::new(Some(n * (n + 1) * (n + 2) / 6), "best");
+    let report = best(&sc, friction, &config, &progress);
+    progress.finish();
+    let text = report_text(&report, |r| r.to_text(), json).context("formatting the report")?;
+    print_out(&text)?;
+    Ok(Outcome::Ok)
+}
