@@ -9,11 +9,11 @@ pub(crate) mod lp;
 pub(crate) mod measures;
 pub(crate) mod regions;
 
-pub use analyze::{analyze, ANALYZE_OUTPUT_COLUMNS, BATCH_ROWS};
+pub use analyze::{analyze, BATCH_ROWS};
 pub use check::{check, CheckReport, CheckedGrasp, VerdictCheck, VerdictGate};
 pub use evaluation::Evaluation;
 pub use lp::{lp_capacity, lp_test, LP_TOLERANCE};
-pub use measures::{Distribution, MeasureCollector, MeasureSummary, Measures, MEASURE_COLUMNS};
+pub use measures::{Distribution, MeasureCollector, MeasureSummary, Measures};
 pub use regions::{
     edge_intervals, edge_of, grasp_regions, regions, EdgeInterval, GraspRegions, RegionsReport,
 };

@@ -3,6 +3,7 @@
 //! checksums, shards and `merge`, number formatting, progress on standard error.
 
 pub(crate) mod checksum;
+pub mod columns;
 pub mod io;
 pub mod journal;
 pub(crate) mod merge;

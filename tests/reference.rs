@@ -116,11 +116,11 @@ fn every_column_every_writer_emits_is_in_the_readme_reference() {
     ));
     emitted.push((
         "sample --verdicts-only".into(),
-        names(&trigrasp::campaign::sample::sample_columns(true)),
+        names(&trigrasp::output::columns::sample_columns(true)),
     ));
     emitted.push((
         "grasps.csv (lib)".into(),
-        names(&trigrasp::campaign::validate::grasp_csv_columns()),
+        names(&trigrasp::output::columns::grasp_csv_columns()),
     ));
     emitted.push((
         "sweep.csv (lib)".into(),

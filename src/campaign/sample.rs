@@ -9,11 +9,11 @@ use std::io::Write;
 use rayon::prelude::*;
 use trigrasp_core::{paper_verdicts, Friction, Grasp, Verdict};
 
-use crate::input::csvrow::{frame_fields, framed_grasp_columns, grasp_fields};
+use crate::input::csvrow::{frame_fields, grasp_fields};
+use crate::output::columns::sample_columns;
 use crate::{
     campaign::Tally, evaluate::Evaluation, evaluate::MeasureCollector, evaluate::Measures,
-    evaluate::MEASURE_COLUMNS, grasps::random_grasp_keyed, grasps::StreamKey, input::Scenario,
-    output::Progress, Error,
+    grasps::random_grasp_keyed, grasps::StreamKey, input::Scenario, output::Progress, Error,
 };
 
 pub use dir::{finish_sample_dir, sample_identity, SAMPLE_CSV, SAMPLE_SUMMARY};
@@ -53,19 +53,6 @@ pub fn check_sample_grasps(grasps: u64, verdicts_only: bool) -> Result<(), Error
 
 /// Grasps evaluated together by one thread (the paper's batch path runs on all of them).
 pub const PIECE_GRASPS: u64 = 1024;
-
-/// The output columns of `sample`: the `analyze` input columns with the torque frame of
-/// the measures ([`framed_grasp_columns`]), then the verdicts, then (unless
-/// `verdicts_only`) the exact test's margin and the measures.
-pub fn sample_columns(verdicts_only: bool) -> Vec<&'static str> {
-    let mut c = framed_grasp_columns();
-    c.extend(["paper", "wrench"]);
-    if !verdicts_only {
-        c.push("wrench_margin");
-        c.extend(MEASURE_COLUMNS);
-    }
-    c
-}
 
 /// Draws `grasps` grasps on the scenario's polygon (with `friction`, the scenario's or an
 /// override), evaluates both methods and the measures on all cores, writes one CSV row per

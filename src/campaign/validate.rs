@@ -33,7 +33,7 @@ pub use identity::validate_identity;
 pub use margin::grasp_margin;
 pub use matrix::{CapacityMatrix, CapacityReport, GraspMatrix, MethodReport, WrenchMatrix};
 use record::write_rows;
-pub use record::{grasp_csv_columns, trial_fields, GraspRecord, TRIAL_COLUMNS};
+pub use record::{trial_fields, GraspRecord, TRIAL_COLUMNS};
 pub use report::ValidateSummary;
 pub use wrenches::{
     id_stream, plan_wrenches, PlannedWrench, Prediction, WrenchKind, WrenchPlan, WRENCH_SEED_SALT,

@@ -6,24 +6,12 @@ use rayon::prelude::*;
 
 use crate::input::bounded::csv_error;
 use crate::input::csvrow::GraspCsv;
+use crate::output::columns::ANALYZE_OUTPUT_COLUMNS;
 use crate::{evaluate::Evaluation, output::Progress, Error};
 
 /// Rows read, evaluated in parallel and written per batch: memory stays bounded by the
 /// batch, whatever the file's length.
 pub const BATCH_ROWS: usize = 16_384;
-
-/// The output columns of `analyze`: the id, both verdicts, the exact test's margin, then
-/// [`crate::evaluate::MEASURE_COLUMNS`].
-pub const ANALYZE_OUTPUT_COLUMNS: [&str; 8] = [
-    "id",
-    "paper",
-    "wrench",
-    "wrench_margin",
-    "measure_deg",
-    "epsilon",
-    "epsilon_linf",
-    "critical_half_angle_deg",
-];
 
 /// Reads grasp rows from `input` and writes one output row per input row, in input order.
 ///

@@ -5,7 +5,8 @@ use trigrasp_core::{Friction, Grasp, Verdict};
 
 use crate::input::csvrow::{framed_grasp_columns, grasp_fields};
 use crate::{
-    evaluate::Evaluation, evaluate::Measures, evaluate::MEASURE_COLUMNS, input::Scenario, Error,
+    evaluate::Evaluation, evaluate::Measures, input::Scenario, output::columns::MEASURE_COLUMNS,
+    Error,
 };
 
 /// One explicit grasp, evaluated.

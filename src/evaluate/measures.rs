@@ -5,18 +5,11 @@ use std::collections::BTreeMap;
 use serde::Serialize;
 
 use crate::campaign::stats::{rank_correlation, ranks};
+use crate::output::columns::MEASURE_COLUMNS;
 use trigrasp_core::{
     critical_half_angle_deg, ferrari_canny_with_verdict, paper_measure, Grasp, PaperOutcome,
     TorqueFrame, Verdict,
 };
-
-/// The measure columns, in output order.
-pub const MEASURE_COLUMNS: [&str; 4] = [
-    "measure_deg",
-    "epsilon",
-    "epsilon_linf",
-    "critical_half_angle_deg",
-];
 
 /// The measures of one grasp.
 ///

@@ -5,6 +5,7 @@
 use nalgebra::{Point2, Vector2};
 use trigrasp_core::{Contact, Friction, Grasp, TorqueFrame};
 
+use crate::output::columns::is_output_column;
 use crate::Error;
 
 /// The required input columns of `trigrasp analyze`, in the order `sample` writes them.
@@ -47,17 +48,6 @@ pub fn framed_grasp_columns() -> Vec<&'static str> {
 /// for bit.
 pub fn frame_fields(t: &TorqueFrame) -> [String; 3] {
     [t.reference.x, t.reference.y, t.scale].map(|x| x.to_string())
-}
-
-/// Whether `name` is a column that some trigrasp output has beside the grasp (a
-/// verdict, a measure, a simulated outcome…): `analyze` reads such a file and ignores
-/// these. Any other unknown column is an error (a misspelt `ref_X` must not be
-/// silently ignored).
-fn is_output_column(name: &str) -> bool {
-    crate::campaign::sample::sample_columns(false).contains(&name)
-        || crate::campaign::validate::grasp_csv_columns().contains(&name)
-        || crate::evaluate::ANALYZE_OUTPUT_COLUMNS.contains(&name)
-        || name == "family"
 }
 
 /// One parsed input row.
@@ -144,6 +134,8 @@ impl Columns {
             }
             let read =
                 GRASP_COLUMNS.contains(&h) || OPTIONAL_COLUMNS.contains(&h) || h == MU_COLUMN;
+            // Any other unknown column is an error: a misspelt `ref_X` must not be
+            // silently ignored.
             if !read && !is_output_column(h) {
                 let lower = h.to_ascii_lowercase();
                 let hint = GRASP_COLUMNS

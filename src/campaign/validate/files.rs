@@ -68,7 +68,7 @@ impl ValidateOutput {
                 disagreements: 0,
                 row: Vec::new(),
             };
-            out.write_row(0, &super::grasp_csv_columns())?;
+            out.write_row(0, &crate::output::columns::grasp_csv_columns())?;
             out.write_row(1, &super::TRIAL_COLUMNS)?;
             out
         } else {

@@ -3,10 +3,10 @@
 
 use trigrasp_core::{Grasp, Verdict};
 
-use crate::input::csvrow::{frame_fields, framed_grasp_columns, grasp_fields};
+use crate::input::csvrow::{frame_fields, grasp_fields};
 use crate::sim::{GraspSimulation, TrialOutcome};
 
-use crate::evaluate::{Evaluation, Measures, MEASURE_COLUMNS};
+use crate::evaluate::{Evaluation, Measures};
 use crate::Error;
 
 use super::{PlannedWrench, Prediction, ValidateConfig, ValidateOutput};
@@ -114,26 +114,6 @@ impl GraspRecord {
             parts.join("+")
         }
     }
-}
-
-/// The columns of `grasps.csv`.
-pub fn grasp_csv_columns() -> Vec<&'static str> {
-    let mut c = framed_grasp_columns();
-    c.extend(["paper", "wrench", "sim_margin"]);
-    c.extend(MEASURE_COLUMNS);
-    c.extend([
-        "sim",
-        "trials",
-        "held_trials",
-        "worst_displacement",
-        "worst_rotation",
-        "mean_normal_force",
-        "finger_clearance",
-        "extra_contacts",
-        "disagreement",
-        "error",
-    ]);
-    c
 }
 
 /// The columns of `trials.csv`.

@@ -7,9 +7,9 @@ use trigrasp_core::{Friction, Verdict};
 
 use super::{refuse, ShardSet};
 use crate::{
-    campaign::sample::check_expect, campaign::sample::sample_columns,
-    campaign::sample::SampleSummary, campaign::sample::SAMPLE_CSV, campaign::Tally,
-    evaluate::Evaluation, evaluate::MeasureCollector, evaluate::Measures, output::OutputDir, Error,
+    campaign::sample::check_expect, campaign::sample::SampleSummary, campaign::sample::SAMPLE_CSV,
+    campaign::Tally, evaluate::Evaluation, evaluate::MeasureCollector, evaluate::Measures,
+    output::columns::sample_columns, output::OutputDir, Error,
 };
 
 /// Merges the shards of a `sample` run into `out`: `grasps.csv` interleaved by global
