@@ -4,6 +4,10 @@ use std::path::PathBuf;
 
 use thiserror::Error;
 
+use crate::output::journal::{RunState, JOURNAL_DIR, LOCK_FILE};
+use crate::output::ShardEnvProblem;
+use crate::Setting;
+
 /// A problem with the user's input or with reading and writing files.
 ///
 /// Each is one line that names the file, the line or key, and the problem. All of them
@@ -51,18 +55,18 @@ pub enum Error {
         /// The cause.
         source: std::io::Error,
     },
-    /// An output named by a command-line option could not be created or written.
-    #[error("{option} {}: {source}", path.display())]
+    /// An output named by a setting could not be created or written.
+    #[error("{setting} {}: {source}", path.display())]
     Output {
-        /// The option (`--output`, `--examples`).
-        option: String,
+        /// The setting that names the output ([`Setting::Output`], [`Setting::Examples`]).
+        setting: Setting,
         /// The path.
         path: PathBuf,
         /// The cause (said once: its own message names no path).
         source: std::io::Error,
     },
     /// The run was stopped (Ctrl-C) after committing `done` of `total` units; it can be
-    /// continued with `--resume`.
+    /// continued ([`Mode::Resume`](crate::output::journal::Mode::Resume)).
     #[error("interrupted after {done} of {total} units of the run")]
     Interrupted {
         /// Units committed.
@@ -78,23 +82,107 @@ pub enum Error {
         /// What went wrong.
         problem: String,
     },
-    /// A command-line value is invalid.
-    #[error("{option}: {problem}")]
+    /// A setting's value is invalid.
+    #[error("{setting}: {problem}")]
     Usage {
-        /// The option.
-        option: String,
+        /// The setting.
+        setting: Setting,
         /// What is wrong.
         problem: String,
     },
+    /// Two settings that exclude each other were both given.
+    #[error("{setting}: not with {with}")]
+    Conflicting {
+        /// The setting refused.
+        setting: Setting,
+        /// The setting it cannot go with.
+        with: Setting,
+    },
+    /// An output is one of the run's inputs: writing it would replace the input.
+    #[error("{setting}: {output} is the {input} file {path}: writing it would replace the input")]
+    OutputOverInput {
+        /// The output's setting.
+        setting: Setting,
+        /// The output, as given.
+        output: String,
+        /// The input's setting.
+        input: Setting,
+        /// The input, as given.
+        path: String,
+    },
+    /// A fresh run's output directory holds a run of the same command, which the new
+    /// run would destroy.
+    #[error("output: {} holds {} {command} run", dir.display(), held.article())]
+    RunHeld {
+        /// The output directory.
+        dir: PathBuf,
+        /// The command (`sweep`).
+        command: String,
+        /// Whether that run finished, and how far it got.
+        held: RunState,
+        /// Whether the command can continue a run ([`Mode::Resume`](crate::output::journal::Mode::Resume)).
+        resumable: bool,
+    },
+    /// The run directory is locked by another trigrasp run.
+    #[error("output: {} is in use by another trigrasp run (it holds {JOURNAL_DIR}/{LOCK_FILE})", dir.display())]
+    RunInUse {
+        /// The run directory.
+        dir: PathBuf,
+    },
+    /// A resumed run is not the run that the directory holds.
+    #[error("resume: {} was made by a different run ({difference} differs)", dir.display())]
+    ResumeMismatch {
+        /// The run directory.
+        dir: PathBuf,
+        /// The first parameter that differs (`grasps`), or what else does.
+        difference: String,
+    },
+    /// A resumed run's directory holds a finished run whose journal was dropped.
+    #[error(
+        "resume: {} holds a finished run whose journal was dropped: its results are final \
+         and there is nothing to resume", dir.display()
+    )]
+    JournalDropped {
+        /// The run directory.
+        dir: PathBuf,
+    },
+    /// A shard given to a merge has not finished.
+    #[error("merge: {} is an unfinished {command} shard ({units_done} units done)", dir.display())]
+    UnfinishedShard {
+        /// The shard's directory.
+        dir: PathBuf,
+        /// The shard's command.
+        command: String,
+        /// Its units committed so far.
+        units_done: u64,
+    },
+    /// A merge's output directory is one of its shards.
+    #[error("merge: the output {} is one of the shards", dir.display())]
+    OutputIsShard {
+        /// The output directory.
+        dir: PathBuf,
+    },
+    /// A sample with measures of more grasps than one process keeps in memory (the
+    /// quartiles keep every force-closure grasp's measures).
+    #[error(
+        "grasps: {grasps} grasps with measures is more than {max} in one process (the \
+         quartiles keep every force-closure grasp's measures in memory)"
+    )]
+    TooManyMeasured {
+        /// The grasps asked for.
+        grasps: u64,
+        /// The most measured in one process.
+        max: u64,
+    },
+    /// A shard was to be read from a scheduler's environment, which does not give it.
+    #[error("{0}")]
+    ShardEnvironment(ShardEnvProblem),
 }
 
 impl Error {
-    /// [`Error::Usage`]: `option` (a flag, `SCENARIO`) and what is wrong with it.
-    pub(crate) fn usage(option: &str, problem: String) -> Self {
-        Error::Usage {
-            option: option.into(),
-            problem,
-        }
+    /// [`Error::Usage`]: the setting and what is wrong with it.
+    pub(crate) fn usage(setting: Setting, problem: String) -> Self {
+        Error::Usage { setting, problem }
     }
 
     pub(crate) fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {

@@ -18,12 +18,14 @@
 //! - [`picture`]: one grasp as an SVG, and the sweep's charts.
 //!
 //! Each item has one path (`trigrasp::campaign::validate::ValidateConfig`,
-//! `trigrasp::sim::SimConfig`); the crate root holds only [`Error`]. The library never
-//! prints. The binary, `src/bin/trigrasp/`, does the talking: `main.rs` dispatches,
-//! `args.rs` is the grammar, one file per command (`sample.rs`, `validate.rs`, …) holds
-//! its flags and composes the stages above, and the files it shares say what they do
-//! (`overrides.rs`, `run_dir.rs`, `gates.rs`, `print.rs`, `message.rs`, `signals.rs`,
-//! `sim_help.rs`).
+//! `trigrasp::sim::SimConfig`); the crate root holds only [`Error`] and the [`Setting`]
+//! an error names. The library never prints, and its errors carry data (which setting,
+//! which file, how far a run got) rather than the command line's flags. The binary,
+//! `src/bin/trigrasp/`, does the talking: `main.rs` dispatches, `args.rs` is the
+//! grammar, one file per command (`sample.rs`, `validate.rs`, …) holds its flags and
+//! composes the stages above, and the files it shares say what they do (`overrides.rs`,
+//! `run_dir.rs`, `gates.rs`, `print.rs`, `message.rs` (which words every library error
+//! as the flags say it), `signals.rs`, `sim_help.rs`).
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
@@ -34,6 +36,8 @@ pub mod grasps;
 pub mod input;
 pub mod output;
 pub mod picture;
+mod setting;
 pub mod sim;
 
 pub use error::Error;
+pub use setting::Setting;

@@ -19,5 +19,5 @@ pub use merge::{merge, merge_sample, merge_sweep, merge_validate, Merged, ShardS
 pub use numfmt::{short, SHORT_DIGITS};
 pub use outdir::OutputDir;
 pub use progress::Progress;
-pub use shard::{Shard, ShardChoice, SHARD_ENV};
+pub use shard::{Shard, ShardChoice, ShardEnvProblem, ShardSource, SHARD_ENV};
 pub use temp::{remove_stray_temps, TEMP_PREFIX, TEMP_SUFFIX};

@@ -17,7 +17,7 @@ use trigrasp_core::{wrench_verdict, Grasp};
 use crate::sim::{characteristic_length, SimConfig};
 use crate::{
     campaign::validate::WrenchPlan, campaign::validate::DEFAULT_SLIDE, grasps::random_grasp_keyed,
-    grasps::StreamKey, input::Scenario, output::Progress, Error,
+    grasps::StreamKey, input::Scenario, output::Progress, Error, Setting,
 };
 
 pub use bisect::{
@@ -65,22 +65,17 @@ impl CalibrateConfig {
     ///
     /// ```
     /// let c = trigrasp::campaign::calibrate::CalibrateConfig { grasps: 0, directions: 8, seed: 1, sim: Default::default() };
-    /// assert_eq!(c.check().unwrap_err().to_string(), "--grasps: must be at least 1, got 0");
+    /// assert_eq!(c.check().unwrap_err().to_string(), "grasps: must be at least 1, got 0");
     /// ```
     pub fn check(&self) -> Result<(), Error> {
-        let bad = |option: &str, problem: String| {
-            Err(Error::Usage {
-                option: option.into(),
-                problem,
-            })
-        };
+        let bad = |setting: Setting, problem: String| Err(Error::Usage { setting, problem });
         if self.grasps == 0 || self.grasps > MAX_CALIBRATE_GRASPS {
             let what = if self.grasps == 0 {
                 "must be at least 1".to_string()
             } else {
                 format!("at most {MAX_CALIBRATE_GRASPS}")
             };
-            return bad("--grasps", format!("{what}, got {}", self.grasps));
+            return bad(Setting::Grasps, format!("{what}, got {}", self.grasps));
         }
         if self.directions == 0 || self.directions > MAX_DIRECTIONS {
             let what = if self.directions == 0 {
@@ -88,7 +83,10 @@ impl CalibrateConfig {
             } else {
                 format!("at most {MAX_DIRECTIONS}")
             };
-            return bad("--directions", format!("{what}, got {}", self.directions));
+            return bad(
+                Setting::Directions,
+                format!("{what}, got {}", self.directions),
+            );
         }
         Ok(())
     }
@@ -114,7 +112,7 @@ impl CalibrateConfig {
 ///
 /// Edge cases: at most [`MAX_DRAWS_PER_GRASP`] × `grasps` sampled grasps are looked at;
 /// fewer force-closure grasps than asked are returned as found; none at all is an
-/// [`Error::Usage`] naming `SCENARIO` (exit 2).
+/// [`Error::Usage`] naming [`Setting::Scenario`] (exit 2).
 pub fn calibration_grasps(
     scenario: &Scenario,
     config: &CalibrateConfig,
@@ -146,7 +144,7 @@ pub fn calibration_grasps(
             format!("its {drawn} explicit grasps")
         };
         return Err(Error::Usage {
-            option: "SCENARIO".into(),
+            setting: Setting::Scenario,
             problem: format!(
                 "{}: no force-closure grasp among {source}: nothing to calibrate",
                 scenario.name

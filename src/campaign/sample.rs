@@ -30,24 +30,22 @@ pub const BATCH_GRASPS: u64 = 65_536;
 pub const MAX_MEASURED_GRASPS: u64 = 20_000_000;
 
 /// Refuses a measured sample of more than [`MAX_MEASURED_GRASPS`] grasps in one process
-/// (`grasps` of them; [`Error::Usage`] naming `--grasps`, exit code 2).
+/// (`grasps` of them; [`Error::TooManyMeasured`], exit code 2): the verdicts alone, or
+/// shards, keep the memory bounded.
 ///
 /// ```
 /// assert!(trigrasp::campaign::sample::check_sample_grasps(20_000_000, false).is_ok());
-/// assert!(trigrasp::campaign::sample::check_sample_grasps(20_000_001, false).is_err());
+/// let err = trigrasp::campaign::sample::check_sample_grasps(20_000_001, false).unwrap_err();
+/// assert!(err.to_string().starts_with("grasps: 20000001 grasps with measures is more than 20000000"));
 /// assert!(trigrasp::campaign::sample::check_sample_grasps(1 << 40, true).is_ok());
 /// ```
 pub fn check_sample_grasps(grasps: u64, verdicts_only: bool) -> Result<(), Error> {
     if verdicts_only || grasps <= MAX_MEASURED_GRASPS {
         return Ok(());
     }
-    Err(Error::Usage {
-        option: "--grasps".into(),
-        problem: format!(
-            "{grasps} grasps with measures is more than {MAX_MEASURED_GRASPS} in one process \
-             (the quartiles keep every force-closure grasp's measures in memory); add \
-             --verdicts-only (constant memory), or run it in shards (--shard K/N)"
-        ),
+    Err(Error::TooManyMeasured {
+        grasps,
+        max: MAX_MEASURED_GRASPS,
     })
 }
 

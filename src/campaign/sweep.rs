@@ -21,7 +21,7 @@ use trigrasp_core::{
 
 use crate::{
     campaign::Tally, evaluate::Distribution, grasps::random_grasp, input::Scenario,
-    output::Progress, output::Shard, Error,
+    output::Progress, output::Shard, Error, Setting,
 };
 
 pub use critical::{CriticalRow, CriticalTable, CRITICAL_COLUMNS};
@@ -201,7 +201,7 @@ pub fn sweep_with(
     let frictions = frictions(config)?;
     if config.explicit && config.grasps > scenario.grasps.len() as u64 {
         return Err(Error::Usage {
-            option: "--grasps".into(),
+            setting: Setting::Grasps,
             problem: format!(
                 "{} explicit grasps asked for, the scenario has {}",
                 config.grasps,
@@ -295,34 +295,31 @@ pub fn sweep_with(
 
 impl SweepConfig {
     /// Checks the half-angles and the counts, before any output is opened (the errors
-    /// [`sweep`] would give, naming `--half-angles` and `--grasps`).
+    /// [`sweep`] would give, naming [`Setting::HalfAngles`] and [`Setting::Grasps`]).
     pub fn check(&self) -> Result<(), Error> {
         frictions(self).map(|_| ())
     }
 }
 
-/// The validated frictions of the half-angles; errors name `--half-angles` and
-/// `--grasps`.
+/// The validated frictions of the half-angles; errors name [`Setting::HalfAngles`] and
+/// [`Setting::Grasps`].
 pub(crate) fn frictions(config: &SweepConfig) -> Result<Vec<Friction>, Error> {
-    let usage = |option: &str, problem: String| Error::Usage {
-        option: option.into(),
-        problem,
-    };
+    let usage = |setting: Setting, problem: String| Error::Usage { setting, problem };
     if config.half_angles.is_empty() || config.half_angles.len() > MAX_HALF_ANGLES {
         return Err(usage(
-            "--half-angles",
+            Setting::HalfAngles,
             format!("need 1 to {MAX_HALF_ANGLES} half-angles"),
         ));
     }
     if config.grasps == 0 {
-        return Err(usage("--grasps", "must be at least 1".into()));
+        return Err(usage(Setting::Grasps, "must be at least 1".into()));
     }
     let evaluations = config
         .grasps
         .saturating_mul(config.half_angles.len() as u64);
     if evaluations > MAX_SWEEP_EVALUATIONS {
         return Err(usage(
-            "--grasps",
+            Setting::Grasps,
             format!(
                 "{} grasps × {} half-angles is more than {MAX_SWEEP_EVALUATIONS} evaluations",
                 config.grasps,
@@ -335,7 +332,7 @@ pub(crate) fn frictions(config: &SweepConfig) -> Result<Vec<Friction>, Error> {
         .iter()
         .map(|&d| {
             Friction::from_half_angle_deg(d)
-                .map_err(|e| usage("--half-angles", format!("{d}: {e}")))
+                .map_err(|e| usage(Setting::HalfAngles, format!("{d}: {e}")))
         })
         .collect()
 }

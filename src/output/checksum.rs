@@ -8,7 +8,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use crate::Error;
+use crate::{Error, Setting};
 
 /// A file's committed length in bytes and the BLAKE3 hash of those bytes (64 hex
 /// digits). A file that grows (a journalled CSV) is summed over its committed prefix.
@@ -66,15 +66,15 @@ fn hash_prefix(path: &Path, len: u64) -> Result<Option<blake3::Hasher>, Error> {
 /// the hasher over those bytes, to continue a journalled file.
 ///
 /// Edge cases: a missing, shorter, longer (when `whole`) or changed file is an
-/// [`Error::Usage`] naming `option`, the file and what differs (exit code 2).
+/// [`Error::Usage`] naming `setting`, the file and what differs (exit code 2).
 pub(crate) fn verify(
     path: &Path,
     sum: &FileSum,
     whole: bool,
-    option: &str,
+    setting: Setting,
 ) -> Result<blake3::Hasher, Error> {
     let bad = |problem: String| Error::Usage {
-        option: option.into(),
+        setting,
         problem: format!(
             "{} {problem}: the run directory was changed since it was written",
             path.display()
@@ -160,16 +160,20 @@ mod tests {
         std::fs::write(&p, "id,v\n1,force_closure\n").unwrap();
         let sum = sum_file(&p).unwrap();
         assert_eq!(sum, FileSum::of(b"id,v\n1,force_closure\n"));
-        assert!(verify(&p, &sum, true, "merge").is_ok());
+        assert!(verify(&p, &sum, true, Setting::MergedShards).is_ok());
         std::fs::write(&p, "id,v\n1,force_closurE\n").unwrap();
-        let e = verify(&p, &sum, true, "merge").unwrap_err().to_string();
+        let e = verify(&p, &sum, true, Setting::MergedShards)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("does not match its recorded BLAKE3"), "{e}");
         std::fs::write(&p, "id,v\n1,force_clos").unwrap();
-        let e = verify(&p, &sum, true, "merge").unwrap_err().to_string();
+        let e = verify(&p, &sum, true, Setting::MergedShards)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("has 17 bytes, its manifest records 21"), "{e}");
         std::fs::write(&p, "id,v\n1,force_closure\ntorn").unwrap();
-        assert!(verify(&p, &sum, true, "merge").is_err());
+        assert!(verify(&p, &sum, true, Setting::MergedShards).is_err());
         // A journalled file may carry a torn tail beyond its committed prefix.
-        assert!(verify(&p, &sum, false, "--resume").is_ok());
+        assert!(verify(&p, &sum, false, Setting::Resume).is_ok());
     }
 }

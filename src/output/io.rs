@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use tempfile::NamedTempFile;
 
-use crate::Error;
+use crate::{Error, Setting};
 
 /// Reads a whole text file, refusing one larger than `max` bytes or not UTF-8.
 pub fn read_bounded(path: &Path, max: u64) -> Result<String, Error> {
@@ -32,36 +32,41 @@ pub fn read_bounded(path: &Path, max: u64) -> Result<String, Error> {
 /// Refuses an output that is one of the inputs: the same file through any path, hard
 /// link or symlink (`analyze -i f.csv -o f.csv` would replace its own input). `-` (a
 /// standard stream) and an output that does not exist yet are never the same file.
-/// The error is [`Error::Usage`] naming `option` and the input's option (exit code 2).
+/// The error is [`Error::OutputOverInput`], naming the output's `setting` and the input's
+/// (exit code 2).
 ///
 /// ```
 /// use trigrasp::output::io::refuse_output_over_input;
+/// use trigrasp::Setting;
 /// let d = tempfile::tempdir()?;
 /// let f = d.path().join("f.csv");
 /// std::fs::write(&f, "x")?;
 /// let name = f.to_str().unwrap();
-/// assert!(refuse_output_over_input(name, "--output", &[("--input", name)]).is_err());
+/// let err = refuse_output_over_input(name, Setting::Output, &[(Setting::Input, name)]).unwrap_err();
+/// assert_eq!(
+///     err.to_string(),
+///     format!("output: {name} is the input file {name}: writing it would replace the input")
+/// );
 /// let other = d.path().join("g.csv");
-/// assert!(refuse_output_over_input(other.to_str().unwrap(), "--output", &[("--input", name)]).is_ok());
-/// assert!(refuse_output_over_input("-", "--output", &[("--input", "-")]).is_ok());
+/// assert!(refuse_output_over_input(other.to_str().unwrap(), Setting::Output, &[(Setting::Input, name)]).is_ok());
+/// assert!(refuse_output_over_input("-", Setting::Output, &[(Setting::Input, "-")]).is_ok());
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub fn refuse_output_over_input(
     output: &str,
-    option: &str,
-    inputs: &[(&str, &str)],
+    setting: Setting,
+    inputs: &[(Setting, &str)],
 ) -> Result<(), Error> {
     if output == "-" {
         return Ok(());
     }
-    for (input_option, input) in inputs {
-        if *input != "-" && same_file(Path::new(output), Path::new(input)) {
-            return Err(Error::Usage {
-                option: option.into(),
-                problem: format!(
-                    "{output} is the {input_option} file {input}: writing it would replace \
-                     the input; choose another output"
-                ),
+    for &(input, path) in inputs {
+        if path != "-" && same_file(Path::new(output), Path::new(path)) {
+            return Err(Error::OutputOverInput {
+                setting,
+                output: output.to_string(),
+                input,
+                path: path.to_string(),
             });
         }
     }
@@ -97,16 +102,16 @@ pub fn open_input(path: &str) -> Result<(Box<dyn Read + Send>, String), Error> {
 
 /// The directory an output file or directory `target` goes into, created (with its
 /// parents) when missing, as `validate` and `sweep` do for their directories; errors are
-/// [`Error::Output`] naming `option`.
+/// [`Error::Output`] naming `setting`.
 ///
 /// ```
 /// let d = tempfile::tempdir()?;
 /// let target = d.path().join("a/b/out.csv");
-/// let parent = trigrasp::output::io::output_parent(&target, "--output")?;
+/// let parent = trigrasp::output::io::output_parent(&target, trigrasp::Setting::Output)?;
 /// assert!(parent.is_dir() && parent.ends_with("a/b"));
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
-pub fn output_parent(target: &Path, option: &str) -> Result<PathBuf, Error> {
+pub fn output_parent(target: &Path, setting: Setting) -> Result<PathBuf, Error> {
     let dir = match target.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => PathBuf::from("."),
@@ -114,21 +119,21 @@ pub fn output_parent(target: &Path, option: &str) -> Result<PathBuf, Error> {
     if let Some(file) = dir.ancestors().find(|a| a.is_file()) {
         let problem = format!("{} is not a directory", file.display());
         let e = io::Error::new(io::ErrorKind::NotADirectory, problem);
-        return Err(output_error(option, target, e));
+        return Err(output_error(setting, target, e));
     }
-    std::fs::create_dir_all(&dir).map_err(|e| output_error(option, target, e))?;
+    std::fs::create_dir_all(&dir).map_err(|e| output_error(setting, target, e))?;
     Ok(dir)
 }
 
 /// [`Error::Output`], with the cause reduced to its operating-system message (the
 /// `tempfile` crate's errors repeat the path).
-pub(crate) fn output_error(option: &str, path: &Path, e: io::Error) -> Error {
+pub(crate) fn output_error(setting: Setting, path: &Path, e: io::Error) -> Error {
     let source = match e.raw_os_error() {
         Some(code) => io::Error::from_raw_os_error(code),
         None => e,
     };
     Error::Output {
-        option: option.into(),
+        setting,
         path: path.to_path_buf(),
         source,
     }
@@ -142,7 +147,7 @@ pub(crate) fn output_error(option: &str, path: &Path, e: io::Error) -> Error {
 /// directory (a device such as `/dev/null` or `/dev/stdout`, a FIFO) is written
 /// directly: only regular files are replaced.
 pub struct Output {
-    option: String,
+    setting: Setting,
     target: Option<PathBuf>,
     temp: Option<BufWriter<NamedTempFile>>,
     stdout: Option<BufWriter<io::Stdout>>,
@@ -150,17 +155,31 @@ pub struct Output {
 }
 
 impl Output {
-    /// Opens `path` (`-` for standard output) for writing, given by `--output`.
+    /// Opens `path` (`-` for standard output) for writing, the [`Setting::Output`].
     pub fn create(path: &str) -> Result<Self, Error> {
-        Self::create_for(path, "--output")
+        Self::create_for(path, Setting::Output)
     }
 
-    /// Opens `path` (`-` for standard output) for writing; `option` names it in errors.
+    /// Opens `path` (`-` for standard output) for writing; `setting` names it in errors.
     /// A missing parent directory is created.
-    pub fn create_for(path: &str, option: &str) -> Result<Self, Error> {
+    ///
+    /// Edge cases: an empty path is an [`Error::Usage`] naming [`Setting::Output`]
+    /// (whatever `setting`); a path under a file is an [`Error::Output`].
+    ///
+    /// ```
+    /// use trigrasp::{output::io::Output, Setting};
+    /// let d = tempfile::tempdir()?;
+    /// std::fs::write(d.path().join("f"), "x")?;
+    /// let under_file = d.path().join("f/x.csv");
+    /// let err = Output::create_for(under_file.to_str().unwrap(), Setting::Examples).err().unwrap();
+    /// assert!(err.to_string().starts_with("examples "));
+    /// assert!(Output::create_for("", Setting::Examples).is_err());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn create_for(path: &str, setting: Setting) -> Result<Self, Error> {
         if path == "-" {
             return Ok(Self {
-                option: option.into(),
+                setting,
                 target: None,
                 temp: None,
                 stdout: Some(BufWriter::with_capacity(1 << 16, io::stdout())),
@@ -169,7 +188,7 @@ impl Output {
         }
         if path.is_empty() {
             return Err(Error::Usage {
-                option: "--output".into(),
+                setting: Setting::Output,
                 problem: "an empty path is not a file (use - for standard output)".into(),
             });
         }
@@ -180,9 +199,9 @@ impl Output {
                 let f = std::fs::OpenOptions::new()
                     .write(true)
                     .open(&target)
-                    .map_err(|e| output_error(option, &target, e))?;
+                    .map_err(|e| output_error(setting, &target, e))?;
                 return Ok(Self {
-                    option: option.into(),
+                    setting,
                     target: Some(target),
                     temp: None,
                     stdout: None,
@@ -190,11 +209,11 @@ impl Output {
                 });
             }
         }
-        let dir = output_parent(&target, option)?;
+        let dir = output_parent(&target, setting)?;
         crate::output::temp::remove_stray_temps(&dir, false)?;
         let temp = crate::output::temp::locked_temp_file(&dir)?;
         Ok(Self {
-            option: option.into(),
+            setting,
             target: Some(target),
             temp: Some(BufWriter::with_capacity(1 << 16, temp)),
             stdout: None,
@@ -215,21 +234,21 @@ impl Output {
         if let Some(mut out) = self.stdout {
             return out.flush().map_err(|e| Error::io(label, e));
         }
-        let option = self.option;
+        let setting = self.setting;
         if let Some(mut out) = self.direct {
             return out
                 .flush()
-                .map_err(|e| output_error(&option, Path::new(&label), e));
+                .map_err(|e| output_error(setting, Path::new(&label), e));
         }
         if let (Some(temp), Some(target)) = (self.temp, self.target) {
             let temp = temp
                 .into_inner()
-                .map_err(|e| output_error(&option, &target, e.into_error()))?;
+                .map_err(|e| output_error(setting, &target, e.into_error()))?;
             temp.as_file()
                 .sync_all()
-                .map_err(|e| output_error(&option, &target, e))?;
+                .map_err(|e| output_error(setting, &target, e))?;
             temp.persist(&target)
-                .map_err(|e| output_error(&option, &target, e.error))?;
+                .map_err(|e| output_error(setting, &target, e.error))?;
         }
         Ok(())
     }

@@ -58,7 +58,7 @@ mod lock;
 mod manifest;
 mod run;
 
-pub use claim::{claim, Mode};
+pub use claim::{claim, Mode, RunState};
 pub use identity::{fnv1a64, RunIdentity};
 pub(crate) use lock::open_run_dir;
 pub use lock::RunLock;

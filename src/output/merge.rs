@@ -17,7 +17,8 @@
 //!    shards keep theirs and the merged run is final: neither resumable nor mergeable)
 //! ```
 //!
-//! Any refusal is an [`Error::Usage`] (exit code 2) and writes nothing.
+//! Any refusal is an [`Error`] naming the shards ([`Setting::MergedShards`]), or
+//! [`Error::UnfinishedShard`], [`Error::OutputIsShard`] (exit code 2), and writes nothing.
 
 mod sample;
 mod sweep;
@@ -30,7 +31,9 @@ use std::path::{Path, PathBuf};
 use crate::output::journal::{
     fnv1a64, Manifest, Mode, RunIdentity, JOURNAL_DIR, RECORDS_FILE, SCENARIO_FILE,
 };
-use crate::{input::Scenario, input::MAX_SCENARIO_BYTES, output::OutputDir, output::Shard, Error};
+use crate::{
+    input::Scenario, input::MAX_SCENARIO_BYTES, output::OutputDir, output::Shard, Error, Setting,
+};
 
 pub use sample::merge_sample;
 pub use sweep::merge_sweep;
@@ -59,10 +62,7 @@ pub struct ShardSet {
 }
 
 fn refuse(problem: String) -> Error {
-    Error::Usage {
-        option: "merge".into(),
-        problem,
-    }
+    Error::usage(Setting::MergedShards, problem)
 }
 
 /// The shard of an identity, and the identity without it.
@@ -77,7 +77,7 @@ fn split_shard(identity: &RunIdentity, dir: &Path) -> Result<(Shard, RunIdentity
                     dir.display()
                 ))
             })?;
-            Shard::new(s.index, s.count, "merge")?
+            Shard::new(s.index, s.count, Setting::MergedShards)?
         }
     };
     Ok((shard, whole))
@@ -89,7 +89,8 @@ impl ShardSet {
     /// Edge cases: no directory, a directory without a run, an unfinished shard, shards
     /// of different runs (scenario, seed, parameters, version), different shard counts,
     /// a shard given twice, a missing shard, or a scenario copy that does not match its
-    /// hash are each refused with a one-line [`Error::Usage`].
+    /// hash are each refused with a one-line error ([`Error::Usage`] naming
+    /// [`Setting::MergedShards`], [`Error::UnfinishedShard`]).
     pub fn open(dirs: &[PathBuf]) -> Result<Self, Error> {
         if dirs.is_empty() {
             return Err(refuse("no shard directories given".into()));
@@ -112,12 +113,11 @@ impl ShardSet {
                 )));
             }
             if !m.complete {
-                return Err(refuse(format!(
-                    "{} is an unfinished {} shard ({} units done); finish it with --resume first",
-                    dir.display(),
-                    m.identity.command,
-                    m.units_done
-                )));
+                return Err(Error::UnfinishedShard {
+                    dir: dir.clone(),
+                    command: m.identity.command,
+                    units_done: m.units_done,
+                });
             }
             let (shard, whole) = split_shard(&m.identity, dir)?;
             match &first {
@@ -133,7 +133,7 @@ impl ShardSet {
                 Some(_) => {}
             }
             for (name, sum) in &m.files {
-                crate::output::checksum::verify(&dir.join(name), sum, true, "merge")?;
+                crate::output::checksum::verify(&dir.join(name), sum, true, Setting::MergedShards)?;
             }
             if let Some((s, d, _)) = shards.iter().find(|(s, _, _)| s.count != shard.count) {
                 return Err(refuse(format!(
@@ -330,10 +330,9 @@ pub fn merge(
 ) -> Result<Merged, Error> {
     let set = ShardSet::open(dirs)?;
     if dirs.iter().any(|d| same_path(d, output)) {
-        return Err(refuse(format!(
-            "--output {} is one of the shards",
-            output.display()
-        )));
+        return Err(Error::OutputIsShard {
+            dir: output.to_path_buf(),
+        });
     }
     let out = OutputDir::create(output, &set.identity.command, mode)?;
     match set.identity.command.as_str() {

@@ -6,7 +6,7 @@
 use std::path::Path;
 
 use crate::output::journal::JOURNAL_DIR;
-use crate::Error;
+use crate::{Error, Setting};
 
 /// The subdirectories of a run directory that `trigrasp` writes or removes files in.
 const WRITTEN_DIRS: [&str; 2] = [JOURNAL_DIR, "disagreements"];
@@ -15,7 +15,7 @@ const WRITTEN_DIRS: [&str; 2] = [JOURNAL_DIR, "disagreements"];
 pub(crate) fn refuse_symlink(path: &Path) -> Result<(), Error> {
     match std::fs::symlink_metadata(path) {
         Ok(m) if m.file_type().is_symlink() => Err(Error::Usage {
-            option: "--output".into(),
+            setting: Setting::Output,
             problem: format!(
                 "{} is a symbolic link; trigrasp never writes through a link inside a run \
                  directory (it could overwrite or delete the file it points to): remove \

@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::Error;
+use crate::{Error, Setting};
 
 /// Shard `index` of `count`: the grasps whose global index `i` has `i mod count ==
 /// index`. Every grasp keeps its global index (its random streams, its id), so a shard's
@@ -36,14 +36,96 @@ impl std::fmt::Display for Shard {
     }
 }
 
-/// A shard and where it came from (the flags, and the variables they read), for the
+/// A shard and where it came from (the settings, and the variables they read), for the
 /// note a sharded run prints.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct ShardChoice {
     /// The shard.
     pub shard: Shard,
-    /// How it was chosen, e.g. `--shard auto: SLURM_ARRAY_TASK_ID=1, SLURM_ARRAY_TASK_COUNT=4`.
-    pub source: String,
+    /// How it was chosen.
+    pub source: ShardSource,
+}
+
+/// How a shard was chosen ([`Shard::resolve`]).
+#[derive(Clone, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum ShardSource {
+    /// Given as `K/N`: the text given (trimmed).
+    Given(String),
+    /// The shard count given, the index read from the environment variable `variable`.
+    Count {
+        /// The shard count N.
+        count: u64,
+        /// The variable that held the index.
+        variable: &'static str,
+        /// The index K it held.
+        index: u64,
+    },
+    /// Both read from a Slurm job array (`SLURM_ARRAY_TASK_ID`, `SLURM_ARRAY_TASK_COUNT`).
+    Scheduler {
+        /// The index K.
+        index: u64,
+        /// The count N.
+        count: u64,
+    },
+}
+
+/// Why a shard that was to be read from the environment is not there.
+///
+/// ```
+/// use trigrasp::output::ShardEnvProblem;
+/// assert_eq!(ShardEnvProblem::CountWithoutIndex.setting(), trigrasp::Setting::Shards);
+/// assert!(ShardEnvProblem::NoScheduler.to_string().starts_with("shard: no scheduler shard"));
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum ShardEnvProblem {
+    /// The shard count was given, but neither `JOB_COMPLETION_INDEX` nor
+    /// `SLURM_ARRAY_TASK_ID` holds the index.
+    CountWithoutIndex,
+    /// `SLURM_ARRAY_TASK_ID` is set but `SLURM_ARRAY_TASK_COUNT` is not: the count is
+    /// missing.
+    SlurmIndexWithoutCount,
+    /// Only `JOB_COMPLETION_INDEX` (a Kubernetes Indexed Job) is set: the count is
+    /// missing.
+    IndexWithoutCount,
+    /// No scheduler variable is set.
+    NoScheduler,
+}
+
+impl ShardEnvProblem {
+    /// The setting that asked for the environment: [`Setting::Shards`] for
+    /// [`ShardEnvProblem::CountWithoutIndex`], else [`Setting::Shard`].
+    pub fn setting(self) -> Setting {
+        match self {
+            ShardEnvProblem::CountWithoutIndex => Setting::Shards,
+            _ => Setting::Shard,
+        }
+    }
+}
+
+impl std::fmt::Display for ShardEnvProblem {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let problem = match self {
+            ShardEnvProblem::CountWithoutIndex => {
+                "needs the shard index in JOB_COMPLETION_INDEX or SLURM_ARRAY_TASK_ID"
+            }
+            ShardEnvProblem::SlurmIndexWithoutCount => {
+                "SLURM_ARRAY_TASK_ID is set but SLURM_ARRAY_TASK_COUNT is not: the shard count \
+                 is missing"
+            }
+            ShardEnvProblem::IndexWithoutCount => {
+                "JOB_COMPLETION_INDEX (a Kubernetes Indexed Job) gives the shard index but not \
+                 the count"
+            }
+            ShardEnvProblem::NoScheduler => {
+                "no scheduler shard in the environment (a Slurm job array sets \
+                 SLURM_ARRAY_TASK_ID and SLURM_ARRAY_TASK_COUNT; a Kubernetes Indexed Job sets \
+                 JOB_COMPLETION_INDEX, with a shard count)"
+            }
+        };
+        write!(f, "{}: {problem}", self.setting())
+    }
 }
 
 /// The environment variables a shard is read from, when a flag asks for it
@@ -58,30 +140,35 @@ impl Shard {
     /// The whole run: shard 0 of 1.
     pub const WHOLE: Shard = Shard { index: 0, count: 1 };
 
-    /// Shard `index` of `count`; `option` names the source in errors (exit code 2).
-    pub fn new(index: u64, count: u64, option: &str) -> Result<Self, Error> {
+    /// Shard `index` of `count`; `setting` names the source in errors (exit code 2).
+    pub fn new(index: u64, count: u64, setting: Setting) -> Result<Self, Error> {
         if count == 0 {
             return Err(Error::usage(
-                option,
+                setting,
                 "the shard count N must be at least 1".into(),
             ));
         }
         if index >= count {
             return Err(Error::usage(
-                option,
+                setting,
                 format!("shard index {index} is not below the shard count {count}"),
             ));
         }
         Ok(Self { index, count })
     }
 
-    /// Parses `K/N` (errors name `--shard`).
+    /// Parses `K/N` (errors name [`Setting::Shard`]).
     pub fn parse(spec: &str) -> Result<Self, Error> {
-        let bad = || Error::usage("--shard", format!("{spec:?} is not K/N (e.g. 3/8) or auto"));
+        let bad = || {
+            Error::usage(
+                Setting::Shard,
+                format!("{spec:?} is not K/N (e.g. 3/8) or auto"),
+            )
+        };
         let (k, n) = spec.split_once('/').ok_or_else(bad)?;
         let k: u64 = k.trim().parse().map_err(|_| bad())?;
         let n: u64 = n.trim().parse().map_err(|_| bad())?;
-        Self::new(k, n, "--shard")
+        Self::new(k, n, Setting::Shard)
     }
 
     /// The shard a run was asked for, or `None` (the whole run). Only the flags decide
@@ -96,7 +183,9 @@ impl Shard {
     /// - neither: `None`, whatever the environment holds (an array task may well be a
     ///   whole run of its own, e.g. one per load ratio).
     ///
-    /// `env` looks a variable up. Errors name the flag (exit code 2).
+    /// `env` looks a variable up. Errors name the setting (exit code 2): an
+    /// [`Error::Usage`], [`Error::Conflicting`] for both `K/N` and a count, or
+    /// [`Error::ShardEnvironment`] when the environment lacks what was asked of it.
     ///
     /// ```
     /// use trigrasp::output::Shard;
@@ -130,26 +219,27 @@ impl Shard {
             Some("auto") => true,
             Some(spec) => {
                 if shards.is_some() {
-                    return Err(Error::usage(
-                        "--shards",
-                        "give --shard K/N or --shards N, not both".into(),
-                    ));
+                    return Err(Error::Conflicting {
+                        setting: Setting::Shards,
+                        with: Setting::Shard,
+                    });
                 }
                 return Ok(Some(ShardChoice {
                     shard: Self::parse(spec)?,
-                    source: format!("--shard {spec}"),
+                    source: ShardSource::Given(spec.to_string()),
                 }));
             }
         };
-        let num = |var: &str| -> Result<Option<u64>, Error> {
+        let num = |var: &'static str| -> Result<Option<u64>, Error> {
             match env(var) {
                 None => Ok(None),
                 Some(v) if v.trim().is_empty() => Ok(None),
-                Some(v) => v
-                    .trim()
-                    .parse()
-                    .map(Some)
-                    .map_err(|_| Error::usage(var, format!("{v:?} is not a whole number"))),
+                Some(v) => v.trim().parse().map(Some).map_err(|_| {
+                    Error::usage(
+                        Setting::EnvironmentVariable(var),
+                        format!("{v:?} is not a whole number"),
+                    )
+                }),
             }
         };
         if let Some(n) = shards {
@@ -157,19 +247,17 @@ impl Shard {
                 Some(k) => (SHARD_ENV[2], k),
                 None => (
                     SHARD_ENV[0],
-                    num(SHARD_ENV[0])?.ok_or_else(|| {
-                        Error::usage(
-                            "--shards",
-                            "needs the shard index in JOB_COMPLETION_INDEX or \
-                             SLURM_ARRAY_TASK_ID (or give --shard K/N)"
-                                .into(),
-                        )
-                    })?,
+                    num(SHARD_ENV[0])?
+                        .ok_or(Error::ShardEnvironment(ShardEnvProblem::CountWithoutIndex))?,
                 ),
             };
             return Ok(Some(ShardChoice {
-                shard: Self::new(k, n, "--shards")?,
-                source: format!("--shards {n}, {var}={k}"),
+                shard: Self::new(k, n, Setting::Shards)?,
+                source: ShardSource::Count {
+                    count: n,
+                    variable: var,
+                    index: k,
+                },
             }));
         }
         if !auto {
@@ -177,28 +265,16 @@ impl Shard {
         }
         match (num(SHARD_ENV[0])?, num(SHARD_ENV[1])?) {
             (Some(k), Some(n)) => Ok(Some(ShardChoice {
-                shard: Self::new(k, n, "--shard")?,
-                source: format!("--shard auto: {}={k}, {}={n}", SHARD_ENV[0], SHARD_ENV[1]),
+                shard: Self::new(k, n, Setting::Shard)?,
+                source: ShardSource::Scheduler { index: k, count: n },
             })),
-            (Some(_), None) => Err(Error::usage(
-                "--shard",
-                "auto: SLURM_ARRAY_TASK_ID is set but SLURM_ARRAY_TASK_COUNT is not; \
-                 give --shards N"
-                    .into(),
+            (Some(_), None) => Err(Error::ShardEnvironment(
+                ShardEnvProblem::SlurmIndexWithoutCount,
             )),
-            _ if num(SHARD_ENV[2])?.is_some() => Err(Error::usage(
-                "--shard",
-                "auto: JOB_COMPLETION_INDEX (a Kubernetes Indexed Job) gives the shard \
-                 index but not the count; add --shards N"
-                    .into(),
-            )),
-            _ => Err(Error::usage(
-                "--shard",
-                "auto: no scheduler shard in the environment (a Slurm job array sets \
-                 SLURM_ARRAY_TASK_ID and SLURM_ARRAY_TASK_COUNT; a Kubernetes Indexed Job \
-                 sets JOB_COMPLETION_INDEX, used with --shards N); give --shard K/N"
-                    .into(),
-            )),
+            _ if num(SHARD_ENV[2])?.is_some() => {
+                Err(Error::ShardEnvironment(ShardEnvProblem::IndexWithoutCount))
+            }
+            _ => Err(Error::ShardEnvironment(ShardEnvProblem::NoScheduler)),
         }
     }
 

@@ -7,7 +7,7 @@ use std::sync::{Arc, Mutex};
 use trigrasp_core::Polygon;
 
 use super::convex_pieces;
-use crate::Error;
+use crate::{Error, Setting};
 
 /// The most vertices of a non-convex object that is simulated (`validate`, `sweep --sim`,
 /// `calibrate`). Its convex decomposition ([`convex_pieces`]) grows as `n³`; measured on
@@ -26,7 +26,7 @@ pub const SIMULATED_SIZE_RANGE: (f64, f64) = (1e-6, 1e11);
 
 /// Refuses to simulate a non-convex object of more than [`MAX_SIMULATED_VERTICES`]
 /// vertices, or an object whose size `ρ` is outside [`SIMULATED_SIZE_RANGE`]
-/// ([`Error::Usage`] naming `SCENARIO`, exit code 2).
+/// ([`Error::Usage`] naming [`Setting::Scenario`], exit code 2).
 ///
 /// ```
 /// use nalgebra::Point2;
@@ -48,7 +48,7 @@ pub fn check_simulated_polygon(polygon: &Polygon) -> Result<(), Error> {
     let (lo, hi) = SIMULATED_SIZE_RANGE;
     if !(lo..=hi).contains(&rho) {
         return Err(Error::Usage {
-            option: "SCENARIO".into(),
+            setting: Setting::Scenario,
             problem: format!(
                 "the object's size (largest centroid-to-vertex distance) is {rho:e}, \
                  outside the range the simulation is accurate in, {lo:e} to {hi:e}: \
@@ -60,7 +60,7 @@ pub fn check_simulated_polygon(polygon: &Polygon) -> Result<(), Error> {
         return Ok(());
     }
     Err(Error::Usage {
-        option: "SCENARIO".into(),
+        setting: Setting::Scenario,
         problem: format!(
             "the object is non-convex with {} vertices; a simulated non-convex object may \
              have at most {MAX_SIMULATED_VERTICES} (its convex decomposition grows as n³: \

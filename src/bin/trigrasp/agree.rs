@@ -4,7 +4,7 @@ use anyhow::Context;
 use trigrasp::campaign::agree::{agree, AgreeConfig, AgreeReport};
 use trigrasp::output::io::Output;
 use trigrasp::output::Progress;
-use trigrasp::Error;
+use trigrasp::{Error, Setting};
 use trigrasp_core::Friction;
 
 use crate::print::{print_out, report_text};
@@ -47,18 +47,18 @@ pub(crate) fn run(a: AgreeArgs) -> anyhow::Result<Outcome> {
         keep,
         json,
     } = a;
-    for (option, d) in [
-        ("--min-half-angle", min_half_angle),
-        ("--max-half-angle", max_half_angle),
+    for (setting, d) in [
+        (Setting::MinHalfAngle, min_half_angle),
+        (Setting::MaxHalfAngle, max_half_angle),
     ] {
         Friction::from_half_angle_deg(d).map_err(|e| Error::Usage {
-            option: option.into(),
+            setting,
             problem: e.to_string(),
         })?;
     }
     if min_half_angle >= max_half_angle {
         return Err(Error::Usage {
-            option: "--min-half-angle".into(),
+            setting: Setting::MinHalfAngle,
             problem: "must be below --max-half-angle".into(),
         }
         .into());
@@ -73,7 +73,7 @@ pub(crate) fn run(a: AgreeArgs) -> anyhow::Result<Outcome> {
     };
     let mut out = examples
         .as_deref()
-        .map(|e| Output::create_for(e, "--examples"))
+        .map(|e| Output::create_for(e, Setting::Examples))
         .transpose()?;
     let progress = Progress::new(Some(4 * grasps), "agree");
     let report = agree(&config, &progress);

@@ -2,6 +2,7 @@
 
 use trigrasp::output::io::{open_input, refuse_output_over_input, Output};
 use trigrasp::output::Progress;
+use trigrasp::Setting;
 
 use crate::Outcome;
 
@@ -19,7 +20,7 @@ pub(crate) struct AnalyzeArgs {
 /// Streams `--input` through the verdicts into `--output` (committed atomically).
 pub(crate) fn run(a: AnalyzeArgs) -> anyhow::Result<Outcome> {
     let AnalyzeArgs { input, output } = a;
-    refuse_output_over_input(&output, "--output", &[("--input", &input)])?;
+    refuse_output_over_input(&output, Setting::Output, &[(Setting::Input, &input)])?;
     let (reader, label) = open_input(&input)?;
     let mut out = Output::create(&output)?;
     let progress = Progress::new(None, "analyze");

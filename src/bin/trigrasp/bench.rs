@@ -1,7 +1,7 @@
 //! `trigrasp bench`: what each test and measure costs per grasp here.
 
 use trigrasp::campaign::bench::{bench, BenchConfig};
-use trigrasp::Error;
+use trigrasp::{Error, Setting};
 
 use crate::print::{print_out, report_text};
 use crate::Outcome;
@@ -32,7 +32,7 @@ pub(crate) fn run(a: BenchArgs) -> anyhow::Result<Outcome> {
     } = a;
     if grasps == 0 || grasps > MAX_BENCH_GRASPS {
         return Err(Error::Usage {
-            option: "--grasps".into(),
+            setting: Setting::Grasps,
             problem: format!("must be in 1..={MAX_BENCH_GRASPS}, got {grasps}"),
         }
         .into());

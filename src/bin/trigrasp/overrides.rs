@@ -1,7 +1,7 @@
 //! The scenario as a command reads it, and the flags that override it: friction,
 //! load ratio, grasp and wrench counts, with the notes and warnings they call for.
 
-use trigrasp::{input::Scenario, Error};
+use trigrasp::{input::Scenario, Error, Setting};
 use trigrasp_core::Friction;
 
 use crate::args::FrictionArgs;
@@ -25,17 +25,17 @@ pub(crate) fn load_scenario(path: &std::path::Path) -> Result<(Scenario, String)
 /// row's friction). A half-angle below 1° is accepted with a warning: it looks like a
 /// friction coefficient given as degrees.
 pub(crate) fn friction_or(args: FrictionArgs, default: Friction) -> Result<Friction, Error> {
-    let usage = |option: &str, e: trigrasp_core::FrictionError| Error::Usage {
-        option: option.into(),
+    let usage = |setting: Setting, e: trigrasp_core::FrictionError| Error::Usage {
+        setting,
         problem: e.to_string(),
     };
     match (args.half_angle, args.mu) {
         (Some(d), _) => {
-            let f = Friction::from_half_angle_deg(d).map_err(|e| usage("--half-angle", e))?;
+            let f = Friction::from_half_angle_deg(d).map_err(|e| usage(Setting::HalfAngle, e))?;
             warn_small_half_angle("--half-angle", d);
             Ok(f)
         }
-        (None, Some(mu)) => Friction::from_mu(mu).map_err(|e| usage("--mu", e)),
+        (None, Some(mu)) => Friction::from_mu(mu).map_err(|e| usage(Setting::Mu, e)),
         (None, None) => Ok(default),
     }
 }
@@ -64,7 +64,7 @@ pub(crate) fn sim_config(
     if let Some(r) = load_ratio {
         sim.load_ratio = r;
         sim.validate().map_err(|e| Error::Usage {
-            option: "--load-ratio".into(),
+            setting: Setting::LoadRatio,
             problem: e.problem,
         })?;
     }
@@ -75,7 +75,7 @@ pub(crate) fn sim_config(
 pub(crate) fn checked_wrenches(wrenches: usize) -> Result<usize, Error> {
     if wrenches == 0 || wrenches > 1 << 16 {
         return Err(Error::Usage {
-            option: "--wrenches".into(),
+            setting: Setting::Wrenches,
             problem: format!("must be in 1..=65536, got {wrenches}"),
         });
     }
@@ -87,7 +87,7 @@ pub(crate) fn checked_wrenches(wrenches: usize) -> Result<usize, Error> {
 pub(crate) fn checked_grasps(grasps: u64) -> Result<u64, Error> {
     if grasps == 0 {
         return Err(Error::Usage {
-            option: "--grasps".into(),
+            setting: Setting::Grasps,
             problem: "must be at least 1".into(),
         });
     }
@@ -131,7 +131,7 @@ pub(crate) fn explicit_count(sc: &Scenario, grasps: Option<u64>) -> Result<u64, 
     let m = sc.grasps.len() as u64;
     if m == 0 {
         return Err(Error::Usage {
-            option: "--explicit".into(),
+            setting: Setting::Explicit,
             problem: "the scenario has no [[grasps]] to sweep".into(),
         });
     }

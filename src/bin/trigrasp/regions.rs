@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use nalgebra::Point2;
-use trigrasp::{input::Scenario, Error};
+use trigrasp::{input::Scenario, Error, Setting};
 use trigrasp_core::Grasp;
 
 use crate::args::FrictionArgs;
@@ -36,11 +36,11 @@ pub(crate) fn intervals_of(
 ) -> anyhow::Result<Vec<(Point2<f64>, Point2<f64>)>> {
     let found =
         trigrasp::evaluate::grasp_regions(&sc.polygon, grasp).map_err(|e| Error::Usage {
-            option: "--regions".into(),
+            setting: Setting::Regions,
             problem: format!("grasp {id}: {e}"),
         })?;
     let (edges, r) = found.ok_or_else(|| Error::Usage {
-        option: "--regions".into(),
+        setting: Setting::Regions,
         problem: format!("grasp {id} is not force closure, so it has no independent regions"),
     })?;
     Ok(trigrasp::evaluate::edge_intervals(&sc.polygon, edges, &r)

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use anyhow::Context;
 use clap::ArgGroup;
 use trigrasp::output::io::{open_input, Output};
-use trigrasp::Error;
+use trigrasp::{Error, Setting};
 
 use crate::args::FrictionArgs;
 use crate::overrides::{friction_or, load_scenario};
@@ -81,7 +81,7 @@ pub(crate) fn run(a: RenderArgs) -> anyhow::Result<Outcome> {
         }
         (None, Some(file)) => {
             let id = id.ok_or_else(|| Error::Usage {
-                option: "--id".into(),
+                setting: Setting::Id,
                 problem: "--input needs the --id of the row to draw".into(),
             })?;
             let (reader, label) = open_input(&file)?;
@@ -96,28 +96,28 @@ pub(crate) fn run(a: RenderArgs) -> anyhow::Result<Outcome> {
         }
         (None, None) => {
             return Err(Error::Usage {
-                option: "SCENARIO".into(),
+                setting: Setting::Scenario,
                 problem: "give a scenario file or --input".into(),
             }
             .into())
         }
     };
     let svg = trigrasp::picture::render_svg(&picture, &trigrasp::picture::RenderConfig::default())?;
-    let inputs: Vec<(&str, &str)> = [
-        ("SCENARIO", scenario_name.as_deref()),
-        ("--input", input_name.as_deref()),
+    let inputs: Vec<(Setting, &str)> = [
+        (Setting::Scenario, scenario_name.as_deref()),
+        (Setting::Input, input_name.as_deref()),
     ]
     .into_iter()
     .filter_map(|(o, p)| p.map(|p| (o, p)))
     .collect();
-    trigrasp::output::io::refuse_output_over_input(output, "--output", &inputs)?;
+    trigrasp::output::io::refuse_output_over_input(output, Setting::Output, &inputs)?;
     // render writes SVG only: a `.png` name would hold SVG text under a raster name.
     let svg_name = std::path::Path::new(output)
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("svg"));
     if output != "-" && !svg_name {
         return Err(Error::Usage {
-            option: "--output".into(),
+            setting: Setting::Output,
             problem: format!("{output}: render writes SVG only; give a name ending in .svg (or - for standard output)"),
         }
         .into());

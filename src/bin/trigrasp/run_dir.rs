@@ -3,7 +3,9 @@
 
 use trigrasp::output::journal::{write_file_atomic, Mode, JOURNAL_DIR};
 use trigrasp::output::{Shard, ShardChoice};
-use trigrasp::Error;
+use trigrasp::{Error, Setting};
+
+use crate::message::shard_source;
 
 /// `Mode::Resume` with `--resume`, `Mode::Force` with `--force`, else `Mode::Fresh`.
 pub(crate) fn mode(resume: bool, force: bool) -> Mode {
@@ -28,12 +30,15 @@ pub(crate) fn announce_shard(choice: &Option<ShardChoice>, total: u64) {
     };
     let s = c.shard;
     if s.is_whole() {
-        eprintln!("shard {s} ({}): the whole run of {total} grasps", c.source);
+        eprintln!(
+            "shard {s} ({}): the whole run of {total} grasps",
+            shard_source(&c.source)
+        );
     } else {
         eprintln!(
             "shard {s} ({}): {} of the run's {total} grasps (global index {} mod {}); \
              `trigrasp merge` combines the {} shards and checks the [expect] gate",
-            c.source,
+            shard_source(&c.source),
             s.len(total),
             s.index,
             s.count,
@@ -71,7 +76,7 @@ pub(crate) fn record_command(
 pub(crate) fn refuse_dropped_shard_journal(drop_journal: bool, shard: Shard) -> Result<(), Error> {
     if drop_journal && !shard.is_whole() {
         return Err(Error::Usage {
-            option: "--drop-journal".into(),
+            setting: Setting::DropJournal,
             problem: "not with a shard: merge needs each shard's journal".into(),
         });
     }

@@ -12,7 +12,7 @@ use trigrasp::campaign::sample::{
 use trigrasp::output::io::{refuse_output_over_input, Output};
 use trigrasp::output::journal::{Mode, JOURNAL_DIR};
 use trigrasp::output::{OutputDir, Progress, ShardChoice};
-use trigrasp::Error;
+use trigrasp::{Error, Setting};
 
 use crate::args::{FrictionArgs, ShardArgs};
 use crate::gates::{gate_outcome, note_unchecked, SAMPLE_GATE_KEYS};
@@ -85,7 +85,7 @@ pub(crate) fn run(a: SampleArgs) -> anyhow::Result<Outcome> {
     let seed = seed.unwrap_or(sc.sampling.seed);
     check_sample_grasps(grasps, verdicts_only)?;
     if let (Some(o), Some(sc)) = (output.as_deref(), scenario.to_str()) {
-        refuse_output_over_input(o, "--output", &[("SCENARIO", sc)])?;
+        refuse_output_over_input(o, Setting::Output, &[(Setting::Scenario, sc)])?;
     }
     let mut out = output.as_deref().map(Output::create).transpose()?;
     let to_stdout = output.as_deref() == Some("-");
@@ -138,7 +138,7 @@ fn run_dir(a: SampleArgs, shard: ShardChoice, mode: Mode) -> anyhow::Result<Outc
         Some(d) if d != "-" => PathBuf::from(d),
         _ => {
             return Err(Error::Usage {
-                option: "--shard".into(),
+                setting: Setting::Shard,
                 problem: "a sharded sample needs --output DIR (a directory, for merge)".into(),
             }
             .into())

@@ -6,7 +6,7 @@ use trigrasp::campaign::sweep::{
     sweep_identity, sweep_with, HalfAngles, SweepConfig, SweepOutput, SweepSim,
 };
 use trigrasp::output::Progress;
-use trigrasp::Error;
+use trigrasp::{Error, Setting};
 
 use crate::args::ShardArgs;
 use crate::gates::note_unchecked;
@@ -129,7 +129,7 @@ pub(crate) fn run(a: SweepArgs) -> anyhow::Result<Outcome> {
         (None, Some(spec)) => HalfAngles::parse_mu(&spec)?,
         (None, None) => {
             return Err(Error::Usage {
-                option: "--half-angles".into(),
+                setting: Setting::HalfAngles,
                 problem: "give --half-angles or --mu".into(),
             }
             .into())

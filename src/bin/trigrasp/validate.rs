@@ -7,7 +7,7 @@ use trigrasp::campaign::validate::{
     ValidateConfig, ValidateOutput,
 };
 use trigrasp::output::Progress;
-use trigrasp::Error;
+use trigrasp::{Error, Setting};
 
 use crate::args::{FrictionArgs, ShardArgs};
 use crate::gates::{gate_outcome, note_unchecked, VALIDATE_GATE_KEYS};
@@ -116,12 +116,11 @@ pub(crate) fn run(a: ValidateArgs) -> anyhow::Result<Outcome> {
     sc.friction = friction_or(friction, sc.friction)?;
     if friction.given() && shard.as_ref().is_some_and(|c| !c.shard.is_whole()) {
         return Err(Error::Usage {
-            option: if friction.mu.is_some() {
-                "--mu"
+            setting: if friction.mu.is_some() {
+                Setting::Mu
             } else {
-                "--half-angle"
-            }
-            .into(),
+                Setting::HalfAngle
+            },
             problem: "not with a shard: merge takes the friction from the scenario file; \
                       put it in the scenario's [friction] instead"
                 .into(),
@@ -132,14 +131,14 @@ pub(crate) fn run(a: ValidateArgs) -> anyhow::Result<Outcome> {
     trigrasp::sim::check_simulated_polygon(&sc.polygon)?;
     if !(0.0..1.0).contains(&band) {
         return Err(Error::Usage {
-            option: "--band".into(),
+            setting: Setting::Band,
             problem: format!("must be in [0, 1), got {band}"),
         }
         .into());
     }
     if !(0.0..=0.1).contains(&slide) {
         return Err(Error::Usage {
-            option: "--slide".into(),
+            setting: Setting::Slide,
             problem: format!("must be in [0, 0.1] (of the object's size), got {slide}"),
         }
         .into());

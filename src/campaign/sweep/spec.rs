@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::Error;
+use crate::{Error, Setting};
 
 /// The most half-angles one sweep evaluates.
 pub const MAX_HALF_ANGLES: usize = 1000;
@@ -50,12 +50,12 @@ pub struct HalfAngles {
 
 impl HalfAngles {
     /// Parses and validates `FROM:TO:STEP` or a list `A,B,C`; errors name
-    /// `--half-angles`.
+    /// [`Setting::HalfAngles`].
     pub fn parse(spec: &str) -> Result<Self, Error> {
         if !spec.contains(':') {
             let values = list(
                 spec,
-                "--half-angles",
+                Setting::HalfAngles,
                 "half-angles in degrees, in (0, 90)",
                 |x| x > 0.0 && x < 90.0,
             )?;
@@ -65,12 +65,12 @@ impl HalfAngles {
     }
 
     /// Parses friction coefficients `FROM:TO:STEP` or `A,B,C` (each > 0, finite) into the
-    /// half-angles `atan(mu)` in degrees; errors name `--mu`.
+    /// half-angles `atan(mu)` in degrees; errors name [`Setting::Mu`].
     pub fn parse_mu(spec: &str) -> Result<Self, Error> {
         let mus = if spec.contains(':') {
             let parts: Vec<&str> = spec.split(':').collect();
             let bad = |problem: String| Error::Usage {
-                option: "--mu".into(),
+                setting: Setting::Mu,
                 problem,
             };
             let [from, to, step] = parts[..] else {
@@ -95,7 +95,9 @@ impl HalfAngles {
                 .map(|k| (((from + k as f64 * step) * 1e9).round() / 1e9).clamp(from, to))
                 .collect()
         } else {
-            list(spec, "--mu", "friction coefficients, positive", |x| x > 0.0)?
+            list(spec, Setting::Mu, "friction coefficients, positive", |x| {
+                x > 0.0
+            })?
         };
         let values = mus
             .iter()
@@ -103,14 +105,14 @@ impl HalfAngles {
                 trigrasp_core::Friction::from_mu(mu)
                     .map(|f| f.half_angle_deg())
                     .map_err(|e| Error::Usage {
-                        option: "--mu".into(),
+                        setting: Setting::Mu,
                         problem: format!("{mu}: {e}"),
                     })
             })
             .collect::<Result<Vec<f64>, Error>>()?;
         if values.windows(2).any(|w| w[0] >= w[1]) {
             return Err(Error::Usage {
-                option: "--mu".into(),
+                setting: Setting::Mu,
                 problem: format!("{spec}: two coefficients give the same half-angle"),
             });
         }
@@ -129,7 +131,7 @@ impl HalfAngles {
     /// Parses and validates `FROM:TO:STEP`.
     fn parse_range(spec: &str) -> Result<Self, Error> {
         let bad = |problem: String| Error::Usage {
-            option: "--half-angles".into(),
+            setting: Setting::HalfAngles,
             problem,
         };
         let parts: Vec<&str> = spec.split(':').collect();
@@ -185,12 +187,14 @@ impl HalfAngles {
 }
 
 /// A list `A,B,C` of strictly ascending numbers that `ok` accepts (`what` says which),
-/// at most [`MAX_HALF_ANGLES`]; errors name `option`.
-fn list(spec: &str, option: &str, what: &str, ok: impl Fn(f64) -> bool) -> Result<Vec<f64>, Error> {
-    let bad = |problem: String| Error::Usage {
-        option: option.into(),
-        problem,
-    };
+/// at most [`MAX_HALF_ANGLES`]; errors name `setting`.
+fn list(
+    spec: &str,
+    setting: Setting,
+    what: &str,
+    ok: impl Fn(f64) -> bool,
+) -> Result<Vec<f64>, Error> {
+    let bad = |problem: String| Error::Usage { setting, problem };
     let mut values = Vec::new();
     for s in spec.split(',') {
         match s.trim().parse::<f64>() {

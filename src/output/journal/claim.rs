@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use crate::Error;
+use crate::{Error, Setting};
 
 use super::manifest::{read_manifest, Manifest};
 use super::{JOURNAL_DIR, MANIFEST_FILE};
@@ -24,24 +24,26 @@ pub enum Mode {
 /// `sample --shard`, `merge`) before it writes anything: whether `dir` may receive a run
 /// of `command` in `mode`. Returns the manifest the directory holds, if any.
 ///
-/// Refused, as [`Error::Usage`] naming `--output` or `--resume` (exit code 2), changing
-/// nothing:
-/// - `dir` exists and is not a directory;
-/// - `dir` holds a run of another command (its files would be mixed with this one's),
-///   whatever the mode;
-/// - [`Mode::Fresh`] and `dir` holds a run of `command`, finished or not (`--resume`
-///   continues or reuses it, `--force` replaces it);
-/// - [`Mode::Resume`] and `dir` holds no run.
+/// Refused, changing nothing (exit code 2 in the binary):
+/// - `dir` exists and is not a directory, or holds a run of another command (its files
+///   would be mixed with this one's), whatever the mode: [`Error::Usage`] naming
+///   [`Setting::Output`];
+/// - [`Mode::Fresh`] and `dir` holds a run of `command`, finished or not
+///   ([`Mode::Resume`] continues or reuses it, [`Mode::Force`] replaces it):
+///   [`Error::RunHeld`], saying how far that run got;
+/// - [`Mode::Resume`] and `dir` holds no run: [`Error::Usage`] naming [`Setting::Resume`].
 ///
 /// ```
 /// use trigrasp::output::journal::{claim, Mode};
 /// let d = tempfile::tempdir()?;
 /// assert!(claim(d.path(), "sweep", Mode::Fresh, true)?.is_none()); // an empty directory
-/// assert!(claim(d.path(), "sweep", Mode::Resume, true).is_err()); // nothing to resume
+/// let err = claim(d.path(), "sweep", Mode::Resume, true).unwrap_err(); // nothing to resume
+/// assert!(err.to_string().starts_with("resume: "));
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 ///
-/// `resumable` says whether the command has `--resume` (the message suggests it then).
+/// `resumable` says whether the command can resume a run (the binary's message suggests
+/// it then); it is carried in [`Error::RunHeld`].
 pub fn claim(
     dir: &Path,
     command: &str,
@@ -50,7 +52,7 @@ pub fn claim(
 ) -> Result<Option<Manifest>, Error> {
     if dir.exists() && !dir.is_dir() {
         return Err(Error::usage(
-            "--output",
+            Setting::Output,
             format!("{} exists and is not a directory", dir.display()),
         ));
     }
@@ -61,52 +63,68 @@ pub fn claim(
         }
         return Ok(None);
     };
-    let state = if m.complete {
-        "a finished"
+    let held = if m.complete {
+        RunState::Finished
     } else {
-        "an unfinished"
+        RunState::Unfinished {
+            units_done: m.units_done,
+        }
     };
     if m.identity.command != command {
         return Err(Error::usage(
-            "--output",
+            Setting::Output,
             format!(
-                "{} holds {state} {} run; {command} does not write into another command's \
+                "{} holds {} {} run; {command} does not write into another command's \
                  run directory: choose another directory, or remove that one",
                 dir.display(),
+                held.article(),
                 m.identity.command
             ),
         ));
     }
     if mode == Mode::Fresh {
-        let problem = if !resumable {
-            format!(
-                "{} holds {state} {command} run; add --force to replace it, or choose \
-                 another directory",
-                dir.display()
-            )
-        } else if m.complete {
-            format!(
-                "{} holds a finished {command} run; add --resume to keep it (with the same \
-                 parameters there is nothing to redo), --force to replace it, or choose \
-                 another directory",
-                dir.display()
-            )
-        } else {
-            format!(
-                "{} holds an unfinished {command} run ({} units done); add --resume to \
-                 continue it, --force to replace it, or choose another directory",
-                dir.display(),
-                m.units_done
-            )
-        };
-        return Err(Error::usage("--output", problem));
+        return Err(Error::RunHeld {
+            dir: dir.to_path_buf(),
+            command: command.to_string(),
+            held,
+            resumable,
+        });
     }
     Ok(Some(m))
 }
 
+/// How far a run that a directory holds got.
+///
+/// ```
+/// use trigrasp::output::journal::RunState;
+/// assert_eq!(RunState::Finished.article(), "a finished");
+/// assert_eq!(RunState::Unfinished { units_done: 3 }.article(), "an unfinished");
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum RunState {
+    /// The run finished.
+    Finished,
+    /// The run stopped (killed, interrupted) before it finished.
+    Unfinished {
+        /// Units committed.
+        units_done: u64,
+    },
+}
+
+impl RunState {
+    /// `a finished` or `an unfinished`, for a sentence.
+    pub fn article(self) -> &'static str {
+        match self {
+            RunState::Finished => "a finished",
+            RunState::Unfinished { .. } => "an unfinished",
+        }
+    }
+}
+
 pub(super) fn no_run_to_resume(dir: &Path) -> Error {
     Error::usage(
-        "--resume",
+        Setting::Resume,
         format!(
             "{} holds no run to resume (no {JOURNAL_DIR}/{MANIFEST_FILE})",
             dir.display()

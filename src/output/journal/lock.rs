@@ -5,7 +5,7 @@ use std::fs::{self, File, OpenOptions};
 use std::path::Path;
 
 use crate::output::temp::no_locks_here;
-use crate::Error;
+use crate::{Error, Setting};
 
 use super::claim::{claim, no_run_to_resume, Mode};
 use super::manifest::Manifest;
@@ -35,8 +35,8 @@ impl RunLock {
     /// Takes the lock of the run directory `dir` (whose [`JOURNAL_DIR`] must exist),
     /// without waiting.
     ///
-    /// Edge cases: a lock held by another process (or another handle) is an
-    /// [`Error::Usage`] naming `--output` (exit code 2); on a file system without locks
+    /// Edge cases: a lock held by another process (or another handle) is
+    /// [`Error::RunInUse`] (exit code 2 in the binary); on a file system without locks
     /// (`ENOLCK`, `ENOSYS`, `EOPNOTSUPP`: some network file systems) the run goes on
     /// unlocked, as it did before locks existed.
     pub fn acquire(dir: &Path) -> Result<Self, Error> {
@@ -50,14 +50,9 @@ impl RunLock {
             .map_err(|e| Error::io(&path, e))?;
         match file.try_lock() {
             Ok(()) => Ok(Self { _file: Some(file) }),
-            Err(fs::TryLockError::WouldBlock) => Err(Error::usage(
-                "--output",
-                format!(
-                    "{} is in use by another trigrasp run (it holds {JOURNAL_DIR}/{LOCK_FILE}); \
-                     wait for it to finish, or stop it, then --resume",
-                    dir.display()
-                ),
-            )),
+            Err(fs::TryLockError::WouldBlock) => Err(Error::RunInUse {
+                dir: dir.to_path_buf(),
+            }),
             Err(fs::TryLockError::Error(e)) if no_locks_here(&e) => Ok(Self { _file: None }),
             Err(fs::TryLockError::Error(e)) => Err(Error::io(&path, e)),
         }
@@ -87,14 +82,14 @@ pub(crate) fn open_run_dir(
 ) -> Result<(RunLock, Option<Manifest>), Error> {
     if dir.as_os_str().is_empty() {
         return Err(Error::usage(
-            "--output",
+            Setting::Output,
             "an empty path is not a directory".into(),
         ));
     }
     crate::output::nofollow::refuse_symlinks(dir)?;
     if dir.exists() && !dir.is_dir() {
         return Err(Error::usage(
-            "--output",
+            Setting::Output,
             format!("{} exists and is not a directory", dir.display()),
         ));
     }

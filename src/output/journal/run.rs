@@ -10,7 +10,7 @@ use serde::Serialize;
 
 use crate::output::checksum::{FileSum, SummedFile};
 use crate::output::temp::remove_stray_temps;
-use crate::Error;
+use crate::{Error, Setting};
 
 use super::claim::{no_run_to_resume, Mode};
 use super::identity::RunIdentity;
@@ -37,10 +37,11 @@ impl Journal {
     /// (after [`Journal::finish`]): a second writer is refused while this one runs.
     ///
     /// Edge cases: a directory in use, whatever [`claim`](super::claim) refuses, and [`Mode::Resume`]
-    /// on a run of another format, another identity, or with a data file that does not
-    /// match its recorded length and checksum (edited, cut, replaced), are
-    /// [`Error::Usage`] errors naming `--output` / `--resume` (exit code 2), and change
-    /// nothing.
+    /// on a run of another format ([`Error::Usage`] naming [`Setting::Resume`]), another
+    /// identity ([`Error::ResumeMismatch`]), a dropped journal ([`Error::JournalDropped`]),
+    /// or with a data file that does not match its recorded length and checksum (edited,
+    /// cut, replaced: [`Error::Usage`] naming [`Setting::Resume`]), are refused (exit code
+    /// 2 in the binary), and change nothing.
     pub fn open(
         dir: &Path,
         identity: &RunIdentity,
@@ -58,7 +59,7 @@ impl Journal {
                 };
                 if manifest.format != MANIFEST_FORMAT {
                     return Err(Error::usage(
-                        "--resume",
+                        Setting::Resume,
                         format!(
                             "{} was written in journal format {}, this trigrasp writes {}",
                             dir.display(),
@@ -68,25 +69,15 @@ impl Journal {
                     ));
                 }
                 if manifest.identity != *identity || manifest.identity_hash != identity.hash() {
-                    return Err(Error::usage(
-                        "--resume",
-                        format!(
-                            "{} was made by a different run ({} differs); rerun it without \
-                             --resume into another directory",
-                            dir.display(),
-                            identity.difference(&manifest.identity)
-                        ),
-                    ));
+                    return Err(Error::ResumeMismatch {
+                        dir: dir.to_path_buf(),
+                        difference: identity.difference(&manifest.identity),
+                    });
                 }
                 if manifest.journal_dropped {
-                    return Err(Error::usage(
-                        "--resume",
-                        format!(
-                            "{} holds a finished run whose journal was dropped: its results \
-                             are final and there is nothing to resume (--force makes it again)",
-                            dir.display()
-                        ),
-                    ));
+                    return Err(Error::JournalDropped {
+                        dir: dir.to_path_buf(),
+                    });
                 }
                 if manifest.units_done == 0 && !manifest.complete {
                     // Nothing of the run is committed, not even what it writes before its
@@ -98,7 +89,8 @@ impl Journal {
                 let mut hashers = Vec::new();
                 for (n, sum) in &manifest.files {
                     let whole = !names.contains(n);
-                    let h = crate::output::checksum::verify(&dir.join(n), sum, whole, "--resume")?;
+                    let h =
+                        crate::output::checksum::verify(&dir.join(n), sum, whole, Setting::Resume)?;
                     hashers.push((n.clone(), h));
                 }
                 remove_stray_temps(dir, true)?;
@@ -110,7 +102,7 @@ impl Journal {
                         .get(n)
                         .zip(hashers.iter().find(|(m, _)| m == n).map(|(_, h)| h.clone()))
                         .ok_or_else(|| {
-                            Error::usage("--resume", format!("the manifest does not list {n}"))
+                            Error::usage(Setting::Resume, format!("the manifest does not list {n}"))
                         })?;
                     let p = dir.join(n);
                     crate::output::nofollow::refuse_symlink(&p)?;

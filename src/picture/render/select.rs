@@ -6,7 +6,7 @@ use trigrasp_core::{Friction, Grasp};
 
 use crate::input::bounded::csv_error;
 use crate::input::csvrow::GraspCsv;
-use crate::{grasps::random_grasp, input::GraspRow, input::Scenario, Error};
+use crate::{grasps::random_grasp, input::GraspRow, input::Scenario, Error, Setting};
 
 /// A scenario's grasp: the explicit grasp with id `which`; else, when `which` is a
 /// number N, grasp N of the scenario's random sample (what `sample` writes with id N,
@@ -43,7 +43,7 @@ pub fn grasp_from_scenario(
                 return Ok(explicit(g));
             }
             w.parse::<u64>().map(sampled).map_err(|_| Error::Usage {
-                option: "--grasp".into(),
+                setting: Setting::Grasp,
                 problem: format!(
                     "{w:?} is neither the id of one of the scenario's [[grasps]] nor a sample index"
                 ),
@@ -81,7 +81,7 @@ pub fn grasp_from_csv(input: impl Read, file: &str, id: &str) -> Result<GraspRow
         }
     }
     Err(Error::Usage {
-        option: "--id".into(),
+        setting: Setting::Id,
         problem: format!("{file} has no row with id {id:?}"),
     })
 }
