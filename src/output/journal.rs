@@ -78,10 +78,12 @@ pub const RECORDS_FILE: &str = "records.jsonl";
 /// is self-contained (`merge` rebuilds summaries and charts from it).
 pub const SCENARIO_FILE: &str = "scenario.toml";
 
-/// The manifest format written by this version; another format is refused on resume.
-/// Format 2 records a [`FileSum`](crate::output::FileSum) (length and BLAKE3) of every data file, where format 1
-/// had lengths only.
-pub const MANIFEST_FORMAT: u32 = 2;
+/// The manifest format written by this version; another format is refused by a resume
+/// and by a merge, naming both formats. Format 2 records a
+/// [`FileSum`](crate::output::FileSum) (length and BLAKE3) of every data file, where
+/// format 1 had lengths only; format 3 names the physics `simulation` in every command's
+/// identity, where format 2's `sweep` called it `sim`.
+pub const MANIFEST_FORMAT: u32 = 3;
 
 /// The largest manifest read back, in bytes.
 pub const MAX_MANIFEST_BYTES: u64 = 16 << 20;

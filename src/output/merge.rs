@@ -29,7 +29,7 @@ use std::io::{BufRead, BufReader, Lines};
 use std::path::{Path, PathBuf};
 
 use crate::output::journal::{
-    fnv1a64, Manifest, Mode, RunIdentity, JOURNAL_DIR, RECORDS_FILE, SCENARIO_FILE,
+    fnv1a64, Manifest, Mode, RunIdentity, JOURNAL_DIR, MANIFEST_FORMAT, RECORDS_FILE, SCENARIO_FILE,
 };
 use crate::{
     input::Scenario, input::MAX_SCENARIO_BYTES, output::OutputDir, output::Shard, Error, Setting,
@@ -86,7 +86,8 @@ fn split_shard(identity: &RunIdentity, dir: &Path) -> Result<(Shard, RunIdentity
 impl ShardSet {
     /// Reads and checks the shard directories (any order).
     ///
-    /// Edge cases: no directory, a directory without a run, an unfinished shard, shards
+    /// Edge cases: no directory, a directory without a run, a shard of another journal
+    /// format ([`MANIFEST_FORMAT`]), an unfinished shard, shards
     /// of different runs (scenario, seed, parameters, version), different shard counts,
     /// a shard given twice, a missing shard, or a scenario copy that does not match its
     /// hash are each refused with a one-line error ([`Error::Usage`] naming
@@ -104,6 +105,15 @@ impl ShardSet {
                     dir.display()
                 ))
             })?;
+            if m.format != MANIFEST_FORMAT {
+                return Err(refuse(format!(
+                    "{} was written in journal format {}, this trigrasp writes {}: merge it \
+                     with the trigrasp that wrote it",
+                    dir.display(),
+                    m.format,
+                    MANIFEST_FORMAT
+                )));
+            }
             if m.journal_dropped {
                 return Err(refuse(format!(
                     "{} is a finished {} run whose journal was dropped: it cannot be merged \

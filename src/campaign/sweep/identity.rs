@@ -5,9 +5,10 @@ use crate::output::journal::{fnv1a64, RunIdentity};
 
 /// The identity of a `sweep` run: the scenario file's bytes (as a hash), the
 /// half-angles (as text, so they compare exactly), the counts, the seed, the `--sim`
-/// settings, `explicit` (absent for random grasps), and the shard (absent for the whole
-/// run). `--json` and the thread count
-/// change nothing written and are not part of it.
+/// settings (`simulation`, the name the scenario file and the other commands' identities
+/// give the physics; `null` without `--sim`), `explicit` (absent for random grasps), and
+/// the shard (absent for the whole run). `--json` and the thread count change nothing
+/// written and are not part of it.
 ///
 /// ```
 /// let c = trigrasp::campaign::sweep::SweepConfig::default();
@@ -15,6 +16,7 @@ use crate::output::journal::{fnv1a64, RunIdentity};
 /// let b = trigrasp::campaign::sweep::sweep_identity(b"name = 'x'", &trigrasp::campaign::sweep::SweepConfig { seed: 2, ..c.clone() });
 /// assert_ne!(a, b);
 /// assert!(a.params.get("shard").is_none());
+/// assert_eq!(a.params["simulation"], serde_json::Value::Null); // no --sim
 /// ```
 pub fn sweep_identity(scenario_source: &[u8], config: &SweepConfig) -> RunIdentity {
     let mut params = serde_json::json!({
@@ -22,7 +24,7 @@ pub fn sweep_identity(scenario_source: &[u8], config: &SweepConfig) -> RunIdenti
         "half_angles": config.half_angles.iter().map(f64::to_string).collect::<Vec<_>>(),
         "grasps": config.grasps,
         "seed": config.seed,
-        "sim": serde_json::to_value(&config.sim).unwrap_or_default(),
+        "simulation": serde_json::to_value(&config.sim).unwrap_or_default(),
     });
     if config.explicit {
         params["explicit"] = serde_json::Value::Bool(true);

@@ -31,7 +31,7 @@ pub fn merge_sweep(
         grasps: set.param("grasps")?,
         seed: set.param("seed")?,
         explicit: set.param::<Option<bool>>("explicit")?.unwrap_or(false),
-        sim: set.param::<Option<SweepSim>>("sim")?,
+        sim: set.param::<Option<SweepSim>>("simulation")?,
         shard: crate::output::Shard::WHOLE,
     };
     let frictions = frictions(&config)?;
