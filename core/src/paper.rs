@@ -215,14 +215,22 @@ pub fn paper_test(grasp: &Grasp) -> PaperOutcome {
 ///
 /// ```
 /// use nalgebra::{Point2, Vector2};
-/// use trigrasp_core::{paper_test, paper_verdict, Contact, Friction, Grasp};
+/// use trigrasp_core::{paper_test, paper_verdict, Contact, Friction, Grasp, Verdict};
 /// let h = 3.0 * 3f64.sqrt() / 2.0;
 /// let c = |x, y, nx, ny| Contact::new(Point2::new(x, y), Vector2::new(nx, ny)).unwrap();
 /// let g = Grasp::new(
 ///     [c(1.5, 0.0, 0.0, 1.0), c(4.5, 0.0, 0.0, 1.0), c(3.0, h, 0.0, -1.0)],
 ///     Friction::from_half_angle_deg(10.0).unwrap(),
 /// );
+/// // The paper's Fig. 8a at 10°: force closure, and the same answer as the full test.
+/// assert_eq!(paper_verdict(&g), Verdict::ForceClosure);
 /// assert_eq!(paper_verdict(&g), paper_test(&g).verdict);
+/// // All three contacts on one edge: no force closure.
+/// let line = Grasp::new(
+///     [c(1.0, 0.0, 0.0, 1.0), c(2.0, 0.0, 0.0, 1.0), c(3.0, 0.0, 0.0, 1.0)],
+///     Friction::from_half_angle_deg(10.0).unwrap(),
+/// );
+/// assert_eq!(paper_verdict(&line), Verdict::None);
 /// ```
 pub fn paper_verdict(grasp: &Grasp) -> Verdict {
     let disposition = dispose(grasp.cones());

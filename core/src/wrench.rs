@@ -205,13 +205,22 @@ fn signed_like(m: f64, verdict: Verdict) -> f64 {
 ///
 /// ```
 /// use nalgebra::{Point2, Vector2};
-/// use trigrasp_core::{wrench_test, wrench_verdict, Contact, Friction, Grasp};
+/// use trigrasp_core::{wrench_test, wrench_verdict, Contact, Friction, Grasp, Verdict};
 /// let c = |x, y, nx, ny| Contact::new(Point2::new(x, y), Vector2::new(nx, ny)).unwrap();
 /// let g = Grasp::new(
 ///     [c(1.0, 0.0, 0.0, 1.0), c(2.0, 0.0, 0.0, 1.0), c(3.0, 0.0, 0.0, 1.0)],
 ///     Friction::from_half_angle_deg(10.0).unwrap(),
 /// );
+/// // Three contacts on one line, all pushing up: no force closure, as the full test says.
+/// assert_eq!(wrench_verdict(&g), Verdict::None);
 /// assert_eq!(wrench_verdict(&g), wrench_test(&g).verdict);
+/// // The paper's Fig. 8a at 10°: force closure.
+/// let h = 3.0 * 3f64.sqrt() / 2.0;
+/// let fig8a = Grasp::new(
+///     [c(1.5, 0.0, 0.0, 1.0), c(4.5, 0.0, 0.0, 1.0), c(3.0, h, 0.0, -1.0)],
+///     Friction::from_half_angle_deg(10.0).unwrap(),
+/// );
+/// assert_eq!(wrench_verdict(&fig8a), Verdict::ForceClosure);
 /// ```
 pub fn wrench_verdict(grasp: &Grasp) -> Verdict {
     classify(&exact_wrenches(grasp), true)

@@ -48,9 +48,15 @@ impl Family {
     /// ```
     /// use trigrasp::grasps::Family;
     /// let a = Family::Star.grasp(3, 17, 1.0, 60.0);
-    /// assert_eq!(a, Family::Star.grasp(3, 17, 1.0, 60.0));
-    /// let d = a.friction.half_angle_deg();
-    /// assert!((1.0..60.0).contains(&d));
+    /// // Grasp 17 of seed 3, on every machine: its half-angle, drawn in [1, 60)…
+    /// assert_eq!(a.friction.half_angle_deg(), 29.926186965332295);
+    /// // … and its first contact, on the star's boundary (trigonometry: to rounding).
+    /// let c = a.contacts[0];
+    /// assert!((c.point.x - -0.4787483440721243).abs() < 1e-12);
+    /// assert!((c.point.y - -0.383672056602711).abs() < 1e-12);
+    /// assert!((c.normal.x - 0.8110273562382374).abs() < 1e-12);
+    /// // Another index, another grasp.
+    /// assert_ne!(a, Family::Star.grasp(3, 18, 1.0, 60.0));
     /// ```
     pub fn grasp(self, seed: u64, index: u64, lo_deg: f64, hi_deg: f64) -> Grasp {
         // Each family has its own key so that the families are independent.

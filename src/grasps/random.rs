@@ -29,6 +29,17 @@ pub fn random_contact(polygon: &Polygon, rng: &mut GraspRng) -> Contact {
 
 /// Grasp number `index` of a campaign: three independent uniform contacts, from the
 /// grasp's own random stream.
+///
+/// ```
+/// use trigrasp::grasps::random_grasp;
+/// use trigrasp_core::{paper_trapezoid, Friction};
+/// let f = Friction::from_half_angle_deg(10.0).unwrap();
+/// let g = random_grasp(&paper_trapezoid(), f, 3, 9);
+/// // Grasp 9 of seed 3, on every machine: its third contact is on the bottom edge.
+/// assert_eq!((g.contacts[2].point.x, g.contacts[2].point.y), (4.092680294311879, 0.0));
+/// assert_eq!(g.friction, f);
+/// assert_ne!(g, random_grasp(&paper_trapezoid(), f, 3, 10)); // another index
+/// ```
 pub fn random_grasp(polygon: &Polygon, friction: Friction, seed: u64, index: u64) -> Grasp {
     random_grasp_keyed(polygon, friction, &StreamKey::new(seed), index)
 }
@@ -47,7 +58,8 @@ pub fn random_grasp(polygon: &Polygon, friction: Friction, seed: u64, index: u64
 /// assert_eq!(at(0), (3.2964802721854145, 2.598076211353316));
 /// assert_eq!(at(1), (5.159786919610552, 1.455291744418479));
 /// assert_eq!(at(2), (4.092680294311879, 0.0));
-/// assert_eq!(g, random_grasp(&p, f, 3, 9));
+/// // The key derived once or per grasp ([`random_grasp`]): the same stream.
+/// assert_eq!(random_grasp(&p, f, 3, 9).contacts[0].point.x, 3.2964802721854145);
 /// ```
 pub fn random_grasp_keyed(
     polygon: &Polygon,
