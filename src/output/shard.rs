@@ -47,6 +47,16 @@ pub struct ShardChoice {
 }
 
 /// How a shard was chosen ([`Shard::resolve`]).
+///
+/// ```
+/// use trigrasp::output::{Shard, ShardSource};
+/// let env = |k: &str| (k == "JOB_COMPLETION_INDEX").then(|| "2".to_string());
+/// let c = Shard::resolve(None, Some(4), env)?.unwrap();
+/// assert_eq!(c.source, ShardSource::Count { count: 4, variable: "JOB_COMPLETION_INDEX", index: 2 });
+/// let c = Shard::resolve(Some(" 1/3 "), None, |_| None)?.unwrap();
+/// assert_eq!(c.source, ShardSource::Given("1/3".into())); // as given, trimmed
+/// # Ok::<(), trigrasp::Error>(())
+/// ```
 #[derive(Clone, Debug, PartialEq, Eq)]
 #[non_exhaustive]
 pub enum ShardSource {
@@ -96,6 +106,11 @@ pub enum ShardEnvProblem {
 impl ShardEnvProblem {
     /// The setting that asked for the environment: [`Setting::Shards`] for
     /// [`ShardEnvProblem::CountWithoutIndex`], else [`Setting::Shard`].
+    ///
+    /// ```
+    /// use trigrasp::{output::ShardEnvProblem, Setting};
+    /// assert_eq!(ShardEnvProblem::IndexWithoutCount.setting(), Setting::Shard);
+    /// ```
     pub fn setting(self) -> Setting {
         match self {
             ShardEnvProblem::CountWithoutIndex => Setting::Shards,

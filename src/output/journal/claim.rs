@@ -113,7 +113,12 @@ pub enum RunState {
 }
 
 impl RunState {
-    /// `a finished` or `an unfinished`, for a sentence.
+    /// `a finished` or `an unfinished`, for a sentence (whatever the units done).
+    ///
+    /// ```
+    /// use trigrasp::output::journal::RunState;
+    /// assert_eq!(RunState::Unfinished { units_done: 0 }.article(), "an unfinished");
+    /// ```
     pub fn article(self) -> &'static str {
         match self {
             RunState::Finished => "a finished",
