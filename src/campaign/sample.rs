@@ -9,11 +9,11 @@ use std::io::Write;
 use rayon::prelude::*;
 use trigrasp_core::{paper_verdicts, Friction, Grasp, Verdict};
 
-use crate::input::csvrow::{frame_fields, framed_grasp_columns, grasp_fields};
+use crate::input::csvrow::{frame_fields, grasp_fields};
+use crate::output::columns::sample_columns;
 use crate::{
     campaign::Tally, evaluate::Evaluation, evaluate::MeasureCollector, evaluate::Measures,
-    evaluate::MEASURE_COLUMNS, grasps::random_grasp_keyed, grasps::StreamKey, input::Scenario,
-    output::Progress, Error,
+    grasps::random_grasp_keyed, grasps::StreamKey, input::Scenario, output::Progress, Error,
 };
 
 pub use dir::{finish_sample_dir, sample_identity, SAMPLE_CSV, SAMPLE_SUMMARY};
@@ -30,42 +30,27 @@ pub const BATCH_GRASPS: u64 = 65_536;
 pub const MAX_MEASURED_GRASPS: u64 = 20_000_000;
 
 /// Refuses a measured sample of more than [`MAX_MEASURED_GRASPS`] grasps in one process
-/// (`grasps` of them; [`Error::Usage`] naming `--grasps`, exit code 2).
+/// (`grasps` of them; [`Error::TooManyMeasured`], exit code 2): the verdicts alone, or
+/// shards, keep the memory bounded.
 ///
 /// ```
 /// assert!(trigrasp::campaign::sample::check_sample_grasps(20_000_000, false).is_ok());
-/// assert!(trigrasp::campaign::sample::check_sample_grasps(20_000_001, false).is_err());
+/// let err = trigrasp::campaign::sample::check_sample_grasps(20_000_001, false).unwrap_err();
+/// assert!(err.to_string().starts_with("grasps: 20000001 grasps with measures is more than 20000000"));
 /// assert!(trigrasp::campaign::sample::check_sample_grasps(1 << 40, true).is_ok());
 /// ```
 pub fn check_sample_grasps(grasps: u64, verdicts_only: bool) -> Result<(), Error> {
     if verdicts_only || grasps <= MAX_MEASURED_GRASPS {
         return Ok(());
     }
-    Err(Error::Usage {
-        option: "--grasps".into(),
-        problem: format!(
-            "{grasps} grasps with measures is more than {MAX_MEASURED_GRASPS} in one process \
-             (the quartiles keep every force-closure grasp's measures in memory); add \
-             --verdicts-only (constant memory), or run it in shards (--shard K/N)"
-        ),
+    Err(Error::TooManyMeasured {
+        grasps,
+        max: MAX_MEASURED_GRASPS,
     })
 }
 
 /// Grasps evaluated together by one thread (the paper's batch path runs on all of them).
 pub const PIECE_GRASPS: u64 = 1024;
-
-/// The output columns of `sample`: the `analyze` input columns with the torque frame of
-/// the measures ([`framed_grasp_columns`]), then the verdicts, then (unless
-/// `verdicts_only`) the exact test's margin and the measures.
-pub fn sample_columns(verdicts_only: bool) -> Vec<&'static str> {
-    let mut c = framed_grasp_columns();
-    c.extend(["paper", "wrench"]);
-    if !verdicts_only {
-        c.push("wrench_margin");
-        c.extend(MEASURE_COLUMNS);
-    }
-    c
-}
 
 /// Draws `grasps` grasps on the scenario's polygon (with `friction`, the scenario's or an
 /// override), evaluates both methods and the measures on all cores, writes one CSV row per

@@ -5,7 +5,6 @@ use std::path::PathBuf;
 use anyhow::Context;
 use trigrasp::evaluate::{best, BestConfig, Objective};
 use trigrasp::input::Scenario;
-use trigrasp::Error;
 
 use crate::args::FrictionArgs;
 use crate::overrides::friction_or;
@@ -59,22 +58,15 @@ pub(crate) fn run(a: BestArgs) -> anyhow::Result<Outcome> {
         tolerance,
         json,
     } = a;
-    let usage = |option: &str, problem: String| Error::Usage {
-        option: option.into(),
-        problem,
-    };
+    // Flags of this command alone: worded here (exit 2 like every usage error).
     if grid == 0 {
-        return Err(usage("--grid", "must be at least 1, got 0".into()).into());
+        anyhow::bail!("--grid: must be at least 1, got 0");
     }
     if starts == 0 {
-        return Err(usage("--starts", "must be at least 1, got 0".into()).into());
+        anyhow::bail!("--starts: must be at least 1, got 0");
     }
     if !(tolerance > 0.0 && tolerance < 0.5) {
-        return Err(usage(
-            "--tolerance",
-            format!("must be in (0, 0.5), got {tolerance}"),
-        )
-        .into());
+        anyhow::bail!("--tolerance: must be in (0, 0.5), got {tolerance}");
     }
     let sc = Scenario::load(&scenario)?;
     let friction = friction_or(half_angle, sc.friction)?;
