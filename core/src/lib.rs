@@ -54,12 +54,14 @@ mod grasp;
 mod measure;
 mod paper;
 mod paper_batch;
+mod perturbation;
 mod polygon;
 mod predicate;
 mod range;
 mod region;
 mod region_box;
 mod resist;
+mod robustness;
 mod trapezoid;
 mod verdict;
 mod wrench;
@@ -89,6 +91,10 @@ pub use measure::{
 };
 pub use paper::{paper_test, paper_verdict, Candidate, CandidatePoint, PaperOutcome, PaperTrace};
 pub use paper_batch::{paper_verdicts, BATCH_LANES};
+pub use perturbation::{
+    boundary_position, perturbed_grasp, slide, BoundaryPosition, Perturbation,
+    MAX_PERTURBED_HALF_ANGLE_DEG, MIN_PERTURBED_HALF_ANGLE_DEG, UNIFORM_SD_TO_HALF_WIDTH,
+};
 pub use polygon::Polygon;
 pub use predicate::{
     cross_sign, det3_sign, orient, orient4_sign, side, Sign, SpanPlane, BOUNDARY_TOLERANCE,
@@ -100,6 +106,7 @@ pub use range::{
 pub use region::{region_pieces, RegionPiece};
 pub use region_box::{BoxVerdict, EdgeGrasp, MAX_SPLIT_DEPTH};
 pub use resist::{escape_wrench, resists};
+pub use robustness::{robust_fc, support_certified, RobustFc, RobustnessError};
 pub use trapezoid::paper_trapezoid;
 pub use verdict::{ParseVerdictError, Verdict};
 pub use wrench::{

@@ -9,6 +9,7 @@ use std::io::Write;
 use rayon::prelude::*;
 use trigrasp_core::{paper_verdicts, Friction, Grasp, Verdict};
 
+use crate::evaluate::{robust_fields, RobustEvaluator, RobustnessConfig, ROBUST_COLUMNS};
 use crate::input::csvrow::{frame_fields, framed_grasp_columns, grasp_fields};
 use crate::{
     campaign::Tally, evaluate::Evaluation, evaluate::MeasureCollector, evaluate::Measures,
@@ -16,7 +17,9 @@ use crate::{
     output::Progress, Error,
 };
 
-pub use dir::{finish_sample_dir, sample_identity, SAMPLE_CSV, SAMPLE_SUMMARY};
+pub use dir::{
+    add_robustness, finish_sample_dir, sample_identity, ROBUSTNESS_KEY, SAMPLE_CSV, SAMPLE_SUMMARY,
+};
 pub use gate::check_expect;
 pub use summary::SampleSummary;
 /// Grasps evaluated in parallel and written per batch.
@@ -51,6 +54,9 @@ pub fn check_sample_grasps(grasps: u64, verdicts_only: bool) -> Result<(), Error
     })
 }
 
+/// One evaluated grasp: the grasp, its verdicts, its measures and (when asked for) `p_fc`.
+type Row = (Grasp, Evaluation, Measures, Option<trigrasp_core::RobustFc>);
+
 /// Grasps evaluated together by one thread (the paper's batch path runs on all of them).
 pub const PIECE_GRASPS: u64 = 1024;
 
@@ -63,6 +69,21 @@ pub fn sample_columns(verdicts_only: bool) -> Vec<&'static str> {
     if !verdicts_only {
         c.push("wrench_margin");
         c.extend(MEASURE_COLUMNS);
+    }
+    c
+}
+
+/// [`sample_columns`], then [`ROBUST_COLUMNS`] when `p_fc` is asked for.
+///
+/// ```
+/// let c = trigrasp::campaign::sample::sample_columns_with(true, true);
+/// assert_eq!(c[c.len() - 3..], ["p_fc", "p_fc_se", "p_fc_samples"]);
+/// assert_eq!(trigrasp::campaign::sample::sample_columns_with(true, false), trigrasp::campaign::sample::sample_columns(true));
+/// ```
+pub fn sample_columns_with(verdicts_only: bool, robust: bool) -> Vec<&'static str> {
+    let mut c = sample_columns(verdicts_only);
+    if robust {
+        c.extend(ROBUST_COLUMNS);
     }
     c
 }
@@ -90,6 +111,7 @@ pub fn sample(
         seed,
         verdicts_only,
         shard: crate::output::Shard::WHOLE,
+        robustness: None,
     };
     sample_shard(scenario, &draw, out, progress)
 }
@@ -108,6 +130,10 @@ pub struct SampleDraw {
     pub verdicts_only: bool,
     /// The shard evaluated ([`crate::output::Shard::WHOLE`] for the whole run).
     pub shard: crate::output::Shard,
+    /// `p_fc` of every grasp, as [`ROBUST_COLUMNS`] last in each row (`None`: no such
+    /// columns). Grasp `i` draws its perturbations from stream `i` of the seed's
+    /// perturbation family ([`RobustEvaluator`]). Needs an output to write them to.
+    pub robustness: Option<RobustnessConfig>,
 }
 
 /// [`sample`], for the grasps of `shard` only (global indices `K, K+N, …`; each row's
@@ -118,7 +144,7 @@ pub struct SampleDraw {
 /// let shard = trigrasp::output::Shard::parse("2/3")?;
 /// let p = trigrasp::output::Progress::hidden();
 /// let draw = trigrasp::campaign::sample::SampleDraw {
-///     friction: sc.friction, grasps: 10, seed: 1, verdicts_only: true, shard,
+///     friction: sc.friction, grasps: 10, seed: 1, verdicts_only: true, shard, robustness: None,
 /// };
 /// let s = trigrasp::campaign::sample::sample_shard(&sc, &draw, None, &p)?;
 /// assert_eq!(s.grasps, 3); // grasps 2, 5, 8
@@ -136,24 +162,41 @@ pub fn sample_shard(
         seed,
         verdicts_only,
         shard,
+        robustness,
     } = *draw;
     let grasps = shard.len(grasps);
     check_sample_grasps(grasps, verdicts_only)?;
+    if robustness.is_some() && out.is_none() {
+        return Err(Error::usage(
+            "--output",
+            "p_fc (--placement-sigma, --friction-sigma) is a column of the grasps' CSV: \
+             give --output FILE"
+                .into(),
+        ));
+    }
+    let robust = robustness.map(|c| RobustEvaluator::new(&scenario.polygon, c, seed));
     let label = "<output>";
     let mut writer = out.as_mut().map(csv::Writer::from_writer);
     if let Some(w) = writer.as_mut() {
-        w.write_record(sample_columns(verdicts_only))
+        w.write_record(sample_columns_with(verdicts_only, robust.is_some()))
             .map_err(|e| Error::io(label, e.into()))?;
     }
     let mut start = 0;
     let key = StreamKey::new(seed);
     // Grasps `lo..hi` (shard-local), evaluated together: with verdicts only, the paper's
     // test runs on all of them at once by the batch path.
-    let evaluate = |lo: u64, hi: u64| -> Vec<(Grasp, Evaluation, Measures)> {
+    let evaluate = |lo: u64, hi: u64| -> Result<Vec<Row>, Error> {
         let gs: Vec<Grasp> = (lo..hi)
             .map(|j| random_grasp_keyed(&scenario.polygon, friction, &key, shard.global(j)))
             .collect();
-        if verdicts_only {
+        let p_fc = |j: u64, g: &Grasp| match &robust {
+            Some(r) => r
+                .evaluate(g, shard.global(j))
+                .map(Some)
+                .map_err(|e| Error::usage("--placement-sigma", e.to_string())),
+            None => Ok(None),
+        };
+        let rows: Vec<(Grasp, Evaluation, Measures)> = if verdicts_only {
             let mut paper = vec![Verdict::None; gs.len()];
             paper_verdicts(&gs, &mut paper);
             gs.into_iter()
@@ -170,7 +213,11 @@ pub fn sample_shard(
                     (g, e, m)
                 })
                 .collect()
-        }
+        };
+        (lo..hi)
+            .zip(rows)
+            .map(|(j, (g, e, m))| Ok((g, e, m, p_fc(j, &g)?)))
+            .collect()
     };
     // The pieces of `start..end`, as (lo, hi).
     let pieces = |start: u64, end: u64| {
@@ -199,10 +246,10 @@ pub fn sample_shard(
         let end = (start + BATCH_GRASPS).min(grasps);
         if let Some(w) = writer.as_mut() {
             // Rows in index order: evaluate the batch in parallel, then write it.
-            let batch: Vec<Vec<(Grasp, Evaluation, Measures)>> = pieces(start, end)
+            let batch: Vec<Vec<Row>> = pieces(start, end)
                 .map(|(lo, hi)| evaluate(lo, hi))
-                .collect();
-            for (j, (g, e, m)) in (start..end).zip(batch.iter().flatten()) {
+                .collect::<Result<_, Error>>()?;
+            for (j, (g, e, m, p)) in (start..end).zip(batch.iter().flatten()) {
                 record(&mut acc, e, m);
                 let mut row = vec![shard.global(j).to_string()];
                 row.extend(grasp_fields(g));
@@ -212,6 +259,9 @@ pub fn sample_shard(
                     row.push(e.wrench_margin.to_string());
                     row.extend(m.fields());
                 }
+                if let Some(p) = p {
+                    row.extend(robust_fields(p));
+                }
                 w.write_record(&row)
                     .map_err(|e| Error::io(label, e.into()))?;
             }
@@ -219,23 +269,23 @@ pub fn sample_shard(
             // Nothing to write: reduce in parallel (counts add up and the measure
             // summary sorts its values, so the result does not depend on the threads).
             let part = pieces(start, end)
-                .fold(
+                .try_fold(
                     || (Tally::default(), MeasureCollector::default()),
                     |mut a, (lo, hi)| {
-                        for (_, e, m) in evaluate(lo, hi) {
+                        for (_, e, m, _) in evaluate(lo, hi)? {
                             record(&mut a, &e, &m);
                         }
-                        a
+                        Ok::<_, Error>(a)
                     },
                 )
-                .reduce(
+                .try_reduce(
                     || (Tally::default(), MeasureCollector::default()),
                     |mut a, b| {
                         a.0.merge(&b.0);
                         a.1.merge(b.1);
-                        a
+                        Ok(a)
                     },
-                );
+                )?;
             acc.0.merge(&part.0);
             acc.1.merge(part.1);
         }

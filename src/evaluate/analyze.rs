@@ -4,6 +4,7 @@ use std::io::{Read, Write};
 
 use rayon::prelude::*;
 
+use crate::evaluate::{robust_fields, RobustEvaluator, ROBUST_COLUMNS};
 use crate::input::bounded::csv_error;
 use crate::input::csvrow::GraspCsv;
 use crate::{evaluate::Evaluation, output::Progress, Error};
@@ -35,6 +36,38 @@ pub fn analyze(
     output: impl Write,
     progress: &Progress,
 ) -> Result<u64, Error> {
+    analyze_with(input, file, output, progress, None)
+}
+
+/// [`analyze`], with the columns of `p_fc` ([`ROBUST_COLUMNS`]) last when `robust` is
+/// given: data row `k` (0-based, in input order) is grasp `k` of the evaluator's run, so
+/// `analyze` of a whole `sample --output` file with the same scenario, seed and noise
+/// gives the same `p_fc`.
+///
+/// Edge cases: a row whose contact is off the evaluator's polygon (when placement noise
+/// is asked for) is an [`Error::Line`] naming the contact.
+///
+/// ```
+/// use trigrasp::evaluate::{analyze_with, RobustEvaluator, RobustnessConfig};
+/// let csv = "id,x1,y1,nx1,ny1,x2,y2,nx2,ny2,x3,y3,nx3,ny3,half_angle_deg\n\
+///            a,1.5,0,0,1,4.5,0,0,1,3,2.598076211353316,0,-1,10\n";
+/// let t = trigrasp_core::paper_trapezoid();
+/// let c = RobustnessConfig { placement_sigma: 0.01, ..Default::default() };
+/// let r = RobustEvaluator::new(&t, c, 1);
+/// let mut out = Vec::new();
+/// analyze_with(csv.as_bytes(), "in.csv", &mut out, &trigrasp::output::Progress::hidden(), Some(&r))?;
+/// let text = String::from_utf8(out).unwrap();
+/// assert!(text.lines().next().unwrap().ends_with(",p_fc,p_fc_se,p_fc_samples"));
+/// assert!(text.lines().nth(1).unwrap().ends_with(",1,0,0")); // certified: exact
+/// # Ok::<(), trigrasp::Error>(())
+/// ```
+pub fn analyze_with(
+    input: impl Read,
+    file: &str,
+    output: impl Write,
+    progress: &Progress,
+    robust: Option<&RobustEvaluator>,
+) -> Result<u64, Error> {
     let GraspCsv {
         mut reader,
         header,
@@ -42,8 +75,12 @@ pub fn analyze(
     } = GraspCsv::open(input, file)?;
     let mut writer = csv::Writer::from_writer(output);
     let out_label = "<output>";
+    let mut header_out = ANALYZE_OUTPUT_COLUMNS.to_vec();
+    if robust.is_some() {
+        header_out.extend(ROBUST_COLUMNS);
+    }
     writer
-        .write_record(ANALYZE_OUTPUT_COLUMNS)
+        .write_record(header_out)
         .map_err(|e| Error::io(out_label, e.into()))?;
     let mut batch: Vec<(u64, csv::StringRecord)> = Vec::with_capacity(BATCH_ROWS);
     let mut written = 0u64;
@@ -64,9 +101,11 @@ pub fn analyze(
                 Err(e) => return Err(csv_error(file, &e)),
             }
         }
+        let first = written;
         let results: Vec<Result<Vec<String>, Error>> = batch
             .par_iter()
-            .map(|(line, record)| {
+            .enumerate()
+            .map(|(k, (line, record))| {
                 if record.len() != header.len() {
                     return Err(Error::Line {
                         file: file.to_string(),
@@ -87,6 +126,16 @@ pub fn analyze(
                     e.wrench_margin.to_string(),
                 ];
                 out.extend(m.fields());
+                if let Some(r) = robust {
+                    let p = r
+                        .evaluate(&row.grasp, first + k as u64)
+                        .map_err(|e| Error::Line {
+                            file: file.to_string(),
+                            line: *line,
+                            problem: e.to_string(),
+                        })?;
+                    out.extend(robust_fields(&p));
+                }
                 Ok(out)
             })
             .collect();

@@ -3,6 +3,7 @@
 use serde::Serialize;
 use trigrasp_core::{Friction, Grasp, Verdict};
 
+use crate::evaluate::{robust_fields, RobustEvaluator, RobustnessConfig, ROBUST_COLUMNS};
 use crate::input::csvrow::{framed_grasp_columns, grasp_fields};
 use crate::{
     evaluate::Evaluation, evaluate::Measures, evaluate::MEASURE_COLUMNS, input::Scenario, Error,
@@ -22,6 +23,15 @@ pub struct CheckedGrasp {
     /// The four measures.
     #[serde(flatten)]
     pub measures: Measures,
+    /// `p_fc` (with `--placement-sigma` / `--friction-sigma` only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub p_fc: Option<f64>,
+    /// Its standard error (0 when exact).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub p_fc_se: Option<f64>,
+    /// The perturbed grasps it was estimated from (0 when exact).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub p_fc_samples: Option<u32>,
     /// The exact verdict its `[[grasps]]` entry expects, if it says.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub expect: Option<Verdict>,
@@ -79,6 +89,9 @@ pub struct CheckReport {
     pub torque_reference: [f64; 2],
     /// The torque scale of ε.
     pub torque_scale: f64,
+    /// The noise of `p_fc` (`None` without `--placement-sigma` / `--friction-sigma`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub robustness: Option<RobustnessConfig>,
     /// The grasps, in scenario order.
     pub grasps: Vec<CheckedGrasp>,
     /// The per-grasp gate (`None` when no grasp says `expect`, or with `--no-expect`).
@@ -91,6 +104,28 @@ pub struct CheckReport {
 ///
 /// Errors when the scenario has no explicit grasps.
 pub fn check(scenario: &Scenario, friction: Friction, file: &str) -> Result<CheckReport, Error> {
+    check_with(scenario, friction, file, None)
+}
+
+/// [`check`], with `p_fc` of each grasp when `robust` is given (`robust.0` the noise as
+/// the report records it, `robust.1` its evaluator): the `[[grasps]]` entry at position
+/// `k` (0-based) is grasp `k` of the evaluator's run.
+///
+/// ```
+/// let sc = trigrasp::input::Scenario::load(std::path::Path::new("scenarios/paper-fig8a.toml"))?;
+/// let c = trigrasp::evaluate::RobustnessConfig { placement_sigma: 0.01, ..Default::default() };
+/// let r = trigrasp::evaluate::RobustEvaluator::new(&sc.polygon, c, sc.sampling.seed);
+/// let report = trigrasp::evaluate::check_with(&sc, sc.friction, "fig8a.toml", Some((c, &r)))?;
+/// assert_eq!(report.grasps[0].p_fc, Some(1.0)); // the support is inside its regions
+/// assert_eq!(report.grasps[0].p_fc_samples, Some(0));
+/// # Ok::<(), trigrasp::Error>(())
+/// ```
+pub fn check_with(
+    scenario: &Scenario,
+    friction: Friction,
+    file: &str,
+    robust: Option<(RobustnessConfig, &RobustEvaluator)>,
+) -> Result<CheckReport, Error> {
     if scenario.grasps.is_empty() {
         return Err(Error::Key {
             file: file.to_string(),
@@ -101,18 +136,30 @@ pub fn check(scenario: &Scenario, friction: Friction, file: &str) -> Result<Chec
     let grasps = scenario
         .grasps
         .iter()
-        .map(|g| {
+        .enumerate()
+        .map(|(k, g)| {
             let grasp = Grasp::new(g.contacts, friction);
             let (evaluation, measures) = Evaluation::measured(&grasp, &scenario.torque);
-            CheckedGrasp {
+            let p = match robust {
+                Some((_, r)) => Some(r.evaluate(&grasp, k as u64).map_err(|e| Error::Key {
+                    file: file.to_string(),
+                    key: format!("[[grasps]] {}", g.id),
+                    problem: e.to_string(),
+                })?),
+                None => None,
+            };
+            Ok(CheckedGrasp {
                 id: g.id.clone(),
                 grasp,
                 evaluation,
                 measures,
+                p_fc: p.map(|p| p.p_fc),
+                p_fc_se: p.map(|p| p.se),
+                p_fc_samples: p.map(|p| p.samples),
                 expect: g.expect,
-            }
+            })
         })
-        .collect::<Vec<CheckedGrasp>>();
+        .collect::<Result<Vec<CheckedGrasp>, Error>>()?;
     let checks: Vec<VerdictCheck> = grasps
         .iter()
         .filter_map(|g| {
@@ -133,6 +180,7 @@ pub fn check(scenario: &Scenario, friction: Friction, file: &str) -> Result<Chec
         half_angle_deg: friction.half_angle_deg(),
         torque_reference: [scenario.torque.reference.x, scenario.torque.reference.y],
         torque_scale: scenario.torque.scale,
+        robustness: robust.map(|(c, _)| c),
         grasps,
         expect,
     })
@@ -148,7 +196,17 @@ impl CheckReport {
         c
     }
 
-    /// The rows for [`CheckReport::csv_columns`].
+    /// This report's CSV columns: [`CheckReport::csv_columns`], then [`ROBUST_COLUMNS`]
+    /// when it has `p_fc`.
+    pub fn columns(&self) -> Vec<&'static str> {
+        let mut c = Self::csv_columns();
+        if self.robustness.is_some() {
+            c.extend(ROBUST_COLUMNS);
+        }
+        c
+    }
+
+    /// The rows for [`CheckReport::columns`].
     pub fn csv_rows(&self) -> Vec<Vec<String>> {
         let [rx, ry] = self.torque_reference;
         let frame = [
@@ -169,6 +227,13 @@ impl CheckReport {
                     e.wrench_margin.to_string(),
                 ]);
                 row.extend(g.measures.fields());
+                if let (Some(p_fc), Some(se), Some(samples)) = (g.p_fc, g.p_fc_se, g.p_fc_samples) {
+                    row.extend(robust_fields(&trigrasp_core::RobustFc {
+                        p_fc,
+                        se,
+                        samples,
+                    }));
+                }
                 row
             })
             .collect()
@@ -196,6 +261,10 @@ impl CheckReport {
             "epsilon_linf",
             "critical_half_angle_deg"
         );
+        if self.robustness.is_some() {
+            s.pop();
+            s += &format!("  {:>8}  {:>8}\n", "p_fc", "p_fc_se");
+        }
         // Rounded to the digits shown, without a `-0`.
         let fixed = |x: f64, d: usize| {
             let t = format!("{x:.d$}");
@@ -219,6 +288,18 @@ impl CheckReport {
                 fixed(m.epsilon, 4),
                 fixed(m.epsilon_linf, 4),
                 fixed(m.critical_half_angle_deg, 6)
+            );
+            if let (Some(p), Some(se)) = (g.p_fc, g.p_fc_se) {
+                s.pop();
+                s += &format!("  {:>8}  {:>8}\n", fixed(p, 4), fixed(se, 4));
+            }
+        }
+        if let Some(c) = &self.robustness {
+            s += &format!(
+                "p_fc: placement sd {}·ρ, half-angle sd {}°, {} samples a grasp (exact, 0 samples, where the noise's support is certified)\n",
+                crate::output::short(c.placement_sigma),
+                crate::output::short(c.friction_sigma_deg),
+                c.samples
             );
         }
         if let Some(g) = &self.expect {

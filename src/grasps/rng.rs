@@ -32,6 +32,25 @@ impl StreamKey {
             ])
         }))
     }
+
+    /// The key of another family of streams of the same campaign, told apart by `tag`
+    /// (xor-ed into the key's last word): stream `i` of it is independent of stream `i`
+    /// of the campaign key, as ChaCha's streams under different keys are. `p_fc`'s
+    /// perturbations ([`crate::evaluate::ROBUST_STREAM_TAG`]) draw from one, so that they
+    /// never reuse the words a grasp was drawn from.
+    ///
+    /// ```
+    /// use trigrasp::{grasps::GraspRng, grasps::StreamKey};
+    /// let key = StreamKey::new(7);
+    /// assert_ne!(key.family(1), key);
+    /// assert_ne!(GraspRng::with_key(&key.family(1), 3).uniform(), GraspRng::with_key(&key, 3).uniform());
+    /// assert_eq!(key.family(0), key);
+    /// ```
+    pub fn family(self, tag: u32) -> Self {
+        let mut words = self.0;
+        words[7] ^= tag;
+        Self(words)
+    }
 }
 
 /// The random stream of one grasp: ChaCha8 keyed by the campaign seed, on the stream

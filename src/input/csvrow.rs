@@ -57,6 +57,7 @@ fn is_output_column(name: &str) -> bool {
     crate::campaign::sample::sample_columns(false).contains(&name)
         || crate::campaign::validate::grasp_csv_columns().contains(&name)
         || crate::evaluate::ANALYZE_OUTPUT_COLUMNS.contains(&name)
+        || crate::evaluate::ROBUST_COLUMNS.contains(&name)
         || name == "family"
 }
 

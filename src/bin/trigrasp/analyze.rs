@@ -1,8 +1,14 @@
 //! `trigrasp analyze`: the verdicts of every grasp of a CSV file.
 
+use std::path::PathBuf;
+
+use trigrasp::evaluate::RobustEvaluator;
 use trigrasp::output::io::{open_input, refuse_output_over_input, Output};
 use trigrasp::output::Progress;
+use trigrasp::Error;
 
+use crate::args::RobustArgs;
+use crate::overrides::load_scenario;
 use crate::Outcome;
 
 /// `trigrasp analyze`'s flags.
@@ -14,16 +20,63 @@ pub(crate) struct AnalyzeArgs {
     /// Output CSV (`-` for standard output); written atomically.
     #[arg(long, short, default_value = "-")]
     pub(crate) output: String,
+    /// The scenario (TOML) whose polygon the contacts lie on: needed by p_fc
+    /// (--placement-sigma, --friction-sigma), which also takes its [sampling] seed (1
+    /// without one). Data row k (0-based) draws from stream k.
+    #[arg(long, value_name = "SCENARIO")]
+    pub(crate) scenario: Option<PathBuf>,
+    /// The noise of p_fc.
+    #[command(flatten)]
+    pub(crate) robust: RobustArgs,
 }
 
 /// Streams `--input` through the verdicts into `--output` (committed atomically).
 pub(crate) fn run(a: AnalyzeArgs) -> anyhow::Result<Outcome> {
-    let AnalyzeArgs { input, output } = a;
-    refuse_output_over_input(&output, "--output", &[("--input", &input)])?;
+    let AnalyzeArgs {
+        input,
+        output,
+        scenario,
+        robust,
+    } = a;
+    let config = robust.config()?;
+    let sc = match (&config, &scenario) {
+        (Some(_), Some(path)) => Some(load_scenario(path)?.0),
+        (Some(_), None) => {
+            let flag = if robust.placement_sigma.is_some() {
+                "--placement-sigma"
+            } else {
+                "--friction-sigma"
+            };
+            return Err(Error::Usage {
+                option: flag.into(),
+                problem: "analyze needs --scenario FILE for p_fc: the polygon the contacts \
+                          slide along"
+                    .into(),
+            }
+            .into());
+        }
+        (None, Some(_)) => {
+            return Err(Error::Usage {
+                option: "--scenario".into(),
+                problem: "is used by p_fc only: give --placement-sigma or --friction-sigma".into(),
+            }
+            .into())
+        }
+        (None, None) => None,
+    };
+    let evaluator = match (&sc, config) {
+        (Some(sc), Some(c)) => Some(RobustEvaluator::new(&sc.polygon, c, sc.sampling.seed)),
+        _ => None,
+    };
+    let mut inputs = vec![("--input", input.as_str())];
+    if let Some(p) = scenario.as_deref().and_then(|p| p.to_str()) {
+        inputs.push(("--scenario", p));
+    }
+    refuse_output_over_input(&output, "--output", &inputs)?;
     let (reader, label) = open_input(&input)?;
     let mut out = Output::create(&output)?;
     let progress = Progress::new(None, "analyze");
-    trigrasp::evaluate::analyze(reader, &label, &mut out, &progress)?;
+    trigrasp::evaluate::analyze_with(reader, &label, &mut out, &progress, evaluator.as_ref())?;
     progress.finish();
     out.commit()?;
     Ok(Outcome::Ok)

@@ -190,3 +190,35 @@ impl FrictionArgs {
         self.half_angle.is_some() || self.mu.is_some()
     }
 }
+
+/// `--placement-sigma`, `--friction-sigma` and `--robust-samples`: the noise of `p_fc`,
+/// shared by `analyze`, `sample` and `check` (docs/spec.md §7).
+#[derive(clap::Args, Clone, Copy)]
+pub(crate) struct RobustArgs {
+    /// Placement error: each contact moves along the boundary by an arc length uniform on
+    /// [-√3·SIGMA·ρ, √3·SIGMA·ρ] (standard deviation SIGMA·ρ, ρ the object's size: the
+    /// largest centroid–vertex distance), crossing vertices onto the next edge. Adds the
+    /// columns p_fc, p_fc_se, p_fc_samples. 0 ≤ SIGMA ≤ 1000. Default: no p_fc.
+    #[arg(long, value_name = "SIGMA", allow_negative_numbers = true)]
+    pub(crate) placement_sigma: Option<f64>,
+    /// Friction error: the half-angle moves by a uniform error of standard deviation DEG
+    /// degrees (on [-√3·DEG, √3·DEG], clamped to [0.001°, 89.999°]). Adds the p_fc
+    /// columns. 0 ≤ DEG ≤ 90. Default: no p_fc.
+    #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
+    pub(crate) friction_sigma: Option<f64>,
+    /// Perturbed grasps per grasp where p_fc is sampled (1 to 1048576; p_fc_se is
+    /// sqrt(p(1-p)/N)). Seeded by the run's seed and the grasp's index. Default: 256.
+    #[arg(long, value_name = "N", allow_negative_numbers = true)]
+    pub(crate) robust_samples: Option<u32>,
+}
+
+impl RobustArgs {
+    /// The validated noise (`None` when no σ is given).
+    pub(crate) fn config(&self) -> Result<Option<trigrasp::evaluate::RobustnessConfig>, Error> {
+        trigrasp::evaluate::RobustnessConfig::from_flags(
+            self.placement_sigma,
+            self.friction_sigma,
+            self.robust_samples,
+        )
+    }
+}

@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use crate::args::FrictionArgs;
+use crate::args::{FrictionArgs, RobustArgs};
 use crate::gates::note_unchecked;
 use crate::overrides::{friction_or, load_scenario};
 use crate::print::print_out;
@@ -26,6 +26,10 @@ pub(crate) struct CheckArgs {
     /// Do not check the grasps' `expect` verdicts (exit 0 whatever they say).
     #[arg(long)]
     pub(crate) no_expect: bool,
+    /// The noise of p_fc (seeded by the scenario's [sampling] seed, 1 without one; the
+    /// [[grasps]] entry at position k draws from stream k).
+    #[command(flatten)]
+    pub(crate) robust: RobustArgs,
 }
 
 /// Prints the report (text, CSV or JSON); exit 1 when a grasp's `expect` fails.
@@ -36,10 +40,16 @@ pub(crate) fn run(a: CheckArgs) -> anyhow::Result<Outcome> {
         csv,
         json,
         no_expect,
+        robust,
     } = a;
+    let config = robust.config()?;
     let (sc, _) = load_scenario(&scenario)?;
     let friction = friction_or(half_angle, sc.friction)?;
-    let mut report = trigrasp::evaluate::check(&sc, friction, &scenario.display().to_string())?;
+    let evaluator =
+        config.map(|c| trigrasp::evaluate::RobustEvaluator::new(&sc.polygon, c, sc.sampling.seed));
+    let with = config.zip(evaluator.as_ref());
+    let mut report =
+        trigrasp::evaluate::check_with(&sc, friction, &scenario.display().to_string(), with)?;
     if no_expect {
         report.expect = None;
     } else {
@@ -49,7 +59,7 @@ pub(crate) fn run(a: CheckArgs) -> anyhow::Result<Outcome> {
         print_out(&(serde_json::to_string_pretty(&report)? + "\n"))?;
     } else if csv {
         let mut w = csv::Writer::from_writer(Vec::new());
-        w.write_record(trigrasp::evaluate::CheckReport::csv_columns())?;
+        w.write_record(report.columns())?;
         for row in report.csv_rows() {
             w.write_record(&row)?;
         }

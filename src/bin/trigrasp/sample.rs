@@ -6,15 +6,15 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 use trigrasp::campaign::sample::{
-    check_expect, check_sample_grasps, finish_sample_dir, sample, sample_identity, sample_shard,
-    SampleDraw, SAMPLE_CSV, SAMPLE_SUMMARY,
+    add_robustness, check_expect, check_sample_grasps, finish_sample_dir, sample_identity,
+    sample_shard, SampleDraw, SAMPLE_CSV, SAMPLE_SUMMARY,
 };
 use trigrasp::output::io::{refuse_output_over_input, Output};
 use trigrasp::output::journal::{Mode, JOURNAL_DIR};
 use trigrasp::output::{OutputDir, Progress, ShardChoice};
 use trigrasp::Error;
 
-use crate::args::{FrictionArgs, ShardArgs};
+use crate::args::{FrictionArgs, RobustArgs, ShardArgs};
 use crate::gates::{gate_outcome, note_unchecked, SAMPLE_GATE_KEYS};
 use crate::overrides::{checked_grasps, friction_or, load_scenario, note_grasps_beside_explicit};
 use crate::print::{print_out, report_text};
@@ -58,6 +58,10 @@ pub(crate) struct SampleArgs {
     /// DIR/summary.json and the run manifest, for `merge`.
     #[command(flatten)]
     pub(crate) shard: ShardArgs,
+    /// The noise of p_fc (needs --output; grasp i draws from stream i of the seed's
+    /// perturbation streams; recorded in a sharded run's identity).
+    #[command(flatten)]
+    pub(crate) robust: RobustArgs,
 }
 
 /// The whole run to a CSV (or none) and the summary; with `--shard`/`--shards`, one
@@ -76,8 +80,19 @@ pub(crate) fn run(a: SampleArgs) -> anyhow::Result<Outcome> {
         json,
         verdicts_only,
         no_expect,
+        robust,
         ..
     } = a;
+    let robustness = robust.config()?;
+    if robustness.is_some() && output.is_none() {
+        return Err(Error::Usage {
+            option: "--output".into(),
+            problem: "p_fc (--placement-sigma, --friction-sigma) is a column of the grasps' \
+                      CSV: give --output FILE"
+                .into(),
+        }
+        .into());
+    }
     let (sc, _) = load_scenario(&scenario)?;
     let friction = friction_or(half_angle, sc.friction)?;
     note_grasps_beside_explicit("sample", grasps, &sc);
@@ -90,12 +105,17 @@ pub(crate) fn run(a: SampleArgs) -> anyhow::Result<Outcome> {
     let mut out = output.as_deref().map(Output::create).transpose()?;
     let to_stdout = output.as_deref() == Some("-");
     let progress = Progress::new(Some(grasps), "sample");
-    let mut summary = sample(
-        &sc,
+    let draw = SampleDraw {
         friction,
         grasps,
         seed,
         verdicts_only,
+        shard: trigrasp::output::Shard::WHOLE,
+        robustness,
+    };
+    let mut summary = sample_shard(
+        &sc,
+        &draw,
         out.as_mut().map(|o| o as &mut dyn Write),
         &progress,
     )?;
@@ -132,8 +152,10 @@ fn run_dir(a: SampleArgs, shard: ShardChoice, mode: Mode) -> anyhow::Result<Outc
         json,
         verdicts_only,
         no_expect,
+        robust,
         ..
     } = a;
+    let robustness = robust.config()?;
     let dir = match output.as_deref() {
         Some(d) if d != "-" => PathBuf::from(d),
         _ => {
@@ -152,7 +174,7 @@ fn run_dir(a: SampleArgs, shard: ShardChoice, mode: Mode) -> anyhow::Result<Outc
     let choice = Some(shard);
     let shard = shard_of(&choice);
     check_sample_grasps(shard.len(grasps), verdicts_only)?;
-    let identity = sample_identity(
+    let mut identity = sample_identity(
         source.as_bytes(),
         grasps,
         seed,
@@ -160,6 +182,7 @@ fn run_dir(a: SampleArgs, shard: ShardChoice, mode: Mode) -> anyhow::Result<Outc
         verdicts_only,
         shard,
     );
+    add_robustness(&mut identity, robustness.as_ref());
     let out = OutputDir::create(&dir, "sample", mode)?;
     announce_shard(&choice, grasps);
     let csv_path = out.path(SAMPLE_CSV);
@@ -173,6 +196,7 @@ fn run_dir(a: SampleArgs, shard: ShardChoice, mode: Mode) -> anyhow::Result<Outc
         seed,
         verdicts_only,
         shard,
+        robustness,
     };
     let mut summary = sample_shard(&sc, &draw, Some(&mut file as &mut dyn Write), &progress)?;
     progress.finish();

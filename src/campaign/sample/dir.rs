@@ -39,6 +39,32 @@ pub fn sample_identity(
     RunIdentity::new("sample", params)
 }
 
+/// The identity key of `p_fc`'s noise in a sample run (absent without it, so that runs
+/// without `p_fc` keep their identities).
+pub const ROBUSTNESS_KEY: &str = "robustness";
+
+/// Records `p_fc`'s noise (`--placement-sigma`, `--friction-sigma`, `--robust-samples`) in
+/// a sample run's identity, under [`ROBUSTNESS_KEY`]; nothing when `None`.
+///
+/// ```
+/// use trigrasp::campaign::sample::{add_robustness, sample_identity};
+/// let s = trigrasp::output::Shard::WHOLE;
+/// let plain = sample_identity(b"x", 10, 1, 10.0, false, s);
+/// let mut id = plain.clone();
+/// add_robustness(&mut id, None);
+/// assert_eq!(id, plain);
+/// add_robustness(&mut id, Some(&trigrasp::evaluate::RobustnessConfig { placement_sigma: 0.01, ..Default::default() }));
+/// assert_ne!(id, plain);
+/// ```
+pub fn add_robustness(
+    identity: &mut RunIdentity,
+    robustness: Option<&crate::evaluate::RobustnessConfig>,
+) {
+    if let (Some(r), Some(params)) = (robustness, identity.params.as_object_mut()) {
+        params.insert(ROBUSTNESS_KEY.into(), r.identity());
+    }
+}
+
 /// Completes a sample directory being written in `dir` (its `grasps.csv` already
 /// there): writes `summary.json` and the journal (manifest, scenario copy) marking the
 /// run complete with `units` grasps, the length and checksum of `grasps.csv` and

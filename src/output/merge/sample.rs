@@ -7,7 +7,7 @@ use trigrasp_core::{Friction, Verdict};
 
 use super::{refuse, ShardSet};
 use crate::{
-    campaign::sample::check_expect, campaign::sample::sample_columns,
+    campaign::sample::check_expect, campaign::sample::sample_columns_with,
     campaign::sample::SampleSummary, campaign::sample::SAMPLE_CSV, campaign::Tally,
     evaluate::Evaluation, evaluate::MeasureCollector, evaluate::Measures, output::OutputDir, Error,
 };
@@ -37,7 +37,14 @@ pub fn merge_sample(set: &ShardSet, out: OutputDir) -> Result<SampleSummary, Err
     let target = out.path(SAMPLE_CSV);
     let io = |e: csv::Error| Error::io(&target, e.into());
     let mut w = csv::Writer::from_path(&target).map_err(io)?;
-    w.write_record(sample_columns(verdicts_only)).map_err(io)?;
+    // A run with p_fc has its three columns last; rows are copied as they are.
+    let robust = set
+        .identity
+        .params
+        .get(crate::campaign::sample::ROBUSTNESS_KEY)
+        .is_some();
+    w.write_record(sample_columns_with(verdicts_only, robust))
+        .map_err(io)?;
     let (mut tally, mut collector) = (Tally::default(), MeasureCollector::default());
     let mut row = csv::StringRecord::new();
     let base = crate::input::framed_grasp_columns().len();
