@@ -59,6 +59,18 @@ fn every_column_every_writer_emits_is_in_the_readme_reference() {
         "--output",
         s(&p("analyze.csv")),
     ]);
+    // The p_fc columns, which only the noise flags add.
+    ok(&[
+        "sample",
+        s(&trapezoid),
+        "--grasps",
+        "5",
+        "--no-expect",
+        "--placement-sigma",
+        "0.01",
+        "--output",
+        s(&p("robust.csv")),
+    ]);
     let check = ok(&["check", s(&fig8a), "--csv", "--no-expect"]);
     std::fs::write(p("check.csv"), check).unwrap();
     ok(&[
@@ -96,6 +108,7 @@ fn every_column_every_writer_emits_is_in_the_readme_reference() {
     ]);
     let mut emitted: Vec<(String, Vec<String>)> = [
         "sample.csv",
+        "robust.csv",
         "analyze.csv",
         "check.csv",
         "examples.csv",

@@ -12,6 +12,9 @@
 //!   of the six primitive wrenches), to cross-check every verdict.
 //! - [`WrenchCapacity`]: how large an external wrench a grasp resists in a direction when
 //!   the normal forces are bounded ([`ForceLimit`]), zero exactly when it is not resisted.
+//! - [`robust_fc`]: the probability of force closure when the contacts slide along the
+//!   boundary and the friction is uncertain (`p_fc`): exact where the noise's support is
+//!   certified ([`support_certified`]), else sampled with the exact test.
 //! - [`Polygon`], [`Contact`], [`Friction`]: validated inputs, with typed errors.
 //!
 //! Every sign decision goes through one predicate kernel ([`side`], [`orient`],

@@ -27,7 +27,7 @@ pub const MIN_PERTURBED_HALF_ANGLE_DEG: f64 = 1e-3;
 /// clamped here (a cone of 90° is unbounded).
 pub const MAX_PERTURBED_HALF_ANGLE_DEG: f64 = 90.0 - 1e-3;
 
-/// The noise of [`robust_fc`], as the half-widths of its uniform distributions.
+/// The noise of [`crate::robust_fc`], as the half-widths of its uniform distributions.
 ///
 /// ```
 /// use trigrasp_core::Perturbation;
