@@ -341,6 +341,7 @@ fn bad_noise_flags_exit_2_naming_the_flag_and_write_nothing() {
         &["check", s(&trapezoid), "--robust-samples", "9"],
         "--robust-samples",
     );
+    fails_with(&["check", s(&trapezoid), "--seed", "9"], "--seed");
     assert!(!out.exists());
 }
 
@@ -396,4 +397,23 @@ fn p_fc_is_reproducible_across_threads_shards_and_analyze() {
     };
     let sampled = String::from_utf8(bytes("one.csv")).unwrap();
     assert_eq!(tail(&analyzed), tail(&sampled));
+    // Another seed: analyze --seed reproduces sample --seed, and the draws differ.
+    sample(s(&p("seed7.csv")), "2", &["--seed", "7"]);
+    let seven = p("seed7.csv");
+    let mut a = vec![
+        "analyze",
+        "--input",
+        s(&seven),
+        "--scenario",
+        s(&trapezoid),
+        "--seed",
+        "7",
+    ];
+    a.extend(noise);
+    let analyzed7 = ok(&a);
+    let sampled7 = String::from_utf8(bytes("seed7.csv")).unwrap();
+    assert_eq!(tail(&analyzed7), tail(&sampled7));
+    let mut a = vec!["analyze", "--input", s(&seven), "--scenario", s(&trapezoid)];
+    a.extend(noise);
+    assert_ne!(tail(&ok(&a)), tail(&sampled7));
 }

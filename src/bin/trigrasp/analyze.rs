@@ -25,6 +25,10 @@ pub(crate) struct AnalyzeArgs {
     /// without one). Data row k (0-based) draws from stream k.
     #[arg(long, value_name = "SCENARIO")]
     pub(crate) scenario: Option<PathBuf>,
+    /// The seed of p_fc's perturbation streams (default: the --scenario's [sampling]
+    /// seed, 1 without one; use sample's --seed to reproduce its p_fc).
+    #[arg(long, value_name = "S")]
+    pub(crate) seed: Option<u64>,
     /// The noise of p_fc.
     #[command(flatten)]
     pub(crate) robust: RobustArgs,
@@ -36,9 +40,17 @@ pub(crate) fn run(a: AnalyzeArgs) -> anyhow::Result<Outcome> {
         input,
         output,
         scenario,
+        seed,
         robust,
     } = a;
     let config = robust.config()?;
+    if config.is_none() && seed.is_some() {
+        return Err(Error::Usage {
+            option: "--seed".into(),
+            problem: "is used by p_fc only: give --placement-sigma or --friction-sigma".into(),
+        }
+        .into());
+    }
     let sc = match (&config, &scenario) {
         (Some(_), Some(path)) => Some(load_scenario(path)?.0),
         (Some(_), None) => {
@@ -65,7 +77,11 @@ pub(crate) fn run(a: AnalyzeArgs) -> anyhow::Result<Outcome> {
         (None, None) => None,
     };
     let evaluator = match (&sc, config) {
-        (Some(sc), Some(c)) => Some(RobustEvaluator::new(&sc.polygon, c, sc.sampling.seed)),
+        (Some(sc), Some(c)) => Some(RobustEvaluator::new(
+            &sc.polygon,
+            c,
+            seed.unwrap_or(sc.sampling.seed),
+        )),
         _ => None,
     };
     let mut inputs = vec![("--input", input.as_str())];

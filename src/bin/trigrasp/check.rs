@@ -26,8 +26,11 @@ pub(crate) struct CheckArgs {
     /// Do not check the grasps' `expect` verdicts (exit 0 whatever they say).
     #[arg(long)]
     pub(crate) no_expect: bool,
-    /// The noise of p_fc (seeded by the scenario's [sampling] seed, 1 without one; the
-    /// [[grasps]] entry at position k draws from stream k).
+    /// The seed of p_fc's perturbation streams (default: the scenario's [sampling] seed,
+    /// 1 without one; the [[grasps]] entry at position k draws from stream k).
+    #[arg(long, value_name = "S")]
+    pub(crate) seed: Option<u64>,
+    /// The noise of p_fc.
     #[command(flatten)]
     pub(crate) robust: RobustArgs,
 }
@@ -40,13 +43,22 @@ pub(crate) fn run(a: CheckArgs) -> anyhow::Result<Outcome> {
         csv,
         json,
         no_expect,
+        seed,
         robust,
     } = a;
     let config = robust.config()?;
+    if config.is_none() && seed.is_some() {
+        return Err(trigrasp::Error::Usage {
+            option: "--seed".into(),
+            problem: "is used by p_fc only: give --placement-sigma or --friction-sigma".into(),
+        }
+        .into());
+    }
     let (sc, _) = load_scenario(&scenario)?;
     let friction = friction_or(half_angle, sc.friction)?;
-    let evaluator =
-        config.map(|c| trigrasp::evaluate::RobustEvaluator::new(&sc.polygon, c, sc.sampling.seed));
+    let evaluator = config.map(|c| {
+        trigrasp::evaluate::RobustEvaluator::new(&sc.polygon, c, seed.unwrap_or(sc.sampling.seed))
+    });
     let with = config.zip(evaluator.as_ref());
     let mut report =
         trigrasp::evaluate::check_with(&sc, friction, &scenario.display().to_string(), with)?;
