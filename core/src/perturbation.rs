@@ -77,6 +77,13 @@ impl Perturbation {
 
 /// Where a contact is on the boundary: edge `edge` (vertex `edge` to `edge + 1`) at
 /// parameter `u ∈ [0, 1]` (`point = a + u·(b − a)`).
+///
+/// ```
+/// use trigrasp_core::{slide, BoundaryPosition, paper_trapezoid};
+/// let t = paper_trapezoid();
+/// let c = slide(&t, BoundaryPosition { edge: 0, u: 0.25 }, 0.0); // a quarter along the bottom
+/// assert_eq!(c.point.x, 1.5);
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BoundaryPosition {
     /// The edge, 0-based.

@@ -85,6 +85,11 @@ fn positions_of(polygon: &Polygon, grasp: &Grasp) -> Option<[BoundaryPosition; 3
 }
 
 /// The estimate of `p_fc` for one grasp.
+///
+/// ```
+/// let r = trigrasp_core::RobustFc { p_fc: 0.5, se: 0.25, samples: 4 };
+/// assert_eq!(r.se, (r.p_fc * (1.0 - r.p_fc) / f64::from(r.samples)).sqrt());
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct RobustFc {
@@ -100,6 +105,11 @@ pub struct RobustFc {
 }
 
 /// Why `p_fc` cannot be estimated.
+///
+/// ```
+/// let e = trigrasp_core::RobustnessError::OffPolygon { contact: 2 };
+/// assert!(e.to_string().starts_with("contact 2 is not on the polygon"));
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
 #[non_exhaustive]
 pub enum RobustnessError {

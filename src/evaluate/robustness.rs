@@ -118,11 +118,24 @@ impl RobustnessConfig {
     }
 
     /// The noise on a polygon of size `rho` ([`crate::sim::characteristic_length`]).
+    ///
+    /// ```
+    /// let c = trigrasp::evaluate::RobustnessConfig { placement_sigma: 0.1, friction_sigma_deg: 2.0, samples: 8 };
+    /// let p = c.perturbation(2.0);
+    /// assert!((p.placement_half_width - 3f64.sqrt() * 0.2).abs() < 1e-15);
+    /// assert!((p.friction_half_width_deg - 3f64.sqrt() * 2.0).abs() < 1e-15);
+    /// ```
     pub fn perturbation(&self, rho: f64) -> Perturbation {
         Perturbation::from_sds(self.placement_sigma * rho, self.friction_sigma_deg)
     }
 
     /// The configuration as a run's identity records it (σ's as text, every bit).
+    ///
+    /// ```
+    /// let c = trigrasp::evaluate::RobustnessConfig { placement_sigma: 0.1, ..Default::default() };
+    /// assert_eq!(c.identity()["placement_sigma"], "0.1");
+    /// assert_eq!(c.identity()["samples"], 256);
+    /// ```
     pub fn identity(&self) -> serde_json::Value {
         serde_json::json!({
             "placement_sigma": self.placement_sigma.to_string(),
