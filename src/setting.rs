@@ -73,6 +73,13 @@ pub enum Setting {
     Id,
     /// The certified contact regions of a grasp.
     Regions,
+    /// The standard deviation of the contacts' placement error, in units of the object's
+    /// size (`p_fc`).
+    PlacementSigma,
+    /// The standard deviation of the half-angle's error, in degrees (`p_fc`).
+    FrictionSigma,
+    /// How many perturbed grasps estimate `p_fc`.
+    RobustSamples,
 }
 
 impl Setting {
@@ -109,6 +116,9 @@ impl Setting {
             Setting::Grasp => "grasp",
             Setting::Id => "id",
             Setting::Regions => "regions",
+            Setting::PlacementSigma => "placement_sigma",
+            Setting::FrictionSigma => "friction_sigma",
+            Setting::RobustSamples => "robust_samples",
         }
     }
 }

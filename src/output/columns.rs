@@ -59,6 +59,25 @@ pub fn sample_columns(verdicts_only: bool) -> Vec<&'static str> {
     c
 }
 
+/// The columns `p_fc` adds, last, to `analyze`, `sample` and `check --csv`.
+pub const ROBUST_COLUMNS: [&str; 3] = ["p_fc", "p_fc_se", "p_fc_samples"];
+
+/// [`sample_columns`], then [`ROBUST_COLUMNS`] when `p_fc` is asked for.
+///
+/// ```
+/// use trigrasp::output::columns::{sample_columns, sample_columns_with};
+/// let c = sample_columns_with(true, true);
+/// assert_eq!(c[c.len() - 3..], ["p_fc", "p_fc_se", "p_fc_samples"]);
+/// assert_eq!(sample_columns_with(true, false), sample_columns(true));
+/// ```
+pub fn sample_columns_with(verdicts_only: bool, robust: bool) -> Vec<&'static str> {
+    let mut c = sample_columns(verdicts_only);
+    if robust {
+        c.extend(ROBUST_COLUMNS);
+    }
+    c
+}
+
 /// The columns of `validate`'s `grasps.csv`: the grasp with its torque frame, both
 /// verdicts, the simulated margin, the measures, then the simulated outcome.
 ///
@@ -93,12 +112,13 @@ pub fn grasp_csv_columns() -> Vec<&'static str> {
 /// ```
 /// use trigrasp::output::columns::is_output_column;
 /// assert!(is_output_column("wrench_margin") && is_output_column("held_trials"));
-/// assert!(is_output_column("family"));
+/// assert!(is_output_column("family") && is_output_column("p_fc"));
 /// assert!(!is_output_column("ref_X")); // a misspelt input column
 /// ```
 pub fn is_output_column(name: &str) -> bool {
     sample_columns(false).contains(&name)
         || grasp_csv_columns().contains(&name)
         || ANALYZE_OUTPUT_COLUMNS.contains(&name)
+        || ROBUST_COLUMNS.contains(&name)
         || name == "family"
 }

@@ -78,6 +78,9 @@ pub(crate) fn flag(setting: Setting) -> String {
         Setting::Grasp => "--grasp",
         Setting::Id => "--id",
         Setting::Regions => "--regions",
+        Setting::PlacementSigma => "--placement-sigma",
+        Setting::FrictionSigma => "--friction-sigma",
+        Setting::RobustSamples => "--robust-samples",
         // A setting added to the library later: its name, as a flag.
         other => return format!("--{}", other.name().replace('_', "-")),
     };
