@@ -27,7 +27,7 @@ fn run_best(sc: &Scenario, objective: Objective) -> BestReport {
         objective,
         ..BestConfig::default()
     };
-    best(sc, sc.friction, &config, &Progress::hidden())
+    best(sc, sc.friction, &config, &Progress::hidden()).unwrap()
 }
 
 /// The grasp with one finger at the middle of each of `edges`.
@@ -145,6 +145,41 @@ fn the_region_objective_is_certified_and_no_smaller_than_the_epsilon_grasps_regi
 }
 
 #[test]
+fn the_p_fc_objective_beats_the_epsilon_grasp_on_common_noise() {
+    let sc = load("paper-trapezoid");
+    let noise = trigrasp::evaluate::RobustnessConfig {
+        placement_sigma: 0.3,
+        friction_sigma_deg: 3.0,
+        ..Default::default()
+    };
+    let with = |objective| {
+        let config = BestConfig {
+            objective,
+            robustness: Some(noise),
+            ..BestConfig::default()
+        };
+        best(&sc, sc.friction, &config, &Progress::hidden()).unwrap()
+    };
+    let (p, e) = (with(Objective::PFc), with(Objective::Epsilon));
+    // The ε grasp is one of the p_fc search's starts, scored on the same draws.
+    assert!(
+        p.value.unwrap() >= e.p_fc.unwrap(),
+        "{:?} < {:?}",
+        p.value,
+        e.p_fc
+    );
+    assert!(p.value.unwrap() > 0.5 && p.value.unwrap() <= 1.0);
+    assert_eq!(p.value, p.p_fc);
+    // Without a noise the objective is refused, naming the setting.
+    let none = BestConfig {
+        objective: Objective::PFc,
+        ..BestConfig::default()
+    };
+    let err = best(&sc, sc.friction, &none, &Progress::hidden()).unwrap_err();
+    assert!(err.to_string().starts_with("placement_sigma:"), "{err}");
+}
+
+#[test]
 fn the_answer_does_not_depend_on_the_thread_count() {
     let sc = load("paper-trapezoid");
     let on = |threads: usize| {
@@ -187,6 +222,21 @@ fn the_cli_prints_the_report_and_refuses_bad_input() {
         "--objective",
     );
     fails_with(&["best", s(&trapezoid), "--grid", "0"], "--grid");
+    fails_with(
+        &["best", s(&trapezoid), "--objective", "p_fc"],
+        "--placement-sigma",
+    );
+    fails_with(
+        &[
+            "best",
+            s(&trapezoid),
+            "--objective",
+            "p_fc",
+            "--placement-sigma",
+            "-1",
+        ],
+        "--placement-sigma",
+    );
     fails_with(&["best", s(&trapezoid), "--starts", "0"], "--starts");
     fails_with(&["best", s(&trapezoid), "--tolerance", "-1"], "--tolerance");
     fails_with(

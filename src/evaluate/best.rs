@@ -16,9 +16,10 @@ use trigrasp_core::{
 pub use report::{BestGrasp, BestReport};
 use search::{triples, Score, Search, TripleBest};
 
-use crate::evaluate::edge_intervals;
+use crate::evaluate::{edge_intervals, RobustEvaluator, RobustnessConfig};
 use crate::input::Scenario;
 use crate::output::Progress;
+use crate::{Error, Setting};
 
 /// How close to a vertex a contact may be placed, as a fraction of its edge: a contact
 /// at a vertex has no normal.
@@ -35,9 +36,10 @@ pub const CRITICAL_RESOLUTION_DEG: f64 = 1e-9;
 /// millisecond), and finer steps move the angle by less than it is computed to.
 pub const CRITICAL_TOLERANCE: f64 = 1e-7;
 
-/// The pattern search's smallest step for the `region` objective, as a fraction of each
-/// edge (`2^-12`): each evaluation certifies regions (about half a millisecond), whose
-/// own ends are found to `trigrasp_core::REGION_RESOLUTION` (`2^-17`).
+/// The pattern search's smallest step for the `region` and `p_fc` objectives, as a
+/// fraction of each edge (`2^-12`): each evaluation certifies regions (about half a
+/// millisecond), whose own ends are found to `trigrasp_core::REGION_RESOLUTION`
+/// (`2^-17`), or runs N exact tests (`p_fc`, a step function of the contacts).
 pub const REGION_TOLERANCE: f64 = 1.0 / 4096.0;
 
 /// What the best grasp maximises.
@@ -50,6 +52,12 @@ pub enum Objective {
     /// The critical friction half-angle, minimised (ties, such as the many grasps that
     /// close with no friction, broken by the larger ε).
     Critical,
+    /// `p_fc`, the probability of force closure under placement and friction error
+    /// ([`BestConfig::robustness`]; ties, such as the many grasps at 1, broken by ε).
+    /// Every candidate is perturbed by the same draws (stream 0 of the scenario's seed),
+    /// so that two candidates are compared on common noise, not on sampling luck.
+    #[serde(rename = "p_fc")]
+    PFc,
     /// The independent contact regions' smallest interval as a fraction of its edge
     /// (`min_fraction`), at the scenario's friction (ties broken by the larger ε).
     Region,
@@ -62,6 +70,7 @@ impl Objective {
             Objective::Epsilon => "epsilon",
             Objective::Critical => "critical",
             Objective::Region => "region",
+            Objective::PFc => "p_fc",
         }
     }
 }
@@ -78,6 +87,9 @@ pub struct BestConfig {
     pub starts: usize,
     /// The pattern search stops when its step, as a fraction of each edge, is below this.
     pub tolerance: f64,
+    /// The noise of the `p_fc` objective (required by it, reported for any objective when
+    /// given).
+    pub robustness: Option<RobustnessConfig>,
 }
 
 impl Default for BestConfig {
@@ -87,6 +99,7 @@ impl Default for BestConfig {
             grid: 8,
             starts: 3,
             tolerance: 1e-9,
+            robustness: None,
         }
     }
 }
@@ -110,7 +123,9 @@ impl Default for BestConfig {
 ///
 /// Edge cases: contacts stay [`EDGE_MARGIN`] away from the vertices; two contacts at one
 /// point are never ranked; when no grid point of any triple is force closure (ε,
-/// region) or closes at any friction (critical), the report has no grasp.
+/// region), closes at any friction (critical) or has a `p_fc` (p_fc), the report has no
+/// grasp. The `p_fc` objective without [`BestConfig::robustness`] is an
+/// [`Error::Usage`] naming [`Setting::PlacementSigma`].
 ///
 /// ```
 /// use trigrasp::evaluate::{best, BestConfig};
@@ -121,7 +136,7 @@ impl Default for BestConfig {
 ///     [friction]
 ///     half_angle_deg = 15
 /// "#, "t.toml")?;
-/// let r = best(&s, s.friction, &BestConfig::default(), &trigrasp::output::Progress::hidden());
+/// let r = best(&s, s.friction, &BestConfig::default(), &trigrasp::output::Progress::hidden())?;
 /// let g = r.grasp.expect("the triangle has force-closure grasps");
 /// // The symmetric optimum: one finger at the middle of each side.
 /// assert_eq!(g.edges, [0, 1, 2]);
@@ -133,13 +148,22 @@ pub fn best(
     friction: Friction,
     config: &BestConfig,
     progress: &Progress,
-) -> BestReport {
+) -> Result<BestReport, Error> {
     let start = Instant::now();
+    if config.objective == Objective::PFc && config.robustness.is_none() {
+        return Err(Error::usage(
+            Setting::PlacementSigma,
+            "the p_fc objective needs a placement or friction sigma".into(),
+        ));
+    }
     let search = Search {
         polygon: &scenario.polygon,
         friction,
         frame: &scenario.torque,
         config: *config,
+        robust: config
+            .robustness
+            .map(|c| RobustEvaluator::new(&scenario.polygon, c, scenario.sampling.seed)),
     };
     let all = triples(scenario.polygon.len());
     let results: Vec<TripleBest> = all
@@ -170,6 +194,8 @@ pub fn best(
         critical_half_angle_deg: None,
         regions: Vec::new(),
         min_fraction: None,
+        p_fc: None,
+        p_fc_se: None,
         triples: all.len() as u64,
         evaluations,
         seconds: 0.0,
@@ -178,7 +204,7 @@ pub fn best(
         certify(&search, &mut report, edges, u);
     }
     report.seconds = start.elapsed().as_secs_f64();
-    report
+    Ok(report)
 }
 
 /// Fills in the best grasp and its certificate.
@@ -192,6 +218,10 @@ fn certify(search: &Search, report: &mut BestReport, edges: [usize; 3], u: [f64;
         grasp: g,
     };
     let regions = contact_regions(&eg).ok();
+    if let Some(r) = search.robust.as_ref().and_then(|r| r.evaluate(&g, 0).ok()) {
+        report.p_fc = Some(r.p_fc);
+        report.p_fc_se = Some(r.se);
+    }
     report.grasp = Some(BestGrasp {
         contacts: g.contacts.map(|c| [c.point.x, c.point.y]),
         edges,
@@ -205,6 +235,7 @@ fn certify(search: &Search, report: &mut BestReport, edges: [usize; 3], u: [f64;
         Objective::Epsilon => Some(epsilon),
         Objective::Critical => report.critical_half_angle_deg,
         Objective::Region => report.min_fraction,
+        Objective::PFc => report.p_fc,
     };
     if let Some(r) = regions {
         report.regions = edge_intervals(search.polygon, edges, &r);

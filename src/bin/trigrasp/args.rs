@@ -113,14 +113,15 @@ every triple of edges.
 Objectives: epsilon (Ferrari-Canny epsilon at the scenario's friction, in its [measures] torque \
 frame), critical (the smallest critical friction half-angle; ties broken by epsilon), region \
 (the largest independent contact regions: their shortest interval over its edge; ties broken \
-by epsilon). Exhaustive over edge triples (with repetition, finger order ignored); within a \
+by epsilon), p_fc (the probability of force closure under --placement-sigma / \
+--friction-sigma, every candidate perturbed by the same draws; ties broken by epsilon). Exhaustive over edge triples (with repetition, finger order ignored); within a \
 triple, a GRID^3 grid of contact positions, then a pattern search (26 directions) from its \
 best STARTS points to a step of TOLERANCE of each edge: a local optimum of each triple, not a proof of the global \
 one. Deterministic. The certificate: the exact verdict, epsilon, the critical half-angle and \
 the regions of the grasp found. Edges are 0-based: edge i runs from vertex i to vertex i + 1. \
 JSON: {\"objective\", \"grasp\": {\"contacts\": [[x, y] x3], \"edges\", \"parameters\"}, \
 \"value\", \"wrench\", \"epsilon\", \"critical_half_angle_deg\", \"regions\", \"min_fraction\", \
-\"triples\", \"evaluations\", \"seconds\"} (grasp and value null when no grasp is found). \
+\"p_fc\", \"p_fc_se\", \"triples\", \"evaluations\", \"seconds\"} (grasp and value null when no grasp is found). \
 Exit 2 for bad input.";
 
 const REGIONS_ABOUT: &str = "Independent contact regions of a scenario's explicit grasps.

@@ -6,7 +6,7 @@ use anyhow::Context;
 use trigrasp::evaluate::{best, BestConfig, Objective};
 use trigrasp::input::Scenario;
 
-use crate::args::FrictionArgs;
+use crate::args::{FrictionArgs, RobustArgs};
 use crate::overrides::friction_or;
 use crate::print::{print_out, report_text};
 use crate::Outcome;
@@ -20,6 +20,9 @@ pub(crate) enum ObjectiveArg {
     Critical,
     /// The largest independent contact regions.
     Region,
+    /// The largest p_fc under --placement-sigma / --friction-sigma.
+    #[value(name = "p_fc")]
+    PFc,
 }
 
 /// `trigrasp best`'s flags.
@@ -42,6 +45,10 @@ pub(crate) struct BestArgs {
     /// The pattern search's final step, as a fraction of each edge, in (0, 0.5).
     #[arg(long, default_value_t = BestConfig::default().tolerance, allow_negative_numbers = true)]
     pub(crate) tolerance: f64,
+    /// The noise of p_fc (the p_fc objective needs one; with any objective, the grasp
+    /// found is reported with its p_fc).
+    #[command(flatten)]
+    pub(crate) robust: RobustArgs,
     /// Print one JSON object.
     #[arg(long)]
     pub(crate) json: bool,
@@ -56,6 +63,7 @@ pub(crate) fn run(a: BestArgs) -> anyhow::Result<Outcome> {
         grid,
         starts,
         tolerance,
+        robust,
         json,
     } = a;
     // Flags of this command alone: worded here (exit 2 like every usage error).
@@ -75,14 +83,16 @@ pub(crate) fn run(a: BestArgs) -> anyhow::Result<Outcome> {
             ObjectiveArg::Epsilon => Objective::Epsilon,
             ObjectiveArg::Critical => Objective::Critical,
             ObjectiveArg::Region => Objective::Region,
+            ObjectiveArg::PFc => Objective::PFc,
         },
         grid,
         starts,
         tolerance,
+        robustness: robust.config()?,
     };
     let n = sc.polygon.len() as u64;
     let progress = trigrasp::output::Progress::new(Some(n * (n + 1) * (n + 2) / 6), "best");
-    let report = best(&sc, friction, &config, &progress);
+    let report = best(&sc, friction, &config, &progress)?;
     progress.finish();
     let text = report_text(&report, |r| r.to_text(), json).context("formatting the report")?;
     print_out(&text)?;

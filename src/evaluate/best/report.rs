@@ -41,6 +41,10 @@ pub struct BestReport {
     pub regions: Vec<EdgeInterval>,
     /// Their smallest interval as a fraction of its edge.
     pub min_fraction: Option<f64>,
+    /// `p_fc` of the grasp found, when a noise was given (`BestConfig::robustness`).
+    pub p_fc: Option<f64>,
+    /// Its standard error (0 when exact).
+    pub p_fc_se: Option<f64>,
     /// Edge triples searched (with repetition, in any order once).
     pub triples: u64,
     /// Grasps evaluated.
@@ -84,6 +88,9 @@ impl BestReport {
             opt(self.critical_half_angle_deg),
             opt(self.min_fraction)
         );
+        if let (Some(p), Some(se)) = (self.p_fc, self.p_fc_se) {
+            s += &format!("  p_fc {p} ± {se}\n");
+        }
         s
     }
 }

@@ -5,6 +5,8 @@ use trigrasp_core::{
     EdgeGrasp, Friction, Grasp, Polygon, TorqueFrame, Verdict,
 };
 
+use crate::evaluate::RobustEvaluator;
+
 use super::{
     BestConfig, Objective, CRITICAL_RESOLUTION_DEG, CRITICAL_TOLERANCE, EDGE_MARGIN,
     REGION_TOLERANCE,
@@ -27,6 +29,8 @@ pub(super) struct Search<'a> {
     pub(super) friction: Friction,
     pub(super) frame: &'a TorqueFrame,
     pub(super) config: BestConfig,
+    /// The `p_fc` estimator (when a noise is given).
+    pub(super) robust: Option<RobustEvaluator<'a>>,
 }
 
 impl Search<'_> {
@@ -63,6 +67,11 @@ impl Search<'_> {
                 let fraction = contact_regions(&eg).map_or(0.0, |r| r.min_fraction());
                 (fraction, epsilon)
             }
+            // Common noise for every candidate: stream 0.
+            Objective::PFc => match self.robust.as_ref().map(|r| r.evaluate(&g, 0)) {
+                Some(Ok(r)) => (r.p_fc, epsilon),
+                _ => UNRANKED,
+            },
             _ => UNRANKED,
         }
     }
@@ -75,10 +84,10 @@ impl Search<'_> {
     pub(super) fn triple(&self, edges: [usize; 3]) -> TripleBest {
         // (Called once per triple, in parallel.)
         let objective = self.config.objective;
-        // The regions are costly (a certified box search per grasp): their starts are
-        // the ε grid's.
+        // The regions and p_fc are costly (a certified box search, or N exact tests, per
+        // grasp): their starts are the ε grid's.
         let grid_objective = match objective {
-            Objective::Region => Objective::Epsilon,
+            Objective::Region | Objective::PFc => Objective::Epsilon,
             o => o,
         };
         let (mut starts, mut evaluations) = self.grid(grid_objective, edges);
@@ -164,7 +173,7 @@ impl Search<'_> {
         let tolerance = match objective {
             Objective::Epsilon => self.config.tolerance,
             Objective::Critical => self.config.tolerance.max(CRITICAL_TOLERANCE),
-            Objective::Region => self.config.tolerance.max(REGION_TOLERANCE),
+            Objective::Region | Objective::PFc => self.config.tolerance.max(REGION_TOLERANCE),
         };
         while step >= tolerance {
             let mut moved = false;
