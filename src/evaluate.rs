@@ -11,8 +11,9 @@ pub(crate) mod lp;
 pub(crate) mod measures;
 pub(crate) mod regions;
 pub(crate) mod robustness;
+pub(crate) mod selection;
 
-pub use analyze::{analyze, analyze_with, BATCH_ROWS};
+pub use analyze::{analyze, analyze_selected, analyze_with, BATCH_ROWS};
 pub use best::{
     best, BestConfig, BestGrasp, BestReport, Objective, CRITICAL_RESOLUTION_DEG,
     CRITICAL_TOLERANCE, EDGE_MARGIN,
@@ -28,3 +29,4 @@ pub use robustness::{
     robust_fields, RobustEvaluator, RobustnessConfig, DEFAULT_ROBUST_SAMPLES,
     MAX_FRICTION_SIGMA_DEG, MAX_PLACEMENT_SIGMA, MAX_ROBUST_SAMPLES, ROBUST_STREAM_TAG,
 };
+pub use selection::ColumnSelection;

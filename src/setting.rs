@@ -80,6 +80,8 @@ pub enum Setting {
     FrictionSigma,
     /// How many perturbed grasps estimate `p_fc`.
     RobustSamples,
+    /// The output columns `analyze` writes.
+    Columns,
 }
 
 impl Setting {
@@ -119,6 +121,7 @@ impl Setting {
             Setting::PlacementSigma => "placement_sigma",
             Setting::FrictionSigma => "friction_sigma",
             Setting::RobustSamples => "robust_samples",
+            Setting::Columns => "columns",
         }
     }
 }

@@ -4,12 +4,12 @@ use std::io::{Read, Write};
 
 use rayon::prelude::*;
 
+use crate::evaluate::ColumnSelection;
 use crate::evaluate::{robust_fields, RobustEvaluator};
 use crate::input::bounded::csv_error;
 use crate::input::csvrow::GraspCsv;
-use crate::output::columns::ANALYZE_OUTPUT_COLUMNS;
 use crate::output::columns::ROBUST_COLUMNS;
-use crate::{evaluate::Evaluation, output::Progress, Error};
+use crate::{output::Progress, Error};
 
 /// Rows read, evaluated in parallel and written per batch: memory stays bounded by the
 /// batch, whatever the file's length.
@@ -57,6 +57,39 @@ pub fn analyze_with(
     progress: &Progress,
     robust: Option<&RobustEvaluator>,
 ) -> Result<u64, Error> {
+    analyze_selected(
+        input,
+        file,
+        output,
+        progress,
+        &ColumnSelection::all(),
+        robust,
+    )
+}
+
+/// [`analyze_with`], writing only the `columns` selected (and computing only what they
+/// need: `--verdicts-only`, `--columns`); every value is bit for bit the one the full
+/// row has.
+///
+/// ```
+/// use trigrasp::evaluate::{analyze_selected, ColumnSelection};
+/// let csv = "id,x1,y1,nx1,ny1,x2,y2,nx2,ny2,x3,y3,nx3,ny3,half_angle_deg\n\
+///            a,1.5,0,0,1,4.5,0,0,1,3,2.598076211353316,0,-1,10\n";
+/// let mut out = Vec::new();
+/// let columns = ColumnSelection::parse("id,wrench,critical_half_angle_deg")?;
+/// analyze_selected(csv.as_bytes(), "in.csv", &mut out, &trigrasp::output::Progress::hidden(), &columns, None)?;
+/// // Fig. 8(a): its normal forces alone balance, so no friction is needed.
+/// assert_eq!(String::from_utf8(out).unwrap(), "id,wrench,critical_half_angle_deg\na,force_closure,0\n");
+/// # Ok::<(), trigrasp::Error>(())
+/// ```
+pub fn analyze_selected(
+    input: impl Read,
+    file: &str,
+    output: impl Write,
+    progress: &Progress,
+    selection: &ColumnSelection,
+    robust: Option<&RobustEvaluator>,
+) -> Result<u64, Error> {
     let GraspCsv {
         mut reader,
         header,
@@ -64,7 +97,7 @@ pub fn analyze_with(
     } = GraspCsv::open(input, file)?;
     let mut writer = csv::Writer::from_writer(output);
     let out_label = "<output>";
-    let mut header_out = ANALYZE_OUTPUT_COLUMNS.to_vec();
+    let mut header_out = selection.names();
     if robust.is_some() {
         header_out.extend(ROBUST_COLUMNS);
     }
@@ -107,14 +140,7 @@ pub fn analyze_with(
                     });
                 }
                 let row = columns.parse(record, file, *line)?;
-                let (e, m) = Evaluation::measured(&row.grasp, &row.torque);
-                let mut out = vec![
-                    row.id,
-                    e.paper.to_string(),
-                    e.wrench.to_string(),
-                    e.wrench_margin.to_string(),
-                ];
-                out.extend(m.fields());
+                let mut out = selection.fields(&row.id, &row.grasp, &row.torque);
                 if let Some(r) = robust {
                     let p = r
                         .evaluate(&row.grasp, first + k as u64)

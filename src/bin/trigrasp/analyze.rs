@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use trigrasp::evaluate::RobustEvaluator;
+use trigrasp::evaluate::{ColumnSelection, RobustEvaluator};
 use trigrasp::output::io::{open_input, refuse_output_over_input, Output};
 use trigrasp::output::Progress;
 use trigrasp::Setting;
@@ -32,6 +32,16 @@ pub(crate) struct AnalyzeArgs {
     /// The noise of p_fc.
     #[command(flatten)]
     pub(crate) robust: RobustArgs,
+    /// Only the two verdicts: the columns id,paper,wrench, no measure computed (about
+    /// 20 times faster than all of them).
+    #[arg(long, conflicts_with = "columns")]
+    pub(crate) verdicts_only: bool,
+    /// The output columns, comma-separated, in this order: any of id, paper, wrench,
+    /// wrench_margin, measure_deg, epsilon, epsilon_linf, critical_half_angle_deg. Only
+    /// what they need is computed (the critical half-angle is most of the cost); each
+    /// value is bit for bit the full row's. Default: all of them.
+    #[arg(long, value_name = "LIST")]
+    pub(crate) columns: Option<String>,
 }
 
 /// Streams `--input` through the verdicts into `--output` (committed atomically).
@@ -42,7 +52,14 @@ pub(crate) fn run(a: AnalyzeArgs) -> anyhow::Result<Outcome> {
         scenario,
         seed,
         robust,
+        verdicts_only,
+        columns,
     } = a;
+    let selection = match (verdicts_only, columns) {
+        (true, _) => ColumnSelection::verdicts_only(),
+        (false, Some(list)) => ColumnSelection::parse(&list)?,
+        (false, None) => ColumnSelection::all(),
+    };
     let config = robust.config()?;
     if config.is_none() && seed.is_some() {
         anyhow::bail!("--seed: is used by p_fc only: give --placement-sigma or --friction-sigma");
@@ -82,7 +99,14 @@ pub(crate) fn run(a: AnalyzeArgs) -> anyhow::Result<Outcome> {
     let (reader, label) = open_input(&input)?;
     let mut out = Output::create(&output)?;
     let progress = Progress::new(None, "analyze");
-    trigrasp::evaluate::analyze_with(reader, &label, &mut out, &progress, evaluator.as_ref())?;
+    trigrasp::evaluate::analyze_selected(
+        reader,
+        &label,
+        &mut out,
+        &progress,
+        &selection,
+        evaluator.as_ref(),
+    )?;
     progress.finish();
     out.commit()?;
     Ok(Outcome::Ok)

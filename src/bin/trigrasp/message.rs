@@ -81,6 +81,7 @@ pub(crate) fn flag(setting: Setting) -> String {
         Setting::PlacementSigma => "--placement-sigma",
         Setting::FrictionSigma => "--friction-sigma",
         Setting::RobustSamples => "--robust-samples",
+        Setting::Columns => "--columns",
         // A setting added to the library later: its name, as a flag.
         other => return format!("--{}", other.name().replace('_', "-")),
     };

@@ -1,0 +1,139 @@
+//! Which of `analyze`'s output columns a run computes: only those asked for.
+
+use trigrasp_core::{
+    critical_half_angle_deg, ferrari_canny_with_verdict, paper_measure, paper_test, paper_verdict,
+    wrench_test, wrench_verdict, Grasp, TorqueFrame,
+};
+
+use crate::output::columns::ANALYZE_OUTPUT_COLUMNS;
+use crate::{Error, Setting};
+
+/// A subset of [`ANALYZE_OUTPUT_COLUMNS`], in the order asked for. Each row computes only
+/// what its columns need, and every value is bit for bit the one the full row has:
+///
+/// ```text
+/// paper                 paper_verdict          (paper_test's verdict when α is asked for)
+/// wrench                wrench_verdict         (wrench_test's when its margin is asked for)
+/// wrench_margin         wrench_test
+/// measure_deg           paper_measure(paper_test)
+/// epsilon, epsilon_linf ferrari_canny_with_verdict(exact verdict)
+/// critical_half_angle   critical_half_angle_deg
+/// ```
+///
+/// ```
+/// use trigrasp::evaluate::ColumnSelection;
+/// let s = ColumnSelection::parse("id,wrench,epsilon")?;
+/// assert_eq!(s.names(), ["id", "wrench", "epsilon"]);
+/// assert_eq!(ColumnSelection::verdicts_only().names(), ["id", "paper", "wrench"]);
+/// assert_eq!(ColumnSelection::all().names(), trigrasp::output::columns::ANALYZE_OUTPUT_COLUMNS);
+/// assert!(ColumnSelection::parse("id,Epsilon").is_err()); // names are exact
+/// assert!(ColumnSelection::parse("id,id").is_err());
+/// # Ok::<(), trigrasp::Error>(())
+/// ```
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ColumnSelection {
+    /// Indices into [`ANALYZE_OUTPUT_COLUMNS`], in output order.
+    columns: Vec<usize>,
+}
+
+/// Positions in [`ANALYZE_OUTPUT_COLUMNS`].
+const ID: usize = 0;
+const PAPER: usize = 1;
+const WRENCH: usize = 2;
+const MARGIN: usize = 3;
+const MEASURE: usize = 4;
+const EPSILON: usize = 5;
+const EPSILON_LINF: usize = 6;
+const CRITICAL: usize = 7;
+
+impl ColumnSelection {
+    /// Every column, in [`ANALYZE_OUTPUT_COLUMNS`] order (what `analyze` writes by default).
+    pub fn all() -> Self {
+        Self {
+            columns: (0..ANALYZE_OUTPUT_COLUMNS.len()).collect(),
+        }
+    }
+
+    /// `id,paper,wrench`: the two verdicts, no measure.
+    pub fn verdicts_only() -> Self {
+        Self {
+            columns: vec![ID, PAPER, WRENCH],
+        }
+    }
+
+    /// A comma-separated list of column names (each of [`ANALYZE_OUTPUT_COLUMNS`], at most
+    /// once, at least one).
+    ///
+    /// Edge cases: an unknown name (names are exact: `Epsilon` is unknown), a repeated
+    /// one or an empty list is an [`Error::Usage`] naming [`Setting::Columns`].
+    pub fn parse(list: &str) -> Result<Self, Error> {
+        let mut columns = Vec::new();
+        for name in list.split(',').map(str::trim) {
+            let Some(i) = ANALYZE_OUTPUT_COLUMNS.iter().position(|c| *c == name) else {
+                return Err(Error::usage(
+                    Setting::Columns,
+                    format!(
+                        "unknown column {name:?}: the columns are {}",
+                        ANALYZE_OUTPUT_COLUMNS.join(", ")
+                    ),
+                ));
+            };
+            if columns.contains(&i) {
+                return Err(Error::usage(
+                    Setting::Columns,
+                    format!("column {name:?} is given twice"),
+                ));
+            }
+            columns.push(i);
+        }
+        Ok(Self { columns })
+    }
+
+    /// The column names, in output order.
+    pub fn names(&self) -> Vec<&'static str> {
+        self.columns
+            .iter()
+            .map(|&i| ANALYZE_OUTPUT_COLUMNS[i])
+            .collect()
+    }
+
+    fn has(&self, column: usize) -> bool {
+        self.columns.contains(&column)
+    }
+
+    /// The selected fields of one row, as text that reads back bit for bit.
+    pub fn fields(&self, id: &str, grasp: &Grasp, frame: &TorqueFrame) -> Vec<String> {
+        let outcome = self.has(MEASURE).then(|| paper_test(grasp));
+        let paper = self.has(PAPER).then(|| match &outcome {
+            Some(p) => p.verdict,
+            None => paper_verdict(grasp),
+        });
+        let test = self.has(MARGIN).then(|| wrench_test(grasp));
+        let needs_verdict = self.has(WRENCH) || self.has(EPSILON) || self.has(EPSILON_LINF);
+        let wrench = needs_verdict.then(|| match &test {
+            Some(t) => t.verdict,
+            None => wrench_verdict(grasp),
+        });
+        let epsilon = (self.has(EPSILON) || self.has(EPSILON_LINF))
+            .then(|| wrench.map(|v| ferrari_canny_with_verdict(grasp, frame, v)))
+            .flatten();
+        self.columns
+            .iter()
+            .map(|&c| match c {
+                ID => id.to_string(),
+                PAPER => paper.map(|v| v.to_string()).unwrap_or_default(),
+                WRENCH => wrench.map(|v| v.to_string()).unwrap_or_default(),
+                MARGIN => test.map(|t| t.margin.to_string()).unwrap_or_default(),
+                MEASURE => outcome
+                    .as_ref()
+                    .map(|p| paper_measure(grasp, p).alpha_deg.to_string())
+                    .unwrap_or_default(),
+                EPSILON => epsilon.map(|e| e.l1.to_string()).unwrap_or_default(),
+                EPSILON_LINF => epsilon.map(|e| e.linf.to_string()).unwrap_or_default(),
+                CRITICAL => critical_half_angle_deg(grasp).to_string(),
+                // Every index comes from ANALYZE_OUTPUT_COLUMNS.
+                _ => String::new(),
+            })
+            .collect()
+    }
+}
