@@ -7,7 +7,7 @@ use rayon::prelude::*;
 use crate::evaluate::ColumnSelection;
 use crate::evaluate::{robust_fields, RobustEvaluator};
 use crate::input::bounded::csv_error;
-use crate::input::csvrow::GraspCsv;
+use crate::input::csvrow::{Columns, GraspCsv};
 use crate::output::columns::ROBUST_COLUMNS;
 use crate::{output::Progress, Error};
 
@@ -104,64 +104,125 @@ pub fn analyze_selected(
     writer
         .write_record(header_out)
         .map_err(|e| Error::io(out_label, e.into()))?;
-    let mut batch: Vec<(u64, csv::StringRecord)> = Vec::with_capacity(BATCH_ROWS);
+    // A pipeline of three stages over two record buffers: while the pool evaluates
+    // batch k, this thread writes batch k - 1's rows and reads batch k + 1 (records
+    // reused, not reallocated per row). Errors come as without the pipeline: a batch's
+    // rows are written (their errors reported) before a later batch's read error, and a
+    // read error stops its own batch before any of it is evaluated.
+    let (mut current, mut next) = (Batch::default(), Batch::default());
+    let mut read: Result<bool, Error> = current.read(&mut reader, file);
+    let mut previous: Vec<Result<Vec<String>, Error>> = Vec::new();
     let mut written = 0u64;
-    let mut done = false;
-    while !done {
-        batch.clear();
-        while batch.len() < BATCH_ROWS {
-            let mut record = csv::StringRecord::new();
-            match reader.read_record(&mut record) {
-                Ok(true) => {
-                    let line = record.position().map_or(0, |p| p.line());
-                    batch.push((line, record));
-                }
-                Ok(false) => {
-                    done = true;
-                    break;
-                }
-                Err(e) => return Err(csv_error(file, &e)),
-            }
-        }
-        let first = written;
-        let results: Vec<Result<Vec<String>, Error>> = batch
-            .par_iter()
-            .enumerate()
-            .map(|(k, (line, record))| {
-                if record.len() != header.len() {
-                    return Err(Error::Line {
-                        file: file.to_string(),
-                        line: *line,
-                        problem: format!(
-                            "{} fields, the header has {}",
-                            record.len(),
-                            header.len()
-                        ),
-                    });
-                }
-                let row = columns.parse(record, file, *line)?;
-                let mut out = selection.fields(&row.id, &row.grasp, &row.torque);
-                if let Some(r) = robust {
-                    let p = r
-                        .evaluate(&row.grasp, first + k as u64)
-                        .map_err(|e| Error::Line {
-                            file: file.to_string(),
-                            line: *line,
-                            problem: e.to_string(),
-                        })?;
-                    out.extend(robust_fields(&p));
-                }
-                Ok(out)
-            })
-            .collect();
-        for r in results {
+    let mut write = |rows: Vec<Result<Vec<String>, Error>>| -> Result<(), Error> {
+        for r in rows {
             writer
                 .write_record(&r?)
                 .map_err(|e| Error::io(out_label, e.into()))?;
-            written += 1;
         }
-        progress.inc(batch.len() as u64);
+        Ok(())
+    };
+    loop {
+        let more = match read {
+            Ok(more) => more,
+            Err(e) => {
+                write(std::mem::take(&mut previous))?;
+                return Err(e);
+            }
+        };
+        if current.len == 0 {
+            write(std::mem::take(&mut previous))?;
+            break;
+        }
+        let first = written;
+        let rows = &current.records[..current.len];
+        let mut results = Vec::new();
+        let done = std::mem::take(&mut previous);
+        let (wrote, next_read) = rayon::in_place_scope(|s| {
+            s.spawn(|_| {
+                results = evaluate(rows, first, &header, &columns, file, selection, robust)
+            });
+            let wrote = write(done);
+            let next_read = if more {
+                next.read(&mut reader, file)
+            } else {
+                next.len = 0;
+                Ok(false)
+            };
+            (wrote, next_read)
+        });
+        wrote?;
+        written += current.len as u64;
+        progress.inc(current.len as u64);
+        previous = results;
+        read = next_read;
+        std::mem::swap(&mut current, &mut next);
     }
     writer.flush().map_err(|e| Error::io(out_label, e))?;
     Ok(written)
+}
+
+/// Up to [`BATCH_ROWS`] records with their line numbers; `len` of them are this batch's.
+#[derive(Default)]
+struct Batch {
+    records: Vec<(u64, csv::StringRecord)>,
+    len: usize,
+}
+
+impl Batch {
+    /// Reads the next batch over the old one; whether more rows may follow.
+    fn read<R: Read>(&mut self, reader: &mut csv::Reader<R>, file: &str) -> Result<bool, Error> {
+        self.len = 0;
+        while self.len < BATCH_ROWS {
+            if self.records.len() == self.len {
+                self.records.push((0, csv::StringRecord::new()));
+            }
+            let (line, record) = &mut self.records[self.len];
+            match reader.read_record(record) {
+                Ok(true) => {
+                    *line = record.position().map_or(0, |p| p.line());
+                    self.len += 1;
+                }
+                Ok(false) => return Ok(false),
+                Err(e) => return Err(csv_error(file, &e)),
+            }
+        }
+        Ok(true)
+    }
+}
+
+/// The output fields of `rows` (data rows `first..` of the file), in parallel.
+fn evaluate(
+    rows: &[(u64, csv::StringRecord)],
+    first: u64,
+    header: &csv::StringRecord,
+    columns: &Columns,
+    file: &str,
+    selection: &ColumnSelection,
+    robust: Option<&RobustEvaluator>,
+) -> Vec<Result<Vec<String>, Error>> {
+    rows.par_iter()
+        .enumerate()
+        .map(|(k, (line, record))| {
+            if record.len() != header.len() {
+                return Err(Error::Line {
+                    file: file.to_string(),
+                    line: *line,
+                    problem: format!("{} fields, the header has {}", record.len(), header.len()),
+                });
+            }
+            let row = columns.parse(record, file, *line)?;
+            let mut out = selection.fields(&row.id, &row.grasp, &row.torque);
+            if let Some(r) = robust {
+                let p = r
+                    .evaluate(&row.grasp, first + k as u64)
+                    .map_err(|e| Error::Line {
+                        file: file.to_string(),
+                        line: *line,
+                        problem: e.to_string(),
+                    })?;
+                out.extend(robust_fields(&p));
+            }
+            Ok(out)
+        })
+        .collect()
 }
