@@ -101,19 +101,7 @@ fn a_bad_column_list_is_refused_naming_it_and_writes_nothing() {
                 "--columns",
                 list,
             ],
-            needle,
-        );
-        fails_with(
-            &[
-                "analyze",
-                "--input",
-                s(&input),
-                "--output",
-                s(&out),
-                "--columns",
-                list,
-            ],
-            "--columns",
+            &format!("--columns: {needle}"),
         );
         assert!(!out.exists());
     }
