@@ -73,6 +73,8 @@ pub enum Setting {
     Id,
     /// The certified contact regions of a grasp.
     Regions,
+    /// How many grasps' contact regions are certified (`sweep`).
+    RegionsGrasps,
     /// The standard deviation of the contacts' placement error, in units of the object's
     /// size (`p_fc`).
     PlacementSigma,
@@ -116,6 +118,7 @@ impl Setting {
             Setting::Grasp => "grasp",
             Setting::Id => "id",
             Setting::Regions => "regions",
+            Setting::RegionsGrasps => "regions_grasps",
             Setting::PlacementSigma => "placement_sigma",
             Setting::FrictionSigma => "friction_sigma",
             Setting::RobustSamples => "robust_samples",

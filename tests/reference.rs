@@ -103,6 +103,9 @@ fn every_column_every_writer_emits_is_in_the_readme_reference() {
         "1",
         "--wrenches",
         "1",
+        "--regions",
+        "--regions-grasps",
+        "5",
         "--output",
         s(&p("w")),
     ]);

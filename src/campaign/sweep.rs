@@ -5,6 +5,7 @@ mod critical;
 mod files;
 mod identity;
 mod record;
+mod regions;
 mod sim;
 mod spec;
 mod text;
@@ -25,10 +26,11 @@ use crate::{
 };
 
 pub use critical::{CriticalRow, CriticalTable, CRITICAL_COLUMNS};
-pub use files::{sweep_columns, SweepOutput, SWEEP_FILES};
+pub use files::{sweep_columns, SweepOutput, SWEEP_FILES, SWEEP_REGIONS_COLUMNS};
 pub use identity::sweep_identity;
 pub(crate) use record::Accumulator;
 pub use record::{GraspUnit, SweepUnit};
+pub use regions::{region_size, SweepRegions, DEFAULT_REGIONS_GRASPS};
 pub use sim::{SimCounts, SimPoint, SweepSim};
 pub use spec::{HalfAngles, MAX_HALF_ANGLES};
 
@@ -56,6 +58,9 @@ pub struct SweepConfig {
     pub explicit: bool,
     /// The validator at each half-angle (`--sim`), if wanted.
     pub sim: Option<SweepSim>,
+    /// The size of the independent contact regions at each half-angle (`--regions`), if
+    /// wanted.
+    pub regions: Option<SweepRegions>,
     /// The grasps of this shard only (`--shard K/N`; the whole run by default).
     pub shard: Shard,
 }
@@ -68,6 +73,7 @@ impl Default for SweepConfig {
             seed: 1,
             explicit: false,
             sim: None,
+            regions: None,
             shard: Shard::WHOLE,
         }
     }
@@ -87,6 +93,10 @@ pub struct SweepRow {
     /// The simulation, with `--sim`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub sim: Option<SimPoint>,
+    /// With `--regions`: the regions' size ([`region_size`]) over the first
+    /// [`SweepRegions::grasps`] grasps that the exact test calls force closure here.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub regions: Option<Distribution>,
 }
 
 impl SweepRow {
@@ -244,7 +254,18 @@ pub fn sweep_with(
                     .iter()
                     .map(|&f| evaluate(&g.with_friction(f), &torque))
                     .collect();
-                SweepUnit::Grasp(GraspUnit::new(critical_half_angle_deg(&g), &points))
+                let mut unit = GraspUnit::new(critical_half_angle_deg(&g), &points);
+                if config.regions.as_ref().is_some_and(|r| i < r.grasps) {
+                    unit.r = frictions
+                        .iter()
+                        .zip(&points)
+                        .filter(|(_, p)| p.1 == Verdict::ForceClosure)
+                        .map(|(&f, _)| {
+                            region_size(&scenario.polygon, &g.with_friction(f)).to_bits()
+                        })
+                        .collect();
+                }
+                SweepUnit::Grasp(unit)
             })
             .collect();
         for u in &batch {

@@ -78,6 +78,7 @@ pub(crate) fn flag(setting: Setting) -> String {
         Setting::Grasp => "--grasp",
         Setting::Id => "--id",
         Setting::Regions => "--regions",
+        Setting::RegionsGrasps => "--regions-grasps",
         Setting::PlacementSigma => "--placement-sigma",
         Setting::FrictionSigma => "--friction-sigma",
         Setting::RobustSamples => "--robust-samples",

@@ -3,7 +3,8 @@
 use std::path::PathBuf;
 
 use trigrasp::campaign::sweep::{
-    sweep_identity, sweep_with, HalfAngles, SweepConfig, SweepOutput, SweepSim,
+    sweep_identity, sweep_with, HalfAngles, SweepConfig, SweepOutput, SweepRegions, SweepSim,
+    DEFAULT_REGIONS_GRASPS,
 };
 use trigrasp::output::Progress;
 use trigrasp::{Error, Setting};
@@ -73,6 +74,16 @@ pub(crate) struct SweepArgs {
         allow_negative_numbers = true
     )]
     pub(crate) load_ratio: Option<f64>,
+    /// Also certify the independent contact regions of the first --regions-grasps
+    /// grasps at each half-angle where the exact test calls them force closure, and add
+    /// their size (smallest interval as a fraction of its edge: count, mean, median) to
+    /// sweep.csv. About 0.5 ms per force-closure grasp and half-angle on one core.
+    #[arg(long)]
+    pub(crate) regions: bool,
+    /// With --regions: how many of the grasps (the first ones, by global index; default
+    /// 1000, at most --grasps).
+    #[arg(long, value_name = "M", requires = "regions")]
+    pub(crate) regions_grasps: Option<u64>,
     /// The output directory.
     #[arg(long, short, value_name = "DIR")]
     pub(crate) output: PathBuf,
@@ -112,6 +123,8 @@ pub(crate) fn run(a: SweepArgs) -> anyhow::Result<Outcome> {
         sim_grasps,
         wrenches,
         load_ratio,
+        regions,
+        regions_grasps,
         output,
         resume,
         force,
@@ -153,12 +166,26 @@ pub(crate) fn run(a: SweepArgs) -> anyhow::Result<Outcome> {
     } else {
         None
     };
+    let regions = match (regions, regions_grasps) {
+        (false, _) => None,
+        (true, Some(0)) => {
+            return Err(Error::Usage {
+                setting: Setting::RegionsGrasps,
+                problem: "must be at least 1, got 0".into(),
+            }
+            .into())
+        }
+        (true, m) => Some(SweepRegions {
+            grasps: m.unwrap_or(DEFAULT_REGIONS_GRASPS).min(grasps),
+        }),
+    };
     let config = SweepConfig {
         half_angles: half_angles.values().to_vec(),
         grasps,
         seed: seed.unwrap_or(sc.sampling.seed),
         explicit,
         sim,
+        regions,
         shard,
     };
     config.check()?;

@@ -19,7 +19,18 @@ pub const SWEEP_FILES: [&str; 5] = [
     "disagreement.svg",
 ];
 
-/// The columns of `sweep.csv` (the simulation's only with `--sim`).
+/// The columns `--regions` adds to `sweep.csv`, after all the others: how many grasps'
+/// regions were certified at the half-angle (the first [`super::SweepRegions::grasps`]
+/// that the exact test calls force closure there), and the mean and median of their
+/// size ([`super::region_size`]); empty over no grasp.
+pub const SWEEP_REGIONS_COLUMNS: [&str; 3] = [
+    "regions_grasps",
+    "mean_regions_min_fraction",
+    "median_regions_min_fraction",
+];
+
+/// The columns of `sweep.csv` (the simulation's only with `--sim`; those of `--regions`,
+/// [`SWEEP_REGIONS_COLUMNS`], follow them).
 ///
 /// ```
 /// assert_eq!(trigrasp::campaign::sweep::sweep_columns(false)[..3], ["half_angle_deg", "grasps", "fc_fraction_paper"]);
@@ -81,6 +92,9 @@ impl SweepRow {
                 s.disagreement_rate_lo.to_string(),
                 s.disagreement_rate_hi.to_string(),
             ]);
+        }
+        if let Some(r) = &self.regions {
+            f.extend([r.count.to_string(), stat(r, r.mean), stat(r, r.median)]);
         }
         f
     }
@@ -194,14 +208,14 @@ pub(crate) fn write_results(
 ) -> Result<Vec<&'static str>, Error> {
     let dir = &journal.dir().to_path_buf();
     let sim = report.rows.iter().all(|r| r.sim.is_some()) && !report.rows.is_empty();
+    let mut columns = sweep_columns(sim);
+    if report.rows.iter().any(|r| r.regions.is_some()) {
+        columns.extend(SWEEP_REGIONS_COLUMNS);
+    }
     let mut files: Vec<(&'static str, Vec<u8>)> = vec![
         (
             "sweep.csv",
-            csv_bytes(
-                &sweep_columns(sim),
-                report.rows.iter().map(SweepRow::fields),
-                dir,
-            )?,
+            csv_bytes(&columns, report.rows.iter().map(SweepRow::fields), dir)?,
         ),
         (
             "critical.csv",

@@ -6,7 +6,8 @@ use crate::output::journal::{fnv1a64, RunIdentity};
 /// The identity of a `sweep` run: the scenario file's bytes (as a hash), the
 /// half-angles (as text, so they compare exactly), the counts, the seed, the `--sim`
 /// settings (`simulation`, the name the scenario file and the other commands' identities
-/// give the physics; `null` without `--sim`), `explicit` (absent for random grasps), and
+/// give the physics; `null` without `--sim`), `explicit` (absent for random grasps), the
+/// `--regions` settings (`regions`, absent without the flag, so that older runs resume), and
 /// the shard (absent for the whole run). `--json` and the thread count change nothing
 /// written and are not part of it.
 ///
@@ -17,6 +18,9 @@ use crate::output::journal::{fnv1a64, RunIdentity};
 /// assert_ne!(a, b);
 /// assert!(a.params.get("shard").is_none());
 /// assert_eq!(a.params["simulation"], serde_json::Value::Null); // no --sim
+/// assert!(a.params.get("regions").is_none()); // no --regions
+/// let r = trigrasp::campaign::sweep::SweepConfig { regions: Some(Default::default()), ..c.clone() };
+/// assert_eq!(trigrasp::campaign::sweep::sweep_identity(b"name = 'x'", &r).params["regions"]["grasps"], 1000);
 /// ```
 pub fn sweep_identity(scenario_source: &[u8], config: &SweepConfig) -> RunIdentity {
     let mut params = serde_json::json!({
@@ -28,6 +32,9 @@ pub fn sweep_identity(scenario_source: &[u8], config: &SweepConfig) -> RunIdenti
     });
     if config.explicit {
         params["explicit"] = serde_json::Value::Bool(true);
+    }
+    if let Some(r) = &config.regions {
+        params["regions"] = serde_json::to_value(r).unwrap_or_default();
     }
     crate::output::shard::add_to_params(&mut params, config.shard);
     RunIdentity::new("sweep", params)

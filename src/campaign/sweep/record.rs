@@ -37,6 +37,12 @@ pub struct GraspUnit {
     pub a: Vec<u64>,
     /// ε bits.
     pub e: Vec<u64>,
+    /// With `--regions`, for the grasps whose regions are certified: the bits of the
+    /// regions' size where the exact test says force closure, in half-angle order (one
+    /// per ε); absent otherwise, so that a run without `--regions` journals what it
+    /// always did.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub r: Vec<u64>,
 }
 
 fn letter(v: Verdict) -> char {
@@ -64,6 +70,7 @@ impl GraspUnit {
             v: String::with_capacity(2 * points.len()),
             a: Vec::new(),
             e: Vec::new(),
+            r: Vec::new(),
         };
         for &(p, w, alpha, eps) in points {
             u.v.push(letter(p));
@@ -84,6 +91,7 @@ pub(crate) struct Accumulator {
     tallies: Vec<Tally>,
     alphas: Vec<Vec<f64>>,
     epsilons: Vec<Vec<f64>>,
+    regions: Vec<Vec<f64>>,
     critical: Vec<f64>,
     sims: Vec<SimCounts>,
 }
@@ -94,6 +102,7 @@ impl Accumulator {
             tallies: vec![Tally::default(); angles],
             alphas: vec![Vec::new(); angles],
             epsilons: vec![Vec::new(); angles],
+            regions: vec![Vec::new(); angles],
             critical: Vec::new(),
             sims: Vec::new(),
         }
@@ -134,6 +143,10 @@ impl Accumulator {
                 if count(0) != g.a.len() || count(1) != g.e.len() {
                     return Err(bad("measures do not match the verdicts"));
                 }
+                if !g.r.is_empty() && g.r.len() != g.e.len() {
+                    return Err(bad("region sizes do not match the verdicts"));
+                }
+                let mut r = g.r.iter();
                 let (mut a, mut e) = (g.a.iter().peekable(), g.e.iter().peekable());
                 for k in 0..n {
                     let (p, w) = (verdicts[2 * k], verdicts[2 * k + 1]);
@@ -152,6 +165,9 @@ impl Accumulator {
                         (w, e.next_if(|_| w == Verdict::ForceClosure))
                     {
                         self.epsilons[k].push(f64::from_bits(*x));
+                        if let Some(size) = r.next() {
+                            self.regions[k].push(f64::from_bits(*size));
+                        }
                     }
                 }
                 self.critical.push(f64::from_bits(g.c));
@@ -175,14 +191,16 @@ impl Accumulator {
         elapsed_s: f64,
     ) -> SweepReport {
         let sim = config.sim.is_some();
+        let regions = config.regions.is_some();
         let mut sims = self.sims.into_iter();
         let rows: Vec<SweepRow> = self
             .tallies
             .into_iter()
             .zip(self.alphas)
             .zip(self.epsilons)
+            .zip(self.regions)
             .zip(frictions)
-            .map(|(((t, a), e), f)| SweepRow {
+            .map(|((((t, a), e), r), f)| SweepRow {
                 half_angle_deg: f.half_angle_deg(),
                 tally: t,
                 measure_deg: Distribution::of(a),
@@ -192,6 +210,7 @@ impl Accumulator {
                 } else {
                     None
                 },
+                regions: regions.then(|| Distribution::of(r)),
             })
             .collect();
         let grasps = self.critical.len() as u64;

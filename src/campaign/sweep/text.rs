@@ -19,6 +19,10 @@ impl SweepReport {
         if sim {
             s += "  held (sim)  disagree (sim) [95%]";
         }
+        let regions = self.rows.iter().any(|r| r.regions.is_some());
+        if regions {
+            s += "  regions: grasps  median size";
+        }
         s.push('\n');
         for r in &self.rows {
             s += &format!(
@@ -38,6 +42,9 @@ impl SweepReport {
                     m.disagreement_rate_lo,
                     m.disagreement_rate_hi
                 );
+            }
+            if let Some(d) = &r.regions {
+                s += &format!("  {:>15}  {:>11.4}", d.count, d.median);
             }
             s.push('\n');
         }

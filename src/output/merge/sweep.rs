@@ -6,9 +6,9 @@ use super::ShardSet;
 use crate::campaign::sweep::{frictions, Accumulator};
 use crate::output::journal::Mode;
 use crate::{
-    campaign::sweep::SweepConfig, campaign::sweep::SweepOutput, campaign::sweep::SweepReport,
-    campaign::sweep::SweepSim, campaign::sweep::SweepUnit, output::OutputDir, picture::PlotConfig,
-    Error,
+    campaign::sweep::SweepConfig, campaign::sweep::SweepOutput, campaign::sweep::SweepRegions,
+    campaign::sweep::SweepReport, campaign::sweep::SweepSim, campaign::sweep::SweepUnit,
+    output::OutputDir, picture::PlotConfig, Error,
 };
 
 /// Merges the shards of a sweep into `out`: the grasp records interleaved by global
@@ -32,6 +32,7 @@ pub fn merge_sweep(
         seed: set.param("seed")?,
         explicit: set.param::<Option<bool>>("explicit")?.unwrap_or(false),
         sim: set.param::<Option<SweepSim>>("simulation")?,
+        regions: set.param::<Option<SweepRegions>>("regions")?,
         shard: crate::output::Shard::WHOLE,
     };
     let frictions = frictions(&config)?;
