@@ -88,6 +88,7 @@ fn every_column_every_writer_emits_is_in_the_readme_reference() {
         "--wrenches",
         "1",
         "--no-expect",
+        "--regions",
         "--output",
         s(&p("v")),
     ]);
@@ -117,6 +118,7 @@ fn every_column_every_writer_emits_is_in_the_readme_reference() {
         "examples.csv",
         "v/grasps.csv",
         "v/trials.csv",
+        "v/regions.csv",
         "w/sweep.csv",
         "w/critical.csv",
     ]

@@ -139,6 +139,7 @@ pub fn validate<'py>(
         band,
         slide,
         shard: Shard::WHOLE,
+        regions: false,
     };
     let plan = config.wrench_plan(&sc.polygon);
     let total = validate_total(sc, &config);

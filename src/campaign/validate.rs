@@ -3,12 +3,15 @@
 
 mod bins;
 mod convergence;
+mod corner_rows;
+mod corners;
 mod files;
 mod gate;
 mod identity;
 mod margin;
 mod matrix;
 mod record;
+mod replay;
 mod report;
 mod text;
 mod wrenches;
@@ -27,13 +30,18 @@ use crate::{
 
 pub use bins::{MarginBin, SummaryEntry};
 pub use convergence::{convergence, Convergence, CONVERGENCE_GRASPS};
-pub use files::{disagreement_file_name, disagreement_scenario, ValidateOutput};
+pub use corner_rows::{corner_fields, REGION_CORNER_COLUMNS};
+pub use corners::{
+    region_corners, CornerCounts, CornerRecord, RegionCorner, RegionsSummary, CORNERS, CORNER_INSET,
+};
+pub use files::{disagreement_file_name, ValidateOutput, REGIONS_CSV};
 pub use gate::check_validate_expect;
 pub use identity::validate_identity;
 pub use margin::grasp_margin;
 pub use matrix::{CapacityMatrix, CapacityReport, GraspMatrix, MethodReport, WrenchMatrix};
 use record::write_rows;
 pub use record::{trial_fields, GraspRecord, TRIAL_COLUMNS};
+pub use replay::disagreement_scenario;
 pub use report::ValidateSummary;
 pub use wrenches::{
     id_stream, plan_wrenches, PlannedWrench, Prediction, WrenchKind, WrenchPlan, WRENCH_SEED_SALT,
@@ -78,6 +86,9 @@ pub struct ValidateConfig {
     /// The grasps of this shard only (`--shard K/N`; the whole run by default): grasp
     /// `i` keeps its id and its wrench streams whatever N.
     pub shard: Shard,
+    /// Also simulate the 8 corners of each force-closure grasp's independent contact
+    /// regions ([`region_corners`]), with the grasp's wrench directions (`--regions`).
+    pub regions: bool,
 }
 
 impl ValidateConfig {
@@ -174,6 +185,28 @@ pub fn validate_record(
     i: u64,
 ) -> GraspRecord {
     let (id, grasp) = validate_grasp(scenario, config, i);
+    let mut r = simulated(scenario, config, plan, id, grasp);
+    if config.regions && r.evaluation.wrench.is_force_closure() {
+        let corners = region_corners(&scenario.polygon, &r.grasp).unwrap_or_default();
+        r.corners = corners
+            .into_iter()
+            .map(|c| CornerRecord {
+                record: simulated(scenario, config, plan, r.id.clone(), c.grasp),
+                corner: c,
+            })
+            .collect();
+    }
+    r
+}
+
+/// One grasp evaluated, its wrenches planned (from `id`'s streams) and simulated.
+fn simulated(
+    scenario: &Scenario,
+    config: &ValidateConfig,
+    plan: &WrenchPlan,
+    id: String,
+    grasp: Grasp,
+) -> GraspRecord {
     let (evaluation, measures) = Evaluation::measured(&grasp, &scenario.torque);
     let fc = evaluation.wrench.is_force_closure();
     let wrenches = plan_wrenches(&grasp, &id, fc, plan);
@@ -187,6 +220,7 @@ pub fn validate_record(
         measures,
         wrenches,
         sim,
+        corners: Vec::new(),
     }
 }
 

@@ -59,6 +59,13 @@ pub(crate) struct ValidateArgs {
     /// twice the substeps, and report how many trial outcomes flip.
     #[arg(long)]
     pub(crate) convergence: bool,
+    /// Also simulate the 8 corners of each force-closure grasp's independent contact
+    /// regions (each contact at one end of its interval; one at a vertex moved 1% of
+    /// its edge inward), with the grasp's wrench directions, and write them to
+    /// DIR/regions.csv (one row per corner); needs --output. About 9 times the
+    /// simulation of each force-closure grasp.
+    #[arg(long, requires = "output")]
+    pub(crate) regions: bool,
     /// Do not check the scenario's [expect] gate (exit 0 whatever it says): for runs
     /// whose overrides (--half-angle, --grasps, --seed…) the gate was not written for.
     #[arg(long)]
@@ -102,6 +109,7 @@ pub(crate) fn run(a: ValidateArgs) -> anyhow::Result<Outcome> {
         band,
         slide,
         convergence: with_convergence,
+        regions,
         no_expect,
         output,
         resume,
@@ -161,6 +169,7 @@ pub(crate) fn run(a: ValidateArgs) -> anyhow::Result<Outcome> {
         band,
         slide,
         shard,
+        regions,
     };
     let mut identity = validate_identity(source.as_bytes(), &config);
     if friction.given() {

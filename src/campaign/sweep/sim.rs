@@ -119,6 +119,7 @@ pub(super) fn simulate_at(
         band: crate::campaign::validate::DEFAULT_BAND,
         slide: crate::campaign::validate::DEFAULT_SLIDE,
         shard: sweep.shard,
+        regions: false,
     };
     // A stop inside the half-angle's simulations ends them at once (validate checks it
     // per grasp); the half-angle is not committed and a resume simulates it again.

@@ -91,6 +91,10 @@ pub struct SummaryEntry {
     pub binned_trials: u64,
     /// Of them, disagreeing with their prediction.
     pub trial_disagreements: u64,
+    /// With `--regions`, what the grasp's region corners came to (absent without the
+    /// flag and for a grasp without regions, so that such records are what they were).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub regions: Option<super::CornerCounts>,
 }
 
 impl SummaryEntry {
@@ -122,6 +126,8 @@ impl SummaryEntry {
                 0
             },
             trial_disagreements: r.wrench_disagreements() as u64,
+            regions: (!r.corners.is_empty())
+                .then(|| super::CornerCounts::of(&r.corners, band, load)),
             ..SummaryEntry::default()
         };
         for (w, (o, m)) in r.wrenches.iter().zip(&r.sim.trials) {

@@ -12,6 +12,9 @@ use crate::{input::Scenario, Error};
 /// The result files, in the output directory.
 const FILES: [&str; 2] = ["grasps.csv", "trials.csv"];
 
+/// The file of the region corners (`--regions`), in the output directory.
+pub const REGIONS_CSV: &str = "regions.csv";
+
 /// The directory of the disagreement scenarios, in the output directory.
 const DISAGREEMENTS: &str = "disagreements";
 
@@ -21,6 +24,7 @@ const DISAGREEMENTS: &str = "disagreements";
 /// appears whole (written atomically).
 pub struct ValidateOutput {
     journal: Journal,
+    files: Vec<&'static str>,
     disagreements: u64,
     row: Vec<u8>,
 }
@@ -45,6 +49,9 @@ impl ValidateOutput {
     /// [`Mode::Force`] replaces the validate run there (its `grasps.csv`, `trials.csv`
     /// and `disagreements/`), [`Mode::Resume`] continues the run left there.
     ///
+    /// A run whose identity has `"regions": true` (`--regions`) also writes
+    /// [`REGIONS_CSV`]; any other removes one left by a replaced run.
+    ///
     /// Edge cases: see [`Journal::open`]; on resume, disagreement files of the batch
     /// that was being written when the run stopped are removed.
     pub fn open(
@@ -53,7 +60,16 @@ impl ValidateOutput {
         source: &[u8],
         mode: Mode,
     ) -> Result<Self, Error> {
-        let mut journal = Journal::open(dir, identity, &FILES, mode)?;
+        let regions = identity.params.get("regions") == Some(&serde_json::Value::Bool(true));
+        let mut files = FILES.to_vec();
+        if regions {
+            files.push(REGIONS_CSV);
+        }
+        let mut journal = Journal::open(dir, identity, &files, mode)?;
+        let stale = dir.join(REGIONS_CSV);
+        if !regions && mode != Mode::Resume && stale.is_file() {
+            fs::remove_file(&stale).map_err(|e| Error::io(&stale, e))?;
+        }
         journal.save_scenario(source)?;
         let ddir = dir.join(DISAGREEMENTS);
         // A fresh run, or a resumed one that had committed nothing (not even its
@@ -65,11 +81,15 @@ impl ValidateOutput {
             fs::create_dir_all(&ddir).map_err(|e| Error::io(&ddir, e))?;
             let mut out = Self {
                 journal,
+                files,
                 disagreements: 0,
                 row: Vec::new(),
             };
             out.write_row(0, &crate::output::columns::grasp_csv_columns())?;
             out.write_row(1, &super::TRIAL_COLUMNS)?;
+            if regions {
+                out.write_row(2, &super::REGION_CORNER_COLUMNS)?;
+            }
             out
         } else {
             let n = journal.extra()["disagreements"].as_u64().unwrap_or(0);
@@ -77,6 +97,7 @@ impl ValidateOutput {
             prune_disagreements(&ddir, n)?;
             Self {
                 journal,
+                files,
                 disagreements: n,
                 row: Vec::new(),
             }
@@ -98,21 +119,26 @@ impl ValidateOutput {
     }
 
     fn write_row<S: AsRef<[u8]>>(&mut self, file: usize, row: &[S]) -> Result<(), Error> {
+        let name = self.files[file];
         self.row.clear();
         {
             let mut w = csv::Writer::from_writer(&mut self.row);
-            w.write_record(row)
-                .map_err(|e| Error::io(FILES[file], e.into()))?;
-            w.flush().map_err(|e| Error::io(FILES[file], e))?;
+            w.write_record(row).map_err(|e| Error::io(name, e.into()))?;
+            w.flush().map_err(|e| Error::io(name, e))?;
         }
         let bytes = std::mem::take(&mut self.row);
-        let r = self.journal.writer(FILES[file])?.write_all(&bytes);
+        let r = self.journal.writer(name)?.write_all(&bytes);
         self.row = bytes;
-        r.map_err(|e| Error::io(self.journal.dir().join(FILES[file]), e))
+        r.map_err(|e| Error::io(self.journal.dir().join(name), e))
     }
 
-    /// Appends a row read back from another run (`merge`), to `grasps.csv` (`file` 0)
-    /// or `trials.csv` (1).
+    /// Whether the run writes [`REGIONS_CSV`].
+    pub(crate) fn has_regions(&self) -> bool {
+        self.files.len() > FILES.len()
+    }
+
+    /// Appends a row read back from another run (`merge`), to `grasps.csv` (`file` 0),
+    /// `trials.csv` (1) or `regions.csv` (2, with `--regions`).
     pub(crate) fn copy_row(&mut self, file: usize, row: &csv::ByteRecord) -> Result<(), Error> {
         let fields: Vec<&[u8]> = row.iter().collect();
         self.write_row(file, &fields)
@@ -168,6 +194,10 @@ impl ValidateOutput {
         self.write_row(1, row)
     }
 
+    pub(super) fn corner_row(&mut self, row: &[String]) -> Result<(), Error> {
+        self.write_row(2, row)
+    }
+
     pub(super) fn entry(&mut self, e: &SummaryEntry) -> Result<(), Error> {
         self.journal.record(e)
     }
@@ -183,7 +213,7 @@ impl ValidateOutput {
         let name = disagreement_file_name(self.disagreements, &r.id);
         self.journal.write_side(
             &format!("{DISAGREEMENTS}/{name}"),
-            disagreement_scenario(r, scenario, config).as_bytes(),
+            super::disagreement_scenario(r, scenario, config).as_bytes(),
         )?;
         self.journal.write_side(
             &format!("{DISAGREEMENTS}/{}", name.replace(".toml", ".svg")),
@@ -272,105 +302,4 @@ pub fn disagreement_file_name(n: u64, id: &str) -> String {
         })
         .collect();
     format!("{n:06}-{clean}.toml")
-}
-
-/// A replayable scenario for one disagreeing grasp: the object, friction, seed, the
-/// physics and the grasp itself, headed by comments saying what disagreed and how to
-/// replay it (`trigrasp validate FILE --wrenches K` gives the same wrenches: they depend
-/// on the seed and the grasp id only).
-pub fn disagreement_scenario(
-    r: &GraspRecord,
-    scenario: &Scenario,
-    config: &ValidateConfig,
-) -> String {
-    let mut s = String::new();
-    s += &format!(
-        "# Disagreement found by `trigrasp validate` on scenario {:?}, grasp {:?}.\n",
-        scenario.name, r.id
-    );
-    s += &format!(
-        "# paper: {}, wrench: {}, sim_margin {}; simulation: {}.\n",
-        r.evaluation.paper,
-        r.evaluation.wrench,
-        r.margin,
-        r.outcome().as_str(),
-    );
-    let load = config.sim.load_ratio * r.sim.force_limit;
-    for (k, p) in r.capacity_disagreements(config) {
-        let (w, (o, m)) = (&r.wrenches[k], &r.sim.trials[k]);
-        let f = &m.forces;
-        s += &format!(
-            "# trial {k} ({}): direction ({}, {}, {}), load {} = {} x capacity {} (band {}): predicted {}, but {} ({}). Final state: displacement {}, rotation {} rad, {} steps, finger normal forces {}, {}, {} (limit {}).\n",
-            w.kind.as_str(),
-            w.dir.x,
-            w.dir.y,
-            w.dir.z,
-            load,
-            if w.capacity > 0.0 { load / w.capacity } else { f64::INFINITY },
-            w.capacity,
-            config.band,
-            p.as_str(),
-            o.as_str(),
-            match p {
-                super::Prediction::Hold => "hold_slipped: it slipped below the capacity",
-                _ => "slip_held: it held above the capacity",
-            },
-            m.displacement,
-            m.rotation,
-            m.steps,
-            f[0].normal,
-            f[1].normal,
-            f[2].normal,
-            r.sim.force_limit
-        );
-    }
-    s += &format!(
-        "# Replay: trigrasp validate THIS_FILE --wrenches {}\n",
-        config.wrenches
-    );
-    s += &format!(
-        "name = {}\n",
-        toml_str(&format!("{}-{}", scenario.name, r.id))
-    );
-    s += "\n[object]\nvertices = [";
-    let v: Vec<String> = scenario
-        .polygon
-        .vertices()
-        .iter()
-        .map(|p| format!("[{:?}, {:?}]", p.x, p.y))
-        .collect();
-    s += &v.join(", ");
-    s += "]\n\n[friction]\n";
-    s += &format!(
-        "half_angle_deg = {:?}\n",
-        scenario.friction.half_angle_deg()
-    );
-    s += &format!("\n[sampling]\nseed = {}\n", config.seed);
-    s += "\n[simulation]\n";
-    s += &toml::to_string(&config.sim).unwrap_or_default();
-    s += "\n[[grasps]]\n";
-    s += &format!("id = {}\n", toml_str(&r.id));
-    let c: Vec<String> = r
-        .grasp
-        .contacts
-        .iter()
-        .map(|c| format!("[{:?}, {:?}]", c.point.x, c.point.y))
-        .collect();
-    s += &format!("contacts = [{}]\n", c.join(", "));
-    s
-}
-
-/// A TOML basic string.
-fn toml_str(s: &str) -> String {
-    let mut out = String::from("\"");
-    for c in s.chars() {
-        match c {
-            '"' => out += "\\\"",
-            '\\' => out += "\\\\",
-            c if c.is_control() => out += &format!("\\u{:04X}", c as u32),
-            c => out.push(c),
-        }
-    }
-    out.push('"');
-    out
 }

@@ -29,6 +29,9 @@ pub struct GraspRecord {
     pub wrenches: Vec<PlannedWrench>,
     /// The simulation (one trial per wrench).
     pub sim: GraspSimulation,
+    /// With `--regions`: the corners of the grasp's regions, simulated (none without the
+    /// flag, or when the grasp has no regions).
+    pub corners: Vec<super::CornerRecord>,
 }
 
 impl GraspRecord {
@@ -205,6 +208,12 @@ pub(super) fn write_rows(
     out.grasp_row(&row)?;
     for row in trial_fields(r, config) {
         out.trial_row(&row)?;
+    }
+    if out.has_regions() {
+        let load = config.sim.load_ratio * r.sim.force_limit;
+        for row in super::corner_fields(r, config.band, load) {
+            out.corner_row(&row)?;
+        }
     }
     Ok(())
 }

@@ -75,6 +75,10 @@ pub struct ValidateSummary {
     /// The convergence check, with `--convergence`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub convergence: Option<super::Convergence>,
+    /// With `--regions`: the corners of the force-closure grasps' independent contact
+    /// regions, simulated, under the capacity's prediction.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub regions: Option<super::RegionsSummary>,
     /// The gate's result, when the scenario has validate keys in `[expect]`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub expect: Option<GateReport>,
@@ -125,6 +129,7 @@ impl ValidateSummary {
             disagreement_files: 0,
             timing: Timing::default(),
             convergence: None,
+            regions: config.regions.then(super::RegionsSummary::default),
             expect: None,
             entries: Vec::new(),
         }
@@ -172,6 +177,9 @@ impl ValidateSummary {
         self.simulated_trials += e.per_wrench.trials();
         self.extra_contact_trials += e.extra_contact_trials;
         self.held_outside_cones += e.held_outside_cones;
+        if let (Some(s), Some(c)) = (&mut self.regions, &e.regions) {
+            s.counts.add(c);
+        }
         if !e.sim_error {
             self.entries.push(BinEntry {
                 margin: f64::from_bits(e.margin_bits),
@@ -202,6 +210,9 @@ impl ValidateSummary {
         );
         self.wrench_disagreement_rate =
             rate(self.per_wrench.disagreements(), self.per_wrench.trials());
+        if let Some(s) = &mut self.regions {
+            *s = super::RegionsSummary::of(s.counts);
+        }
         let (fc, other): (Vec<BinEntry>, Vec<BinEntry>) = self.entries.iter().partition(|e| e.fc);
         self.by_margin = margin_bins(&fc, MARGIN_BINS);
         self.nonfc = margin_bins(&other, 1).pop().unwrap_or_default();

@@ -84,6 +84,14 @@ impl ValidateSummary {
                 c.grasps, c.dt, c.substeps, c.flips, c.trials, c.flip_rate, c.decided_flips, c.decided_trials, c.decided_flip_rate, c.settle_flips
             );
         }
+        if let Some(r) = &self.regions {
+            let c = &r.counts;
+            s += &format!(
+                "  region corners: {} corners of {} grasps with regions; {} trials predicted to hold, {} held ({:.4}); {} disagreements, {} borderline, {} corners slipped settling, {} sim_error trials\n",
+                c.corners, c.grasps, r.predicted_holds, r.predicted_holds_held, r.predicted_holds_held_fraction,
+                r.disagreements, c.capacity.borderline, c.slipped_settling, c.sim_error_trials
+            );
+        }
         if let Some(e) = &self.expect {
             s += &e.to_text();
         }

@@ -10,7 +10,7 @@ use crate::sim::SimConfig;
 use crate::{
     campaign::validate::validate_total, campaign::validate::SummaryEntry,
     campaign::validate::ValidateConfig, campaign::validate::ValidateOutput,
-    campaign::validate::ValidateSummary, output::OutputDir, Error,
+    campaign::validate::ValidateSummary, campaign::validate::REGIONS_CSV, output::OutputDir, Error,
 };
 
 /// One shard's `grasps.csv` or `trials.csv`, read row by row.
@@ -73,6 +73,7 @@ pub fn merge_validate(
         band: set.param("band")?,
         slide: set.param("slide")?,
         shard: crate::output::Shard::WHOLE,
+        regions: set.param::<Option<bool>>("regions")?.unwrap_or(false),
     };
     let total = validate_total(&set.scenario, &config);
     let target = out.path("");
@@ -89,6 +90,13 @@ pub fn merge_validate(
     let mut trials = (0..n)
         .map(|k| Rows::open(set, k, "trials.csv"))
         .collect::<Result<Vec<_>, _>>()?;
+    let mut corners = if config.regions {
+        (0..n)
+            .map(|k| Rows::open(set, k, REGIONS_CSV).map(Some))
+            .collect::<Result<Vec<_>, _>>()?
+    } else {
+        (0..n).map(|_| None).collect()
+    };
     let mut found = vec![0u64; n];
     let mut summary = ValidateSummary::new(&set.scenario, &config);
     for i in 0..total {
@@ -100,6 +108,21 @@ pub fn merge_validate(
         for _ in 0..entry.wrenches {
             merged.copy_row(1, trials[k].next()?)?;
         }
+        let rows = entry.regions.map_or(0, |c| c.corners);
+        match corners[k].as_mut() {
+            Some(c) => {
+                for _ in 0..rows {
+                    merged.copy_row(2, c.next()?)?;
+                }
+            }
+            None if rows > 0 => {
+                return Err(super::refuse(format!(
+                    "{}: a journal record has region corners, the run has none",
+                    set.dirs[k].display()
+                )))
+            }
+            None => {}
+        }
         merged.copy_entry(&line)?;
         if entry.has_disagreement_file() {
             merged.copy_disagreement(&set.dirs[k], found[k], &id)?;
@@ -107,21 +130,28 @@ pub fn merge_validate(
         }
         summary.add_entry(&entry);
     }
-    for ((r, g), t) in records.into_iter().zip(grasps).zip(trials) {
+    for (((r, g), t), c) in records.into_iter().zip(grasps).zip(trials).zip(corners) {
         r.end()?;
         g.end()?;
         t.end()?;
+        if let Some(c) = c {
+            c.end()?;
+        }
     }
     summary.disagreement_files = merged.disagreement_count();
     merged.finish(total)?;
     summary.finish(started.elapsed().as_secs_f64());
     summary.expect =
         crate::campaign::validate::check_validate_expect(&set.scenario.expect, &summary);
-    out.commit(&[
+    let mut entries = vec![
         "grasps.csv",
         "trials.csv",
         "disagreements",
         crate::output::journal::JOURNAL_DIR,
-    ])?;
+    ];
+    if config.regions {
+        entries.push(REGIONS_CSV);
+    }
+    out.commit(&entries)?;
     Ok(summary)
 }
