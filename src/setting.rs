@@ -75,6 +75,8 @@ pub enum Setting {
     Regions,
     /// How many grasps' contact regions are certified (`sweep`).
     RegionsGrasps,
+    /// The scenario file a best grasp is written to (`best`).
+    ScenarioOut,
     /// The standard deviation of the contacts' placement error, in units of the object's
     /// size (`p_fc`).
     PlacementSigma,
@@ -119,6 +121,7 @@ impl Setting {
             Setting::Id => "id",
             Setting::Regions => "regions",
             Setting::RegionsGrasps => "regions_grasps",
+            Setting::ScenarioOut => "scenario_out",
             Setting::PlacementSigma => "placement_sigma",
             Setting::FrictionSigma => "friction_sigma",
             Setting::RobustSamples => "robust_samples",

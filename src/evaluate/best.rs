@@ -2,6 +2,7 @@
 //! every triple of edges.
 
 mod report;
+mod scenario;
 mod search;
 
 use std::time::Instant;

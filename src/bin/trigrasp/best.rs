@@ -3,8 +3,12 @@
 use std::path::PathBuf;
 
 use anyhow::Context;
+use std::io::Write;
 use trigrasp::evaluate::{best, BestConfig, Objective};
+
 use trigrasp::input::Scenario;
+use trigrasp::output::io::Output;
+use trigrasp::{Error, Setting};
 
 use crate::args::FrictionArgs;
 use crate::overrides::friction_or;
@@ -42,6 +46,13 @@ pub(crate) struct BestArgs {
     /// The pattern search's final step, as a fraction of each edge, in (0, 0.5).
     #[arg(long, default_value_t = BestConfig::default().tolerance, allow_negative_numbers = true)]
     pub(crate) tolerance: f64,
+    /// Also write the best grasp as a scenario file (the scenario's object, friction,
+    /// [measures], seed and [simulation], the grasp as its only [[grasps]], id
+    /// best-OBJECTIVE), written atomically, for `calibrate FILE` (its simulated breaking
+    /// loads), `validate FILE` or `check FILE`. Exit 2, nothing written, when no grasp
+    /// is force closure.
+    #[arg(long, value_name = "FILE")]
+    pub(crate) scenario_out: Option<PathBuf>,
     /// Print one JSON object.
     #[arg(long)]
     pub(crate) json: bool,
@@ -56,6 +67,7 @@ pub(crate) fn run(a: BestArgs) -> anyhow::Result<Outcome> {
         grid,
         starts,
         tolerance,
+        scenario_out,
         json,
     } = a;
     // Flags of this command alone: worded here (exit 2 like every usage error).
@@ -80,10 +92,30 @@ pub(crate) fn run(a: BestArgs) -> anyhow::Result<Outcome> {
         starts,
         tolerance,
     };
+    // Opened before the search, so that a bad path fails at once; dropped without a
+    // commit, it leaves nothing.
+    let out = scenario_out
+        .as_deref()
+        .map(|p| Output::create_for(&p.display().to_string(), Setting::ScenarioOut))
+        .transpose()?;
     let n = sc.polygon.len() as u64;
     let progress = trigrasp::output::Progress::new(Some(n * (n + 1) * (n + 2) / 6), "best");
     let report = best(&sc, friction, &config, &progress);
     progress.finish();
+    if let Some(mut out) = out {
+        let Some(toml) = report.scenario_toml(&sc) else {
+            return Err(Error::Usage {
+                setting: Setting::ScenarioOut,
+                problem: "no force-closure grasp was found: no scenario to write".into(),
+            }
+            .into());
+        };
+        let label = out.label();
+        out.write_all(toml.as_bytes())
+            .with_context(|| format!("writing {label}"))?;
+        out.commit()?;
+        eprintln!("wrote {label}");
+    }
     let text = report_text(&report, |r| r.to_text(), json).context("formatting the report")?;
     print_out(&text)?;
     Ok(Outcome::Ok)

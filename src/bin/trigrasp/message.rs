@@ -79,6 +79,7 @@ pub(crate) fn flag(setting: Setting) -> String {
         Setting::Id => "--id",
         Setting::Regions => "--regions",
         Setting::RegionsGrasps => "--regions-grasps",
+        Setting::ScenarioOut => "--scenario-out",
         Setting::PlacementSigma => "--placement-sigma",
         Setting::FrictionSigma => "--friction-sigma",
         Setting::RobustSamples => "--robust-samples",
