@@ -77,7 +77,8 @@ pub(crate) struct SweepArgs {
     /// Also certify the independent contact regions of the first --regions-grasps
     /// grasps at each half-angle where the exact test calls them force closure, and add
     /// their size (smallest interval as a fraction of its edge: count, mean, median) to
-    /// sweep.csv. About 0.5 ms per force-closure grasp and half-angle on one core.
+    /// sweep.csv. Costly: about 1 ms of CPU per force-closure grasp at 5°, 7 ms at 30°,
+    /// 17 ms on average over 1:45:1 (the default 1000 grasps there: about 4 CPU minutes).
     #[arg(long)]
     pub(crate) regions: bool,
     /// With --regions: how many of the grasps (the first ones, by global index; default

@@ -6,9 +6,10 @@ use trigrasp_core::{Grasp, Polygon};
 
 use crate::evaluate::grasp_regions;
 
-/// The default of [`SweepRegions::grasps`]: the regions cost about 0.5 ms per
-/// force-closure grasp and half-angle on one core, so 1,000 grasps × 45 half-angles
-/// take some 10 s.
+/// The default of [`SweepRegions::grasps`]: the regions cost about 1 ms of CPU per
+/// force-closure grasp at 5° and more at larger half-angles (17 ms on average over
+/// `1:45:1` on the paper's trapezoid), so 1,000 grasps × 45 half-angles take about
+/// 4 CPU minutes.
 pub const DEFAULT_REGIONS_GRASPS: u64 = 1000;
 
 /// What `--regions` computes at each half-angle.
