@@ -73,6 +73,10 @@ pub enum Setting {
     Id,
     /// The certified contact regions of a grasp.
     Regions,
+    /// How many grasps' contact regions are certified (`sweep`).
+    RegionsGrasps,
+    /// The scenario file a best grasp is written to (`best`).
+    ScenarioOut,
     /// The standard deviation of the contacts' placement error, in units of the object's
     /// size (`p_fc`).
     PlacementSigma,
@@ -118,6 +122,8 @@ impl Setting {
             Setting::Grasp => "grasp",
             Setting::Id => "id",
             Setting::Regions => "regions",
+            Setting::RegionsGrasps => "regions_grasps",
+            Setting::ScenarioOut => "scenario_out",
             Setting::PlacementSigma => "placement_sigma",
             Setting::FrictionSigma => "friction_sigma",
             Setting::RobustSamples => "robust_samples",
