@@ -1,8 +1,14 @@
 //! The critical friction half-angle: the least friction at which a grasp is force closure.
 
-use nalgebra::{Vector2, Vector3};
+mod candidate;
+mod reference;
 
-use crate::{grasp_frame, wrench_verdict, Friction, Grasp, Verdict};
+use crate::{wrench_verdict, Friction, Grasp, Verdict};
+use candidate::{guess, Guess};
+pub use reference::critical_half_angle_deg_reference;
+use reference::{
+    bisect, coefficients, consistent_with_own_angle, cubic_roots, frame_parts, last_open_within,
+};
 
 /// The largest half-angle the bisection fallback probes, degrees: force closure is decided
 /// there to tell "some friction below 90° closes it" from "none does".
@@ -14,9 +20,6 @@ pub const VERIFY_STEP_DEG: f64 = 1e-7;
 
 /// The bracket width at which the bisection fallback stops, degrees.
 pub const FALLBACK_TOLERANCE_DEG: f64 = 1e-10;
-
-/// The most roots: 20 cubics of 3 roots each.
-const MAX_ROOTS: usize = 60;
 
 /// The exact critical friction half-angle, degrees: the infimum half-angle in (0°, 90°)
 /// at which the exact wrench test says force closure.
@@ -51,6 +54,14 @@ const MAX_ROOTS: usize = 60;
 /// trapezoid, 18° on a regular pentagon) would otherwise count the grasp as closing at
 /// the tie itself.
 ///
+/// The steps above are the reference ([`critical_half_angle_deg_reference`]). Most grasps
+/// take a fast path to the same `f64`: the 20 cubics by fewer products (the same
+/// coefficients), their roots by safeguarded Newton steps, the first closing interval by
+/// the rounded signs of the cubics alone, then only the reference's own steps at that
+/// one root (its bisection of that cubic, its two verification probes, its last step and
+/// the move to the own half-angle). Grasps whose root is not isolated, or that the
+/// rounded signs say close from 0° or never, go to the reference.
+///
 /// Edge cases: `0.0` when arbitrarily little friction closes the grasp (the first
 /// interval already does: the paper's Fig. 8(a), whose normal forces alone balance),
 /// `f64::INFINITY` when no half-angle below 90° does. At the critical angle itself the
@@ -77,173 +88,77 @@ const MAX_ROOTS: usize = 60;
 /// assert_ne!(at(a - 1e-6), Verdict::ForceClosure);
 /// ```
 pub fn critical_half_angle_deg(grasp: &Grasp) -> f64 {
-    consistent_with_own_angle(grasp, critical_from_roots(grasp))
+    fast_path(grasp).unwrap_or_else(|| critical_half_angle_deg_reference(grasp))
 }
 
-/// `critical` moved, if need be, to agree with the exact verdict at the grasp's own
-/// half-angle `a` (the rounded roots may put a critical angle within
-/// [`VERIFY_STEP_DEG`] on the wrong side of `a`):
+/// How far, degrees, every other root must be from the fast path's root: farther than
+/// the reference's verification probes reach ([`VERIFY_STEP_DEG`]) with room for the
+/// rounding of the guessed roots, so that the reference's neighbouring probes are beyond
+/// the fast path's search.
+pub const ISOLATION_DEG: f64 = 4.0 * VERIFY_STEP_DEG;
+
+/// How far, degrees, the reference's rounded root may be from the guessed one to be taken
+/// as the same root.
+const SAME_ROOT_DEG: f64 = 1e-9;
+
+/// The reference's answer by the reference's own steps at its critical root, without its
+/// other 19 cubics' roots and its search over their intervals; `None` sends the grasp to
+/// the reference.
 ///
 /// ```text
-/// force closure at a,  critical ≥ a   →  the largest double below a
-/// not force closure,   critical < a   →  a
-/// ```
-fn consistent_with_own_angle(grasp: &Grasp, critical: f64) -> f64 {
-    let own = grasp.friction.half_angle_deg();
-    let closes = wrench_verdict(grasp) == Verdict::ForceClosure;
-    match (closes, critical < own) {
-        (true, false) => own.next_down(),
-        (false, true) => own,
-        _ => critical,
-    }
-}
-
-fn critical_from_roots(grasp: &Grasp) -> f64 {
-    let mut roots = [0.0; MAX_ROOTS + 1];
-    let found = positive_roots(grasp, &mut roots[1..]);
-    // Cut points in degrees: 0, then the distinct roots in (0°, MAX_PROBED_HALF_ANGLE_DEG]
-    // (nearer 90° a root would make an interval too thin to probe).
-    let mut n = 0;
-    for k in 1..=found {
-        let deg = roots[k].atan().to_degrees();
-        if deg > 0.0 && deg <= MAX_PROBED_HALF_ANGLE_DEG {
-            n += 1;
-            roots[n] = deg;
-        }
-    }
-    let cuts = &mut roots[..n + 1];
-    cuts.sort_by(f64::total_cmp);
-    let mut distinct = 1;
-    for k in 1..cuts.len() {
-        if cuts[k] > cuts[distinct - 1] {
-            cuts[distinct] = cuts[k];
-            distinct += 1;
-        }
-    }
-    let n = distinct - 1;
-    let cuts = &cuts[..distinct];
-    let closes = |k: usize| {
-        let hi = cuts.get(k + 1).copied().unwrap_or(90.0);
-        let mid = (cuts[k] + hi) / 2.0;
-        force_closure_at(grasp, mid)
-    };
-    // Intervals k = 0..=n, [cuts[k], cuts[k+1]]; find the first that closes.
-    let (mut lo, mut hi) = (0, n + 1);
-    while lo < hi {
-        let mid = (lo + hi) / 2;
-        if closes(mid) {
-            hi = mid;
-        } else {
-            lo = mid + 1;
-        }
-    }
-    let mid_of = |k: usize| (cuts[k] + cuts.get(k + 1).copied().unwrap_or(90.0)) / 2.0;
-    // What the probes proved: no closure at `below`, closure at `above`.
-    let below = if lo == 0 { 0.0 } else { mid_of(lo - 1) };
-    if lo > n {
-        return if force_closure_at(grasp, MAX_PROBED_HALF_ANGLE_DEG) {
-            // A root was missed above the last probe: bisect what is left.
-            let near = bisect(
-                grasp,
-                below,
-                MAX_PROBED_HALF_ANGLE_DEG,
-                FALLBACK_TOLERANCE_DEG,
-            );
-            last_open_half_angle(grasp, near, below, MAX_PROBED_HALF_ANGLE_DEG)
-        } else {
-            f64::INFINITY
-        };
-    }
-    let (c, above) = (cuts[lo], mid_of(lo));
-    // The root is trusted only if the exact test changes its mind right there; a root of
-    // the rounded cubic can be misplaced or missed where the wrenches span many orders of
-    // magnitude, and then bisection between the two probes decides.
-    let not_below = c - VERIFY_STEP_DEG <= below || !force_closure_at(grasp, c - VERIFY_STEP_DEG);
-    let closes_above = c + VERIFY_STEP_DEG >= above || force_closure_at(grasp, c + VERIFY_STEP_DEG);
-    let near = if not_below && closes_above {
-        c
-    } else {
-        bisect(grasp, below, above, FALLBACK_TOLERANCE_DEG)
-    };
-    last_open_half_angle(grasp, near, below, above)
-}
-
-/// The exact decision at the critical angle: the largest `f64` half-angle in
-/// `[below, above)` at which the exact test does not close the grasp, found from `near`
-/// (a root or a bisection result a few units in the last place off) by doubling steps
-/// outward, then bisection on the `f64`s between the two last probes.
-///
-/// ```text
-/// returns c:  not force closure at c,  force closure at next_up(c)
+/// guess root c0 of triple t, isolated by ISOLATION_DEG:
+///   c  = the reference's root of t's cubic nearest c0 (its coefficients, its bisection)
+///   ¬FC(c − VERIFY_STEP_DEG),  FC(c + VERIFY_STEP_DEG)       (the reference's two probes)
+///   the reference's last step from c, within c ± VERIFY_STEP_DEG, then its own-angle move
 /// ```
 ///
-/// The exact verdict is monotone in the half-angle (the grasp frame makes two contacts'
-/// wrenches exact), so every half-angle `a` then has `c < a ⇔ force closure at a`, ties
-/// included: a half-angle at which the grasp is exactly marginal (30° for two contacts
-/// on sides of the paper's trapezoid meeting at 60°) gives a critical angle of at least
-/// that half-angle, never one rounded just below it. `below` is known not to close (or
-/// is 0) and `above` to close; a `near` of 0 stays 0.
-fn last_open_half_angle(grasp: &Grasp, near: f64, below: f64, above: f64) -> f64 {
-    if near <= 0.0 {
-        return near;
-    }
-    let ulp = |x: f64| next_up(x) - x;
-    let (mut lo, mut hi);
-    if force_closure_at(grasp, near) {
-        hi = near;
-        let mut step = ulp(near);
-        loop {
-            lo = (near - step).max(below);
-            if lo <= below || !force_closure_at(grasp, lo) {
-                break;
+/// Why this is the reference's `f64`: the reference's premise is that the exact verdict
+/// changes only at the cubics' roots (monotone in the half-angle, up to rounding within
+/// a probe step of a root). With no other root within [`ISOLATION_DEG`], the probes at
+/// `c ∓ VERIFY_STEP_DEG` are in the intervals just below and above `c`, so its binary
+/// search ends on the interval starting at `c`, with its `below` and `above` beyond
+/// `c ∓ VERIFY_STEP_DEG`. It then makes the same two probes, starts its last step from
+/// the same `c` and, as long as that step stays within `c ± VERIFY_STEP_DEG`, probes the
+/// same `f64`s in the same order; the own-angle move is the same function. The tests compare the two on 1,000,000 grasps.
+fn fast_path(grasp: &Grasp) -> Option<f64> {
+    match guess(grasp, ISOLATION_DEG) {
+        // Where no interval closes by rounded arithmetic, the reference's probes may
+        // still close by the exact test's rounding (three equal normals on the lattice
+        // at 45°): its own path decides.
+        Guess::Never
+        | Guess::FromZero
+        | Guess::At {
+            isolated: false, ..
+        } => None,
+        Guess::At { triple, tau, .. } => {
+            let [p, q, r] = candidate::TRIPLES[triple];
+            let mut roots = [0.0; 3];
+            let n = cubic_roots(coefficients(&frame_parts(grasp), p, q, r), &mut roots);
+            let nearest = roots[..n]
+                .iter()
+                .copied()
+                .min_by(|a, b| (a - tau).abs().total_cmp(&(b - tau).abs()))?;
+            let c = nearest.atan().to_degrees();
+            let guessed = tau.atan().to_degrees();
+            if !(c > 0.0 && c <= MAX_PROBED_HALF_ANGLE_DEG && (c - guessed).abs() <= SAME_ROOT_DEG)
+            {
+                return None;
             }
-            hi = lo;
-            step *= 2.0;
-        }
-    } else {
-        lo = near;
-        let mut step = ulp(near);
-        loop {
-            hi = (near + step).min(above);
-            if hi >= above || force_closure_at(grasp, hi) {
-                break;
+            let (below, above) = (c - VERIFY_STEP_DEG, c + VERIFY_STEP_DEG);
+            if force_closure_at(grasp, below) || !force_closure_at(grasp, above) {
+                return None;
             }
-            lo = hi;
-            step *= 2.0;
+            match last_open_within(grasp, c, below, above) {
+                (last, false) => Some(consistent_with_own_angle(grasp, last)),
+                _ => None,
+            }
         }
     }
-    // Bisection on the bit patterns (positive floats are ordered as their bits).
-    while next_up(lo) < hi {
-        let mid = f64::from_bits(lo.to_bits() + (hi.to_bits() - lo.to_bits()) / 2);
-        if force_closure_at(grasp, mid) {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-    }
-    lo
 }
 
 /// The next `f64` above a non-negative finite `x`.
 fn next_up(x: f64) -> f64 {
     f64::from_bits(x.to_bits() + 1)
-}
-
-/// Bisection on the exact test between `lo` (known not to close, or 0) and `hi` (known to
-/// close), to `tolerance_deg`; returns the closing end of the last bracket.
-fn bisect(grasp: &Grasp, mut lo: f64, mut hi: f64, tolerance_deg: f64) -> f64 {
-    while hi - lo > tolerance_deg {
-        let mid = (lo + hi) / 2.0;
-        if mid <= lo || mid >= hi {
-            break;
-        }
-        if force_closure_at(grasp, mid) {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-    }
-    hi
 }
 
 /// The fallback and test oracle: bisection on the exact test, to `tolerance_deg`.
@@ -274,103 +189,7 @@ pub fn critical_half_angle_by_bisection(grasp: &Grasp, tolerance_deg: f64) -> f6
     bisect(grasp, 0.0, MAX_PROBED_HALF_ANGLE_DEG, tolerance_deg)
 }
 
-fn force_closure_at(grasp: &Grasp, half_angle_deg: f64) -> bool {
+pub(super) fn force_closure_at(grasp: &Grasp, half_angle_deg: f64) -> bool {
     Friction::from_half_angle_deg(half_angle_deg)
         .is_ok_and(|f| wrench_verdict(&grasp.with_friction(f)) == Verdict::ForceClosure)
-}
-
-/// Writes the sign-changing roots τ > 0 of the 20 triple cubics into `out`; returns how
-/// many.
-fn positive_roots(grasp: &Grasp, out: &mut [f64]) -> usize {
-    let (o, l) = grasp_frame(grasp);
-    let mut nt = [(Vector3::zeros(), Vector3::zeros()); 3];
-    for (i, c) in grasp.contacts.iter().enumerate() {
-        let n = c.normal;
-        let t = Vector2::new(-n.y, n.x);
-        let r = (c.point - o) / l;
-        nt[i] = (
-            Vector3::new(n.x, n.y, r.perp(&n)),
-            Vector3::new(t.x, t.y, r.perp(&t)),
-        );
-    }
-    // Wrench k: finger k / 2, σ = −1 for k even, +1 for k odd.
-    let part = |k: usize| {
-        let (n, t) = nt[k / 2];
-        (n, if k.is_multiple_of(2) { -t } else { t })
-    };
-    let mut count = 0;
-    for p in 0..6 {
-        for q in p + 1..6 {
-            for r in q + 1..6 {
-                let ((np, tp), (nq, tq), (nr, tr)) = (part(p), part(q), part(r));
-                let d = |a: Vector3<f64>, b: Vector3<f64>, c: Vector3<f64>| a.dot(&b.cross(&c));
-                let coeffs = [
-                    d(np, nq, nr),
-                    d(tp, nq, nr) + d(np, tq, nr) + d(np, nq, tr),
-                    d(tp, tq, nr) + d(tp, nq, tr) + d(np, tq, tr),
-                    d(tp, tq, tr),
-                ];
-                count += cubic_roots(coeffs, &mut out[count..]);
-            }
-        }
-    }
-    count
-}
-
-/// The sign-changing roots τ > 0 of `c0 + c1 τ + c2 τ² + c3 τ³`, by bisection on its
-/// monotone pieces; returns how many were written.
-fn cubic_roots(c: [f64; 4], out: &mut [f64]) -> usize {
-    let Some(deg) = (0..4).rev().find(|&m| c[m] != 0.0) else {
-        return 0;
-    };
-    let p = |t: f64| ((c[3] * t + c[2]) * t + c[1]) * t + c[0];
-    // Every root satisfies |τ| ≤ 1 + max |c_m / c_deg| (Cauchy).
-    let bound = 1.0
-        + c[..deg]
-            .iter()
-            .map(|x| (x / c[deg]).abs())
-            .fold(0.0, f64::max);
-    // Stationary points: roots of 3 c3 τ² + 2 c2 τ + c1.
-    let mut cuts = [0.0, bound, bound, bound];
-    let (a, b, cc) = (3.0 * c[3], 2.0 * c[2], c[1]);
-    if a != 0.0 {
-        let disc = b * b - 4.0 * a * cc;
-        if disc > 0.0 {
-            let s = disc.sqrt();
-            let q = -0.5 * (b + b.signum() * s);
-            cuts[1] = q / a;
-            cuts[2] = if q != 0.0 { cc / q } else { -b / a - cuts[1] };
-        }
-    } else if b != 0.0 {
-        cuts[1] = -cc / b;
-    }
-    for x in &mut cuts[1..3] {
-        *x = x.clamp(0.0, bound);
-    }
-    cuts.sort_by(f64::total_cmp);
-    let mut n = 0;
-    for w in cuts.windows(2) {
-        let (mut lo, mut hi) = (w[0], w[1]);
-        let (plo, phi) = (p(lo), p(hi));
-        if !(plo < 0.0 && phi > 0.0 || plo > 0.0 && phi < 0.0) || lo == 0.0 && plo == 0.0 {
-            continue;
-        }
-        let rising = phi > 0.0;
-        loop {
-            let mid = lo + (hi - lo) / 2.0;
-            if mid <= lo || mid >= hi {
-                break;
-            }
-            if (p(mid) > 0.0) == rising {
-                hi = mid;
-            } else {
-                lo = mid;
-            }
-        }
-        if n < out.len() && hi > 0.0 {
-            out[n] = hi;
-            n += 1;
-        }
-    }
-    n
 }

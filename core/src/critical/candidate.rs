@@ -1,0 +1,288 @@
+//! The fast path's guess: where, by floating-point arithmetic alone, the grasp starts to
+//! close. Nothing here decides anything; the exact test confirms or rejects the guess.
+
+use nalgebra::{Vector2, Vector3};
+
+use crate::grasp_frame;
+use crate::wrench::PAIRS;
+use crate::Grasp;
+
+/// What rounded arithmetic suggests about where the exact test starts to close a grasp.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) enum Guess {
+    /// Already the first interval (from 0° to the first root) closes.
+    FromZero,
+    /// No interval closes.
+    Never,
+    /// The grasp starts to close at a root of triple `triple`'s cubic, near `tau`
+    /// (`tan` of the half-angle); `isolated` when no other root is within `isolation`
+    /// degrees of it.
+    At {
+        /// The index of the triple (`p < q < r`, in the reference's order).
+        triple: usize,
+        /// The rounded root.
+        tau: f64,
+        /// No other root nearby.
+        isolated: bool,
+    },
+}
+
+/// `tan` of the largest half-angle the reference probes, rounded up: roots beyond it are
+/// not cut points (the reference drops them too), so the root search stops there.
+const TAU_LIMIT: f64 = 6.0e10;
+
+/// Newton steps per root at most; each step is safeguarded by its bracket, so a root is
+/// found to the last few bits in far fewer on the smooth cubics of real grasps.
+const MAX_NEWTON_STEPS: usize = 60;
+
+/// The 20 triples `p < q < r` of the six wrenches, in the reference's order.
+pub(super) const TRIPLES: [[usize; 3]; 20] = triples();
+
+const fn triples() -> [[usize; 3]; 20] {
+    let mut t = [[0; 3]; 20];
+    let (mut n, mut p) = (0, 0);
+    while p < 6 {
+        let mut q = p + 1;
+        while q < 6 {
+            let mut r = q + 1;
+            while r < 6 {
+                t[n] = [p, q, r];
+                n += 1;
+                r += 1;
+            }
+            q += 1;
+        }
+        p += 1;
+    }
+    t
+}
+
+/// For each pair plane of [`PAIRS`]: the bit mask of the four triples that hold it, and
+/// of those whose determinant `det(w_a, w_b, w_c)` is minus the triple's (an odd
+/// permutation: `a < c < b`).
+const PLANES: [(u32, u32); 15] = planes();
+
+const fn planes() -> [(u32, u32); 15] {
+    let mut out = [(0, 0); 15];
+    let mut k = 0;
+    while k < 15 {
+        let (a, b) = PAIRS[k];
+        let mut c = 0;
+        while c < 6 {
+            if c != a && c != b {
+                let s = sorted(a, b, c);
+                let mut t = 0;
+                while !(TRIPLES[t][0] == s[0] && TRIPLES[t][1] == s[1] && TRIPLES[t][2] == s[2]) {
+                    t += 1;
+                }
+                out[k].0 |= 1 << t;
+                if a < c && c < b {
+                    out[k].1 |= 1 << t;
+                }
+            }
+            c += 1;
+        }
+        k += 1;
+    }
+    out
+}
+
+const fn sorted(a: usize, b: usize, c: usize) -> [usize; 3] {
+    let (mut x, mut y, mut z) = (a, b, c);
+    if x > y {
+        (x, y) = (y, x);
+    }
+    if y > z {
+        (y, z) = (z, y);
+    }
+    if x > y {
+        (x, y) = (y, x);
+    }
+    [x, y, z]
+}
+
+/// The coefficients of `det(w_p, w_q, w_r)(τ) / cos³a` for each triple, in the grasp
+/// frame. Two wrenches of one finger give a cubic with a double factor:
+///
+/// ```text
+/// (N − τT) × (N + τT) = 2τ·(N × T)      so det = 2τ·(N × T)·(N_r ± τ·T_r)
+/// one wrench per finger: D + τ·Σσ_i A_i + τ²·Σσ_iσ_j B_ij + τ³·σ_0σ_1σ_2·C
+/// ```
+fn cubics(grasp: &Grasp) -> [[f64; 4]; 20] {
+    let (o, l) = grasp_frame(grasp);
+    let mut n = [Vector3::zeros(); 3];
+    let mut t = [Vector3::zeros(); 3];
+    for (i, c) in grasp.contacts.iter().enumerate() {
+        let (nv, r) = (c.normal, (c.point - o) / l);
+        let tv = Vector2::new(-nv.y, nv.x);
+        n[i] = Vector3::new(nv.x, nv.y, r.perp(&nv));
+        t[i] = Vector3::new(tv.x, tv.y, r.perp(&tv));
+    }
+    let d = |a: Vector3<f64>, b: Vector3<f64>, c: Vector3<f64>| a.dot(&b.cross(&c));
+    let (d0, a0, a1, a2) = (
+        d(n[0], n[1], n[2]),
+        d(t[0], n[1], n[2]),
+        d(n[0], t[1], n[2]),
+        d(n[0], n[1], t[2]),
+    );
+    let (b01, b02, b12, c3) = (
+        d(t[0], t[1], n[2]),
+        d(t[0], n[1], t[2]),
+        d(n[0], t[1], t[2]),
+        d(t[0], t[1], t[2]),
+    );
+    let m = [0, 1, 2].map(|i| 2.0 * n[i].cross(&t[i]));
+    let sigma = |w: usize| if w.is_multiple_of(2) { -1.0 } else { 1.0 };
+    TRIPLES.map(|[p, q, r]| {
+        let (fp, fq, fr) = (p / 2, q / 2, r / 2);
+        if fp == fq {
+            [0.0, m[fp].dot(&n[fr]), sigma(r) * m[fp].dot(&t[fr]), 0.0]
+        } else if fq == fr {
+            [0.0, m[fq].dot(&n[fp]), sigma(p) * m[fq].dot(&t[fp]), 0.0]
+        } else {
+            let (s0, s1, s2) = (sigma(p), sigma(q), sigma(r));
+            [
+                d0,
+                s0 * a0 + s1 * a1 + s2 * a2,
+                s0 * s1 * b01 + s0 * s2 * b02 + s1 * s2 * b12,
+                s0 * s1 * s2 * c3,
+            ]
+        }
+    })
+}
+
+/// Whether the rounded determinants at `tau` say force closure: every pair plane has
+/// wrenches strictly on both sides.
+fn closes(c: &[[f64; 4]; 20], tau: f64) -> bool {
+    let (mut pos, mut neg) = (0u32, 0u32);
+    for (k, c) in c.iter().enumerate() {
+        let v = ((c[3] * tau + c[2]) * tau + c[1]) * tau + c[0];
+        pos |= u32::from(v > 0.0) << k;
+        neg |= u32::from(v < 0.0) << k;
+    }
+    PLANES.iter().all(|&(m, f)| {
+        let (p, q) = ((pos & !f) | (neg & f), (neg & !f) | (pos & f));
+        p & m != 0 && q & m != 0
+    })
+}
+
+/// The guess: the roots of the 20 cubics cut `τ > 0` into intervals; the first whose
+/// middle the rounded determinants call force closure starts at the guessed angle.
+/// `isolation`: how far, degrees, the other roots must be from the chosen one.
+pub(super) fn guess(grasp: &Grasp, isolation: f64) -> Guess {
+    let c = cubics(grasp);
+    let mut found = [(0.0, 0); 60];
+    let mut n = 0;
+    for (t, c) in c.iter().enumerate() {
+        let mut r = [0.0; 3];
+        let m = positive_roots(c, &mut r);
+        for &x in &r[..m] {
+            found[n] = (x, t);
+            n += 1;
+        }
+    }
+    let found = &mut found[..n];
+    found.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+    let mut roots = [0.0; 60];
+    for (r, f) in roots.iter_mut().zip(found.iter()) {
+        *r = f.0;
+    }
+    let roots = &roots[..n];
+    let probe = |k: usize| match (k.checked_sub(1).map(|j| roots[j]), roots.get(k)) {
+        (None, None) => 1.0,
+        (None, Some(&hi)) => hi / 2.0,
+        (Some(lo), None) => 2.0 * lo + 1.0,
+        (Some(lo), Some(&hi)) => lo + (hi - lo) / 2.0,
+    };
+    // Intervals k = 0..=n (interval k starts at root k − 1); the first that closes.
+    let (mut lo, mut hi) = (0, n + 1);
+    while lo < hi {
+        let mid = (lo + hi) / 2;
+        if closes(&c, probe(mid)) {
+            hi = mid;
+        } else {
+            lo = mid + 1;
+        }
+    }
+    match lo {
+        0 => Guess::FromZero,
+        k if k > n => Guess::Never,
+        k => {
+            let deg = |j: usize| roots[j].atan().to_degrees();
+            let at = deg(k - 1);
+            let apart = |j: Option<usize>| j.is_none_or(|j| (deg(j) - at).abs() > isolation);
+            Guess::At {
+                triple: found[k - 1].1,
+                tau: roots[k - 1],
+                isolated: at > isolation && apart(k.checked_sub(2)) && apart((k < n).then_some(k)),
+            }
+        }
+    }
+}
+
+/// The sign-changing roots in `(0, TAU_LIMIT]` of the cubic `c`, by Newton steps kept
+/// inside a bracket on each monotone piece; returns how many were written.
+fn positive_roots(c: &[f64; 4], out: &mut [f64]) -> usize {
+    let p = |t: f64| ((c[3] * t + c[2]) * t + c[1]) * t + c[0];
+    let dp = |t: f64| (3.0 * c[3] * t + 2.0 * c[2]) * t + c[1];
+    // Stationary points: roots of 3 c3 τ² + 2 c2 τ + c1.
+    let mut cuts = [0.0, TAU_LIMIT, TAU_LIMIT, TAU_LIMIT];
+    let (a, b, cc) = (3.0 * c[3], 2.0 * c[2], c[1]);
+    if a != 0.0 {
+        let disc = b * b - 4.0 * a * cc;
+        if disc > 0.0 {
+            let q = -0.5 * (b + b.signum() * disc.sqrt());
+            cuts[1] = q / a;
+            cuts[2] = if q != 0.0 { cc / q } else { -b / a - cuts[1] };
+        }
+    } else if b != 0.0 {
+        cuts[1] = -cc / b;
+    }
+    for x in &mut cuts[1..3] {
+        *x = if x.is_nan() {
+            TAU_LIMIT
+        } else {
+            x.clamp(0.0, TAU_LIMIT)
+        };
+    }
+    cuts.sort_unstable_by(f64::total_cmp);
+    let mut n = 0;
+    for w in cuts.windows(2) {
+        let (mut lo, mut hi) = (w[0], w[1]);
+        let (plo, phi) = (p(lo), p(hi));
+        if !(plo < 0.0 && phi > 0.0 || plo > 0.0 && phi < 0.0) {
+            continue;
+        }
+        let rising = phi > 0.0;
+        let mut x = lo + (hi - lo) / 2.0;
+        for _ in 0..MAX_NEWTON_STEPS {
+            let v = p(x);
+            if v == 0.0 {
+                break;
+            }
+            if (v > 0.0) == rising {
+                hi = x;
+            } else {
+                lo = x;
+            }
+            let step = v / dp(x);
+            let next = x - step;
+            let next = if next > lo && next < hi {
+                next
+            } else {
+                lo + (hi - lo) / 2.0
+            };
+            let done =
+                (next - x).abs() <= 4.0 * f64::EPSILON * x.abs() || hi - lo <= f64::EPSILON * hi;
+            x = next;
+            if done {
+                break;
+            }
+        }
+        if n < out.len() && x > 0.0 {
+            out[n] = x;
+            n += 1;
+        }
+    }
+    n
+}

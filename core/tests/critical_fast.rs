@@ -1,0 +1,187 @@
+//! The critical half-angle's fast path returns the reference algorithm's `f64`, bit for
+//! bit, on 1,000,000 grasps: random trapezoid and free grasps, the degenerate lattices
+//! of `paper_exact.rs` and grasps of regular polygons at their ties. Eight tests of
+//! 125,000 grasps each (each about 5 s in release mode on this machine; the reference
+//! dominates), two seeds per family.
+
+mod common;
+
+use common::*;
+use nalgebra::{Point2, Vector2};
+use trigrasp_core::{
+    critical_half_angle_deg, critical_half_angle_deg_reference, Contact, Grasp, Polygon,
+};
+
+/// Grasps per test; four tests.
+const GRASPS: usize = 125_000;
+
+/// Asserts bit-identical answers; returns how many were finite and positive, to check
+/// that the family exercises the root path.
+fn same_bits(grasps: impl Iterator<Item = Grasp>) -> usize {
+    let mut interior = 0;
+    for g in grasps {
+        let (fast, reference) = (
+            critical_half_angle_deg(&g),
+            critical_half_angle_deg_reference(&g),
+        );
+        assert_eq!(
+            fast.to_bits(),
+            reference.to_bits(),
+            "{g:?}: {fast:?} vs {reference:?}"
+        );
+        interior += usize::from(fast > 0.0 && fast.is_finite());
+    }
+    interior
+}
+
+/// The eight axis and diagonal normals (as in `paper_exact.rs`).
+const NORMALS: [(f64, f64); 8] = [
+    (1.0, 0.0),
+    (1.0, 1.0),
+    (0.0, 1.0),
+    (-1.0, 1.0),
+    (-1.0, 0.0),
+    (-1.0, -1.0),
+    (0.0, -1.0),
+    (1.0, -1.0),
+];
+
+/// The half-angles of the lattice grasps.
+const HALF_ANGLES: [f64; 3] = [30.0, 45.0, 60.0];
+
+fn pick(s: &mut Stream, n: usize) -> usize {
+    ((s.uniform() * n as f64) as usize).min(n - 1)
+}
+
+/// Integer points in [-3, 3]², axis or diagonal normals, repeated points and normals.
+fn free_lattice(s: &mut Stream) -> Grasp {
+    let mut c: Vec<Contact> = Vec::with_capacity(3);
+    for n in 0..3 {
+        let (nx, ny) = NORMALS[pick(s, 8)];
+        let point = if n > 0 && s.uniform() < 0.25 {
+            c[pick(s, n)].point
+        } else {
+            Point2::new(pick(s, 7) as f64 - 3.0, pick(s, 7) as f64 - 3.0)
+        };
+        let normal = if n > 0 && s.uniform() < 0.125 {
+            c[pick(s, n)].normal
+        } else {
+            Vector2::new(nx, ny)
+        };
+        c.push(Contact::new(point, normal).unwrap());
+    }
+    Grasp::new([c[0], c[1], c[2]], friction(HALF_ANGLES[pick(s, 3)]))
+}
+
+/// Trapezoid grasps at arc lengths that are multiples of 0.5 (repeats allowed).
+fn trapezoid_lattice(s: &mut Stream, t: &Polygon) -> Grasp {
+    let steps = (t.perimeter() / 0.5) as usize;
+    let c = [(); 3].map(|_| loop {
+        if let Ok(c) = t.contact_at_arc(pick(s, steps) as f64 * 0.5) {
+            break c;
+        }
+    });
+    Grasp::new(c, friction(HALF_ANGLES[pick(s, 3)]))
+}
+
+fn regular(n: usize) -> Polygon {
+    let v = (0..n)
+        .map(|k| {
+            let t = std::f64::consts::TAU * k as f64 / n as f64;
+            Point2::new(t.cos(), t.sin())
+        })
+        .collect();
+    Polygon::new(v).unwrap()
+}
+
+fn on_trapezoid(seed: u64) {
+    let (mut s, t) = (Stream::new(seed), trapezoid());
+    let grasps = (0..GRASPS).map(|i| {
+        let deg = if i % 2 == 0 { 10.0 } else { s.range(1.0, 60.0) };
+        on_polygon(&mut s, &t, deg)
+    });
+    assert!(same_bits(grasps) > GRASPS / 4);
+}
+
+fn free_random(seed: u64) {
+    let mut s = Stream::new(seed);
+    let grasps = (0..GRASPS).map(|_| {
+        let deg = s.range(1.0, 80.0);
+        free(&mut s, deg)
+    });
+    assert!(same_bits(grasps) > GRASPS / 10);
+}
+
+fn lattice(seed: u64) {
+    let (mut s, t) = (Stream::new(seed), trapezoid());
+    let grasps = (0..GRASPS).map(|i| {
+        if i % 2 == 0 {
+            free_lattice(&mut s)
+        } else {
+            trapezoid_lattice(&mut s, &t)
+        }
+    });
+    assert!(same_bits(grasps) > GRASPS / 10);
+}
+
+fn ties(seed: u64) {
+    // A regular n-gon's ties are at multiples of 90°/n; half the grasps are given a tie
+    // as their own half-angle, so that the move to the own decision is exercised.
+    let mut s = Stream::new(seed);
+    let polygons: Vec<(usize, Polygon)> = [3, 4, 5, 6, 8].map(|n| (n, regular(n))).into();
+    let grasps = (0..GRASPS).map(|i| {
+        let (n, p) = &polygons[i % polygons.len()];
+        let step = 90.0 / *n as f64;
+        let ties = (1..2 * n)
+            .map(|k| k as f64 * step)
+            .filter(|a| *a < 90.0)
+            .count();
+        let deg = if i % 2 == 0 {
+            (1 + pick(&mut s, ties)) as f64 * step
+        } else {
+            s.range(1.0, 60.0)
+        };
+        on_polygon(&mut s, p, deg)
+    });
+    assert!(same_bits(grasps) > GRASPS / 10);
+}
+
+#[test]
+fn fast_path_matches_the_reference_on_random_trapezoid_grasps() {
+    on_trapezoid(101);
+}
+
+#[test]
+fn fast_path_matches_the_reference_on_more_random_trapezoid_grasps() {
+    on_trapezoid(201);
+}
+
+#[test]
+fn fast_path_matches_the_reference_on_free_random_grasps() {
+    free_random(103);
+}
+
+#[test]
+fn fast_path_matches_the_reference_on_more_free_random_grasps() {
+    free_random(203);
+}
+
+#[test]
+fn fast_path_matches_the_reference_on_degenerate_lattice_grasps() {
+    lattice(107);
+}
+
+#[test]
+fn fast_path_matches_the_reference_on_more_degenerate_lattice_grasps() {
+    lattice(207);
+}
+
+#[test]
+fn fast_path_matches_the_reference_on_regular_polygons_at_their_ties() {
+    ties(109);
+}
+
+#[test]
+fn fast_path_matches_the_reference_on_more_regular_polygons_at_their_ties() {
+    ties(209);
+}
