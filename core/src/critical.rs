@@ -4,10 +4,10 @@ mod candidate;
 mod reference;
 
 use crate::{wrench_verdict, Friction, Grasp, Verdict};
-use candidate::{guess, Guess};
+use candidate::{guess, Guess, MAX_NEAR};
 pub use reference::critical_half_angle_deg_reference;
 use reference::{
-    bisect, coefficients, consistent_with_own_angle, cubic_roots, frame_parts, last_open_within,
+    bisect, coefficients, consistent_with_own_angle, cubic_roots_in, frame_parts, last_open_within,
 };
 
 /// The largest half-angle the bisection fallback probes, degrees: force closure is decided
@@ -91,68 +91,133 @@ pub fn critical_half_angle_deg(grasp: &Grasp) -> f64 {
     fast_path(grasp).unwrap_or_else(|| critical_half_angle_deg_reference(grasp))
 }
 
-/// How far, degrees, every other root must be from the fast path's root: farther than
-/// the reference's verification probes reach ([`VERIFY_STEP_DEG`]) with room for the
-/// rounding of the guessed roots, so that the reference's neighbouring probes are beyond
-/// the fast path's search.
+/// The fast path's neighbourhood of the critical root, degrees: the roots within
+/// `2 · ISOLATION_DEG` of it are taken in the reference's own bits, those farther away
+/// are farther than the reference's verification probes reach ([`VERIFY_STEP_DEG`]),
+/// with room for the rounding of the guessed roots.
 pub const ISOLATION_DEG: f64 = 4.0 * VERIFY_STEP_DEG;
 
 /// How far, degrees, the reference's rounded root may be from the guessed one to be taken
-/// as the same root.
+/// as the same root (the guess is good to about 1e-13 relative; farther off, the cubic
+/// is ill-conditioned there and the reference decides).
 const SAME_ROOT_DEG: f64 = 1e-9;
 
-/// The reference's answer by the reference's own steps at its critical root, without its
-/// other 19 cubics' roots and its search over their intervals; `None` sends the grasp to
-/// the reference.
+/// The reference's answer by the reference's own steps near its critical root, without
+/// the other cubics' roots and its binary search over their intervals; `None` sends the
+/// grasp to the reference.
 ///
 /// ```text
-/// guess root c0 of triple t, isolated by ISOLATION_DEG:
-///   c  = the reference's root of t's cubic nearest c0 (its coefficients, its bisection)
-///   ¬FC(c − VERIFY_STEP_DEG),  FC(c + VERIFY_STEP_DEG)       (the reference's two probes)
-///   the reference's last step from c, within c ± VERIFY_STEP_DEG, then its own-angle move
+/// guess: the first interval whose middle the cubics' rounded signs call force closure,
+///        starting at root c0; the roots within 2·ISOLATION_DEG of c0
+/// cuts:  those roots as the reference computes them (its coefficients, its bisection
+///        of each cubic on the piece holding the guess), merged: d_1 < … < d_m
+/// then:  the reference's steps on them ([`from_cuts`]), its last step and its
+///        own-angle move
 /// ```
 ///
-/// Why this is the reference's `f64`: the reference's premise is that the exact verdict
-/// changes only at the cubics' roots (monotone in the half-angle, up to rounding within
-/// a probe step of a root). With no other root within [`ISOLATION_DEG`], the probes at
-/// `c ∓ VERIFY_STEP_DEG` are in the intervals just below and above `c`, so its binary
-/// search ends on the interval starting at `c`, with its `below` and `above` beyond
-/// `c ∓ VERIFY_STEP_DEG`. It then makes the same two probes, starts its last step from
-/// the same `c` and, as long as that step stays within `c ± VERIFY_STEP_DEG`, probes the
-/// same `f64`s in the same order; the own-angle move is the same function. The tests compare the two on 1,000,000 grasps.
+/// Why this is the reference's `f64`: the reference's binary search assumes what its
+/// last step does, that the exact verdict at its interval middles is monotone (it
+/// changes only at the cubics' roots). The probes of [`from_cuts`] find, under that
+/// premise, the interval its search ends on, with the same `below` and `above` within
+/// the cluster and ones beyond `c ∓ VERIFY_STEP_DEG` outside it; its verification
+/// probes are then the ones made here, its last step from the same `c` probes the same
+/// `f64`s in the same order (a search that would reach a bound not known in the
+/// reference's bits goes to the reference), and the own-angle move is the same
+/// function. Rounding can make the verdict non-monotone within units in the last place
+/// of a root, which is why the cuts are the reference's own and not any nearby root.
+/// The tests compare the two on 1,000,000 grasps, bit for bit.
 fn fast_path(grasp: &Grasp) -> Option<f64> {
     match guess(grasp, ISOLATION_DEG) {
         // Where no interval closes by rounded arithmetic, the reference's probes may
         // still close by the exact test's rounding (three equal normals on the lattice
         // at 45°): its own path decides.
-        Guess::Never
-        | Guess::FromZero
-        | Guess::At {
-            isolated: false, ..
-        } => None,
-        Guess::At { triple, tau, .. } => {
-            let [p, q, r] = candidate::TRIPLES[triple];
-            let mut roots = [0.0; 3];
-            let n = cubic_roots(coefficients(&frame_parts(grasp), p, q, r), &mut roots);
-            let nearest = roots[..n]
-                .iter()
-                .copied()
-                .min_by(|a, b| (a - tau).abs().total_cmp(&(b - tau).abs()))?;
-            let c = nearest.atan().to_degrees();
-            let guessed = tau.atan().to_degrees();
-            if !(c > 0.0 && c <= MAX_PROBED_HALF_ANGLE_DEG && (c - guessed).abs() <= SAME_ROOT_DEG)
-            {
-                return None;
+        Guess::Never | Guess::FromZero | Guess::At { clear: false, .. } => None,
+        Guess::At { near, len, .. } => {
+            // The reference's cuts near the critical root, in its own bits: it merges
+            // equal cuts, and ties of several cubics a few units in the last place apart
+            // are common.
+            let nt = frame_parts(grasp);
+            let mut cuts = [0.0; MAX_NEAR];
+            for (cut, &(triple, tau)) in cuts.iter_mut().zip(&near[..len]) {
+                let [p, q, r] = candidate::TRIPLES[triple];
+                let mut root = [0.0; 3];
+                let within = |lo: f64, hi: f64| lo <= tau && tau <= hi;
+                if cubic_roots_in(coefficients(&nt, p, q, r), &mut root, within) != 1 {
+                    return None;
+                }
+                *cut = root[0].atan().to_degrees();
+                if (*cut - tau.atan().to_degrees()).abs() > SAME_ROOT_DEG
+                    || !(*cut > 0.0 && *cut <= MAX_PROBED_HALF_ANGLE_DEG)
+                {
+                    return None;
+                }
             }
-            let (below, above) = (c - VERIFY_STEP_DEG, c + VERIFY_STEP_DEG);
-            if force_closure_at(grasp, below) || !force_closure_at(grasp, above) {
-                return None;
+            let cuts = &mut cuts[..len];
+            cuts.sort_unstable_by(f64::total_cmp);
+            let mut m = 1;
+            for k in 1..len {
+                if cuts[k] > cuts[m - 1] {
+                    cuts[m] = cuts[k];
+                    m += 1;
+                }
             }
-            match last_open_within(grasp, c, below, above) {
-                (last, false) => Some(consistent_with_own_angle(grasp, last)),
-                _ => None,
-            }
+            from_cuts(grasp, &cuts[..m])
         }
+    }
+}
+
+/// The reference's steps from its cuts `d_1 < … < d_m` near the critical angle, the
+/// other cuts farther than `2 · ISOLATION_DEG`: interval `i` runs from `d_i` to
+/// `d_{i+1}` (0 and `m` are the outer ones, whose middles the reference takes beyond
+/// `d_1 − ISOLATION_DEG` and `d_m + ISOLATION_DEG`, and the probes at
+/// `d_1 − VERIFY_STEP_DEG`, `d_m + VERIFY_STEP_DEG` stand for them).
+///
+/// ```text
+/// FC at the middles:  ¬FC(d_1 − v), FC(M_1), …, FC(M_{m−1}), FC(d_m + v)   monotone
+/// first closing interval j:  c = d_j,  below = M_{j−1} (or outer), above = M_j (or outer)
+/// ```
+///
+/// The reference's verification then holds without probes within the cluster
+/// (`c ∓ v` is beyond an inner middle) and by the probes above at its ends; its last
+/// step runs from `c` with the same inner bounds, and an outer bound stands in at
+/// `c ∓ v`: reaching it sends the grasp to the reference.
+fn from_cuts(grasp: &Grasp, d: &[f64]) -> Option<f64> {
+    let m = d.len();
+    let v = VERIFY_STEP_DEG;
+    let middle = |i: usize| (d[i - 1] + d[i]) / 2.0;
+    if force_closure_at(grasp, d[0] - v) {
+        return None;
+    }
+    // Interval j's middle closes; the first one, then all above it must.
+    let closes = |j: usize| {
+        if j == m {
+            force_closure_at(grasp, d[m - 1] + v)
+        } else {
+            force_closure_at(grasp, middle(j))
+        }
+    };
+    let j = (1..=m).find(|&j| closes(j))?;
+    if ((j + 1)..=m).any(|k| !closes(k)) {
+        return None;
+    }
+    let c = d[j - 1];
+    let (below, below_exact) = if j == 1 {
+        (c - v, false)
+    } else {
+        (middle(j - 1), true)
+    };
+    let (above, above_exact) = if j == m {
+        (c + v, false)
+    } else {
+        (middle(j), true)
+    };
+    match last_open_within(grasp, c, below, above) {
+        (last, reached_below, reached_above)
+            if (below_exact || !reached_below) && (above_exact || !reached_above) =>
+        {
+            Some(consistent_with_own_angle(grasp, last))
+        }
+        _ => None,
     }
 }
 

@@ -8,24 +8,30 @@ use crate::wrench::PAIRS;
 use crate::Grasp;
 
 /// What rounded arithmetic suggests about where the exact test starts to close a grasp.
+// Made once per grasp and taken apart at once, on the stack: boxing would allocate.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(super) enum Guess {
     /// Already the first interval (from 0° to the first root) closes.
     FromZero,
     /// No interval closes.
     Never,
-    /// The grasp starts to close at a root of triple `triple`'s cubic, near `tau`
-    /// (`tan` of the half-angle); `isolated` when no other root is within `isolation`
-    /// degrees of it.
+    /// The grasp starts to close at a root: every root within `2 · isolation` degrees of
+    /// it (itself included), as `(triple, τ)`; `clear` when they all fit and it is more
+    /// than `2 · isolation` from 0°.
     At {
-        /// The index of the triple (`p < q < r`, in the reference's order).
-        triple: usize,
-        /// The rounded root.
-        tau: f64,
-        /// No other root nearby.
-        isolated: bool,
+        /// `(triple index, rounded root τ)`, the first `len` entries.
+        near: [(usize, f64); MAX_NEAR],
+        /// How many.
+        len: usize,
+        /// All fit, and 0° is far.
+        clear: bool,
     },
 }
+
+/// The most roots kept around the critical one; more (a tie of many cubics) sends the
+/// grasp to the reference.
+pub(super) const MAX_NEAR: usize = 12;
 
 /// `tan` of the largest half-angle the reference probes, rounded up: roots beyond it are
 /// not cut points (the reference drops them too), so the root search stops there.
@@ -34,6 +40,10 @@ const TAU_LIMIT: f64 = 6.0e10;
 /// Newton steps per root at most; each step is safeguarded by its bracket, so a root is
 /// found to the last few bits in far fewer on the smooth cubics of real grasps.
 const MAX_NEWTON_STEPS: usize = 60;
+
+/// The relative step at which the Newton steps stop: the guess needs the root only to
+/// tell it from the others (the reference's own bisection gives its bits).
+const ROOT_RELATIVE_TOLERANCE: f64 = 1e-13;
 
 /// The 20 triples `p < q < r` of the six wrenches, in the reference's order.
 pub(super) const TRIPLES: [[usize; 3]; 20] = triples();
@@ -175,7 +185,13 @@ pub(super) fn guess(grasp: &Grasp, isolation: f64) -> Guess {
     let mut n = 0;
     for (t, c) in c.iter().enumerate() {
         let mut r = [0.0; 3];
-        let m = positive_roots(c, &mut r);
+        let m = if c[0] == 0.0 && c[3] == 0.0 {
+            // τ·(c1 + c2 τ): one root, −c1 / c2 (two wrenches of one finger).
+            r[0] = -c[1] / c[2];
+            usize::from(r[0] > 0.0 && r[0] <= TAU_LIMIT)
+        } else {
+            positive_roots(c, &mut r)
+        };
         for &x in &r[..m] {
             found[n] = (x, t);
             n += 1;
@@ -209,13 +225,25 @@ pub(super) fn guess(grasp: &Grasp, isolation: f64) -> Guess {
         k if k > n => Guess::Never,
         k => {
             let deg = |j: usize| roots[j].atan().to_degrees();
-            let at = deg(k - 1);
-            let apart = |j: Option<usize>| j.is_none_or(|j| (deg(j) - at).abs() > isolation);
-            Guess::At {
-                triple: found[k - 1].1,
-                tau: roots[k - 1],
-                isolated: at > isolation && apart(k.checked_sub(2)) && apart((k < n).then_some(k)),
+            let (at, reach) = (deg(k - 1), 2.0 * isolation);
+            let (mut near, mut len, mut clear) = ([(0, 0.0); MAX_NEAR], 0, at > reach);
+            // The roots are sorted and atan is monotone: walk outwards from k − 1.
+            let (mut a, mut b) = (k - 1, k);
+            while a > 0 && at - deg(a - 1) <= reach {
+                a -= 1;
             }
+            while b < n && deg(b) - at <= reach {
+                b += 1;
+            }
+            for &(tau, t) in &found[a..b] {
+                if len == MAX_NEAR {
+                    clear = false;
+                    break;
+                }
+                near[len] = (t, tau);
+                len += 1;
+            }
+            Guess::At { near, len, clear }
         }
     }
 }
@@ -254,6 +282,24 @@ fn positive_roots(c: &[f64; 4], out: &mut [f64]) -> usize {
             continue;
         }
         let rising = phi > 0.0;
+        // Wide brackets shrink geometrically first: from far away a Newton step on a
+        // cubic only gains a third.
+        while hi > 2.0 * lo.max(0.5) {
+            let x = if lo > 0.5 {
+                (lo * hi).sqrt()
+            } else {
+                if hi > 4.0 {
+                    hi.sqrt()
+                } else {
+                    0.5 * hi
+                }
+            };
+            if (p(x) > 0.0) == rising {
+                hi = x;
+            } else {
+                lo = x;
+            }
+        }
         let mut x = lo + (hi - lo) / 2.0;
         for _ in 0..MAX_NEWTON_STEPS {
             let v = p(x);
@@ -272,8 +318,8 @@ fn positive_roots(c: &[f64; 4], out: &mut [f64]) -> usize {
             } else {
                 lo + (hi - lo) / 2.0
             };
-            let done =
-                (next - x).abs() <= 4.0 * f64::EPSILON * x.abs() || hi - lo <= f64::EPSILON * hi;
+            let done = (next - x).abs() <= ROOT_RELATIVE_TOLERANCE * x.abs()
+                || hi - lo <= f64::EPSILON * hi;
             x = next;
             if done {
                 break;

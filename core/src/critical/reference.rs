@@ -148,13 +148,19 @@ fn last_open_half_angle(grasp: &Grasp, near: f64, below: f64, above: f64) -> f64
     last_open_within(grasp, near, below, above).0
 }
 
-/// [`last_open_half_angle`], and whether its search reached `below` or `above` (the
-/// fast path passes nearer bounds and must then leave the grasp to the reference).
-pub(super) fn last_open_within(grasp: &Grasp, near: f64, below: f64, above: f64) -> (f64, bool) {
+/// [`last_open_half_angle`], and whether its search reached `below`, and `above` (the
+/// fast path may pass nearer bounds than the reference's and must then leave the grasp
+/// to the reference).
+pub(super) fn last_open_within(
+    grasp: &Grasp,
+    near: f64,
+    below: f64,
+    above: f64,
+) -> (f64, bool, bool) {
     if near <= 0.0 {
-        return (near, false);
+        return (near, false, false);
     }
-    let mut reached = false;
+    let (mut reached_below, mut reached_above) = (false, false);
     let ulp = |x: f64| next_up(x) - x;
     let (mut lo, mut hi);
     if force_closure_at(grasp, near) {
@@ -163,7 +169,7 @@ pub(super) fn last_open_within(grasp: &Grasp, near: f64, below: f64, above: f64)
         loop {
             lo = (near - step).max(below);
             if lo <= below {
-                reached = true;
+                reached_below = true;
                 break;
             }
             if !force_closure_at(grasp, lo) {
@@ -178,7 +184,7 @@ pub(super) fn last_open_within(grasp: &Grasp, near: f64, below: f64, above: f64)
         loop {
             hi = (near + step).min(above);
             if hi >= above {
-                reached = true;
+                reached_above = true;
                 break;
             }
             if force_closure_at(grasp, hi) {
@@ -197,7 +203,7 @@ pub(super) fn last_open_within(grasp: &Grasp, near: f64, below: f64, above: f64)
             lo = mid;
         }
     }
-    (lo, reached)
+    (lo, reached_below, reached_above)
 }
 
 /// Bisection on the exact test between `lo` (known not to close, or 0) and `hi` (known to
@@ -273,6 +279,16 @@ pub(super) fn coefficients(
 /// The sign-changing roots τ > 0 of `c0 + c1 τ + c2 τ² + c3 τ³`, by bisection on its
 /// monotone pieces; returns how many were written.
 pub(super) fn cubic_roots(c: [f64; 4], out: &mut [f64]) -> usize {
+    cubic_roots_in(c, out, |_, _| true)
+}
+
+/// [`cubic_roots`], bisecting only the monotone pieces `[lo, hi]` for which
+/// `wanted(lo, hi)`: the same roots there, bit for bit.
+pub(super) fn cubic_roots_in(
+    c: [f64; 4],
+    out: &mut [f64],
+    wanted: impl Fn(f64, f64) -> bool,
+) -> usize {
     let Some(deg) = (0..4).rev().find(|&m| c[m] != 0.0) else {
         return 0;
     };
@@ -306,6 +322,9 @@ pub(super) fn cubic_roots(c: [f64; 4], out: &mut [f64]) -> usize {
         let (mut lo, mut hi) = (w[0], w[1]);
         let (plo, phi) = (p(lo), p(hi));
         if !(plo < 0.0 && phi > 0.0 || plo > 0.0 && phi < 0.0) || lo == 0.0 && plo == 0.0 {
+            continue;
+        }
+        if !wanted(lo, hi) {
             continue;
         }
         let rising = phi > 0.0;
