@@ -57,10 +57,11 @@ pub const FALLBACK_TOLERANCE_DEG: f64 = 1e-10;
 /// The steps above are the reference ([`critical_half_angle_deg_reference`]). Most grasps
 /// take a fast path to the same `f64`: the 20 cubics by fewer products (the same
 /// coefficients), their roots by safeguarded Newton steps, the first closing interval by
-/// the rounded signs of the cubics alone, then only the reference's own steps at that
-/// one root (its bisection of that cubic, its two verification probes, its last step and
-/// the move to the own half-angle). Grasps whose root is not isolated, or that the
-/// rounded signs say close from 0° or never, go to the reference.
+/// the rounded signs of the cubics alone, then only the reference's own steps there (its
+/// bisection of the few cubics with a root within `2 · ISOLATION_DEG`, their merge, its
+/// probes, its last step and the move to the own half-angle). Grasps that the rounded
+/// signs say close from 0° or never, whose nearby roots are too many, or whose probes
+/// disagree with the guess go to the reference.
 ///
 /// Edge cases: `0.0` when arbitrarily little friction closes the grasp (the first
 /// interval already does: the paper's Fig. 8(a), whose normal forces alone balance),

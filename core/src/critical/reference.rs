@@ -140,7 +140,9 @@ fn critical_from_roots(grasp: &Grasp) -> f64 {
 ///
 /// The exact verdict is monotone in the half-angle (the grasp frame makes two contacts'
 /// wrenches exact), so every half-angle `a` then has `c < a ⇔ force closure at a`, ties
-/// included: a half-angle at which the grasp is exactly marginal (30° for two contacts
+/// included (up to the rounding of the cone edges: within a few units in the last place
+/// of a root that no tie fixes, the verdict can flip back and forth, and the search's
+/// path decides which of those `f64`s it returns): a half-angle at which the grasp is exactly marginal (30° for two contacts
 /// on sides of the paper's trapezoid meeting at 60°) gives a critical angle of at least
 /// that half-angle, never one rounded just below it. `below` is known not to close (or
 /// is 0) and `above` to close; a `near` of 0 stays 0.
