@@ -26,6 +26,7 @@ use robust::{orient2d, orient3d, Coord, Coord3D};
 
 mod expansion;
 mod paper_signs;
+mod wrench_dd;
 mod wrench_signs;
 
 #[cfg(test)]

@@ -146,6 +146,10 @@ impl WrenchSigns {
         if zero.iter().all(|&z| z) {
             return Sign::Zero;
         }
+        let (p, f3) = ([self.p[a], self.p[b], self.p[c]], [f[a], f[b], f[c]]);
+        if let Some(sign) = super::wrench_dd::det_sign(p, f3) {
+            return sign;
+        }
         // Three terms of at most 32 components each.
         let mut det = Expansion::<96>::zero();
         for (k, (z, u, v)) in [(a, b, c), (b, c, a), (c, a, b)].into_iter().enumerate() {
