@@ -1,8 +1,14 @@
 //! The critical friction half-angle: the least friction at which a grasp is force closure.
 
-use nalgebra::{Vector2, Vector3};
+mod candidate;
+mod reference;
 
-use crate::{grasp_frame, wrench_verdict, Friction, Grasp, Verdict};
+use crate::{wrench_verdict, Friction, Grasp, Verdict};
+use candidate::{guess, Guess, MAX_NEAR};
+pub use reference::critical_half_angle_deg_reference;
+use reference::{
+    bisect, coefficients, consistent_with_own_angle, cubic_roots_in, frame_parts, last_open_within,
+};
 
 /// The largest half-angle the bisection fallback probes, degrees: force closure is decided
 /// there to tell "some friction below 90° closes it" from "none does".
@@ -14,9 +20,6 @@ pub const VERIFY_STEP_DEG: f64 = 1e-7;
 
 /// The bracket width at which the bisection fallback stops, degrees.
 pub const FALLBACK_TOLERANCE_DEG: f64 = 1e-10;
-
-/// The most roots: 20 cubics of 3 roots each.
-const MAX_ROOTS: usize = 60;
 
 /// The exact critical friction half-angle, degrees: the infimum half-angle in (0°, 90°)
 /// at which the exact wrench test says force closure.
@@ -51,6 +54,15 @@ const MAX_ROOTS: usize = 60;
 /// trapezoid, 18° on a regular pentagon) would otherwise count the grasp as closing at
 /// the tie itself.
 ///
+/// The steps above are the reference ([`critical_half_angle_deg_reference`]). Most grasps
+/// take a fast path to the same `f64`: the 20 cubics by fewer products (the same
+/// coefficients), their roots by safeguarded Newton steps, the first closing interval by
+/// the rounded signs of the cubics alone, then only the reference's own steps there (its
+/// bisection of the few cubics with a root within `2 · ISOLATION_DEG`, their merge, its
+/// probes, its last step and the move to the own half-angle). Grasps that the rounded
+/// signs say close from 0° or never, whose nearby roots are too many, or whose probes
+/// disagree with the guess go to the reference.
+///
 /// Edge cases: `0.0` when arbitrarily little friction closes the grasp (the first
 /// interval already does: the paper's Fig. 8(a), whose normal forces alone balance),
 /// `f64::INFINITY` when no half-angle below 90° does. At the critical angle itself the
@@ -77,173 +89,142 @@ const MAX_ROOTS: usize = 60;
 /// assert_ne!(at(a - 1e-6), Verdict::ForceClosure);
 /// ```
 pub fn critical_half_angle_deg(grasp: &Grasp) -> f64 {
-    consistent_with_own_angle(grasp, critical_from_roots(grasp))
+    fast_path(grasp).unwrap_or_else(|| critical_half_angle_deg_reference(grasp))
 }
 
-/// `critical` moved, if need be, to agree with the exact verdict at the grasp's own
-/// half-angle `a` (the rounded roots may put a critical angle within
-/// [`VERIFY_STEP_DEG`] on the wrong side of `a`):
+/// The fast path's neighbourhood of the critical root, degrees: the roots within
+/// `2 · ISOLATION_DEG` of it are taken in the reference's own bits, those farther away
+/// are farther than the reference's verification probes reach ([`VERIFY_STEP_DEG`]),
+/// with room for the rounding of the guessed roots.
+pub const ISOLATION_DEG: f64 = 4.0 * VERIFY_STEP_DEG;
+
+/// How far, degrees, the reference's rounded root may be from the guessed one to be taken
+/// as the same root (the guess is good to about 1e-13 relative; farther off, the cubic
+/// is ill-conditioned there and the reference decides).
+const SAME_ROOT_DEG: f64 = 1e-9;
+
+/// The reference's answer by the reference's own steps near its critical root, without
+/// the other cubics' roots and its binary search over their intervals; `None` sends the
+/// grasp to the reference.
 ///
 /// ```text
-/// force closure at a,  critical ≥ a   →  the largest double below a
-/// not force closure,   critical < a   →  a
+/// guess: the first interval whose middle the cubics' rounded signs call force closure,
+///        starting at root c0; the roots within 2·ISOLATION_DEG of c0
+/// cuts:  those roots as the reference computes them (its coefficients, its bisection
+///        of each cubic on the piece holding the guess), merged: d_1 < … < d_m
+/// then:  the reference's steps on them ([`from_cuts`]), its last step and its
+///        own-angle move
 /// ```
-fn consistent_with_own_angle(grasp: &Grasp, critical: f64) -> f64 {
-    let own = grasp.friction.half_angle_deg();
-    let closes = wrench_verdict(grasp) == Verdict::ForceClosure;
-    match (closes, critical < own) {
-        (true, false) => own.next_down(),
-        (false, true) => own,
-        _ => critical,
+///
+/// Why this is the reference's `f64`: the reference's binary search assumes what its
+/// last step does, that the exact verdict at its interval middles is monotone (it
+/// changes only at the cubics' roots). The probes of [`from_cuts`] find, under that
+/// premise, the interval its search ends on, with the same `below` and `above` within
+/// the cluster and ones beyond `c ∓ VERIFY_STEP_DEG` outside it; its verification
+/// probes are then the ones made here, its last step from the same `c` probes the same
+/// `f64`s in the same order (a search that would reach a bound not known in the
+/// reference's bits goes to the reference), and the own-angle move is the same
+/// function. Rounding can make the verdict non-monotone within units in the last place
+/// of a root, which is why the cuts are the reference's own and not any nearby root.
+/// The tests compare the two on 1,000,000 grasps, bit for bit.
+fn fast_path(grasp: &Grasp) -> Option<f64> {
+    match guess(grasp, ISOLATION_DEG) {
+        // Where no interval closes by rounded arithmetic, the reference's probes may
+        // still close by the exact test's rounding (three equal normals on the lattice
+        // at 45°): its own path decides.
+        Guess::Never | Guess::FromZero | Guess::At { clear: false, .. } => None,
+        Guess::At { near, len, .. } => {
+            // The reference's cuts near the critical root, in its own bits: it merges
+            // equal cuts, and ties of several cubics a few units in the last place apart
+            // are common.
+            let nt = frame_parts(grasp);
+            let mut cuts = [0.0; MAX_NEAR];
+            for (cut, &(triple, tau)) in cuts.iter_mut().zip(&near[..len]) {
+                let [p, q, r] = candidate::TRIPLES[triple];
+                let mut root = [0.0; 3];
+                let within = |lo: f64, hi: f64| lo <= tau && tau <= hi;
+                if cubic_roots_in(coefficients(&nt, p, q, r), &mut root, within) != 1 {
+                    return None;
+                }
+                *cut = root[0].atan().to_degrees();
+                if (*cut - tau.atan().to_degrees()).abs() > SAME_ROOT_DEG
+                    || !(*cut > 0.0 && *cut <= MAX_PROBED_HALF_ANGLE_DEG)
+                {
+                    return None;
+                }
+            }
+            let cuts = &mut cuts[..len];
+            cuts.sort_unstable_by(f64::total_cmp);
+            let mut m = 1;
+            for k in 1..len {
+                if cuts[k] > cuts[m - 1] {
+                    cuts[m] = cuts[k];
+                    m += 1;
+                }
+            }
+            from_cuts(grasp, &cuts[..m])
+        }
     }
 }
 
-fn critical_from_roots(grasp: &Grasp) -> f64 {
-    let mut roots = [0.0; MAX_ROOTS + 1];
-    let found = positive_roots(grasp, &mut roots[1..]);
-    // Cut points in degrees: 0, then the distinct roots in (0°, MAX_PROBED_HALF_ANGLE_DEG]
-    // (nearer 90° a root would make an interval too thin to probe).
-    let mut n = 0;
-    for k in 1..=found {
-        let deg = roots[k].atan().to_degrees();
-        if deg > 0.0 && deg <= MAX_PROBED_HALF_ANGLE_DEG {
-            n += 1;
-            roots[n] = deg;
-        }
-    }
-    let cuts = &mut roots[..n + 1];
-    cuts.sort_by(f64::total_cmp);
-    let mut distinct = 1;
-    for k in 1..cuts.len() {
-        if cuts[k] > cuts[distinct - 1] {
-            cuts[distinct] = cuts[k];
-            distinct += 1;
-        }
-    }
-    let n = distinct - 1;
-    let cuts = &cuts[..distinct];
-    let closes = |k: usize| {
-        let hi = cuts.get(k + 1).copied().unwrap_or(90.0);
-        let mid = (cuts[k] + hi) / 2.0;
-        force_closure_at(grasp, mid)
-    };
-    // Intervals k = 0..=n, [cuts[k], cuts[k+1]]; find the first that closes.
-    let (mut lo, mut hi) = (0, n + 1);
-    while lo < hi {
-        let mid = (lo + hi) / 2;
-        if closes(mid) {
-            hi = mid;
-        } else {
-            lo = mid + 1;
-        }
-    }
-    let mid_of = |k: usize| (cuts[k] + cuts.get(k + 1).copied().unwrap_or(90.0)) / 2.0;
-    // What the probes proved: no closure at `below`, closure at `above`.
-    let below = if lo == 0 { 0.0 } else { mid_of(lo - 1) };
-    if lo > n {
-        return if force_closure_at(grasp, MAX_PROBED_HALF_ANGLE_DEG) {
-            // A root was missed above the last probe: bisect what is left.
-            let near = bisect(
-                grasp,
-                below,
-                MAX_PROBED_HALF_ANGLE_DEG,
-                FALLBACK_TOLERANCE_DEG,
-            );
-            last_open_half_angle(grasp, near, below, MAX_PROBED_HALF_ANGLE_DEG)
-        } else {
-            f64::INFINITY
-        };
-    }
-    let (c, above) = (cuts[lo], mid_of(lo));
-    // The root is trusted only if the exact test changes its mind right there; a root of
-    // the rounded cubic can be misplaced or missed where the wrenches span many orders of
-    // magnitude, and then bisection between the two probes decides.
-    let not_below = c - VERIFY_STEP_DEG <= below || !force_closure_at(grasp, c - VERIFY_STEP_DEG);
-    let closes_above = c + VERIFY_STEP_DEG >= above || force_closure_at(grasp, c + VERIFY_STEP_DEG);
-    let near = if not_below && closes_above {
-        c
-    } else {
-        bisect(grasp, below, above, FALLBACK_TOLERANCE_DEG)
-    };
-    last_open_half_angle(grasp, near, below, above)
-}
-
-/// The exact decision at the critical angle: the largest `f64` half-angle in
-/// `[below, above)` at which the exact test does not close the grasp, found from `near`
-/// (a root or a bisection result a few units in the last place off) by doubling steps
-/// outward, then bisection on the `f64`s between the two last probes.
+/// The reference's steps from its cuts `d_1 < … < d_m` near the critical angle, the
+/// other cuts farther than `2 · ISOLATION_DEG`: interval `i` runs from `d_i` to
+/// `d_{i+1}` (0 and `m` are the outer ones, whose middles the reference takes beyond
+/// `d_1 − ISOLATION_DEG` and `d_m + ISOLATION_DEG`, and the probes at
+/// `d_1 − VERIFY_STEP_DEG`, `d_m + VERIFY_STEP_DEG` stand for them).
 ///
 /// ```text
-/// returns c:  not force closure at c,  force closure at next_up(c)
+/// FC at the middles:  ¬FC(d_1 − v), FC(M_1), …, FC(M_{m−1}), FC(d_m + v)   monotone
+/// first closing interval j:  c = d_j,  below = M_{j−1} (or outer), above = M_j (or outer)
 /// ```
 ///
-/// The exact verdict is monotone in the half-angle (the grasp frame makes two contacts'
-/// wrenches exact), so every half-angle `a` then has `c < a ⇔ force closure at a`, ties
-/// included: a half-angle at which the grasp is exactly marginal (30° for two contacts
-/// on sides of the paper's trapezoid meeting at 60°) gives a critical angle of at least
-/// that half-angle, never one rounded just below it. `below` is known not to close (or
-/// is 0) and `above` to close; a `near` of 0 stays 0.
-fn last_open_half_angle(grasp: &Grasp, near: f64, below: f64, above: f64) -> f64 {
-    if near <= 0.0 {
-        return near;
+/// The reference's verification then holds without probes within the cluster
+/// (`c ∓ v` is beyond an inner middle) and by the probes above at its ends; its last
+/// step runs from `c` with the same inner bounds, and an outer bound stands in at
+/// `c ∓ v`: reaching it sends the grasp to the reference.
+fn from_cuts(grasp: &Grasp, d: &[f64]) -> Option<f64> {
+    let m = d.len();
+    let v = VERIFY_STEP_DEG;
+    let middle = |i: usize| (d[i - 1] + d[i]) / 2.0;
+    if force_closure_at(grasp, d[0] - v) {
+        return None;
     }
-    let ulp = |x: f64| next_up(x) - x;
-    let (mut lo, mut hi);
-    if force_closure_at(grasp, near) {
-        hi = near;
-        let mut step = ulp(near);
-        loop {
-            lo = (near - step).max(below);
-            if lo <= below || !force_closure_at(grasp, lo) {
-                break;
-            }
-            hi = lo;
-            step *= 2.0;
-        }
-    } else {
-        lo = near;
-        let mut step = ulp(near);
-        loop {
-            hi = (near + step).min(above);
-            if hi >= above || force_closure_at(grasp, hi) {
-                break;
-            }
-            lo = hi;
-            step *= 2.0;
-        }
-    }
-    // Bisection on the bit patterns (positive floats are ordered as their bits).
-    while next_up(lo) < hi {
-        let mid = f64::from_bits(lo.to_bits() + (hi.to_bits() - lo.to_bits()) / 2);
-        if force_closure_at(grasp, mid) {
-            hi = mid;
+    // Interval j's middle closes; the first one, then all above it must.
+    let closes = |j: usize| {
+        if j == m {
+            force_closure_at(grasp, d[m - 1] + v)
         } else {
-            lo = mid;
+            force_closure_at(grasp, middle(j))
         }
+    };
+    let j = (1..=m).find(|&j| closes(j))?;
+    if ((j + 1)..=m).any(|k| !closes(k)) {
+        return None;
     }
-    lo
+    let c = d[j - 1];
+    let (below, below_exact) = if j == 1 {
+        (c - v, false)
+    } else {
+        (middle(j - 1), true)
+    };
+    let (above, above_exact) = if j == m {
+        (c + v, false)
+    } else {
+        (middle(j), true)
+    };
+    match last_open_within(grasp, c, below, above) {
+        (last, reached_below, reached_above)
+            if (below_exact || !reached_below) && (above_exact || !reached_above) =>
+        {
+            Some(consistent_with_own_angle(grasp, last))
+        }
+        _ => None,
+    }
 }
 
 /// The next `f64` above a non-negative finite `x`.
 fn next_up(x: f64) -> f64 {
     f64::from_bits(x.to_bits() + 1)
-}
-
-/// Bisection on the exact test between `lo` (known not to close, or 0) and `hi` (known to
-/// close), to `tolerance_deg`; returns the closing end of the last bracket.
-fn bisect(grasp: &Grasp, mut lo: f64, mut hi: f64, tolerance_deg: f64) -> f64 {
-    while hi - lo > tolerance_deg {
-        let mid = (lo + hi) / 2.0;
-        if mid <= lo || mid >= hi {
-            break;
-        }
-        if force_closure_at(grasp, mid) {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-    }
-    hi
 }
 
 /// The fallback and test oracle: bisection on the exact test, to `tolerance_deg`.
@@ -274,103 +255,7 @@ pub fn critical_half_angle_by_bisection(grasp: &Grasp, tolerance_deg: f64) -> f6
     bisect(grasp, 0.0, MAX_PROBED_HALF_ANGLE_DEG, tolerance_deg)
 }
 
-fn force_closure_at(grasp: &Grasp, half_angle_deg: f64) -> bool {
+pub(super) fn force_closure_at(grasp: &Grasp, half_angle_deg: f64) -> bool {
     Friction::from_half_angle_deg(half_angle_deg)
         .is_ok_and(|f| wrench_verdict(&grasp.with_friction(f)) == Verdict::ForceClosure)
-}
-
-/// Writes the sign-changing roots τ > 0 of the 20 triple cubics into `out`; returns how
-/// many.
-fn positive_roots(grasp: &Grasp, out: &mut [f64]) -> usize {
-    let (o, l) = grasp_frame(grasp);
-    let mut nt = [(Vector3::zeros(), Vector3::zeros()); 3];
-    for (i, c) in grasp.contacts.iter().enumerate() {
-        let n = c.normal;
-        let t = Vector2::new(-n.y, n.x);
-        let r = (c.point - o) / l;
-        nt[i] = (
-            Vector3::new(n.x, n.y, r.perp(&n)),
-            Vector3::new(t.x, t.y, r.perp(&t)),
-        );
-    }
-    // Wrench k: finger k / 2, σ = −1 for k even, +1 for k odd.
-    let part = |k: usize| {
-        let (n, t) = nt[k / 2];
-        (n, if k.is_multiple_of(2) { -t } else { t })
-    };
-    let mut count = 0;
-    for p in 0..6 {
-        for q in p + 1..6 {
-            for r in q + 1..6 {
-                let ((np, tp), (nq, tq), (nr, tr)) = (part(p), part(q), part(r));
-                let d = |a: Vector3<f64>, b: Vector3<f64>, c: Vector3<f64>| a.dot(&b.cross(&c));
-                let coeffs = [
-                    d(np, nq, nr),
-                    d(tp, nq, nr) + d(np, tq, nr) + d(np, nq, tr),
-                    d(tp, tq, nr) + d(tp, nq, tr) + d(np, tq, tr),
-                    d(tp, tq, tr),
-                ];
-                count += cubic_roots(coeffs, &mut out[count..]);
-            }
-        }
-    }
-    count
-}
-
-/// The sign-changing roots τ > 0 of `c0 + c1 τ + c2 τ² + c3 τ³`, by bisection on its
-/// monotone pieces; returns how many were written.
-fn cubic_roots(c: [f64; 4], out: &mut [f64]) -> usize {
-    let Some(deg) = (0..4).rev().find(|&m| c[m] != 0.0) else {
-        return 0;
-    };
-    let p = |t: f64| ((c[3] * t + c[2]) * t + c[1]) * t + c[0];
-    // Every root satisfies |τ| ≤ 1 + max |c_m / c_deg| (Cauchy).
-    let bound = 1.0
-        + c[..deg]
-            .iter()
-            .map(|x| (x / c[deg]).abs())
-            .fold(0.0, f64::max);
-    // Stationary points: roots of 3 c3 τ² + 2 c2 τ + c1.
-    let mut cuts = [0.0, bound, bound, bound];
-    let (a, b, cc) = (3.0 * c[3], 2.0 * c[2], c[1]);
-    if a != 0.0 {
-        let disc = b * b - 4.0 * a * cc;
-        if disc > 0.0 {
-            let s = disc.sqrt();
-            let q = -0.5 * (b + b.signum() * s);
-            cuts[1] = q / a;
-            cuts[2] = if q != 0.0 { cc / q } else { -b / a - cuts[1] };
-        }
-    } else if b != 0.0 {
-        cuts[1] = -cc / b;
-    }
-    for x in &mut cuts[1..3] {
-        *x = x.clamp(0.0, bound);
-    }
-    cuts.sort_by(f64::total_cmp);
-    let mut n = 0;
-    for w in cuts.windows(2) {
-        let (mut lo, mut hi) = (w[0], w[1]);
-        let (plo, phi) = (p(lo), p(hi));
-        if !(plo < 0.0 && phi > 0.0 || plo > 0.0 && phi < 0.0) || lo == 0.0 && plo == 0.0 {
-            continue;
-        }
-        let rising = phi > 0.0;
-        loop {
-            let mid = lo + (hi - lo) / 2.0;
-            if mid <= lo || mid >= hi {
-                break;
-            }
-            if (p(mid) > 0.0) == rising {
-                hi = mid;
-            } else {
-                lo = mid;
-            }
-        }
-        if n < out.len() && hi > 0.0 {
-            out[n] = hi;
-            n += 1;
-        }
-    }
-    n
 }
