@@ -52,7 +52,12 @@ pub const FALLBACK_TOLERANCE_DEG: f64 = 1e-10;
 ///
 /// where a root rounded a unit in the last place below a tie (30° on the paper's
 /// trapezoid, 18° on a regular pentagon) would otherwise count the grasp as closing at
-/// the tie itself.
+/// the tie itself. One limit, from the rounding of the cone edges (`R(∓a)·n` with the
+/// rounded sine and cosine of `a`): within a few units in the last place of a root that
+/// no tie fixes, the exact verdict can flip back and forth between consecutive `f64`
+/// half-angles, and there the equivalence holds for the transition the search meets
+/// (`c` does not close, `next_up(c)` does), not for every `f64` of those few. It always
+/// holds at the grasp's own half-angle.
 ///
 /// The steps above are the reference ([`critical_half_angle_deg_reference`]). Most grasps
 /// take a fast path to the same `f64`: the 20 cubics by fewer products (the same
