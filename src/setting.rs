@@ -22,8 +22,10 @@ use std::fmt;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 #[non_exhaustive]
 pub enum Setting {
-    /// The scenario file.
+    /// The scenario file (a command's positional argument).
     Scenario,
+    /// A scenario file given as an option (`analyze --scenario`, the polygon of `p_fc`).
+    ScenarioOption,
     /// The grasp CSV that is read (`analyze`, `render`).
     Input,
     /// Where the results go: a file, or a run directory.
@@ -97,7 +99,7 @@ impl Setting {
     /// ```
     pub fn name(self) -> &'static str {
         match self {
-            Setting::Scenario => "scenario",
+            Setting::Scenario | Setting::ScenarioOption => "scenario",
             Setting::Input => "input",
             Setting::Output => "output",
             Setting::Examples => "examples",

@@ -249,3 +249,42 @@ fn analyze_p_fc_is_thread_independent_and_refuses_contacts_off_the_polygon() {
     );
     assert!(!out.exists());
 }
+
+/// `analyze --scenario F --output F` is refused naming the option the user gave
+/// (`--scenario`), not `SCENARIO`, the positional argument of the other commands.
+#[test]
+fn analyze_output_over_its_scenario_names_the_scenario_option() {
+    let d = TempDir::new().unwrap();
+    let sc = d.path().join("sc.toml");
+    std::fs::copy(scenario("paper-trapezoid"), &sc).unwrap();
+    let before = std::fs::read(&sc).unwrap();
+    let grasps = d.path().join("g.csv");
+    ok(&[
+        "sample",
+        s(&sc),
+        "--grasps",
+        "5",
+        "--no-expect",
+        "--output",
+        s(&grasps),
+    ]);
+    fails_with(
+        &[
+            "analyze",
+            "--input",
+            s(&grasps),
+            "--output",
+            s(&sc),
+            "--scenario",
+            s(&sc),
+            "--placement-sigma",
+            "0.1",
+        ],
+        "is the --scenario file",
+    );
+    assert_eq!(
+        std::fs::read(&sc).unwrap(),
+        before,
+        "the scenario is untouched"
+    );
+}

@@ -93,7 +93,7 @@ pub(crate) fn run(a: AnalyzeArgs) -> anyhow::Result<Outcome> {
     };
     let mut inputs = vec![(Setting::Input, input.as_str())];
     if let Some(p) = scenario.as_deref().and_then(|p| p.to_str()) {
-        inputs.push((Setting::Scenario, p));
+        inputs.push((Setting::ScenarioOption, p));
     }
     refuse_output_over_input(&output, Setting::Output, &inputs)?;
     let (reader, label) = open_input(&input)?;

@@ -54,6 +54,7 @@ fn joined(e: &anyhow::Error) -> String {
 pub(crate) fn flag(setting: Setting) -> String {
     let flag = match setting {
         Setting::Scenario => "SCENARIO",
+        Setting::ScenarioOption => "--scenario",
         Setting::MergedShards => "merge",
         Setting::EnvironmentVariable(name) => name,
         Setting::Input => "--input",
