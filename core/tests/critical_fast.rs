@@ -7,10 +7,7 @@
 mod common;
 
 use common::*;
-use nalgebra::{Point2, Vector2};
-use trigrasp_core::{
-    critical_half_angle_deg, critical_half_angle_deg_reference, Contact, Grasp, Polygon,
-};
+use trigrasp_core::{critical_half_angle_deg, critical_half_angle_deg_reference, Grasp, Polygon};
 
 /// Grasps per test; four tests.
 const GRASPS: usize = 125_000;
@@ -32,66 +29,6 @@ fn same_bits(grasps: impl Iterator<Item = Grasp>) -> usize {
         interior += usize::from(fast > 0.0 && fast.is_finite());
     }
     interior
-}
-
-/// The eight axis and diagonal normals (as in `paper_exact.rs`).
-const NORMALS: [(f64, f64); 8] = [
-    (1.0, 0.0),
-    (1.0, 1.0),
-    (0.0, 1.0),
-    (-1.0, 1.0),
-    (-1.0, 0.0),
-    (-1.0, -1.0),
-    (0.0, -1.0),
-    (1.0, -1.0),
-];
-
-/// The half-angles of the lattice grasps.
-const HALF_ANGLES: [f64; 3] = [30.0, 45.0, 60.0];
-
-fn pick(s: &mut Stream, n: usize) -> usize {
-    ((s.uniform() * n as f64) as usize).min(n - 1)
-}
-
-/// Integer points in [-3, 3]², axis or diagonal normals, repeated points and normals.
-fn free_lattice(s: &mut Stream) -> Grasp {
-    let mut c: Vec<Contact> = Vec::with_capacity(3);
-    for n in 0..3 {
-        let (nx, ny) = NORMALS[pick(s, 8)];
-        let point = if n > 0 && s.uniform() < 0.25 {
-            c[pick(s, n)].point
-        } else {
-            Point2::new(pick(s, 7) as f64 - 3.0, pick(s, 7) as f64 - 3.0)
-        };
-        let normal = if n > 0 && s.uniform() < 0.125 {
-            c[pick(s, n)].normal
-        } else {
-            Vector2::new(nx, ny)
-        };
-        c.push(Contact::new(point, normal).unwrap());
-    }
-    Grasp::new([c[0], c[1], c[2]], friction(HALF_ANGLES[pick(s, 3)]))
-}
-
-/// Trapezoid grasps at arc lengths that are multiples of 0.5 (repeats allowed).
-fn trapezoid_lattice(s: &mut Stream, t: &Polygon) -> Grasp {
-    let steps = (t.perimeter() / 0.5) as usize;
-    let c = [(); 3].map(|_| loop {
-        if let Ok(c) = t.contact_at_arc(pick(s, steps) as f64 * 0.5) {
-            break c;
-        }
-    });
-    Grasp::new(c, friction(HALF_ANGLES[pick(s, 3)]))
-}
-
-fn regular(n: usize) -> Polygon {
-    let v = (0..n)
-        .map(|k| {
-            let t = std::f64::consts::TAU * k as f64 / n as f64;
-            Point2::new(t.cos(), t.sin())
-        })
-        .collect();
-    Polygon::new(v).unwrap()
 }
 
 fn on_trapezoid(seed: u64) {

@@ -5,18 +5,7 @@
 mod common;
 
 use common::*;
-use nalgebra::Point2;
 use trigrasp_core::{critical_half_angle_deg, wrench_verdict, Polygon, Verdict};
-
-fn regular(n: usize) -> Polygon {
-    let v = (0..n)
-        .map(|k| {
-            let t = std::f64::consts::TAU * k as f64 / n as f64;
-            Point2::new(t.cos(), t.sin())
-        })
-        .collect();
-    Polygon::new(v).unwrap()
-}
 
 /// For `grasps` random grasps of `polygon`: at every half-angle of `angles`, the critical
 /// angle is below it exactly when the exact test closes the grasp there; returns how many

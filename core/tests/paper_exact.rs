@@ -16,21 +16,6 @@ use trigrasp_core::{
 /// Grasps in each invariance family (bounded: each test runs in well under a second).
 const LATTICE_GRASPS: usize = 3_000;
 
-/// The eight axis and diagonal normals.
-const NORMALS: [(f64, f64); 8] = [
-    (1.0, 0.0),
-    (1.0, 1.0),
-    (0.0, 1.0),
-    (-1.0, 1.0),
-    (-1.0, 0.0),
-    (-1.0, -1.0),
-    (0.0, -1.0),
-    (1.0, -1.0),
-];
-
-/// The half-angles of the lattice grasps.
-const HALF_ANGLES: [f64; 3] = [30.0, 45.0, 60.0];
-
 /// None < Marginal < ForceClosure.
 fn rank(v: Verdict) -> u8 {
     match v {
@@ -38,43 +23,6 @@ fn rank(v: Verdict) -> u8 {
         Verdict::Marginal => 1,
         Verdict::ForceClosure => 2,
     }
-}
-
-/// One of a few values, seeded.
-fn pick(s: &mut Stream, n: usize) -> usize {
-    ((s.uniform() * n as f64) as usize).min(n - 1)
-}
-
-/// Free lattice grasps: integer points in [-3, 3]², axis or diagonal normals; a contact
-/// repeats an earlier one's point (and, half the time, its normal) a quarter of the time.
-fn free_lattice(s: &mut Stream) -> Grasp {
-    let mut c: Vec<Contact> = Vec::with_capacity(3);
-    for n in 0..3 {
-        let (nx, ny) = NORMALS[pick(s, 8)];
-        let point = if n > 0 && s.uniform() < 0.25 {
-            c[pick(s, n)].point
-        } else {
-            Point2::new(pick(s, 7) as f64 - 3.0, pick(s, 7) as f64 - 3.0)
-        };
-        let normal = if n > 0 && s.uniform() < 0.125 {
-            c[pick(s, n)].normal
-        } else {
-            Vector2::new(nx, ny)
-        };
-        c.push(Contact::new(point, normal).unwrap());
-    }
-    Grasp::new([c[0], c[1], c[2]], friction(HALF_ANGLES[pick(s, 3)]))
-}
-
-/// Trapezoid grasps at arc lengths that are multiples of 0.5 (repeats allowed).
-fn trapezoid_lattice(s: &mut Stream, t: &Polygon) -> Grasp {
-    let steps = (t.perimeter() / 0.5) as usize;
-    let c = [(); 3].map(|_| loop {
-        if let Ok(c) = t.contact_at_arc(pick(s, steps) as f64 * 0.5) {
-            break c;
-        }
-    });
-    Grasp::new(c, friction(HALF_ANGLES[pick(s, 3)]))
 }
 
 /// Both lattice families, alternating.
