@@ -69,13 +69,6 @@ fn run_args(args: &[String], envs: &[(&str, &str)]) -> std::process::Output {
     o
 }
 
-/// The tree of a run directory without the shard's own command.json.
-fn run_tree(dir: &Path) -> std::collections::BTreeMap<String, Vec<u8>> {
-    let mut t = tree(dir);
-    t.remove(".trigrasp-run/command.json");
-    t
-}
-
 /// The results of a run directory: [`run_tree`] without the journal's records and the
 /// manifest that lists them (a merge without `--keep-journal` drops the records).
 fn results_tree(dir: &Path) -> std::collections::BTreeMap<String, Vec<u8>> {

@@ -156,12 +156,7 @@ fn three_shards_merge_to_the_bytes_of_the_whole_run() {
     a.extend(dirs.iter().map(|d| s(d).to_string()));
     a.extend(["--output", s(&merged), "--keep-journal"].map(String::from));
     run_ok(&a);
-    let strip = |d: &Path| {
-        let mut t = tree(d);
-        t.remove(".trigrasp-run/command.json");
-        t
-    };
-    assert!(strip(&merged) == strip(&whole), "merged bytes differ");
+    assert!(run_tree(&merged) == run_tree(&whole), "merged bytes differ");
 }
 
 #[test]

@@ -204,6 +204,14 @@ pub fn tree(dir: &Path) -> BTreeMap<String, Vec<u8>> {
     out
 }
 
+/// [`tree`] of a run directory without the shard's own `command.json` (the one file a
+/// merge does not reproduce): what a merge must equal.
+pub fn run_tree(dir: &Path) -> BTreeMap<String, Vec<u8>> {
+    let mut t = tree(dir);
+    t.remove(".trigrasp-run/command.json");
+    t
+}
+
 /// The units a run directory's journal has committed (0 when it has none yet).
 pub fn units_done(dir: &Path) -> u64 {
     let m = fs::read_to_string(dir.join(".trigrasp-run/manifest.json")).unwrap_or_default();
