@@ -86,24 +86,24 @@ impl Search<'_> {
         let objective = self.config.objective;
         // The regions and p_fc are costly (a certified box search, or N exact tests, per
         // grasp): their starts are the ε grid's.
-        let grid_objective = match objective {
-            Objective::Region | Objective::PFc => Objective::Epsilon,
-            o => o,
-        };
-        let (mut starts, mut evaluations) = self.grid(grid_objective, edges);
-        if grid_objective != objective {
-            for (s, u) in &mut starts {
-                *s = self.score(objective, edges, *u);
+        // The ε grid, computed once: the ε search's starts and, for the costly objectives,
+        // theirs too.
+        let eps_grid =
+            (objective != Objective::Epsilon).then(|| self.grid(Objective::Epsilon, edges));
+        let (mut starts, mut evaluations) = match (&eps_grid, objective) {
+            (Some(g), Objective::Region | Objective::PFc) => {
+                let mut starts = g.0.clone();
+                for (s, u) in &mut starts {
+                    *s = self.score(objective, edges, *u);
+                }
+                let scored = starts.len() as u64;
+                starts.retain(|(s, _)| *s != UNRANKED);
+                (starts, scored)
             }
-            evaluations += starts.len() as u64;
-            starts.retain(|(s, _)| *s != UNRANKED);
-        }
-        if objective != Objective::Epsilon {
-            let (eps, count) = self.search(
-                Objective::Epsilon,
-                edges,
-                self.grid(Objective::Epsilon, edges),
-            );
+            _ => self.grid(objective, edges),
+        };
+        if let Some(g) = eps_grid {
+            let (eps, count) = self.search(Objective::Epsilon, edges, g);
             evaluations += count;
             if let Some((_, u)) = eps {
                 let s = self.score(objective, edges, u);
