@@ -1052,6 +1052,7 @@ fn bench_json_reports_every_cost_and_checks_the_batch_path() {
         "measure",
         "epsilon",
         "critical",
+        "analyze_row",
         "capacity",
         "capacity_along",
     ] {

@@ -162,46 +162,100 @@ pub const EPSILON_BELOW_ROUNDING: f64 = f64::MIN_POSITIVE;
 
 /// min over candidate normals of the L1 support function.
 fn epsilon_l1(w: &[Vector3<f64>; 6]) -> f64 {
-    let h = |u: Vector3<f64>| w.iter().map(|x| u.dot(x)).fold(f64::NEG_INFINITY, f64::max);
-    let mut best = f64::INFINITY;
+    let mut normals = Normals::<20>::default();
+    let mut m = 0;
     for a in 0..6 {
         for b in a + 1..6 {
             for c in b + 1..6 {
-                best = best.min(min_support((w[b] - w[a]).cross(&(w[c] - w[a])), h));
+                normals.set(m, w[b] - w[a], w[c] - w[a]);
+                m += 1;
             }
         }
     }
-    best
+    // h(û) = max_k û·w_k and h(−û) = max_k (−û)·w_k = −min_k û·w_k, bit for bit: negation
+    // is exact and commutes with every rounded product and sum.
+    normals.min_support(w, |d| {
+        let (hi, lo) = d
+            .iter()
+            .fold((f64::NEG_INFINITY, f64::INFINITY), |(hi, lo), &x| {
+                (hi.max(x), lo.min(x))
+            });
+        hi.min(-lo)
+    })
 }
 
 /// min over candidate normals of the L∞ support function.
 fn epsilon_linf(w: &[Vector3<f64>; 6]) -> f64 {
-    let h = |u: Vector3<f64>| {
-        (0..3)
-            .map(|i| 0f64.max(u.dot(&w[2 * i])).max(u.dot(&w[2 * i + 1])))
-            .sum::<f64>()
-    };
     let edges = |i: usize| [w[2 * i], w[2 * i + 1], w[2 * i + 1] - w[2 * i]];
-    let mut best = f64::INFINITY;
+    let mut normals = Normals::<30>::default();
+    let mut m = 0;
     for i in 0..3 {
-        best = best.min(min_support(w[2 * i].cross(&w[2 * i + 1]), h));
+        normals.set(m, w[2 * i], w[2 * i + 1]);
+        m += 1;
         for j in i + 1..3 {
             for g in edges(i) {
                 for g2 in edges(j) {
-                    best = best.min(min_support(g.cross(&g2), h));
+                    normals.set(m, g, g2);
+                    m += 1;
                 }
             }
         }
     }
-    best
+    // As in `epsilon_l1`, h(−û) from the same six products, negated.
+    normals.min_support(w, |d| {
+        let (mut up, mut down) = (0.0, 0.0);
+        for i in 0..3 {
+            up += 0f64.max(d[2 * i]).max(d[2 * i + 1]);
+            down += 0f64.max(-d[2 * i]).max(-d[2 * i + 1]);
+        }
+        f64::min(up, down)
+    })
 }
 
-/// `min(h(n̂), h(−n̂))`, or +∞ for a zero (or non-finite) normal.
-fn min_support(n: Vector3<f64>, h: impl Fn(Vector3<f64>) -> f64) -> f64 {
-    let len = n.norm();
-    if !(len.is_finite() && len > 0.0) {
-        return f64::INFINITY;
+/// `N` candidate normals `a × b`, structure of arrays, so that their normalisation and
+/// support values are computed side by side (the same IEEE operations, in the same
+/// order, as nalgebra's `cross`, `norm`, `/` and `dot` on each one).
+struct Normals<const N: usize> {
+    x: [f64; N],
+    y: [f64; N],
+    z: [f64; N],
+}
+
+impl<const N: usize> Default for Normals<N> {
+    fn default() -> Self {
+        Self {
+            x: [0.0; N],
+            y: [0.0; N],
+            z: [0.0; N],
+        }
     }
-    let u = n / len;
-    h(u).min(h(-u))
+}
+
+impl<const N: usize> Normals<N> {
+    /// Stores `a × b` as the `m`-th normal.
+    #[inline(always)]
+    fn set(&mut self, m: usize, a: Vector3<f64>, b: Vector3<f64>) {
+        self.x[m] = a.y * b.z - a.z * b.y;
+        self.y[m] = a.z * b.x - a.x * b.z;
+        self.z[m] = a.x * b.y - a.y * b.x;
+    }
+
+    /// min over the normals of `min(h(n̂), h(−n̂))`, given by `both` from the six
+    /// products `n̂·w_k`; a zero (or non-finite) normal counts as +∞.
+    #[inline(always)]
+    fn min_support(&self, w: &[Vector3<f64>; 6], both: impl Fn([f64; 6]) -> f64) -> f64 {
+        let mut values = [f64::INFINITY; N];
+        for (m, value) in values.iter_mut().enumerate() {
+            let (x, y, z) = (self.x[m], self.y[m], self.z[m]);
+            let len = (x * x + y * y + z * z).sqrt();
+            let (ux, uy, uz) = (x / len, y / len, z / len);
+            let h = both(w.map(|w| ux * w.x + uy * w.y + uz * w.z));
+            *value = if len.is_finite() && len > 0.0 {
+                h
+            } else {
+                f64::INFINITY
+            };
+        }
+        values.iter().fold(f64::INFINITY, |best, &v| best.min(v))
+    }
 }

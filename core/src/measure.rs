@@ -245,16 +245,26 @@ fn rotate_deg(v: Vector2<f64>, deg: f64) -> Vector2<f64> {
 }
 
 /// Whether the line `C_i + t·d` crosses `DC_j ∩ DC_k` along more than `tol`.
+///
+/// The four sign pairs `(s_j, s_k)` are tried in the order (+,+), (+,−), (−,+), (−,−);
+/// each wedge's interval is computed once, when a pair first needs it.
 fn crosses_s(cones: &[FrictionCone; 3], i: usize, d: Vector2<f64>, tol: f64) -> bool {
     let (j, k) = ((i + 1) % 3, (i + 2) % 3);
     let c = cones[i].apex;
-    [1.0, -1.0].iter().any(|&sj| {
-        [1.0, -1.0].iter().any(|&sk| {
-            let (lo, hi) = wedge_interval(&cones[j], sj, c, d);
-            let (lo2, hi2) = wedge_interval(&cones[k], sk, c, d);
-            hi.min(hi2) - lo.max(lo2) > tol
-        })
-    })
+    let overlaps = |(lo, hi): (f64, f64), (lo2, hi2): (f64, f64)| hi.min(hi2) - lo.max(lo2) > tol;
+    let (jp, kp) = (
+        wedge_interval(&cones[j], 1.0, c, d),
+        wedge_interval(&cones[k], 1.0, c, d),
+    );
+    if overlaps(jp, kp) {
+        return true;
+    }
+    let km = wedge_interval(&cones[k], -1.0, c, d);
+    if overlaps(jp, km) {
+        return true;
+    }
+    let jm = wedge_interval(&cones[j], -1.0, c, d);
+    overlaps(jm, kp) || overlaps(jm, km)
 }
 
 /// The interval of t where `c + t·d` lies in the wedge `s·cone` (apex at the cone's apex).
@@ -264,26 +274,22 @@ fn wedge_interval(cone: &FrictionCone, s: f64, c: Point2<f64>, d: Vector2<f64>) 
     let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
     // Constraints  e1 × (r + t·d) ≥ 0  and  (r + t·d) × e2 ≥ 0,  i.e.  a + b·t ≥ 0,
     // with the signs of a and b exact.
-    for (a, a_sign, b, b_sign) in [
-        (
-            e1.perp(&r),
-            side(c, cone.apex, e1).flip(),
-            e1.perp(&d),
-            cross_sign(e1, d),
-        ),
-        (
-            r.perp(&e2),
-            side(c, cone.apex, e2),
-            d.perp(&e2),
-            cross_sign(d, e2),
-        ),
-    ] {
+    // The sign of `a` matters only on a parallel line (b = 0), so it is decided only there.
+    let constraints = [
+        (e1.perp(&r), e1.perp(&d), cross_sign(e1, d), e1, true),
+        (r.perp(&e2), d.perp(&e2), cross_sign(d, e2), e2, false),
+    ];
+    for (a, b, b_sign, e, flip) in constraints {
         match b_sign {
             Sign::Positive => lo = lo.max(-a / b),
             Sign::Negative => hi = hi.min(-a / b),
             // Parallel: all of the line or none of it.
-            Sign::Zero if a_sign == Sign::Negative => return (0.0, f64::NEG_INFINITY),
-            Sign::Zero => {}
+            Sign::Zero => {
+                let a_sign = side(c, cone.apex, e);
+                if (if flip { a_sign.flip() } else { a_sign }) == Sign::Negative {
+                    return (0.0, f64::NEG_INFINITY);
+                }
+            }
         }
     }
     (lo, hi)

@@ -16,6 +16,8 @@ use trigrasp_core::{
 use crate::sim::{simulate, SimConfig};
 use trigrasp_core::paper_trapezoid;
 
+use crate::evaluate::analyze;
+use crate::output::Progress;
 use crate::{
     campaign::validate::plan_wrenches, campaign::validate::WrenchPlan, evaluate::lp_test,
     grasps::random_grasp,
@@ -75,6 +77,11 @@ pub struct NsPerGrasp {
     pub epsilon: f64,
     /// The exact critical half-angle.
     pub critical: f64,
+    /// `analyze` end to end on one thread, all measures, ns per row: parsing the grasp
+    /// CSV (the same grasps, with the torque frame's columns), every verdict, the margin,
+    /// the measures and the critical angle, and formatting the output CSV (to memory).
+    /// `null` in `--json` (NaN) when a one-thread pool cannot be started.
+    pub analyze_row: f64,
     /// The bounded-force capacity, per-finger model: [`WrenchCapacity::new`] and one
     /// [`WrenchCapacity::along`].
     pub capacity: f64,
@@ -130,6 +137,7 @@ impl BenchReport {
             ("measure (alpha)", n.measure),
             ("epsilon (L1 + Linf)", n.epsilon),
             ("critical half-angle", n.critical),
+            ("analyze row (all)", n.analyze_row),
             ("capacity (new + along)", n.capacity),
             ("capacity along", n.capacity_along),
         ] {
@@ -190,6 +198,7 @@ pub fn bench(config: &BenchConfig) -> BenchReport {
         measure: time_per(&outcomes, min, |(g, o)| paper_measure(g, o).alpha_deg),
         epsilon: time_per(&grasps, min, |g| ferrari_canny(g, &frame).l1),
         critical: time_per(&grasps, min, critical_half_angle_deg),
+        analyze_row: time_analyze(&grasps, &frame, min),
         capacity: time_per(&with_direction, min, |(g, d)| prepare(g).along(**d)),
         capacity_along: time_per(&prepared, min, |(c, d)| c.along(**d)),
     };
@@ -240,6 +249,48 @@ fn time_per<T>(items: &[T], min: Duration, f: impl Fn(&T) -> f64) -> f64 {
     });
     black_box(sink);
     ns
+}
+
+/// Mean nanoseconds per row of [`analyze`] of `grasps` written as a grasp CSV (with the
+/// columns of `frame`), on a pool of one thread, all columns, output to memory; NaN when
+/// the pool cannot be started.
+fn time_analyze(grasps: &[Grasp], frame: &TorqueFrame, min: Duration) -> f64 {
+    let mut csv = String::from(
+        "id,x1,y1,nx1,ny1,x2,y2,nx2,ny2,x3,y3,nx3,ny3,half_angle_deg,ref_x,ref_y,torque_scale\n",
+    );
+    for (i, g) in grasps.iter().enumerate() {
+        csv += &i.to_string();
+        for c in &g.contacts {
+            for v in [c.point.x, c.point.y, c.normal.x, c.normal.y] {
+                csv += &format!(",{v}");
+            }
+        }
+        let (r, s) = (frame.reference, frame.scale);
+        csv += &format!(",{},{},{},{s}\n", g.friction.half_angle_deg(), r.x, r.y);
+    }
+    let Ok(pool) = rayon::ThreadPoolBuilder::new().num_threads(1).build() else {
+        return f64::NAN;
+    };
+    let mut out = Vec::with_capacity(csv.len() * 2);
+    let mut failed = false;
+    let ns = mean_pass_ns(grasps.len(), min, || {
+        out.clear();
+        let rows = pool.install(|| {
+            analyze(
+                black_box(csv.as_bytes()),
+                "<bench>",
+                &mut out,
+                &Progress::hidden(),
+            )
+        });
+        failed |= rows.map_or(true, |n| n != grasps.len() as u64);
+        black_box(&out);
+    });
+    if failed {
+        f64::NAN
+    } else {
+        ns
+    }
 }
 
 /// Mean nanoseconds per grasp of the batch path over all of `grasps` at once, repeated
