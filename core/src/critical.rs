@@ -2,13 +2,15 @@
 
 mod candidate;
 mod reference;
+mod transition;
 
 use crate::{wrench_verdict, Friction, Grasp, Verdict};
 use candidate::{guess, Guess, MAX_NEAR};
 pub use reference::critical_half_angle_deg_reference;
 use reference::{
-    bisect, coefficients, consistent_with_own_angle, cubic_roots_in, frame_parts, last_open_within,
+    bisect, coefficients, consistent_with_own_angle, cubic_roots_by, frame_parts, last_open_within,
 };
+use transition::transition_piece;
 
 /// The largest half-angle the bisection fallback probes, degrees: force closure is decided
 /// there to tell "some friction below 90° closes it" from "none does".
@@ -64,7 +66,10 @@ pub const FALLBACK_TOLERANCE_DEG: f64 = 1e-10;
 /// coefficients), their roots by safeguarded Newton steps, the first closing interval by
 /// the rounded signs of the cubics alone, then only the reference's own steps there (its
 /// bisection of the few cubics with a root within `2 · ISOLATION_DEG`, their merge, its
-/// probes, its last step and the move to the own half-angle). Grasps that the rounded
+/// probes, its last step and the move to the own half-angle). The bisection's result is
+/// a function of the rounded cubic's signs alone; where that sign is monotone in τ
+/// (`τ·(c1 + c2·τ)`, two wrenches of one finger, the usual critical cubic) it is the
+/// transition from one sign to the other, found from the root in a few evaluations. Grasps that the rounded
 /// signs say close from 0° or never, whose nearby roots are too many, or whose probes
 /// disagree with the guess go to the reference.
 ///
@@ -148,7 +153,8 @@ fn fast_path(grasp: &Grasp) -> Option<f64> {
                 let [p, q, r] = candidate::TRIPLES[triple];
                 let mut root = [0.0; 3];
                 let within = |lo: f64, hi: f64| lo <= tau && tau <= hi;
-                if cubic_roots_in(coefficients(&nt, p, q, r), &mut root, within) != 1 {
+                let c = coefficients(&nt, p, q, r);
+                if cubic_roots_by(c, &mut root, within, transition_piece) != 1 {
                     return None;
                 }
                 *cut = root[0].atan().to_degrees();

@@ -291,10 +291,20 @@ pub(super) fn cubic_roots_in(
     out: &mut [f64],
     wanted: impl Fn(f64, f64) -> bool,
 ) -> usize {
+    cubic_roots_by(c, out, wanted, bisect_piece)
+}
+
+/// [`cubic_roots_in`] with the root of each wanted piece found by `solve(c, lo, hi,
+/// rising)`, which must return what [`bisect_piece`] returns there.
+pub(super) fn cubic_roots_by(
+    c: [f64; 4],
+    out: &mut [f64],
+    wanted: impl Fn(f64, f64) -> bool,
+    solve: impl Fn(&[f64; 4], f64, f64, bool) -> f64,
+) -> usize {
     let Some(deg) = (0..4).rev().find(|&m| c[m] != 0.0) else {
         return 0;
     };
-    let p = |t: f64| ((c[3] * t + c[2]) * t + c[1]) * t + c[0];
     // Every root satisfies |τ| ≤ 1 + max |c_m / c_deg| (Cauchy).
     let bound = 1.0
         + c[..deg]
@@ -321,30 +331,43 @@ pub(super) fn cubic_roots_in(
     cuts.sort_by(f64::total_cmp);
     let mut n = 0;
     for w in cuts.windows(2) {
-        let (mut lo, mut hi) = (w[0], w[1]);
-        let (plo, phi) = (p(lo), p(hi));
+        let (lo, hi) = (w[0], w[1]);
+        let (plo, phi) = (horner(&c, lo), horner(&c, hi));
         if !(plo < 0.0 && phi > 0.0 || plo > 0.0 && phi < 0.0) || lo == 0.0 && plo == 0.0 {
             continue;
         }
         if !wanted(lo, hi) {
             continue;
         }
-        let rising = phi > 0.0;
-        loop {
-            let mid = lo + (hi - lo) / 2.0;
-            if mid <= lo || mid >= hi {
-                break;
-            }
-            if (p(mid) > 0.0) == rising {
-                hi = mid;
-            } else {
-                lo = mid;
-            }
-        }
-        if n < out.len() && hi > 0.0 {
-            out[n] = hi;
+        let root = solve(&c, lo, hi, phi > 0.0);
+        if n < out.len() && root > 0.0 {
+            out[n] = root;
             n += 1;
         }
     }
     n
+}
+
+/// The cubic `c0 + c1 τ + c2 τ² + c3 τ³` at `t`, by Horner's rule (the reference's
+/// rounding, which every root search here reproduces).
+#[inline(always)]
+pub(super) fn horner(c: &[f64; 4], t: f64) -> f64 {
+    ((c[3] * t + c[2]) * t + c[1]) * t + c[0]
+}
+
+/// The reference's bisection of one monotone piece `[lo, hi]` (the rounded cubic has the
+/// sign of `rising` at `hi`, the other one at `lo`): the `hi` of its last bracket.
+pub(super) fn bisect_piece(c: &[f64; 4], mut lo: f64, mut hi: f64, rising: bool) -> f64 {
+    loop {
+        let mid = lo + (hi - lo) / 2.0;
+        if mid <= lo || mid >= hi {
+            break;
+        }
+        if (horner(c, mid) > 0.0) == rising {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    hi
 }
