@@ -1,0 +1,54 @@
+//! Profiling aid: the simulation part of `trigrasp bench` (64 force-closure trapezoid
+//! grasps, 16 wrenches each), on one thread, `ROUNDS` times (first argument, default 5).
+//! Prints the trials per second of CPU time on this thread and a fingerprint of every
+//! outcome, motion and force (the same fingerprint means the same simulated results).
+use std::hash::{Hash, Hasher};
+use std::time::Instant;
+
+use trigrasp::campaign::validate::{plan_wrenches, WrenchPlan};
+use trigrasp::grasps::random_grasp;
+use trigrasp::sim::{simulate, SimConfig};
+use trigrasp_core::{paper_trapezoid, wrench_verdict, Friction, Verdict};
+
+fn main() {
+    let rounds: usize = std::env::args()
+        .nth(1)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(5);
+    let p = paper_trapezoid();
+    let f = Friction::from_half_angle_deg(10.0).expect("10° is valid");
+    let config = SimConfig::default();
+    let plan = WrenchPlan::new(1, 16, &p, &config, 0.0);
+    let work: Vec<_> = (0..)
+        .map(|i| random_grasp(&p, f, 1, i))
+        .filter(|g| wrench_verdict(g) == Verdict::ForceClosure)
+        .take(64)
+        .enumerate()
+        .map(|(i, g)| {
+            let dirs: Vec<_> = plan_wrenches(&g, &i.to_string(), true, &plan)
+                .iter()
+                .map(|w| w.dir)
+                .collect();
+            (g, dirs)
+        })
+        .collect();
+    let mut hasher = std::collections::hash_map::DefaultHasher::new();
+    let (mut trials, mut steps) = (0usize, 0u64);
+    let start = Instant::now();
+    for round in 0..rounds {
+        for (g, dirs) in &work {
+            let s = simulate(&p, g, &config, dirs);
+            if round == 0 {
+                format!("{:?}", (s.settled, s.settle, &s.trials, &s.errors)).hash(&mut hasher);
+                steps += s.settle.steps + s.trials.iter().map(|t| t.1.steps).sum::<u64>();
+            }
+            trials += s.trials.len();
+        }
+    }
+    let secs = start.elapsed().as_secs_f64();
+    println!(
+        "{trials} trials in {secs:.3} s: {:.0} trials/s on one thread; {steps} steps a round; fingerprint {:016x}",
+        trials as f64 / secs,
+        hasher.finish()
+    );
+}
