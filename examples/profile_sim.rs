@@ -1,5 +1,7 @@
 //! Profiling aid: the simulation part of `trigrasp bench` (64 force-closure trapezoid
-//! grasps, 16 wrenches each), on one thread, `ROUNDS` times (first argument, default 5).
+//! grasps, 16 wrenches each), on one thread, `ROUNDS` times (first argument, default 5),
+//! with the default physics or the `[simulation]` keys given as TOML in the second argument
+//! (e.g. `'friction_passes = 8'`).
 //! Prints the trials per second of CPU time on this thread and a fingerprint of every
 //! outcome, motion and force (the same fingerprint means the same simulated results).
 use std::hash::{Hash, Hasher};
@@ -17,7 +19,10 @@ fn main() {
         .unwrap_or(5);
     let p = paper_trapezoid();
     let f = Friction::from_half_angle_deg(10.0).expect("10° is valid");
-    let config = SimConfig::default();
+    let config: SimConfig = match std::env::args().nth(2) {
+        Some(t) => toml::from_str(&t).expect("[simulation] keys as TOML"),
+        None => SimConfig::default(),
+    };
     let plan = WrenchPlan::new(1, 16, &p, &config, 0.0);
     let work: Vec<_> = (0..)
         .map(|i| random_grasp(&p, f, 1, i))
