@@ -8,8 +8,8 @@ use trigrasp::evaluate::lp_test;
 use trigrasp::grasps::random_grasp;
 use trigrasp_core::{
     critical_half_angle_deg, ferrari_canny, paper_measure, paper_test, paper_trapezoid,
-    paper_verdict, paper_verdicts, wrench_test, wrench_verdict, Friction, Grasp, TorqueFrame,
-    Verdict,
+    paper_verdict, paper_verdicts, wrench_test, wrench_verdict, wrench_verdicts, Friction, Grasp,
+    TorqueFrame, Verdict,
 };
 
 const GRASPS: u64 = 4096;
@@ -52,6 +52,12 @@ fn analytic(c: &mut Criterion) {
             gs.iter()
                 .map(|g| wrench_verdict(black_box(g)) as u32)
                 .sum::<u32>()
+        })
+    });
+    group.bench_function("wrench_verdicts_batch", |b| {
+        b.iter(|| {
+            wrench_verdicts(black_box(&gs), &mut out);
+            out.iter().map(|&v| v as u32).sum::<u32>()
         })
     });
     group.bench_function("wrench_test_with_margin", |b| {

@@ -1047,6 +1047,7 @@ fn bench_json_reports_every_cost_and_checks_the_batch_path() {
         "paper_scalar",
         "paper_with_trace",
         "wrench",
+        "wrench_batch",
         "wrench_with_margin",
         "lp",
         "measure",
@@ -1059,6 +1060,7 @@ fn bench_json_reports_every_cost_and_checks_the_batch_path() {
         assert!(ns > 0.0 && ns.is_finite(), "{key}: {ns}");
     }
     assert_eq!(v["batch_mismatches"], 0);
+    assert_eq!(v["wrench_batch_mismatches"], 0);
     assert_eq!(v["lp_disagreements"], 0);
     assert!(v["sim_trials_per_s"].as_f64().unwrap() > 0.0);
     // (No assertion on the ratios: speed is for benchmarks, not tests.)

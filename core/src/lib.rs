@@ -10,6 +10,8 @@
 //!   lanes, vectorised filters, exact scalar fallbacks), bit for bit [`paper_verdict`]'s.
 //! - [`wrench_test`]: the exact wrench-space reference (origin strictly inside the hull
 //!   of the six primitive wrenches), to cross-check every verdict.
+//! - [`wrench_verdicts`]: its verdicts for many grasps at once (the same design as
+//!   [`paper_verdicts`]), bit for bit [`wrench_verdict`]'s.
 //! - [`WrenchCapacity`]: how large an external wrench a grasp resists in a direction when
 //!   the normal forces are bounded ([`ForceLimit`]), zero exactly when it is not resisted.
 //! - [`robust_fc`]: the probability of force closure when the contacts slide along the
@@ -68,6 +70,7 @@ mod robustness;
 mod trapezoid;
 mod verdict;
 mod wrench;
+mod wrench_batch;
 mod wrench_cone;
 
 pub use capacity::{ForceLimit, WorstCapacity, WrenchCapacity, CAPACITY_ROUNDING};
@@ -116,3 +119,4 @@ pub use wrench::{
     grasp_frame, primitive_wrenches, wrench_test, wrench_verdict, WrenchOutcome,
     MARGIN_PLANE_MIN_SINE,
 };
+pub use wrench_batch::wrench_verdicts;

@@ -17,7 +17,8 @@ use survivors::Survivors;
 /// registers, two AVX2 registers, one AVX-512 register).
 pub const BATCH_LANES: usize = 8;
 
-type Lane<T> = [T; BATCH_LANES];
+/// One value per lane.
+pub(crate) type Lane<T> = [T; BATCH_LANES];
 
 /// The paper's verdicts of many grasps: `out[n]` is [`paper_verdict`]`(&grasps[n])`,
 /// bit for bit, computed [`BATCH_LANES`] grasps at a time.
@@ -58,14 +59,14 @@ type Lane<T> = [T; BATCH_LANES];
 /// ```
 pub fn paper_verdicts(grasps: &[Grasp], out: &mut [Verdict]) {
     assert_eq!(grasps.len(), out.len(), "one verdict per grasp");
-    let best = Body::ALL.into_iter().rev().find(|b| b.supported());
-    best.unwrap_or(Body::Portable).run(grasps, out);
+    Body::best().run(grasps, out);
 }
 
 /// The compiled copies of the batch path's body: the same code, compiled for wider
-/// vector instructions where the CPU has them (chosen at run time).
+/// vector instructions where the CPU has them (chosen at run time); the wrench batch
+/// path compiles its own body for the same copies.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Body {
+pub(crate) enum Body {
     /// Baseline x86-64 (SSE2) or any other target.
     Portable,
     /// Four doubles per instruction.
@@ -76,10 +77,16 @@ enum Body {
 
 impl Body {
     /// Every copy, from the slowest.
-    const ALL: [Body; 3] = [Body::Portable, Body::Avx2, Body::Avx512];
+    pub(crate) const ALL: [Body; 3] = [Body::Portable, Body::Avx2, Body::Avx512];
+
+    /// The fastest copy this CPU can run.
+    pub(crate) fn best() -> Body {
+        let best = Body::ALL.into_iter().rev().find(|b| b.supported());
+        best.unwrap_or(Body::Portable)
+    }
 
     /// Whether this CPU can run the copy.
-    fn supported(self) -> bool {
+    pub(crate) fn supported(self) -> bool {
         match self {
             Body::Portable => true,
             #[cfg(target_arch = "x86_64")]

@@ -27,6 +27,7 @@ use robust::{orient2d, orient3d, Coord, Coord3D};
 mod expansion;
 mod paper_signs;
 mod wrench_dd;
+mod wrench_lanes;
 mod wrench_signs;
 
 #[cfg(test)]
@@ -35,6 +36,7 @@ pub(crate) use paper_signs::{
     cross_terms, edge_cross, edge_cross_filter, edge_moment, line_det_terms, moment_terms,
     underflow_allowance, EdgeKind, ExactEdge, PairDets,
 };
+pub(crate) use wrench_lanes::{triple_signs, TRIPLES};
 pub(crate) use wrench_signs::WrenchSigns;
 
 /// Relative distance within which a user-given point counts as lying on a polygon edge

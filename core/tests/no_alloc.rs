@@ -66,6 +66,8 @@ fn no_test_or_measure_allocates() {
         for chunk in gs.chunks(64) {
             paper_verdicts(chunk, &mut verdicts[..chunk.len()]);
             sink += verdicts.iter().map(|&v| v as u8 as f64).sum::<f64>();
+            wrench_verdicts(chunk, &mut verdicts[..chunk.len()]);
+            sink += verdicts.iter().map(|&v| v as u8 as f64).sum::<f64>();
         }
         sink
     };

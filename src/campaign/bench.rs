@@ -9,8 +9,8 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use trigrasp_core::{
     critical_half_angle_deg, ferrari_canny, paper_measure, paper_test, paper_verdict,
-    paper_verdicts, wrench_test, wrench_verdict, ForceLimit, Friction, Grasp, TorqueFrame, Verdict,
-    WrenchCapacity,
+    paper_verdicts, wrench_test, wrench_verdict, wrench_verdicts, ForceLimit, Friction, Grasp,
+    TorqueFrame, Verdict, WrenchCapacity,
 };
 
 use crate::sim::{simulate, SimConfig};
@@ -65,6 +65,9 @@ pub struct NsPerGrasp {
     pub paper_with_trace: f64,
     /// The exact wrench-space test, verdict only ([`trigrasp_core::wrench_verdict`]).
     pub wrench: f64,
+    /// The exact test, verdict only, by its batch path
+    /// ([`trigrasp_core::wrench_verdicts`]).
+    pub wrench_batch: f64,
     /// The exact test with its margin ([`trigrasp_core::wrench_test`]).
     pub wrench_with_margin: f64,
     /// The LP test ([`crate::evaluate::lp_test`]).
@@ -102,6 +105,9 @@ pub struct BenchReport {
     /// Grasps on which the batch path and the scalar paper test disagree (always 0: the
     /// batch path is exact; counted so that every run checks it).
     pub batch_mismatches: u64,
+    /// Grasps on which the wrench batch path and the scalar exact test disagree (always
+    /// 0, as `batch_mismatches`).
+    pub wrench_batch_mismatches: u64,
     /// Grasps on which the LP and the exact test disagree (LP tolerance, rounding).
     pub lp_disagreements: u64,
     /// Force closure by the exact test, out of `grasps`.
@@ -125,6 +131,7 @@ impl BenchReport {
             ("paper (one by one)", n.paper_scalar),
             ("paper with trace", n.paper_with_trace),
             ("wrench (exact)", n.wrench),
+            ("wrench (exact, batch)", n.wrench_batch),
             ("wrench with margin", n.wrench_with_margin),
             ("lp (microlp)", n.lp),
             ("measure (alpha)", n.measure),
@@ -142,6 +149,10 @@ impl BenchReport {
             self.speedup_over_wrench,
             self.scalar_speedup_over_wrench,
             self.batch_mismatches
+        );
+        s += &format!(
+            "  exact test batch vs one by one mismatches: {}\n",
+            self.wrench_batch_mismatches
         );
         s += &format!(
             "  LP vs exact disagreements: {} of {}\n",
@@ -171,6 +182,7 @@ pub fn bench(config: &BenchConfig) -> BenchReport {
     let lp_count = (config.lp_grasps as usize).min(grasps.len());
     let lp_set = &grasps[..lp_count];
     let mut batch = vec![Verdict::None; grasps.len()];
+    let mut wrench_batch = vec![Verdict::None; grasps.len()];
     let per_finger = ForceLimit::PerFinger { limit: 1.0 };
     let prepare = |g: &Grasp| {
         WrenchCapacity::new(g, &frame, per_finger)
@@ -181,10 +193,11 @@ pub fn bench(config: &BenchConfig) -> BenchReport {
     let with_direction: Vec<_> = grasps.iter().zip(&directions).collect();
     let prepared: Vec<_> = grasps.iter().map(prepare).zip(&directions).collect();
     let ns = NsPerGrasp {
-        paper: time_batch(&grasps, &mut batch, min),
+        paper: time_batch(&grasps, &mut batch, min, paper_verdicts),
         paper_scalar: time_per(&grasps, min, |g| paper_verdict(g) as u8 as f64),
         paper_with_trace: time_per(&grasps, min, |g| paper_test(g).verdict as u8 as f64),
         wrench: time_per(&grasps, min, |g| wrench_verdict(g) as u8 as f64),
+        wrench_batch: time_batch(&grasps, &mut wrench_batch, min, wrench_verdicts),
         wrench_with_margin: time_per(&grasps, min, |g| wrench_test(g).margin),
         lp: time_per(lp_set, min, |g| lp_test(g) as u8 as f64),
         measure: time_per(&outcomes, min, |(g, o)| paper_measure(g, o).alpha_deg),
@@ -197,6 +210,11 @@ pub fn bench(config: &BenchConfig) -> BenchReport {
         .iter()
         .zip(&batch)
         .filter(|(g, v)| paper_verdict(g) != **v)
+        .count() as u64;
+    let wrench_batch_mismatches = grasps
+        .iter()
+        .zip(&wrench_batch)
+        .filter(|(g, v)| wrench_verdict(g) != **v)
         .count() as u64;
     let lp_disagreements = lp_set
         .iter()
@@ -214,6 +232,7 @@ pub fn bench(config: &BenchConfig) -> BenchReport {
         speedup_over_wrench: ns.wrench / ns.paper,
         scalar_speedup_over_wrench: ns.wrench / ns.paper_scalar,
         batch_mismatches,
+        wrench_batch_mismatches,
         lp_disagreements,
         force_closure,
         sim_trials_per_s: sim_throughput(&grasps, config),
@@ -242,11 +261,16 @@ fn time_per<T>(items: &[T], min: Duration, f: impl Fn(&T) -> f64) -> f64 {
     ns
 }
 
-/// Mean nanoseconds per grasp of the batch path over all of `grasps` at once, repeated
+/// Mean nanoseconds per grasp of a batch path over all of `grasps` at once, repeated
 /// until `min` has elapsed; the verdicts are left in `out`.
-fn time_batch(grasps: &[Grasp], out: &mut [Verdict], min: Duration) -> f64 {
+fn time_batch(
+    grasps: &[Grasp],
+    out: &mut [Verdict],
+    min: Duration,
+    batch: fn(&[Grasp], &mut [Verdict]),
+) -> f64 {
     mean_pass_ns(grasps.len(), min, || {
-        paper_verdicts(black_box(grasps), out);
+        batch(black_box(grasps), out);
         black_box(&*out);
     })
 }

@@ -34,7 +34,7 @@ use super::{cross_sign, filtered, Sign, EPSILON};
 /// ```
 ///
 /// `10ε` leaves room for the second-order terms and the rounding of the bound itself.
-const WRENCH_DET_BOUND: f64 = 10.0 * EPSILON;
+pub(super) const WRENCH_DET_BOUND: f64 = 10.0 * EPSILON;
 
 /// The filter's error bound for a torque minor `u_a·τ_b − τ_a·u_b`, relative to
 /// `|u_a|·T_b + T_a·|u_b|`: the torques `3ε`, the products `ε`, the difference `ε`, and
