@@ -7,7 +7,7 @@ mod summary;
 use std::io::Write;
 
 use rayon::prelude::*;
-use trigrasp_core::{paper_verdicts, Friction, Grasp, Verdict};
+use trigrasp_core::{Friction, Grasp, Verdict};
 
 use crate::evaluate::{robust_fields, RobustEvaluator, RobustnessConfig};
 use crate::input::csvrow::{frame_fields, grasp_fields};
@@ -152,8 +152,8 @@ pub fn sample_shard(
     }
     let mut start = 0;
     let key = StreamKey::new(seed);
-    // Grasps `lo..hi` (shard-local), evaluated together: with verdicts only, the paper's
-    // test runs on all of them at once by the batch path.
+    // Grasps `lo..hi` (shard-local), evaluated together: with verdicts only, both tests
+    // run on all of them at once by their batch paths.
     let evaluate = |lo: u64, hi: u64| -> Result<Vec<Row>, Error> {
         let gs: Vec<Grasp> = (lo..hi)
             .map(|j| random_grasp_keyed(&scenario.polygon, friction, &key, shard.global(j)))
@@ -166,14 +166,10 @@ pub fn sample_shard(
             None => Ok(None),
         };
         let rows: Vec<(Grasp, Evaluation, Measures)> = if verdicts_only {
-            let mut paper = vec![Verdict::None; gs.len()];
-            paper_verdicts(&gs, &mut paper);
+            let evaluations = Evaluation::verdicts_of_all(&gs);
             gs.into_iter()
-                .zip(paper)
-                .map(|(g, paper)| {
-                    let e = Evaluation::verdicts_with_paper(&g, paper);
-                    (g, e, Measures::default())
-                })
+                .zip(evaluations)
+                .map(|(g, e)| (g, e, Measures::default()))
                 .collect()
         } else {
             gs.into_iter()

@@ -2,7 +2,8 @@
 
 use serde::Serialize;
 use trigrasp_core::{
-    paper_test, paper_verdict, wrench_test, wrench_verdict, Grasp, TorqueFrame, Verdict,
+    paper_test, paper_verdict, paper_verdicts, wrench_test, wrench_verdict, wrench_verdicts, Grasp,
+    TorqueFrame, Verdict,
 };
 
 use crate::evaluate::Measures;
@@ -70,6 +71,39 @@ impl Evaluation {
             wrench: wrench_verdict(grasp),
             wrench_margin: f64::NAN,
         }
+    }
+
+    /// [`Evaluation::verdicts`] of many grasps at once, by both batch paths
+    /// ([`paper_verdicts`], [`wrench_verdicts`]): the same evaluations bit for bit.
+    ///
+    /// ```
+    /// use trigrasp::{evaluate::Evaluation, grasps::random_grasp};
+    /// use trigrasp_core::{paper_trapezoid, Friction, Verdict};
+    /// let f = Friction::from_half_angle_deg(10.0).unwrap();
+    /// let gs: Vec<_> = (0..20).map(|i| random_grasp(&paper_trapezoid(), f, 1, i)).collect();
+    /// let batch = Evaluation::verdicts_of_all(&gs);
+    /// // Grasps 3 and 4 of seed 1: the first closes, the second does not.
+    /// assert_eq!((batch[3].wrench, batch[4].wrench), (Verdict::ForceClosure, Verdict::None));
+    /// for (g, e) in gs.iter().zip(&batch) {
+    ///     let one = Evaluation::verdicts(g);
+    ///     assert_eq!((e.paper, e.wrench), (one.paper, one.wrench));
+    ///     assert!(e.wrench_margin.is_nan());
+    /// }
+    /// ```
+    pub fn verdicts_of_all(grasps: &[Grasp]) -> Vec<Self> {
+        let mut paper = vec![Verdict::None; grasps.len()];
+        let mut wrench = vec![Verdict::None; grasps.len()];
+        paper_verdicts(grasps, &mut paper);
+        wrench_verdicts(grasps, &mut wrench);
+        paper
+            .into_iter()
+            .zip(wrench)
+            .map(|(paper, wrench)| Self {
+                paper,
+                wrench,
+                wrench_margin: f64::NAN,
+            })
+            .collect()
     }
 
     /// Runs both methods and the four measures (torques in `frame`).
