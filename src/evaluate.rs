@@ -29,4 +29,4 @@ pub use robustness::{
     robust_fields, RobustEvaluator, RobustnessConfig, DEFAULT_ROBUST_SAMPLES,
     MAX_FRICTION_SIGMA_DEG, MAX_PLACEMENT_SIGMA, MAX_ROBUST_SAMPLES, ROBUST_STREAM_TAG,
 };
-pub use selection::ColumnSelection;
+pub use selection::{ColumnSelection, KnownVerdicts};

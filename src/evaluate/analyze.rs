@@ -3,17 +3,23 @@
 use std::io::{Read, Write};
 
 use rayon::prelude::*;
+use trigrasp_core::Grasp;
 
 use crate::evaluate::ColumnSelection;
 use crate::evaluate::{robust_fields, RobustEvaluator};
 use crate::input::bounded::csv_error;
-use crate::input::csvrow::{Columns, GraspCsv};
+use crate::input::csvrow::{Columns, GraspCsv, GraspRow};
 use crate::output::columns::ROBUST_COLUMNS;
 use crate::{output::Progress, Error};
 
 /// Rows read, evaluated in parallel and written per batch: memory stays bounded by the
 /// batch, whatever the file's length.
 pub const BATCH_ROWS: usize = 16_384;
+
+/// Rows evaluated together by one task, so that the verdicts run on the batch paths
+/// ([`ColumnSelection::known_verdicts`]); one row per task with `p_fc` (each row costs
+/// milliseconds: spread over the threads row by row).
+const PIECE_ROWS: usize = 256;
 
 /// Reads grasp rows from `input` and writes one output row per input row, in input order.
 ///
@@ -200,29 +206,46 @@ fn evaluate(
     selection: &ColumnSelection,
     robust: Option<&RobustEvaluator>,
 ) -> Vec<Result<Vec<String>, Error>> {
-    rows.par_iter()
+    let piece = if robust.is_some() { 1 } else { PIECE_ROWS };
+    rows.par_chunks(piece)
         .enumerate()
-        .map(|(k, (line, record))| {
-            if record.len() != header.len() {
-                return Err(Error::Line {
-                    file: file.to_string(),
-                    line: *line,
-                    problem: format!("{} fields, the header has {}", record.len(), header.len()),
-                });
-            }
-            let row = columns.parse(record, file, *line)?;
-            let mut out = selection.fields(&row.id, &row.grasp, &row.torque);
-            if let Some(r) = robust {
-                let p = r
-                    .evaluate(&row.grasp, first + k as u64)
-                    .map_err(|e| Error::Line {
-                        file: file.to_string(),
-                        line: *line,
-                        problem: e.to_string(),
-                    })?;
-                out.extend(robust_fields(&p));
-            }
-            Ok(out)
+        .flat_map_iter(|(p, chunk)| {
+            let parsed: Vec<Result<GraspRow, Error>> = chunk
+                .iter()
+                .map(|(line, record)| {
+                    if record.len() != header.len() {
+                        return Err(Error::Line {
+                            file: file.to_string(),
+                            line: *line,
+                            problem: format!(
+                                "{} fields, the header has {}",
+                                record.len(),
+                                header.len()
+                            ),
+                        });
+                    }
+                    columns.parse(record, file, *line)
+                })
+                .collect();
+            let grasps: Vec<Grasp> = parsed.iter().flatten().map(|r| r.grasp).collect();
+            let mut known = selection.known_verdicts(&grasps).into_iter();
+            parsed.into_iter().enumerate().map(move |(k, row)| {
+                let row = row?;
+                let known = known.next().unwrap_or_default();
+                let mut out = selection.fields_given(&row.id, &row.grasp, &row.torque, known);
+                if let Some(r) = robust {
+                    let line = chunk[k].0;
+                    let p = r
+                        .evaluate(&row.grasp, first + (p * piece + k) as u64)
+                        .map_err(|e| Error::Line {
+                            file: file.to_string(),
+                            line,
+                            problem: e.to_string(),
+                        })?;
+                    out.extend(robust_fields(&p));
+                }
+                Ok(out)
+            })
         })
         .collect()
 }

@@ -2,7 +2,7 @@
 
 use trigrasp_core::{
     critical_half_angle_deg, ferrari_canny_with_verdict, paper_measure, paper_test, paper_verdict,
-    wrench_test, wrench_verdict, Grasp, TorqueFrame,
+    paper_verdicts, wrench_test, wrench_verdict, wrench_verdicts, Grasp, TorqueFrame, Verdict,
 };
 
 use crate::output::columns::ANALYZE_OUTPUT_COLUMNS;
@@ -34,6 +34,16 @@ use crate::{Error, Setting};
 pub struct ColumnSelection {
     /// Indices into [`ANALYZE_OUTPUT_COLUMNS`], in output order.
     columns: Vec<usize>,
+}
+
+/// Verdicts of one grasp known beforehand, for [`ColumnSelection::fields_given`]: each,
+/// when given, the one [`ColumnSelection::fields`] would compute itself.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct KnownVerdicts {
+    /// [`paper_verdict`] of the grasp.
+    pub paper: Option<Verdict>,
+    /// [`wrench_verdict`] of the grasp.
+    pub wrench: Option<Verdict>,
 }
 
 /// Positions in [`ANALYZE_OUTPUT_COLUMNS`].
@@ -103,16 +113,77 @@ impl ColumnSelection {
 
     /// The selected fields of one row, as text that reads back bit for bit.
     pub fn fields(&self, id: &str, grasp: &Grasp, frame: &TorqueFrame) -> Vec<String> {
+        self.fields_given(id, grasp, frame, KnownVerdicts::default())
+    }
+
+    /// The verdicts [`ColumnSelection::fields`] would compute one grasp at a time by the
+    /// verdict-only paths, for many grasps at once by the batch paths ([`paper_verdicts`],
+    /// [`wrench_verdicts`]: the same verdicts bit for bit); none where it takes them
+    /// from the full tests instead (α or the margin asked for) or needs none.
+    ///
+    /// ```
+    /// use trigrasp::evaluate::ColumnSelection;
+    /// use trigrasp::grasps::random_grasp;
+    /// use trigrasp_core::{paper_trapezoid, Friction, TorqueFrame, Verdict};
+    /// let f = Friction::from_half_angle_deg(10.0).unwrap();
+    /// let gs: Vec<_> = (0..9).map(|i| random_grasp(&paper_trapezoid(), f, 1, i)).collect();
+    /// let s = ColumnSelection::verdicts_only();
+    /// let known = s.known_verdicts(&gs);
+    /// // Grasp 3 of seed 1 closes by both tests, grasp 4 by neither.
+    /// assert_eq!((known[3].paper, known[3].wrench), (Some(Verdict::ForceClosure), Some(Verdict::ForceClosure)));
+    /// assert_eq!(known[4].wrench, Some(Verdict::None));
+    /// let frame = TorqueFrame::new(nalgebra::Point2::origin(), 1.0).unwrap();
+    /// for (g, k) in gs.iter().zip(known) {
+    ///     assert_eq!(s.fields_given("a", g, &frame, k), s.fields("a", g, &frame));
+    /// }
+    /// // With the margin asked for, the wrench verdict comes from the full test.
+    /// let m = ColumnSelection::parse("id,wrench,wrench_margin")?;
+    /// assert_eq!(m.known_verdicts(&gs[..1])[0].wrench, None);
+    /// # Ok::<(), trigrasp::Error>(())
+    /// ```
+    pub fn known_verdicts(&self, grasps: &[Grasp]) -> Vec<KnownVerdicts> {
+        let mut known = vec![KnownVerdicts::default(); grasps.len()];
+        let mut out = vec![Verdict::None; grasps.len()];
+        if self.has(PAPER) && !self.has(MEASURE) {
+            paper_verdicts(grasps, &mut out);
+            known
+                .iter_mut()
+                .zip(&out)
+                .for_each(|(k, &v)| k.paper = Some(v));
+        }
+        if self.needs_wrench_verdict() && !self.has(MARGIN) {
+            wrench_verdicts(grasps, &mut out);
+            known
+                .iter_mut()
+                .zip(&out)
+                .for_each(|(k, &v)| k.wrench = Some(v));
+        }
+        known
+    }
+
+    /// Whether a selected column needs the exact verdict.
+    fn needs_wrench_verdict(&self) -> bool {
+        self.has(WRENCH) || self.has(EPSILON) || self.has(EPSILON_LINF)
+    }
+
+    /// [`ColumnSelection::fields`], with the verdicts in `known` taken as given (they must
+    /// be the grasp's: from [`ColumnSelection::known_verdicts`]) instead of computed.
+    pub fn fields_given(
+        &self,
+        id: &str,
+        grasp: &Grasp,
+        frame: &TorqueFrame,
+        known: KnownVerdicts,
+    ) -> Vec<String> {
         let outcome = self.has(MEASURE).then(|| paper_test(grasp));
         let paper = self.has(PAPER).then(|| match &outcome {
             Some(p) => p.verdict,
-            None => paper_verdict(grasp),
+            None => known.paper.unwrap_or_else(|| paper_verdict(grasp)),
         });
         let test = self.has(MARGIN).then(|| wrench_test(grasp));
-        let needs_verdict = self.has(WRENCH) || self.has(EPSILON) || self.has(EPSILON_LINF);
-        let wrench = needs_verdict.then(|| match &test {
+        let wrench = self.needs_wrench_verdict().then(|| match &test {
             Some(t) => t.verdict,
-            None => wrench_verdict(grasp),
+            None => known.wrench.unwrap_or_else(|| wrench_verdict(grasp)),
         });
         let epsilon = (self.has(EPSILON) || self.has(EPSILON_LINF))
             .then(|| wrench.map(|v| ferrari_canny_with_verdict(grasp, frame, v)))
