@@ -151,7 +151,7 @@ impl BenchReport {
             self.batch_mismatches
         );
         s += &format!(
-            "  exact test batch vs one by one mismatches: {}\n",
+            "  exact test: batch vs one by one mismatches: {}\n",
             self.wrench_batch_mismatches
         );
         s += &format!(
