@@ -71,12 +71,12 @@ fn batch_matches_scalar_on_the_degenerate_lattices() {
 
 /// Far from the origin the torques are large and nearly cancel: the signs are still
 /// those of the exact determinants in the user's frame. Beyond the documented range the
-/// lanes decide nothing and the scalar test answers.
+/// lanes decide nothing and the scalar test answers (at 1.5e308 the centroid overflows).
 #[test]
 fn batch_matches_scalar_far_from_the_origin_and_beyond_the_range() {
     let mut s = Stream::new(8);
     let t = trapezoid();
-    for shift in [1e6, 1e12, -3e15, 1e99, 1e200] {
+    for shift in [1e6, 1e12, -3e15, 1e99, 1e200, 1.5e308] {
         let grasps: Vec<_> = (0..4_000)
             .map(|n| {
                 let g = if n % 2 == 0 {

@@ -77,6 +77,10 @@ const fn triples() -> [(usize, usize, usize); 20] {
 /// n_ab = w~_a × w~_b (rounded, as the scalar filter),  det~ = n_ab · w~_c
 /// certain  ⇔  |det~| > WRENCH_LANE_BOUND·T + UNDERFLOW_GUARD  and  T ≤ WRENCH_LANE_TORQUE_MAX
 /// ```
+///
+/// Edge cases: a NaN torque (an overflowed centroid or difference) makes every
+/// determinant it enters NaN, hence undecided; `T` is the largest of the other torques,
+/// which bounds every determinant they alone enter. An infinite `T` decides nothing.
 #[inline(always)]
 #[allow(clippy::needless_range_loop)]
 pub(crate) fn triple_signs<const N: usize>(
@@ -130,8 +134,8 @@ pub(crate) fn triple_signs<const N: usize>(
     (pos, neg)
 }
 
-/// The bound's permanent is below `31ε·T` for every determinant; this checks the bound
-/// against the scalar filter's own on random and near-degenerate wrenches.
+/// The bound's permanent is below `31ε·T` for every determinant; these check the bound
+/// against the scalar filter's own on random wrenches.
 #[cfg(test)]
 mod tests {
     use super::*;
