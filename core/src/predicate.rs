@@ -24,12 +24,14 @@
 use nalgebra::{Point2, Vector2, Vector3};
 use robust::{orient2d, orient3d, Coord, Coord3D};
 
+mod exact_signs;
 mod expansion;
 mod paper_signs;
 mod wrench_dd;
 mod wrench_lanes;
 mod wrench_signs;
 
+pub(crate) use exact_signs::ExactSigns;
 #[cfg(test)]
 pub(crate) use paper_signs::line_det;
 pub(crate) use paper_signs::{

@@ -2,7 +2,7 @@
 
 use nalgebra::{Point2, Vector2, Vector3};
 
-use crate::predicate::{cross_sign, Sign, WrenchSigns};
+use crate::predicate::{cross_sign, ExactSigns, Sign, WrenchSigns};
 use crate::{Grasp, Verdict};
 
 /// The 15 unordered pairs of the six primitive wrenches. The three same-finger pairs come
@@ -243,6 +243,7 @@ fn exact_wrenches(grasp: &Grasp) -> WrenchSigns {
 /// The verdict from the pair planes; with `early`, returns `None` at the first plane that
 /// has the other four wrenches strictly on one side.
 fn classify(w: &WrenchSigns, early: bool) -> Verdict {
+    let mut known = ExactSigns::default();
     let mut force_closure = true;
     let mut strictly_supported = false;
     for (a, b) in PAIRS {
@@ -255,7 +256,7 @@ fn classify(w: &WrenchSigns, early: bool) -> Verdict {
             if c == a || c == b {
                 continue;
             }
-            match plane.side(w, c) {
+            match plane.side(w, c, &mut known) {
                 Sign::Positive => pos = true,
                 Sign::Negative => neg = true,
                 Sign::Zero => zero = true,

@@ -20,6 +20,7 @@
 
 use nalgebra::{Point2, Vector2};
 
+use super::exact_signs::ExactSigns;
 use super::expansion::{self, Expansion};
 use super::{cross_sign, filtered, Sign, EPSILON};
 
@@ -140,7 +141,7 @@ impl WrenchSigns {
     /// opposite parallel faces) contributes nothing and is skipped; three pairwise
     /// parallel forces give zero at once, without expansions.
     #[cold]
-    fn det_sign_exact(&self, a: usize, b: usize, c: usize) -> Sign {
+    pub(super) fn det_sign_exact(&self, a: usize, b: usize, c: usize) -> Sign {
         let f = &self.f;
         let zero = [(b, c), (c, a), (a, b)].map(|(u, v)| cross_sign(f[u], f[v]) == Sign::Zero);
         if zero.iter().all(|&z| z) {
@@ -294,13 +295,16 @@ pub(crate) struct WrenchPlane {
 }
 
 impl WrenchPlane {
-    /// The exact sign of `det[a; b; c]`.
+    /// The exact sign of `det[a; b; c]`: the filter's, or the exact one, kept in `known`
+    /// (one grasp's, so that a determinant the filter cannot decide, which the wrench
+    /// test meets in each of the three planes through two of its wrenches, is expanded
+    /// once).
     #[inline]
-    pub(crate) fn side(&self, w: &WrenchSigns, c: usize) -> Sign {
+    pub(crate) fn side(&self, w: &WrenchSigns, c: usize, known: &mut ExactSigns) -> Sign {
         let (f, tau, t) = (w.f[c], w.tau[c], w.t[c]);
         let det = self.n[0] * f.x + self.n[1] * f.y + self.n[2] * tau;
         let perm = self.perm[0] * f.x.abs() + self.perm[1] * f.y.abs() + self.perm[2] * t;
         filtered(det, WRENCH_DET_BOUND * perm + UNDERFLOW_GUARD)
-            .unwrap_or_else(|| w.det_sign_exact(self.a, self.b, c))
+            .unwrap_or_else(|| known.sign(w, self.a, self.b, c))
     }
 }
