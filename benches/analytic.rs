@@ -8,8 +8,8 @@ use trigrasp::evaluate::lp_test;
 use trigrasp::grasps::random_grasp;
 use trigrasp_core::{
     critical_half_angle_deg, ferrari_canny, paper_measure, paper_test, paper_trapezoid,
-    paper_verdict, paper_verdicts, wrench_test, wrench_verdict, wrench_verdicts, Friction, Grasp,
-    TorqueFrame, Verdict,
+    paper_verdict, paper_verdicts, paper_verdicts_columns, wrench_test, wrench_verdict,
+    wrench_verdicts, Friction, Grasp, GraspColumns, TorqueFrame, Verdict,
 };
 
 const GRASPS: u64 = 4096;
@@ -30,6 +30,13 @@ fn analytic(c: &mut Criterion) {
     group.bench_function("paper_verdicts_batch", |b| {
         b.iter(|| {
             paper_verdicts(black_box(&gs), &mut out);
+            out.iter().map(|&v| v as u32).sum::<u32>()
+        })
+    });
+    let columns = GraspColumns::from_grasps(&gs);
+    group.bench_function("paper_verdicts_columns", |b| {
+        b.iter(|| {
+            paper_verdicts_columns(black_box(&columns), &mut out).expect("one verdict each");
             out.iter().map(|&v| v as u32).sum::<u32>()
         })
     });

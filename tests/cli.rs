@@ -1044,6 +1044,7 @@ fn bench_json_reports_every_cost_and_checks_the_batch_path() {
     assert_eq!(v["grasps"], 2000);
     for key in [
         "paper",
+        "paper_columns",
         "paper_scalar",
         "paper_with_trace",
         "wrench",
@@ -1061,6 +1062,7 @@ fn bench_json_reports_every_cost_and_checks_the_batch_path() {
         assert!(ns > 0.0 && ns.is_finite(), "{key}: {ns}");
     }
     assert_eq!(v["batch_mismatches"], 0);
+    assert_eq!(v["columns_mismatches"], 0);
     assert_eq!(v["wrench_batch_mismatches"], 0);
     assert_eq!(v["lp_disagreements"], 0);
     assert!(v["sim_trials_per_s"].as_f64().unwrap() > 0.0);

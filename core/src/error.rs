@@ -207,3 +207,14 @@ pub enum CapacityError {
     #[error("the grasp's primitive wrenches are not finite (a contact with a non-finite field?)")]
     NonFiniteWrench,
 }
+
+/// Why a batch of verdicts was refused: the output slice does not have one place per
+/// grasp.
+#[derive(Clone, Copy, Debug, Error, PartialEq, Eq)]
+#[error("{verdicts} places for the verdicts of {grasps} grasps (give one per grasp)")]
+pub struct VerdictsLengthError {
+    /// How many grasps.
+    pub grasps: usize,
+    /// How many places for verdicts.
+    pub verdicts: usize,
+}

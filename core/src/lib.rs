@@ -56,6 +56,7 @@ mod error;
 mod facets;
 mod friction;
 mod grasp;
+mod grasp_columns;
 mod measure;
 mod paper;
 mod paper_batch;
@@ -88,15 +89,17 @@ pub use epsilon::{
 };
 pub use error::{
     CapacityError, ContactError, FrictionError, GraspRangeError, PolygonError, TorqueFrameError,
+    VerdictsLengthError,
 };
 pub use friction::Friction;
 pub use grasp::Grasp;
+pub use grasp_columns::GraspColumns;
 pub use measure::{
     paper_measure, AngularSpans, ContactMeasure, PaperMeasure, MAX_SPANS, MEASURE_LENGTH_TOLERANCE,
     SPAN_MERGE_DEG,
 };
 pub use paper::{paper_test, paper_verdict, Candidate, CandidatePoint, PaperOutcome, PaperTrace};
-pub use paper_batch::{paper_verdicts, BATCH_LANES};
+pub use paper_batch::{paper_verdicts, paper_verdicts_columns, BATCH_LANES};
 pub use perturbation::{
     boundary_position, perturbed_grasp, slide, BoundaryPosition, Perturbation,
     MAX_PERTURBED_HALF_ANGLE_DEG, MIN_PERTURBED_HALF_ANGLE_DEG, UNIFORM_SD_TO_HALF_WIDTH,

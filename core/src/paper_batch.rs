@@ -6,11 +6,13 @@
 
 mod candidates;
 mod cones;
+mod source;
 mod survivors;
 mod table;
 
-use crate::{paper_verdict, Grasp, Verdict};
+use crate::{Grasp, GraspColumns, Verdict, VerdictsLengthError};
 use cones::ContactLanes;
+use source::GraspSource;
 use survivors::Survivors;
 
 /// How many grasps the batch path evaluates side by side (8 doubles: four SSE2
@@ -20,7 +22,7 @@ pub const BATCH_LANES: usize = 8;
 /// One value per lane.
 pub(crate) type Lane<T> = [T; BATCH_LANES];
 
-/// The paper's verdicts of many grasps: `out[n]` is [`paper_verdict`]`(&grasps[n])`,
+/// The paper's verdicts of many grasps: `out[n]` is [`crate::paper_verdict`]`(&grasps[n])`,
 /// bit for bit, computed [`BATCH_LANES`] grasps at a time.
 ///
 /// ```text
@@ -62,6 +64,51 @@ pub fn paper_verdicts(grasps: &[Grasp], out: &mut [Verdict]) {
     Body::best().run(grasps, out);
 }
 
+/// [`paper_verdicts`] reading [`GraspColumns`]: `out[n]` is
+/// [`crate::paper_verdict`]`(&grasps.grasp(n).unwrap())`, bit for bit.
+///
+/// ```text
+/// the same stages and the same compiled copies as paper_verdicts; the stage-1 lanes are
+/// loaded straight from the columns (one load per column and 8 grasps, the friction's
+/// sine and cosine broadcast when the set has one friction) instead of being gathered
+/// from 128-byte grasps; a lane the filters cannot decide gets the scalar verdict of the
+/// grasp rebuilt from the columns, identical to the one pushed
+/// ```
+///
+/// Nothing is allocated.
+///
+/// Edge cases: an empty set gives no verdicts; `out` of another length than the set is
+/// refused with [`VerdictsLengthError`] (and `out` is left as it was).
+///
+/// ```
+/// use nalgebra::{Point2, Vector2};
+/// use trigrasp_core::{paper_verdicts_columns, Contact, Friction, Grasp, GraspColumns, Verdict};
+/// let c = |x, y, nx, ny| Contact::new(Point2::new(x, y), Vector2::new(nx, ny)).unwrap();
+/// let f = Friction::from_half_angle_deg(10.0).unwrap();
+/// let h = 3.0 * 3f64.sqrt() / 2.0;
+/// let fig8a = Grasp::new([c(1.5, 0.0, 0.0, 1.0), c(4.5, 0.0, 0.0, 1.0), c(3.0, h, 0.0, -1.0)], f);
+/// let one_side = Grasp::new([c(0.0, 0.0, 0.0, 1.0), c(1.0, 0.0, 0.0, 1.0), c(2.0, 0.0, 0.0, 1.0)], f);
+/// let set = GraspColumns::from_grasps(&[fig8a, one_side, fig8a]);
+/// let mut out = [Verdict::Marginal; 3];
+/// paper_verdicts_columns(&set, &mut out)?;
+/// assert_eq!(out, [Verdict::ForceClosure, Verdict::None, Verdict::ForceClosure]);
+/// assert!(paper_verdicts_columns(&set, &mut out[..2]).is_err());
+/// # Ok::<(), trigrasp_core::VerdictsLengthError>(())
+/// ```
+pub fn paper_verdicts_columns(
+    grasps: &GraspColumns,
+    out: &mut [Verdict],
+) -> Result<(), VerdictsLengthError> {
+    if grasps.len() != out.len() {
+        return Err(VerdictsLengthError {
+            grasps: grasps.len(),
+            verdicts: out.len(),
+        });
+    }
+    Body::best().run(grasps, out);
+    Ok(())
+}
+
 /// The compiled copies of the batch path's body: the same code, compiled for wider
 /// vector instructions where the CPU has them (chosen at run time); the wrench batch
 /// path compiles its own body for the same copies.
@@ -99,7 +146,7 @@ impl Body {
     }
 
     /// Runs the copy; a copy the CPU cannot run falls back to the portable one.
-    fn run(self, grasps: &[Grasp], out: &mut [Verdict]) {
+    fn run<S: GraspSource + ?Sized>(self, grasps: &S, out: &mut [Verdict]) {
         if !self.supported() {
             return verdicts(grasps, out);
         }
@@ -127,7 +174,7 @@ impl Body {
 /// (Rust never fuses a multiply and an add on its own).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn verdicts_avx2(grasps: &[Grasp], out: &mut [Verdict]) {
+fn verdicts_avx2<S: GraspSource + ?Sized>(grasps: &S, out: &mut [Verdict]) {
     verdicts(grasps, out);
 }
 
@@ -135,41 +182,61 @@ fn verdicts_avx2(grasps: &[Grasp], out: &mut [Verdict]) {
 /// and mask registers for the selects), bit for bit the same results as [`verdicts_avx2`].
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
-fn verdicts_avx512(grasps: &[Grasp], out: &mut [Verdict]) {
+fn verdicts_avx512<S: GraspSource + ?Sized>(grasps: &S, out: &mut [Verdict]) {
     verdicts(grasps, out);
 }
 
-/// The body of [`paper_verdicts`], inlined into each compiled variant.
+/// The body of [`paper_verdicts`] and [`paper_verdicts_columns`], inlined into each
+/// compiled variant (`out` has one verdict per grasp).
 #[inline(always)]
-fn verdicts(grasps: &[Grasp], out: &mut [Verdict]) {
+fn verdicts<S: GraspSource + ?Sized>(grasps: &S, out: &mut [Verdict]) {
     let mut survivors = Survivors::default();
-    for (n, chunk) in grasps.chunks(BATCH_LANES).enumerate() {
-        let base = n * BATCH_LANES;
-        let lanes = ContactLanes::of(chunk);
-        let first = lanes.first_pass();
-        let mut undecided = false;
-        for (l, &scalar) in first.scalar.iter().enumerate().take(chunk.len()) {
-            out[base + l] = Verdict::None;
-            undecided |= scalar;
-        }
-        survivors.push(&first, base, chunk.len(), grasps, out);
-        if undecided {
-            for (l, grasp) in chunk.iter().enumerate() {
-                if first.scalar[l] {
-                    out[base + l] = paper_verdict(grasp);
-                }
-            }
-        }
+    let len = grasps.count();
+    let whole = len - len % BATCH_LANES;
+    for base in (0..whole).step_by(BATCH_LANES) {
+        let lanes = grasps.contact_lanes(base);
+        chunk(grasps, &lanes, base, BATCH_LANES, &mut survivors, out);
+    }
+    if whole < len {
+        let lanes = grasps.tail_lanes(whole);
+        chunk(grasps, &lanes, whole, len - whole, &mut survivors, out);
     }
     while survivors.pending() {
         survivors.decide(grasps, out);
     }
 }
 
+/// Stages 1 and 2 of the `n` grasps from `base` on, whose lanes are `lanes`: verdict
+/// none, or queued for the candidate stage, or the scalar verdict.
+#[inline(always)]
+fn chunk<S: GraspSource + ?Sized>(
+    grasps: &S,
+    lanes: &ContactLanes,
+    base: usize,
+    n: usize,
+    survivors: &mut Survivors,
+    out: &mut [Verdict],
+) {
+    let first = lanes.first_pass();
+    let mut undecided = false;
+    for (l, &scalar) in first.scalar.iter().enumerate().take(n) {
+        out[base + l] = Verdict::None;
+        undecided |= scalar;
+    }
+    survivors.push(&first, base, n, grasps, out);
+    if undecided {
+        for l in 0..n {
+            if first.scalar[l] {
+                out[base + l] = grasps.scalar_verdict(base + l);
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{paper_trapezoid, Contact, Friction};
+    use crate::{paper_trapezoid, paper_verdict, Contact, Friction};
     use nalgebra::{Point2, Vector2};
 
     /// Every compiled copy of the body this CPU can run gives the scalar verdicts (the
@@ -203,11 +270,27 @@ mod tests {
             })
             .collect();
         let scalar: Vec<Verdict> = grasps.iter().map(paper_verdict).collect();
+        // The columns with a friction per grasp, and those of the grasps at 10° alone (one
+        // friction for the set).
+        let each = GraspColumns::from_grasps(&grasps);
+        let at_10: Vec<Grasp> = grasps.iter().step_by(2).copied().collect();
+        let one = GraspColumns::from_grasps(&at_10);
+        assert!(each.one_friction().is_none() && one.one_friction().is_some());
         for body in Body::ALL.into_iter().filter(|b| b.supported()) {
             let mut out = vec![Verdict::Marginal; grasps.len()];
-            body.run(&grasps, &mut out);
+            body.run(&grasps[..], &mut out);
             for ((g, a), b) in grasps.iter().zip(&out).zip(&scalar) {
                 assert_eq!(a, b, "{body:?} {g:?}");
+            }
+            let mut out = vec![Verdict::Marginal; grasps.len()];
+            body.run(&each, &mut out);
+            for ((g, a), b) in grasps.iter().zip(&out).zip(&scalar) {
+                assert_eq!(a, b, "columns, {body:?} {g:?}");
+            }
+            let mut out = vec![Verdict::Marginal; at_10.len()];
+            body.run(&one, &mut out);
+            for ((g, a), b) in at_10.iter().zip(&out).zip(scalar.iter().step_by(2)) {
+                assert_eq!(a, b, "columns at 10°, {body:?} {g:?}");
             }
         }
     }

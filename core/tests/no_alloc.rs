@@ -43,7 +43,9 @@ static GLOBAL: Counting = Counting;
 fn no_test_or_measure_allocates() {
     let grasps = mixed(3, 5000);
     let frame = TorqueFrame::new(Point2::new(3.0, 1.0), 1.0).unwrap();
-    let run = |gs: &[Grasp]| {
+    // Columns are built beforehand (building them allocates; evaluating them must not).
+    let sets: Vec<GraspColumns> = grasps.chunks(64).map(GraspColumns::from_grasps).collect();
+    let run = |gs: &[Grasp], columns: &[GraspColumns]| {
         let mut sink = 0.0;
         for g in gs {
             let p = paper_test(g);
@@ -63,7 +65,9 @@ fn no_test_or_measure_allocates() {
             }
         }
         let mut verdicts = [Verdict::None; 64];
-        for chunk in gs.chunks(64) {
+        for (chunk, set) in gs.chunks(64).zip(columns) {
+            paper_verdicts_columns(set, &mut verdicts[..chunk.len()]).unwrap();
+            sink += verdicts.iter().map(|&v| v as u8 as f64).sum::<f64>();
             paper_verdicts(chunk, &mut verdicts[..chunk.len()]);
             sink += verdicts.iter().map(|&v| v as u8 as f64).sum::<f64>();
             wrench_verdicts(chunk, &mut verdicts[..chunk.len()]);
@@ -72,10 +76,11 @@ fn no_test_or_measure_allocates() {
         sink
     };
     // A warm-up pass first: one-time lazy initialisation is not a per-grasp cost.
-    assert!(run(&grasps[..10]).is_finite());
+    let warm = [GraspColumns::from_grasps(&grasps[..10])];
+    assert!(run(&grasps[..10], &warm).is_finite());
     COUNTING.with(|c| c.set(true));
     let before = ALLOCATIONS.load(Ordering::Relaxed);
-    let sink = run(&grasps);
+    let sink = run(&grasps, &sets);
     let after = ALLOCATIONS.load(Ordering::Relaxed);
     COUNTING.with(|c| c.set(false));
     assert!(sink.is_finite());

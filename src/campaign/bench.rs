@@ -9,8 +9,8 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use trigrasp_core::{
     critical_half_angle_deg, ferrari_canny, paper_measure, paper_test, paper_verdict,
-    paper_verdicts, wrench_test, wrench_verdict, wrench_verdicts, ForceLimit, Friction, Grasp,
-    TorqueFrame, Verdict, WrenchCapacity,
+    paper_verdicts, paper_verdicts_columns, wrench_test, wrench_verdict, wrench_verdicts,
+    ForceLimit, Friction, Grasp, GraspColumns, TorqueFrame, Verdict, WrenchCapacity,
 };
 
 use crate::sim::{simulate, SimConfig};
@@ -60,6 +60,10 @@ pub struct NsPerGrasp {
     /// The paper's test, verdict only, by the batch path
     /// ([`trigrasp_core::paper_verdicts`], what `sample` uses).
     pub paper: f64,
+    /// The same batch path reading the grasps as columns
+    /// ([`trigrasp_core::paper_verdicts_columns`] of a [`GraspColumns`] with one
+    /// friction; building the columns is not timed).
+    pub paper_columns: f64,
     /// The paper's test, verdict only, one grasp at a time
     /// ([`trigrasp_core::paper_verdict`]).
     pub paper_scalar: f64,
@@ -112,6 +116,9 @@ pub struct BenchReport {
     /// Grasps on which the batch path and the scalar paper test disagree (always 0: the
     /// batch path is exact; counted so that every run checks it).
     pub batch_mismatches: u64,
+    /// Grasps on which the batch path over columns and the scalar paper test disagree
+    /// (always 0, as `batch_mismatches`).
+    pub columns_mismatches: u64,
     /// Grasps on which the wrench batch path and the scalar exact test disagree (always
     /// 0, as `batch_mismatches`).
     pub wrench_batch_mismatches: u64,
@@ -135,6 +142,7 @@ impl BenchReport {
         );
         for (name, v) in [
             ("paper (batch)", n.paper),
+            ("paper (batch, columns)", n.paper_columns),
             ("paper (one by one)", n.paper_scalar),
             ("paper with trace", n.paper_with_trace),
             ("wrench (exact)", n.wrench),
@@ -152,11 +160,12 @@ impl BenchReport {
         }
         s += &format!(
             "  paper (batch) is {:.0}x faster than the LP and {:.2}x the exact test's speed \
-             ({:.2}x one by one); batch vs one by one mismatches: {}\n",
+             ({:.2}x one by one); batch vs one by one mismatches: {} (columns: {})\n",
             self.speedup_over_lp,
             self.speedup_over_wrench,
             self.scalar_speedup_over_wrench,
-            self.batch_mismatches
+            self.batch_mismatches,
+            self.columns_mismatches
         );
         s += &format!(
             "  exact test: batch vs one by one mismatches: {}\n",
@@ -190,6 +199,8 @@ pub fn bench(config: &BenchConfig) -> BenchReport {
     let lp_count = (config.lp_grasps as usize).min(grasps.len());
     let lp_set = &grasps[..lp_count];
     let mut batch = vec![Verdict::None; grasps.len()];
+    let columns = GraspColumns::from_grasps(&grasps);
+    let mut columns_out = vec![Verdict::None; grasps.len()];
     let mut wrench_batch = vec![Verdict::None; grasps.len()];
     let per_finger = ForceLimit::PerFinger { limit: 1.0 };
     let prepare = |g: &Grasp| {
@@ -202,6 +213,7 @@ pub fn bench(config: &BenchConfig) -> BenchReport {
     let prepared: Vec<_> = grasps.iter().map(prepare).zip(&directions).collect();
     let ns = NsPerGrasp {
         paper: time_batch(&grasps, &mut batch, min, paper_verdicts),
+        paper_columns: time_columns(&columns, &mut columns_out, min),
         paper_scalar: time_per(&grasps, min, |g| paper_verdict(g) as u8 as f64),
         paper_with_trace: time_per(&grasps, min, |g| paper_test(g).verdict as u8 as f64),
         wrench: time_per(&grasps, min, |g| wrench_verdict(g) as u8 as f64),
@@ -218,6 +230,11 @@ pub fn bench(config: &BenchConfig) -> BenchReport {
     let batch_mismatches = grasps
         .iter()
         .zip(&batch)
+        .filter(|(g, v)| paper_verdict(g) != **v)
+        .count() as u64;
+    let columns_mismatches = grasps
+        .iter()
+        .zip(&columns_out)
         .filter(|(g, v)| paper_verdict(g) != **v)
         .count() as u64;
     let wrench_batch_mismatches = grasps
@@ -241,6 +258,7 @@ pub fn bench(config: &BenchConfig) -> BenchReport {
         speedup_over_wrench: ns.wrench / ns.paper,
         scalar_speedup_over_wrench: ns.wrench / ns.paper_scalar,
         batch_mismatches,
+        columns_mismatches,
         wrench_batch_mismatches,
         lp_disagreements,
         force_closure,
@@ -324,6 +342,20 @@ fn time_batch(
         batch(black_box(grasps), out);
         black_box(&*out);
     })
+}
+
+/// [`time_batch`] of [`paper_verdicts_columns`] over `columns`.
+fn time_columns(columns: &GraspColumns, out: &mut [Verdict], min: Duration) -> f64 {
+    let mut refused = false;
+    let ns = mean_pass_ns(columns.len(), min, || {
+        refused |= paper_verdicts_columns(black_box(columns), out).is_err();
+        black_box(&*out);
+    });
+    if refused {
+        f64::NAN
+    } else {
+        ns
+    }
 }
 
 /// Mean nanoseconds per item of `pass` (one pass over `items` items), repeating the pass

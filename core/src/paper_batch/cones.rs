@@ -48,14 +48,23 @@ impl ConeLanes {
     pub(super) fn set(&mut self, grasps: &Lane<&Grasp>) {
         for (l, g) in grasps.iter().enumerate() {
             let (sin, cos) = g.friction.sin_cos();
-            for (c, contact) in g.contacts.iter().enumerate() {
-                let (p, n) = (contact.point, contact.normal);
-                self.x[c][l] = p.x;
-                self.y[c][l] = p.y;
-                // FrictionCone::new: e_b = R(∓a)·n, by the same function.
-                for (b, sin) in [(0, -sin), (1, sin)] {
-                    (self.ex[c][b][l], self.ey[c][b][l]) = rotated(n.x, n.y, cos, sin);
-                }
+            let contact = |c: &Contact| [c.point.x, c.point.y, c.normal.x, c.normal.y];
+            let [a, b, c] = &g.contacts;
+            self.set_lane(l, [contact(a), contact(b), contact(c)], sin, cos);
+        }
+    }
+
+    /// Sets lane `l` to the untrimmed cones of the contacts `[x, y, nx, ny]` with the
+    /// half-angle's `sin` and `cos`, exactly as [`crate::FrictionCone::new`] computes them.
+    #[inline(always)]
+    pub(super) fn set_lane(&mut self, l: usize, contacts: [[f64; 4]; 3], sin: f64, cos: f64) {
+        for c in 0..3 {
+            let [x, y, nx, ny] = contacts[c];
+            self.x[c][l] = x;
+            self.y[c][l] = y;
+            // FrictionCone::new: e_b = R(∓a)·n, by the same function.
+            for (b, sin) in [(0, -sin), (1, sin)] {
+                (self.ex[c][b][l], self.ey[c][b][l]) = rotated(nx, ny, cos, sin);
             }
         }
     }
@@ -63,12 +72,12 @@ impl ConeLanes {
 
 /// The contacts and friction of [`BATCH_LANES`] grasps, for stages 1 and 2.
 pub(super) struct ContactLanes {
-    x: [Lane<f64>; 3],
-    y: [Lane<f64>; 3],
-    nx: [Lane<f64>; 3],
-    ny: [Lane<f64>; 3],
-    cos: Lane<f64>,
-    sin: Lane<f64>,
+    pub(super) x: [Lane<f64>; 3],
+    pub(super) y: [Lane<f64>; 3],
+    pub(super) nx: [Lane<f64>; 3],
+    pub(super) ny: [Lane<f64>; 3],
+    pub(super) cos: Lane<f64>,
+    pub(super) sin: Lane<f64>,
 }
 
 impl ContactLanes {

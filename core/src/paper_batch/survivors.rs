@@ -3,10 +3,11 @@
 
 use super::candidates::candidates;
 use super::cones::{o, other, sign_bit, ConeLanes, FirstPass, MomentLanes};
+use super::source::GraspSource;
 use super::table::{target, trimmed_moment, Disposition, DISPOSITIONS, ORIENTATION_BIT, UNTRIMMED};
 use super::{Lane, BATCH_LANES};
 use crate::predicate::Sign;
-use crate::{paper_verdict, Grasp, Verdict};
+use crate::Verdict;
 
 /// The tag of an edge that H did not move (tags are stored as doubles, so that every
 /// array is a lane of doubles).
@@ -46,12 +47,12 @@ impl Survivors {
     /// Queues the lanes of `first` that survive H (lane `l` is grasp `base + l`; the
     /// first `n` lanes are grasps), then decides a full batch if there is one.
     #[inline(always)]
-    pub(super) fn push(
+    pub(super) fn push<S: GraspSource + ?Sized>(
         &mut self,
         first: &FirstPass,
         base: usize,
         n: usize,
-        grasps: &[Grasp],
+        grasps: &S,
         out: &mut [Verdict],
     ) {
         for l in 0..BATCH_LANES {
@@ -73,7 +74,7 @@ impl Survivors {
     /// The candidate stage on the first [`BATCH_LANES`] queued grasps (or all of them,
     /// if fewer); the rest move to the front.
     #[inline(always)]
-    pub(super) fn decide(&mut self, grasps: &[Grasp], out: &mut [Verdict]) {
+    pub(super) fn decide<S: GraspSource + ?Sized>(&mut self, grasps: &S, out: &mut [Verdict]) {
         let n = self.len.min(BATCH_LANES);
         if n == 0 {
             return;
@@ -83,7 +84,7 @@ impl Survivors {
             (self.index[l], self.code[l]) = (self.index[0], self.code[0]);
         }
         let index: Lane<usize> = std::array::from_fn(|l| self.index[l]);
-        self.rebuild(&std::array::from_fn(|l| &grasps[index[l]]));
+        self.rebuild(grasps, &index);
         let (fc, marginal, unsure) = candidates(&self.cones, &self.tag, &self.m);
         for l in 0..n {
             // A decided candidate satisfying (6) settles the lane whatever the others.
@@ -96,7 +97,7 @@ impl Survivors {
         }
         if (0..n).any(|l| unsure[l] & !fc[l]) {
             for l in (0..n).filter(|&l| unsure[l] & !fc[l]) {
-                out[index[l]] = paper_verdict(&grasps[index[l]]);
+                out[index[l]] = grasps.scalar_verdict(index[l]);
             }
         }
         self.index.copy_within(BATCH_LANES.., 0);
@@ -104,7 +105,7 @@ impl Survivors {
         self.len -= n;
     }
 
-    /// Sets the lanes to the cones H left the grasps `g` (one per lane, with the queued
+    /// Sets the lanes to the cones H left the grasps `index` of `grasps` (one per lane, with the queued
     /// sign patterns), their tags and their exact moment signs: the untrimmed cones and the
     /// signs every lane at once, then the trimmed edges lane by lane.
     ///
@@ -114,8 +115,8 @@ impl Survivors {
     ///                                   ±orient(C_p, C_c, C_t) about the third contact C_p
     /// ```
     #[inline(always)]
-    fn rebuild(&mut self, g: &Lane<&Grasp>) {
-        self.cones.set(g);
+    fn rebuild<S: GraspSource + ?Sized>(&mut self, grasps: &S, index: &Lane<usize>) {
+        grasps.set_cones(&mut self.cones, index);
         self.tag = [[[UNTAGGED; BATCH_LANES]; 2]; 3];
         let (cones, tag, m, code) = (&mut self.cones, &mut self.tag, &mut self.m, &self.code);
         let d: Lane<Disposition> = std::array::from_fn(|l| DISPOSITIONS[code[l] as usize]);
