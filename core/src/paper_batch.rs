@@ -192,6 +192,12 @@ fn verdicts_avx512<S: GraspSource + ?Sized>(grasps: &S, out: &mut [Verdict]) {
 fn verdicts<S: GraspSource + ?Sized>(grasps: &S, out: &mut [Verdict]) {
     let mut survivors = Survivors::default();
     let len = grasps.count();
+    if let Some(grasps) = grasps.as_grasps() {
+        return verdicts_of_grasps(grasps, survivors, out);
+    }
+    // Whole chunks and the tail at call sites of their own, so that whole lanes are
+    // single loads from the columns (lanes assembled piece by piece and read back at
+    // once stall the vector loads).
     let whole = len - len % BATCH_LANES;
     for base in (0..whole).step_by(BATCH_LANES) {
         let lanes = grasps.contact_lanes(base);
@@ -200,6 +206,34 @@ fn verdicts<S: GraspSource + ?Sized>(grasps: &S, out: &mut [Verdict]) {
     if whole < len {
         let lanes = grasps.tail_lanes(whole);
         chunk(grasps, &lanes, whole, len - whole, &mut survivors, out);
+    }
+    while survivors.pending() {
+        survivors.decide(grasps, out);
+    }
+}
+
+/// [`verdicts`] of grasp structs, the loop as it was before columns (the columns' loop,
+/// a call site for whole chunks and one for the tail, measured about 0.5 ns per grasp
+/// slower on structs, whose lanes are gathered anyway).
+#[inline(always)]
+fn verdicts_of_grasps(grasps: &[Grasp], mut survivors: Survivors, out: &mut [Verdict]) {
+    for (n, chunk) in grasps.chunks(BATCH_LANES).enumerate() {
+        let base = n * BATCH_LANES;
+        let lanes = ContactLanes::of(chunk);
+        let first = lanes.first_pass();
+        let mut undecided = false;
+        for (l, &scalar) in first.scalar.iter().enumerate().take(chunk.len()) {
+            out[base + l] = Verdict::None;
+            undecided |= scalar;
+        }
+        survivors.push(&first, base, chunk.len(), grasps, out);
+        if undecided {
+            for (l, grasp) in chunk.iter().enumerate() {
+                if first.scalar[l] {
+                    out[base + l] = crate::paper_verdict(grasp);
+                }
+            }
+        }
     }
     while survivors.pending() {
         survivors.decide(grasps, out);

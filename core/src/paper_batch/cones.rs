@@ -46,11 +46,19 @@ impl ConeLanes {
     /// [`crate::FrictionCone::new`] computes them (in place: these lanes are large).
     #[inline(always)]
     pub(super) fn set(&mut self, grasps: &Lane<&Grasp>) {
+        // As `set_lane`, read straight from the grasps (through an array of the contacts'
+        // numbers, the slice path measured about 1 ns per grasp slower).
         for (l, g) in grasps.iter().enumerate() {
             let (sin, cos) = g.friction.sin_cos();
-            let contact = |c: &Contact| [c.point.x, c.point.y, c.normal.x, c.normal.y];
-            let [a, b, c] = &g.contacts;
-            self.set_lane(l, [contact(a), contact(b), contact(c)], sin, cos);
+            for (c, contact) in g.contacts.iter().enumerate() {
+                let (p, n) = (contact.point, contact.normal);
+                self.x[c][l] = p.x;
+                self.y[c][l] = p.y;
+                // FrictionCone::new: e_b = R(∓a)·n, by the same function.
+                for (b, sin) in [(0, -sin), (1, sin)] {
+                    (self.ex[c][b][l], self.ey[c][b][l]) = rotated(n.x, n.y, cos, sin);
+                }
+            }
         }
     }
 

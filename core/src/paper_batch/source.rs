@@ -12,18 +12,23 @@ pub(super) trait GraspSource {
     fn count(&self) -> usize;
     /// The contact lanes of grasps `base..base + BATCH_LANES` (all `< count`).
     fn contact_lanes(&self, base: usize) -> ContactLanes;
-    /// The contact lanes of the last grasps, `base..count` (fewer than [`BATCH_LANES`],
-    /// `base < count`); the lanes after the last grasp repeat grasp `base`. Apart from
-    /// [`GraspSource::contact_lanes`], so that whole lanes are loaded whole (lanes
-    /// assembled piece by piece and read back at once stall the vector loads).
+    /// The contact lanes of the last grasps, `base..count` (`base < count`, fewer than
+    /// [`BATCH_LANES`]); the lanes after the last grasp repeat grasp `base`.
     fn tail_lanes(&self, base: usize) -> ContactLanes;
     /// Sets `cones` to the untrimmed cones of grasps `index[l]` (each `< count`).
     fn set_cones(&self, cones: &mut ConeLanes, index: &Lane<usize>);
     /// [`paper_verdict`] of grasp `i < count`: the scalar fallback.
     fn scalar_verdict(&self, i: usize) -> Verdict;
+    /// The grasps as structs, if they are (then the body runs its loop for structs).
+    fn as_grasps(&self) -> Option<&[Grasp]>;
 }
 
 impl GraspSource for [Grasp] {
+    #[inline(always)]
+    fn as_grasps(&self) -> Option<&[Grasp]> {
+        Some(self)
+    }
+
     #[inline(always)]
     fn count(&self) -> usize {
         self.len()
@@ -52,6 +57,11 @@ impl GraspSource for [Grasp] {
 
 impl GraspSource for GraspColumns {
     #[inline(always)]
+    fn as_grasps(&self) -> Option<&[Grasp]> {
+        None
+    }
+
+    #[inline(always)]
     fn count(&self) -> usize {
         self.len()
     }
@@ -69,11 +79,16 @@ impl GraspSource for GraspColumns {
     #[inline(always)]
     fn set_cones(&self, cones: &mut ConeLanes, index: &Lane<usize>) {
         let (x, y, nx, ny) = self.columns();
+        let one = match self.frictions() {
+            Frictions::One(f) => Some(f.sin_cos()),
+            _ => None,
+        };
         for (l, &i) in index.iter().enumerate() {
-            let (sin, cos) = match self.frictions() {
-                Frictions::Each { sin, cos, .. } => (sin[i], cos[i]),
-                Frictions::One(f) => f.sin_cos(),
-                Frictions::Unset => (0.0, 1.0),
+            let (sin, cos) = match (one, self.frictions()) {
+                (Some(sin_cos), _) => sin_cos,
+                (None, Frictions::Each { sin, cos, .. }) => (sin[i], cos[i]),
+                // An empty set: never asked for cones.
+                (None, _) => (0.0, 1.0),
             };
             let contacts = [
                 [x[0][i], y[0][i], nx[0][i], ny[0][i]],
