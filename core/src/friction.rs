@@ -113,6 +113,7 @@ impl Friction {
     }
 
     /// `(sin a, cos a)`, computed once.
+    #[inline]
     pub fn sin_cos(&self) -> (f64, f64) {
         (self.sin, self.cos)
     }

@@ -39,11 +39,13 @@
 //! assert_eq!(wrench_test(&g).verdict, Verdict::ForceClosure);
 //! # Ok::<(), trigrasp_core::PolygonError>(())
 //! ```
-// One `unsafe` block in the crate: calling the AVX2 or AVX-512 copy of the batch path
-// after checking that the CPU has the feature (`Body::run`, `paper_batch.rs`).
+// One `unsafe` block in the crate: calling the AVX2 or AVX-512 copy of a batch path's
+// body after checking that the CPU has the feature (the `compiled_copies!` macro in
+// `batch_body.rs`, expanded once per batch body).
 #![deny(unsafe_code)]
 #![warn(missing_docs)]
 
+mod batch_body;
 mod capacity;
 mod cone;
 mod contact;

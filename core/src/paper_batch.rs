@@ -10,6 +10,7 @@ mod source;
 mod survivors;
 mod table;
 
+use crate::batch_body::{compiled_copies, Body};
 use crate::{Grasp, GraspColumns, Verdict, VerdictsLengthError};
 use cones::ContactLanes;
 use source::GraspSource;
@@ -61,7 +62,7 @@ pub(crate) type Lane<T> = [T; BATCH_LANES];
 /// ```
 pub fn paper_verdicts(grasps: &[Grasp], out: &mut [Verdict]) {
     assert_eq!(grasps.len(), out.len(), "one verdict per grasp");
-    Body::best().run(grasps, out);
+    run_grasps(Body::best(), grasps, out);
 }
 
 /// [`paper_verdicts`] reading [`GraspColumns`]: `out[n]` is
@@ -105,86 +106,12 @@ pub fn paper_verdicts_columns(
             verdicts: out.len(),
         });
     }
-    Body::best().run(grasps, out);
+    run_columns(Body::best(), grasps, out);
     Ok(())
 }
 
-/// The compiled copies of the batch path's body: the same code, compiled for wider
-/// vector instructions where the CPU has them (chosen at run time); the wrench batch
-/// path compiles its own body for the same copies.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum Body {
-    /// Baseline x86-64 (SSE2) or any other target.
-    Portable,
-    /// Four doubles per instruction.
-    Avx2,
-    /// Eight doubles per instruction, mask registers for the selects.
-    Avx512,
-}
-
-impl Body {
-    /// Every copy, from the slowest.
-    pub(crate) const ALL: [Body; 3] = [Body::Portable, Body::Avx2, Body::Avx512];
-
-    /// The fastest copy this CPU can run.
-    pub(crate) fn best() -> Body {
-        let best = Body::ALL.into_iter().rev().find(|b| b.supported());
-        best.unwrap_or(Body::Portable)
-    }
-
-    /// Whether this CPU can run the copy.
-    pub(crate) fn supported(self) -> bool {
-        match self {
-            Body::Portable => true,
-            #[cfg(target_arch = "x86_64")]
-            Body::Avx2 => std::arch::is_x86_feature_detected!("avx2"),
-            #[cfg(target_arch = "x86_64")]
-            Body::Avx512 => std::arch::is_x86_feature_detected!("avx512f"),
-            #[cfg(not(target_arch = "x86_64"))]
-            _ => false,
-        }
-    }
-
-    /// Runs the copy; a copy the CPU cannot run falls back to the portable one.
-    fn run<S: GraspSource + ?Sized>(self, grasps: &S, out: &mut [Verdict]) {
-        if !self.supported() {
-            return verdicts(grasps, out);
-        }
-        match self {
-            Body::Portable => verdicts(grasps, out),
-            #[cfg(target_arch = "x86_64")]
-            #[allow(unsafe_code)]
-            // SAFETY: the CPU has the copy's target feature (`supported`, just above), the
-            // one requirement of calling a `#[target_feature]` function.
-            _ => unsafe {
-                if self == Body::Avx512 {
-                    verdicts_avx512(grasps, out)
-                } else {
-                    verdicts_avx2(grasps, out)
-                }
-            },
-            #[cfg(not(target_arch = "x86_64"))]
-            _ => verdicts(grasps, out),
-        }
-    }
-}
-
-/// [`verdicts`] compiled for AVX2 (four doubles per instruction instead of SSE2's two).
-/// The results are the same bit for bit: the same IEEE operations in the same order
-/// (Rust never fuses a multiply and an add on its own).
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn verdicts_avx2<S: GraspSource + ?Sized>(grasps: &S, out: &mut [Verdict]) {
-    verdicts(grasps, out);
-}
-
-/// [`verdicts`] compiled for AVX-512 (a lane of [`BATCH_LANES`] doubles in one register,
-/// and mask registers for the selects), bit for bit the same results as [`verdicts_avx2`].
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f")]
-fn verdicts_avx512<S: GraspSource + ?Sized>(grasps: &S, out: &mut [Verdict]) {
-    verdicts(grasps, out);
-}
+compiled_copies!(run_grasps, &[Grasp], verdicts::<[Grasp]>);
+compiled_copies!(run_columns, &GraspColumns, verdicts::<GraspColumns>);
 
 /// The body of [`paper_verdicts`] and [`paper_verdicts_columns`], inlined into each
 /// compiled variant (`out` has one verdict per grasp).
@@ -312,17 +239,17 @@ mod tests {
         assert!(each.one_friction().is_none() && one.one_friction().is_some());
         for body in Body::ALL.into_iter().filter(|b| b.supported()) {
             let mut out = vec![Verdict::Marginal; grasps.len()];
-            body.run(&grasps[..], &mut out);
+            run_grasps(body, &grasps[..], &mut out);
             for ((g, a), b) in grasps.iter().zip(&out).zip(&scalar) {
                 assert_eq!(a, b, "{body:?} {g:?}");
             }
             let mut out = vec![Verdict::Marginal; grasps.len()];
-            body.run(&each, &mut out);
+            run_columns(body, &each, &mut out);
             for ((g, a), b) in grasps.iter().zip(&out).zip(&scalar) {
                 assert_eq!(a, b, "columns, {body:?} {g:?}");
             }
             let mut out = vec![Verdict::Marginal; at_10.len()];
-            body.run(&one, &mut out);
+            run_columns(body, &one, &mut out);
             for ((g, a), b) in at_10.iter().zip(&out).zip(scalar.iter().step_by(2)) {
                 assert_eq!(a, b, "columns at 10°, {body:?} {g:?}");
             }

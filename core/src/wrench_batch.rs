@@ -7,7 +7,8 @@
 mod lanes;
 mod pairs;
 
-use crate::paper_batch::{Body, BATCH_LANES};
+use crate::batch_body::{compiled_copies, Body};
+use crate::paper_batch::BATCH_LANES;
 use crate::predicate::triple_signs;
 use crate::{wrench_verdict, Grasp, Verdict};
 use lanes::WrenchLanes;
@@ -59,44 +60,7 @@ pub fn wrench_verdicts(grasps: &[Grasp], out: &mut [Verdict]) {
     run(Body::best(), grasps, out);
 }
 
-/// Runs one compiled copy of the body; a copy the CPU cannot run falls back to the
-/// portable one.
-fn run(body: Body, grasps: &[Grasp], out: &mut [Verdict]) {
-    if !body.supported() {
-        return verdicts(grasps, out);
-    }
-    match body {
-        Body::Portable => verdicts(grasps, out),
-        #[cfg(target_arch = "x86_64")]
-        #[allow(unsafe_code)]
-        // SAFETY: the CPU has the copy's target feature (`supported`, just above), the
-        // one requirement of calling a `#[target_feature]` function.
-        _ => unsafe {
-            if body == Body::Avx512 {
-                verdicts_avx512(grasps, out)
-            } else {
-                verdicts_avx2(grasps, out)
-            }
-        },
-        #[cfg(not(target_arch = "x86_64"))]
-        _ => verdicts(grasps, out),
-    }
-}
-
-/// [`verdicts`] compiled for AVX2. The results are the same bit for bit: the same IEEE
-/// operations in the same order (Rust never fuses a multiply and an add on its own).
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn verdicts_avx2(grasps: &[Grasp], out: &mut [Verdict]) {
-    verdicts(grasps, out);
-}
-
-/// [`verdicts`] compiled for AVX-512, bit for bit the same results.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f")]
-fn verdicts_avx512(grasps: &[Grasp], out: &mut [Verdict]) {
-    verdicts(grasps, out);
-}
+compiled_copies!(run, &[Grasp], verdicts);
 
 /// The body of [`wrench_verdicts`], inlined into each compiled variant.
 #[inline(always)]

@@ -1,0 +1,80 @@
+//! The compiled copies of the batch paths: each body is compiled for the baseline
+//! x86-64 (SSE2), AVX2 and AVX-512, and the fastest copy the CPU can run is chosen at
+//! run time. Every copy performs the same IEEE operations in the same order (Rust never
+//! fuses a multiply and an add on its own), so their results are identical.
+
+/// The compiled copies of a batch body.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Body {
+    /// Baseline x86-64 (SSE2) or any other target.
+    Portable,
+    /// Four doubles per instruction.
+    Avx2,
+    /// Eight doubles per instruction, mask registers for the selects.
+    Avx512,
+}
+
+impl Body {
+    /// Every copy, from the slowest.
+    pub(crate) const ALL: [Body; 3] = [Body::Portable, Body::Avx2, Body::Avx512];
+
+    /// The fastest copy this CPU can run.
+    pub(crate) fn best() -> Body {
+        let best = Body::ALL.into_iter().rev().find(|b| b.supported());
+        best.unwrap_or(Body::Portable)
+    }
+
+    /// Whether this CPU can run the copy.
+    pub(crate) fn supported(self) -> bool {
+        match self {
+            Body::Portable => true,
+            #[cfg(target_arch = "x86_64")]
+            Body::Avx2 => std::arch::is_x86_feature_detected!("avx2"),
+            #[cfg(target_arch = "x86_64")]
+            Body::Avx512 => std::arch::is_x86_feature_detected!("avx512f"),
+            #[cfg(not(target_arch = "x86_64"))]
+            _ => false,
+        }
+    }
+}
+
+/// Defines `fn $run(copy: Body, input: $input, out: &mut [Verdict])`, which runs the
+/// body `$body` (an `#[inline(always)]` function of the same signature without `copy`)
+/// compiled for `copy`: the AVX2 and AVX-512 copies are functions of the module that
+/// expands it, beside the body, as if written there; a copy the CPU cannot run falls
+/// back to the portable one.
+macro_rules! compiled_copies {
+    ($run:ident, $input:ty, $body:path) => {
+        fn $run(copy: $crate::batch_body::Body, input: $input, out: &mut [$crate::Verdict]) {
+            /// The body compiled for AVX2 (four doubles per instruction).
+            #[cfg(target_arch = "x86_64")]
+            #[target_feature(enable = "avx2")]
+            fn avx2(input: $input, out: &mut [$crate::Verdict]) {
+                $body(input, out)
+            }
+            /// The body compiled for AVX-512 (eight doubles per instruction, mask
+            /// registers for the selects).
+            #[cfg(target_arch = "x86_64")]
+            #[target_feature(enable = "avx512f")]
+            fn avx512(input: $input, out: &mut [$crate::Verdict]) {
+                $body(input, out)
+            }
+            use $crate::batch_body::Body;
+            match copy {
+                #[cfg(target_arch = "x86_64")]
+                #[allow(unsafe_code)]
+                // SAFETY: the CPU has the copy's target feature (`supported`), the one
+                // requirement of calling a `#[target_feature]` function.
+                Body::Avx2 | Body::Avx512 if copy.supported() => unsafe {
+                    if copy == Body::Avx512 {
+                        avx512(input, out)
+                    } else {
+                        avx2(input, out)
+                    }
+                },
+                _ => $body(input, out),
+            }
+        }
+    };
+}
+pub(crate) use compiled_copies;
