@@ -101,29 +101,40 @@ pub fn analyze_selected(
         header,
         columns,
     } = GraspCsv::open(input, file)?;
-    let mut writer = csv::Writer::from_writer(output);
+    let mut output = output;
     let out_label = "<output>";
     let mut header_out = selection.names();
     if robust.is_some() {
         header_out.extend(ROBUST_COLUMNS);
     }
-    writer
+    let mut header_bytes = csv::Writer::from_writer(Vec::new());
+    header_bytes
         .write_record(header_out)
         .map_err(|e| Error::io(out_label, e.into()))?;
+    let header_bytes = header_bytes
+        .into_inner()
+        .map_err(|e| Error::io(out_label, e.into_error()))?;
+    output
+        .write_all(&header_bytes)
+        .map_err(|e| Error::io(out_label, csv::Error::from(e).into()))?;
     // A pipeline of three stages over two record buffers: while the pool evaluates
     // batch k, this thread writes batch k - 1's rows and reads batch k + 1 (records
     // reused, not reallocated per row). Errors come as without the pipeline: a batch's
     // rows are written (their errors reported) before a later batch's read error, and a
-    // read error stops its own batch before any of it is evaluated.
+    // read error stops its own batch before any of it is evaluated. The pool formats
+    // the rows too: this thread writes whole pieces of CSV text.
     let (mut current, mut next) = (Batch::default(), Batch::default());
     let mut read: Result<bool, Error> = current.read(&mut reader, file);
-    let mut previous: Vec<Result<Vec<String>, Error>> = Vec::new();
+    let mut previous: Vec<Piece> = Vec::new();
     let mut written = 0u64;
-    let mut write = |rows: Vec<Result<Vec<String>, Error>>| -> Result<(), Error> {
-        for r in rows {
-            writer
-                .write_record(&r?)
-                .map_err(|e| Error::io(out_label, e.into()))?;
+    let mut write = |pieces: Vec<Piece>| -> Result<(), Error> {
+        for p in pieces {
+            output
+                .write_all(&p.text)
+                .map_err(|e| Error::io(out_label, csv::Error::from(e).into()))?;
+            if let Some(e) = p.error {
+                return Err(e);
+            }
         }
         Ok(())
     };
@@ -163,7 +174,7 @@ pub fn analyze_selected(
         read = next_read;
         std::mem::swap(&mut current, &mut next);
     }
-    writer.flush().map_err(|e| Error::io(out_label, e))?;
+    output.flush().map_err(|e| Error::io(out_label, e))?;
     Ok(written)
 }
 
@@ -196,7 +207,14 @@ impl Batch {
     }
 }
 
-/// The output fields of `rows` (data rows `first..` of the file), in parallel.
+/// The CSV text of a piece of consecutive output rows: the rows before the piece's first
+/// error, then that error.
+struct Piece {
+    text: Vec<u8>,
+    error: Option<Error>,
+}
+
+/// The output rows of `rows` (data rows `first..` of the file), formatted in parallel.
 fn evaluate(
     rows: &[(u64, csv::StringRecord)],
     first: u64,
@@ -205,11 +223,11 @@ fn evaluate(
     file: &str,
     selection: &ColumnSelection,
     robust: Option<&RobustEvaluator>,
-) -> Vec<Result<Vec<String>, Error>> {
+) -> Vec<Piece> {
     let piece = if robust.is_some() { 1 } else { PIECE_ROWS };
     rows.par_chunks(piece)
         .enumerate()
-        .flat_map_iter(|(p, chunk)| {
+        .map(|(p, chunk)| {
             let parsed: Vec<Result<GraspRow, Error>> = chunk
                 .iter()
                 .map(|(line, record)| {
@@ -229,23 +247,60 @@ fn evaluate(
                 .collect();
             let grasps: Vec<Grasp> = parsed.iter().flatten().map(|r| r.grasp).collect();
             let mut known = selection.known_verdicts(&grasps).into_iter();
-            parsed.into_iter().enumerate().map(move |(k, row)| {
-                let row = row?;
-                let known = known.next().unwrap_or_default();
-                let mut out = selection.fields_given(&row.id, &row.grasp, &row.torque, known);
-                if let Some(r) = robust {
-                    let line = chunk[k].0;
-                    let p = r
-                        .evaluate(&row.grasp, first + (p * piece + k) as u64)
+            let mut out = csv::Writer::from_writer(Vec::with_capacity(64 * chunk.len()));
+            let mut buf = String::new();
+            let mut error = None;
+            for (k, row) in parsed.into_iter().enumerate() {
+                match format_row(row, selection, &mut known, &mut out, &mut buf, |g| {
+                    let Some(r) = robust else { return Ok(None) };
+                    r.evaluate(g, first + (p * piece + k) as u64)
+                        .map(|p| Some(robust_fields(&p)))
                         .map_err(|e| Error::Line {
                             file: file.to_string(),
-                            line,
+                            line: chunk[k].0,
                             problem: e.to_string(),
-                        })?;
-                    out.extend(robust_fields(&p));
+                        })
+                }) {
+                    Ok(()) => {}
+                    Err(e) => {
+                        error = Some(e);
+                        break;
+                    }
                 }
-                Ok(out)
-            })
+            }
+            let text = out.into_inner().map_err(|e| e.into_error());
+            match text {
+                Ok(text) => Piece { text, error },
+                Err(e) => Piece {
+                    text: Vec::new(),
+                    error: Some(Error::io("<output>", csv::Error::from(e).into())),
+                },
+            }
         })
         .collect()
+}
+
+/// Writes one output row to `out`: the selected fields, then those of `p_fc` if
+/// `robust_fields` gives them.
+fn format_row(
+    row: Result<GraspRow, Error>,
+    selection: &ColumnSelection,
+    known: &mut impl Iterator<Item = crate::evaluate::KnownVerdicts>,
+    out: &mut csv::Writer<Vec<u8>>,
+    buf: &mut String,
+    robust_fields: impl FnOnce(&Grasp) -> Result<Option<[String; 3]>, Error>,
+) -> Result<(), Error> {
+    let row = row?;
+    let known = known.next().unwrap_or_default();
+    let extra = robust_fields(&row.grasp)?;
+    let io = |e: csv::Error| Error::io("<output>", e.into());
+    selection
+        .write_fields_given(&row.id, &row.grasp, &row.torque, known, out, buf)
+        .map_err(io)?;
+    if let Some(extra) = extra {
+        out.write_record(extra).map_err(io)?;
+    } else {
+        out.write_record(None::<&[u8]>).map_err(io)?;
+    }
+    Ok(())
 }

@@ -175,6 +175,46 @@ impl ColumnSelection {
         frame: &TorqueFrame,
         known: KnownVerdicts,
     ) -> Vec<String> {
+        let mut fields = Vec::with_capacity(self.columns.len());
+        self.each_field(id, grasp, frame, known, &mut String::new(), |f| {
+            fields.push(f.to_string())
+        });
+        fields
+    }
+
+    /// [`ColumnSelection::fields_given`], written as the fields of one CSV record to `out`
+    /// (the record not terminated), the numbers formatted in `buf` (reused: no allocation
+    /// per field); the same texts, byte for byte.
+    pub(crate) fn write_fields_given<W: std::io::Write>(
+        &self,
+        id: &str,
+        grasp: &Grasp,
+        frame: &TorqueFrame,
+        known: KnownVerdicts,
+        out: &mut csv::Writer<W>,
+        buf: &mut String,
+    ) -> csv::Result<()> {
+        let mut result = Ok(());
+        self.each_field(id, grasp, frame, known, buf, |f| {
+            if result.is_ok() {
+                result = out.write_field(f);
+            }
+        });
+        result
+    }
+
+    /// Calls `emit` with the text of each selected field in order, numbers and verdicts
+    /// formatted by `Display` (as `to_string` does) in `buf`.
+    fn each_field(
+        &self,
+        id: &str,
+        grasp: &Grasp,
+        frame: &TorqueFrame,
+        known: KnownVerdicts,
+        buf: &mut String,
+        mut emit: impl FnMut(&str),
+    ) {
+        use std::fmt::Write as _;
         let outcome = self.has(MEASURE).then(|| paper_test(grasp));
         let paper = self.has(PAPER).then(|| match &outcome {
             Some(p) => p.verdict,
@@ -188,23 +228,26 @@ impl ColumnSelection {
         let epsilon = (self.has(EPSILON) || self.has(EPSILON_LINF))
             .then(|| wrench.map(|v| ferrari_canny_with_verdict(grasp, frame, v)))
             .flatten();
-        self.columns
-            .iter()
-            .map(|&c| match c {
-                ID => id.to_string(),
-                PAPER => paper.map(|v| v.to_string()).unwrap_or_default(),
-                WRENCH => wrench.map(|v| v.to_string()).unwrap_or_default(),
-                MARGIN => test.map(|t| t.margin.to_string()).unwrap_or_default(),
-                MEASURE => outcome
+        for &c in &self.columns {
+            buf.clear();
+            // Writing into a String cannot fail.
+            let _ = match c {
+                ID => buf.write_str(id),
+                PAPER => paper.map_or(Ok(()), |v| write!(buf, "{v}")),
+                WRENCH => wrench.map_or(Ok(()), |v| write!(buf, "{v}")),
+                MARGIN => test
                     .as_ref()
-                    .map(|p| paper_measure(grasp, p).alpha_deg.to_string())
-                    .unwrap_or_default(),
-                EPSILON => epsilon.map(|e| e.l1.to_string()).unwrap_or_default(),
-                EPSILON_LINF => epsilon.map(|e| e.linf.to_string()).unwrap_or_default(),
-                CRITICAL => critical_half_angle_deg(grasp).to_string(),
+                    .map_or(Ok(()), |t| write!(buf, "{}", t.margin)),
+                MEASURE => outcome.as_ref().map_or(Ok(()), |p| {
+                    write!(buf, "{}", paper_measure(grasp, p).alpha_deg)
+                }),
+                EPSILON => epsilon.map_or(Ok(()), |e| write!(buf, "{}", e.l1)),
+                EPSILON_LINF => epsilon.map_or(Ok(()), |e| write!(buf, "{}", e.linf)),
+                CRITICAL => write!(buf, "{}", critical_half_angle_deg(grasp)),
                 // Every index comes from ANALYZE_OUTPUT_COLUMNS.
-                _ => String::new(),
-            })
-            .collect()
+                _ => Ok(()),
+            };
+            emit(buf);
+        }
     }
 }
