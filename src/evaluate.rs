@@ -4,6 +4,7 @@
 //! friction error (`robustness`), the best grasp of a polygon (`best`).
 
 pub(crate) mod analyze;
+pub(crate) mod analyze_read;
 pub(crate) mod best;
 pub(crate) mod check;
 pub(crate) mod evaluation;

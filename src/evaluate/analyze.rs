@@ -5,10 +5,12 @@ use std::io::{Read, Write};
 use rayon::prelude::*;
 use trigrasp_core::Grasp;
 
+use crate::evaluate::analyze_read::{Batch, Rows};
 use crate::evaluate::ColumnSelection;
 use crate::evaluate::{robust_fields, RobustEvaluator};
-use crate::input::bounded::csv_error;
+use crate::input::bounded::csv_error_after;
 use crate::input::csvrow::{Columns, GraspCsv, GraspRow};
+use crate::input::raw_lines::Recording;
 use crate::output::columns::ROBUST_COLUMNS;
 use crate::{output::Progress, Error};
 
@@ -97,10 +99,11 @@ pub fn analyze_selected(
     robust: Option<&RobustEvaluator>,
 ) -> Result<u64, Error> {
     let GraspCsv {
-        mut reader,
+        reader,
         header,
         columns,
-    } = GraspCsv::open(input, file)?;
+    } = GraspCsv::open(Recording::new(input), file)?;
+    let mut reader = Rows::after_header(reader);
     let mut output = output;
     let out_label = "<output>";
     let mut header_out = selection.names();
@@ -117,18 +120,21 @@ pub fn analyze_selected(
     output
         .write_all(&header_bytes)
         .map_err(|e| Error::io(out_label, csv::Error::from(e).into()))?;
-    // A pipeline of three stages over two record buffers: while the pool evaluates
-    // batch k, this thread writes batch k - 1's rows and reads batch k + 1 (records
+    // A pipeline of three stages over two batch buffers: while the pool evaluates
+    // batch k, this thread writes batch k - 1's rows and reads batch k + 1 (buffers
     // reused, not reallocated per row). Errors come as without the pipeline: a batch's
     // rows are written (their errors reported) before a later batch's read error, and a
-    // read error stops its own batch before any of it is evaluated. The pool formats
-    // the rows too: this thread writes whole pieces of CSV text.
+    // read error stops its own batch before any of it is evaluated (a raw batch's read
+    // errors, invalid UTF-8, are found by the pool: the batch is then written as its
+    // first one). The pool tokenises raw batches and formats the rows: this thread
+    // only cuts the input at line ends and writes whole pieces of CSV text.
     let (mut current, mut next) = (Batch::default(), Batch::default());
-    let mut read: Result<bool, Error> = current.read(&mut reader, file);
-    let mut previous: Vec<Piece> = Vec::new();
+    let piece = if robust.is_some() { 1 } else { PIECE_ROWS };
+    let mut read: Result<bool, Error> = reader.read(BATCH_ROWS, piece, &mut current, file);
+    let mut previous: Result<Vec<Piece>, Error> = Ok(Vec::new());
     let mut written = 0u64;
-    let mut write = |pieces: Vec<Piece>| -> Result<(), Error> {
-        for p in pieces {
+    let mut write = |pieces: Result<Vec<Piece>, Error>| -> Result<(), Error> {
+        for p in pieces? {
             output
                 .write_all(&p.text)
                 .map_err(|e| Error::io(out_label, csv::Error::from(e).into()))?;
@@ -142,25 +148,32 @@ pub fn analyze_selected(
         let more = match read {
             Ok(more) => more,
             Err(e) => {
-                write(std::mem::take(&mut previous))?;
+                write(std::mem::replace(&mut previous, Ok(Vec::new())))?;
                 return Err(e);
             }
         };
         if current.len == 0 {
-            write(std::mem::take(&mut previous))?;
+            write(std::mem::replace(&mut previous, Ok(Vec::new())))?;
             break;
         }
         let first = written;
-        let rows = &current.records[..current.len];
-        let mut results = Vec::new();
-        let done = std::mem::take(&mut previous);
+        let batch = &current;
+        let mut results = Ok(Vec::new());
+        let done = std::mem::replace(&mut previous, Ok(Vec::new()));
         let (wrote, next_read) = rayon::in_place_scope(|s| {
             s.spawn(|_| {
-                results = evaluate(rows, first, &header, &columns, file, selection, robust)
+                let e = Evaluation {
+                    header: &header,
+                    columns: &columns,
+                    file,
+                    selection,
+                    robust,
+                };
+                results = e.batch(batch, first, piece)
             });
             let wrote = write(done);
             let next_read = if more {
-                next.read(&mut reader, file)
+                reader.read(BATCH_ROWS, piece, &mut next, file)
             } else {
                 next.len = 0;
                 Ok(false)
@@ -178,35 +191,6 @@ pub fn analyze_selected(
     Ok(written)
 }
 
-/// Up to [`BATCH_ROWS`] records with their line numbers; `len` of them are this batch's.
-#[derive(Default)]
-struct Batch {
-    records: Vec<(u64, csv::StringRecord)>,
-    len: usize,
-}
-
-impl Batch {
-    /// Reads the next batch over the old one; whether more rows may follow.
-    fn read<R: Read>(&mut self, reader: &mut csv::Reader<R>, file: &str) -> Result<bool, Error> {
-        self.len = 0;
-        while self.len < BATCH_ROWS {
-            if self.records.len() == self.len {
-                self.records.push((0, csv::StringRecord::new()));
-            }
-            let (line, record) = &mut self.records[self.len];
-            match reader.read_record(record) {
-                Ok(true) => {
-                    *line = record.position().map_or(0, |p| p.line());
-                    self.len += 1;
-                }
-                Ok(false) => return Ok(false),
-                Err(e) => return Err(csv_error(file, &e)),
-            }
-        }
-        Ok(true)
-    }
-}
-
 /// The CSV text of a piece of consecutive output rows: the rows before the piece's first
 /// error, then that error.
 struct Piece {
@@ -214,70 +198,111 @@ struct Piece {
     error: Option<Error>,
 }
 
-/// The output rows of `rows` (data rows `first..` of the file), formatted in parallel.
-fn evaluate(
-    rows: &[(u64, csv::StringRecord)],
-    first: u64,
-    header: &csv::StringRecord,
-    columns: &Columns,
-    file: &str,
-    selection: &ColumnSelection,
-    robust: Option<&RobustEvaluator>,
-) -> Vec<Piece> {
-    let piece = if robust.is_some() { 1 } else { PIECE_ROWS };
-    rows.par_chunks(piece)
-        .enumerate()
-        .map(|(p, chunk)| {
-            let parsed: Vec<Result<GraspRow, Error>> = chunk
-                .iter()
-                .map(|(line, record)| {
-                    if record.len() != header.len() {
-                        return Err(Error::Line {
-                            file: file.to_string(),
-                            line: *line,
-                            problem: format!(
-                                "{} fields, the header has {}",
-                                record.len(),
-                                header.len()
-                            ),
-                        });
-                    }
-                    columns.parse(record, file, *line)
+/// What evaluating a batch needs.
+struct Evaluation<'a> {
+    header: &'a csv::StringRecord,
+    columns: &'a Columns,
+    file: &'a str,
+    selection: &'a ColumnSelection,
+    robust: Option<&'a RobustEvaluator<'a>>,
+}
+
+impl Evaluation<'_> {
+    /// The output rows of `batch` (data rows `first..` of the file), formatted in
+    /// parallel, in pieces of `piece` rows; the batch's first read error (invalid UTF-8
+    /// in a raw batch) instead if it has one.
+    fn batch(&self, batch: &Batch, first: u64, piece: usize) -> Result<Vec<Piece>, Error> {
+        if !batch.is_raw {
+            let rows = &batch.records[..batch.len];
+            return Ok(rows
+                .par_chunks(piece)
+                .enumerate()
+                .map(|(p, chunk)| {
+                    let parsed = chunk.iter().map(|(line, r)| (*line, self.parse(*line, r)));
+                    self.piece(parsed.collect(), first + (p * piece) as u64)
                 })
-                .collect();
-            let grasps: Vec<Grasp> = parsed.iter().flatten().map(|r| r.grasp).collect();
-            let mut known = selection.known_verdicts(&grasps).into_iter();
-            let mut out = csv::Writer::from_writer(Vec::with_capacity(64 * chunk.len()));
-            let mut buf = String::new();
-            let mut error = None;
-            for (k, row) in parsed.into_iter().enumerate() {
-                match format_row(row, selection, &mut known, &mut out, &mut buf, |g| {
-                    let Some(r) = robust else { return Ok(None) };
-                    r.evaluate(g, first + (p * piece + k) as u64)
-                        .map(|p| Some(robust_fields(&p)))
-                        .map_err(|e| Error::Line {
-                            file: file.to_string(),
-                            line: chunk[k].0,
-                            problem: e.to_string(),
-                        })
-                }) {
-                    Ok(()) => {}
-                    Err(e) => {
-                        error = Some(e);
-                        break;
+                .collect());
+        }
+        let raw = &batch.raw;
+        let pieces: Vec<Result<Piece, Error>> = raw
+            .cuts
+            .par_windows(2)
+            .enumerate()
+            .map(|(p, cut)| {
+                // Each row is one line: the piece starts this many lines into the file.
+                let lines = raw.lines_before + (p * piece) as u64;
+                let mut reader = csv::ReaderBuilder::new()
+                    .has_headers(false)
+                    .flexible(true)
+                    .from_reader(&raw.bytes[cut[0]..cut[1]]);
+                let mut record = csv::StringRecord::new();
+                let mut parsed = Vec::with_capacity(piece);
+                loop {
+                    match reader.read_record(&mut record) {
+                        Ok(true) => {
+                            let line = record.position().map_or(0, |p| p.line()) + lines;
+                            parsed.push((line, self.parse(line, &record)));
+                        }
+                        Ok(false) => break,
+                        Err(e) => return Err(csv_error_after(self.file, &e, lines)),
                     }
                 }
+                Ok(self.piece(parsed, first + (p * piece) as u64))
+            })
+            .collect();
+        pieces.into_iter().collect()
+    }
+
+    /// One record (on `line`) parsed.
+    fn parse(&self, line: u64, record: &csv::StringRecord) -> Result<GraspRow, Error> {
+        if record.len() != self.header.len() {
+            return Err(Error::Line {
+                file: self.file.to_string(),
+                line,
+                problem: format!(
+                    "{} fields, the header has {}",
+                    record.len(),
+                    self.header.len()
+                ),
+            });
+        }
+        self.columns.parse(record, self.file, line)
+    }
+
+    /// The output rows of `parsed` (data rows `first..` of the file).
+    fn piece(&self, parsed: Vec<(u64, Result<GraspRow, Error>)>, first: u64) -> Piece {
+        let grasps: Vec<Grasp> = parsed.iter().flat_map(|r| &r.1).map(|r| r.grasp).collect();
+        let mut known = self.selection.known_verdicts(&grasps).into_iter();
+        let mut out = csv::Writer::from_writer(Vec::with_capacity(64 * parsed.len()));
+        let mut buf = String::new();
+        let mut error = None;
+        for (k, (line, row)) in parsed.into_iter().enumerate() {
+            let robust = |g: &Grasp| -> Result<Option<[String; 3]>, Error> {
+                let Some(r) = self.robust else {
+                    return Ok(None);
+                };
+                r.evaluate(g, first + k as u64)
+                    .map(|p| Some(robust_fields(&p)))
+                    .map_err(|e| Error::Line {
+                        file: self.file.to_string(),
+                        line,
+                        problem: e.to_string(),
+                    })
+            };
+            if let Err(e) = format_row(row, self.selection, &mut known, &mut out, &mut buf, robust)
+            {
+                error = Some(e);
+                break;
             }
-            let text = out.into_inner().map_err(|e| e.into_error());
-            match text {
-                Ok(text) => Piece { text, error },
-                Err(e) => Piece {
-                    text: Vec::new(),
-                    error: Some(Error::io("<output>", csv::Error::from(e).into())),
-                },
-            }
-        })
-        .collect()
+        }
+        match out.into_inner() {
+            Ok(text) => Piece { text, error },
+            Err(e) => Piece {
+                text: Vec::new(),
+                error: Some(Error::io("<output>", e.into_error())),
+            },
+        }
+    }
 }
 
 /// Writes one output row to `out`: the selected fields, then those of `p_fc` if

@@ -59,6 +59,11 @@ impl<R: Read> RecordBound<R> {
             record_line: 1,
         }
     }
+
+    /// The wrapped reader.
+    pub(crate) fn into_inner(self) -> R {
+        self.inner
+    }
 }
 
 impl<R: Read> Read for RecordBound<R> {
@@ -96,16 +101,22 @@ impl<R: Read> Read for RecordBound<R> {
 
 /// One line from a CSV reader error.
 pub(crate) fn csv_error(file: &str, e: &csv::Error) -> Error {
+    csv_error_after(file, e, 0)
+}
+
+/// [`csv_error`] of a reader that started `lines` lines into the file: its line numbers
+/// (those it knows) moved by `lines`.
+pub(crate) fn csv_error_after(file: &str, e: &csv::Error, lines: u64) -> Error {
     if let csv::ErrorKind::Io(io) = e.kind() {
         if let Some(t) = io.get_ref().and_then(|x| x.downcast_ref::<RecordTooLong>()) {
             return Error::Line {
                 file: file.to_string(),
-                line: t.line,
+                line: t.line + lines,
                 problem: format!("a record longer than {} bytes", t.max),
             };
         }
     }
-    let line = e.position().map_or(0, |p| p.line());
+    let line = e.position().map_or(0, |p| p.line() + lines);
     let problem = match e.kind() {
         csv::ErrorKind::Utf8 { .. } => "invalid UTF-8".to_string(),
         csv::ErrorKind::Io(io) => io.to_string(),
