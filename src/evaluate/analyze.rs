@@ -23,6 +23,10 @@ pub const BATCH_ROWS: usize = 16_384;
 /// milliseconds: spread over the threads row by row).
 const PIECE_ROWS: usize = 256;
 
+/// Pieces of raw lines tokenised by one task (one CSV reader each, which is costly to
+/// build); one row per task with `p_fc`.
+const TASK_PIECES: usize = 8;
+
 /// Reads grasp rows from `input` and writes one output row per input row, in input order.
 ///
 /// Stops at the first bad row with an error naming `file`, the line and the field;
@@ -130,7 +134,12 @@ pub fn analyze_selected(
     // only cuts the input at line ends and writes whole pieces of CSV text.
     let (mut current, mut next) = (Batch::default(), Batch::default());
     let piece = if robust.is_some() { 1 } else { PIECE_ROWS };
-    let mut read: Result<bool, Error> = reader.read(BATCH_ROWS, piece, &mut current, file);
+    let task = if robust.is_some() {
+        1
+    } else {
+        PIECE_ROWS * TASK_PIECES
+    };
+    let mut read: Result<bool, Error> = reader.read(BATCH_ROWS, task, &mut current, file);
     let mut previous: Result<Vec<Piece>, Error> = Ok(Vec::new());
     let mut written = 0u64;
     let mut write = |pieces: Result<Vec<Piece>, Error>| -> Result<(), Error> {
@@ -169,11 +178,11 @@ pub fn analyze_selected(
                     selection,
                     robust,
                 };
-                results = e.batch(batch, first, piece)
+                results = e.batch(batch, first, piece, task)
             });
             let wrote = write(done);
             let next_read = if more {
-                reader.read(BATCH_ROWS, piece, &mut next, file)
+                reader.read(BATCH_ROWS, task, &mut next, file)
             } else {
                 next.len = 0;
                 Ok(false)
@@ -209,9 +218,15 @@ struct Evaluation<'a> {
 
 impl Evaluation<'_> {
     /// The output rows of `batch` (data rows `first..` of the file), formatted in
-    /// parallel, in pieces of `piece` rows; the batch's first read error (invalid UTF-8
-    /// in a raw batch) instead if it has one.
-    fn batch(&self, batch: &Batch, first: u64, piece: usize) -> Result<Vec<Piece>, Error> {
+    /// parallel, in pieces of `piece` rows (raw lines tokenised `task` rows at a time);
+    /// the batch's first read error (invalid UTF-8 in a raw batch) instead if it has one.
+    fn batch(
+        &self,
+        batch: &Batch,
+        first: u64,
+        piece: usize,
+        task: usize,
+    ) -> Result<Vec<Piece>, Error> {
         if !batch.is_raw {
             let rows = &batch.records[..batch.len];
             return Ok(rows
@@ -224,19 +239,19 @@ impl Evaluation<'_> {
                 .collect());
         }
         let raw = &batch.raw;
-        let pieces: Vec<Result<Piece, Error>> = raw
+        let tasks: Vec<Result<Vec<Piece>, Error>> = raw
             .cuts
             .par_windows(2)
             .enumerate()
-            .map(|(p, cut)| {
-                // Each row is one line: the piece starts this many lines into the file.
-                let lines = raw.lines_before + (p * piece) as u64;
+            .map(|(t, cut)| {
+                // Each row is one line: the task starts this many lines into the file.
+                let lines = raw.lines_before + (t * task) as u64;
                 let mut reader = csv::ReaderBuilder::new()
                     .has_headers(false)
                     .flexible(true)
                     .from_reader(&raw.bytes[cut[0]..cut[1]]);
                 let mut record = csv::StringRecord::new();
-                let mut parsed = Vec::with_capacity(piece);
+                let mut parsed = Vec::with_capacity(task);
                 loop {
                     match reader.read_record(&mut record) {
                         Ok(true) => {
@@ -247,10 +262,23 @@ impl Evaluation<'_> {
                         Err(e) => return Err(csv_error_after(self.file, &e, lines)),
                     }
                 }
-                Ok(self.piece(parsed, first + (p * piece) as u64))
+                let mut pieces = Vec::with_capacity(parsed.len().div_ceil(piece));
+                let mut start = first + (t * task) as u64;
+                while !parsed.is_empty() {
+                    let rest = parsed.split_off(piece.min(parsed.len()));
+                    let rows = parsed.len() as u64;
+                    pieces.push(self.piece(parsed, start));
+                    start += rows;
+                    parsed = rest;
+                }
+                Ok(pieces)
             })
             .collect();
-        pieces.into_iter().collect()
+        let mut pieces = Vec::with_capacity(raw.rows.div_ceil(piece));
+        for t in tasks {
+            pieces.extend(t?);
+        }
+        Ok(pieces)
     }
 
     /// One record (on `line`) parsed.

@@ -35,7 +35,9 @@ pub(crate) struct Batch {
 
 impl<R: Read> Rows<R> {
     /// The rows after the header of `reader` (a reader over a [`Recording`] of the
-    /// input): raw lines unless the header's end cannot be told apart from them.
+    /// input), as raw lines from the byte after the header: what the CSV reader read
+    /// ahead of it, then the rest of the input. (A header ended by CRLF leaves its `\n`
+    /// first, a blank line: the first batch is then not plain.)
     pub(crate) fn after_header(reader: csv::Reader<RecordBound<Recording<R>>>) -> Self {
         let end = reader.position().byte() as usize;
         let (inner, seen) = reader.into_inner().into_inner().into_parts();
