@@ -78,3 +78,40 @@ macro_rules! compiled_copies {
     };
 }
 pub(crate) use compiled_copies;
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use crate::{paper_trapezoid, Contact, Friction, Grasp};
+    use nalgebra::{Point2, Vector2};
+
+    /// 100,000 grasps for the compiled copies' tests: even ones on the paper's trapezoid
+    /// at 10°, odd ones free in the unit square at a half-angle uniform in `degrees`.
+    pub(crate) fn grasps(seed: u64, (lo, hi): (f64, f64)) -> Vec<Grasp> {
+        let mut uniform = crate::predicate::tests::stream(seed);
+        let mut next = || (uniform() + 1.0) / 2.0;
+        let t = paper_trapezoid();
+        (0..100_000)
+            .map(|n| {
+                let deg = if n % 2 == 0 {
+                    10.0
+                } else {
+                    lo + (hi - lo) * next()
+                };
+                let c = [(); 3].map(|_| {
+                    if n % 2 == 0 {
+                        loop {
+                            if let Ok(c) = t.contact_at_arc(next() * t.perimeter()) {
+                                break c;
+                            }
+                        }
+                    } else {
+                        let a = next() * std::f64::consts::TAU;
+                        let p = Point2::new(next(), next());
+                        Contact::new(p, Vector2::new(a.cos(), a.sin())).unwrap()
+                    }
+                });
+                Grasp::new(c, Friction::from_half_angle_deg(deg).unwrap())
+            })
+            .collect()
+    }
+}

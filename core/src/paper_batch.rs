@@ -197,39 +197,13 @@ fn chunk<S: GraspSource + ?Sized>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{paper_trapezoid, paper_verdict, Contact, Friction};
-    use nalgebra::{Point2, Vector2};
+    use crate::paper_verdict;
 
     /// Every compiled copy of the body this CPU can run gives the scalar verdicts (the
     /// public function takes only the best one).
     #[test]
     fn every_body_matches_the_scalar_test() {
-        let mut uniform = crate::predicate::tests::stream(0x9e37_79b9_7f4a_7c15);
-        let mut next = || (uniform() + 1.0) / 2.0;
-        let t = paper_trapezoid();
-        let grasps: Vec<Grasp> = (0..100_000)
-            .map(|n| {
-                let deg = if n % 2 == 0 {
-                    10.0
-                } else {
-                    1.0 + 59.0 * next()
-                };
-                let c = [(); 3].map(|_| {
-                    if n % 2 == 0 {
-                        loop {
-                            if let Ok(c) = t.contact_at_arc(next() * t.perimeter()) {
-                                break c;
-                            }
-                        }
-                    } else {
-                        let a = next() * std::f64::consts::TAU;
-                        let p = Point2::new(next(), next());
-                        Contact::new(p, Vector2::new(a.cos(), a.sin())).unwrap()
-                    }
-                });
-                Grasp::new(c, Friction::from_half_angle_deg(deg).unwrap())
-            })
-            .collect();
+        let grasps = crate::batch_body::tests::grasps(0x9e37_79b9_7f4a_7c15, (1.0, 60.0));
         let scalar: Vec<Verdict> = grasps.iter().map(paper_verdict).collect();
         // The columns with a friction per grasp, and those of the grasps at 10° alone (one
         // friction for the set).

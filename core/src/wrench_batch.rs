@@ -84,39 +84,12 @@ fn verdicts(grasps: &[Grasp], out: &mut [Verdict]) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{paper_trapezoid, Contact, Friction};
-    use nalgebra::{Point2, Vector2};
 
     /// Every compiled copy of the body this CPU can run gives the scalar verdicts (the
     /// public function takes only the best one).
     #[test]
     fn every_body_matches_the_scalar_test() {
-        let mut uniform = crate::predicate::tests::stream(0x5851_f42d_4c95_7f2d);
-        let mut next = || (uniform() + 1.0) / 2.0;
-        let t = paper_trapezoid();
-        let grasps: Vec<Grasp> = (0..100_000)
-            .map(|n| {
-                let deg = if n % 2 == 0 {
-                    10.0
-                } else {
-                    0.5 + 89.4 * next()
-                };
-                let c = [(); 3].map(|_| {
-                    if n % 2 == 0 {
-                        loop {
-                            if let Ok(c) = t.contact_at_arc(next() * t.perimeter()) {
-                                break c;
-                            }
-                        }
-                    } else {
-                        let a = next() * std::f64::consts::TAU;
-                        let p = Point2::new(next(), next());
-                        Contact::new(p, Vector2::new(a.cos(), a.sin())).unwrap()
-                    }
-                });
-                Grasp::new(c, Friction::from_half_angle_deg(deg).unwrap())
-            })
-            .collect();
+        let grasps = crate::batch_body::tests::grasps(0x5851_f42d_4c95_7f2d, (0.5, 89.9));
         let scalar: Vec<Verdict> = grasps.iter().map(wrench_verdict).collect();
         let mut ran = 0;
         for body in Body::ALL.into_iter().filter(|b| b.supported()) {

@@ -8,19 +8,12 @@ use proptest::prelude::*;
 use trigrasp_core::*;
 
 fn batch(grasps: &[Grasp]) -> Vec<Verdict> {
-    let mut out = vec![Verdict::Marginal; grasps.len()];
-    paper_verdicts(grasps, &mut out);
-    out
+    run_batch(grasps, paper_verdicts)
 }
 
 /// Asserts batch = scalar on every grasp and returns the counts of the three verdicts.
 fn assert_same(grasps: &[Grasp]) -> [usize; 3] {
-    let mut counts = [0; 3];
-    for (g, v) in grasps.iter().zip(batch(grasps)) {
-        assert_eq!(v, paper_verdict(g), "{g:?}");
-        counts[v as usize] += 1;
-    }
-    counts
+    assert_batch_matches(grasps, paper_verdicts, paper_verdict)
 }
 
 #[test]
@@ -183,12 +176,6 @@ fn batch_refuses_an_output_of_another_length() {
     paper_verdicts(&mixed(1, 3), &mut [Verdict::None; 2]);
 }
 
-fn arb_contact() -> impl Strategy<Value = Contact> {
-    (-1e3..1e3f64, -1e3..1e3f64, 0.0..std::f64::consts::TAU).prop_map(|(x, y, t)| {
-        Contact::new(Point2::new(x, y), Vector2::new(t.cos(), t.sin())).unwrap()
-    })
-}
-
 proptest! {
     #![proptest_config(ProptestConfig { cases: 512, ..ProptestConfig::default() })]
 
@@ -196,9 +183,7 @@ proptest! {
     #[test]
     fn batch_equals_scalar_on_arbitrary_batches(
         grasps in prop::collection::vec(
-            (arb_contact(), arb_contact(), arb_contact(), 0.01..89.99f64).prop_map(|(a, b, c, d)| {
-                Grasp::new([a, b, c], Friction::from_half_angle_deg(d).unwrap())
-            }),
+            common::arb::grasp(),
             0..40,
         )
     ) {

@@ -170,12 +170,6 @@ fn an_output_of_another_length_is_refused_untouched() {
     assert!(paper_verdicts_columns(&set, &mut [Verdict::None; 4]).is_err());
 }
 
-fn arb_contact() -> impl Strategy<Value = Contact> {
-    (-1e3..1e3f64, -1e3..1e3f64, 0.0..std::f64::consts::TAU).prop_map(|(x, y, t)| {
-        Contact::new(Point2::new(x, y), Vector2::new(t.cos(), t.sin())).unwrap()
-    })
-}
-
 proptest! {
     #![proptest_config(ProptestConfig { cases: 512, ..ProptestConfig::default() })]
 
@@ -183,9 +177,7 @@ proptest! {
     #[test]
     fn columns_equal_scalar_on_arbitrary_batches(
         grasps in prop::collection::vec(
-            (arb_contact(), arb_contact(), arb_contact(), 0.01..89.99f64).prop_map(|(a, b, c, d)| {
-                Grasp::new([a, b, c], Friction::from_half_angle_deg(d).unwrap())
-            }),
+            common::arb::grasp(),
             0..40,
         ),
         shared in any::<bool>(),

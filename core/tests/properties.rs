@@ -2,20 +2,11 @@
 
 mod common;
 
-use nalgebra::{Point2, Vector2};
+use nalgebra::Point2;
 use proptest::prelude::*;
-use trigrasp_core::{dispose, paper_test, wrench_test, Contact, Friction, Grasp, Polygon, Verdict};
+use trigrasp_core::{dispose, paper_test, wrench_test, Grasp, Polygon, Verdict};
 
-fn arb_contact() -> impl Strategy<Value = Contact> {
-    (-1e3..1e3f64, -1e3..1e3f64, 0.0..std::f64::consts::TAU).prop_map(|(x, y, t)| {
-        Contact::new(Point2::new(x, y), Vector2::new(t.cos(), t.sin())).unwrap()
-    })
-}
-
-fn arb_grasp() -> impl Strategy<Value = Grasp> {
-    (arb_contact(), arb_contact(), arb_contact(), 0.01..89.99f64)
-        .prop_map(|(a, b, c, d)| Grasp::new([a, b, c], Friction::from_half_angle_deg(d).unwrap()))
-}
+use common::arb::grasp as arb_grasp;
 
 proptest! {
     #![proptest_config(ProptestConfig { cases: 4096, ..ProptestConfig::default() })]

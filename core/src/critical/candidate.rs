@@ -45,27 +45,18 @@ const MAX_NEWTON_STEPS: usize = 60;
 /// tell it from the others (the reference's own bisection gives its bits).
 const ROOT_RELATIVE_TOLERANCE: f64 = 1e-13;
 
-/// The 20 triples `p < q < r` of the six wrenches, in the reference's order.
-pub(super) const TRIPLES: [[usize; 3]; 20] = triples();
-
-const fn triples() -> [[usize; 3]; 20] {
+/// The 20 triples `p < q < r` of the six wrenches, in the reference's order (the
+/// predicate kernel's lexicographic [`crate::predicate::TRIPLES`], as arrays).
+pub(super) const TRIPLES: [[usize; 3]; 20] = {
     let mut t = [[0; 3]; 20];
-    let (mut n, mut p) = (0, 0);
-    while p < 6 {
-        let mut q = p + 1;
-        while q < 6 {
-            let mut r = q + 1;
-            while r < 6 {
-                t[n] = [p, q, r];
-                n += 1;
-                r += 1;
-            }
-            q += 1;
-        }
-        p += 1;
+    let mut k = 0;
+    while k < 20 {
+        let (p, q, r) = crate::predicate::TRIPLES[k];
+        t[k] = [p, q, r];
+        k += 1;
     }
     t
-}
+};
 
 /// For each pair plane of [`PAIRS`]: the bit mask of the four triples that hold it, and
 /// of those whose determinant `det(w_a, w_b, w_c)` is minus the triple's (an odd

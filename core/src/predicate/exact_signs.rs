@@ -2,7 +2,7 @@
 //! test meets a determinant its filter cannot decide in each of the three pair planes
 //! through two of its wrenches, and expands it once.
 
-use super::{Sign, WrenchSigns};
+use super::{Sign, WrenchSigns, TRIPLES};
 
 /// The exact determinant signs of one grasp's wrenches computed so far, by triple: an
 /// exact sign is a property of the three wrenches, so `det[a; b; c]` in any order is the
@@ -32,25 +32,17 @@ impl ExactSigns {
     }
 }
 
-/// The index of each sorted triple `a < b < c` of the six wrenches, in lexicographic
-/// order (0 to 19).
+/// The index of each sorted triple `a < b < c` of the six wrenches in [`TRIPLES`]
+/// (lexicographic order, 0 to 19).
 const TRIPLE_INDEX: [[[usize; 6]; 6]; 6] = triple_index();
 
 const fn triple_index() -> [[[usize; 6]; 6]; 6] {
     let mut out = [[[0; 6]; 6]; 6];
-    let (mut a, mut k) = (0, 0);
-    while a < 6 {
-        let mut b = a + 1;
-        while b < 6 {
-            let mut c = b + 1;
-            while c < 6 {
-                out[a][b][c] = k;
-                k += 1;
-                c += 1;
-            }
-            b += 1;
-        }
-        a += 1;
+    let mut k = 0;
+    while k < TRIPLES.len() {
+        let (a, b, c) = TRIPLES[k];
+        out[a][b][c] = k;
+        k += 1;
     }
     out
 }

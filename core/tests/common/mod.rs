@@ -4,7 +4,7 @@
 use nalgebra::{Point2, Vector2};
 use rand_chacha::rand_core::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use trigrasp_core::{Contact, Friction, Grasp, Polygon};
+use trigrasp_core::{Contact, Friction, Grasp, Polygon, Verdict};
 
 pub struct Stream(ChaCha8Rng);
 
@@ -143,4 +143,45 @@ pub fn regular(n: usize) -> Polygon {
         })
         .collect();
     Polygon::new(v).unwrap()
+}
+
+/// Proptest strategies: any contact in a 2,000-wide square, any unit normal; any grasp of
+/// three of them at a half-angle in [0.01°, 89.99°).
+pub mod arb {
+    use super::*;
+    use proptest::prelude::*;
+
+    pub fn contact() -> impl Strategy<Value = Contact> {
+        (-1e3..1e3f64, -1e3..1e3f64, 0.0..std::f64::consts::TAU).prop_map(|(x, y, t)| {
+            Contact::new(Point2::new(x, y), Vector2::new(t.cos(), t.sin())).unwrap()
+        })
+    }
+
+    pub fn grasp() -> impl Strategy<Value = Grasp> {
+        (contact(), contact(), contact(), 0.01..89.99f64).prop_map(|(a, b, c, d)| {
+            Grasp::new([a, b, c], Friction::from_half_angle_deg(d).unwrap())
+        })
+    }
+}
+
+/// The verdicts of a batch path (`paper_verdicts`, `wrench_verdicts`) on `grasps`.
+pub fn run_batch(grasps: &[Grasp], batch: fn(&[Grasp], &mut [Verdict])) -> Vec<Verdict> {
+    let mut out = vec![Verdict::Marginal; grasps.len()];
+    batch(grasps, &mut out);
+    out
+}
+
+/// Asserts that `batch` gives `scalar`'s verdict on every grasp; the counts of the three
+/// verdicts, by `Verdict as usize`.
+pub fn assert_batch_matches(
+    grasps: &[Grasp],
+    batch: fn(&[Grasp], &mut [Verdict]),
+    scalar: fn(&Grasp) -> Verdict,
+) -> [usize; 3] {
+    let mut counts = [0; 3];
+    for (g, v) in grasps.iter().zip(run_batch(grasps, batch)) {
+        assert_eq!(v, scalar(g), "{g:?}");
+        counts[v as usize] += 1;
+    }
+    counts
 }
