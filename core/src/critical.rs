@@ -150,7 +150,7 @@ fn fast_path(grasp: &Grasp) -> Option<f64> {
             let nt = frame_parts(grasp);
             let mut cuts = [0.0; MAX_NEAR];
             for (cut, &(triple, tau)) in cuts.iter_mut().zip(&near[..len]) {
-                let [p, q, r] = candidate::TRIPLES[triple];
+                let (p, q, r) = crate::predicate::TRIPLES[triple];
                 let mut root = [0.0; 3];
                 let within = |lo: f64, hi: f64| lo <= tau && tau <= hi;
                 let c = coefficients(&nt, p, q, r);

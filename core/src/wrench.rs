@@ -2,7 +2,7 @@
 
 use nalgebra::{Point2, Vector2, Vector3};
 
-use crate::predicate::{cross_sign, ExactSigns, Sign, WrenchSigns};
+use crate::predicate::{cross_sign, ExactSigns, Sign, WrenchSigns, TRIPLES};
 use crate::{Grasp, Verdict};
 
 /// The 15 unordered pairs of the six primitive wrenches. The three same-finger pairs come
@@ -26,6 +26,41 @@ pub(crate) const PAIRS: [(usize, usize); 15] = [
     (3, 4),
     (3, 5),
 ];
+
+/// For each pair `(a, b)` of [`PAIRS`]: the bits (in a mask over the predicate kernel's
+/// `TRIPLES`) of the four triples holding it, and those of them in which
+/// `det[w_a; w_b; w_c]` is the triple's determinant negated (`a < c < b`: one
+/// transposition sorts `(a, b, c)`; for `c < a` and `c > b` the sorting permutation is
+/// even).
+pub(crate) const PAIR_MASKS: [(u32, u32); 15] = pair_masks();
+
+const fn pair_masks() -> [(u32, u32); 15] {
+    let mut masks = [(0, 0); 15];
+    let mut p = 0;
+    while p < 15 {
+        let (a, b) = PAIRS[p];
+        let mut k = 0;
+        while k < 20 {
+            let (x, y, z) = TRIPLES[k];
+            if holds((x, y, z), a) && holds((x, y, z), b) {
+                masks[p].0 |= 1 << k;
+                let c = x + y + z - a - b;
+                if a < c && c < b {
+                    masks[p].1 |= 1 << k;
+                }
+            }
+            k += 1;
+        }
+        p += 1;
+    }
+    masks
+}
+
+/// Whether wrench `v` is one of a triple's.
+const fn holds((x, y, z): (usize, usize, usize), v: usize) -> bool {
+    x == v || y == v || z == v
+}
+
 /// The exact test's verdict and a signed margin.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]

@@ -4,7 +4,8 @@
 use nalgebra::{Vector2, Vector3};
 
 use crate::grasp_frame;
-use crate::wrench::PAIRS;
+use crate::predicate::TRIPLES;
+use crate::wrench::PAIR_MASKS;
 use crate::Grasp;
 
 /// What rounded arithmetic suggests about where the exact test starts to close a grasp.
@@ -45,63 +46,6 @@ const MAX_NEWTON_STEPS: usize = 60;
 /// tell it from the others (the reference's own bisection gives its bits).
 const ROOT_RELATIVE_TOLERANCE: f64 = 1e-13;
 
-/// The 20 triples `p < q < r` of the six wrenches, in the reference's order (the
-/// predicate kernel's lexicographic [`crate::predicate::TRIPLES`], as arrays).
-pub(super) const TRIPLES: [[usize; 3]; 20] = {
-    let mut t = [[0; 3]; 20];
-    let mut k = 0;
-    while k < 20 {
-        let (p, q, r) = crate::predicate::TRIPLES[k];
-        t[k] = [p, q, r];
-        k += 1;
-    }
-    t
-};
-
-/// For each pair plane of [`PAIRS`]: the bit mask of the four triples that hold it, and
-/// of those whose determinant `det(w_a, w_b, w_c)` is minus the triple's (an odd
-/// permutation: `a < c < b`).
-const PLANES: [(u32, u32); 15] = planes();
-
-const fn planes() -> [(u32, u32); 15] {
-    let mut out = [(0, 0); 15];
-    let mut k = 0;
-    while k < 15 {
-        let (a, b) = PAIRS[k];
-        let mut c = 0;
-        while c < 6 {
-            if c != a && c != b {
-                let s = sorted(a, b, c);
-                let mut t = 0;
-                while !(TRIPLES[t][0] == s[0] && TRIPLES[t][1] == s[1] && TRIPLES[t][2] == s[2]) {
-                    t += 1;
-                }
-                out[k].0 |= 1 << t;
-                if a < c && c < b {
-                    out[k].1 |= 1 << t;
-                }
-            }
-            c += 1;
-        }
-        k += 1;
-    }
-    out
-}
-
-const fn sorted(a: usize, b: usize, c: usize) -> [usize; 3] {
-    let (mut x, mut y, mut z) = (a, b, c);
-    if x > y {
-        (x, y) = (y, x);
-    }
-    if y > z {
-        (y, z) = (z, y);
-    }
-    if x > y {
-        (x, y) = (y, x);
-    }
-    [x, y, z]
-}
-
 /// The coefficients of `det(w_p, w_q, w_r)(τ) / cos³a` for each triple, in the grasp
 /// frame. Two wrenches of one finger give a cubic with a double factor:
 ///
@@ -134,7 +78,7 @@ fn cubics(grasp: &Grasp) -> [[f64; 4]; 20] {
     );
     let m = [0, 1, 2].map(|i| 2.0 * n[i].cross(&t[i]));
     let sigma = |w: usize| if w.is_multiple_of(2) { -1.0 } else { 1.0 };
-    TRIPLES.map(|[p, q, r]| {
+    TRIPLES.map(|(p, q, r)| {
         let (fp, fq, fr) = (p / 2, q / 2, r / 2);
         if fp == fq {
             [0.0, m[fp].dot(&n[fr]), sigma(r) * m[fp].dot(&t[fr]), 0.0]
@@ -161,7 +105,7 @@ fn closes(c: &[[f64; 4]; 20], tau: f64) -> bool {
         pos |= u32::from(v > 0.0) << k;
         neg |= u32::from(v < 0.0) << k;
     }
-    PLANES.iter().all(|&(m, f)| {
+    PAIR_MASKS.iter().all(|&(m, f)| {
         let (p, q) = ((pos & !f) | (neg & f), (neg & !f) | (pos & f));
         p & m != 0 && q & m != 0
     })

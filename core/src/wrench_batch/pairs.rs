@@ -1,40 +1,6 @@
 //! The wrench test's verdict from the signs of its 20 determinants, lane by lane.
 
-use crate::predicate::TRIPLES;
-use crate::wrench::PAIRS;
-
-/// For each pair `(a, b)` of [`PAIRS`]: the bits (in a mask over [`TRIPLES`]) of the four
-/// triples holding it, and those of them in which `det[w_a; w_b; w_c]` is the triple's
-/// determinant negated (`a < c < b`: one transposition sorts `(a, b, c)`; for `c < a`
-/// and `c > b` the sorting permutation is even).
-const PAIR_MASKS: [(u32, u32); 15] = pair_masks();
-
-const fn pair_masks() -> [(u32, u32); 15] {
-    let mut masks = [(0, 0); 15];
-    let mut p = 0;
-    while p < 15 {
-        let (a, b) = PAIRS[p];
-        let mut k = 0;
-        while k < 20 {
-            let (x, y, z) = TRIPLES[k];
-            if holds((x, y, z), a) && holds((x, y, z), b) {
-                masks[p].0 |= 1 << k;
-                let c = x + y + z - a - b;
-                if a < c && c < b {
-                    masks[p].1 |= 1 << k;
-                }
-            }
-            k += 1;
-        }
-        p += 1;
-    }
-    masks
-}
-
-/// Whether wrench `v` is one of a triple's.
-const fn holds((x, y, z): (usize, usize, usize), v: usize) -> bool {
-    x == v || y == v || z == v
-}
+use crate::wrench::PAIR_MASKS;
 
 /// What the certain signs (`pos`, `neg`: bit masks over [`TRIPLES`]) prove, per lane:
 /// `(none, force_closure)`, at most one of them true; neither when the exact test must
@@ -67,6 +33,7 @@ pub(super) fn decide<const N: usize>(pos: &[u32; N], neg: &[u32; N]) -> ([bool; 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::wrench::PAIRS;
 
     #[test]
     fn every_pair_is_in_four_triples_and_the_flips_are_the_odd_ones() {
