@@ -17,6 +17,7 @@ use crate::sim::{simulate, SimConfig};
 use trigrasp_core::paper_trapezoid;
 
 use crate::evaluate::analyze;
+use crate::input::{frame_fields, framed_grasp_columns, grasp_fields};
 use crate::output::Progress;
 use crate::{
     campaign::validate::plan_wrenches, campaign::validate::WrenchPlan, evaluate::lp_test,
@@ -292,18 +293,11 @@ fn time_per<T>(items: &[T], min: Duration, f: impl Fn(&T) -> f64) -> f64 {
 /// columns of `frame`), on a pool of one thread, all columns, output to memory; NaN when
 /// the pool cannot be started.
 fn time_analyze(grasps: &[Grasp], frame: &TorqueFrame, min: Duration) -> f64 {
-    let mut csv = String::from(
-        "id,x1,y1,nx1,ny1,x2,y2,nx2,ny2,x3,y3,nx3,ny3,half_angle_deg,ref_x,ref_y,torque_scale\n",
-    );
+    // The rows as `sample` writes them.
+    let mut csv = framed_grasp_columns().join(",") + "\n";
+    let frame_text = frame_fields(frame).join(",");
     for (i, g) in grasps.iter().enumerate() {
-        csv += &i.to_string();
-        for c in &g.contacts {
-            for v in [c.point.x, c.point.y, c.normal.x, c.normal.y] {
-                csv += &format!(",{v}");
-            }
-        }
-        let (r, s) = (frame.reference, frame.scale);
-        csv += &format!(",{},{},{},{s}\n", g.friction.half_angle_deg(), r.x, r.y);
+        csv += &format!("{i},{},{frame_text}\n", grasp_fields(g).join(","));
     }
     let Ok(pool) = rayon::ThreadPoolBuilder::new().num_threads(1).build() else {
         return f64::NAN;
