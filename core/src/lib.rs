@@ -100,7 +100,10 @@ pub use measure::{
     paper_measure, AngularSpans, ContactMeasure, PaperMeasure, MAX_SPANS, MEASURE_LENGTH_TOLERANCE,
     SPAN_MERGE_DEG,
 };
-pub use paper::{paper_test, paper_verdict, Candidate, CandidatePoint, PaperOutcome, PaperTrace};
+pub use paper::{
+    paper_test, paper_verdict, paper_verdict_unfiltered, Candidate, CandidatePoint, PaperOutcome,
+    PaperTrace,
+};
 pub use paper_batch::{paper_verdicts, paper_verdicts_columns, BATCH_LANES};
 pub use perturbation::{
     boundary_position, perturbed_grasp, slide, BoundaryPosition, Perturbation,

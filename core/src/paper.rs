@@ -3,6 +3,7 @@
 use nalgebra::Point2;
 
 use crate::disposition::exact_edge;
+use crate::paper_batch::{dispose_by_filters, Filtered};
 use crate::predicate::{edge_cross, edge_moment, orient, PairDets, Sign};
 use crate::{dispose, Degenerate, Disposition, FrictionCone, Grasp, Verdict};
 
@@ -232,12 +233,49 @@ pub fn paper_test(grasp: &Grasp) -> PaperOutcome {
 /// );
 /// assert_eq!(paper_verdict(&line), Verdict::None);
 /// ```
+///
+/// How: the batch path's first stage, for this one grasp (the twelve moment signs of
+/// the untrimmed cones and the contacts' orientation by floating-point filters, then
+/// disposition H from its table). When every sign H needs is decided, the table says
+/// whether H empties a cone (verdict none) and which cones it leaves, and only the
+/// candidate stage runs; otherwise the exact steps run from the start
+/// ([`paper_verdict_unfiltered`]). The filters decide only exact signs and the table
+/// holds `dispose`'s own answers, so the verdict is the same either way.
 pub fn paper_verdict(grasp: &Grasp) -> Verdict {
+    match dispose_by_filters(grasp) {
+        Filtered::Emptied => Verdict::None,
+        Filtered::Cones(cones) => candidate_verdict(&cones),
+        Filtered::Undecided => paper_verdict_unfiltered(grasp),
+    }
+}
+
+/// [`paper_verdict`] by the exact steps alone: disposition H on the cones, then the
+/// candidate points, every sign through the predicate kernel. The batch path's scalar
+/// fallback, and the tests' reference for the filters (which must never change it).
+///
+/// ```
+/// use nalgebra::{Point2, Vector2};
+/// use trigrasp_core::{paper_verdict, paper_verdict_unfiltered, Contact, Friction, Grasp};
+/// let c = |x, y, nx, ny| Contact::new(Point2::new(x, y), Vector2::new(nx, ny)).unwrap();
+/// let g = Grasp::new(
+///     [c(0.0, 0.0, 0.0, 1.0), c(1.0, 0.0, 0.0, 1.0), c(0.5, 1.0, 0.0, -1.0)],
+///     Friction::from_half_angle_deg(20.0).unwrap(),
+/// );
+/// assert_eq!(paper_verdict_unfiltered(&g), paper_verdict(&g));
+/// ```
+#[doc(hidden)]
+pub fn paper_verdict_unfiltered(grasp: &Grasp) -> Verdict {
     let disposition = dispose(grasp.cones());
     if disposition.emptied.is_some() {
         return Verdict::None;
     }
-    let cones = &disposition.cones;
+    candidate_verdict(&disposition.cones)
+}
+
+/// The candidate stage of [`paper_verdict`] on the cones H left: force closure at the
+/// first candidate point that satisfies (6), else marginal if one lies on its
+/// boundary, else none.
+fn candidate_verdict(cones: &[FrictionCone; 3]) -> Verdict {
     let mut marginal = false;
     for (j, k, i) in PAIRS {
         let dets = pair_dets(cones, j, k, i);

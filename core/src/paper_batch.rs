@@ -11,7 +11,7 @@ mod survivors;
 mod table;
 
 use crate::batch_body::{compiled_copies, Body};
-use crate::{Grasp, GraspColumns, Verdict, VerdictsLengthError};
+use crate::{FrictionCone, Grasp, GraspColumns, Verdict, VerdictsLengthError};
 use cones::ContactLanes;
 use source::GraspSource;
 use survivors::Survivors;
@@ -110,6 +110,37 @@ pub fn paper_verdicts_columns(
     Ok(())
 }
 
+/// What stages 1 and 2 alone say about one grasp (the scalar [`crate::paper_verdict`]
+/// asks this first).
+// Made once per call and taken apart at once, on the stack: boxing would allocate.
+#[allow(clippy::large_enum_variant)]
+pub(crate) enum Filtered {
+    /// Every sign H needs is decided, and H empties a cone: verdict none.
+    Emptied,
+    /// Every sign H needs is decided: the cones H leaves, as [`crate::dispose`] leaves
+    /// them (the table's edges, see [`table::Disposition::cones`]).
+    Cones([FrictionCone; 3]),
+    /// A sign H needs is undecided: the exact steps decide.
+    Undecided,
+}
+
+/// Stages 1 and 2 for one grasp: its moment signs and orientation by the lane filters
+/// (one lane), then disposition H from the table.
+#[inline]
+pub(crate) fn dispose_by_filters(grasp: &Grasp) -> Filtered {
+    let first = ContactLanes::<1>::of(std::slice::from_ref(grasp)).first_pass();
+    if first.scalar[0] {
+        return Filtered::Undecided;
+    }
+    if !first.survives[0] {
+        return Filtered::Emptied;
+    }
+    match table::DISPOSITIONS[first.code[0] as usize].cones(grasp) {
+        Some(cones) => Filtered::Cones(cones),
+        None => Filtered::Undecided,
+    }
+}
+
 compiled_copies!(run_grasps, &[Grasp], verdicts::<[Grasp]>);
 compiled_copies!(run_columns, &GraspColumns, verdicts::<GraspColumns>);
 
@@ -146,7 +177,7 @@ fn verdicts<S: GraspSource + ?Sized>(grasps: &S, out: &mut [Verdict]) {
 fn verdicts_of_grasps(grasps: &[Grasp], mut survivors: Survivors, out: &mut [Verdict]) {
     for (n, chunk) in grasps.chunks(BATCH_LANES).enumerate() {
         let base = n * BATCH_LANES;
-        let lanes = ContactLanes::of(chunk);
+        let lanes: ContactLanes = ContactLanes::of(chunk);
         let first = lanes.first_pass();
         let mut undecided = false;
         for (l, &scalar) in first.scalar.iter().enumerate().take(chunk.len()) {
@@ -157,7 +188,7 @@ fn verdicts_of_grasps(grasps: &[Grasp], mut survivors: Survivors, out: &mut [Ver
         if undecided {
             for (l, grasp) in chunk.iter().enumerate() {
                 if first.scalar[l] {
-                    out[base + l] = crate::paper_verdict(grasp);
+                    out[base + l] = crate::paper_verdict_unfiltered(grasp);
                 }
             }
         }

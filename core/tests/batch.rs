@@ -1,4 +1,6 @@
-//! The batch path (`paper_verdicts`) gives exactly the scalar verdicts (`paper_verdict`).
+//! The batch path (`paper_verdicts`) and the scalar test's filtered first stage
+//! (`paper_verdict`) give exactly the verdicts of the exact steps alone
+//! (`paper_verdict_unfiltered`).
 
 mod common;
 
@@ -11,9 +13,14 @@ fn batch(grasps: &[Grasp]) -> Vec<Verdict> {
     run_batch(grasps, paper_verdicts)
 }
 
-/// Asserts batch = scalar on every grasp and returns the counts of the three verdicts.
+/// Asserts batch = scalar = the exact steps alone on every grasp (the scalar test's
+/// filtered first stage and the batch path against `paper_verdict_unfiltered`, which uses
+/// no filter) and returns the counts of the three verdicts.
 fn assert_same(grasps: &[Grasp]) -> [usize; 3] {
-    assert_batch_matches(grasps, paper_verdicts, paper_verdict)
+    for g in grasps {
+        assert_eq!(paper_verdict(g), paper_verdict_unfiltered(g), "{g:?}");
+    }
+    assert_batch_matches(grasps, paper_verdicts, paper_verdict_unfiltered)
 }
 
 #[test]
@@ -189,7 +196,8 @@ proptest! {
     ) {
         let out = batch(&grasps);
         for (g, v) in grasps.iter().zip(out) {
-            prop_assert_eq!(v, paper_verdict(g));
+            prop_assert_eq!(v, paper_verdict_unfiltered(g));
+            prop_assert_eq!(paper_verdict(g), v);
         }
     }
 }

@@ -78,21 +78,22 @@ impl ConeLanes {
     }
 }
 
-/// The contacts and friction of [`BATCH_LANES`] grasps, for stages 1 and 2.
-pub(super) struct ContactLanes {
-    pub(super) x: [Lane<f64>; 3],
-    pub(super) y: [Lane<f64>; 3],
-    pub(super) nx: [Lane<f64>; 3],
-    pub(super) ny: [Lane<f64>; 3],
-    pub(super) cos: Lane<f64>,
-    pub(super) sin: Lane<f64>,
+/// The contacts and friction of `N` grasps ([`BATCH_LANES`] on the batch path, one for
+/// the scalar test's filter), for stages 1 and 2.
+pub(super) struct ContactLanes<const N: usize = BATCH_LANES> {
+    pub(super) x: [[f64; N]; 3],
+    pub(super) y: [[f64; N]; 3],
+    pub(super) nx: [[f64; N]; 3],
+    pub(super) ny: [[f64; N]; 3],
+    pub(super) cos: [f64; N],
+    pub(super) sin: [f64; N],
 }
 
-impl ContactLanes {
-    /// Up to [`BATCH_LANES`] grasps (the lanes after the last grasp repeat the first).
+impl<const N: usize> ContactLanes<N> {
+    /// Up to `N` grasps (the lanes after the last grasp repeat the first).
     #[inline(always)]
     pub(super) fn of(grasps: &[Grasp]) -> Self {
-        let g: Lane<&Grasp> = std::array::from_fn(|l| grasps.get(l).unwrap_or(&grasps[0]));
+        let g: [&Grasp; N] = std::array::from_fn(|l| grasps.get(l).unwrap_or(&grasps[0]));
         // Whole lanes at a time: a lane assembled in registers and stored at once is read
         // back at once (lanes stored one double at a time stall the vector loads).
         Self {
@@ -108,41 +109,41 @@ impl ContactLanes {
     /// Stages 1 and 2: the twelve moment signs of the untrimmed cones and the
     /// orientation of the contacts (lane filters), then what H does, from its table.
     #[inline(always)]
-    pub(super) fn first_pass(&self) -> FirstPass {
+    pub(super) fn first_pass(&self) -> FirstPass<N> {
         // The sign pattern as a 13-bit number, and whether a moment sign is undecided.
-        let mut code = [0u32; BATCH_LANES];
-        let mut undecided = [false; BATCH_LANES];
+        let mut code = [0u32; N];
+        let mut undecided = [false; N];
         for (c, p) in [(0, 1), (0, 2), (1, 2)] {
             // d = C_c − C_p, rounded as `side` rounds it; C_p − C_c is its exact negation,
             // so cone p's moments about C_c are those about d, negated.
-            let dx: Lane<f64> = std::array::from_fn(|l| self.x[c][l] - self.x[p][l]);
-            let dy: Lane<f64> = std::array::from_fn(|l| self.y[c][l] - self.y[p][l]);
+            let dx: [f64; N] = std::array::from_fn(|l| self.x[c][l] - self.x[p][l]);
+            let dy: [f64; N] = std::array::from_fn(|l| self.y[c][l] - self.y[p][l]);
             for (cone, pivot, negated) in [(c, p, false), (p, c, true)] {
                 let (nx, ny) = (&self.nx[cone], &self.ny[cone]);
                 let (bit0, bit1) = (sign_bit(cone, 0, pivot), sign_bit(cone, 1, pivot));
-                let (mut m0, mut m1) = ([0.0; BATCH_LANES], [0.0; BATCH_LANES]);
-                for l in 0..BATCH_LANES {
+                let (mut m0, mut m1) = ([0.0; N], [0.0; N]);
+                for l in 0..N {
                     [m0[l], m1[l]] =
                         lanes::edge_moments(dx[l], dy[l], nx[l], ny[l], self.cos[l], self.sin[l]);
                 }
                 // Cone p's moments about C_c: those about d, negated.
                 let sense = if negated { -1.0 } else { 1.0 };
-                for l in 0..BATCH_LANES {
+                for l in 0..N {
                     code[l] |= u32::from(lanes::is_positive(sense * m0[l])) << bit0;
                     code[l] |= u32::from(lanes::is_positive(sense * m1[l])) << bit1;
                     undecided[l] |= m0[l].is_nan() | m1[l].is_nan();
                 }
             }
         }
-        let mut orientation = [0.0; BATCH_LANES];
-        for l in 0..BATCH_LANES {
+        let mut orientation = [0.0; N];
+        for l in 0..N {
             let (x, y) = (&self.x, &self.y);
             let s = lanes::trim_orientation(x[0][l], y[0][l], x[1][l], y[1][l], x[2][l], y[2][l]);
             code[l] |= u32::from(lanes::is_positive(s)) << ORIENTATION_BIT;
             orientation[l] = s;
         }
-        let (mut survives, mut scalar) = ([false; BATCH_LANES], [false; BATCH_LANES]);
-        for l in 0..BATCH_LANES {
+        let (mut survives, mut scalar) = ([false; N], [false; N]);
+        for l in 0..N {
             let outcome = OUTCOMES[code[l] as usize];
             let trimmed = outcome & OUTCOME_TRIMMED != 0;
             scalar[l] = undecided[l] | (trimmed & orientation[l].is_nan());
@@ -158,13 +159,13 @@ impl ContactLanes {
 
 /// One value of each lane's grasp, as a lane.
 #[inline(always)]
-fn gather(g: &Lane<&Grasp>, f: impl Fn(&Grasp) -> f64) -> Lane<f64> {
+fn gather<const N: usize>(g: &[&Grasp; N], f: impl Fn(&Grasp) -> f64) -> [f64; N] {
     std::array::from_fn(|l| f(g[l]))
 }
 
 /// One value of each of the three contacts of each lane's grasp, as three lanes.
 #[inline(always)]
-fn per_contact(g: &Lane<&Grasp>, f: impl Fn(&Contact) -> f64) -> [Lane<f64>; 3] {
+fn per_contact<const N: usize>(g: &[&Grasp; N], f: impl Fn(&Contact) -> f64) -> [[f64; N]; 3] {
     // Written out: `[0, 1, 2].map` is not always inlined.
     [
         gather(g, |g| f(&g.contacts[0])),
@@ -178,14 +179,14 @@ pub(super) const fn sign_bit(c: usize, b: usize, p: usize) -> usize {
     (c * 2 + o(c, p)) * 2 + b
 }
 
-/// Stages 1 and 2 of [`BATCH_LANES`] grasps.
-pub(super) struct FirstPass {
+/// Stages 1 and 2 of `N` grasps.
+pub(super) struct FirstPass<const N: usize = BATCH_LANES> {
     /// The sign pattern: bit [`sign_bit`] set when that moment is positive (decided),
     /// bit [`ORIENTATION_BIT`] when the orientation is.
-    pub(super) code: Lane<u32>,
+    pub(super) code: [u32; N],
     /// Lanes that H did not empty, bound for the candidate stage.
-    pub(super) survives: Lane<bool>,
+    pub(super) survives: [bool; N],
     /// Lanes with a sign H needs undecided: the scalar test decides them (the others
     /// H emptied: verdict none).
-    pub(super) scalar: Lane<bool>,
+    pub(super) scalar: [bool; N],
 }

@@ -4,7 +4,7 @@
 use super::cones::{ConeLanes, ContactLanes};
 use super::{Lane, BATCH_LANES};
 use crate::grasp_columns::Frictions;
-use crate::{paper_verdict, Grasp, GraspColumns, Verdict};
+use crate::{paper_verdict_unfiltered, Grasp, GraspColumns, Verdict};
 
 /// Grasps the batch path can read: by index, and eight lanes at a time.
 pub(super) trait GraspSource {
@@ -17,7 +17,7 @@ pub(super) trait GraspSource {
     fn tail_lanes(&self, base: usize) -> ContactLanes;
     /// Sets `cones` to the untrimmed cones of grasps `index[l]` (each `< count`).
     fn set_cones(&self, cones: &mut ConeLanes, index: &Lane<usize>);
-    /// [`paper_verdict`] of grasp `i < count`: the scalar fallback.
+    /// [`paper_verdict_unfiltered`] of grasp `i < count`: the scalar fallback.
     fn scalar_verdict(&self, i: usize) -> Verdict;
     /// The grasps as structs, if they are (then the body runs its loop for structs).
     fn as_grasps(&self) -> Option<&[Grasp]>;
@@ -51,7 +51,7 @@ impl GraspSource for [Grasp] {
 
     #[inline(always)]
     fn scalar_verdict(&self, i: usize) -> Verdict {
-        paper_verdict(&self[i])
+        paper_verdict_unfiltered(&self[i])
     }
 }
 
@@ -101,7 +101,7 @@ impl GraspSource for GraspColumns {
 
     #[inline(always)]
     fn scalar_verdict(&self, i: usize) -> Verdict {
-        paper_verdict(&self.grasp_at(i))
+        paper_verdict_unfiltered(&self.grasp_at(i))
     }
 }
 

@@ -17,9 +17,10 @@
 //! any trim happened (if none did, `O` was never asked).
 
 use super::cones::{o, other, sign_bit};
+use crate::contact::unit;
 use crate::disposition::{one_sided_sign, trim_rule, wrong_edges, Trim, PAIRS};
 use crate::predicate::Sign;
-use crate::MAX_PASSES;
+use crate::{ConeEdge, FrictionCone, Grasp, MAX_PASSES};
 
 /// What disposition H does to one grasp, for one pattern of 13 signs: the state of each
 /// edge (3 bits each, see [`Disposition::edge`]), then the flags.
@@ -51,6 +52,39 @@ impl Disposition {
     #[inline(always)]
     pub(super) fn edge(self, c: usize, b: usize) -> u32 {
         self.0 >> ((c * 2 + b) * 3) & 7
+    }
+}
+
+impl Disposition {
+    /// The cones H leaves `grasp`, whose sign pattern this entry is (H not emptying a
+    /// cone): its untrimmed cones, each trimmed edge replaced by `±unit(C_t − C_c)`
+    /// tagged `t`, as [`crate::dispose`] moves it (`None` if that difference is zero,
+    /// which a decided orientation rules out).
+    ///
+    /// ```text
+    /// edge state UNTRIMMED        → the untrimmed edge
+    /// edge state (t, forward)     → ±unit(C_t − C_c), along t
+    /// ```
+    pub(super) fn cones(self, grasp: &Grasp) -> Option<[FrictionCone; 3]> {
+        let mut cones = grasp.cones();
+        if !self.trimmed() {
+            return Some(cones);
+        }
+        for (c, cone) in cones.iter_mut().enumerate() {
+            for (b, edge) in cone.edges.iter_mut().enumerate() {
+                let e = self.edge(c, b);
+                if e == UNTRIMMED {
+                    continue;
+                }
+                let (t, forward) = target(c, e);
+                let u = unit(grasp.contacts[t].point - grasp.contacts[c].point)?;
+                *edge = ConeEdge {
+                    dir: if forward { u } else { -u },
+                    along: Some(t),
+                };
+            }
+        }
+        Some(cones)
     }
 }
 
