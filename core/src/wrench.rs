@@ -155,9 +155,10 @@ pub fn grasp_frame(grasp: &Grasp) -> (Point2<f64>, f64) {
 ///
 /// ```text
 /// force closure  ⇔  the six wrenches positively span R³
-///                ⇔  for every pair (a, b) with a × b ≠ 0, the other four have
-///                   det(a, b, w) of both strict signs
-/// (the wrenches always span at least R², since each cone has two distinct edges)
+///                ⇔  some pair has a × b ≠ 0, and for every pair (a, b) with
+///                   a × b ≠ 0 the other four have det(a, b, w) of both strict signs
+/// (a cone whose two edges round to one ray, at half-angles below about 1e-14°, can
+/// leave all six wrenches on one line: no pair spans a plane, no force closure)
 ///
 /// marginal       ⇔  not force closure, but 0 ∈ conv(w):  0 is in a segment, triangle or
 ///                   tetrahedron of the wrenches (Carathéodory), tested exactly
@@ -279,12 +280,14 @@ fn exact_wrenches(grasp: &Grasp) -> WrenchSigns {
 /// has the other four wrenches strictly on one side.
 fn classify(w: &WrenchSigns, early: bool) -> Verdict {
     let mut known = ExactSigns::default();
-    let mut force_closure = true;
+    // No plane at all (every pair parallel: the wrenches on one line) is no force closure.
+    let (mut force_closure, mut planes) = (true, false);
     let mut strictly_supported = false;
     for (a, b) in PAIRS {
         if w.parallel(a, b) {
             continue;
         }
+        planes = true;
         let (mut pos, mut neg, mut zero) = (false, false, false);
         let plane = w.plane(a, b);
         for c in 0..6 {
@@ -308,7 +311,7 @@ fn classify(w: &WrenchSigns, early: bool) -> Verdict {
             }
         }
     }
-    if force_closure {
+    if force_closure && planes {
         Verdict::ForceClosure
     } else if !strictly_supported && w.origin_in_hull() {
         Verdict::Marginal

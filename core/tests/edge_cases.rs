@@ -3,8 +3,9 @@
 
 use nalgebra::{Point2, Vector2};
 use trigrasp_core::{
-    check_grasp_range, critical_half_angle_deg, paper_test, wrench_test, Contact, Friction, Grasp,
-    GraspRangeError, Polygon, PolygonError, Verdict, MAX_PROBED_HALF_ANGLE_DEG,
+    check_grasp_range, critical_half_angle_deg, critical_half_angle_deg_reference, paper_test,
+    wrench_test, wrench_verdict, wrench_verdicts, Contact, Friction, Grasp, GraspRangeError,
+    Polygon, PolygonError, Verdict, MAX_PROBED_HALF_ANGLE_DEG,
 };
 
 const H: f64 = 2.598076211353316;
@@ -323,4 +324,54 @@ fn fuzz_polygon_40913074_sliver_is_refused_not_given_an_infinite_centroid() {
             "{p:?}"
         );
     }
+}
+
+/// Regression: at a half-angle so small that both edges of every cone round to the
+/// normal, contacts on one line with normals along it give six wrenches on one line.
+/// No pair of them spans a plane; the exact test used to skip every pair as parallel
+/// and call that force closure (three equal normals on the lattice, the critical angle's
+/// reference probing 1e-15°). Six wrenches on a line span no more than a line: never
+/// force closure; marginal exactly when two of them point opposite ways.
+#[test]
+fn wrenches_on_one_line_are_never_force_closure() {
+    let tiny = deg(2.5e-15);
+    let s = std::f64::consts::FRAC_1_SQRT_2;
+    // The lattice grasp: contacts on the line x + y = −1, normals along it.
+    let g = Grasp::new(
+        [
+            c(-1.0, 0.0, s, -s),
+            c(2.0, -3.0, s, -s),
+            c(-2.0, 1.0, s, -s),
+        ],
+        tiny,
+    );
+    assert!(
+        g.cones().iter().all(|k| k.is_ray()),
+        "the edges round to one ray"
+    );
+    assert_eq!(wrench_verdict(&g), Verdict::None);
+    assert_eq!(wrench_test(&g).verdict, Verdict::None);
+    assert!(wrench_test(&g).margin < 0.0);
+    let mut out = [Verdict::ForceClosure];
+    wrench_verdicts(std::slice::from_ref(&g), &mut out);
+    assert_eq!(out, [Verdict::None]);
+    // The second contact pushing back along the line: the wrenches ±(s, −s, τ) hold the
+    // origin in their hull (a segment), so equilibrium but not force closure. (Axis
+    // normals would not do: their edges (1, ±sin a) keep the tiny sine exactly.)
+    let facing = Grasp::new(
+        [
+            c(-1.0, 0.0, s, -s),
+            c(2.0, -3.0, -s, s),
+            c(-2.0, 1.0, s, -s),
+        ],
+        tiny,
+    );
+    assert!(facing.cones().iter().all(|k| k.is_ray()));
+    assert_eq!(wrench_verdict(&facing), Verdict::Marginal);
+    assert_eq!(wrench_test(&facing).verdict, Verdict::Marginal);
+    // The grasp never closes at any friction below 90°: every force has a component
+    // along +n, so the critical angle is infinite by the fast path and the reference.
+    let own = g.with_friction(deg(45.0));
+    assert_eq!(critical_half_angle_deg(&own), f64::INFINITY);
+    assert_eq!(critical_half_angle_deg_reference(&own), f64::INFINITY);
 }
