@@ -139,10 +139,11 @@ const SAME_ROOT_DEG: f64 = 1e-9;
 /// The tests compare the two on 1,000,000 grasps, bit for bit.
 fn fast_path(grasp: &Grasp) -> Option<f64> {
     match guess(grasp, ISOLATION_DEG) {
-        // Where no interval closes by rounded arithmetic, the reference's probes may
-        // still close by the exact test's rounding (three equal normals on the lattice
-        // at 45°): its own path decides.
-        Guess::Never | Guess::FromZero | Guess::At { clear: false, .. } => None,
+        // Where no interval closes by rounded arithmetic, one exact probe above all of
+        // the reference's shows that none of them closes either (or sends the grasp to
+        // the reference).
+        Guess::Never => never_closes(grasp),
+        Guess::FromZero | Guess::At { clear: false, .. } => None,
         Guess::At { near, len, .. } => {
             // The reference's cuts near the critical root, in its own bits: it merges
             // equal cuts, and ties of several cubics a few units in the last place apart
@@ -176,6 +177,35 @@ fn fast_path(grasp: &Grasp) -> Option<f64> {
             from_cuts(grasp, &cuts[..m])
         }
     }
+}
+
+/// The half-angle, degrees, at which the fast path asks whether a grasp that the rounded
+/// signs say never closes does close: above every half-angle the reference probes, by a
+/// margin no rounding of the cone edges can cross.
+///
+/// ```text
+/// reference's probes:  interval middles ≤ fl((MAX_PROBED + 90) / 2) = 90° − 5e-10°,
+///                      MAX_PROBED = 90° − 1e-9°
+/// this probe:          90° − 1e-10°, at least 4e-10° = 7e-12 rad above them all
+/// ```
+///
+/// The exact test signs the wrenches `(e, p × e)` of the rounded edges `e = R(∓a)·n`,
+/// linear in `e`. The rounded edge is within about ten units in the last place (2e-15 rad)
+/// of its angle `a` from the normal (the rounding of `a` in radians, of its sine and
+/// cosine, of the rotation), so for every probe `x` above, each edge at `x` lies in the
+/// cone of the two edges at this angle, every wrench at `x` is a positive combination of
+/// the wrenches here, and force closure at `x` (the six wrenches positively span the
+/// wrench space) implies force closure here. So where this probe does not close, none of
+/// the reference's probes closes, and the reference answers `∞` (then moved to the own
+/// half-angle like every answer).
+pub const NEVER_PROBE_DEG: f64 = 90.0 - 1e-10;
+
+/// The reference's answer for a grasp the rounded signs say never closes: `∞` when the
+/// exact test does not close it at [`NEVER_PROBE_DEG`] (no probe of the reference can,
+/// see there), else `None` (the reference decides).
+fn never_closes(grasp: &Grasp) -> Option<f64> {
+    (!force_closure_at(grasp, NEVER_PROBE_DEG))
+        .then(|| consistent_with_own_angle(grasp, f64::INFINITY))
 }
 
 /// The reference's steps from its cuts `d_1 < … < d_m` near the critical angle, the

@@ -82,7 +82,8 @@ pub use contact::Contact;
 pub use contact_regions::{contact_regions, ContactRegions, RegionsError, REGION_RESOLUTION};
 pub use critical::{
     critical_half_angle_by_bisection, critical_half_angle_deg, critical_half_angle_deg_reference,
-    FALLBACK_TOLERANCE_DEG, ISOLATION_DEG, MAX_PROBED_HALF_ANGLE_DEG, VERIFY_STEP_DEG,
+    FALLBACK_TOLERANCE_DEG, ISOLATION_DEG, MAX_PROBED_HALF_ANGLE_DEG, NEVER_PROBE_DEG,
+    VERIFY_STEP_DEG,
 };
 pub use degenerate::Degenerate;
 pub use disposition::{dispose, Disposition, MAX_PASSES};

@@ -122,3 +122,35 @@ fn fast_path_matches_the_reference_on_regular_polygons_at_their_ties() {
 fn fast_path_matches_the_reference_on_more_regular_polygons_at_their_ties() {
     ties(209);
 }
+
+/// The fast path's answer for grasps that never close comes from one exact probe at
+/// `NEVER_PROBE_DEG`, which must lie above every half-angle the reference probes by far
+/// more than the rounding of a cone edge (2e-15 rad); on grasps that close at no
+/// friction (one normal for all three contacts: every force has a positive component
+/// along it below 90°), fast path, reference and bisection oracle all say ∞.
+#[test]
+fn never_closing_grasps_are_decided_by_one_probe_above_the_reference() {
+    use trigrasp_core::NEVER_PROBE_DEG;
+    use trigrasp_core::{critical_half_angle_by_bisection, MAX_PROBED_HALF_ANGLE_DEG};
+    let highest_middle = (MAX_PROBED_HALF_ANGLE_DEG + 90.0) / 2.0;
+    let gap_rad = (NEVER_PROBE_DEG - highest_middle).to_radians();
+    assert!(NEVER_PROBE_DEG < 90.0 && gap_rad > 1e-12, "{gap_rad:e}");
+    let mut s = Stream::new(4242);
+    for _ in 0..2_000 {
+        let t = s.range(0.0, std::f64::consts::TAU);
+        let c = [(); 3].map(|_| contact(s.uniform(), s.uniform(), t.cos(), t.sin()));
+        let g = Grasp::new(c, friction(s.range(1.0, 89.0)));
+        let fast = critical_half_angle_deg(&g);
+        assert_eq!(
+            fast.to_bits(),
+            critical_half_angle_deg_reference(&g).to_bits(),
+            "{g:?}"
+        );
+        assert_eq!(fast, f64::INFINITY, "{g:?}");
+        assert_eq!(
+            critical_half_angle_by_bisection(&g, 1e-9),
+            f64::INFINITY,
+            "{g:?}"
+        );
+    }
+}
