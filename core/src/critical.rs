@@ -4,7 +4,7 @@ mod candidate;
 mod reference;
 mod transition;
 
-use crate::{wrench_verdict, Friction, Grasp, Verdict};
+use crate::{Friction, Grasp};
 use candidate::{guess, Guess, MAX_NEAR};
 pub use reference::critical_half_angle_deg_reference;
 use reference::{
@@ -296,7 +296,9 @@ pub fn critical_half_angle_by_bisection(grasp: &Grasp, tolerance_deg: f64) -> f6
     bisect(grasp, 0.0, MAX_PROBED_HALF_ANGLE_DEG, tolerance_deg)
 }
 
+/// Whether the exact test closes `grasp` at `half_angle_deg` (`false` for a half-angle
+/// out of range): the probe of every search here.
 pub(super) fn force_closure_at(grasp: &Grasp, half_angle_deg: f64) -> bool {
     Friction::from_half_angle_deg(half_angle_deg)
-        .is_ok_and(|f| wrench_verdict(&grasp.with_friction(f)) == Verdict::ForceClosure)
+        .is_ok_and(|f| crate::wrench_force_closure(&grasp.with_friction(f)))
 }

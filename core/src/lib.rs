@@ -128,4 +128,4 @@ pub use wrench::{
     grasp_frame, primitive_wrenches, wrench_test, wrench_verdict, WrenchOutcome,
     MARGIN_PLANE_MIN_SINE,
 };
-pub use wrench_batch::wrench_verdicts;
+pub use wrench_batch::{wrench_force_closure, wrench_verdicts};

@@ -269,7 +269,7 @@ fn frame_wrenches(grasp: &Grasp) -> [Vector3<f64>; 6] {
 
 /// The wrenches for exact signs: the rounded cone edges at the given points; the
 /// filter's torques about the contacts' centroid (any double would do: see the kernel).
-fn exact_wrenches(grasp: &Grasp) -> WrenchSigns {
+pub(crate) fn exact_wrenches(grasp: &Grasp) -> WrenchSigns {
     let p = grasp.contacts.map(|c| c.point);
     let o = Point2::from((p[0].coords + p[1].coords + p[2].coords) / 3.0);
     let edges = grasp.cones().map(|c| c.edges.map(|e| e.dir));

@@ -6,12 +6,14 @@
 
 mod lanes;
 mod pairs;
+mod single;
 
 use crate::batch_body::{compiled_copies, Body};
 use crate::paper_batch::BATCH_LANES;
 use crate::predicate::triple_signs;
 use crate::{wrench_verdict, Grasp, Verdict};
 use lanes::WrenchLanes;
+pub use single::force_closure as wrench_force_closure;
 
 /// The exact wrench test's verdicts of many grasps: `out[n]` is
 /// [`wrench_verdict`]`(&grasps[n])`, bit for bit, computed [`BATCH_LANES`] grasps at a
@@ -66,7 +68,7 @@ compiled_copies!(run, &[Grasp], verdicts);
 #[inline(always)]
 fn verdicts(grasps: &[Grasp], out: &mut [Verdict]) {
     for (chunk, out) in grasps.chunks(BATCH_LANES).zip(out.chunks_mut(BATCH_LANES)) {
-        let w = WrenchLanes::of(chunk);
+        let w: WrenchLanes = WrenchLanes::of(chunk);
         let (pos, neg) = triple_signs(&w.px, &w.py, &w.fx, &w.fy);
         let (none, force_closure) = pairs::decide(&pos, &neg);
         for (l, (grasp, v)) in chunk.iter().zip(out.iter_mut()).enumerate() {

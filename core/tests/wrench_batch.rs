@@ -159,3 +159,53 @@ proptest! {
         }
     }
 }
+
+/// `wrench_force_closure` (the critical angle's probe: the lane filter on one grasp, the
+/// exact signs of what it leaves undecided) says force closure exactly when
+/// `wrench_verdict` does: at the grasps' own half-angles, and where it matters most,
+/// within units in the last place of their critical angles (one or a few determinants
+/// exactly or nearly zero), on random and lattice grasps.
+#[test]
+fn the_one_grasp_probe_is_the_scalar_force_closure() {
+    let is_fc = |g: &Grasp| wrench_verdict(g) == Verdict::ForceClosure;
+    let t = trapezoid();
+    let mut s = Stream::new(8);
+    let mut grasps = mixed(79, 200_000);
+    grasps.extend((0..100_000).map(|n| {
+        if n % 2 == 0 {
+            free_lattice(&mut s)
+        } else {
+            trapezoid_lattice(&mut s, &t)
+        }
+    }));
+    let mut fc = 0;
+    for g in &grasps {
+        assert_eq!(wrench_force_closure(g), is_fc(g), "{g:?}");
+        fc += usize::from(is_fc(g));
+    }
+    assert!(fc > 30_000, "{fc}");
+    // Near the critical angle c: c itself, the doubles around it, and c ± 1e-7°.
+    let (mut near, mut both) = (0, [0, 0]);
+    for g in grasps.iter().step_by(10) {
+        let c = critical_half_angle_deg(g);
+        if !(c > 1e-6 && c < 89.0) {
+            continue;
+        }
+        let ulp = |k: i64| f64::from_bits((c.to_bits() as i64 + k) as u64);
+        for a in [-3, -2, -1, 0, 1, 2, 3]
+            .map(ulp)
+            .into_iter()
+            .chain([c - 1e-7, c + 1e-7])
+        {
+            let at = g.with_friction(friction(a));
+            let v = is_fc(&at);
+            assert_eq!(wrench_force_closure(&at), v, "{at:?}");
+            both[usize::from(v)] += 1;
+            near += 1;
+        }
+    }
+    assert!(
+        near > 100_000 && both.iter().all(|&n| n > 30_000),
+        "{near} {both:?}"
+    );
+}

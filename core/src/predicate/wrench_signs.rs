@@ -135,6 +135,13 @@ impl WrenchSigns {
         expansion::sum(&l, &expansion::negate(&r))
     }
 
+    /// The exact sign of `det[w_a; w_b; w_c]` for `(a, b, c) = TRIPLES[k]`.
+    #[inline]
+    pub(crate) fn triple_sign(&self, k: usize) -> Sign {
+        let (a, b, c) = super::TRIPLES[k];
+        self.det_sign_exact(a, b, c)
+    }
+
     /// The exact sign of `det[a; b; c]`, expanded along the torque column.
     ///
     /// A force cross product that is exactly zero (parallel forces: frequent, e.g. on

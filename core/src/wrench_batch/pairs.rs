@@ -30,6 +30,29 @@ pub(super) fn decide<const N: usize>(pos: &[u32; N], neg: &[u32; N]) -> ([bool; 
     )
 }
 
+/// Force closure from the exact signs of all 20 determinants (bit masks over
+/// [`TRIPLES`]: `pos`, `neg`, a bit in neither is an exact zero), as `classify` decides
+/// it; `None` when some pair has all four determinants zero (it may be parallel, which
+/// `classify` skips: the scalar test decides).
+///
+/// ```text
+/// no pair all zero  ⇒  no pair is parallel (a × b = 0 zeroes its four determinants)
+///                   ⇒  force closure ⇔ every pair split
+/// ```
+#[inline(always)]
+pub(super) fn exact_force_closure(pos: u32, neg: u32) -> Option<bool> {
+    let mut all_split = true;
+    for (mask, flip) in PAIR_MASKS {
+        let plus = ((pos & !flip) | (neg & flip)) & mask;
+        let minus = ((neg & !flip) | (pos & flip)) & mask;
+        if plus | minus == 0 {
+            return None;
+        }
+        all_split &= plus != 0 && minus != 0;
+    }
+    Some(all_split)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
