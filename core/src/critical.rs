@@ -257,9 +257,31 @@ fn from_cuts(grasp: &Grasp, d: &[f64]) -> Option<f64> {
         (last, reached_below, reached_above)
             if (below_exact || !reached_below) && (above_exact || !reached_above) =>
         {
-            Some(consistent_with_own_angle(grasp, last))
+            Some(own_angle_move(grasp, last, d[0] - v, d[m - 1] + v))
         }
         _ => None,
+    }
+}
+
+/// [`consistent_with_own_angle`] for a `critical` found between `open_at` (where the
+/// exact test does not close the grasp) and `closed_at` (where it does), without its
+/// exact test when the own half-angle `a` is farther than [`VERIFY_STEP_DEG`] outside:
+///
+/// ```text
+/// a < open_at − v:    cone(a) ⊂ cone(open_at)  → not force closure at a;  critical ≥ open_at > a
+/// a > closed_at + v:  cone(closed_at) ⊂ cone(a) → force closure at a;     critical < closed_at < a
+/// ```
+///
+/// Either way the move changes nothing. (Containment: the rounded edges are within about
+/// 2e-15 rad of their angles, see [`NEVER_PROBE_DEG`], and `v` is 1.7e-9 rad; the
+/// wrenches are linear in the edges, so a grasp closed at the smaller cone is closed at
+/// the larger one.)
+fn own_angle_move(grasp: &Grasp, critical: f64, open_at: f64, closed_at: f64) -> f64 {
+    let own = grasp.friction.half_angle_deg();
+    if own < open_at - VERIFY_STEP_DEG || own > closed_at + VERIFY_STEP_DEG {
+        critical
+    } else {
+        consistent_with_own_angle(grasp, critical)
     }
 }
 
