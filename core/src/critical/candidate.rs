@@ -78,9 +78,12 @@ fn cubics(grasp: &Grasp) -> [[f64; 4]; 20] {
     );
     let m = [0, 1, 2].map(|i| 2.0 * n[i].cross(&t[i]));
     let sigma = |w: usize| if w.is_multiple_of(2) { -1.0 } else { 1.0 };
-    TRIPLES.map(|(p, q, r)| {
+    // A loop, not `TRIPLES.map`: the array map was not inlined (a tenth of the critical
+    // angle's instructions went to moving its elements).
+    let mut c = [[0.0; 4]; 20];
+    for (c, &(p, q, r)) in c.iter_mut().zip(&TRIPLES) {
         let (fp, fq, fr) = (p / 2, q / 2, r / 2);
-        if fp == fq {
+        *c = if fp == fq {
             [0.0, m[fp].dot(&n[fr]), sigma(r) * m[fp].dot(&t[fr]), 0.0]
         } else if fq == fr {
             [0.0, m[fq].dot(&n[fp]), sigma(p) * m[fq].dot(&t[fp]), 0.0]
@@ -92,8 +95,9 @@ fn cubics(grasp: &Grasp) -> [[f64; 4]; 20] {
                 s0 * s1 * b01 + s0 * s2 * b02 + s1 * s2 * b12,
                 s0 * s1 * s2 * c3,
             ]
-        }
-    })
+        };
+    }
+    c
 }
 
 /// Whether the rounded determinants at `tau` say force closure: every pair plane has

@@ -150,7 +150,11 @@ impl WrenchSigns {
     #[cold]
     pub(super) fn det_sign_exact(&self, a: usize, b: usize, c: usize) -> Sign {
         let f = &self.f;
-        let zero = [(b, c), (c, a), (a, b)].map(|(u, v)| cross_sign(f[u], f[v]) == Sign::Zero);
+        let zero = [
+            cross_sign(f[b], f[c]) == Sign::Zero,
+            cross_sign(f[c], f[a]) == Sign::Zero,
+            cross_sign(f[a], f[b]) == Sign::Zero,
+        ];
         if zero.iter().all(|&z| z) {
             return Sign::Zero;
         }
