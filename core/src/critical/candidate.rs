@@ -137,7 +137,9 @@ pub(super) fn guess(grasp: &Grasp, isolation: f64) -> Guess {
         }
     }
     let found = &mut found[..n];
-    found.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+    // Every root is positive and finite, and positive doubles are ordered as their bits:
+    // integer keys sort in fewer instructions than `total_cmp`.
+    found.sort_unstable_by_key(|a| a.0.to_bits());
     let mut roots = [0.0; 60];
     for (r, f) in roots.iter_mut().zip(found.iter()) {
         *r = f.0;
