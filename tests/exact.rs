@@ -107,6 +107,16 @@ fn oracle(w: &[V]) -> Verdict {
             }
         }
     }
+    if normals.is_empty() {
+        // Every pair parallel: the wrenches lie on one line. They span no plane, so
+        // never force closure; the origin is in their hull when two point opposite ways.
+        let opposite = w.iter().any(|a| w.iter().any(|b| dot(a, b).is_negative()));
+        return if opposite {
+            Verdict::Marginal
+        } else {
+            Verdict::None
+        };
+    }
     let rank3 = normals
         .iter()
         .any(|n| w.iter().any(|x| !dot(n, x).is_zero()));
@@ -209,6 +219,54 @@ fn lattice(n: usize, seed: u64) -> Vec<Grasp> {
         out.push(Grasp::new(contacts, friction));
     }
     out
+}
+
+/// `n` grasps on integer points of one diagonal line through a lattice point, each
+/// normal along the line (either way) half the time, else any lattice normal, at
+/// half-angle 2.5e-15°: there a diagonal normal's two cone edges round to the normal
+/// itself (an axis normal's keep the tiny sine exactly), so many of these grasps have
+/// six wrenches on one line, and the others are nearly so.
+fn rays_on_a_line(n: usize, seed: u64) -> Vec<Grasp> {
+    let mut next = stream(seed);
+    let friction = Friction::from_half_angle_deg(2.5e-15).unwrap();
+    (0..n)
+        .map(|_| {
+            let (dx, dy) = [(1.0, 1.0), (1.0, -1.0)][(next() % 2) as usize];
+            let (x0, y0) = ((next() % 5) as f64 - 2.0, (next() % 5) as f64 - 2.0);
+            let contacts = [(); 3].map(|_| {
+                let t = (next() % 5) as f64 - 2.0;
+                let (nx, ny) = match next() % 4 {
+                    0 => (dx, dy),
+                    1 => (-dx, -dy),
+                    _ => NORMALS[(next() % 8) as usize],
+                };
+                contact(x0 + t * dx, y0 + t * dy, nx, ny)
+            });
+            Grasp::new(contacts, friction)
+        })
+        .collect()
+}
+
+/// Regression: with cones rounded to rays, six wrenches on one line were force closure
+/// (every pair skipped as parallel). Against the integer oracle, which takes a line of
+/// wrenches for what it is.
+#[test]
+fn wrench_test_matches_exact_integer_arithmetic_where_cones_round_to_rays() {
+    let (mut on_a_line, mut seen) = (0, [0usize; 3]);
+    for g in rays_on_a_line(4_000, 0x5eed_0f_4a75) {
+        let w = exact_wrenches(&g);
+        let want = oracle(&w);
+        assert_eq!(wrench_test(&g).verdict, want, "{g:?}");
+        assert_eq!(wrench_verdict(&g), want, "{g:?}");
+        on_a_line += usize::from((0..6).all(|a| (a + 1..6).all(|b| is_zero(&cross(&w[a], &w[b])))));
+        seen[want as usize] += 1;
+    }
+    // Many lines of wrenches; marginal and none in numbers (force closure is rare here:
+    // it needs the few grasps whose axis normals keep a real cone).
+    assert!(
+        on_a_line > 500 && seen[1] > 500 && seen[2] > 500,
+        "{on_a_line} {seen:?}"
+    );
 }
 
 fn is_coincident(g: &Grasp) -> bool {
