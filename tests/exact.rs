@@ -253,7 +253,7 @@ fn rays_on_a_line(n: usize, seed: u64) -> Vec<Grasp> {
 #[test]
 fn wrench_test_matches_exact_integer_arithmetic_where_cones_round_to_rays() {
     let (mut on_a_line, mut seen) = (0, [0usize; 3]);
-    for g in rays_on_a_line(4_000, 0x5eed_0f_4a75) {
+    for g in rays_on_a_line(4_000, 0x005e_ed0f_4a75) {
         let w = exact_wrenches(&g);
         let want = oracle(&w);
         assert_eq!(wrench_test(&g).verdict, want, "{g:?}");
