@@ -1,11 +1,13 @@
 //! The critical friction half-angle: the least friction at which a grasp is force closure.
 
 mod candidate;
+mod from_zero;
 mod reference;
 mod transition;
 
 use crate::{Friction, Grasp};
 use candidate::{guess, Guess, MAX_NEAR};
+use from_zero::closes_from_zero;
 pub use reference::critical_half_angle_deg_reference;
 use reference::{
     bisect, coefficients, consistent_with_own_angle, cubic_roots_by, frame_parts, last_open_within,
@@ -99,7 +101,9 @@ pub const FALLBACK_TOLERANCE_DEG: f64 = 1e-10;
 /// assert_ne!(at(a - 1e-6), Verdict::ForceClosure);
 /// ```
 pub fn critical_half_angle_deg(grasp: &Grasp) -> f64 {
-    fast_path(grasp).unwrap_or_else(|| critical_half_angle_deg_reference(grasp))
+    fast_path(grasp)
+        .or_else(|| closes_from_zero(grasp))
+        .unwrap_or_else(|| critical_half_angle_deg_reference(grasp))
 }
 
 /// The fast path's neighbourhood of the critical root, degrees: the roots within

@@ -154,3 +154,44 @@ fn never_closing_grasps_are_decided_by_one_probe_above_the_reference() {
         );
     }
 }
+
+/// Grasps whose normal forces alone balance (two contacts on the trapezoid's base
+/// pushing up, one on its top pushing down between them, the paper's Fig. 8(a) family,
+/// some of them with a slanted-side contact instead) close with arbitrarily little
+/// friction: the fast path certifies the reference's 0 without its roots
+/// (`closes_from_zero`); fast path and reference agree bit for bit, and the bisection
+/// oracle finds 0 too where the answer is 0.
+#[test]
+fn grasps_that_close_from_zero_match_the_reference() {
+    use trigrasp_core::critical_half_angle_by_bisection;
+    let h = 3.0 * 3f64.sqrt() / 2.0;
+    let mut s = Stream::new(0x2e70);
+    let mut zero = 0;
+    for n in 0..5_000 {
+        let top = s.range(1.6, 4.4);
+        let (a, b) = (s.range(0.0, top), s.range(top, 6.0));
+        let third = if n % 4 == 0 {
+            // A contact on the left slanted side instead of the top one.
+            let t = s.uniform();
+            let r = 3f64.sqrt() / 2.0;
+            contact(1.5 * t, h * t, r, -0.5)
+        } else {
+            contact(top, h, 0.0, -1.0)
+        };
+        let g = Grasp::new(
+            [contact(a, 0.0, 0.0, 1.0), contact(b, 0.0, 0.0, 1.0), third],
+            friction(s.range(1.0, 60.0)),
+        );
+        let fast = critical_half_angle_deg(&g);
+        assert_eq!(
+            fast.to_bits(),
+            critical_half_angle_deg_reference(&g).to_bits(),
+            "{g:?}"
+        );
+        if fast == 0.0 {
+            zero += 1;
+            assert_eq!(critical_half_angle_by_bisection(&g, 1e-9), 0.0, "{g:?}");
+        }
+    }
+    assert!(zero > 3_000, "{zero}");
+}

@@ -1,0 +1,139 @@
+//! The fast path for grasps that close with arbitrarily little friction: the reference's
+//! answer 0, certified without its roots.
+
+use super::reference::{coefficients, consistent_with_own_angle, frame_parts};
+use super::{force_closure_at, VERIFY_STEP_DEG};
+use crate::predicate::TRIPLES;
+use crate::Grasp;
+
+/// Below this `τ = tan a` no cubic of the reference has a root it takes as a cut, for
+/// the grasps [`closes_from_zero`] answers (each cubic is certified by [`no_cut_up_to`]).
+pub(super) const CUT_FREE_TAU: f64 = 1e-10;
+
+/// The half-angle, degrees, at which [`closes_from_zero`] asks the exact test: far below
+/// the reference's first probe once no cut lies below `atan(CUT_FREE_TAU)` (its first
+/// interval's middle is then above 2.8e-9°), far above the rounding of a cone edge
+/// (1e-10° is 1.7e-12 rad, the rounding about 2e-15 rad).
+pub(super) const ZERO_PROBE_DEG: f64 = 1e-10;
+
+/// The relative error bound of a rounded Horner evaluation of a cubic, and of the bound
+/// itself: `γ_6 = 6ε/(1 − 6ε)` with room.
+const HORNER_BOUND: f64 = 8.0 * f64::EPSILON;
+
+/// An absolute term for products that underflow (each off by at most `2^-1074`).
+const UNDERFLOW_GUARD: f64 = 1e-300;
+
+/// The reference's answer, 0 (then moved to the own half-angle's decision), for a grasp
+/// that the exact test closes at [`ZERO_PROBE_DEG`] and none of whose reference cubics
+/// has a cut below `atan(CUT_FREE_TAU)`; `None` otherwise (the reference decides).
+///
+/// ```text
+/// no cut in (0, atan τ0]      → the reference's first interval [0, d_1] has its middle
+///                               above 2.8e-9°, and every other middle above that
+/// force closure at 1e-10°     → force closure at every middle (the cones there contain
+///                               this one's: see NEVER_PROBE_DEG) and at VERIFY_STEP_DEG
+/// so the reference's binary search ends on the first interval, its check at
+/// VERIFY_STEP_DEG passes, its root is 0 and its last step keeps 0
+/// ```
+///
+/// The own half-angle's decision needs no exact test above 1e-9° either: the grasp
+/// closes there by the same containment, and the move keeps 0.
+pub(super) fn closes_from_zero(grasp: &Grasp) -> Option<f64> {
+    if !force_closure_at(grasp, ZERO_PROBE_DEG) {
+        return None;
+    }
+    let nt = frame_parts(grasp);
+    for (p, q, r) in TRIPLES {
+        if !no_cut_up_to(&coefficients(&nt, p, q, r), CUT_FREE_TAU) {
+            return None;
+        }
+    }
+    let own = grasp.friction.half_angle_deg();
+    Some(if own > ZERO_PROBE_DEG + VERIFY_STEP_DEG / 100.0 {
+        0.0
+    } else {
+        consistent_with_own_angle(grasp, 0.0)
+    })
+}
+
+/// Whether the reference (`cubic_roots`: the monotone pieces of the rounded cubic
+/// `c0 + c1 τ + c2 τ² + c3 τ³` between its computed stationary points, each bisected)
+/// takes no root in `(0, tau0]` from `c`. `true` only when certain:
+///
+/// ```text
+/// c0 ≠ 0:  |c0|·(1 − γ) > (|c1| τ0 + |c2| τ0² + |c3| τ0³)·(1 + γ)
+///          → the rounded value has the sign of c0 on [0, τ0]; a piece's bisection
+///            ends where it has the other sign, so beyond τ0
+/// c0 = 0:  |c1| > (4|c2| + 12|c3| τ0)·τ0·(1 + γ)
+///          → no stationary point in [0, 2τ0] (the derivative keeps c1's sign), so
+///            the computed ones (relative error far below 1/2) lie beyond τ0; the
+///            piece from 0 starts at the value 0 and is skipped; every other piece
+///            starts beyond τ0
+/// all zero → no root
+/// ```
+pub(super) fn no_cut_up_to(c: &[f64; 4], tau0: f64) -> bool {
+    let [c0, c1, c2, c3] = c.map(f64::abs);
+    let slack = 1.0 + HORNER_BOUND;
+    if c0 != 0.0 {
+        let rest = ((c3 * tau0 + c2) * tau0 + c1) * tau0;
+        c0 * (1.0 - HORNER_BOUND) > rest * slack + UNDERFLOW_GUARD
+    } else if c1 != 0.0 {
+        c1 > (4.0 * c2 + 12.0 * c3 * tau0) * tau0 * slack + UNDERFLOW_GUARD
+    } else {
+        c2 == 0.0 && c3 == 0.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::reference::cubic_roots;
+    use super::*;
+
+    /// Against the reference's own root search: a certified cubic has no root it takes
+    /// in `(0, τ0]`, on cubics built to have roots near and below τ0 (and noise
+    /// coefficients like those of same-finger triples rounded in the grasp frame).
+    #[test]
+    fn a_certified_cubic_has_no_reference_root_below_tau0() {
+        let mut next = crate::predicate::tests::stream(0x0bad_cafe_f00d_0001);
+        let (mut certified, mut refused_with_a_small_root) = (0, 0);
+        for n in 0..200_000 {
+            let scale = |e: f64| 10f64.powf(e);
+            // Roots r1, r2, r3 (some tiny, some negative), times a leading coefficient,
+            // then perturbed like rounding noise.
+            let r = [(); 3].map(|_| {
+                let magnitude = scale(-16.0 + 18.0 * (next() + 1.0) / 2.0);
+                if next() > 0.0 {
+                    magnitude
+                } else {
+                    -magnitude
+                }
+            });
+            let k = next();
+            let mut c = [
+                -k * r[0] * r[1] * r[2],
+                k * (r[0] * r[1] + r[0] * r[2] + r[1] * r[2]),
+                -k * (r[0] + r[1] + r[2]),
+                k,
+            ];
+            match n % 4 {
+                0 => c[0] = 0.0,
+                1 => c[0] = 1e-17 * next(),
+                2 => c[3] = 1e-17 * next(),
+                _ => {}
+            }
+            let mut roots = [0.0; 3];
+            let found = cubic_roots(c, &mut roots);
+            let small = roots[..found].iter().any(|&t| t > 0.0 && t <= CUT_FREE_TAU);
+            if no_cut_up_to(&c, CUT_FREE_TAU) {
+                certified += 1;
+                assert!(!small, "{c:?}: {:?}", &roots[..found]);
+            } else if small {
+                refused_with_a_small_root += 1;
+            }
+        }
+        assert!(
+            certified > 50_000 && refused_with_a_small_root > 5_000,
+            "{certified} {refused_with_a_small_root}"
+        );
+    }
+}
