@@ -202,6 +202,13 @@ fn fast_path(grasp: &Grasp) -> Option<f64> {
 /// wrench space) implies force closure here. So where this probe does not close, none of
 /// the reference's probes closes, and the reference answers `∞` (then moved to the own
 /// half-angle like every answer).
+///
+/// ```
+/// use trigrasp_core::{MAX_PROBED_HALF_ANGLE_DEG, NEVER_PROBE_DEG};
+/// let highest_middle = (MAX_PROBED_HALF_ANGLE_DEG + 90.0) / 2.0;
+/// assert!(NEVER_PROBE_DEG < 90.0);
+/// assert!((NEVER_PROBE_DEG - highest_middle).to_radians() > 1e-12);
+/// ```
 pub const NEVER_PROBE_DEG: f64 = 90.0 - 1e-10;
 
 /// The reference's answer for a grasp the rounded signs say never closes: `∞` when the
