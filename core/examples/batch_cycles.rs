@@ -10,7 +10,8 @@
 //! ```
 //!
 //! `setup` builds the grasps (and columns) and does nothing else: subtract its counts.
-//! Per grasp: (counts − setup's) / (20,000 × repetitions).
+//! Per grasp: (counts − setup's) / (20,000 × repetitions). An optional third argument
+//! sets the number of grasps (20,000 by default).
 
 use std::hint::black_box;
 
@@ -22,6 +23,7 @@ fn main() {
     let mut args = std::env::args().skip(1);
     let path = args.next().unwrap_or_default();
     let reps: usize = args.next().and_then(|r| r.parse().ok()).unwrap_or(500);
+    let count: usize = args.next().and_then(|n| n.parse().ok()).unwrap_or(20_000);
     let t = paper_trapezoid();
     let f = Friction::from_half_angle_deg(10.0).expect("10° is valid");
     // A seeded xorshift stream: the same grasps every run.
@@ -32,7 +34,7 @@ fn main() {
         s ^= s << 17;
         (s >> 11) as f64 / (1u64 << 53) as f64
     };
-    let grasps: Vec<Grasp> = (0..20_000)
+    let grasps: Vec<Grasp> = (0..count)
         .map(|_| {
             let c = [(); 3].map(|_| loop {
                 if let Ok(c) = t.contact_at_arc(next() * t.perimeter()) {

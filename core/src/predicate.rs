@@ -598,7 +598,9 @@ fn pow2(x: f64, k: i32) -> f64 {
 ///
 /// Each returns a **lane sign**: a double whose sign is the exact sign of the determinant
 /// when the floating-point filter decides it (then it is never zero), and `NaN` when the
-/// filter cannot decide (the caller then falls back to the exact scalar code). `side` and
+/// filter cannot decide (the caller then falls back to the exact scalar code), or the
+/// same answer as a [`lanes::Flag`] (decided, positive: the first stage's form, no NaN to
+/// test). `side` and
 /// `orient` use the scalar predicates' filters and bounds; `edge_moments` and
 /// `trim_orientation` compute their signs another way, each with its own proved bound
 /// ([`lanes::EDGE_MOMENT_BOUND`], [`lanes::TRIM_ORIENTATION_MARGIN`]). Either way a
@@ -626,6 +628,24 @@ pub(crate) mod lanes {
     /// a line (or coincident) go to the scalar test if H trims any of their cones.
     pub(crate) const TRIM_ORIENTATION_MARGIN: f64 = 64.0 * EPSILON;
 
+    /// A lane sign as two flags instead of a double: `decided` when the filter decides
+    /// it (`|det| > bound`, exactly when the double form is not NaN), and `positive` when
+    /// it is then positive (never zero, so `!positive` is negative). `positive` of an
+    /// undecided sign means nothing: the batch path sends such lanes to the scalar test.
+    #[derive(Clone, Copy)]
+    pub(crate) struct Flag {
+        pub(crate) positive: bool,
+        pub(crate) decided: bool,
+    }
+
+    #[inline(always)]
+    fn flag(det: f64, bound: f64) -> Flag {
+        Flag {
+            positive: det > 0.0,
+            decided: det.abs() > bound,
+        }
+    }
+
     #[inline(always)]
     fn filtered(det: f64, bound: f64) -> f64 {
         if det.abs() > bound {
@@ -650,18 +670,46 @@ pub(crate) mod lanes {
     /// (The batch path's table of disposition H relies on this.) The smallest normal
     /// double is added to the bound: contacts so close that the squares underflow are
     /// left undecided.
+    #[cfg(test)]
     #[inline(always)]
     pub(crate) fn trim_orientation(ax: f64, ay: f64, bx: f64, by: f64, cx: f64, cy: f64) -> f64 {
+        let (det, bound) = trim_orientation_terms(ax, ay, bx, by, cx, cy);
+        filtered(det, bound)
+    }
+
+    /// [`trim_orientation`] as flags, for the batch path's first stage: whether its lane
+    /// sign is positive and whether it is decided (the same value and bound; `positive`
+    /// means something only when decided).
+    #[inline(always)]
+    pub(crate) fn trim_orientation_flags(
+        ax: f64,
+        ay: f64,
+        bx: f64,
+        by: f64,
+        cx: f64,
+        cy: f64,
+    ) -> Flag {
+        let (det, bound) = trim_orientation_terms(ax, ay, bx, by, cx, cy);
+        flag(det, bound)
+    }
+
+    /// The orientation determinant of [`trim_orientation`] and its bound with the margin.
+    /// The spread is a maximum taken by comparisons (`f64::max`'s NaN rule costs two more
+    /// instructions a lane): the same value for finite coordinates, and with a NaN
+    /// difference the determinant is NaN and undecided either way.
+    #[inline(always)]
+    fn trim_orientation_terms(ax: f64, ay: f64, bx: f64, by: f64, cx: f64, cy: f64) -> (f64, f64) {
         let (det, bound) = orient_filter(ax, ay, bx, by, cx, cy);
-        let spread = (ax - bx)
-            .abs()
-            .max((ay - by).abs())
-            .max((ax - cx).abs())
-            .max((ay - cy).abs())
-            .max((bx - cx).abs())
-            .max((by - cy).abs());
+        let max = |a: f64, b: f64| if a > b { a } else { b };
+        let spread = max(
+            max(
+                max((ax - bx).abs(), (ay - by).abs()),
+                max((ax - cx).abs(), (ay - cy).abs()),
+            ),
+            max((bx - cx).abs(), (by - cy).abs()),
+        );
         let margin = TRIM_ORIENTATION_MARGIN * (spread * spread) + f64::MIN_POSITIVE;
-        filtered(det, bound + margin)
+        (det, bound + margin)
     }
 
     /// The moments about a pivot `q` of both edges of an untrimmed friction cone at `p`:
@@ -676,12 +724,42 @@ pub(crate) mod lanes {
     /// `(dx, dy)` is the rounded difference `fl(p − q)`. Decided when the value clears
     /// [`EDGE_MOMENT_BOUND`]`·(|dx| + |dy|)` (plus the smallest normal double, for
     /// underflow).
+    #[cfg(test)]
     #[inline(always)]
     pub(crate) fn edge_moments(dx: f64, dy: f64, nx: f64, ny: f64, cos: f64, sin: f64) -> [f64; 2] {
+        let ([m0, m1], bound) = edge_moment_terms(dx, dy, nx, ny, cos, sin);
+        [filtered(m0, bound), filtered(m1, bound)]
+    }
+
+    /// [`edge_moments`] as flags, for the batch path's first stage: each moment's flag
+    /// (the same values and bound).
+    #[inline(always)]
+    pub(crate) fn edge_moment_flags(
+        dx: f64,
+        dy: f64,
+        nx: f64,
+        ny: f64,
+        cos: f64,
+        sin: f64,
+    ) -> [Flag; 2] {
+        let ([m0, m1], bound) = edge_moment_terms(dx, dy, nx, ny, cos, sin);
+        [flag(m0, bound), flag(m1, bound)]
+    }
+
+    /// The two moments of [`edge_moments`] and their common bound.
+    #[inline(always)]
+    fn edge_moment_terms(
+        dx: f64,
+        dy: f64,
+        nx: f64,
+        ny: f64,
+        cos: f64,
+        sin: f64,
+    ) -> ([f64; 2], f64) {
         let (cross, dot) = (dx * ny - dy * nx, dx * nx + dy * ny);
         let (a, b) = (cos * cross, sin * dot);
         let bound = EDGE_MOMENT_BOUND * (dx.abs() + dy.abs()) + f64::MIN_POSITIVE;
-        [filtered(a - b, bound), filtered(a + b, bound)]
+        ([a - b, a + b], bound)
     }
 
     /// The error bound of [`edge_moments`], relative to `|dx| + |dy|` (`ε = 2^-53`;
@@ -906,6 +984,10 @@ pub(crate) mod tests {
             let off = 10f64.powf(-17.0 + 5.0 * (next() + 1.0) / 2.0);
             let c = a + (b - a) * next() + Vector2::new(next(), next()) * off * scale;
             let lane = lanes::trim_orientation(a.x, a.y, b.x, b.y, c.x, c.y);
+            // The flags the batch path reads say the same.
+            let flag = lanes::trim_orientation_flags(a.x, a.y, b.x, b.y, c.x, c.y);
+            assert_eq!(flag.decided, !lane.is_nan());
+            assert!(!flag.decided || flag.positive == lanes::is_positive(lane));
             if lane.is_nan() {
                 continue;
             }
@@ -955,6 +1037,11 @@ pub(crate) mod tests {
             let d = contact.point - pivot;
             let (sin, cos) = friction.sin_cos();
             let m = lanes::edge_moments(d.x, d.y, normal.x, normal.y, cos, sin);
+            let flags = lanes::edge_moment_flags(d.x, d.y, normal.x, normal.y, cos, sin);
+            for (f, lane) in flags.iter().zip(m) {
+                assert_eq!(f.decided, !lane.is_nan());
+                assert!(!f.decided || f.positive == lanes::is_positive(lane));
+            }
             for (e, lane) in cone.edges.iter().zip(m) {
                 let exact = side(contact.point, pivot, e.dir);
                 if lane.is_nan() {

@@ -110,52 +110,63 @@ impl<const N: usize> ContactLanes<N> {
     /// orientation of the contacts (lane filters), then what H does, from its table.
     #[inline(always)]
     pub(super) fn first_pass(&self) -> FirstPass<N> {
-        // The sign pattern as a 13-bit number, and whether a moment sign is undecided.
-        let mut code = [0u32; N];
-        let mut undecided = [false; N];
-        for (c, p) in [(0, 1), (0, 2), (1, 2)] {
-            // d = C_c − C_p, rounded as `side` rounds it; C_p − C_c is its exact negation,
-            // so cone p's moments about C_c are those about d, negated.
-            let dx: [f64; N] = std::array::from_fn(|l| self.x[c][l] - self.x[p][l]);
-            let dy: [f64; N] = std::array::from_fn(|l| self.y[c][l] - self.y[p][l]);
-            for (cone, pivot, negated) in [(c, p, false), (p, c, true)] {
-                let (nx, ny) = (&self.nx[cone], &self.ny[cone]);
-                let (bit0, bit1) = (sign_bit(cone, 0, pivot), sign_bit(cone, 1, pivot));
-                let (mut m0, mut m1) = ([0.0; N], [0.0; N]);
-                for l in 0..N {
-                    [m0[l], m1[l]] =
-                        lanes::edge_moments(dx[l], dy[l], nx[l], ny[l], self.cos[l], self.sin[l]);
-                }
-                // Cone p's moments about C_c: those about d, negated.
-                let sense = if negated { -1.0 } else { 1.0 };
-                for l in 0..N {
-                    code[l] |= u32::from(lanes::is_positive(sense * m0[l])) << bit0;
-                    code[l] |= u32::from(lanes::is_positive(sense * m1[l])) << bit1;
-                    undecided[l] |= m0[l].is_nan() | m1[l].is_nan();
-                }
-            }
-        }
-        let mut orientation = [0.0; N];
+        // The sign pattern as a 13-bit number, with a bit above it for an undecided
+        // moment sign and one for an undecided orientation: 64-bit lanes, as wide as the
+        // doubles compared (no packing of the comparisons' masks). The pairs are written
+        // out, so that every bit position is a constant.
+        let mut code = [0u64; N];
+        self.pair_signs::<0, 1>(&mut code);
+        self.pair_signs::<0, 2>(&mut code);
+        self.pair_signs::<1, 2>(&mut code);
         for l in 0..N {
             let (x, y) = (&self.x, &self.y);
-            let s = lanes::trim_orientation(x[0][l], y[0][l], x[1][l], y[1][l], x[2][l], y[2][l]);
-            code[l] |= u32::from(lanes::is_positive(s)) << ORIENTATION_BIT;
-            orientation[l] = s;
+            let s =
+                lanes::trim_orientation_flags(x[0][l], y[0][l], x[1][l], y[1][l], x[2][l], y[2][l]);
+            code[l] |= (u64::from(s.positive) << ORIENTATION_BIT)
+                | (u64::from(!s.decided) << UNORIENTED_BIT);
         }
         let (mut survives, mut scalar) = ([false; N], [false; N]);
         for l in 0..N {
-            let outcome = OUTCOMES[code[l] as usize];
+            let outcome = OUTCOMES[code[l] as usize & (OUTCOMES.len() - 1)];
             let trimmed = outcome & OUTCOME_TRIMMED != 0;
-            scalar[l] = undecided[l] | (trimmed & orientation[l].is_nan());
+            scalar[l] = (code[l] >> UNDECIDED_BIT & 1 != 0)
+                | (trimmed & (code[l] >> UNORIENTED_BIT & 1 != 0));
             survives[l] = !scalar[l] & (outcome & OUTCOME_EMPTIED == 0);
         }
         FirstPass {
-            code,
+            code: std::array::from_fn(|l| code[l] as u32 & (OUTCOMES.len() as u32 - 1)),
             survives,
             scalar,
         }
     }
+
+    /// The moment signs of cone `C`'s edges about contact `P` and of cone `P`'s about
+    /// `C`, into the patterns `code` (and [`UNDECIDED_BIT`] where one is not decided).
+    #[inline(always)]
+    fn pair_signs<const C: usize, const P: usize>(&self, code: &mut [u64; N]) {
+        for l in 0..N {
+            // d = C_c − C_p, rounded as `side` rounds it; C_p − C_c is its exact negation,
+            // so cone p's moments about C_c are those about d, negated.
+            let (dx, dy) = (self.x[C][l] - self.x[P][l], self.y[C][l] - self.y[P][l]);
+            let (cos, sin) = (self.cos[l], self.sin[l]);
+            let [c0, c1] = lanes::edge_moment_flags(dx, dy, self.nx[C][l], self.ny[C][l], cos, sin);
+            let [p0, p1] = lanes::edge_moment_flags(dx, dy, self.nx[P][l], self.ny[P][l], cos, sin);
+            let decided = c0.decided & c1.decided & p0.decided & p1.decided;
+            // A decided sign is never zero: cone p's, negated, is positive when not.
+            code[l] |= (u64::from(c0.positive) << sign_bit(C, 0, P))
+                | (u64::from(c1.positive) << sign_bit(C, 1, P))
+                | (u64::from(!p0.positive) << sign_bit(P, 0, C))
+                | (u64::from(!p1.positive) << sign_bit(P, 1, C))
+                | (u64::from(!decided) << UNDECIDED_BIT);
+        }
+    }
 }
+
+/// The bit of a first-stage pattern set when a moment sign is undecided (above the 13
+/// bits of the sign pattern).
+const UNDECIDED_BIT: usize = ORIENTATION_BIT + 1;
+/// The bit set when the orientation is undecided.
+const UNORIENTED_BIT: usize = ORIENTATION_BIT + 2;
 
 /// One value of each lane's grasp, as a lane.
 #[inline(always)]
