@@ -5,6 +5,7 @@
 #![allow(clippy::needless_range_loop)]
 
 mod candidates;
+mod classes;
 mod cones;
 mod source;
 mod survivors;

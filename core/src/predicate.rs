@@ -646,6 +646,7 @@ pub(crate) mod lanes {
         }
     }
 
+    #[cfg(test)]
     #[inline(always)]
     fn filtered(det: f64, bound: f64) -> f64 {
         if det.abs() > bound {
@@ -781,10 +782,18 @@ pub(crate) mod lanes {
 
     /// Lane form of the paper's exact cross product of two edges (`paper_signs`): the
     /// filter forces are the untrimmed edges or `±fl(C_t − C_c)`.
+    #[cfg(test)]
     #[inline(always)]
     pub(crate) fn edge_cross(ax: f64, ay: f64, bx: f64, by: f64) -> f64 {
         let (det, bound) = super::edge_cross_filter(ax, ay, bx, by);
         filtered(det, bound)
+    }
+
+    /// [`edge_cross`] as a [`Flag`] (the same value and bound).
+    #[inline(always)]
+    pub(crate) fn edge_cross_flag(ax: f64, ay: f64, bx: f64, by: f64) -> Flag {
+        let (det, bound) = super::edge_cross_filter(ax, ay, bx, by);
+        flag(det, bound)
     }
 
     /// Lane form of the paper's determinant of three edge lines (`paper_signs`), by the
@@ -802,27 +811,29 @@ pub(crate) mod lanes {
         filtered(det, bound)
     }
 
-    /// The lane form of `line_det` from the parts the batch path shares between candidates
-    /// (`paper_signs::line_det_terms`: the same arithmetic and bound).
+    /// The lane form of `line_det` as a [`Flag`], from the parts the batch path shares
+    /// between candidates (`paper_signs::line_det_terms`: the same arithmetic and bound).
     #[inline(always)]
-    pub(crate) fn line_det_of(
+    pub(crate) fn line_det_flag(
         tj: (f64, f64),
         xki: (f64, f64),
         tk: (f64, f64),
         xij: (f64, f64),
         under: f64,
-    ) -> f64 {
+    ) -> Flag {
         let (det, bound) = super::line_det_terms(tj, xki, tk, xij, under);
-        filtered(det, bound)
+        flag(det, bound)
     }
 
     /// Whether a lane sign is decided and positive.
+    #[cfg(test)]
     #[inline(always)]
     pub(crate) fn is_positive(s: f64) -> bool {
         s > 0.0
     }
 
     /// Whether a lane sign is decided and negative.
+    #[cfg(test)]
     #[inline(always)]
     pub(crate) fn is_negative(s: f64) -> bool {
         s < 0.0
@@ -936,11 +947,31 @@ pub(crate) mod tests {
             };
             let (i, k) = (given(c, Vector2::new(next(), next())), given(q, dir));
             let fi = i.force();
+            let cross = lanes::edge_cross(f.x, f.y, dir.x, dir.y);
+            let flag = lanes::edge_cross_flag(f.x, f.y, dir.x, dir.y);
+            assert_eq!(flag.decided, !cross.is_nan());
+            assert!(!flag.decided || flag.positive == lanes::is_positive(cross));
+            // The flag of the shared parts says what the whole filter says.
+            let (tj, xki) = (
+                moment_terms((c.x, c.y), (p.x, p.y), (f.x, f.y)),
+                cross_terms((dir.x, dir.y), (fi.x, fi.y)),
+            );
+            let (tk, xij) = (
+                moment_terms((c.x, c.y), (q.x, q.y), (dir.x, dir.y)),
+                cross_terms((fi.x, fi.y), (f.x, f.y)),
+            );
+            let under = underflow_allowance(tj.1 + tk.1 + xki.1 + xij.1);
+            let det_flag = lanes::line_det_flag(tj, xki, tk, xij, under);
+            let det = lanes::line_det(
+                (c.x, c.y),
+                (fi.x, fi.y),
+                (p.x, p.y, f.x, f.y),
+                (q.x, q.y, dir.x, dir.y),
+            );
+            assert_eq!(det_flag.decided, !det.is_nan());
+            assert!(!det_flag.decided || det_flag.positive == lanes::is_positive(det));
             for ok in [
-                check(
-                    lanes::edge_cross(f.x, f.y, dir.x, dir.y),
-                    edge_cross(&toward, &k),
-                ),
+                check(cross, edge_cross(&toward, &k)),
                 check(
                     lanes::line_det(
                         (c.x, c.y),

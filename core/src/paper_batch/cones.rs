@@ -17,10 +17,6 @@ pub(super) struct ConeLanes {
     pub(super) ey: [[Lane<f64>; 2]; 3],
 }
 
-/// `m[c][b][o(c, p)]`: the exact sign `-1, 0, 1` of the moment of cone `c`'s edge `b`
-/// about contact `p ≠ c`.
-pub(super) type MomentLanes = [[[Lane<f64>; 2]; 2]; 3];
-
 /// The index of contact `p` among the two others than `c`, in [`MomentLanes`].
 #[inline(always)]
 pub(super) const fn o(c: usize, p: usize) -> usize {

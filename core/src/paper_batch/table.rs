@@ -50,7 +50,7 @@ impl Disposition {
     /// Edge `b` of cone `c`: [`UNTRIMMED`], or `1 + 2·o(c, t) + forward` for the edge
     /// `±unit(C_t − C_c)` tagged `t` (`+` when forward).
     #[inline(always)]
-    pub(super) fn edge(self, c: usize, b: usize) -> u32 {
+    pub(super) const fn edge(self, c: usize, b: usize) -> u32 {
         self.0 >> ((c * 2 + b) * 3) & 7
     }
 }
@@ -124,7 +124,7 @@ const fn table() -> [Disposition; 1 << 13] {
 
 /// [`crate::dispose`] on the signs of pattern `code`: the same pairs in the same order,
 /// by the same rules (`one_sided_sign`, `wrong_edges`, `trim_rule`).
-const fn dispose(code: usize) -> Disposition {
+pub(super) const fn dispose(code: usize) -> Disposition {
     let mut edges = [[UNTRIMMED; 2]; 3];
     let mut flags = 0;
     let mut passes = 0;
@@ -177,7 +177,13 @@ const fn pack(edges: &[[u32; 2]; 3]) -> u32 {
 }
 
 /// The moment sign about contact `p` of edge `b` of cone `c` in state `edges`.
-const fn moment(code: usize, edges: &[[u32; 2]; 3], c: usize, b: usize, p: usize) -> Sign {
+pub(super) const fn moment(
+    code: usize,
+    edges: &[[u32; 2]; 3],
+    c: usize,
+    b: usize,
+    p: usize,
+) -> Sign {
     let e = edges[c][b];
     if e == UNTRIMMED {
         return bit_sign(code, sign_bit(c, b, p));
@@ -233,7 +239,7 @@ const fn bit_sign(code: usize, bit: usize) -> Sign {
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
     use crate::contact::unit;
     use crate::predicate::{lanes, side};
@@ -243,6 +249,11 @@ mod tests {
     /// The table's entry for a grasp, from exact signs, or `None` when a moment sign is
     /// zero or H trims with an undecided orientation (the batch path's scalar cases).
     fn entry(g: &Grasp) -> Option<Disposition> {
+        pattern(g).map(|code| DISPOSITIONS[code])
+    }
+
+    /// The sign pattern of a grasp, from exact signs, where [`entry`] has one.
+    pub(in crate::paper_batch) fn pattern(g: &Grasp) -> Option<usize> {
         let cones = g.cones();
         let mut code = 0;
         for c in 0..3 {
@@ -260,7 +271,7 @@ mod tests {
         let orientation = lanes::trim_orientation(a.x, a.y, b.x, b.y, c.x, c.y);
         code |= usize::from(lanes::is_positive(orientation)) << ORIENTATION_BIT;
         let d = DISPOSITIONS[code];
-        (!d.trimmed() || !orientation.is_nan()).then_some(d)
+        (!d.trimmed() || !orientation.is_nan()).then_some(code)
     }
 
     #[test]
