@@ -1,4 +1,5 @@
-//! The paper's batch path on 20,000 trapezoid grasps at 10°, repeated: a steady loop to
+//! The paper's batch path (or `scalar`: `paper_verdict` grasp by grasp) on 20,000
+//! trapezoid grasps at 10°, repeated: a steady loop to
 //! count with `perf stat` (cycles and instructions are the process's own, so a busy
 //! machine disturbs them far less than the wall clock).
 //!
@@ -6,6 +7,7 @@
 //! cargo build --release -p trigrasp-core --example batch_cycles
 //! perf stat -e cycles:u,instructions:u target/release/examples/batch_cycles slice 500
 //! perf stat -e cycles:u,instructions:u target/release/examples/batch_cycles columns 500
+//! perf stat -e cycles:u,instructions:u target/release/examples/batch_cycles scalar 100
 //! perf stat -e cycles:u,instructions:u target/release/examples/batch_cycles setup 500
 //! ```
 //!
@@ -16,7 +18,8 @@
 use std::hint::black_box;
 
 use trigrasp_core::{
-    paper_trapezoid, paper_verdicts, paper_verdicts_columns, Friction, Grasp, GraspColumns, Verdict,
+    paper_trapezoid, paper_verdict, paper_verdicts, paper_verdicts_columns, Friction, Grasp,
+    GraspColumns, Verdict,
 };
 
 fn main() {
@@ -50,6 +53,11 @@ fn main() {
         match path.as_str() {
             "slice" => paper_verdicts(black_box(&grasps), &mut out),
             "columns" if paper_verdicts_columns(black_box(&columns), &mut out).is_err() => return,
+            "scalar" => {
+                for (v, g) in out.iter_mut().zip(black_box(&grasps)) {
+                    *v = paper_verdict(g);
+                }
+            }
             _ => {}
         }
         black_box(&out);
