@@ -1,6 +1,6 @@
 //! The batch path's stage 3: the candidate points and inequalities (4), (6).
 
-use super::classes::{FIXED_FC, FIXED_MARGINAL, GENERIC, GIVEN, ONE};
+use super::classes::{slot, FIXED_FC, FIXED_MARGINAL, GENERIC, GIVEN, ONE};
 use super::cones::ConeLanes;
 use super::{Lane, BATCH_LANES};
 use crate::predicate::{cross_terms, lanes, moment_terms, underflow_allowance};
@@ -94,7 +94,9 @@ fn pair<const J: usize, const K: usize, const I: usize, const PAIR: usize>(
         for bk in 0..2 {
             let n = 4 * PAIR + 2 * bj + bk;
             for l in 0..BATCH_LANES {
-                let bit = |at: u32| class[l] >> (at as usize + n) & 1 != 0;
+                // The candidate's four bits, at the bottom.
+                let c = class[l] >> slot(GENERIC, n);
+                let bit = |at: u32| c & (1 << at) != 0;
                 let (generic, given) = (bit(GENERIC), bit(GIVEN));
                 let (one0, one1) = (bit(ONE[0]), bit(ONE[1]));
                 let (ejx, ejy) = (s.ex[j][bj][l], s.ey[j][bj][l]);

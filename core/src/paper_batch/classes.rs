@@ -21,13 +21,21 @@ use super::table::{dispose, moment, target, UNTRIMMED};
 use crate::paper::PAIRS;
 use crate::predicate::Sign;
 
-/// Bit `n` of a class: candidate `n` is generic (decided by its lines' signs).
+/// Bit [`slot`]`(GENERIC, n)` of a class: candidate `n` is generic (decided by its
+/// lines' signs). Each candidate's four bits are side by side, so that the candidate
+/// stage shifts a class once per candidate and tests constant bits.
 pub(super) const GENERIC: u32 = 0;
-/// Bit `GIVEN + n`: both edges of candidate `n` are untrimmed.
-pub(super) const GIVEN: u32 = 12;
-/// Bit `ONE[b] + n`: edge `b` of the third cone is on one line with an edge of
+/// Bit `slot(GIVEN, n)`: both edges of candidate `n` are untrimmed.
+pub(super) const GIVEN: u32 = 1;
+/// Bit `slot(ONE[b], n)`: edge `b` of the third cone is on one line with an edge of
 /// candidate `n`, so its determinant is zero.
-pub(super) const ONE: [u32; 2] = [24, 36];
+pub(super) const ONE: [u32; 2] = [2, 3];
+
+/// The bit of a class holding property `at` of candidate `n` (`n < 12`).
+pub(super) const fn slot(at: u32, n: usize) -> usize {
+    4 * n + at as usize
+}
+
 /// Bit set when a candidate at a contact satisfies (6): force closure.
 pub(super) const FIXED_FC: u32 = 48;
 /// Bit set when a candidate at a contact satisfies (4).
@@ -94,17 +102,17 @@ const fn class(code: usize) -> u64 {
                 let on_j = !on_k && tk == j;
                 let on_i = !on_k && !on_j && tj == i && tk == i;
                 if !on_k && !on_j && !on_i {
-                    bits |= 1 << (GENERIC as usize + n);
+                    bits |= 1 << slot(GENERIC, n);
                 }
                 if tj == 3 && tk == 3 {
-                    bits |= 1 << (GIVEN as usize + n);
+                    bits |= 1 << slot(GIVEN, n);
                 }
                 let back = (tk == i, tj == i);
                 if (ti0 == k && back.0) || (ti0 == j && back.1) {
-                    bits |= 1 << (ONE[0] as usize + n);
+                    bits |= 1 << slot(ONE[0], n);
                 }
                 if (ti1 == k && back.0) || (ti1 == j && back.1) {
-                    bits |= 1 << (ONE[1] as usize + n);
+                    bits |= 1 << slot(ONE[1], n);
                 }
                 // B = C_k (C_j) when the lines are not one: the signs of cone i's edges
                 // about that contact.
@@ -175,7 +183,7 @@ mod tests {
             for (pair, &(j, k, i)) in PAIRS.iter().enumerate() {
                 for (bj, bk) in [(0, 0), (0, 1), (1, 0), (1, 1)] {
                     let n = 4 * pair + 2 * bj + bk;
-                    let bit = |at: u32| class >> (at as usize + n) & 1 == 1;
+                    let bit = |at: u32| class >> slot(at, n) & 1 == 1;
                     let (tj, tk) = (tag(j, bj), tag(k, bk));
                     let at_contact =
                         tj == Some(k) || tk == Some(j) || (tj == Some(i) && tk == Some(i));
