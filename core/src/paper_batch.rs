@@ -35,7 +35,8 @@ pub(crate) type Lane<T> = [T; BATCH_LANES];
 ///    `table`). Emptied → none (most random grasps end here).
 /// 3. the grasps H did not empty, queued (index and signs) and, eight at a time,
 ///    rebuilt into full lanes with the cones H left: the 12 candidate points and
-///    inequalities (4), (6), every lane at once.
+///    inequalities (4), (6), every lane at once (what the tags decide about each
+///    candidate read from a second compile-time table, `classes`, by the same signs).
 /// A lane with a sign the filters cannot decide is decided by the scalar test.
 /// The body is compiled three times (baseline, AVX2, AVX-512), one chosen at run time.
 /// ```
