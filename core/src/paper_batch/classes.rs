@@ -144,33 +144,16 @@ const fn class(code: usize) -> u64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::paper_batch::table::tests::pattern;
-    use crate::{dispose, paper_test, paper_trapezoid, CandidatePoint, Contact, Friction, Grasp};
-    use nalgebra::{Point2, Vector2};
+    use crate::paper_batch::table::tests::{pattern, random_grasps};
+    use crate::{dispose, paper_test, CandidatePoint};
 
     /// The classes against the scalar test on random grasps (half on the trapezoid, half
     /// free): the tags of `dispose`'s cones (`along`) give the generic, untrimmed and
     /// one-line bits, and `paper_test`'s candidates at contacts the fixed verdicts.
     #[test]
     fn the_classes_follow_the_tags_and_the_candidates_at_contacts() {
-        let mut uniform = crate::predicate::tests::stream(0x6a09_e667_f3bc_c908);
-        let mut next = || (uniform() + 1.0) / 2.0;
-        let t = paper_trapezoid();
         let (mut checked, mut tagged) = (0, 0);
-        for n in 0..100_000 {
-            let c = [(); 3].map(|_| {
-                if n % 2 == 0 {
-                    t.contact_at_arc(next() * t.perimeter()).unwrap()
-                } else {
-                    let a = next() * std::f64::consts::TAU;
-                    let p = Point2::new(next(), next());
-                    Contact::new(p, Vector2::new(a.cos(), a.sin())).unwrap()
-                }
-            });
-            let g = Grasp::new(
-                c,
-                Friction::from_half_angle_deg(1.0 + 60.0 * next()).unwrap(),
-            );
+        for g in random_grasps(0x6a09_e667_f3bc_c908, 100_000) {
             let Some(code) = pattern(&g) else { continue };
             let h = dispose(g.cones());
             if h.emptied.is_some() {

@@ -274,13 +274,16 @@ pub(super) mod tests {
         (!d.trimmed() || !orientation.is_nan()).then_some(code)
     }
 
-    #[test]
-    fn the_table_leaves_the_cones_dispose_leaves() {
-        let mut uniform = crate::predicate::tests::stream(0x2545_f491_4f6c_dd1d);
-        let mut next = || (uniform() + 1.0) / 2.0;
+    /// `n` seeded grasps for the tables' tests: even ones on the paper's trapezoid, odd
+    /// ones free in the unit square, each at a half-angle uniform in 1°–61°.
+    pub(in crate::paper_batch) fn random_grasps(
+        seed: u64,
+        n: usize,
+    ) -> impl Iterator<Item = Grasp> {
+        let mut uniform = crate::predicate::tests::stream(seed);
+        let mut next = move || (uniform() + 1.0) / 2.0;
         let t = paper_trapezoid();
-        let (mut checked, mut trimmed) = (0, 0);
-        for n in 0..200_000 {
+        (0..n).map(move |n| {
             let c = [(); 3].map(|_| {
                 if n % 2 == 0 {
                     t.contact_at_arc(next() * t.perimeter()).unwrap()
@@ -290,10 +293,17 @@ pub(super) mod tests {
                     Contact::new(p, Vector2::new(a.cos(), a.sin())).unwrap()
                 }
             });
-            let g = Grasp::new(
+            Grasp::new(
                 c,
                 Friction::from_half_angle_deg(1.0 + 60.0 * next()).unwrap(),
-            );
+            )
+        })
+    }
+
+    #[test]
+    fn the_table_leaves_the_cones_dispose_leaves() {
+        let (mut checked, mut trimmed) = (0, 0);
+        for g in random_grasps(0x2545_f491_4f6c_dd1d, 200_000) {
             let Some(d) = entry(&g) else { continue };
             let h = dispose(g.cones());
             checked += 1;
