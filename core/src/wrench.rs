@@ -269,10 +269,16 @@ fn frame_wrenches(grasp: &Grasp) -> [Vector3<f64>; 6] {
 
 /// The wrenches for exact signs: the rounded cone edges at the given points; the
 /// filter's torques about the contacts' centroid (any double would do: see the kernel).
-pub(crate) fn exact_wrenches(grasp: &Grasp) -> WrenchSigns {
+fn exact_wrenches(grasp: &Grasp) -> WrenchSigns {
+    let edges = grasp.cones().map(|c| c.edges.map(|e| e.dir));
+    wrenches_of_edges(grasp, edges)
+}
+
+/// [`exact_wrenches`] from the grasp's cone edges already computed (`edges[i][b]`, as
+/// [`crate::FrictionCone::new`] rounds them).
+pub(crate) fn wrenches_of_edges(grasp: &Grasp, edges: [[Vector2<f64>; 2]; 3]) -> WrenchSigns {
     let p = grasp.contacts.map(|c| c.point);
     let o = Point2::from((p[0].coords + p[1].coords + p[2].coords) / 3.0);
-    let edges = grasp.cones().map(|c| c.edges.map(|e| e.dir));
     WrenchSigns::new(p, edges, o)
 }
 

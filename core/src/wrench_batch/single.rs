@@ -1,10 +1,12 @@
 //! Whether the exact test closes one grasp, by the batch path's filter on one lane: the
 //! critical angle's probes, which ask nothing else.
 
+use nalgebra::Vector2;
+
 use super::lanes::WrenchLanes;
 use super::pairs;
 use crate::predicate::{triple_signs, Sign};
-use crate::wrench::exact_wrenches;
+use crate::wrench::wrenches_of_edges;
 use crate::{wrench_verdict, Grasp, Verdict};
 
 /// `wrench_verdict(grasp) == Verdict::ForceClosure`, by fewer steps where the filter
@@ -44,7 +46,10 @@ pub fn force_closure(grasp: &Grasp) -> bool {
         return fc[0];
     }
     let (mut pos, mut neg) = (pos[0], neg[0]);
-    let exact = exact_wrenches(grasp);
+    // The edges the lane already holds (the same rounding as the grasp's cones).
+    let edge = |k: usize| Vector2::new(w.fx[k][0], w.fy[k][0]);
+    let edges = [[edge(0), edge(1)], [edge(2), edge(3)], [edge(4), edge(5)]];
+    let exact = wrenches_of_edges(grasp, edges);
     let mut undecided = !(pos | neg) & ((1 << 20) - 1);
     while undecided != 0 {
         let k = undecided.trailing_zeros() as usize;
