@@ -6,6 +6,7 @@ pub(crate) mod boundary;
 pub(crate) mod bounded;
 pub(crate) mod csvrow;
 pub(crate) mod raw_lines;
+pub(crate) mod record_lines;
 pub(crate) mod scenario;
 
 pub use bounded::{RecordBound, RecordTooLong, MAX_RECORD_BYTES};

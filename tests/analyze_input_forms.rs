@@ -156,3 +156,52 @@ fn a_record_too_long_is_refused_with_its_line() {
         "in.csv:30002: 1 fields, the header has 14"
     );
 }
+
+/// The line an error names is the one an editor shows the bad row on, whatever ends the
+/// lines: the CSV parser's own position is where the previous record ended, one line
+/// early after a blank line and on every row of a CRLF file, and line 1 throughout a
+/// file of lone `\r` ends.
+#[test]
+fn error_lines_count_crlf_cr_and_blank_lines_as_an_editor_does() {
+    let bad = format!("7,abc,{}", &CLOSES[CLOSES.find(',').unwrap() + 1..]);
+    let not_a_number = |line: usize| format!("in.csv:{line}: field x1: \"abc\" is not a number");
+    for rows_before in [1, 30_000] {
+        let mut r: Vec<String> = rows().into_iter().take(rows_before).collect();
+        r.push(bad.clone());
+        // Row k is on line k + 2 (after the header line).
+        let line = rows_before + 2;
+        for end in ["\n", "\r\n", "\r"] {
+            assert_eq!(
+                analyze(&file(&r, end)).unwrap_err(),
+                not_a_number(line),
+                "{end:?}, {rows_before} rows before"
+            );
+            // A blank line right before the bad row.
+            let mut blank = r.clone();
+            blank[rows_before] = format!("{end}{bad}");
+            assert_eq!(
+                analyze(&file(&blank, end)).unwrap_err(),
+                not_a_number(line + 1),
+                "{end:?} and a blank line, {rows_before} rows before"
+            );
+        }
+        // A quoted field spanning two lines before the bad row: it starts on the line of
+        // its quote, the bad row one line later than otherwise.
+        let mut quoted = r.clone();
+        quoted[rows_before - 1] = format!("\"two\r\nlines\",{CLOSES}");
+        assert_eq!(
+            analyze(&file(&quoted, "\r\n")).unwrap_err(),
+            not_a_number(line + 1)
+        );
+    }
+    // Invalid UTF-8 and a record too long, in a CRLF file.
+    let mut r: Vec<String> = rows().into_iter().take(5).collect();
+    r.push("7".repeat(2 << 20));
+    assert_eq!(
+        analyze(&file(&r, "\r\n")).unwrap_err(),
+        "in.csv:7: a record longer than 1048576 bytes"
+    );
+    let mut f = file(&rows()[..5], "\r\n");
+    f.extend(b"\xff\xfe,1,0,0,1,4.5,0,0,1,3,1,0,-1,10\r\n");
+    assert_eq!(analyze(&f).unwrap_err(), "in.csv:7: invalid UTF-8");
+}

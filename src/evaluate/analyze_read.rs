@@ -4,8 +4,9 @@
 
 use std::io::{Chain, Cursor, Read};
 
-use crate::input::bounded::csv_error_after;
+use crate::input::bounded::{record_error, record_line};
 use crate::input::raw_lines::{Next, RawBatch, RawLines, Recording};
+use crate::input::record_lines::lines_in;
 use crate::input::{RecordBound, MAX_RECORD_BYTES};
 use crate::Error;
 
@@ -36,13 +37,18 @@ pub(crate) struct Batch {
 impl<R: Read> Rows<R> {
     /// The rows after the header of `reader` (a reader over a [`Recording`] of the
     /// input), as raw lines from the byte after the header: what the CSV reader read
-    /// ahead of it, then the rest of the input. (A header ended by CRLF leaves its `\n`
-    /// first, a blank line: the first batch is then not plain.)
+    /// ahead of it, then the rest of the input. (A header ended by CRLF ends at its
+    /// `\r`: the `\n` after it is the same line end, and is dropped.)
     pub(crate) fn after_header(reader: csv::Reader<RecordBound<Recording<R>>>) -> Self {
         let end = reader.position().byte() as usize;
         let (inner, seen) = reader.into_inner().into_inner().into_parts();
-        let lines = memchr::memchr_iter(b'\n', &seen[..end.min(seen.len())]).count() as u64;
-        let pending = seen.get(end..).unwrap_or_default().to_vec();
+        let end = end.min(seen.len());
+        let lines = lines_in(&seen[..end]);
+        let mut start = end;
+        if end > 0 && seen[end - 1] == b'\r' && seen.get(end) == Some(&b'\n') {
+            start += 1;
+        }
+        let pending = seen.get(start..).unwrap_or_default().to_vec();
         Rows::Raw(RawLines::new(pending, inner, lines))
     }
 
@@ -97,11 +103,11 @@ impl<R: Read> Rows<R> {
             let (line, record) = &mut batch.records[batch.len];
             match reader.read_record(record) {
                 Ok(true) => {
-                    *line = record.position().map_or(0, |p| p.line()) + *lines;
+                    *line = record.position().map_or(0, |p| record_line(reader, p)) + *lines;
                     batch.len += 1;
                 }
                 Ok(false) => return Ok(false),
-                Err(e) => return Err(csv_error_after(file, &e, *lines)),
+                Err(e) => return Err(record_error(file, &e, reader, *lines)),
             }
         }
         Ok(true)

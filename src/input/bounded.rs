@@ -7,6 +7,7 @@
 
 use std::io::{self, Read};
 
+use super::record_lines::RecordLines;
 use crate::Error;
 
 /// The longest CSV record `analyze` reads, in bytes (a grasp row is about 300).
@@ -43,8 +44,7 @@ pub struct RecordBound<R> {
     max: u64,
     len: u64,
     parser: csv_core::Reader,
-    line: u64,
-    record_line: u64,
+    lines: RecordLines,
 }
 
 impl<R: Read> RecordBound<R> {
@@ -55,9 +55,16 @@ impl<R: Read> RecordBound<R> {
             max,
             len: 0,
             parser: csv_core::Reader::new(),
-            line: 1,
-            record_line: 1,
+            lines: RecordLines::new(),
         }
+    }
+
+    /// The line (1-based, `\n`, `\r\n` and a lone `\r` each ending one) on which the
+    /// CSV reader's record `index` starts (`csv::Position::record`: the header is record
+    /// 0 of a reader that has one), if this reader has passed its start and still
+    /// remembers it; the records before it are forgotten.
+    pub(crate) fn line_of(&mut self, index: u64) -> Option<u64> {
+        self.lines.line_of(index)
     }
 
     /// The wrapped reader.
@@ -74,14 +81,14 @@ impl<R: Read> Read for RecordBound<R> {
         let (mut out, mut ends) = ([0u8; 4096], [0usize; 64]);
         while !input.is_empty() {
             let (res, nin, _, _) = self.parser.read_record(input, &mut out, &mut ends);
-            self.line += input[..nin].iter().filter(|&&b| b == b'\n').count() as u64;
-            self.len += nin as u64;
+            // Blank lines between records are not part of one.
+            self.len += self.lines.consume(&input[..nin]) as u64;
             input = &input[nin..];
             if self.len > self.max {
                 return Err(io::Error::new(
                     io::ErrorKind::InvalidData,
                     RecordTooLong {
-                        line: self.record_line,
+                        line: self.lines.current_start().unwrap_or(self.lines.line()),
                         max: self.max,
                     },
                 ));
@@ -89,7 +96,7 @@ impl<R: Read> Read for RecordBound<R> {
             match res {
                 csv_core::ReadRecordResult::Record => {
                     self.len = 0;
-                    self.record_line = self.line;
+                    self.lines.record_ended();
                 }
                 csv_core::ReadRecordResult::InputEmpty | csv_core::ReadRecordResult::End => break,
                 _ => {}
@@ -105,8 +112,37 @@ pub(crate) fn csv_error(file: &str, e: &csv::Error) -> Error {
 }
 
 /// [`csv_error`] of a reader that started `lines` lines into the file: its line numbers
-/// (those it knows) moved by `lines`.
+/// (those it knows) moved by `lines`. Only for plain lines (no blank lines, no `\r`),
+/// where the parser's position is the record's line; see [`record_error`].
 pub(crate) fn csv_error_after(file: &str, e: &csv::Error, lines: u64) -> Error {
+    error_on_line(file, e, e.position().map(|p| p.line() + lines), lines)
+}
+
+/// [`csv_error`] of a reader over a [`RecordBound`] that started `lines` lines into the
+/// file, on the line where the failing record starts.
+pub(crate) fn record_error<R: Read>(
+    file: &str,
+    e: &csv::Error,
+    reader: &mut csv::Reader<RecordBound<R>>,
+    lines: u64,
+) -> Error {
+    let line = e.position().map(|p| record_line(reader, p) + lines);
+    error_on_line(file, e, line, lines)
+}
+
+/// The line (1-based, in the reader's own count) on which the record at `position`
+/// starts, by [`RecordBound::line_of`]; the parser's line where it no longer knows.
+pub(crate) fn record_line<R: Read>(
+    reader: &mut csv::Reader<RecordBound<R>>,
+    position: &csv::Position,
+) -> u64 {
+    reader
+        .get_mut()
+        .line_of(position.record())
+        .unwrap_or(position.line())
+}
+
+fn error_on_line(file: &str, e: &csv::Error, line: Option<u64>, lines: u64) -> Error {
     if let csv::ErrorKind::Io(io) = e.kind() {
         if let Some(t) = io.get_ref().and_then(|x| x.downcast_ref::<RecordTooLong>()) {
             return Error::Line {
@@ -116,7 +152,6 @@ pub(crate) fn csv_error_after(file: &str, e: &csv::Error, lines: u64) -> Error {
             };
         }
     }
-    let line = e.position().map_or(0, |p| p.line() + lines);
     let problem = match e.kind() {
         csv::ErrorKind::Utf8 { .. } => "invalid UTF-8".to_string(),
         csv::ErrorKind::Io(io) => io.to_string(),
@@ -124,7 +159,7 @@ pub(crate) fn csv_error_after(file: &str, e: &csv::Error, lines: u64) -> Error {
     };
     Error::Line {
         file: file.to_string(),
-        line,
+        line: line.unwrap_or(0),
         problem,
     }
 }

@@ -4,7 +4,7 @@ use std::io::Read;
 
 use trigrasp_core::{Friction, Grasp};
 
-use crate::input::bounded::csv_error;
+use crate::input::bounded::{record_error, record_line};
 use crate::input::csvrow::GraspCsv;
 use crate::{grasps::random_grasp, input::GraspRow, input::Scenario, Error, Setting};
 
@@ -71,12 +71,14 @@ pub fn grasp_from_csv(input: impl Read, file: &str, id: &str) -> Result<GraspRow
     } = GraspCsv::open(input, file)?;
     let id_column = header.iter().position(|h| h.trim() == "id").unwrap_or(0);
     let mut record = csv::StringRecord::new();
-    while reader
-        .read_record(&mut record)
-        .map_err(|e| csv_error(file, &e))?
-    {
+    loop {
+        match reader.read_record(&mut record) {
+            Ok(true) => {}
+            Ok(false) => break,
+            Err(e) => return Err(record_error(file, &e, &mut reader, 0)),
+        }
         if record.get(id_column).map(str::trim) == Some(id) {
-            let line = record.position().map_or(0, |p| p.line());
+            let line = record.position().map_or(0, |p| record_line(&mut reader, p));
             return columns.parse(&record, file, line);
         }
     }
@@ -84,4 +86,24 @@ pub fn grasp_from_csv(input: impl Read, file: &str, id: &str) -> Result<GraspRow
         setting: Setting::Id,
         problem: format!("{file} has no row with id {id:?}"),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::grasp_from_csv;
+
+    /// The chosen row's errors name its line as an editor shows it, in a CRLF file with
+    /// a blank line (the CSV parser's own position is one line early there).
+    #[test]
+    fn a_bad_row_is_named_by_its_line_in_a_crlf_file() {
+        let header = "id,x1,y1,nx1,ny1,x2,y2,nx2,ny2,x3,y3,nx3,ny3,half_angle_deg";
+        let row = "1.5,0,0,1,4.5,0,0,1,3,2.598,0,-1,abc";
+        for end in ["\n", "\r\n", "\r"] {
+            let csv = format!("{header}{end}a,{row}{end}{end}b,{row}{end}");
+            let e = grasp_from_csv(csv.as_bytes(), "in.csv", "b").unwrap_err();
+            assert!(e.to_string().starts_with("in.csv:4: "), "{end:?}: {e}");
+            let e = grasp_from_csv(csv.as_bytes(), "in.csv", "a").unwrap_err();
+            assert!(e.to_string().starts_with("in.csv:2: "), "{end:?}: {e}");
+        }
+    }
 }
