@@ -266,19 +266,59 @@ fn side_filter(px: f64, py: f64, qx: f64, qy: f64, vx: f64, vy: f64) -> (f64, f6
     (l - r, ORIENT2_BOUND * (l.abs() + r.abs()))
 }
 
+/// The error bound of [`side_dd`], relative to `u²·M` (`u` = [`EPSILON`]), `M` the sum
+/// of the four rounded products' magnitudes:
+///
+/// ```text
+/// (h_i, l_i) = TwoProduct, the four of (p.x·v.y, −p.y·v.x, −q.x·v.y, q.y·v.x)
+/// s1 + e1 = h_a + h_b,  s2 + e2 = h_c + h_d,  s + e3 = s1 + s2          (TwoSum, exact)
+/// (p − q) × v = s + e1 + e2 + e3 + Σ l_i                                 (exactly)
+/// |l_i| ≤ u·|h_i|,  |e1| + |e2| ≤ u·M,  |e3| ≤ u(1 + u)·M   → the seven small terms ≤ (3 + u)·u·M
+/// tail = their floating-point sum (depth 3):   |tail − exact| ≤ 3u(1 + 3u)·(3 + u)·u·M ≤ 9.1 u²·M
+/// w = fl(s + tail) has the sign of s + tail;  |w| > B ≥ 9.1u²M·(1 + u)  ⇒  sign(w) is exact
+/// ```
+///
+/// `12` covers the factor and the rounding of `M` itself (within `3u`).
+const SIDE_DD_BOUND: f64 = 12.0 * EPSILON * EPSILON;
+
+/// An absolute term of [`side_dd`]'s bound: a product that underflows has an inexact
+/// TwoProduct error, off by at most `2^-1074` (as the wrench filters' guard).
+const SIDE_UNDERFLOW_GUARD: f64 = 1e-200;
+
+/// The second stage of [`side`]: `(p − q) × v` as a double-double of four error-free
+/// products, its sign where [`SIDE_DD_BOUND`] proves it. Near a critical half-angle the
+/// exact test asks, at `f64`s within units in the last place of the root, whether a
+/// cone edge points exactly at another contact; this decides nearly all of those
+/// without expansions (exact zeros and ties go on to [`side_exact`]).
+#[inline]
+fn side_dd(p: Point2<f64>, q: Point2<f64>, v: Vector2<f64>) -> Option<Sign> {
+    use expansion::{two_product, two_sum};
+    let (ha, la) = two_product(p.x, v.y);
+    let (hb, lb) = two_product(-p.y, v.x);
+    let (hc, lc) = two_product(-q.x, v.y);
+    let (hd, ld) = two_product(q.y, v.x);
+    let (s1, e1) = two_sum(ha, hb);
+    let (s2, e2) = two_sum(hc, hd);
+    let (s, e3) = two_sum(s1, s2);
+    let tail = ((e1 + e2) + e3) + ((la + lb) + (lc + ld));
+    let m = (ha.abs() + hb.abs()) + (hc.abs() + hd.abs());
+    filtered(s + tail, SIDE_DD_BOUND * m + SIDE_UNDERFLOW_GUARD)
+}
+
+/// The exact sign of `(p − q) × v = (p.x·v.y − p.y·v.x) − (q.x·v.y − q.y·v.x)`: by
+/// [`side_dd`], else the four exact products summed as an expansion (no rounded
+/// difference), its sign that of its largest component. Exact while no product
+/// underflows ([`crate::MAX_COORDINATE`]'s range argument, as for every expansion here).
 #[cold]
 fn side_exact(p: Point2<f64>, q: Point2<f64>, v: Vector2<f64>) -> Sign {
-    // Expanding along the last column, det[[q,1],[p,1],[v,0]] = (p − q) × v.
-    Sign::of(orient3d(
-        c3(Vector3::new(q.x, q.y, 1.0)),
-        c3(Vector3::new(p.x, p.y, 1.0)),
-        c3(Vector3::new(v.x, v.y, 0.0)),
-        Coord3D {
-            x: 0.0,
-            y: 0.0,
-            z: 0.0,
-        },
-    ))
+    side_dd(p, q, v).unwrap_or_else(|| side_expansion(p, q, v))
+}
+
+/// [`side_exact`]'s last stage: the four products' expansion.
+fn side_expansion(p: Point2<f64>, q: Point2<f64>, v: Vector2<f64>) -> Sign {
+    let at_p = expansion::product_difference(p.x, v.y, p.y, v.x);
+    let at_q = expansion::product_difference(q.x, v.y, q.y, v.x);
+    expansion::sign(&expansion::sum::<4, 4, 8>(&at_p, &expansion::negate(&at_q)))
 }
 
 /// Exact orientation of three points: the sign of `(b − a) × (c − a)`.
@@ -903,6 +943,85 @@ pub(crate) mod tests {
             assert_eq!(side(p, q, v), side_exact(p, q, v));
             assert_eq!(side(p, q, near), side_exact(p, q, near));
         }
+    }
+
+    /// `side_exact`'s expansions against two independent oracles: `robust`'s orient3d of
+    /// the 3×3 form in `side`'s doc, on random and nearly degenerate doubles (points on
+    /// the line nudged by units in the last place, far from the origin), and integer
+    /// arithmetic on lattice points and directions scaled by powers of two.
+    #[test]
+    fn side_exact_is_orient3d_and_integer_arithmetic() {
+        let by_orient3d = |p: Point2<f64>, q: Point2<f64>, v: Vector2<f64>| {
+            Sign::of(orient3d(
+                c3(Vector3::new(q.x, q.y, 1.0)),
+                c3(Vector3::new(p.x, p.y, 1.0)),
+                c3(Vector3::new(v.x, v.y, 0.0)),
+                Coord3D {
+                    x: 0.0,
+                    y: 0.0,
+                    z: 0.0,
+                },
+            ))
+        };
+        let mut next = stream(0x2b99_2ddf_a232_49d6);
+        let (mut zeros, mut decided) = (0, 0);
+        for n in 0..300_000 {
+            let far = [1.0, 1e6, 1e-6, 1e90][n % 4];
+            let q = Point2::new(next() * far, next() * far);
+            let v = Vector2::new(next(), next());
+            let t = next() * far;
+            let mut p = q + v * t;
+            if n % 3 == 0 {
+                p.x = f64::from_bits(p.x.to_bits().wrapping_add(n as u64 % 5));
+            }
+            let exact = by_orient3d(p, q, v);
+            assert_eq!(side_exact(p, q, v), exact, "{p:?} {q:?} {v:?}");
+            assert_eq!(side_expansion(p, q, v), exact, "{p:?} {q:?} {v:?}");
+            decided += usize::from(side_dd(p, q, v).is_some());
+            // Lattice: small integers times 2^k (every product exact in i128).
+            let i = |n: &mut dyn FnMut() -> f64| (n() * 40.0).round();
+            let (k, m) = ([-30, 0, 20][n % 3], [-10, 0, 7][(n / 3) % 3]);
+            let (px, py, qx, qy) = (i(&mut next), i(&mut next), i(&mut next), i(&mut next));
+            let (mut vx, mut vy) = (i(&mut next), i(&mut next));
+            if n % 4 == 1 {
+                // Along p − q: exactly zero.
+                (vx, vy) = (px - qx, py - qy);
+            }
+            let s = |x: f64, e: i32| x * 2f64.powi(e);
+            let (p, q) = (
+                Point2::new(s(px, k), s(py, k)),
+                Point2::new(s(qx, k), s(qy, k)),
+            );
+            let v = Vector2::new(s(vx, m), s(vy, m));
+            let exact =
+                (px as i128 - qx as i128) * vy as i128 - (py as i128 - qy as i128) * vx as i128;
+            zeros += usize::from(exact == 0);
+            assert_eq!(
+                side_exact(p, q, v).as_i8(),
+                exact.signum() as i8,
+                "{p:?} {q:?} {v:?}"
+            );
+            assert_eq!(side_expansion(p, q, v).as_i8(), exact.signum() as i8);
+        }
+        // Exact zeros whose four products are not doubles (40-bit factors): q = p + 2^j·v
+        // exactly, so (p − q) × v = 0 while the products' low parts and the tail's
+        // roundings are not; the double-double stage must leave them to the expansion.
+        let bits40 =
+            |n: &mut dyn FnMut() -> f64| (n() * (1u64 << 40) as f64).round() / (1u64 << 40) as f64;
+        for n in 0..100_000 {
+            let p = Point2::new(bits40(&mut next), bits40(&mut next));
+            let v = Vector2::new(bits40(&mut next), bits40(&mut next));
+            let q = p + v * 2f64.powi(n % 5 - 2);
+            assert_eq!(q - p, v * 2f64.powi(n % 5 - 2), "q − p exact");
+            assert_eq!(side_exact(p, q, v), Sign::Zero, "{p:?} {q:?} {v:?}");
+            assert_eq!(side_exact(q, p, v), Sign::Zero, "{p:?} {q:?} {v:?}");
+            // Nudged a unit in the last place: not zero, and the stages agree.
+            let r = Point2::new(f64::from_bits(q.x.to_bits() + 1), q.y);
+            assert_eq!(side_exact(p, r, v), by_orient3d(p, r, v));
+        }
+        assert!(zeros > 70_000, "{zeros}");
+        // The double-double stage decides the nudged points, not only the easy ones.
+        assert!(decided > 250_000, "{decided}");
     }
 
     /// The lane forms decide only what is exact: on random and nearly degenerate inputs

@@ -147,9 +147,26 @@ impl WrenchSigns {
     /// A force cross product that is exactly zero (parallel forces: frequent, e.g. on
     /// opposite parallel faces) contributes nothing and is skipped; three pairwise
     /// parallel forces give zero at once, without expansions.
+    ///
+    /// Two wrenches acting at one point `q` (the two edges of one cone, the usual
+    /// triple near a critical angle) factor it: with torques about `q` only the third
+    /// wrench has one, so (cyclically, `z` the third)
+    ///
+    /// ```text
+    /// p_u = p_v = q:   det = ((p_z − q) × f_z) · (f_u × f_v)
+    /// ```
+    ///
+    /// and its sign is the product of two exact signs, [`super::side`]'s and
+    /// [`cross_sign`]'s, without expansions of the whole determinant.
     #[cold]
     pub(super) fn det_sign_exact(&self, a: usize, b: usize, c: usize) -> Sign {
         let f = &self.f;
+        for (z, u, v) in [(a, b, c), (b, c, a), (c, a, b)] {
+            if self.p[u] == self.p[v] {
+                let moment = super::side(self.p[z], self.p[u], f[z]);
+                return moment.times(cross_sign(f[u], f[v]));
+            }
+        }
         let zero = [
             cross_sign(f[b], f[c]) == Sign::Zero,
             cross_sign(f[c], f[a]) == Sign::Zero,

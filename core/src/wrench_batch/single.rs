@@ -41,11 +41,11 @@ use crate::{wrench_verdict, Grasp, Verdict};
 pub fn force_closure(grasp: &Grasp) -> bool {
     let w = WrenchLanes::<1>::of(std::slice::from_ref(grasp));
     let (pos, neg) = triple_signs(&w.px, &w.py, &w.fx, &w.fy);
-    let (none, fc) = pairs::decide(&pos, &neg);
-    if none[0] || fc[0] {
-        return fc[0];
-    }
     let (mut pos, mut neg) = (pos[0], neg[0]);
+    let (none, fc) = pairs::decide_one(pos, neg);
+    if none || fc {
+        return fc;
+    }
     // The edges the lane already holds (the same rounding as the grasp's cones).
     let edge = |k: usize| Vector2::new(w.fx[k][0], w.fy[k][0]);
     let edges = [[edge(0), edge(1)], [edge(2), edge(3)], [edge(4), edge(5)]];
