@@ -1,5 +1,6 @@
 //! The critical friction half-angle: the least friction at which a grasp is force closure.
 
+mod bracket;
 mod candidate;
 mod from_zero;
 mod reference;

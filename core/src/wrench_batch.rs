@@ -5,7 +5,7 @@
 #![allow(clippy::needless_range_loop)]
 
 mod lanes;
-mod pairs;
+pub(crate) mod pairs;
 mod single;
 
 use crate::batch_body::{compiled_copies, Body};

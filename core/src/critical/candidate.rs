@@ -3,9 +3,9 @@
 
 use nalgebra::{Vector2, Vector3};
 
+use super::bracket::guess_bracketed;
 use crate::grasp_frame;
 use crate::predicate::TRIPLES;
-use crate::wrench::PAIR_MASKS;
 use crate::Grasp;
 
 /// What rounded arithmetic suggests about where the exact test starts to close a grasp.
@@ -36,7 +36,7 @@ pub(super) const MAX_NEAR: usize = 12;
 
 /// `tan` of the largest half-angle the reference probes, rounded up: roots beyond it are
 /// not cut points (the reference drops them too), so the root search stops there.
-const TAU_LIMIT: f64 = 6.0e10;
+pub(super) const TAU_LIMIT: f64 = 6.0e10;
 
 /// Newton steps per root at most; each step is safeguarded by its bracket, so a root is
 /// found to the last few bits in far fewer on the smooth cubics of real grasps.
@@ -53,7 +53,7 @@ const ROOT_RELATIVE_TOLERANCE: f64 = 1e-13;
 /// (N − τT) × (N + τT) = 2τ·(N × T)      so det = 2τ·(N × T)·(N_r ± τ·T_r)
 /// one wrench per finger: D + τ·Σσ_i A_i + τ²·Σσ_iσ_j B_ij + τ³·σ_0σ_1σ_2·C
 /// ```
-fn cubics(grasp: &Grasp) -> [[f64; 4]; 20] {
+pub(super) fn cubics(grasp: &Grasp) -> [[f64; 4]; 20] {
     let (o, l) = grasp_frame(grasp);
     let mut n = [Vector3::zeros(); 3];
     let mut t = [Vector3::zeros(); 3];
@@ -100,26 +100,52 @@ fn cubics(grasp: &Grasp) -> [[f64; 4]; 20] {
     c
 }
 
+/// The 20 cubics' coefficients as columns (`0[j][k]`: coefficient `j` of cubic `k`), so
+/// that [`closes`] evaluates them side by side.
+pub(super) struct Columns([[f64; 20]; 4]);
+
+impl Columns {
+    pub(super) fn of(c: &[[f64; 4]; 20]) -> Self {
+        let mut cols = [[0.0; 20]; 4];
+        for (k, c) in c.iter().enumerate() {
+            for j in 0..4 {
+                cols[j][k] = c[j];
+            }
+        }
+        Self(cols)
+    }
+}
+
 /// Whether the rounded determinants at `tau` say force closure: every pair plane has
 /// wrenches strictly on both sides.
-fn closes(c: &[[f64; 4]; 20], tau: f64) -> bool {
+pub(super) fn closes(c: &Columns, tau: f64) -> bool {
+    let [c0, c1, c2, c3] = &c.0;
+    let mut v = [0.0; 20];
+    for k in 0..20 {
+        v[k] = ((c3[k] * tau + c2[k]) * tau + c1[k]) * tau + c0[k];
+    }
     let (mut pos, mut neg) = (0u32, 0u32);
-    for (k, c) in c.iter().enumerate() {
-        let v = ((c[3] * tau + c[2]) * tau + c[1]) * tau + c[0];
+    for (k, &v) in v.iter().enumerate() {
         pos |= u32::from(v > 0.0) << k;
         neg |= u32::from(v < 0.0) << k;
     }
-    PAIR_MASKS.iter().all(|&(m, f)| {
-        let (p, q) = ((pos & !f) | (neg & f), (neg & !f) | (pos & f));
-        p & m != 0 && q & m != 0
-    })
+    crate::wrench_batch::pairs::all_split(pos, neg)
 }
 
 /// The guess: the roots of the 20 cubics cut `τ > 0` into intervals; the first whose
 /// middle the rounded determinants call force closure starts at the guessed angle.
 /// `isolation`: how far, degrees, the other roots must be from the chosen one.
+///
+/// Most grasps get it from the roots near where they start to close alone
+/// ([`guess_bracketed`]); the rest by the search of all roots ([`guess_from_all`]).
 pub(super) fn guess(grasp: &Grasp, isolation: f64) -> Guess {
     let c = cubics(grasp);
+    let cols = Columns::of(&c);
+    guess_bracketed(&c, &cols, isolation).unwrap_or_else(|| guess_from_all(&c, &cols, isolation))
+}
+
+/// [`guess`] by the roots of all 20 cubics.
+pub(super) fn guess_from_all(c: &[[f64; 4]; 20], cols: &Columns, isolation: f64) -> Guess {
     let mut found = [(0.0, 0); 60];
     let mut n = 0;
     for (t, c) in c.iter().enumerate() {
@@ -155,7 +181,7 @@ pub(super) fn guess(grasp: &Grasp, isolation: f64) -> Guess {
     let (mut lo, mut hi) = (0, n + 1);
     while lo < hi {
         let mid = (lo + hi) / 2;
-        if closes(&c, probe(mid)) {
+        if closes(cols, probe(mid)) {
             hi = mid;
         } else {
             lo = mid + 1;
@@ -191,28 +217,37 @@ pub(super) fn guess(grasp: &Grasp, isolation: f64) -> Guess {
 
 /// The sign-changing roots in `(0, TAU_LIMIT]` of the cubic `c`, by Newton steps kept
 /// inside a bracket on each monotone piece; returns how many were written.
-fn positive_roots(c: &[f64; 4], out: &mut [f64]) -> usize {
-    let p = |t: f64| ((c[3] * t + c[2]) * t + c[1]) * t + c[0];
-    let dp = |t: f64| (3.0 * c[3] * t + 2.0 * c[2]) * t + c[1];
-    // Stationary points: roots of 3 c3 τ² + 2 c2 τ + c1.
-    let mut cuts = [0.0, TAU_LIMIT, TAU_LIMIT, TAU_LIMIT];
+pub(super) fn positive_roots(c: &[f64; 4], out: &mut [f64]) -> usize {
+    roots_within(c, 0.0, TAU_LIMIT, out)
+}
+
+/// The stationary points of the cubic `c`, the roots of `3·c3·τ² + 2·c2·τ + c1` by the
+/// stable form of the quadratic formula (no cancellation where `c3` is tiny); NaN for
+/// each that does not exist.
+pub(super) fn stationary_points(c: &[f64; 4]) -> (f64, f64) {
     let (a, b, cc) = (3.0 * c[3], 2.0 * c[2], c[1]);
     if a != 0.0 {
         let disc = b * b - 4.0 * a * cc;
         if disc > 0.0 {
             let q = -0.5 * (b + b.signum() * disc.sqrt());
-            cuts[1] = q / a;
-            cuts[2] = if q != 0.0 { cc / q } else { -b / a - cuts[1] };
+            let s1 = q / a;
+            return (s1, if q != 0.0 { cc / q } else { -b / a - s1 });
         }
     } else if b != 0.0 {
-        cuts[1] = -cc / b;
+        return (-cc / b, f64::NAN);
     }
+    (f64::NAN, f64::NAN)
+}
+
+/// [`positive_roots`] on `[from, to]` (`0 ≤ from < to ≤ TAU_LIMIT`): the monotone pieces
+/// cut to it, so that a root is bracketed from the start.
+pub(super) fn roots_within(c: &[f64; 4], from: f64, to: f64, out: &mut [f64]) -> usize {
+    let p = |t: f64| ((c[3] * t + c[2]) * t + c[1]) * t + c[0];
+    let dp = |t: f64| (3.0 * c[3] * t + 2.0 * c[2]) * t + c[1];
+    let (s1, s2) = stationary_points(c);
+    let mut cuts = [from, s1, s2, to];
     for x in &mut cuts[1..3] {
-        *x = if x.is_nan() {
-            TAU_LIMIT
-        } else {
-            x.clamp(0.0, TAU_LIMIT)
-        };
+        *x = if x.is_nan() { to } else { x.clamp(from, to) };
     }
     cuts.sort_unstable_by(f64::total_cmp);
     let mut n = 0;

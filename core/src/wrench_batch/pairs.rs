@@ -2,7 +2,7 @@
 
 use crate::wrench::PAIR_MASKS;
 
-/// What the certain signs (`pos`, `neg`: bit masks over [`TRIPLES`]) prove, per lane:
+/// What the certain signs (`pos`, `neg`: bit masks over `TRIPLES`) prove, per lane:
 /// `(none, force_closure)`, at most one of them true; neither when the exact test must
 /// decide.
 ///
@@ -39,8 +39,17 @@ pub(super) fn decide_one(pos: u32, neg: u32) -> (bool, bool) {
     (one_sided, !one_sided && all_split)
 }
 
+/// Whether every pair is split by the signs `pos`, `neg` (bit masks over `TRIPLES`; a
+/// bit in neither is a zero): the pair test of [`decide`] and [`exact_force_closure`]
+/// alone, for the critical angle's guess, whose signs are rounded ones.
+#[inline(always)]
+pub(crate) fn all_split(pos: u32, neg: u32) -> bool {
+    let n = Nibbles::of(pos, neg);
+    Nibbles::any(n.plus) & Nibbles::any(n.minus) == Nibbles::ONES
+}
+
 /// Force closure from the exact signs of all 20 determinants (bit masks over
-/// [`TRIPLES`]: `pos`, `neg`, a bit in neither is an exact zero), as `classify` decides
+/// `TRIPLES`: `pos`, `neg`, a bit in neither is an exact zero), as `classify` decides
 /// it; `None` when some pair has all four determinants zero (it may be parallel, which
 /// `classify` skips: the scalar test decides).
 ///
@@ -224,6 +233,11 @@ mod tests {
             assert_eq!(decide_one(pos, neg), decided, "{pos:#x} {neg:#x}");
             assert_eq!(decide(&[pos], &[neg]), ([decided.0], [decided.1]));
             assert_eq!(exact_force_closure(pos, neg), exact, "{pos:#x} {neg:#x}");
+            let split = PAIR_MASKS.iter().all(|&(m, f)| {
+                let (p, q) = ((pos & !f) | (neg & f), (neg & !f) | (pos & f));
+                p & m != 0 && q & m != 0
+            });
+            assert_eq!(all_split(pos, neg), split, "{pos:#x} {neg:#x}");
         }
         let closing = cases
             .iter()
