@@ -2,7 +2,8 @@
 //! the cubics that can have a root where the grasp starts to close.
 
 use super::candidate::{
-    closes, roots_within, stationary_points, Columns, Guess, MAX_NEAR, TAU_LIMIT,
+    cheap_root, closes, is_cheap, roots_within, stationary_points, Columns, Guess, MAX_NEAR,
+    TAU_LIMIT,
 };
 
 /// [`super::candidate::guess`]'s answer for a grasp that starts to close at a root, found
@@ -41,12 +42,9 @@ fn bracketed(c: &[[f64; 4]; 20], cols: &Columns, isolation: f64) -> Option<(Gues
     let mut cheap = [(0.0, 0usize); 20];
     let mut m = 0;
     for (t, c) in c.iter().enumerate() {
-        if c[0] == 0.0 && c[3] == 0.0 {
-            let r = -c[1] / c[2];
-            if r > 0.0 && r <= TAU_LIMIT {
-                cheap[m] = (r, t);
-                m += 1;
-            }
+        if let Some(r) = cheap_root(c) {
+            cheap[m] = (r, t);
+            m += 1;
         }
     }
     let cheap = &mut cheap[..m];
@@ -183,7 +181,7 @@ fn roots_in(
     // ends are clear of it, and the root is bracketed from clean signs.
     let (wide_from, wide_to) = (from * (1.0 - NOISE), (to * (1.0 + NOISE)).min(TAU_LIMIT));
     for (t, c) in c.iter().enumerate() {
-        if c[0] == 0.0 && c[3] == 0.0 || !may_have_a_root_within(c, wide_from, wide_to) {
+        if is_cheap(c) || !may_have_a_root_within(c, wide_from, wide_to) {
             continue;
         }
         let mut r = [0.0; 3];
@@ -228,7 +226,7 @@ mod tests {
     use nalgebra::{Point2, Vector2};
 
     use super::*;
-    use crate::critical::candidate::{cubics, guess_from_all, positive_roots};
+    use crate::critical::candidate::{cubic_roots, cubics, guess_from_all};
     use crate::critical::ISOLATION_DEG;
     use crate::{paper_trapezoid, Contact, Friction, Grasp, Polygon};
 
@@ -307,12 +305,7 @@ mod tests {
             let mut expected = Vec::new();
             for (t, c) in c.iter().enumerate() {
                 let mut r = [0.0; 3];
-                let k = if c[0] == 0.0 && c[3] == 0.0 {
-                    r[0] = -c[1] / c[2];
-                    usize::from(r[0] > 0.0 && r[0] <= TAU_LIMIT)
-                } else {
-                    positive_roots(c, &mut r)
-                };
+                let k = cubic_roots(c, &mut r);
                 for &x in &r[..k] {
                     if (deg(x) - at).abs() <= reach {
                         expected.push((t, x));

@@ -144,19 +144,38 @@ pub(super) fn guess(grasp: &Grasp, isolation: f64) -> Guess {
     guess_bracketed(&c, &cols, isolation).unwrap_or_else(|| guess_from_all(&c, &cols, isolation))
 }
 
+/// The root of `τ·(c1 + c2·τ)` (`c0`, `c3` zero: two wrenches of one finger), `−c1/c2`,
+/// when it is a cut point (in `(0, TAU_LIMIT]`); `None` for a full cubic or no such root.
+pub(super) fn cheap_root(c: &[f64; 4]) -> Option<f64> {
+    let r = -c[1] / c[2];
+    (c[0] == 0.0 && c[3] == 0.0 && r > 0.0 && r <= TAU_LIMIT).then_some(r)
+}
+
+/// Whether `c` is a cubic of two wrenches of one finger, `τ·(c1 + c2·τ)`.
+pub(super) fn is_cheap(c: &[f64; 4]) -> bool {
+    c[0] == 0.0 && c[3] == 0.0
+}
+
+/// The roots of one cubic as the full search takes them: [`cheap_root`]'s, or the
+/// sign-changing ones of [`positive_roots`]; how many were written.
+pub(super) fn cubic_roots(c: &[f64; 4], out: &mut [f64; 3]) -> usize {
+    if is_cheap(c) {
+        cheap_root(c).map_or(0, |r| {
+            out[0] = r;
+            1
+        })
+    } else {
+        positive_roots(c, out)
+    }
+}
+
 /// [`guess`] by the roots of all 20 cubics.
 pub(super) fn guess_from_all(c: &[[f64; 4]; 20], cols: &Columns, isolation: f64) -> Guess {
     let mut found = [(0.0, 0); 60];
     let mut n = 0;
     for (t, c) in c.iter().enumerate() {
         let mut r = [0.0; 3];
-        let m = if c[0] == 0.0 && c[3] == 0.0 {
-            // τ·(c1 + c2 τ): one root, −c1 / c2 (two wrenches of one finger).
-            r[0] = -c[1] / c[2];
-            usize::from(r[0] > 0.0 && r[0] <= TAU_LIMIT)
-        } else {
-            positive_roots(c, &mut r)
-        };
+        let m = cubic_roots(c, &mut r);
         for &x in &r[..m] {
             found[n] = (x, t);
             n += 1;
@@ -217,7 +236,7 @@ pub(super) fn guess_from_all(c: &[[f64; 4]; 20], cols: &Columns, isolation: f64)
 
 /// The sign-changing roots in `(0, TAU_LIMIT]` of the cubic `c`, by Newton steps kept
 /// inside a bracket on each monotone piece; returns how many were written.
-pub(super) fn positive_roots(c: &[f64; 4], out: &mut [f64]) -> usize {
+fn positive_roots(c: &[f64; 4], out: &mut [f64]) -> usize {
     roots_within(c, 0.0, TAU_LIMIT, out)
 }
 
