@@ -86,7 +86,7 @@ fn bracketed(c: &[[f64; 4]; 20], cols: &Columns, isolation: f64) -> Option<(Gues
         (sample(lo - 1), sample(lo))
     };
     let mut roots = [(0.0, 0usize); 60];
-    let n = roots_in(c, cheap, a, b, |_| true, &mut roots);
+    let n = roots_in(c, cheap, a, b, &mut roots);
     let roots = &mut roots[..n];
     roots.sort_unstable_by_key(|a| a.0.to_bits());
     // Interval 0, from 0 to the first root, closing: the full search decides whether it
@@ -147,7 +147,7 @@ fn bracketed(c: &[[f64; 4]; 20], cols: &Columns, isolation: f64) -> Option<(Gues
             b
         };
         let mut all = [(0.0, 0usize); 60];
-        let k = roots_in(c, cheap, from.min(a), to.max(b), |_| true, &mut all);
+        let k = roots_in(c, cheap, from.min(a), to.max(b), &mut all);
         for &(tau, t) in &all[..k] {
             take(tau, t);
         }
@@ -159,19 +159,18 @@ fn bracketed(c: &[[f64; 4]; 20], cols: &Columns, isolation: f64) -> Option<(Gues
     Some((Guess::At { near, len, clear }, at))
 }
 
-/// The roots in `[from, to]` that `keep` keeps, as `(τ, triple)` into `out`: the cheap
-/// ones there, and those of every full cubic that may have one there; returns how many.
+/// The roots in `[from, to]`, as `(τ, triple)` into `out`: the cheap ones there, and
+/// those of every full cubic that may have one there; returns how many.
 fn roots_in(
     c: &[[f64; 4]; 20],
     cheap: &[(f64, usize)],
     from: f64,
     to: f64,
-    keep: impl Fn(f64) -> bool,
     out: &mut [(f64, usize); 60],
 ) -> usize {
     let mut n = 0;
     for &(r, t) in cheap {
-        if from <= r && r <= to && keep(r) {
+        if from <= r && r <= to {
             out[n] = (r, t);
             n += 1;
         }
@@ -187,7 +186,7 @@ fn roots_in(
         let mut r = [0.0; 3];
         let k = roots_within(c, wide_from, wide_to, &mut r);
         for &x in &r[..k] {
-            if from <= x && x <= to && keep(x) {
+            if from <= x && x <= to {
                 out[n] = (x, t);
                 n += 1;
             }
@@ -196,7 +195,8 @@ fn roots_in(
     n
 }
 
-/// The relative widening of `[a, b]` for its stationary points.
+/// The relative widening of a range for the stationary points in it, and of the start's
+/// neighbourhood when it is turned into a range of τ: far more than their rounding.
 const WIDEN: f64 = 1e-9;
 
 /// The relative widening of a range for its cubics' sign tests: far more than the
