@@ -235,9 +235,32 @@ fn never_closes(grasp: &Grasp) -> Option<f64> {
 /// (`c ∓ v` is beyond an inner middle) and by the probes above at its ends; its last
 /// step runs from `c` with the same inner bounds, and an outer bound stands in at
 /// `c ∓ v`: reaching it sends the grasp to the reference.
+///
+/// A lone cut (`m = 1`, the usual case) needs no probe at `c + v`: the last step's own
+/// probes imply it by cone containment ([`own_angle_move`]'s argument), because they lie
+/// far inside `(c − v, c + v)`:
+///
+/// ```text
+/// ¬FC(c − v), then the last step from c within (c − v, c + v), no bound reached:
+///     FC(next_up(lo)),  (c + v) − next_up(lo) > v/2  ⇒  cone(next_up(lo)) ⊂ cone(c + v)  ⇒  FC(c + v)
+/// ```
+///
+/// the fact the probe would have found (and where the last step reaches a bound, the
+/// answer is `None` either way).
 fn from_cuts(grasp: &Grasp, d: &[f64]) -> Option<f64> {
     let m = d.len();
     let v = VERIFY_STEP_DEG;
+    if m == 1 {
+        let c = d[0];
+        if force_closure_at(grasp, c - v) {
+            return None;
+        }
+        let (last, false, false) = last_open_within(grasp, c, c - v, c + v) else {
+            return None;
+        };
+        let closes_above = (c + v) - next_up(last) > v / 2.0 || force_closure_at(grasp, c + v);
+        return closes_above.then(|| own_angle_move(grasp, last, c - v, c + v));
+    }
     let middle = |i: usize| (d[i - 1] + d[i]) / 2.0;
     if force_closure_at(grasp, d[0] - v) {
         return None;
