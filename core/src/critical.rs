@@ -236,31 +236,21 @@ fn never_closes(grasp: &Grasp) -> Option<f64> {
 /// step runs from `c` with the same inner bounds, and an outer bound stands in at
 /// `c ∓ v`: reaching it sends the grasp to the reference.
 ///
-/// A lone cut (`m = 1`, the usual case) needs no probe at `c + v`: the last step's own
-/// probes imply it by cone containment ([`own_angle_move`]'s argument), because they lie
-/// far inside `(c − v, c + v)`:
+/// Where the first closing interval is the last (`j = m`, as always for a lone cut, the
+/// usual case), the probe at `d_m + v` is not made first: the last step's own probes
+/// imply it by cone containment ([`own_angle_move`]'s argument), because they lie far
+/// inside `(c − v, c + v)`:
 ///
 /// ```text
-/// ¬FC(c − v), then the last step from c within (c − v, c + v), no bound reached:
+/// ¬FC(M_{m−1}), then the last step from c = d_m, no outer bound reached:
 ///     FC(next_up(lo)),  (c + v) − next_up(lo) > v/2  ⇒  cone(next_up(lo)) ⊂ cone(c + v)  ⇒  FC(c + v)
 /// ```
 ///
-/// the fact the probe would have found (and where the last step reaches a bound, the
-/// answer is `None` either way).
+/// the fact the probe would have found; it still runs where they lie less far inside.
+/// Where it would have failed, the answer is `None` either way.
 fn from_cuts(grasp: &Grasp, d: &[f64]) -> Option<f64> {
     let m = d.len();
     let v = VERIFY_STEP_DEG;
-    if m == 1 {
-        let c = d[0];
-        if force_closure_at(grasp, c - v) {
-            return None;
-        }
-        let (last, false, false) = last_open_within(grasp, c, c - v, c + v) else {
-            return None;
-        };
-        let closes_above = (c + v) - next_up(last) > v / 2.0 || force_closure_at(grasp, c + v);
-        return closes_above.then(|| own_angle_move(grasp, last, c - v, c + v));
-    }
     let middle = |i: usize| (d[i - 1] + d[i]) / 2.0;
     if force_closure_at(grasp, d[0] - v) {
         return None;
@@ -273,7 +263,8 @@ fn from_cuts(grasp: &Grasp, d: &[f64]) -> Option<f64> {
             force_closure_at(grasp, middle(j))
         }
     };
-    let j = (1..=m).find(|&j| closes(j))?;
+    // The last interval's probe is deferred (see above).
+    let j = (1..m).find(|&j| closes(j)).unwrap_or(m);
     if ((j + 1)..=m).any(|k| !closes(k)) {
         return None;
     }
@@ -288,14 +279,13 @@ fn from_cuts(grasp: &Grasp, d: &[f64]) -> Option<f64> {
     } else {
         (middle(j), true)
     };
-    match last_open_within(grasp, c, below, above) {
-        (last, reached_below, reached_above)
-            if (below_exact || !reached_below) && (above_exact || !reached_above) =>
-        {
-            Some(own_angle_move(grasp, last, d[0] - v, d[m - 1] + v))
-        }
-        _ => None,
+    let (last, reached_below, reached_above) = last_open_within(grasp, c, below, above);
+    // An outer bound is not the reference's: reaching it sends the grasp there.
+    if !below_exact && reached_below || !above_exact && reached_above {
+        return None;
     }
+    let closes_above = j < m || (c + v) - next_up(last) > v / 2.0 || closes(m);
+    closes_above.then(|| own_angle_move(grasp, last, d[0] - v, d[m - 1] + v))
 }
 
 /// [`consistent_with_own_angle`] for a `critical` found between `open_at` (where the
