@@ -9,7 +9,7 @@ use std::time::Instant;
 
 use trigrasp::campaign::validate::{plan_wrenches, WrenchPlan};
 use trigrasp::grasps::random_grasp;
-use trigrasp::sim::{simulate, SimConfig};
+use trigrasp::sim::{simulate, simulate_many, SimConfig};
 use trigrasp_core::{paper_trapezoid, wrench_verdict, Friction, Verdict};
 
 fn main() {
@@ -40,9 +40,17 @@ fn main() {
     let mut hasher = std::collections::hash_map::DefaultHasher::new();
     let (mut trials, mut steps) = (0usize, 0u64);
     let start = Instant::now();
+    let alone = std::env::var_os("TRIGRASP_ALONE").is_some();
+    let jobs: Vec<_> = work.iter().map(|(g, d)| (g, &d[..])).collect();
     for round in 0..rounds {
-        for (g, dirs) in &work {
-            let s = simulate(&p, g, &config, dirs);
+        let sims = if alone {
+            work.iter()
+                .map(|(g, d)| simulate(&p, g, &config, d))
+                .collect()
+        } else {
+            simulate_many(&p, &config, &jobs)
+        };
+        for s in sims {
             if round == 0 {
                 format!("{:?}", (s.settled, s.settle, &s.trials, &s.errors)).hash(&mut hasher);
                 steps += s.settle.steps + s.trials.iter().map(|t| t.1.steps).sum::<u64>();

@@ -13,7 +13,7 @@ use trigrasp_core::{
     ForceLimit, Friction, Grasp, GraspColumns, TorqueFrame, Verdict, WrenchCapacity,
 };
 
-use crate::sim::{simulate, SimConfig};
+use crate::sim::{simulate_many, SimConfig, MAX_RIGS};
 use trigrasp_core::paper_trapezoid;
 
 use crate::evaluate::analyze;
@@ -378,26 +378,31 @@ fn sim_throughput(grasps: &[Grasp], config: &BenchConfig) -> f64 {
         .take(config.sim_grasps as usize)
         .collect();
     let start = Instant::now();
-    let trials: usize = chosen
-        .par_iter()
+    let plan = WrenchPlan::new(config.seed, config.sim_wrenches, &polygon, &sim, 0.0);
+    let dirs: Vec<Vec<_>> = chosen
+        .iter()
         .enumerate()
         .map(|(i, g)| {
-            let id = i.to_string();
-            let dirs: Vec<_> = plan_wrenches(
-                g,
-                &id,
-                true,
-                &WrenchPlan::new(config.seed, config.sim_wrenches, &polygon, &sim, 0.0),
-            )
-            .iter()
-            .map(|w| w.dir)
-            .collect();
-            let s = simulate(&polygon, g, &sim, &dirs);
-            if s.settled {
-                s.trials.len()
-            } else {
-                0
-            }
+            plan_wrenches(g, &i.to_string(), true, &plan)
+                .iter()
+                .map(|w| w.dir)
+                .collect()
+        })
+        .collect();
+    let jobs: Vec<_> = chosen
+        .iter()
+        .zip(&dirs)
+        .map(|(g, d)| (*g, &d[..]))
+        .collect();
+    // As `validate` does: the grasps in chunks simulated together, one chunk per task.
+    let trials: usize = jobs
+        .par_chunks(MAX_RIGS)
+        .map(|chunk| {
+            simulate_many(&polygon, &sim, chunk)
+                .iter()
+                .filter(|s| s.settled)
+                .map(|s| s.trials.len())
+                .sum::<usize>()
         })
         .sum();
     trials as f64 / start.elapsed().as_secs_f64().max(1e-9)

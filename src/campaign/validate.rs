@@ -22,7 +22,7 @@ use std::time::Instant;
 use rayon::prelude::*;
 use trigrasp_core::Grasp;
 
-use crate::sim::{simulate, SimConfig};
+use crate::sim::{simulate_many, SimConfig, MAX_RIGS};
 use crate::{
     evaluate::Evaluation, grasps::random_grasp, input::Scenario, output::Progress, output::Shard,
     Error,
@@ -144,9 +144,24 @@ pub fn validate(
         let end = (start + VALIDATE_BATCH as u64).min(total);
         // A stop during the batch skips the grasps not begun yet; those done before the
         // first skipped one are written and committed, and the next check ends the run.
-        let done = crate::campaign::stop::until_stopped((start..end).into_par_iter(), stop, |j| {
-            validate_record(scenario, config, &plan, shard.global(j))
-        });
+        // Grasps go to the threads in chunks that are simulated together
+        // (`simulate_many`: the same bits as one at a time, several times faster).
+        let chunk = sim_chunk(end - start);
+        let chunks: Vec<Vec<u64>> = (start..end)
+            .step_by(chunk)
+            .map(|c| {
+                (c..(c + chunk as u64).min(end))
+                    .map(|j| shard.global(j))
+                    .collect()
+            })
+            .collect();
+        let done: Vec<GraspRecord> =
+            crate::campaign::stop::until_stopped(chunks.into_par_iter(), stop, |c| {
+                validate_records(scenario, config, &plan, &c)
+            })
+            .into_iter()
+            .flatten()
+            .collect();
         let end = start + done.len() as u64;
         for r in &done {
             summary.add(r);
@@ -175,6 +190,14 @@ pub fn validate(
     Ok(summary)
 }
 
+/// How many grasps of a batch of `n` go to one task: up to [`MAX_RIGS`] (the grasps one
+/// world simulates together), fewer when that leaves a thread of this machine without
+/// work. The results do not depend on it.
+fn sim_chunk(n: u64) -> usize {
+    let per_thread = n as usize / (2 * rayon::current_num_threads()).max(1);
+    per_thread.clamp(1, MAX_RIGS)
+}
+
 /// Grasp `i` of a validation ([`validate_grasp`]), evaluated, its wrenches planned
 /// (`plan` is [`ValidateConfig::wrench_plan`]) and simulated: one grasp of [`validate`],
 /// for callers that keep the records instead of writing files (the Python module).
@@ -184,44 +207,92 @@ pub fn validate_record(
     plan: &WrenchPlan,
     i: u64,
 ) -> GraspRecord {
-    let (id, grasp) = validate_grasp(scenario, config, i);
-    let mut r = simulated(scenario, config, plan, id, grasp);
-    if config.regions && r.evaluation.wrench.is_force_closure() {
-        let corners = region_corners(&scenario.polygon, &r.grasp).unwrap_or_default();
-        r.corners = corners
-            .into_iter()
-            .map(|c| CornerRecord {
-                record: simulated(scenario, config, plan, r.id.clone(), c.grasp),
-                corner: c,
-            })
-            .collect();
-    }
-    r
+    validate_records(scenario, config, plan, &[i]).remove(0)
 }
 
-/// One grasp evaluated, its wrenches planned (from `id`'s streams) and simulated.
+/// [`validate_record`] of each grasp index, their grasps simulated together
+/// ([`simulate_many`]): the same records.
+fn validate_records(
+    scenario: &Scenario,
+    config: &ValidateConfig,
+    plan: &WrenchPlan,
+    indices: &[u64],
+) -> Vec<GraspRecord> {
+    let grasps = indices
+        .iter()
+        .map(|&i| {
+            let (id, grasp) = validate_grasp(scenario, config, i);
+            planned(scenario, plan, id, grasp)
+        })
+        .collect();
+    let mut records = simulated(scenario, config, plan, grasps);
+    for r in &mut records {
+        if config.regions && r.evaluation.wrench.is_force_closure() {
+            let corners = region_corners(&scenario.polygon, &r.grasp).unwrap_or_default();
+            let grasps = corners
+                .iter()
+                .map(|c| planned(scenario, plan, r.id.clone(), c.grasp))
+                .collect();
+            r.corners = simulated(scenario, config, plan, grasps)
+                .into_iter()
+                .zip(corners)
+                .map(|(record, corner)| CornerRecord { record, corner })
+                .collect();
+        }
+    }
+    records
+}
+
+/// A grasp evaluated and its wrenches planned, not simulated yet.
+type Planned = (
+    String,
+    Grasp,
+    Evaluation,
+    crate::evaluate::Measures,
+    Vec<PlannedWrench>,
+);
+
+/// One grasp evaluated and its wrenches planned (from `id`'s streams).
+fn planned(scenario: &Scenario, plan: &WrenchPlan, id: String, grasp: Grasp) -> Planned {
+    let (evaluation, measures) = Evaluation::measured(&grasp, &scenario.torque);
+    let fc = evaluation.wrench.is_force_closure();
+    let wrenches = plan_wrenches(&grasp, &id, fc, plan);
+    (id, grasp, evaluation, measures, wrenches)
+}
+
+/// The planned grasps' records, all simulated together.
 fn simulated(
     scenario: &Scenario,
     config: &ValidateConfig,
     plan: &WrenchPlan,
-    id: String,
-    grasp: Grasp,
-) -> GraspRecord {
-    let (evaluation, measures) = Evaluation::measured(&grasp, &scenario.torque);
-    let fc = evaluation.wrench.is_force_closure();
-    let wrenches = plan_wrenches(&grasp, &id, fc, plan);
-    let dirs: Vec<_> = wrenches.iter().map(|w| w.dir).collect();
-    let sim = simulate(&scenario.polygon, &grasp, &config.sim, &dirs);
-    GraspRecord {
-        id,
-        grasp,
-        evaluation,
-        margin: grasp_margin(&evaluation, &grasp, &plan.frame),
-        measures,
-        wrenches,
-        sim,
-        corners: Vec::new(),
-    }
+    planned: Vec<Planned>,
+) -> Vec<GraspRecord> {
+    let dirs: Vec<Vec<_>> = planned
+        .iter()
+        .map(|p| p.4.iter().map(|w| w.dir).collect())
+        .collect();
+    let jobs: Vec<_> = planned
+        .iter()
+        .zip(&dirs)
+        .map(|(p, d)| (&p.1, &d[..]))
+        .collect();
+    let sims = simulate_many(&scenario.polygon, &config.sim, &jobs);
+    planned
+        .into_iter()
+        .zip(sims)
+        .map(
+            |((id, grasp, evaluation, measures, wrenches), sim)| GraspRecord {
+                id,
+                grasp,
+                margin: grasp_margin(&evaluation, &grasp, &plan.frame),
+                evaluation,
+                measures,
+                wrenches,
+                sim,
+                corners: Vec::new(),
+            },
+        )
+        .collect()
 }
 
 /// Grasp `i` of a validation, with its id: the scenario's explicit grasp `i`, else sample

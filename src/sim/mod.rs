@@ -9,15 +9,18 @@
 //! - [`settle`] and [`hold`]: the settle phase and one hold trial.
 //! - [`simulate`]: a grasp's settle phase followed by one hold trial per wrench.
 
+mod batch;
 mod config;
 mod decompose;
 mod distribution;
 mod fingers;
 mod outcome;
+mod phase;
 mod pieces_cache;
 mod trial;
 mod world;
 
+pub use batch::simulate_many;
 pub use config::{FaultKind, InjectedFault, SimConfig, SimConfigError};
 pub use decompose::convex_pieces;
 pub use distribution::{ForceDistribution, MIN_SQUEEZE_MARGIN};
@@ -25,7 +28,7 @@ pub use fingers::{characteristic_length, place_fingers, FingerForce, FingerPlace
 pub use outcome::{Motion, TrialOutcome};
 pub use pieces_cache::{check_simulated_polygon, MAX_SIMULATED_VERTICES, SIMULATED_SIZE_RANGE};
 pub use trial::{hold, hold_load, settle, Settled, CONE_SLACK};
-pub use world::{GraspWorld, EXTRA_CONTACT_ANGLE, FORCE_TRACKING_GAIN};
+pub use world::{GraspWorld, EXTRA_CONTACT_ANGLE, FORCE_TRACKING_GAIN, MAX_RIGS};
 
 use nalgebra::Vector3;
 use rapier2d_f64::prelude::PhysicsPipeline;
@@ -163,6 +166,50 @@ pub fn settled(
     config: &SimConfig,
     trials: usize,
 ) -> (Option<Settled>, GraspSimulation) {
+    let (mut sim, ready) = record(polygon, grasp, config, trials);
+    if !ready {
+        return (None, sim);
+    }
+    let (rho, fingers, commanded) = (sim.rho, sim.fingers, sim.commanded);
+    let balanced = sim.squeeze.balanced();
+    let r = guarded(|| {
+        let world = GraspWorld::new(polygon, grasp, &fingers, config);
+        let mut pipeline = PhysicsPipeline::new();
+        settle(
+            world,
+            grasp,
+            rho,
+            commanded,
+            balanced,
+            config,
+            &mut pipeline,
+        )
+    });
+    match r {
+        Ok(s) => {
+            sim.settled = s.ok;
+            sim.settle = s.motion;
+            sim.mean_normal = s.mean_normal;
+            (Some(s), sim)
+        }
+        Err(e) => {
+            sim.trials = vec![(TrialOutcome::SimError, phase::no_motion()); trials];
+            sim.errors = vec![Some(e); trials];
+            (None, sim)
+        }
+    }
+}
+
+/// A grasp's simulation record before any step, and `true`: its fingers, squeeze and grip,
+/// no trials yet. Or, when a finger touches another edge of the object (the simulated
+/// grasp would not be the analysed one), the finished record, with `trials`
+/// [`TrialOutcome::SimError`] trials carrying the reason, and `false`.
+fn record(
+    polygon: &Polygon,
+    grasp: &Grasp,
+    config: &SimConfig,
+    trials: usize,
+) -> (GraspSimulation, bool) {
     let rho = characteristic_length(polygon);
     let fingers = place_fingers(polygon, grasp, config);
     let squeeze = ForceDistribution::squeeze(grasp, polygon.centroid(), rho);
@@ -170,16 +217,10 @@ pub fn settled(
     let commanded = squeeze
         .normal
         .map(|n| n * config.squeeze_fraction * force_limit);
-    let none = Motion {
-        displacement: 0.0,
-        rotation: 0.0,
-        steps: 0,
-        forces: [FingerForce::default(); 3],
-    };
     let mut sim = GraspSimulation {
         fingers,
         settled: false,
-        settle: none,
+        settle: phase::no_motion(),
         squeeze,
         commanded,
         force_limit,
@@ -194,36 +235,11 @@ pub fn settled(
             k + 1,
             fingers[k].clearance
         );
-        sim.trials = vec![(TrialOutcome::SimError, none); trials];
+        sim.trials = vec![(TrialOutcome::SimError, phase::no_motion()); trials];
         sim.errors = vec![Some(e); trials];
-        return (None, sim);
+        return (sim, false);
     }
-    let r = guarded(|| {
-        let world = GraspWorld::new(polygon, grasp, &fingers, config);
-        let mut pipeline = PhysicsPipeline::new();
-        settle(
-            world,
-            grasp,
-            rho,
-            commanded,
-            squeeze.balanced(),
-            config,
-            &mut pipeline,
-        )
-    });
-    match r {
-        Ok(s) => {
-            sim.settled = s.ok;
-            sim.settle = s.motion;
-            sim.mean_normal = s.mean_normal;
-            (Some(s), sim)
-        }
-        Err(e) => {
-            sim.trials = vec![(TrialOutcome::SimError, none); trials];
-            sim.errors = vec![Some(e); trials];
-            (None, sim)
-        }
-    }
+    (sim, true)
 }
 
 /// Runs `f` as a simulated trial of a command that drives [`hold_load`] itself (such as

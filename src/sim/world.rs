@@ -27,15 +27,25 @@ pub const EXTRA_CONTACT_ANGLE: f64 = 0.05;
 /// the rolling mode of grasps with two contacts on one edge line grow.
 pub const FORCE_TRACKING_GAIN: f64 = 0.1;
 
+/// The most grasps one [`GraspWorld`] holds: each takes two of rapier's 32 collision
+/// groups (its object's and its fingers').
+pub const MAX_RIGS: usize = 16;
+
 mod control;
 
-/// The state of one simulated grasp: a rapier2d world with the object and three fingers.
+/// The state of simulated grasps of one polygon: a rapier2d world holding, for each grasp
+/// (a *rig*, numbered `r` from 0 in the order added), the object and three fingers.
 ///
 /// Each finger is a dynamic ball on a prismatic joint (to a fixed anchor) along its
 /// contact normal, so it can only move towards or away from the object; the joint's motor
 /// is the finger's actuator (see [`SimConfig`] for the grip model). Cloning the world
 /// snapshots the whole simulation state (bodies, joints and their motors, contacts with
 /// their warm-start impulses), so one settled grasp can be loaded K times.
+///
+/// Several rigs in one world are several grasps simulated at once: rapier packs their
+/// contacts into the lanes of its SIMD solver, so a step of sixteen costs far less than
+/// sixteen steps, and each rig moves exactly as it would alone (see [`GraspWorld::add`];
+/// tests compare the bits).
 #[derive(Clone)]
 pub struct GraspWorld {
     params: IntegrationParameters,
@@ -48,16 +58,27 @@ pub struct GraspWorld {
     multibody_joints: MultibodyJointSet,
     soft_bodies: SoftBodySet,
     ccd_solver: CCDSolver,
+    rigs: Vec<Rig>,
+}
+
+/// One grasp's bodies in a [`GraspWorld`]: the object, its three fingers on their joints,
+/// and the fingers' drive. The rigs of one world never touch each other (each has its own
+/// pair of collision groups), and rapier solves each from its own bodies' state alone, so a
+/// rig's motion is bit for bit what it would be alone in its world (see [`GraspWorld::add`]).
+#[derive(Clone, Debug)]
+struct Rig {
     object: RigidBodyHandle,
     object_collider: ColliderHandle,
     finger_bodies: [RigidBodyHandle; 3],
     fingers: [ColliderHandle; 3],
+    bodies: Vec<RigidBodyHandle>,
     joints: [ImpulseJointHandle; 3],
     anchors: [Point2<f64>; 3],
     hold: Option<Hold>,
     normals: [Vector2<f64>; 3],
     origin: Point2<f64>,
     mu: f64,
+    removed: bool,
 }
 
 impl GraspWorld {
@@ -80,9 +101,15 @@ impl GraspWorld {
         fingers: &[FingerPlacement; 3],
         config: &SimConfig,
     ) -> Self {
+        let mut world = Self::empty(polygon, config);
+        world.add(polygon, grasp, fingers, config);
+        world
+    }
+
+    /// A world for grasps of `polygon` with no grasp in it yet: its parameters depend only
+    /// on the polygon's size and the configuration (see [`GraspWorld::new`]).
+    pub(crate) fn empty(polygon: &Polygon, config: &SimConfig) -> Self {
         let rho = characteristic_length(polygon);
-        let origin = polygon.centroid();
-        let mu = grasp.friction.mu();
         let soft =
             SpringCoefficients::new(config.contact_frequency_hz, config.contact_damping_ratio);
         let params = IntegrationParameters {
@@ -101,9 +128,41 @@ impl GraspWorld {
             normalized_allowed_linear_error: 0.0,
             ..IntegrationParameters::default()
         };
-        let mut bodies = RigidBodySet::new();
-        let mut colliders = ColliderSet::new();
-        let mut impulse_joints = ImpulseJointSet::new();
+        Self {
+            params,
+            islands: IslandManager::new(),
+            broad_phase: DefaultBroadPhase::default(),
+            narrow_phase: NarrowPhase::new(),
+            bodies: RigidBodySet::new(),
+            colliders: ColliderSet::new(),
+            impulse_joints: ImpulseJointSet::new(),
+            multibody_joints: MultibodyJointSet::new(),
+            soft_bodies: SoftBodySet::new(),
+            ccd_solver: CCDSolver::new(),
+            rigs: Vec::new(),
+        }
+    }
+
+    /// Adds one more grasp of the world's polygon, as [`GraspWorld::new`] builds its one,
+    /// and returns its index (the rig's `r` in the other methods): at most [`MAX_RIGS`].
+    ///
+    /// Rig `r`'s object is in collision group `r` and meets only group `16 + r`, its
+    /// fingers' group: the rigs all sit at the polygon's own place (the same coordinates,
+    /// so the same rounding) without touching each other. Its bodies are inserted in the
+    /// same order as a lone rig's, so that rapier colours its contacts in the same order.
+    pub(crate) fn add(
+        &mut self,
+        polygon: &Polygon,
+        grasp: &Grasp,
+        fingers: &[FingerPlacement; 3],
+        config: &SimConfig,
+    ) -> usize {
+        let slot = self.rigs.len();
+        assert!(slot < MAX_RIGS, "at most {MAX_RIGS} grasps in one world");
+        let rho = characteristic_length(polygon);
+        let origin = polygon.centroid();
+        let mu = grasp.friction.mu();
+        let (bodies, colliders) = (&mut self.bodies, &mut self.colliders);
         let object = bodies.insert(
             RigidBodyBuilder::dynamic()
                 .translation(vec(origin.coords))
@@ -130,22 +189,24 @@ impl GraspWorld {
                 .restitution_combine_rule(CoefficientCombineRule::Max)
         };
         let shape = shape.unwrap_or_else(|| SharedShape::ball(rho));
-        // The object is in group 1 and meets everything; fingers are in group 2 and meet
-        // only group 1, so two fingers never touch each other.
+        let object_group = Group::from_bits_truncate(1 << slot);
+        let finger_group = Group::from_bits_truncate(1 << (MAX_RIGS + slot));
+        // The object meets its own fingers only, and the fingers only their object: two
+        // fingers never touch each other, nor another rig.
         let object_collider = colliders.insert_with_parent(
             material(ColliderBuilder::new(shape))
                 .mass(config.mass)
                 .collision_groups(InteractionGroups::new(
-                    Group::GROUP_1,
-                    Group::ALL,
+                    object_group,
+                    finger_group,
                     InteractionTestMode::And,
                 )),
             object,
-            &mut bodies,
+            bodies,
         );
         let radius = config.finger_radius * rho;
         let finger_groups =
-            InteractionGroups::new(Group::GROUP_2, Group::GROUP_1, InteractionTestMode::And);
+            InteractionGroups::new(finger_group, object_group, InteractionTestMode::And);
         let finger_bodies = fingers.map(|f| {
             bodies.insert(
                 RigidBodyBuilder::dynamic()
@@ -159,56 +220,79 @@ impl GraspWorld {
                     .mass(config.finger_mass * config.mass)
                     .collision_groups(finger_groups),
                 finger_bodies[k],
-                &mut bodies,
+                bodies,
             )
         });
+        let mut all = vec![object];
+        all.extend(finger_bodies);
         let joints = std::array::from_fn(|k| {
             let f = fingers[k];
             let anchor = bodies.insert(RigidBodyBuilder::fixed().translation(vec(f.centre.coords)));
+            all.push(anchor);
             let joint = PrismaticJointBuilder::new(vec(f.normal))
                 .motor_model(MotorModel::ForceBased)
                 .motor_max_force(0.0);
-            impulse_joints.insert(anchor, finger_bodies[k], joint, true)
+            self.impulse_joints
+                .insert(anchor, finger_bodies[k], joint, true)
         });
-        Self {
-            params,
-            islands: IslandManager::new(),
-            broad_phase: DefaultBroadPhase::default(),
-            narrow_phase: NarrowPhase::new(),
-            bodies,
-            colliders,
-            impulse_joints,
-            multibody_joints: MultibodyJointSet::new(),
-            soft_bodies: SoftBodySet::new(),
-            ccd_solver: CCDSolver::new(),
+        self.rigs.push(Rig {
             object,
             object_collider,
             finger_bodies,
             fingers: collider_handles,
+            bodies: all,
             joints,
             anchors: fingers.map(|f| f.centre),
             hold: None,
             normals: grasp.contacts.map(|c| c.normal),
             origin,
             mu,
+            removed: false,
+        });
+        slot
+    }
+
+    /// How many grasps the world holds (removed ones included).
+    pub fn rigs(&self) -> usize {
+        self.rigs.len()
+    }
+
+    /// Takes rig `r`'s bodies, colliders and joints out of the world: the others go on
+    /// as before, faster. Its methods must not be called again. Does nothing twice.
+    pub(crate) fn remove(&mut self, r: usize) {
+        let rig = &mut self.rigs[r];
+        if std::mem::replace(&mut rig.removed, true) {
+            return;
+        }
+        for &b in &rig.bodies {
+            self.bodies.remove(
+                b,
+                &mut self.islands,
+                &mut self.colliders,
+                &mut self.impulse_joints,
+                &mut self.multibody_joints,
+                &mut self.soft_bodies,
+                true,
+            );
         }
     }
 
     /// Finger `k`'s joint coordinate: how far it has moved along its normal from where it
     /// first touched the object.
-    pub fn finger_position(&self, k: usize) -> f64 {
-        let t = self.bodies[self.finger_bodies[k]].translation();
-        (Vector2::new(t.x, t.y) - self.anchors[k].coords).dot(&self.normals[k])
+    pub fn finger_position(&self, r: usize, k: usize) -> f64 {
+        let rig = &self.rigs[r];
+        let t = self.bodies[rig.finger_bodies[k]].translation();
+        (Vector2::new(t.x, t.y) - rig.anchors[k].coords).dot(&rig.normals[k])
     }
 
     /// The object's area centroid in the world frame at rest (its initial pose).
-    pub fn origin(&self) -> Point2<f64> {
-        self.origin
+    pub fn origin(&self, r: usize) -> Point2<f64> {
+        self.rigs[r].origin
     }
 
     /// The object's linear velocity and its angular velocity.
-    pub fn velocity(&self) -> (Vector2<f64>, f64) {
-        let b = &self.bodies[self.object];
+    pub fn velocity(&self, r: usize) -> (Vector2<f64>, f64) {
+        let b = &self.bodies[self.rigs[r].object];
         let v = b.linvel();
         (Vector2::new(v.x, v.y), b.angvel())
     }
@@ -234,18 +318,19 @@ impl GraspWorld {
 
     /// The object's displacement from its initial pose: `(translation of the centroid,
     /// rotation in radians)`.
-    pub fn displacement(&self) -> (Vector2<f64>, f64) {
-        let b = &self.bodies[self.object];
+    pub fn displacement(&self, r: usize) -> (Vector2<f64>, f64) {
+        let rig = &self.rigs[r];
+        let b = &self.bodies[rig.object];
         let t = b.translation();
         (
-            Vector2::new(t.x - self.origin.x, t.y - self.origin.y),
+            Vector2::new(t.x - rig.origin.x, t.y - rig.origin.y),
             b.rotation().angle(),
         )
     }
 
     /// Whether the object's pose, velocities and applied load are all finite.
-    pub fn state_is_finite(&self) -> bool {
-        let b = &self.bodies[self.object];
+    pub fn state_is_finite(&self, r: usize) -> bool {
+        let b = &self.bodies[self.rigs[r].object];
         let (t, v, f) = (b.translation(), b.linvel(), b.user_force());
         [
             t.x,
@@ -264,8 +349,8 @@ impl GraspWorld {
 
     /// Sets the external wrench, persistent until changed: `force` through the centroid
     /// and `torque` (counter-clockwise positive).
-    pub fn set_load(&mut self, force: Vector2<f64>, torque: f64) {
-        let b = &mut self.bodies[self.object];
+    pub fn set_load(&mut self, r: usize, force: Vector2<f64>, torque: f64) {
+        let b = &mut self.bodies[self.rigs[r].object];
         b.reset_forces(true);
         b.reset_torques(true);
         b.add_force(vec(force), true);
@@ -273,24 +358,25 @@ impl GraspWorld {
     }
 
     /// The friction coefficient on every contact.
-    pub fn mu(&self) -> f64 {
-        self.mu
+    pub fn mu(&self, r: usize) -> f64 {
+        self.rigs[r].mu
     }
 
     /// The force of each finger during the last step, from the solver impulses divided by
     /// `dt`, with its extra contacts counted (see [`EXTRA_CONTACT_ANGLE`]).
-    pub fn finger_forces(&self) -> [FingerForce; 3] {
-        let angle = self.bodies[self.object].rotation().angle();
+    pub fn finger_forces(&self, r: usize) -> [FingerForce; 3] {
+        let rig = &self.rigs[r];
+        let angle = self.bodies[rig.object].rotation().angle();
         let (s, c) = angle.sin_cos();
         let dt = self.params.dt;
         let mut out = [FingerForce::default(); 3];
-        for (k, &finger) in self.fingers.iter().enumerate() {
-            let Some(pair) = self.narrow_phase.contact_pair(finger, self.object_collider) else {
+        for (k, &finger) in rig.fingers.iter().enumerate() {
+            let Some(pair) = self.narrow_phase.contact_pair(finger, rig.object_collider) else {
                 continue;
             };
             // The manifold normal points from collider1 out to collider2.
             let sign = if pair.collider1 == finger { 1.0 } else { -1.0 };
-            let n0 = self.normals[k];
+            let n0 = rig.normals[k];
             let want = Vector2::new(c * n0.x - s * n0.y, s * n0.x + c * n0.y);
             for m in pair.manifolds() {
                 if m.data.solver_contacts.is_empty() {

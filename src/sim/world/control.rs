@@ -9,9 +9,9 @@ impl GraspWorld {
     /// Force mode: finger `k`'s motor pushes it towards the object with exactly
     /// `force[k]` (a velocity motor towards the object whose force saturates at that
     /// value while the finger is blocked by the object), whatever the finger's position.
-    pub fn press(&mut self, force: [f64; 3], rho: f64) {
+    pub fn press(&mut self, r: usize, force: [f64; 3], rho: f64) {
         for (k, &f) in force.iter().enumerate() {
-            if let Some(j) = self.impulse_joints.get_mut(self.joints[k], true) {
+            if let Some(j) = self.impulse_joints.get_mut(self.rigs[r].joints[k], true) {
                 // Target speed one object size per second, with a gain that saturates the
                 // motor at its force for any speed error above 1e-3 of that.
                 let speed = rho;
@@ -34,14 +34,21 @@ impl GraspWorld {
     /// estimated here as the travel since it first touched per unit of force (`x_j /
     /// force_j`) of the finger `j` that presses hardest, and [`GraspWorld::track_forces`] then moves `o_k` to
     /// make the force read back follow a command.
-    pub fn hold_fingers(&mut self, force: [f64; 3], stiffness: f64, damping: f64, limit: f64) {
-        let at: [f64; 3] = std::array::from_fn(|k| self.finger_position(k));
+    pub fn hold_fingers(
+        &mut self,
+        r: usize,
+        force: [f64; 3],
+        stiffness: f64,
+        damping: f64,
+        limit: f64,
+    ) {
+        let at: [f64; 3] = std::array::from_fn(|k| self.finger_position(r, k));
         // The three contacts are alike (same ball, same mass): the compliance is read off
         // the finger that presses hardest, whose travel is measured best.
         let j = (0..3).fold(0, |j, k| if force[k] > force[j] { k } else { j });
         let contact = (at[j] / force[j]).clamp(0.0, 1e3 / stiffness);
         let compliance = [1.0 / stiffness + contact; 3];
-        self.hold = Some(Hold {
+        self.rigs[r].hold = Some(Hold {
             at,
             base: force,
             offset: force.map(|f| f / stiffness),
@@ -51,7 +58,7 @@ impl GraspWorld {
             damping,
             limit,
         });
-        self.apply_hold();
+        self.apply_hold(r);
     }
 
     /// In impedance mode, moves each finger's spring so that the finger presses with
@@ -66,22 +73,26 @@ impl GraspWorld {
     /// rest point_k = x_k + base_k / stiffness + (force_k − base_k) · c + trim_k,
     /// trim_k += g · (force_k − N_k) · c,   base_k the force at the hold, N_k read back
     /// ```
-    pub fn track_forces(&mut self, force: [f64; 3]) {
-        let Some(mut h) = self.hold else { return };
-        let now = self.finger_forces();
+    pub fn track_forces(&mut self, r: usize, force: [f64; 3]) {
+        let Some(mut h) = self.rigs[r].hold else {
+            return;
+        };
+        let now = self.finger_forces(r);
         for k in 0..3 {
             h.trim[k] += FORCE_TRACKING_GAIN * (force[k] - now[k].normal) * h.compliance[k];
             h.offset[k] =
                 h.base[k] / h.stiffness + (force[k] - h.base[k]) * h.compliance[k] + h.trim[k];
         }
-        self.hold = Some(h);
-        self.apply_hold();
+        self.rigs[r].hold = Some(h);
+        self.apply_hold(r);
     }
 
-    fn apply_hold(&mut self) {
-        let Some(h) = self.hold else { return };
+    fn apply_hold(&mut self, r: usize) {
+        let Some(h) = self.rigs[r].hold else {
+            return;
+        };
         for k in 0..3 {
-            if let Some(j) = self.impulse_joints.get_mut(self.joints[k], true) {
+            if let Some(j) = self.impulse_joints.get_mut(self.rigs[r].joints[k], true) {
                 j.data
                     .set_motor_position(
                         JointAxis::LinX,

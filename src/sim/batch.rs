@@ -1,0 +1,276 @@
+//! Several grasps of one polygon simulated together, in one world ([`simulate_many`]):
+//! rapier's solver packs their contacts into its SIMD lanes, so a step of sixteen grasps
+//! costs far less than sixteen steps, and every grasp gets the same bits as alone.
+
+use nalgebra::Vector3;
+use rapier2d_f64::prelude::PhysicsPipeline;
+use trigrasp_core::{Grasp, Polygon};
+
+use super::phase::{HoldPhase, SettleEnd, SettlePhase};
+use super::{
+    guarded, record, simulate, GraspSimulation, GraspWorld, SimConfig, TrialOutcome, MAX_RIGS,
+};
+
+/// [`simulate`] of each `(grasp, wrenches)` job, the grasps of up to [`MAX_RIGS`] jobs at a
+/// time stepped together in one world: the same result as `simulate` of each job alone,
+/// bit for bit, in the same order, several times faster.
+///
+/// ```text
+/// world ← the jobs' grasps, one rig each
+/// step them all, each through its settle phase, until one has settled
+/// for trial k = 1, 2, …:   a clone of that world, in which
+///     each settled rig runs hold trial k (its k-th wrench), each rig still settling
+///     settles on and then runs trial k; a rig whose phase is over leaves the world
+/// ```
+///
+/// A rig's motion depends on its own bodies only (rapier colours each contact from its own
+/// bodies' other contacts, and solves each SIMD lane alone), which the tests check against
+/// `simulate` on every bundled shape.
+///
+/// Edge cases: a job whose fingers touch another edge is not put into the world (its
+/// record is `simulate`'s). Whenever anything fails in a shared world (a panic, a step
+/// budget, a non-finite state or load) the jobs of that world are simulated alone instead,
+/// so that each failure is reported exactly as `simulate` reports it. With
+/// [`SimConfig::inject_fault`] set every job is simulated alone. Never panics.
+///
+/// ```
+/// use nalgebra::Vector3;
+/// use trigrasp::sim::{simulate, simulate_many, SimConfig};
+/// use trigrasp_core::{paper_trapezoid, Contact, Friction, Grasp};
+/// # use nalgebra::{Point2, Vector2};
+/// let p = paper_trapezoid();
+/// let f = Friction::from_half_angle_deg(10.0).unwrap();
+/// let g = trigrasp::grasps::random_grasp(&p, f, 1, 0);
+/// let h = trigrasp::grasps::random_grasp(&p, f, 1, 1);
+/// let dirs = [Vector3::new(1.0, 0.0, 0.0), Vector3::new(0.0, 0.0, 1.0)];
+/// let config = SimConfig::default();
+/// let both = simulate_many(&p, &config, &[(&g, &dirs[..]), (&h, &dirs[..1])]);
+/// assert_eq!(format!("{:?}", both[0]), format!("{:?}", simulate(&p, &g, &config, &dirs)));
+/// assert_eq!(format!("{:?}", both[1]), format!("{:?}", simulate(&p, &h, &config, &dirs[..1])));
+/// ```
+pub fn simulate_many(
+    polygon: &Polygon,
+    config: &SimConfig,
+    jobs: &[(&Grasp, &[Vector3<f64>])],
+) -> Vec<GraspSimulation> {
+    let alone = |(g, dirs): &(&Grasp, &[Vector3<f64>])| simulate(polygon, g, config, dirs);
+    if config.inject_fault.is_some() {
+        return jobs.iter().map(alone).collect();
+    }
+    let mut out = Vec::with_capacity(jobs.len());
+    for chunk in jobs.chunks(MAX_RIGS) {
+        match guarded(|| together(polygon, config, chunk)) {
+            Ok(Some(sims)) => out.extend(sims),
+            _ => out.extend(chunk.iter().map(alone)),
+        }
+    }
+    out
+}
+
+/// What a job's grasp needs to start a hold trial.
+struct Job<'a> {
+    index: usize,
+    grasp: &'a Grasp,
+    dirs: &'a [Vector3<f64>],
+    rho: f64,
+    commanded: [f64; 3],
+    force_limit: f64,
+}
+
+impl Job<'_> {
+    /// Trial `k`'s load, as [`super::hold`] scales it.
+    fn load(&self, k: usize, config: &SimConfig) -> Vector3<f64> {
+        self.dirs[k] * config.load_ratio * self.force_limit
+    }
+}
+
+/// A rig's phase in one trial's world.
+enum Stage {
+    Settling(SettlePhase),
+    Holding(HoldPhase),
+    Gone,
+}
+
+/// The jobs (at most [`MAX_RIGS`]) in one world; `None` when a rig failed (see
+/// [`simulate_many`]), for the caller to simulate them alone.
+fn together(
+    polygon: &Polygon,
+    config: &SimConfig,
+    jobs: &[(&Grasp, &[Vector3<f64>])],
+) -> Option<Vec<GraspSimulation>> {
+    let mut sims = Vec::with_capacity(jobs.len());
+    let mut rigs: Vec<Job> = Vec::new();
+    let mut world = GraspWorld::empty(polygon, config);
+    for (index, &(grasp, dirs)) in jobs.iter().enumerate() {
+        match record(polygon, grasp, config, dirs.len()) {
+            (done, false) => sims.push(done),
+            (sim, true) => {
+                world.add(polygon, grasp, &sim.fingers, config);
+                rigs.push(Job {
+                    index,
+                    grasp,
+                    dirs,
+                    rho: sim.rho,
+                    commanded: sim.commanded,
+                    force_limit: sim.force_limit,
+                });
+                sims.push(sim);
+            }
+        }
+    }
+    let loads_finite = rigs
+        .iter()
+        .all(|j| (0..j.dirs.len()).all(|k| j.load(k, config).iter().all(|x| x.is_finite())));
+    if !loads_finite {
+        return None;
+    }
+    let mut pipeline = PhysicsPipeline::new();
+    // Settle every rig until one has settled (a settled rig must not step again before its
+    // trials start).
+    let mut ends: Vec<Option<SettleEnd>> = vec![None; rigs.len()];
+    let mut settling: Vec<Option<SettlePhase>> = rigs
+        .iter()
+        .enumerate()
+        .map(|(r, j)| {
+            let balanced = sims[j.index].squeeze.balanced();
+            Some(SettlePhase::start(
+                &mut world,
+                r,
+                (j.rho, j.commanded, balanced),
+            ))
+        })
+        .collect();
+    loop {
+        let (mut want, mut settled) = (false, false);
+        for r in 0..rigs.len() {
+            let Some(phase) = settling[r].as_mut() else {
+                continue;
+            };
+            if phase.before(&mut world, config) {
+                want = true;
+                continue;
+            }
+            let end = settling[r].take()?.finish(&mut world, config);
+            if end.error.is_some() {
+                return None;
+            }
+            settled |= end.ok;
+            if !end.ok {
+                world.remove(r);
+            }
+            ends[r] = Some(end);
+        }
+        if settled || !want {
+            break;
+        }
+        world.step(&mut pipeline);
+        for p in settling.iter_mut().flatten() {
+            p.after(&world, config);
+        }
+    }
+    let at_fork: Vec<bool> = ends.iter().map(|e| e.is_some()).collect();
+    let trials = rigs.iter().map(|j| j.dirs.len()).max().unwrap_or(0);
+    // Trial k's outcome for each rig.
+    let mut by_trial: Vec<Vec<Option<(TrialOutcome, super::Motion)>>> = Vec::new();
+    // Trial 0's world also finishes the settle phase of the rigs without trials.
+    for k in 0..trials.max(1) {
+        let mut results = vec![None; rigs.len()];
+        let mut w = world.clone();
+        let mut stages: Vec<Stage> = (0..rigs.len())
+            .map(|r| {
+                let has = k < rigs[r].dirs.len();
+                match (at_fork[r], &ends[r], &settling[r]) {
+                    (true, Some(e), _) if e.ok && has => {
+                        let j = &rigs[r];
+                        let rig = (j.grasp, j.rho, j.commanded, j.force_limit);
+                        Stage::Holding(HoldPhase::start(&w, r, rig, j.load(k, config), config))
+                    }
+                    // Still settling at the fork: it settles on in trial 0's world, and in
+                    // the others only if it settled there.
+                    (false, end, Some(p))
+                        if k == 0 || (has && end.as_ref().is_some_and(|e| e.ok)) =>
+                    {
+                        Stage::Settling(p.clone())
+                    }
+                    _ => {
+                        w.remove(r);
+                        Stage::Gone
+                    }
+                }
+            })
+            .collect();
+        loop {
+            let mut want = false;
+            for r in 0..rigs.len() {
+                if let Stage::Settling(p) = &mut stages[r] {
+                    if p.before(&mut w, config) {
+                        want = true;
+                        continue;
+                    }
+                    let Stage::Settling(p) = std::mem::replace(&mut stages[r], Stage::Gone) else {
+                        unreachable!()
+                    };
+                    let end = p.finish(&mut w, config);
+                    if end.error.is_some() {
+                        return None;
+                    }
+                    let (ok, has) = (end.ok, k < rigs[r].dirs.len());
+                    if ends[r].is_none() {
+                        ends[r] = Some(end);
+                    }
+                    if ok && has {
+                        let j = &rigs[r];
+                        let rig = (j.grasp, j.rho, j.commanded, j.force_limit);
+                        stages[r] =
+                            Stage::Holding(HoldPhase::start(&w, r, rig, j.load(k, config), config));
+                    } else {
+                        w.remove(r);
+                    }
+                }
+                if let Stage::Holding(h) = &mut stages[r] {
+                    if h.before(&mut w, config) {
+                        want = true;
+                        continue;
+                    }
+                    let Stage::Holding(h) = std::mem::replace(&mut stages[r], Stage::Gone) else {
+                        unreachable!()
+                    };
+                    let (outcome, m, error) = h.finish(&w, config);
+                    if error.is_some() || outcome == TrialOutcome::SimError {
+                        return None;
+                    }
+                    results[r] = Some((outcome, m));
+                    w.remove(r);
+                }
+            }
+            if !want {
+                break;
+            }
+            w.step(&mut pipeline);
+            for stage in stages.iter_mut() {
+                match stage {
+                    Stage::Settling(p) => p.after(&w, config),
+                    Stage::Holding(h) => h.after(&w),
+                    Stage::Gone => {}
+                }
+            }
+        }
+        by_trial.push(results);
+    }
+    for (r, j) in rigs.iter().enumerate() {
+        let end = ends[r].take()?;
+        let sim = &mut sims[j.index];
+        sim.settled = end.ok;
+        sim.settle = end.motion;
+        sim.mean_normal = end.mean_normal;
+        sim.trials = if end.ok {
+            (0..j.dirs.len())
+                .map(|k| by_trial[k][r])
+                .collect::<Option<Vec<_>>>()?
+        } else {
+            vec![(TrialOutcome::SlippedSettling, end.motion); j.dirs.len()]
+        };
+        sim.errors = vec![None; j.dirs.len()];
+    }
+    Some(sims)
+}
