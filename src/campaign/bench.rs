@@ -368,7 +368,8 @@ fn mean_pass_ns(items: usize, min: Duration, mut pass: impl FnMut()) -> f64 {
 }
 
 /// Hold trials per second over force-closure grasps (so that every trial is simulated),
-/// one grasp per task on all cores.
+/// [`MAX_RIGS`] grasps simulated together per task ([`simulate_many`], as `validate` does)
+/// on all cores.
 fn sim_throughput(grasps: &[Grasp], config: &BenchConfig) -> f64 {
     let polygon = paper_trapezoid();
     let sim = SimConfig::default();

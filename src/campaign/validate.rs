@@ -104,7 +104,9 @@ impl ValidateConfig {
 /// [`VALIDATE_BATCH`] grasps, and returns the summary.
 ///
 /// Byte-identical output for the same inputs whatever the thread count: every grasp has
-/// its own streams and its own single-threaded worlds, and rows are written in order.
+/// its own streams, each chunk of grasps simulated together is stepped on one thread (and
+/// gives each grasp the bits it gets alone: [`simulate_many`]), and rows are written in
+/// order.
 /// When `out` was opened with [`crate::output::journal::Mode::Resume`], the committed grasps are
 /// skipped (their summary contributions are read back from the journal) and the run goes
 /// on from there, to the same bytes.
