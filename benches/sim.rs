@@ -30,7 +30,11 @@ fn sim(c: &mut Criterion) {
         })
         .collect();
     let (g, dirs) = (grasps[0], &all_dirs[0]);
-    let jobs: Vec<_> = grasps.iter().zip(&all_dirs).map(|(g, d)| (g, &d[..])).collect();
+    let jobs: Vec<_> = grasps
+        .iter()
+        .zip(&all_dirs)
+        .map(|(g, d)| (g, &d[..]))
+        .collect();
     let config = SimConfig::default();
     let mut group = c.benchmark_group("simulation");
     group.throughput(Throughput::Elements(WRENCHES as u64));

@@ -381,7 +381,7 @@ fn sim_throughput(grasps: &[Grasp], config: &BenchConfig) -> f64 {
     let start = Instant::now();
     let plan = WrenchPlan::new(config.seed, config.sim_wrenches, &polygon, &sim, 0.0);
     let dirs: Vec<Vec<_>> = chosen
-        .iter()
+        .par_iter()
         .enumerate()
         .map(|(i, g)| {
             plan_wrenches(g, &i.to_string(), true, &plan)

@@ -175,6 +175,19 @@ fn together(
     // Trial 0's world also finishes the settle phase of the rigs without trials.
     for k in 0..trials.max(1) {
         let mut results = vec![None; rigs.len()];
+        // Nothing to run in this trial's world (every rig done, or without trial k).
+        let idle = (0..rigs.len()).all(|r| {
+            let has = k < rigs[r].dirs.len();
+            match (&ends[r], at_fork[r]) {
+                (Some(e), true) => !(e.ok && has),
+                (end, false) => k > 0 && !(has && end.as_ref().is_some_and(|e| e.ok)),
+                (None, true) => true,
+            }
+        });
+        if idle {
+            by_trial.push(results);
+            continue;
+        }
         let mut w = world.clone();
         let mut stages: Vec<Stage> = (0..rigs.len())
             .map(|r| {

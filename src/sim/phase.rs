@@ -212,7 +212,9 @@ impl SettlePhase {
     }
 
     /// Before a step: true when the phase wants one; false once it is over (then call
-    /// [`SettlePhase::finish`] before the world steps again).
+    /// [`SettlePhase::finish`] before the world steps again). Asked again before the step
+    /// it wanted, it wants the same step and changes nothing (its changes to the world,
+    /// the fingers held in place, come once, on the way from pressing to resting).
     pub fn before(&mut self, world: &mut GraspWorld, config: &SimConfig) -> bool {
         loop {
             match &self.stage {
@@ -378,7 +380,8 @@ impl HoldPhase {
 
     /// Before a step: the load and the fingers' forces at this step of the ramp; true
     /// when the trial wants the step, false once it is over (then call
-    /// [`HoldPhase::finish`] before the world steps again).
+    /// [`HoldPhase::finish`] before the world steps again). Call it exactly once per step:
+    /// the force tracking integrates its error at each call.
     pub fn before(&mut self, world: &mut GraspWorld, config: &SimConfig) -> bool {
         if self.end.is_some() {
             return false;

@@ -85,7 +85,7 @@ pub fn settle(
 /// One hold trial: the external wrench along the unit direction `dir = (f_x, f_y, τ/ρ)`,
 /// of size `load_ratio × F`, applied through the centroid and ramped linearly from 0 over
 /// [`SimConfig::ramp_time`], while the fingers' commanded normal forces go linearly from
-/// the squeeze to [`ForceDistribution::balancing`] the full load within `F` (the grip of
+/// the squeeze to [`ForceDistribution::balancing`](super::ForceDistribution::balancing) the full load within `F` (the grip of
 /// the per-finger capacity: see [`SimConfig`]); then the trial runs until the object is at
 /// rest (speeds below [`SimConfig::rest_speed`] for [`SimConfig::dwell_time`] after the
 /// ramp, and their change over that time below [`SimConfig::rest_acceleration`] times

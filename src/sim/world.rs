@@ -44,7 +44,7 @@ mod control;
 ///
 /// Several rigs in one world are several grasps simulated at once: rapier packs their
 /// contacts into the lanes of its SIMD solver, so a step of sixteen costs far less than
-/// sixteen steps, and each rig moves exactly as it would alone (see [`GraspWorld::add`];
+/// sixteen steps, and each rig moves exactly as it would alone (see [`simulate_many`](super::simulate_many);
 /// tests compare the bits).
 #[derive(Clone)]
 pub struct GraspWorld {
@@ -82,8 +82,8 @@ struct Rig {
 }
 
 impl GraspWorld {
-    /// Builds the world: gravity off; the object one dynamic body with its area centroid
-    /// at its origin, `can_sleep(false)`, mass [`SimConfig::mass`], shape the polygon (a
+    /// Builds the world with one grasp, rig 0: gravity off; the object one dynamic body
+    /// with its area centroid at its origin, `can_sleep(false)`, mass [`SimConfig::mass`], shape the polygon (a
     /// compound of its exact convex pieces when it is not convex); three dynamic finger
     /// balls of mass `finger_mass·mass` at `fingers` (touching their contacts), each on
     /// a prismatic joint along its normal, fingers not colliding with each other; their
@@ -277,27 +277,27 @@ impl GraspWorld {
         }
     }
 
-    /// Finger `k`'s joint coordinate: how far it has moved along its normal from where it
-    /// first touched the object.
+    /// Rig `r`'s finger `k`'s joint coordinate: how far it has moved along its normal from
+    /// where it first touched the object.
     pub fn finger_position(&self, r: usize, k: usize) -> f64 {
         let rig = &self.rigs[r];
         let t = self.bodies[rig.finger_bodies[k]].translation();
         (Vector2::new(t.x, t.y) - rig.anchors[k].coords).dot(&rig.normals[k])
     }
 
-    /// The object's area centroid in the world frame at rest (its initial pose).
+    /// Rig `r`'s object's area centroid in the world frame at rest (its initial pose).
     pub fn origin(&self, r: usize) -> Point2<f64> {
         self.rigs[r].origin
     }
 
-    /// The object's linear velocity and its angular velocity.
+    /// Rig `r`'s object's linear velocity and its angular velocity.
     pub fn velocity(&self, r: usize) -> (Vector2<f64>, f64) {
         let b = &self.bodies[self.rigs[r].object];
         let v = b.linvel();
         (Vector2::new(v.x, v.y), b.angvel())
     }
 
-    /// Advances one step of `dt` (zero gravity).
+    /// Advances every rig one step of `dt` (zero gravity).
     pub fn step(&mut self, pipeline: &mut PhysicsPipeline) {
         pipeline.step(
             Vector::ZERO,
@@ -316,8 +316,8 @@ impl GraspWorld {
         );
     }
 
-    /// The object's displacement from its initial pose: `(translation of the centroid,
-    /// rotation in radians)`.
+    /// Rig `r`'s object's displacement from its initial pose: `(translation of the
+    /// centroid, rotation in radians)`.
     pub fn displacement(&self, r: usize) -> (Vector2<f64>, f64) {
         let rig = &self.rigs[r];
         let b = &self.bodies[rig.object];
@@ -328,7 +328,7 @@ impl GraspWorld {
         )
     }
 
-    /// Whether the object's pose, velocities and applied load are all finite.
+    /// Whether rig `r`'s object's pose, velocities and applied load are all finite.
     pub fn state_is_finite(&self, r: usize) -> bool {
         let b = &self.bodies[self.rigs[r].object];
         let (t, v, f) = (b.translation(), b.linvel(), b.user_force());
@@ -347,8 +347,8 @@ impl GraspWorld {
         .all(|x| x.is_finite())
     }
 
-    /// Sets the external wrench, persistent until changed: `force` through the centroid
-    /// and `torque` (counter-clockwise positive).
+    /// Sets the external wrench on rig `r`'s object, persistent until changed: `force`
+    /// through the centroid and `torque` (counter-clockwise positive).
     pub fn set_load(&mut self, r: usize, force: Vector2<f64>, torque: f64) {
         let b = &mut self.bodies[self.rigs[r].object];
         b.reset_forces(true);
@@ -357,13 +357,14 @@ impl GraspWorld {
         b.add_torque(torque, true);
     }
 
-    /// The friction coefficient on every contact.
+    /// The friction coefficient on every contact of rig `r`.
     pub fn mu(&self, r: usize) -> f64 {
         self.rigs[r].mu
     }
 
-    /// The force of each finger during the last step, from the solver impulses divided by
-    /// `dt`, with its extra contacts counted (see [`EXTRA_CONTACT_ANGLE`]).
+    /// The force of each of rig `r`'s fingers during the last step, from the solver
+    /// impulses divided by `dt`, with its extra contacts counted (see
+    /// [`EXTRA_CONTACT_ANGLE`]).
     pub fn finger_forces(&self, r: usize) -> [FingerForce; 3] {
         let rig = &self.rigs[r];
         let angle = self.bodies[rig.object].rotation().angle();

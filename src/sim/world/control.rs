@@ -6,7 +6,7 @@ use rapier2d_f64::prelude::JointAxis;
 use super::{GraspWorld, Hold, FORCE_TRACKING_GAIN};
 
 impl GraspWorld {
-    /// Force mode: finger `k`'s motor pushes it towards the object with exactly
+    /// Force mode: rig `r`'s finger `k`'s motor pushes it towards the object with exactly
     /// `force[k]` (a velocity motor towards the object whose force saturates at that
     /// value while the finger is blocked by the object), whatever the finger's position.
     pub fn press(&mut self, r: usize, force: [f64; 3], rho: f64) {
@@ -22,7 +22,7 @@ impl GraspWorld {
         }
     }
 
-    /// Impedance mode: from now on finger `k` is held about where it is now, `x_k`, by a
+    /// Impedance mode: from now on rig `r`'s finger `k` is held about where it is now, `x_k`, by a
     /// spring of stiffness `stiffness` and damping `damping` whose force there is
     /// `force[k]`, never more than `limit`:
     ///
@@ -61,7 +61,7 @@ impl GraspWorld {
         self.apply_hold(r);
     }
 
-    /// In impedance mode, moves each finger's spring so that the finger presses with
+    /// In impedance mode, moves each of rig `r`'s fingers' spring so that the finger presses with
     /// `force`: a feed-forward part moves the spring's rest point by the change of force
     /// from the hold's, times the series compliance of the motor's spring and the contact
     /// (the contact's estimated by [`GraspWorld::hold_fingers`]), and a slow integral
