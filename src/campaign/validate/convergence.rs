@@ -5,7 +5,7 @@ use serde::Serialize;
 
 use super::{plan_wrenches, validate_grasp, validate_total, Prediction, ValidateConfig};
 use crate::input::Scenario;
-use crate::sim::{simulate, SimConfig, TrialOutcome};
+use crate::sim::{simulate_many, SimConfig, TrialOutcome, MAX_RIGS};
 
 /// How many grasps the convergence check re-simulates: the first ones of the run (of
 /// its shard), all of them when there are fewer.
@@ -60,32 +60,49 @@ pub fn convergence(scenario: &Scenario, config: &ValidateConfig) -> Convergence 
         .min(CONVERGENCE_GRASPS);
     let plan = config.wrench_plan(&scenario.polygon);
     let load = |rho_limit: f64| config.sim.load_ratio * rho_limit;
-    let per_grasp: Vec<[u64; 5]> = (0..n)
+    // In chunks simulated together, as `validate` does (the same bits as alone).
+    let chunks: Vec<u64> = (0..n).step_by(MAX_RIGS).collect();
+    let per_grasp: Vec<[u64; 5]> = chunks
         .into_par_iter()
-        .map(|j| {
-            let (id, grasp) = validate_grasp(scenario, config, config.shard.global(j));
-            let fc = trigrasp_core::wrench_verdict(&grasp).is_force_closure();
-            let wrenches = plan_wrenches(&grasp, &id, fc, &plan);
-            let dirs: Vec<_> = wrenches.iter().map(|w| w.dir).collect();
-            let a = simulate(&scenario.polygon, &grasp, &config.sim, &dirs);
-            let b = simulate(&scenario.polygon, &grasp, &fine, &dirs);
+        .flat_map_iter(|start| {
+            let planned: Vec<_> = (start..(start + MAX_RIGS as u64).min(n))
+                .map(|j| {
+                    let (id, grasp) = validate_grasp(scenario, config, config.shard.global(j));
+                    let fc = trigrasp_core::wrench_verdict(&grasp).is_force_closure();
+                    let wrenches = plan_wrenches(&grasp, &id, fc, &plan);
+                    let dirs: Vec<_> = wrenches.iter().map(|w| w.dir).collect();
+                    (grasp, wrenches, dirs)
+                })
+                .collect();
+            let jobs: Vec<_> = planned.iter().map(|(g, _, d)| (g, &d[..])).collect();
+            let coarse = simulate_many(&scenario.polygon, &config.sim, &jobs);
+            let refined = simulate_many(&scenario.polygon, &fine, &jobs);
             let run = |o: &TrialOutcome| {
                 !matches!(o, TrialOutcome::SlippedSettling | TrialOutcome::SimError)
             };
-            let mut c = [0u64; 5];
-            for (w, ((x, _), (y, _))) in wrenches.iter().zip(a.trials.iter().zip(&b.trials)) {
-                if run(x) && run(y) {
-                    let flip = u64::from(x.held() != y.held());
-                    c[0] += 1;
-                    c[1] += flip;
-                    if w.prediction(load(a.force_limit), config.band) != Prediction::Borderline {
-                        c[2] += 1;
-                        c[3] += flip;
+            let counts: Vec<[u64; 5]> = planned
+                .iter()
+                .zip(coarse.iter().zip(&refined))
+                .map(|((_, wrenches, _), (a, b))| {
+                    let mut c = [0u64; 5];
+                    let pairs = a.trials.iter().zip(&b.trials);
+                    for (w, ((x, _), (y, _))) in wrenches.iter().zip(pairs) {
+                        if run(x) && run(y) {
+                            let flip = u64::from(x.held() != y.held());
+                            c[0] += 1;
+                            c[1] += flip;
+                            let p = w.prediction(load(a.force_limit), config.band);
+                            if p != Prediction::Borderline {
+                                c[2] += 1;
+                                c[3] += flip;
+                            }
+                        }
                     }
-                }
-            }
-            c[4] = u64::from(a.settled != b.settled);
-            c
+                    c[4] = u64::from(a.settled != b.settled);
+                    c
+                })
+                .collect();
+            counts
         })
         .collect();
     let sum = per_grasp.iter().fold([0u64; 5], |mut s, c| {
