@@ -23,14 +23,20 @@ use super::{
 ///     settles on and then runs trial k; a rig whose phase is over leaves the world
 /// ```
 ///
-/// A rig's motion depends on its own bodies only (rapier colours each contact from its own
-/// bodies' other contacts, and solves each SIMD lane alone), which the tests check against
-/// `simulate` on every bundled shape.
+/// A rig's motion depends on its own bodies only: rapier colours each contact from its own
+/// bodies' other contacts (sorted by body, so not by discovery order), solves each SIMD
+/// lane alone, and with at most 16 contacts a colour keeps every colour on its serial
+/// path, in colour order. The tests check it against `simulate` on every bundled shape.
 ///
 /// Edge cases: a job whose fingers touch another edge is not put into the world (its
 /// record is `simulate`'s). Whenever anything fails in a shared world (a panic, a step
 /// budget, a non-finite state or load) the jobs of that world are simulated alone instead,
-/// so that each failure is reported exactly as `simulate` reports it. With
+/// so that each failure is reported exactly as `simulate` reports it. So are they when a
+/// rig has two or more manifolds in rapier's serial overflow tail at once
+/// ([`GraspWorld::overflow_manifolds`]: fingers touching two convex pieces of a compound
+/// object), the one case where the rigs' order could reach a rig's bits: a precaution
+/// (on the L-shape at 30° and load 0.5, 6 of 125 worlds, whose grasps came out the same
+/// bits without it). With
 /// [`SimConfig::inject_fault`] set every job is simulated alone. Never panics.
 ///
 /// ```
@@ -60,7 +66,7 @@ pub fn simulate_many(
     let mut out = Vec::with_capacity(jobs.len());
     for chunk in jobs.chunks(MAX_RIGS) {
         match guarded(|| together(polygon, config, chunk)) {
-            Ok(Some(sims)) => out.extend(sims),
+            Ok(Ok(sims)) => out.extend(sims),
             _ => out.extend(chunk.iter().map(alone)),
         }
     }
@@ -91,13 +97,21 @@ enum Stage {
     Gone,
 }
 
-/// The jobs (at most [`MAX_RIGS`]) in one world; `None` when a rig failed (see
-/// [`simulate_many`]), for the caller to simulate them alone.
+/// Why the jobs of a shared world are simulated alone instead (see [`simulate_many`]).
+#[derive(Debug, PartialEq)]
+enum Alone {
+    /// A rig failed (or its load is not finite): its error is `simulate`'s to report.
+    Failed,
+    /// A rig had two or more overflow manifolds at once.
+    Overflow,
+}
+
+/// The jobs (at most [`MAX_RIGS`]) in one world, or why they must be simulated alone.
 fn together(
     polygon: &Polygon,
     config: &SimConfig,
     jobs: &[(&Grasp, &[Vector3<f64>])],
-) -> Option<Vec<GraspSimulation>> {
+) -> Result<Vec<GraspSimulation>, Alone> {
     let mut sims = Vec::with_capacity(jobs.len());
     let mut rigs: Vec<Job> = Vec::new();
     let mut world = GraspWorld::empty(polygon, config);
@@ -122,7 +136,7 @@ fn together(
         .iter()
         .all(|j| (0..j.dirs.len()).all(|k| j.load(k, config).iter().all(|x| x.is_finite())));
     if !loads_finite {
-        return None;
+        return Err(Alone::Failed);
     }
     let mut pipeline = PhysicsPipeline::new();
     // Settle every rig until one has settled (a settled rig must not step again before its
@@ -150,9 +164,12 @@ fn together(
                 want = true;
                 continue;
             }
-            let end = settling[r].take()?.finish(&mut world, config);
+            let end = settling[r]
+                .take()
+                .ok_or(Alone::Failed)?
+                .finish(&mut world, config);
             if end.error.is_some() {
-                return None;
+                return Err(Alone::Failed);
             }
             settled |= end.ok;
             if !end.ok {
@@ -164,8 +181,13 @@ fn together(
             break;
         }
         world.step(&mut pipeline);
-        for p in settling.iter_mut().flatten() {
-            p.after(&world, config);
+        for (r, p) in settling.iter_mut().enumerate() {
+            if let Some(p) = p {
+                if world.overflow_manifolds(r) > 1 {
+                    return Err(Alone::Overflow);
+                }
+                p.after(&world, config);
+            }
         }
     }
     let at_fork: Vec<bool> = ends.iter().map(|e| e.is_some()).collect();
@@ -225,7 +247,7 @@ fn together(
                     };
                     let end = p.finish(&mut w, config);
                     if end.error.is_some() {
-                        return None;
+                        return Err(Alone::Failed);
                     }
                     let (ok, has) = (end.ok, k < rigs[r].dirs.len());
                     if ends[r].is_none() {
@@ -250,7 +272,7 @@ fn together(
                     };
                     let (outcome, m, error) = h.finish(&w, config);
                     if error.is_some() || outcome == TrialOutcome::SimError {
-                        return None;
+                        return Err(Alone::Failed);
                     }
                     results[r] = Some((outcome, m));
                     w.remove(r);
@@ -260,7 +282,10 @@ fn together(
                 break;
             }
             w.step(&mut pipeline);
-            for stage in stages.iter_mut() {
+            for (r, stage) in stages.iter_mut().enumerate() {
+                if !matches!(stage, Stage::Gone) && w.overflow_manifolds(r) > 1 {
+                    return Err(Alone::Overflow);
+                }
                 match stage {
                     Stage::Settling(p) => p.after(&w, config),
                     Stage::Holding(h) => h.after(&w),
@@ -271,7 +296,7 @@ fn together(
         by_trial.push(results);
     }
     for (r, j) in rigs.iter().enumerate() {
-        let end = ends[r].take()?;
+        let end = ends[r].take().ok_or(Alone::Failed)?;
         let sim = &mut sims[j.index];
         sim.settled = end.ok;
         sim.settle = end.motion;
@@ -279,11 +304,71 @@ fn together(
         sim.trials = if end.ok {
             (0..j.dirs.len())
                 .map(|k| by_trial[k][r])
-                .collect::<Option<Vec<_>>>()?
+                .collect::<Option<Vec<_>>>()
+                .ok_or(Alone::Failed)?
         } else {
             vec![(TrialOutcome::SlippedSettling, end.motion); j.dirs.len()]
         };
         sim.errors = vec![None; j.dirs.len()];
     }
-    Some(sims)
+    Ok(sims)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::grasps::random_grasp;
+    use trigrasp_core::Friction;
+
+    /// A world where a rig has two overflow manifolds at once is simulated alone, with
+    /// `simulate`'s records: the L-shape at 30° under half its grip, where fingers touch
+    /// two convex pieces.
+    #[test]
+    fn a_rig_with_two_overflow_manifolds_sends_its_world_to_be_simulated_alone() {
+        let p = Polygon::new(
+            [
+                (0.0, 0.0),
+                (4.0, 0.0),
+                (4.0, 1.0),
+                (1.0, 1.0),
+                (1.0, 4.0),
+                (0.0, 4.0),
+            ]
+            .map(|(x, y)| nalgebra::Point2::new(x, y))
+            .to_vec(),
+        )
+        .unwrap();
+        let f = Friction::from_half_angle_deg(30.0).unwrap();
+        let config = SimConfig {
+            load_ratio: 0.5,
+            ..SimConfig::default()
+        };
+        let dirs: Vec<_> = (0..4)
+            .map(|k| {
+                let a = k as f64 * 1.9;
+                Vector3::new(a.cos(), a.sin(), 0.5 * (a * 0.3).sin()).normalize()
+            })
+            .collect();
+        let mut found = false;
+        for c in 0..60u64 {
+            let grasps: Vec<_> = (0..MAX_RIGS as u64)
+                .map(|i| random_grasp(&p, f, 5, c * MAX_RIGS as u64 + i))
+                .collect();
+            let jobs: Vec<_> = grasps.iter().map(|g| (g, &dirs[..])).collect();
+            if together(&p, &config, &jobs).err() != Some(Alone::Overflow) {
+                continue;
+            }
+            found = true;
+            let many = simulate_many(&p, &config, &jobs);
+            for (g, s) in grasps.iter().zip(&many) {
+                let alone = simulate(&p, g, &config, &dirs);
+                assert_eq!(format!("{s:?}"), format!("{alone:?}"));
+            }
+            break;
+        }
+        assert!(
+            found,
+            "no world of the L-shape met two overflow manifolds in a rig"
+        );
+    }
 }

@@ -362,6 +362,28 @@ impl GraspWorld {
         self.rigs[r].mu
     }
 
+    /// How many of rig `r`'s contact manifolds in the last step rapier solved after all
+    /// its colours, in its serial "overflow" tail: a finger's second and later manifolds
+    /// with solver contacts (a finger touching two convex pieces of a compound object).
+    ///
+    /// Two or more of one rig are the one case where the rig's motion could depend on the
+    /// other rigs of its world: their order in that tail moves when another rig's
+    /// manifold leaves it, and both push on the rig's object.
+    pub(crate) fn overflow_manifolds(&self, r: usize) -> usize {
+        let rig = &self.rigs[r];
+        rig.fingers
+            .iter()
+            .filter_map(|&f| self.narrow_phase.contact_pair(f, rig.object_collider))
+            .map(|pair| {
+                let active = pair
+                    .manifolds()
+                    .iter()
+                    .filter(|m| !m.data.solver_contacts.is_empty());
+                active.count().saturating_sub(1)
+            })
+            .sum()
+    }
+
     /// The force of each of rig `r`'s fingers during the last step, from the solver
     /// impulses divided by `dt`, with its extra contacts counted (see
     /// [`EXTRA_CONTACT_ANGLE`]).
