@@ -2,6 +2,8 @@
 //! grasps, 16 wrenches each), on one thread, `ROUNDS` times (first argument, default 5),
 //! with the default physics or the `[simulation]` keys given as TOML in the second argument
 //! (e.g. `'friction_passes = 8'`).
+//! The grasps are simulated 16 at a time in one world (`simulate_many`, as `validate`
+//! does); with `TRIGRASP_ALONE` set in the environment, one world per grasp (`simulate`).
 //! Prints the trials per second of CPU time on this thread and a fingerprint of every
 //! outcome, motion and force (the same fingerprint means the same simulated results).
 use std::hash::{Hash, Hasher};
