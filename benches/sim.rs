@@ -1,6 +1,7 @@
 //! Per-trial cost of the simulation: one force-closure grasp of the paper's trapezoid,
-//! settled once, then 16 hold trials; and 16 such grasps simulated together in one world
-//! (`simulate_many`, as `validate` does), 256 trials. `cargo bench --bench sim`.
+//! settled once, then 16 hold trials; and 16 such grasps, 256 trials, each in its own world
+//! (`simulate`) and together in one (`simulate_many`, as `validate` does).
+//! `cargo bench --bench sim`.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use trigrasp::campaign::validate::{plan_wrenches, WrenchPlan};
@@ -43,6 +44,13 @@ fn sim(c: &mut Criterion) {
         b.iter(|| simulate(&p, &g, &config, dirs).trials.len())
     });
     group.throughput(Throughput::Elements((WRENCHES * MAX_RIGS) as u64));
+    group.bench_function("16_grasps_alone_256_trials", |b| {
+        b.iter(|| {
+            jobs.iter()
+                .map(|(g, d)| simulate(&p, g, &config, d).trials.len())
+                .sum::<usize>()
+        })
+    });
     group.bench_function("16_grasps_together_256_trials", |b| {
         b.iter(|| simulate_many(&p, &config, &jobs).len())
     });
