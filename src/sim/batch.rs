@@ -8,7 +8,8 @@ use trigrasp_core::{Grasp, Polygon};
 
 use super::phase::{HoldPhase, SettleEnd, SettlePhase};
 use super::{
-    guarded, record, simulate, GraspSimulation, GraspWorld, SimConfig, TrialOutcome, MAX_RIGS,
+    guarded, record, simulate, GraspSimulation, GraspWorld, Motion, SimConfig, TrialOutcome,
+    MAX_RIGS,
 };
 
 /// [`simulate`] of each `(grasp, wrenches)` job, the grasps of up to [`MAX_RIGS`] jobs at a
@@ -88,6 +89,12 @@ impl Job<'_> {
     fn load(&self, k: usize, config: &SimConfig) -> Vector3<f64> {
         self.dirs[k] * config.load_ratio * self.force_limit
     }
+
+    /// Its rig `r`'s trial `k`, from the rig's state in `world` now.
+    fn hold(&self, world: &GraspWorld, r: usize, k: usize, config: &SimConfig) -> HoldPhase {
+        let rig = (self.grasp, self.rho, self.commanded, self.force_limit);
+        HoldPhase::start(world, r, rig, self.load(k, config), config)
+    }
 }
 
 /// A rig's phase in one trial's world.
@@ -95,6 +102,15 @@ enum Stage {
     Settling(SettlePhase),
     Holding(HoldPhase),
     Gone,
+}
+
+/// The world when its first rig has settled, from which each trial's world is cloned.
+struct Fork {
+    world: GraspWorld,
+    /// The phase of each rig still settling then.
+    settling: Vec<Option<SettlePhase>>,
+    /// Whether each rig's settle phase was over then.
+    over: Vec<bool>,
 }
 
 /// Why the jobs of a shared world are simulated alone instead (see [`simulate_many`]).
@@ -139,162 +155,17 @@ fn together(
         return Err(Alone::Failed);
     }
     let mut pipeline = PhysicsPipeline::new();
-    // Settle every rig until one has settled (a settled rig must not step again before its
-    // trials start).
-    let mut ends: Vec<Option<SettleEnd>> = vec![None; rigs.len()];
-    let mut settling: Vec<Option<SettlePhase>> = rigs
+    let balanced: Vec<bool> = rigs
         .iter()
-        .enumerate()
-        .map(|(r, j)| {
-            let balanced = sims[j.index].squeeze.balanced();
-            Some(SettlePhase::start(
-                &mut world,
-                r,
-                (j.rho, j.commanded, balanced),
-            ))
-        })
+        .map(|j| sims[j.index].squeeze.balanced())
         .collect();
-    loop {
-        let (mut want, mut settled) = (false, false);
-        for r in 0..rigs.len() {
-            let Some(phase) = settling[r].as_mut() else {
-                continue;
-            };
-            if phase.before(&mut world, config) {
-                want = true;
-                continue;
-            }
-            let end = settling[r]
-                .take()
-                .ok_or(Alone::Failed)?
-                .finish(&mut world, config);
-            if end.error.is_some() {
-                return Err(Alone::Failed);
-            }
-            settled |= end.ok;
-            if !end.ok {
-                world.remove(r);
-            }
-            ends[r] = Some(end);
-        }
-        if settled || !want {
-            break;
-        }
-        world.step(&mut pipeline);
-        for (r, p) in settling.iter_mut().enumerate() {
-            if let Some(p) = p {
-                if world.overflow_manifolds(r) > 1 {
-                    return Err(Alone::Overflow);
-                }
-                p.after(&world, config);
-            }
-        }
-    }
-    let at_fork: Vec<bool> = ends.iter().map(|e| e.is_some()).collect();
+    let mut ends: Vec<Option<SettleEnd>> = vec![None; rigs.len()];
+    let fork = settle_until_first(world, &mut pipeline, &rigs, &balanced, &mut ends, config)?;
     let trials = rigs.iter().map(|j| j.dirs.len()).max().unwrap_or(0);
-    // Trial k's outcome for each rig.
-    let mut by_trial: Vec<Vec<Option<(TrialOutcome, super::Motion)>>> = Vec::new();
     // Trial 0's world also finishes the settle phase of the rigs without trials.
-    for k in 0..trials.max(1) {
-        let mut results = vec![None; rigs.len()];
-        // Nothing to run in this trial's world (every rig done, or without trial k).
-        let idle = (0..rigs.len()).all(|r| {
-            let has = k < rigs[r].dirs.len();
-            match (&ends[r], at_fork[r]) {
-                (Some(e), true) => !(e.ok && has),
-                (end, false) => k > 0 && !(has && end.as_ref().is_some_and(|e| e.ok)),
-                (None, true) => true,
-            }
-        });
-        if idle {
-            by_trial.push(results);
-            continue;
-        }
-        let mut w = world.clone();
-        let mut stages: Vec<Stage> = (0..rigs.len())
-            .map(|r| {
-                let has = k < rigs[r].dirs.len();
-                match (at_fork[r], &ends[r], &settling[r]) {
-                    (true, Some(e), _) if e.ok && has => {
-                        let j = &rigs[r];
-                        let rig = (j.grasp, j.rho, j.commanded, j.force_limit);
-                        Stage::Holding(HoldPhase::start(&w, r, rig, j.load(k, config), config))
-                    }
-                    // Still settling at the fork: it settles on in trial 0's world, and in
-                    // the others only if it settled there.
-                    (false, end, Some(p))
-                        if k == 0 || (has && end.as_ref().is_some_and(|e| e.ok)) =>
-                    {
-                        Stage::Settling(p.clone())
-                    }
-                    _ => {
-                        w.remove(r);
-                        Stage::Gone
-                    }
-                }
-            })
-            .collect();
-        loop {
-            let mut want = false;
-            for r in 0..rigs.len() {
-                if let Stage::Settling(p) = &mut stages[r] {
-                    if p.before(&mut w, config) {
-                        want = true;
-                        continue;
-                    }
-                    let Stage::Settling(p) = std::mem::replace(&mut stages[r], Stage::Gone) else {
-                        unreachable!()
-                    };
-                    let end = p.finish(&mut w, config);
-                    if end.error.is_some() {
-                        return Err(Alone::Failed);
-                    }
-                    let (ok, has) = (end.ok, k < rigs[r].dirs.len());
-                    if ends[r].is_none() {
-                        ends[r] = Some(end);
-                    }
-                    if ok && has {
-                        let j = &rigs[r];
-                        let rig = (j.grasp, j.rho, j.commanded, j.force_limit);
-                        stages[r] =
-                            Stage::Holding(HoldPhase::start(&w, r, rig, j.load(k, config), config));
-                    } else {
-                        w.remove(r);
-                    }
-                }
-                if let Stage::Holding(h) = &mut stages[r] {
-                    if h.before(&mut w, config) {
-                        want = true;
-                        continue;
-                    }
-                    let Stage::Holding(h) = std::mem::replace(&mut stages[r], Stage::Gone) else {
-                        unreachable!()
-                    };
-                    let (outcome, m, error) = h.finish(&w, config);
-                    if error.is_some() || outcome == TrialOutcome::SimError {
-                        return Err(Alone::Failed);
-                    }
-                    results[r] = Some((outcome, m));
-                    w.remove(r);
-                }
-            }
-            if !want {
-                break;
-            }
-            w.step(&mut pipeline);
-            for (r, stage) in stages.iter_mut().enumerate() {
-                if !matches!(stage, Stage::Gone) && w.overflow_manifolds(r) > 1 {
-                    return Err(Alone::Overflow);
-                }
-                match stage {
-                    Stage::Settling(p) => p.after(&w, config),
-                    Stage::Holding(h) => h.after(&w),
-                    Stage::Gone => {}
-                }
-            }
-        }
-        by_trial.push(results);
-    }
+    let by_trial = (0..trials.max(1))
+        .map(|k| trial_world(&fork, &mut pipeline, &rigs, &mut ends, k, config))
+        .collect::<Result<Vec<_>, _>>()?;
     for (r, j) in rigs.iter().enumerate() {
         let end = ends[r].take().ok_or(Alone::Failed)?;
         let sim = &mut sims[j.index];
@@ -312,6 +183,157 @@ fn together(
         sim.errors = vec![None; j.dirs.len()];
     }
     Ok(sims)
+}
+
+/// Steps every rig through its settle phase until one has settled (a settled rig must not
+/// step again before its trials start), noting in `ends` each rig whose phase is over.
+fn settle_until_first(
+    mut world: GraspWorld,
+    pipeline: &mut PhysicsPipeline,
+    rigs: &[Job],
+    balanced: &[bool],
+    ends: &mut [Option<SettleEnd>],
+    config: &SimConfig,
+) -> Result<Fork, Alone> {
+    let mut settling: Vec<Option<SettlePhase>> = rigs
+        .iter()
+        .enumerate()
+        .map(|(r, j)| {
+            let start = (j.rho, j.commanded, balanced[r]);
+            Some(SettlePhase::start(&mut world, r, start))
+        })
+        .collect();
+    loop {
+        let (mut want, mut settled) = (false, false);
+        for r in 0..rigs.len() {
+            let Some(phase) = settling[r].as_mut() else {
+                continue;
+            };
+            if phase.before(&mut world, config) {
+                want = true;
+                continue;
+            }
+            let phase = settling[r].take().ok_or(Alone::Failed)?;
+            let end = phase.finish(&mut world, config);
+            if end.error.is_some() {
+                return Err(Alone::Failed);
+            }
+            settled |= end.ok;
+            if !end.ok {
+                world.remove(r);
+            }
+            ends[r] = Some(end);
+        }
+        if settled || !want {
+            break;
+        }
+        world.step(pipeline);
+        for (r, phase) in settling.iter_mut().enumerate() {
+            if let Some(p) = phase {
+                if world.overflow_manifolds(r) > 1 {
+                    return Err(Alone::Overflow);
+                }
+                p.after(&world, config);
+            }
+        }
+    }
+    let over = ends.iter().map(|e| e.is_some()).collect();
+    Ok(Fork {
+        world,
+        settling,
+        over,
+    })
+}
+
+/// Trial `k` of every rig that has one, in a clone of the fork's world: each settled rig
+/// runs it at once, each rig still settling settles on first (in trial 0's world always,
+/// in the others only if it settled in trial 0's, which noted its end in `ends`). Each
+/// rig leaves the world when its phase is over. Trial `k`'s outcome of each rig.
+fn trial_world(
+    fork: &Fork,
+    pipeline: &mut PhysicsPipeline,
+    rigs: &[Job],
+    ends: &mut [Option<SettleEnd>],
+    k: usize,
+    config: &SimConfig,
+) -> Result<Vec<Option<(TrialOutcome, Motion)>>, Alone> {
+    let mut results = vec![None; rigs.len()];
+    let has = |r: usize| k < rigs[r].dirs.len();
+    let settled_ok = |e: &Option<SettleEnd>| e.as_ref().is_some_and(|e| e.ok);
+    // Settled at the fork, with a trial k; or settling then and to be run on.
+    let holds =
+        |r: usize, ends: &[Option<SettleEnd>]| fork.over[r] && settled_ok(&ends[r]) && has(r);
+    let settles = |r: usize, ends: &[Option<SettleEnd>]| {
+        !fork.over[r] && (k == 0 || (has(r) && settled_ok(&ends[r])))
+    };
+    if !(0..rigs.len()).any(|r| holds(r, ends) || settles(r, ends)) {
+        return Ok(results);
+    }
+    let mut w = fork.world.clone();
+    let mut stages: Vec<Stage> = (0..rigs.len())
+        .map(|r| match &fork.settling[r] {
+            _ if holds(r, ends) => Stage::Holding(rigs[r].hold(&w, r, k, config)),
+            Some(p) if settles(r, ends) => Stage::Settling(p.clone()),
+            _ => {
+                w.remove(r);
+                Stage::Gone
+            }
+        })
+        .collect();
+    loop {
+        let mut want = false;
+        for r in 0..rigs.len() {
+            if let Stage::Settling(p) = &mut stages[r] {
+                if p.before(&mut w, config) {
+                    want = true;
+                    continue;
+                }
+                let Stage::Settling(p) = std::mem::replace(&mut stages[r], Stage::Gone) else {
+                    unreachable!()
+                };
+                let end = p.finish(&mut w, config);
+                if end.error.is_some() {
+                    return Err(Alone::Failed);
+                }
+                let ok = end.ok;
+                ends[r].get_or_insert(end);
+                if ok && has(r) {
+                    stages[r] = Stage::Holding(rigs[r].hold(&w, r, k, config));
+                } else {
+                    w.remove(r);
+                }
+            }
+            if let Stage::Holding(h) = &mut stages[r] {
+                if h.before(&mut w, config) {
+                    want = true;
+                    continue;
+                }
+                let Stage::Holding(h) = std::mem::replace(&mut stages[r], Stage::Gone) else {
+                    unreachable!()
+                };
+                let (outcome, m, error) = h.finish(&w, config);
+                if error.is_some() || outcome == TrialOutcome::SimError {
+                    return Err(Alone::Failed);
+                }
+                results[r] = Some((outcome, m));
+                w.remove(r);
+            }
+        }
+        if !want {
+            return Ok(results);
+        }
+        w.step(pipeline);
+        for (r, stage) in stages.iter_mut().enumerate() {
+            if !matches!(stage, Stage::Gone) && w.overflow_manifolds(r) > 1 {
+                return Err(Alone::Overflow);
+            }
+            match stage {
+                Stage::Settling(p) => p.after(&w, config),
+                Stage::Holding(h) => h.after(&w),
+                Stage::Gone => {}
+            }
+        }
+    }
 }
 
 #[cfg(test)]
