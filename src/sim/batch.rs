@@ -34,7 +34,7 @@ use super::{
 /// budget, a non-finite state or load) the jobs of that world are simulated alone instead,
 /// so that each failure is reported exactly as `simulate` reports it. So are they when a
 /// rig has two or more manifolds in rapier's serial overflow tail at once
-/// ([`GraspWorld::overflow_manifolds`]: fingers touching two convex pieces of a compound
+/// (a finger's second manifold: fingers touching two convex pieces of a compound
 /// object), the one case where the rigs' order could reach a rig's bits: a precaution
 /// (on the L-shape at 30° and load 0.5, 6 of 125 worlds, whose grasps came out the same
 /// bits without it). With
