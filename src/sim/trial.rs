@@ -37,7 +37,8 @@ pub struct Settled {
     pub error: Option<String>,
 }
 
-/// Runs the settle phase: the fingers press with exactly `commanded` (force mode) for
+/// Runs the settle phase of `world`'s rig 0 (a world from [`GraspWorld::new`]; other rigs
+/// step along untouched): the fingers press with exactly `commanded` (force mode) for
 /// [`SimConfig::settle_time`], then (when `balanced`: the squeeze balances the object
 /// strictly inside the cones) are held where they are pressing with the same forces,
 /// until the object is at rest (speeds below [`SimConfig::rest_speed`] for
@@ -85,12 +86,12 @@ pub fn settle(
 /// One hold trial: the external wrench along the unit direction `dir = (f_x, f_y, τ/ρ)`,
 /// of size `load_ratio × F`, applied through the centroid and ramped linearly from 0 over
 /// [`SimConfig::ramp_time`], while the fingers' commanded normal forces go linearly from
-/// the squeeze to [`ForceDistribution::balancing`](super::ForceDistribution::balancing) the full load within `F` (the grip of
-/// the per-finger capacity: see [`SimConfig`]); then the trial runs until the object is at
-/// rest (speeds below [`SimConfig::rest_speed`] for [`SimConfig::dwell_time`] after the
-/// ramp, and their change over that time below [`SimConfig::rest_acceleration`] times
-/// it), has
-/// moved beyond [`SimConfig::slip_tolerance`]·ρ, or [`SimConfig::hold_time`] is over.
+/// the squeeze to [`ForceDistribution::balancing`](super::ForceDistribution::balancing)
+/// the full load within `F` (the grip of the per-finger capacity: see [`SimConfig`]); then
+/// the trial runs until the object is at rest (speeds below [`SimConfig::rest_speed`] for
+/// [`SimConfig::dwell_time`] after the ramp, and their change over that time below
+/// [`SimConfig::rest_acceleration`] times it), has moved beyond
+/// [`SimConfig::slip_tolerance`]·ρ, or [`SimConfig::hold_time`] is over.
 ///
 /// ```text
 /// load(t) = λ(t) · load_ratio · F · (dir.x, dir.y, ρ·dir.z),   λ(t) = min(1, t / ramp_time)
@@ -118,7 +119,8 @@ pub fn hold(
     )
 }
 
-/// [`hold`] with the load given directly: `load = (f_x, f_y, τ/ρ)` in force units (its
+/// [`hold`] with the load given directly (on rig 0 of the settled world, as [`settle`]
+/// settles): `load = (f_x, f_y, τ/ρ)` in force units (its
 /// size is not scaled; the torque applied is `ρ·load.z`).
 pub fn hold_load(
     settled: &Settled,

@@ -44,8 +44,10 @@ mod control;
 ///
 /// Several rigs in one world are several grasps simulated at once: rapier packs their
 /// contacts into the lanes of its SIMD solver, so a step of sixteen costs far less than
-/// sixteen steps, and each rig moves exactly as it would alone (see [`simulate_many`](super::simulate_many);
-/// tests compare the bits).
+/// sixteen steps, and each rig moves exactly as it would alone (see
+/// [`simulate_many`](super::simulate_many); tests compare the bits). The methods that take
+/// a rig's index `r` panic when it is not below [`GraspWorld::rigs`], as slice indexing
+/// does.
 #[derive(Clone)]
 pub struct GraspWorld {
     params: IntegrationParameters,
@@ -82,16 +84,15 @@ struct Rig {
 }
 
 impl GraspWorld {
-    /// Builds the world with one grasp, rig 0: gravity off; the object one dynamic body
-    /// with its area centroid at its origin, `can_sleep(false)`, mass [`SimConfig::mass`], shape the polygon (a
-    /// compound of its exact convex pieces when it is not convex); three dynamic finger
-    /// balls of mass `finger_mass·mass` at `fingers` (touching their contacts), each on
-    /// a prismatic joint along its normal, fingers not colliding with each other; their
-    /// motors off until [`GraspWorld::press`]; friction exactly `mu` and restitution 0
-    /// on every collider with the `Max` combine rule on both sides (so the combined
-    /// coefficient is `max(mu, mu) = mu`, bit for bit); both soft-contact settings
-    /// (dynamic and static) from the configuration; contact recycling off, so contact
-    /// points are recomputed every step; `length_unit = ρ`.
+    /// Builds the world with one grasp, rig 0: gravity off; the object one dynamic body with its
+    /// area centroid at its origin, `can_sleep(false)`, mass [`SimConfig::mass`], shape the polygon
+    /// (a compound of its exact convex pieces when it is not convex); three dynamic finger balls of
+    /// mass `finger_mass·mass` at `fingers` (touching their contacts), each on a prismatic joint
+    /// along its normal, fingers not colliding with each other; their motors off until
+    /// [`GraspWorld::press`]; friction exactly `mu` and restitution 0 on every collider with the
+    /// `Max` combine rule on both sides (so the combined coefficient is `max(mu, mu) = mu`, bit for
+    /// bit); both soft-contact settings (dynamic and static) from the configuration; contact
+    /// recycling off, so contact points are recomputed every step; `length_unit = ρ`.
     ///
     /// Edge cases: a piece that parry rejects (it cannot, for a valid polygon with exact
     /// pieces) is skipped.
