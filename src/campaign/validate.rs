@@ -212,9 +212,34 @@ pub fn validate_record(
     validate_records(scenario, config, plan, &[i]).remove(0)
 }
 
-/// [`validate_record`] of each grasp index, their grasps simulated together
-/// ([`simulate_many`]): the same records.
-fn validate_records(
+/// [`validate_record`] of each grasp index, in order, their grasps simulated together
+/// ([`simulate_many`], up to [`MAX_RIGS`] to a world): the same records, bit for bit,
+/// faster. For callers that keep the records (the Python module), in chunks of up to
+/// [`MAX_RIGS`] indices a task.
+///
+/// Edge cases: no indices give no records; an index past the scenario's explicit grasps
+/// is a sampled grasp, as in [`validate_grasp`].
+///
+/// ```
+/// use trigrasp::campaign::validate::*;
+/// use trigrasp::{input::Scenario, output::Shard, sim::SimConfig};
+/// let sc = Scenario::load(std::path::Path::new("scenarios/paper-trapezoid.toml")).unwrap();
+/// let config = ValidateConfig {
+///     grasps: 3,
+///     wrenches: 2,
+///     seed: 1,
+///     sim: SimConfig::default(),
+///     band: DEFAULT_BAND,
+///     slide: DEFAULT_SLIDE,
+///     shard: Shard::WHOLE,
+///     regions: false,
+/// };
+/// let plan = config.wrench_plan(&sc.polygon);
+/// let both = validate_records(&sc, &config, &plan, &[0, 1, 2]);
+/// let one = validate_record(&sc, &config, &plan, 2);
+/// assert_eq!(format!("{:?}", both[2].sim), format!("{:?}", one.sim));
+/// ```
+pub fn validate_records(
     scenario: &Scenario,
     config: &ValidateConfig,
     plan: &WrenchPlan,
