@@ -107,10 +107,8 @@ enum Stage {
 /// The world when its first rig has settled, from which each trial's world is cloned.
 struct Fork {
     world: GraspWorld,
-    /// The phase of each rig still settling then.
+    /// The phase of each rig still settling then (`None` for those whose phase was over).
     settling: Vec<Option<SettlePhase>>,
-    /// Whether each rig's settle phase was over then.
-    over: Vec<bool>,
 }
 
 /// Why the jobs of a shared world are simulated alone instead (see [`simulate_many`]).
@@ -213,8 +211,8 @@ fn settle_until_first(
                 want = true;
                 continue;
             }
-            let phase = settling[r].take().ok_or(Alone::Failed)?;
             let end = phase.finish(&mut world, config);
+            settling[r] = None;
             if end.error.is_some() {
                 return Err(Alone::Failed);
             }
@@ -237,12 +235,7 @@ fn settle_until_first(
             }
         }
     }
-    let over = ends.iter().map(|e| e.is_some()).collect();
-    Ok(Fork {
-        world,
-        settling,
-        over,
-    })
+    Ok(Fork { world, settling })
 }
 
 /// Trial `k` of every rig that has one, in a clone of the fork's world: each settled rig
@@ -261,10 +254,10 @@ fn trial_world(
     let has = |r: usize| k < rigs[r].dirs.len();
     let settled_ok = |e: &Option<SettleEnd>| e.as_ref().is_some_and(|e| e.ok);
     // Settled at the fork, with a trial k; or settling then and to be run on.
-    let holds =
-        |r: usize, ends: &[Option<SettleEnd>]| fork.over[r] && settled_ok(&ends[r]) && has(r);
+    let over = |r: usize| fork.settling[r].is_none();
+    let holds = |r: usize, ends: &[Option<SettleEnd>]| over(r) && settled_ok(&ends[r]) && has(r);
     let settles = |r: usize, ends: &[Option<SettleEnd>]| {
-        !fork.over[r] && (k == 0 || (has(r) && settled_ok(&ends[r])))
+        !over(r) && (k == 0 || (has(r) && settled_ok(&ends[r])))
     };
     if !(0..rigs.len()).any(|r| holds(r, ends) || settles(r, ends)) {
         return Ok(results);
@@ -288,34 +281,30 @@ fn trial_world(
                     want = true;
                     continue;
                 }
-                let Stage::Settling(p) = std::mem::replace(&mut stages[r], Stage::Gone) else {
-                    unreachable!()
-                };
                 let end = p.finish(&mut w, config);
                 if end.error.is_some() {
                     return Err(Alone::Failed);
                 }
                 let ok = end.ok;
                 ends[r].get_or_insert(end);
-                if ok && has(r) {
-                    stages[r] = Stage::Holding(rigs[r].hold(&w, r, k, config));
+                stages[r] = if ok && has(r) {
+                    Stage::Holding(rigs[r].hold(&w, r, k, config))
                 } else {
                     w.remove(r);
-                }
+                    Stage::Gone
+                };
             }
             if let Stage::Holding(h) = &mut stages[r] {
                 if h.before(&mut w, config) {
                     want = true;
                     continue;
                 }
-                let Stage::Holding(h) = std::mem::replace(&mut stages[r], Stage::Gone) else {
-                    unreachable!()
-                };
                 let (outcome, m, error) = h.finish(&w, config);
                 if error.is_some() || outcome == TrialOutcome::SimError {
                     return Err(Alone::Failed);
                 }
                 results[r] = Some((outcome, m));
+                stages[r] = Stage::Gone;
                 w.remove(r);
             }
         }

@@ -293,14 +293,14 @@ impl SettlePhase {
         }
     }
 
-    /// Once [`SettlePhase::before`] said it is over: the forces at the end, the preload
-    /// check, and (for an unbalanced squeeze) the fingers held where they are.
-    pub fn finish(mut self, world: &mut GraspWorld, config: &SimConfig) -> SettleEnd {
+    /// Once [`SettlePhase::before`] said it is over (call it once): the forces at the end,
+    /// the preload check, and (for an unbalanced squeeze) the fingers held where they are.
+    pub fn finish(&self, world: &mut GraspWorld, config: &SimConfig) -> SettleEnd {
         let still = matches!(self.stage, SettleStage::Over(true));
-        let m = &mut self.m;
+        let mut m = self.m;
         m.forces = world.finger_forces(self.r);
         let mean_normal = m.forces.iter().map(|f| f.normal).sum::<f64>() / 3.0;
-        let mut error = self.error;
+        let mut error = self.error.clone();
         if error.is_none() && still {
             let weak = (0..3).find(|&k| {
                 let n = m.forces[k].normal;
@@ -328,7 +328,7 @@ impl SettlePhase {
         }
         SettleEnd {
             ok,
-            motion: *m,
+            motion: m,
             mean_normal,
             error,
         }
@@ -412,13 +412,13 @@ impl HoldPhase {
     /// Once [`HoldPhase::before`] said it is over: the outcome from the forces and the
     /// motion.
     pub fn finish(
-        self,
+        &self,
         world: &GraspWorld,
         config: &SimConfig,
     ) -> (TrialOutcome, Motion, Option<String>) {
-        let (at_rest, error) = match self.end {
-            Some(Ok(r)) => (r, None),
-            Some(Err(e)) => (false, Some(e)),
+        let (at_rest, error) = match &self.end {
+            Some(Ok(r)) => (*r, None),
+            Some(Err(e)) => (false, Some(e.clone())),
             None => (false, None),
         };
         let mut m = self.m;
