@@ -2,8 +2,8 @@
 //! the cubics that can have a root where the grasp starts to close.
 
 use super::candidate::{
-    cheap_root, closes, is_cheap, roots_within, stationary_points, Columns, Guess, MAX_NEAR,
-    TAU_LIMIT,
+    cheap_root, closes, first_closing, interval_probe, is_cheap, middle, roots_within,
+    stationary_points, Columns, Guess, MAX_NEAR, TAU_LIMIT,
 };
 
 /// [`super::candidate::guess`]'s answer for a grasp that starts to close at a root, found
@@ -61,21 +61,9 @@ fn bracketed(c: &[[f64; 4]; 20], cols: &Columns, isolation: f64) -> Option<(Gues
         return None;
     }
     let q = &q[..distinct];
-    let sample = |i: usize| match i {
-        0 => q[0] / 2.0,
-        i if i == q.len() => 2.0 * q[i - 1] + 1.0,
-        i => q[i - 1] + (q[i] - q[i - 1]) / 2.0,
-    };
+    let sample = |i: usize| interval_probe(q, i);
     // The first sample that closes.
-    let (mut lo, mut hi) = (0, q.len() + 1);
-    while lo < hi {
-        let mid = (lo + hi) / 2;
-        if closes(cols, sample(mid)) {
-            hi = mid;
-        } else {
-            lo = mid + 1;
-        }
-    }
+    let lo = first_closing(cols, 0..q.len() + 1, sample);
     if lo > q.len() {
         return None;
     }
@@ -97,16 +85,7 @@ fn bracketed(c: &[[f64; 4]; 20], cols: &Columns, isolation: f64) -> Option<(Gues
     }
     // Interval k runs from root k − 1 to root k; interval 0 holds a (open), interval n
     // holds b (closed): the first closing one among 1..n.
-    let (mut lo, mut hi) = (1, n);
-    while lo < hi {
-        let mid = (lo + hi) / 2;
-        let (l, h) = (roots[mid - 1].0, roots[mid].0);
-        if closes(cols, l + (h - l) / 2.0) {
-            hi = mid;
-        } else {
-            lo = mid + 1;
-        }
-    }
+    let lo = first_closing(cols, 1..n, |k| middle(roots[k - 1].0, roots[k].0));
     let deg = |tau: f64| tau.atan().to_degrees();
     let (at, reach) = (deg(roots[lo - 1].0), 2.0 * isolation);
     let (mut near, mut len, mut clear) = ([(0, 0.0); MAX_NEAR], 0, at > reach);

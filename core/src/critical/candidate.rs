@@ -190,23 +190,9 @@ pub(super) fn guess_from_all(c: &[[f64; 4]; 20], cols: &Columns, isolation: f64)
         *r = f.0;
     }
     let roots = &roots[..n];
-    let probe = |k: usize| match (k.checked_sub(1).map(|j| roots[j]), roots.get(k)) {
-        (None, None) => 1.0,
-        (None, Some(&hi)) => hi / 2.0,
-        (Some(lo), None) => 2.0 * lo + 1.0,
-        (Some(lo), Some(&hi)) => lo + (hi - lo) / 2.0,
-    };
     // Intervals k = 0..=n (interval k starts at root k − 1); the first that closes.
-    let (mut lo, mut hi) = (0, n + 1);
-    while lo < hi {
-        let mid = (lo + hi) / 2;
-        if closes(cols, probe(mid)) {
-            hi = mid;
-        } else {
-            lo = mid + 1;
-        }
-    }
-    match lo {
+    let first = first_closing(cols, 0..n + 1, |k| interval_probe(roots, k));
+    match first {
         0 => Guess::FromZero,
         k if k > n => Guess::Never,
         k => {
@@ -232,6 +218,48 @@ pub(super) fn guess_from_all(c: &[[f64; 4]; 20], cols: &Columns, isolation: f64)
             Guess::At { near, len, clear }
         }
     }
+}
+
+/// The probe of interval `k` of the positive axis cut at the sorted points `cuts`
+/// (interval `k` runs from cut `k − 1` to cut `k`):
+///
+/// ```text
+/// lo + (hi − lo)/2   between two cuts,   hi/2   the first,   2·lo + 1   the last,   1   no cut
+/// ```
+pub(super) fn interval_probe(cuts: &[f64], k: usize) -> f64 {
+    match (k.checked_sub(1).map(|j| cuts[j]), cuts.get(k)) {
+        (None, None) => 1.0,
+        (None, Some(&hi)) => hi / 2.0,
+        (Some(lo), None) => 2.0 * lo + 1.0,
+        (Some(lo), Some(&hi)) => middle(lo, hi),
+    }
+}
+
+/// The middle of `[lo, hi]` as every probe between two cuts takes it.
+#[inline(always)]
+pub(super) fn middle(lo: f64, hi: f64) -> f64 {
+    lo + (hi - lo) / 2.0
+}
+
+/// The first `k` of `range` whose `probe(k)` the rounded determinants call force closure,
+/// by binary search (force closure taken as monotone in τ, as the guess takes it; the
+/// exact probes check it); `range.end` when none does.
+#[inline(always)]
+pub(super) fn first_closing(
+    cols: &Columns,
+    range: std::ops::Range<usize>,
+    probe: impl Fn(usize) -> f64,
+) -> usize {
+    let (mut lo, mut hi) = (range.start, range.end);
+    while lo < hi {
+        let mid = (lo + hi) / 2;
+        if closes(cols, probe(mid)) {
+            hi = mid;
+        } else {
+            lo = mid + 1;
+        }
+    }
+    lo
 }
 
 /// The sign-changing roots in `(0, TAU_LIMIT]` of the cubic `c`, by Newton steps kept

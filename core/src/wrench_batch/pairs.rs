@@ -35,8 +35,7 @@ pub(super) fn decide<const N: usize>(pos: &[u32; N], neg: &[u32; N]) -> ([bool; 
 pub(super) fn decide_one(pos: u32, neg: u32) -> (bool, bool) {
     let n = Nibbles::of(pos, neg);
     let one_sided = Nibbles::full(n.plus) | Nibbles::full(n.minus) != 0;
-    let all_split = Nibbles::any(n.plus) & Nibbles::any(n.minus) == Nibbles::ONES;
-    (one_sided, !one_sided && all_split)
+    (one_sided, !one_sided && n.all_split())
 }
 
 /// Whether every pair is split by the signs `pos`, `neg` (bit masks over `TRIPLES`; a
@@ -44,8 +43,7 @@ pub(super) fn decide_one(pos: u32, neg: u32) -> (bool, bool) {
 /// alone, for the critical angle's guess, whose signs are rounded ones.
 #[inline(always)]
 pub(crate) fn all_split(pos: u32, neg: u32) -> bool {
-    let n = Nibbles::of(pos, neg);
-    Nibbles::any(n.plus) & Nibbles::any(n.minus) == Nibbles::ONES
+    Nibbles::of(pos, neg).all_split()
 }
 
 /// Force closure from the exact signs of all 20 determinants (bit masks over
@@ -60,8 +58,7 @@ pub(crate) fn all_split(pos: u32, neg: u32) -> bool {
 #[inline(always)]
 pub(super) fn exact_force_closure(pos: u32, neg: u32) -> Option<bool> {
     let n = Nibbles::of(pos, neg);
-    (Nibbles::any(n.plus | n.minus) == Nibbles::ONES)
-        .then(|| Nibbles::any(n.plus) & Nibbles::any(n.minus) == Nibbles::ONES)
+    (Nibbles::any(n.plus | n.minus) == Nibbles::ONES).then(|| n.all_split())
 }
 
 /// The signs of the four determinants `det[w_a; w_b; w_c]` of each pair `(a, b)`, one
@@ -99,6 +96,12 @@ impl Nibbles {
             plus: (p & !FLIPS) | (n & FLIPS),
             minus: (n & !FLIPS) | (p & FLIPS),
         }
+    }
+
+    /// Whether every pair has a determinant of each sign.
+    #[inline(always)]
+    fn all_split(&self) -> bool {
+        Self::any(self.plus) & Self::any(self.minus) == Self::ONES
     }
 
     /// Bit 0 of each nibble of `x` with any bit set.
