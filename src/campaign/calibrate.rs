@@ -7,11 +7,11 @@ mod files;
 mod grasp;
 mod identity;
 mod report;
+mod together;
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
-use rayon::prelude::*;
 use trigrasp_core::{wrench_verdict, Grasp};
 
 use crate::sim::{characteristic_length, SimConfig};
@@ -21,7 +21,7 @@ use crate::{
 };
 
 pub use bisect::{
-    bisect, Bisection, BisectionEnd, Step, BISECTION_STEPS, CAP_FACTOR, START_FACTOR,
+    bisect, Bisection, BisectionEnd, Search, Step, BISECTION_STEPS, CAP_FACTOR, START_FACTOR,
 };
 pub use chart::calibration_svg;
 pub use files::{CalibrateOutput, CALIBRATION_COLUMNS, CALIBRATION_CSV, CALIBRATION_SVG};
@@ -31,10 +31,12 @@ pub use report::{
     BisectionSettings, CalibrateSummary, CalibrateTiming, GraspEntry, PairEntry, WorstPair,
     ABOVE_CAPACITY, BELOW_CAPACITY, WORST_LISTED,
 };
+pub use together::calibrate_grasps;
 
-/// Grasps calibrated in parallel per batch (rows are written in order after each batch,
+/// Grasps calibrated together per batch ([`calibrate_grasps`]: one world for up to
+/// [`MAX_RIGS`](crate::sim::MAX_RIGS) of them; rows are written in order after each batch,
 /// then committed): what Ctrl-C waits for.
-pub const CALIBRATE_BATCH: usize = 16;
+pub const CALIBRATE_BATCH: usize = crate::sim::MAX_RIGS;
 
 /// Sampled grasps looked at per force-closure grasp asked for, at most, before giving up
 /// on finding more (the paper's trapezoid needs about 7).
@@ -173,17 +175,19 @@ fn first_force_closure(
     (found, drawn)
 }
 
-/// Runs the calibration: for each grasp of [`calibration_grasps`], [`calibrate_grasp`]
-/// on all cores in batches of [`CALIBRATE_BATCH`]; writes its rows in grasp order when
-/// `out` is given, committing after each batch, and returns the summary.
+/// Runs the calibration: for each grasp of [`calibration_grasps`], [`calibrate_grasp`]'s
+/// record, by [`calibrate_grasps`] on all cores in batches of [`CALIBRATE_BATCH`]; writes
+/// its rows in grasp order when `out` is given, committing after each batch, and returns
+/// the summary.
 ///
 /// Byte-identical output for the same inputs whatever the thread count. When `out` was
 /// opened with [`crate::output::journal::Mode::Resume`], the committed grasps are read back from
 /// the journal and the run goes on from there, to the same bytes.
 ///
-/// Edge cases: when `stop` becomes true (SIGINT, SIGTERM), the grasps under way are
-/// finished and committed with those before them (the batch's others are left for a
-/// resume), and the run returns [`Error::Interrupted`] with the grasps done (none when
+/// Edge cases: when `stop` becomes true (SIGINT, SIGTERM), the grasps of the batch under
+/// way finished by then (up to the first one not finished: [`calibrate_grasps`] abandons
+/// a bundle at its next round) are committed with those before them, the rest left for a
+/// resume, and the run returns [`Error::Interrupted`] with the grasps done (none when
 /// `stop` is already true).
 pub fn calibrate(
     scenario: &Scenario,
@@ -217,17 +221,17 @@ pub fn calibrate(
             return Err(Error::Interrupted { done: start, total });
         }
         let end = (start + CALIBRATE_BATCH as u64).min(total);
-        // A stop during the batch skips the grasps not begun yet (as in validate); those
-        // before the first skipped one are written and committed.
-        let batch = crate::campaign::stop::until_stopped(
-            grasps[start as usize..end as usize].par_iter(),
+        // The batch's grasps are calibrated together ([`calibrate_grasps`]: the same
+        // bits as one at a time); a stop during it keeps those before the first one not
+        // finished, and leaves the rest for a resume.
+        let batch = calibrate_grasps(
+            polygon,
+            &grasps[start as usize..end as usize],
+            &plan,
+            &config.sim,
             stop,
-            |(id, g)| {
-                let c = calibrate_grasp(polygon, id, g, &plan, &config.sim);
-                progress.inc(1);
-                c
-            },
         );
+        progress.inc(batch.len() as u64);
         let end = start + batch.len() as u64;
         for g in &batch {
             trials += g.pairs.iter().map(PairRecord::trials).sum::<u64>();

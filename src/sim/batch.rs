@@ -6,11 +6,8 @@ use nalgebra::Vector3;
 use rapier2d_f64::prelude::PhysicsPipeline;
 use trigrasp_core::{Grasp, Polygon};
 
-use super::phase::{HoldPhase, SettleEnd, SettlePhase};
-use super::{
-    guarded, record, simulate, GraspSimulation, GraspWorld, Motion, SimConfig, TrialOutcome,
-    MAX_RIGS,
-};
+use super::bundle::{Alone, Bundle};
+use super::{guarded, simulate, GraspSimulation, SimConfig, TrialOutcome, MAX_RIGS};
 
 /// [`simulate`] of each `(grasp, wrenches)` job, the grasps of up to [`MAX_RIGS`] jobs at a
 /// time stepped together in one world: the same result as `simulate` of each job alone,
@@ -74,255 +71,55 @@ pub fn simulate_many(
     out
 }
 
-/// What a job's grasp needs to start a hold trial.
-struct Job<'a> {
-    index: usize,
-    grasp: &'a Grasp,
-    dirs: &'a [Vector3<f64>],
-    rho: f64,
-    commanded: [f64; 3],
-    force_limit: f64,
-}
-
-impl Job<'_> {
-    /// Trial `k`'s load, as [`super::hold`] scales it.
-    fn load(&self, k: usize, config: &SimConfig) -> Vector3<f64> {
-        self.dirs[k] * config.load_ratio * self.force_limit
-    }
-
-    /// Its rig `r`'s trial `k`, from the rig's state in `world` now.
-    fn hold(&self, world: &GraspWorld, r: usize, k: usize, config: &SimConfig) -> HoldPhase {
-        let rig = (self.grasp, self.rho, self.commanded, self.force_limit);
-        HoldPhase::start(world, r, rig, self.load(k, config), config)
-    }
-}
-
-/// A rig's phase in one trial's world.
-enum Stage {
-    Settling(SettlePhase),
-    Holding(HoldPhase),
-    Gone,
-}
-
-/// The world when its first rig has settled, from which each trial's world is cloned.
-struct Fork {
-    world: GraspWorld,
-    /// The phase of each rig still settling then (`None` for those whose phase was over).
-    settling: Vec<Option<SettlePhase>>,
-}
-
-/// Why the jobs of a shared world are simulated alone instead (see [`simulate_many`]).
-#[derive(Debug, PartialEq)]
-enum Alone {
-    /// A rig failed (or its load is not finite): its error is `simulate`'s to report.
-    Failed,
-    /// A rig had two or more overflow manifolds at once.
-    Overflow,
-}
-
 /// The jobs (at most [`MAX_RIGS`]) in one world, or why they must be simulated alone.
 fn together(
     polygon: &Polygon,
     config: &SimConfig,
     jobs: &[(&Grasp, &[Vector3<f64>])],
 ) -> Result<Vec<GraspSimulation>, Alone> {
-    let mut sims = Vec::with_capacity(jobs.len());
-    let mut rigs: Vec<Job> = Vec::new();
-    let mut world = GraspWorld::empty(polygon, config);
-    for (index, &(grasp, dirs)) in jobs.iter().enumerate() {
-        match record(polygon, grasp, config, dirs.len()) {
-            (done, false) => sims.push(done),
-            (sim, true) => {
-                world.add(polygon, grasp, &sim.fingers, config);
-                rigs.push(Job {
-                    index,
-                    grasp,
-                    dirs,
-                    rho: sim.rho,
-                    commanded: sim.commanded,
-                    force_limit: sim.force_limit,
-                });
-                sims.push(sim);
-            }
-        }
-    }
-    let loads_finite = rigs
-        .iter()
-        .all(|j| (0..j.dirs.len()).all(|k| j.load(k, config).iter().all(|x| x.is_finite())));
-    if !loads_finite {
-        return Err(Alone::Failed);
-    }
     let mut pipeline = PhysicsPipeline::new();
-    let balanced: Vec<bool> = rigs
+    let grasps: Vec<_> = jobs.iter().map(|&(g, dirs)| (g, dirs.len())).collect();
+    let (mut bundle, records) = Bundle::settle(polygon, config, &grasps, &mut pipeline)?;
+    // Each rig's job.
+    let job: Vec<usize> = records
         .iter()
-        .map(|j| sims[j.index].squeeze.balanced())
+        .enumerate()
+        .filter_map(|(i, (_, rig))| rig.map(|_| i))
         .collect();
-    let mut ends: Vec<Option<SettleEnd>> = vec![None; rigs.len()];
-    let fork = settle_until_first(world, &mut pipeline, &rigs, &balanced, &mut ends, config)?;
-    let trials = rigs.iter().map(|j| j.dirs.len()).max().unwrap_or(0);
+    let trials = job.iter().map(|&i| jobs[i].1.len()).max().unwrap_or(0);
     // Trial 0's world also finishes the settle phase of the rigs without trials.
-    let by_trial = (0..trials.max(1))
-        .map(|k| trial_world(&fork, &mut pipeline, &rigs, &mut ends, k, config))
-        .collect::<Result<Vec<_>, _>>()?;
-    for (r, j) in rigs.iter().enumerate() {
-        let end = ends[r].take().ok_or(Alone::Failed)?;
-        let sim = &mut sims[j.index];
+    let mut by_trial = Vec::with_capacity(trials.max(1));
+    for k in 0..trials.max(1) {
+        // Trial k's load, as `hold` scales it.
+        let loads: Vec<_> = job
+            .iter()
+            .map(|&i| {
+                let (sim, dirs) = (&records[i].0, jobs[i].1);
+                dirs.get(k).map(|d| d * config.load_ratio * sim.force_limit)
+            })
+            .collect();
+        let (outcomes, ends) = bundle.trial(&loads, k == 0, &mut pipeline, config)?;
+        bundle.learn(ends);
+        by_trial.push(outcomes);
+    }
+    let mut sims: Vec<GraspSimulation> = records.into_iter().map(|(s, _)| s).collect();
+    for (r, &i) in job.iter().enumerate() {
+        let end = bundle.end(r).ok_or(Alone::Failed)?;
+        let (sim, n) = (&mut sims[i], jobs[i].1.len());
         sim.settled = end.ok;
         sim.settle = end.motion;
         sim.mean_normal = end.mean_normal;
         sim.trials = if end.ok {
-            (0..j.dirs.len())
+            (0..n)
                 .map(|k| by_trial[k][r])
                 .collect::<Option<Vec<_>>>()
                 .ok_or(Alone::Failed)?
         } else {
-            vec![(TrialOutcome::SlippedSettling, end.motion); j.dirs.len()]
+            vec![(TrialOutcome::SlippedSettling, end.motion); n]
         };
-        sim.errors = vec![None; j.dirs.len()];
+        sim.errors = vec![None; n];
     }
     Ok(sims)
-}
-
-/// Steps every rig through its settle phase until one has settled (a settled rig must not
-/// step again before its trials start), noting in `ends` each rig whose phase is over.
-fn settle_until_first(
-    mut world: GraspWorld,
-    pipeline: &mut PhysicsPipeline,
-    rigs: &[Job],
-    balanced: &[bool],
-    ends: &mut [Option<SettleEnd>],
-    config: &SimConfig,
-) -> Result<Fork, Alone> {
-    let mut settling: Vec<Option<SettlePhase>> = rigs
-        .iter()
-        .enumerate()
-        .map(|(r, j)| {
-            let start = (j.rho, j.commanded, balanced[r]);
-            Some(SettlePhase::start(&mut world, r, start))
-        })
-        .collect();
-    loop {
-        let (mut want, mut settled) = (false, false);
-        for r in 0..rigs.len() {
-            let Some(phase) = settling[r].as_mut() else {
-                continue;
-            };
-            if phase.before(&mut world, config) {
-                want = true;
-                continue;
-            }
-            let end = phase.finish(&mut world, config);
-            settling[r] = None;
-            if end.error.is_some() {
-                return Err(Alone::Failed);
-            }
-            settled |= end.ok;
-            if !end.ok {
-                world.remove(r);
-            }
-            ends[r] = Some(end);
-        }
-        if settled || !want {
-            break;
-        }
-        world.step(pipeline);
-        for (r, phase) in settling.iter_mut().enumerate() {
-            if let Some(p) = phase {
-                if world.overflow_manifolds(r) > 1 {
-                    return Err(Alone::Overflow);
-                }
-                p.after(&world, config);
-            }
-        }
-    }
-    Ok(Fork { world, settling })
-}
-
-/// Trial `k` of every rig that has one, in a clone of the fork's world: each settled rig
-/// runs it at once, each rig still settling settles on first (in trial 0's world always,
-/// in the others only if it settled in trial 0's, which noted its end in `ends`). Each
-/// rig leaves the world when its phase is over. Trial `k`'s outcome of each rig.
-fn trial_world(
-    fork: &Fork,
-    pipeline: &mut PhysicsPipeline,
-    rigs: &[Job],
-    ends: &mut [Option<SettleEnd>],
-    k: usize,
-    config: &SimConfig,
-) -> Result<Vec<Option<(TrialOutcome, Motion)>>, Alone> {
-    let mut results = vec![None; rigs.len()];
-    let has = |r: usize| k < rigs[r].dirs.len();
-    let settled_ok = |e: &Option<SettleEnd>| e.as_ref().is_some_and(|e| e.ok);
-    // Settled at the fork, with a trial k; or settling then and to be run on.
-    let over = |r: usize| fork.settling[r].is_none();
-    let holds = |r: usize, ends: &[Option<SettleEnd>]| over(r) && settled_ok(&ends[r]) && has(r);
-    let settles = |r: usize, ends: &[Option<SettleEnd>]| {
-        !over(r) && (k == 0 || (has(r) && settled_ok(&ends[r])))
-    };
-    if !(0..rigs.len()).any(|r| holds(r, ends) || settles(r, ends)) {
-        return Ok(results);
-    }
-    let mut w = fork.world.clone();
-    let mut stages: Vec<Stage> = (0..rigs.len())
-        .map(|r| match &fork.settling[r] {
-            _ if holds(r, ends) => Stage::Holding(rigs[r].hold(&w, r, k, config)),
-            Some(p) if settles(r, ends) => Stage::Settling(p.clone()),
-            _ => {
-                w.remove(r);
-                Stage::Gone
-            }
-        })
-        .collect();
-    loop {
-        let mut want = false;
-        for r in 0..rigs.len() {
-            if let Stage::Settling(p) = &mut stages[r] {
-                if p.before(&mut w, config) {
-                    want = true;
-                    continue;
-                }
-                let end = p.finish(&mut w, config);
-                if end.error.is_some() {
-                    return Err(Alone::Failed);
-                }
-                let ok = end.ok;
-                ends[r].get_or_insert(end);
-                stages[r] = if ok && has(r) {
-                    Stage::Holding(rigs[r].hold(&w, r, k, config))
-                } else {
-                    w.remove(r);
-                    Stage::Gone
-                };
-            }
-            if let Stage::Holding(h) = &mut stages[r] {
-                if h.before(&mut w, config) {
-                    want = true;
-                    continue;
-                }
-                let (outcome, m, error) = h.finish(&w, config);
-                if error.is_some() || outcome == TrialOutcome::SimError {
-                    return Err(Alone::Failed);
-                }
-                results[r] = Some((outcome, m));
-                stages[r] = Stage::Gone;
-                w.remove(r);
-            }
-        }
-        if !want {
-            return Ok(results);
-        }
-        w.step(pipeline);
-        for (r, stage) in stages.iter_mut().enumerate() {
-            if !matches!(stage, Stage::Gone) && w.overflow_manifolds(r) > 1 {
-                return Err(Alone::Overflow);
-            }
-            match stage {
-                Stage::Settling(p) => p.after(&w, config),
-                Stage::Holding(h) => h.after(&w),
-                Stage::Gone => {}
-            }
-        }
-    }
 }
 
 #[cfg(test)]

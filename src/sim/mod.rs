@@ -10,6 +10,7 @@
 //! - [`simulate`]: a grasp's settle phase followed by one hold trial per wrench.
 
 mod batch;
+mod bundle;
 mod config;
 mod decompose;
 mod distribution;
@@ -21,6 +22,7 @@ mod trial;
 mod world;
 
 pub use batch::simulate_many;
+pub(crate) use bundle::{Alone, Bundle};
 pub use config::{FaultKind, InjectedFault, SimConfig, SimConfigError};
 pub use decompose::convex_pieces;
 pub use distribution::{ForceDistribution, MIN_SQUEEZE_MARGIN};

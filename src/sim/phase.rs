@@ -171,7 +171,7 @@ enum SettleStage {
 
 /// How a rig's settle phase ended (see [`super::settle`]).
 #[derive(Clone, Debug)]
-pub(super) struct SettleEnd {
+pub(crate) struct SettleEnd {
     pub ok: bool,
     pub motion: Motion,
     pub mean_normal: f64,

@@ -161,8 +161,8 @@ DIR/.trigrasp-run, resumable) and, when the run finishes, DIR/calibration.svg (b
 load against capacity, both over F, with the line y = x), each atomically. Prints the \
 summary: the Spearman rank correlation, the ratio's median and quartiles, the pairs \
 below 0.9 and above 1.1 capacities. Exit 2 for bad input, or when the scenario has no \
-force-closure grasp; 130 / 143 when stopped by SIGINT / SIGTERM (the batch under way is \
-committed).";
+force-closure grasp; 130 / 143 when stopped by SIGINT / SIGTERM (the grasps finished are \
+committed; those under way are calibrated again on --resume).";
 
 /// `--shard K/N`, `--shard auto` and `--shards N`, shared by `sample`, `validate` and
 /// `sweep`. Without them a run is never sharded, whatever the environment holds.

@@ -90,52 +90,111 @@ pub fn bisect(
     capacity: f64,
     mut trial: impl FnMut(f64) -> (TrialOutcome, Option<String>),
 ) -> Bisection {
-    let mut b = Bisection {
-        steps: Vec::new(),
-        lo: 0.0,
-        hi: START_FACTOR * capacity,
-        end: BisectionEnd::Bracketed,
-    };
-    let cap = CAP_FACTOR * capacity;
-    let mut run = |b: &mut Bisection, load: f64| -> Option<bool> {
+    let mut search = Search::new(capacity);
+    while let Some(load) = search.next_load() {
         let (outcome, error) = trial(load);
+        search.record(outcome, error);
+    }
+    search.finish()
+}
+
+/// [`bisect`] one trial at a time, for a caller that runs the trials of many searches
+/// together: ask [`Search::next_load`], run that trial, [`Search::record`] its outcome,
+/// until `next_load` is `None`; then [`Search::finish`]. The same loads in the same order
+/// as `bisect`, and the same result.
+///
+/// ```
+/// use trigrasp::campaign::calibrate::{bisect, Search};
+/// use trigrasp::sim::TrialOutcome;
+/// let grip = |s: f64| (if s < 13.0 { TrialOutcome::Held } else { TrialOutcome::Slipped }, None);
+/// let mut search = Search::new(10.0);
+/// while let Some(load) = search.next_load() {
+///     let (outcome, error) = grip(load);
+///     search.record(outcome, error);
+/// }
+/// assert_eq!(search.finish(), bisect(10.0, grip));
+/// ```
+#[derive(Clone, Debug)]
+pub struct Search {
+    b: Bisection,
+    cap: f64,
+    /// Bisection steps taken, once the bracket is found (`None` while it grows).
+    halvings: Option<u32>,
+    over: bool,
+}
+
+impl Search {
+    /// A search along a direction of capacity `capacity` (positive and finite).
+    pub fn new(capacity: f64) -> Self {
+        Self {
+            b: Bisection {
+                steps: Vec::new(),
+                lo: 0.0,
+                hi: START_FACTOR * capacity,
+                end: BisectionEnd::Bracketed,
+            },
+            cap: CAP_FACTOR * capacity,
+            halvings: None,
+            over: false,
+        }
+    }
+
+    /// The load to try next, `None` once the search is over.
+    pub fn next_load(&self) -> Option<f64> {
+        match self.halvings {
+            _ if self.over => None,
+            None => Some(self.b.hi),
+            Some(_) => Some(0.5 * (self.b.lo + self.b.hi)),
+        }
+    }
+
+    /// The outcome of the trial at [`Search::next_load`] (with the reason of a
+    /// `sim_error`). Does nothing once the search is over.
+    pub fn record(&mut self, outcome: TrialOutcome, error: Option<String>) {
+        let Some(load) = self.next_load() else {
+            return;
+        };
+        let b = &mut self.b;
         b.steps.push(Step { load, outcome });
-        match outcome {
-            TrialOutcome::Held | TrialOutcome::Shifted => Some(true),
-            TrialOutcome::Slipped => Some(false),
+        let held = match outcome {
+            TrialOutcome::Held | TrialOutcome::Shifted => true,
+            TrialOutcome::Slipped => false,
             TrialOutcome::SimError | TrialOutcome::SlippedSettling => {
                 b.end = BisectionEnd::Failed(
                     error.unwrap_or_else(|| format!("the trial at load {load} ended {outcome:?}")),
                 );
-                None
+                self.over = true;
+                return;
             }
-        }
-    };
-    loop {
-        let hi = b.hi;
-        match run(&mut b, hi) {
-            None => return b,
-            Some(false) => break,
-            Some(true) if hi >= cap => {
-                b.lo = hi;
+        };
+        match self.halvings {
+            None if !held => self.halvings = Some(0),
+            None if load >= self.cap => {
+                b.lo = load;
                 b.end = BisectionEnd::Capped;
-                return b;
+                self.over = true;
+                return;
             }
-            Some(true) => {
-                b.lo = hi;
-                b.hi = 2.0 * hi;
+            None => {
+                b.lo = load;
+                b.hi = 2.0 * load;
+            }
+            Some(n) => {
+                if held {
+                    b.lo = load;
+                } else {
+                    b.hi = load;
+                }
+                self.halvings = Some(n + 1);
             }
         }
+        self.over = self.halvings == Some(BISECTION_STEPS);
     }
-    for _ in 0..BISECTION_STEPS {
-        let mid = 0.5 * (b.lo + b.hi);
-        match run(&mut b, mid) {
-            None => return b,
-            Some(true) => b.lo = mid,
-            Some(false) => b.hi = mid,
-        }
+
+    /// The search's result (as far as it went, if it is not over).
+    pub fn finish(self) -> Bisection {
+        self.b
     }
-    b
 }
 
 #[cfg(test)]
@@ -223,5 +282,102 @@ mod tests {
             BisectionEnd::Failed("the state became non-finite".into())
         );
         assert_eq!(b.breaking_load(), None);
+    }
+    /// `bisect` as it was written before [`Search`] (one loop growing the bracket, one
+    /// loop halving it), kept as the oracle of the state machine.
+    fn bisect_as_loops(
+        capacity: f64,
+        mut trial: impl FnMut(f64) -> (TrialOutcome, Option<String>),
+    ) -> Bisection {
+        let mut b = Bisection {
+            steps: Vec::new(),
+            lo: 0.0,
+            hi: START_FACTOR * capacity,
+            end: BisectionEnd::Bracketed,
+        };
+        let cap = CAP_FACTOR * capacity;
+        let mut run = |b: &mut Bisection, load: f64| -> Option<bool> {
+            let (outcome, error) = trial(load);
+            b.steps.push(Step { load, outcome });
+            match outcome {
+                TrialOutcome::Held | TrialOutcome::Shifted => Some(true),
+                TrialOutcome::Slipped => Some(false),
+                _ => {
+                    b.end =
+                        BisectionEnd::Failed(error.unwrap_or_else(|| {
+                            format!("the trial at load {load} ended {outcome:?}")
+                        }));
+                    None
+                }
+            }
+        };
+        loop {
+            let hi = b.hi;
+            match run(&mut b, hi) {
+                None => return b,
+                Some(false) => break,
+                Some(true) if hi >= cap => {
+                    b.lo = hi;
+                    b.end = BisectionEnd::Capped;
+                    return b;
+                }
+                Some(true) => {
+                    b.lo = hi;
+                    b.hi = 2.0 * hi;
+                }
+            }
+        }
+        for _ in 0..BISECTION_STEPS {
+            let mid = 0.5 * (b.lo + b.hi);
+            match run(&mut b, mid) {
+                None => return b,
+                Some(true) => b.lo = mid,
+                Some(false) => b.hi = mid,
+            }
+        }
+        b
+    }
+
+    /// The same loads, outcomes and end as the loops, on grips whose outcomes are drawn
+    /// at random (not monotone in the load; failures, with and without a reason, and
+    /// settling outcomes included), and on monotone ones.
+    #[test]
+    fn the_search_tries_what_the_loops_tried() {
+        let outcomes = [
+            TrialOutcome::Held,
+            TrialOutcome::Shifted,
+            TrialOutcome::Slipped,
+            TrialOutcome::SimError,
+            TrialOutcome::SlippedSettling,
+        ];
+        for case in 0..5000u64 {
+            let mut rng = GraspRng::new(77, case);
+            let c = rng.range(0.01, 50.0);
+            // Mostly held or slipped, a failure now and then.
+            let weights = [rng.range(0.0, 1.0), 0.2, rng.range(0.0, 1.0), 0.03, 0.01];
+            let grip = |seed: u64| {
+                let mut r = GraspRng::new(seed, 1);
+                move |_s: f64| {
+                    let total: f64 = weights.iter().sum();
+                    let mut x = r.range(0.0, total);
+                    let mut k = 0;
+                    while k + 1 < weights.len() && x >= weights[k] {
+                        x -= weights[k];
+                        k += 1;
+                    }
+                    let o = outcomes[k];
+                    let reason =
+                        (o == TrialOutcome::SimError && x < 0.015).then(|| "boom".to_string());
+                    (o, reason)
+                }
+            };
+            assert_eq!(
+                bisect(c, grip(case)),
+                bisect_as_loops(c, grip(case)),
+                "case {case}"
+            );
+            let t = rng.range(0.0, 9.0) * c;
+            assert_eq!(bisect(c, threshold(t)), bisect_as_loops(c, threshold(t)));
+        }
     }
 }

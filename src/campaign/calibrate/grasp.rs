@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 use trigrasp_core::{Grasp, Polygon};
 
 use super::bisect::{bisect, Bisection, BisectionEnd};
-use crate::sim::{catch_trial, hold_load, settled, FaultKind, SimConfig, TrialOutcome};
+use crate::sim::{catch_trial, hold_load, settled, FaultKind, Motion, SimConfig, TrialOutcome};
 use crate::{
     campaign::validate::plan_wrenches, campaign::validate::PlannedWrench,
     campaign::validate::WrenchPlan,
@@ -101,6 +101,14 @@ pub struct GraspCalibration {
     pub pairs: Vec<PairRecord>,
 }
 
+/// The `error` of the pairs of a grasp that slipped while settling, from its motion.
+pub(super) fn unsettled_reason(motion: &Motion, sim: &SimConfig) -> String {
+    format!(
+        "slipped while settling: moved {:.4e} (rotation {:.4e} rad), tolerance {}·ρ",
+        motion.displacement, motion.rotation, sim.settle_tolerance
+    )
+}
+
 /// Calibrates one force-closure grasp: its directions are validate's
 /// ([`plan_wrenches`] with `plan`, so direction `k` is validate's trial `k`), the grasp
 /// is settled once, and each direction's breaking load is searched by [`bisect`] from a
@@ -128,13 +136,7 @@ pub fn calibrate_grasp(
         Some(s) if s.error.is_some() => {
             (SettleStatus::SimError, s.error.clone().unwrap_or_default())
         }
-        Some(s) if !s.ok => (
-            SettleStatus::Unsettled,
-            format!(
-                "slipped while settling: moved {:.4e} (rotation {:.4e} rad), tolerance {}·ρ",
-                s.motion.displacement, s.motion.rotation, sim.settle_tolerance
-            ),
-        ),
+        Some(s) if !s.ok => (SettleStatus::Unsettled, unsettled_reason(&s.motion, sim)),
         Some(_) => (SettleStatus::Settled, String::new()),
     };
     let mut pipeline = PhysicsPipeline::new();
