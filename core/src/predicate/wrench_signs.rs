@@ -146,7 +146,12 @@ impl WrenchSigns {
     ///
     /// A force cross product that is exactly zero (parallel forces: frequent, e.g. on
     /// opposite parallel faces) contributes nothing and is skipped; three pairwise
-    /// parallel forces give zero at once, without expansions.
+    /// parallel forces give zero at once, without expansions. The order of the stages
+    /// after the factorisation below: forces equal or opposite in pairs (zero, by
+    /// comparison alone: the same edge of cones with equal or opposite normals, about one
+    /// call in eight near the bench's critical angles), the double-double stage
+    /// ([`super::wrench_dd`], which proves most signs there), then the force minors and
+    /// the expansions.
     ///
     /// Two wrenches acting at one point `q` (the two edges of one cone, the usual
     /// triple near a critical angle) factor it: with torques about `q` only the third
@@ -167,6 +172,18 @@ impl WrenchSigns {
                 return moment.times(cross_sign(f[u], f[v]));
             }
         }
+        // Forces equal or opposite in pairs (contacts with equal or opposite normals, the
+        // same edge of each cone): every force minor is zero, so is the determinant.
+        let same_line = |u: usize, v: usize| f[u] == f[v] || f[u] == -f[v];
+        if same_line(b, c) && same_line(c, a) && same_line(a, b) {
+            return Sign::Zero;
+        }
+        // The double-double stage first: it proves a sign or gives none (exact zeros
+        // included), whatever the force minors are.
+        let (p, f3) = ([self.p[a], self.p[b], self.p[c]], [f[a], f[b], f[c]]);
+        if let Some(sign) = super::wrench_dd::det_sign(p, f3) {
+            return sign;
+        }
         let zero = [
             cross_sign(f[b], f[c]) == Sign::Zero,
             cross_sign(f[c], f[a]) == Sign::Zero,
@@ -174,10 +191,6 @@ impl WrenchSigns {
         ];
         if zero.iter().all(|&z| z) {
             return Sign::Zero;
-        }
-        let (p, f3) = ([self.p[a], self.p[b], self.p[c]], [f[a], f[b], f[c]]);
-        if let Some(sign) = super::wrench_dd::det_sign(p, f3) {
-            return sign;
         }
         // Three terms of at most 32 components each.
         let mut det = Expansion::<96>::zero();
@@ -334,5 +347,70 @@ impl WrenchPlane {
         let perm = self.perm[0] * f.x.abs() + self.perm[1] * f.y.abs() + self.perm[2] * t;
         filtered(det, WRENCH_DET_BOUND * perm + UNDERFLOW_GUARD)
             .unwrap_or_else(|| known.sign(w, self.a, self.b, c))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `det_sign_exact` against integer arithmetic on wrenches of small integer points and
+    /// forces, the forces drawn from a few directions with their opposites (pairwise
+    /// parallel triples, the early zero) and multiples (parallel but not opposite), so
+    /// that every stage is met.
+    #[test]
+    fn exact_signs_are_integer_arithmetic_with_parallel_forces() {
+        let mut s: u64 = 0x0dd5_eed5_1234_5678;
+        let mut pick = |n: u64| {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s % n) as i64
+        };
+        let dirs = [
+            (1, 2),
+            (-1, -2),
+            (2, 4),
+            (3, -1),
+            (-3, 1),
+            (0, 1),
+            (0, -1),
+            (1, 0),
+        ];
+        let (mut zeros, mut signed) = (0, 0);
+        for _ in 0..20_000 {
+            let p = [(); 3].map(|_| (pick(9) - 4, pick(9) - 4));
+            let f = [(); 6].map(|_| dirs[pick(dirs.len() as u64) as usize]);
+            let v = |(x, y): (i64, i64)| Vector2::new(x as f64, y as f64);
+            let pt = |(x, y): (i64, i64)| Point2::new(x as f64, y as f64);
+            let edges = [0, 1, 2].map(|i| [v(f[2 * i]), v(f[2 * i + 1])]);
+            let w = WrenchSigns::new(p.map(pt), edges, Point2::new(0.25, -0.5));
+            // Wrench k: (f_x, f_y, p × f) about the origin, in integers.
+            let wr = |k: usize| {
+                let ((px, py), (fx, fy)) = (p[k / 2], f[k]);
+                [fx as i128, fy as i128, (px * fy - py * fx) as i128]
+            };
+            for (a, b, c) in super::super::TRIPLES {
+                let (x, y, z) = (wr(a), wr(b), wr(c));
+                let det = x[0] * (y[1] * z[2] - y[2] * z[1]) - x[1] * (y[0] * z[2] - y[2] * z[0])
+                    + x[2] * (y[0] * z[1] - y[1] * z[0]);
+                let want = match det.signum() {
+                    1 => Sign::Positive,
+                    -1 => Sign::Negative,
+                    _ => Sign::Zero,
+                };
+                assert_eq!(
+                    w.det_sign_exact(a, b, c),
+                    want,
+                    "{p:?} {f:?} ({a}, {b}, {c})"
+                );
+                zeros += usize::from(det == 0);
+                signed += usize::from(det != 0);
+            }
+        }
+        assert!(
+            zeros > 10_000 && signed > 10_000,
+            "{zeros} zeros, {signed} signed"
+        );
     }
 }
