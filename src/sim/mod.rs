@@ -80,10 +80,13 @@ pub fn in_trial() -> bool {
 }
 
 /// Runs `f`, turning a panic into `Err(message)`.
+///
+/// Nested calls (a trial run by a rayon task inside another guarded call on the same
+/// thread) leave [`in_trial`] as the outer call set it.
 fn guarded<T>(f: impl FnOnce() -> T) -> Result<T, String> {
-    IN_TRIAL.with(|t| t.set(true));
+    let outer = IN_TRIAL.with(|t| t.replace(true));
     let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(f));
-    IN_TRIAL.with(|t| t.set(false));
+    IN_TRIAL.with(|t| t.set(outer));
     r.map_err(|p| {
         let msg = p
             .downcast_ref::<&str>()
@@ -256,4 +259,25 @@ fn record(
 /// ```
 pub fn catch_trial<T>(f: impl FnOnce() -> T) -> Result<T, String> {
     guarded(f)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A trial guarded inside another on the same thread (a calibration bundle's rayon
+    /// task run by the thread that waits for it) leaves the outer one in a trial, so that
+    /// a panic after it is still a quiet `sim_error`.
+    #[test]
+    fn a_nested_trial_leaves_the_outer_one_in_a_trial() {
+        assert!(!in_trial());
+        let r = catch_trial(|| {
+            assert!(in_trial());
+            assert!(catch_trial(in_trial).unwrap());
+            assert!(catch_trial(|| -> u8 { panic!("inner") }).is_err());
+            in_trial()
+        });
+        assert_eq!(r, Ok(true));
+        assert!(!in_trial());
+    }
 }
