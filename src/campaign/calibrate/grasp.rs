@@ -74,6 +74,32 @@ pub struct PairRecord {
 }
 
 impl PairRecord {
+    /// A direction that was not bisected: why (`flag`, `error`).
+    pub(super) fn skipped(wrench: PlannedWrench, flag: PairFlag, error: String) -> Self {
+        Self {
+            wrench,
+            bisection: None,
+            flag,
+            error,
+        }
+    }
+
+    /// A direction's record from its bisection: `ok`, `capped`, or `sim_error` with the
+    /// failed trial's reason.
+    pub(super) fn bisected(wrench: PlannedWrench, b: Bisection) -> Self {
+        let (flag, error) = match &b.end {
+            BisectionEnd::Bracketed => (PairFlag::Ok, String::new()),
+            BisectionEnd::Capped => (PairFlag::Capped, String::new()),
+            BisectionEnd::Failed(e) => (PairFlag::SimError, e.clone()),
+        };
+        Self {
+            wrench,
+            bisection: Some(b),
+            flag,
+            error,
+        }
+    }
+
     /// The breaking load (`ok` and `capped` pairs only).
     pub fn breaking_load(&self) -> Option<f64> {
         if !self.flag.counted() {
@@ -144,12 +170,7 @@ pub fn calibrate_grasp(
         .into_iter()
         .enumerate()
         .map(|(k, wrench)| {
-            let skipped = |flag, error: &str| PairRecord {
-                wrench,
-                bisection: None,
-                flag,
-                error: error.to_string(),
-            };
+            let skipped = |flag, error: &str| PairRecord::skipped(wrench, flag, error.to_string());
             let s = match (&s, status) {
                 (Some(s), SettleStatus::Settled) => s,
                 (_, SettleStatus::Unsettled) => return skipped(PairFlag::Unsettled, &reason),
@@ -184,17 +205,7 @@ pub fn calibrate_grasp(
                     }
                 }
             });
-            let (flag, error) = match &b.end {
-                BisectionEnd::Bracketed => (PairFlag::Ok, String::new()),
-                BisectionEnd::Capped => (PairFlag::Capped, String::new()),
-                BisectionEnd::Failed(e) => (PairFlag::SimError, e.clone()),
-            };
-            PairRecord {
-                wrench,
-                bisection: Some(b),
-                flag,
-                error,
-            }
+            PairRecord::bisected(wrench, b)
         })
         .collect();
     GraspCalibration {

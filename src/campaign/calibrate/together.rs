@@ -8,7 +8,7 @@ use rapier2d_f64::prelude::PhysicsPipeline;
 use rayon::prelude::*;
 use trigrasp_core::{Grasp, Polygon};
 
-use super::bisect::{BisectionEnd, Search};
+use super::bisect::Search;
 use super::grasp::{calibrate_grasp, unsettled_reason, GraspCalibration, PairFlag, PairRecord};
 use super::SettleStatus;
 use crate::campaign::stop::until_stopped;
@@ -235,32 +235,15 @@ fn pair(
     status: SettleStatus,
     reason: &str,
 ) -> PairRecord {
-    let skipped = |flag, error: String| PairRecord {
-        wrench,
-        bisection: None,
-        flag,
-        error,
-    };
     if status != SettleStatus::Settled {
-        return skipped(PairFlag::Unsettled, reason.to_string());
+        return PairRecord::skipped(wrench, PairFlag::Unsettled, reason.to_string());
     }
-    let Some(search) = search else {
-        return skipped(
-            PairFlag::NoCapacity,
-            format!("capacity {}", wrench.capacity),
-        );
-    };
-    let b = search.finish();
-    let (flag, error) = match &b.end {
-        BisectionEnd::Bracketed => (PairFlag::Ok, String::new()),
-        BisectionEnd::Capped => (PairFlag::Capped, String::new()),
-        BisectionEnd::Failed(e) => (PairFlag::SimError, e.clone()),
-    };
-    PairRecord {
-        wrench,
-        bisection: Some(b),
-        flag,
-        error,
+    match search {
+        Some(search) => PairRecord::bisected(wrench, search.finish()),
+        None => {
+            let error = format!("capacity {}", wrench.capacity);
+            PairRecord::skipped(wrench, PairFlag::NoCapacity, error)
+        }
     }
 }
 
