@@ -189,7 +189,8 @@ impl<'a> Bundle<'a> {
     /// has settled or settles in this world; a rig still settling at the fork settles on
     /// here when `finish` is set, or when it has a load and its settle is known to
     /// succeed. Each rig leaves the world when its phase is over. `loads` has one entry
-    /// per rig.
+    /// per rig. A non-finite load, a failed settle or trial (a step budget, a non-finite
+    /// state) and a rig with two overflow manifolds at once return [`Alone`] instead.
     pub(crate) fn trial(
         &self,
         loads: &[Option<Vector3<f64>>],
