@@ -263,8 +263,9 @@ fn the_bytes_are_the_same_across_runs_thread_counts_kills_and_ctrl_c() {
     assert_eq!(strip(calibrate_ok(&resume, &[])), whole);
     assert!(tree(&killed) == reference, "SIGKILL then --resume");
 
-    // Ctrl-C: what is done is committed (the grasps under way and those before them,
-    // not necessarily a whole batch), exit 130 with the resume hint.
+    // Ctrl-C: what is done is committed (the grasps finished before the stop, not
+    // necessarily a whole batch; a bundle under way is calibrated again on resume), exit
+    // 130 with the resume hint.
     let stopped = t.path().join("stopped");
     let child = start_and_wait(&args("stopped"), &stopped, 5);
     assert!(Command::new("kill")
