@@ -113,11 +113,6 @@ impl<'a> Bundle<'a> {
         self.ends[r].as_ref()
     }
 
-    /// Rig `r`'s settle phase's end, once known: whether it settled, and its motion.
-    pub(crate) fn settled(&self, r: usize) -> Option<(bool, Motion)> {
-        self.end(r).map(|e| (e.ok, e.motion))
-    }
-
     /// Notes the settle ends a trial's world found (the first one noted for a rig stays:
     /// each world finds the same).
     pub(crate) fn learn(&mut self, ends: Vec<Option<SettleEnd>>) {

@@ -84,6 +84,13 @@ impl PairRecord {
         }
     }
 
+    /// A direction of a settled grasp that is not [`bisectable`]: `no_capacity`, with its
+    /// capacity as the reason.
+    pub(super) fn no_capacity(wrench: PlannedWrench) -> Self {
+        let error = format!("capacity {}", wrench.capacity);
+        Self::skipped(wrench, PairFlag::NoCapacity, error)
+    }
+
     /// A direction's record from its bisection: `ok`, `capped`, or `sim_error` with the
     /// failed trial's reason.
     pub(super) fn bisected(wrench: PlannedWrench, b: Bisection) -> Self {
@@ -125,6 +132,12 @@ pub struct GraspCalibration {
     pub status: SettleStatus,
     /// One per direction, in order.
     pub pairs: Vec<PairRecord>,
+}
+
+/// Whether a settled grasp's direction is bisected: its capacity is positive and finite
+/// (the bisection starts from it).
+pub(super) fn bisectable(w: &PlannedWrench) -> bool {
+    w.capacity.is_finite() && w.capacity > 0.0
 }
 
 /// The `error` of the pairs of a grasp that slipped while settling, from its motion.
@@ -176,10 +189,10 @@ pub fn calibrate_grasp(
                 (_, SettleStatus::Unsettled) => return skipped(PairFlag::Unsettled, &reason),
                 _ => return skipped(PairFlag::SimError, &reason),
             };
-            let c = wrench.capacity;
-            if !(c.is_finite() && c > 0.0) {
-                return skipped(PairFlag::NoCapacity, &format!("capacity {c}"));
+            if !bisectable(&wrench) {
+                return PairRecord::no_capacity(wrench);
             }
+            let c = wrench.capacity;
             let fault = sim
                 .inject_fault
                 .as_ref()

@@ -9,7 +9,9 @@ use rayon::prelude::*;
 use trigrasp_core::{Grasp, Polygon};
 
 use super::bisect::Search;
-use super::grasp::{calibrate_grasp, unsettled_reason, GraspCalibration, PairFlag, PairRecord};
+use super::grasp::{
+    bisectable, calibrate_grasp, unsettled_reason, GraspCalibration, PairFlag, PairRecord,
+};
 use super::SettleStatus;
 use crate::campaign::stop::until_stopped;
 use crate::campaign::validate::{plan_wrenches, PlannedWrench, WrenchPlan};
@@ -139,7 +141,7 @@ fn together(
         .iter()
         .map(|ws| {
             ws.iter()
-                .map(|w| has_capacity(w).then(|| Search::new(w.capacity)))
+                .map(|w| bisectable(w).then(|| Search::new(w.capacity)))
                 .collect()
         })
         .collect();
@@ -156,9 +158,9 @@ fn together(
     let first = bundle.trial(&loads(&searches, 0), true, &mut pipeline, sim)?;
     bundle.learn(first.1);
     for (r, s) in searches.iter_mut().enumerate() {
-        match bundle.settled(r) {
-            Some((true, _)) => {}
-            Some((false, _)) => s.iter_mut().for_each(|s| *s = None),
+        match bundle.end(r) {
+            Some(e) if e.ok => {}
+            Some(_) => s.iter_mut().for_each(|s| *s = None),
             None => return Err(Alone::Failed),
         }
     }
@@ -202,11 +204,11 @@ fn together(
             continue;
         };
         let (searches, wrenches) = rig_searches.next().ok_or(Alone::Failed)?;
-        let (ok, motion) = bundle.settled(r).ok_or(Alone::Failed)?;
-        let (status, reason) = if ok {
+        let end = bundle.end(r).ok_or(Alone::Failed)?;
+        let (status, reason) = if end.ok {
             (SettleStatus::Settled, String::new())
         } else {
-            (SettleStatus::Unsettled, unsettled_reason(&motion, sim))
+            (SettleStatus::Unsettled, unsettled_reason(&end.motion, sim))
         };
         let pairs = searches
             .into_iter()
@@ -223,11 +225,6 @@ fn together(
     Ok(Some(out))
 }
 
-/// Whether `calibrate_grasp` bisects a direction of a settled grasp.
-fn has_capacity(w: &PlannedWrench) -> bool {
-    w.capacity.is_finite() && w.capacity > 0.0
-}
-
 /// A direction's record, as `calibrate_grasp` makes it.
 fn pair(
     wrench: PlannedWrench,
@@ -240,10 +237,7 @@ fn pair(
     }
     match search {
         Some(search) => PairRecord::bisected(wrench, search.finish()),
-        None => {
-            let error = format!("capacity {}", wrench.capacity);
-            PairRecord::skipped(wrench, PairFlag::NoCapacity, error)
-        }
+        None => PairRecord::no_capacity(wrench),
     }
 }
 
