@@ -7,13 +7,16 @@ mod reference;
 mod transition;
 
 use crate::{Friction, Grasp};
-use candidate::{guess, Guess, MAX_NEAR};
+use candidate::{cubics, guess, may_close_from_zero, Guess, MAX_NEAR};
 use from_zero::closes_from_zero;
 pub use reference::critical_half_angle_deg_reference;
 use reference::{
     bisect, coefficients, consistent_with_own_angle, cubic_roots_by, frame_parts, last_open_within,
 };
 use transition::transition_piece;
+
+#[cfg(test)]
+mod tests;
 
 /// The largest half-angle the bisection fallback probes, degrees: force closure is decided
 /// there to tell "some friction below 90° closes it" from "none does".
@@ -72,9 +75,13 @@ pub const FALLBACK_TOLERANCE_DEG: f64 = 1e-10;
 /// probes, its last step and the move to the own half-angle). The bisection's result is
 /// a function of the rounded cubic's signs alone; where that sign is monotone in τ
 /// (`τ·(c1 + c2·τ)`, two wrenches of one finger, the usual critical cubic) it is the
-/// transition from one sign to the other, found from the root in a few evaluations. Grasps that the rounded
-/// signs say close from 0° or never, whose nearby roots are too many, or whose probes
-/// disagree with the guess go to the reference.
+/// transition from one sign to the other, found from the root in a few evaluations.
+/// Grasps that may close with arbitrarily little friction (their normal wrenches exactly
+/// dependent and two normals opposed, as in the paper's Fig. 8(a)) are first asked that:
+/// one exact probe at 1e-10° and a bound on each cubic near 0, which certify the
+/// reference's answer 0. Grasps that the rounded signs say close from 0° or never, whose
+/// nearby roots are too many, or whose probes disagree with the guess go to the
+/// reference.
 ///
 /// Edge cases: `0.0` when arbitrarily little friction closes the grasp (the first
 /// interval already does: the paper's Fig. 8(a), whose normal forces alone balance),
@@ -102,8 +109,17 @@ pub const FALLBACK_TOLERANCE_DEG: f64 = 1e-10;
 /// assert_ne!(at(a - 1e-6), Verdict::ForceClosure);
 /// ```
 pub fn critical_half_angle_deg(grasp: &Grasp) -> f64 {
-    fast_path(grasp)
-        .or_else(|| closes_from_zero(grasp))
+    let c = cubics(grasp);
+    // Each path answers only with the reference's answer, so their order is a choice of
+    // speed alone: grasps that may close from 0° are asked that first.
+    let zero_first = may_close_from_zero(grasp, &c);
+    if zero_first {
+        if let Some(a) = closes_from_zero(grasp) {
+            return a;
+        }
+    }
+    fast_path(grasp, &c)
+        .or_else(|| (!zero_first).then(|| closes_from_zero(grasp)).flatten())
         .unwrap_or_else(|| critical_half_angle_deg_reference(grasp))
 }
 
@@ -142,8 +158,8 @@ const SAME_ROOT_DEG: f64 = 1e-9;
 /// function. Rounding can make the verdict non-monotone within units in the last place
 /// of a root, which is why the cuts are the reference's own and not any nearby root.
 /// The tests compare the two on 1,000,000 grasps, bit for bit.
-fn fast_path(grasp: &Grasp) -> Option<f64> {
-    match guess(grasp, ISOLATION_DEG) {
+fn fast_path(grasp: &Grasp, cubics: &[[f64; 4]; 20]) -> Option<f64> {
+    match guess(cubics, ISOLATION_DEG) {
         // Where no interval closes by rounded arithmetic, one exact probe above all of
         // the reference's shows that none of them closes either (or sends the grasp to
         // the reference).
@@ -247,14 +263,22 @@ fn never_closes(grasp: &Grasp) -> Option<f64> {
 /// ```
 ///
 /// the fact the probe would have found; it still runs where they lie less far inside.
-/// Where it would have failed, the answer is `None` either way.
+/// The probe at `d_1 − v` is deferred in the same way, to the end: a probe that does not
+/// close, far enough above it, implies its answer.
+///
+/// ```text
+/// j > 1:   ¬FC(M_1),  M_1 > d_1 > (d_1 − v) + v/2                    ⇒  ¬FC(d_1 − v)
+/// j = 1:   ¬FC(lo)  (the last step's, no outer bound reached),
+///          lo − (d_1 − v) > v/2  ⇒  cone(d_1 − v) ⊂ cone(lo)          ⇒  ¬FC(d_1 − v)
+/// ```
+///
+/// Where either would have failed, the answer is `None` either way: a failing probe
+/// below contradicts every later step's finding but the last step's reaching its lower
+/// bound (`None`) or stopping within `v/2` of `d_1 − v` (then the probe runs).
 fn from_cuts(grasp: &Grasp, d: &[f64]) -> Option<f64> {
     let m = d.len();
     let v = VERIFY_STEP_DEG;
     let middle = |i: usize| (d[i - 1] + d[i]) / 2.0;
-    if force_closure_at(grasp, d[0] - v) {
-        return None;
-    }
     // Interval j's middle closes; the first one, then all above it must.
     let closes = |j: usize| {
         if j == m {
@@ -284,8 +308,10 @@ fn from_cuts(grasp: &Grasp, d: &[f64]) -> Option<f64> {
     if !below_exact && reached_below || !above_exact && reached_above {
         return None;
     }
+    // With j = 1, `last` is a probe that does not close (reaching `below` returned above).
+    let open_below = j > 1 || last - (d[0] - v) > v / 2.0 || !force_closure_at(grasp, d[0] - v);
     let closes_above = j < m || (c + v) - next_up(last) > v / 2.0 || closes(m);
-    closes_above.then(|| own_angle_move(grasp, last, d[0] - v, d[m - 1] + v))
+    (open_below && closes_above).then(|| own_angle_move(grasp, last, d[0] - v, d[m - 1] + v))
 }
 
 /// [`consistent_with_own_angle`] for a `critical` found between `open_at` (where the

@@ -2,7 +2,7 @@
 //! the cubics that can have a root where the grasp starts to close.
 
 use super::candidate::{
-    cheap_root, closes, first_closing, interval_probe, is_cheap, middle, roots_within,
+    cheap_root, closes, cluster_probe, clusters, first_closing, is_cheap, roots_within,
     stationary_points, Columns, Guess, MAX_NEAR, TAU_LIMIT,
 };
 
@@ -61,10 +61,12 @@ fn bracketed(c: &[[f64; 4]; 20], cols: &Columns, isolation: f64) -> Option<(Gues
         return None;
     }
     let q = &q[..distinct];
-    let sample = |i: usize| interval_probe(q, i);
+    let mut firsts = [0; 60];
+    let firsts = clusters(q, &mut firsts);
+    let sample = |i: usize| cluster_probe(q, firsts, i);
     // The first sample that closes.
-    let lo = first_closing(cols, 0..q.len() + 1, sample);
-    if lo > q.len() {
+    let lo = first_closing(cols, 0..firsts.len() + 1, sample);
+    if lo > firsts.len() {
         return None;
     }
     // The transition lies in [a, b]; from 0 when the first sample already closes.
@@ -83,11 +85,18 @@ fn bracketed(c: &[[f64; 4]; 20], cols: &Columns, isolation: f64) -> Option<(Gues
     if roots.is_empty() || a == 0.0 && closes(cols, roots[0].0 / 2.0) {
         return None;
     }
-    // Interval k runs from root k − 1 to root k; interval 0 holds a (open), interval n
-    // holds b (closed): the first closing one among 1..n.
-    let lo = first_closing(cols, 1..n, |k| middle(roots[k - 1].0, roots[k].0));
+    // Interval k runs from cluster k − 1 to cluster k ([`clusters`]); interval 0 holds a
+    // (open), the last holds b (closed): the first closing one among the others.
+    let mut taus = [0.0; 60];
+    for (t, r) in taus.iter_mut().zip(roots.iter()) {
+        *t = r.0;
+    }
+    let taus = &taus[..n];
+    let mut starts = [0; 60];
+    let starts = clusters(taus, &mut starts);
+    let lo = first_closing(cols, 1..starts.len(), |k| cluster_probe(taus, starts, k));
     let deg = |tau: f64| tau.atan().to_degrees();
-    let (at, reach) = (deg(roots[lo - 1].0), 2.0 * isolation);
+    let (at, reach) = (deg(taus[starts[lo - 1]]), 2.0 * isolation);
     let (mut near, mut len, mut clear) = ([(0, 0.0); MAX_NEAR], 0, at > reach);
     let mut take = |tau: f64, t: usize| {
         let d = deg(tau);

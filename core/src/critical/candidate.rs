@@ -138,10 +138,37 @@ pub(super) fn closes(c: &Columns, tau: f64) -> bool {
 ///
 /// Most grasps get it from the roots near where they start to close alone
 /// ([`guess_bracketed`]); the rest by the search of all roots ([`guess_from_all`]).
-pub(super) fn guess(grasp: &Grasp, isolation: f64) -> Guess {
-    let c = cubics(grasp);
-    let cols = Columns::of(&c);
-    guess_bracketed(&c, &cols, isolation).unwrap_or_else(|| guess_from_all(&c, &cols, isolation))
+pub(super) fn guess(c: &[[f64; 4]; 20], isolation: f64) -> Guess {
+    let cols = Columns::of(c);
+    guess_bracketed(c, &cols, isolation).unwrap_or_else(|| guess_from_all(c, &cols, isolation))
+}
+
+/// The index in [`TRIPLES`] of `(0, 2, 4)`, a triple of one wrench per finger: its
+/// cubic's constant term is the determinant of the three normal wrenches
+/// `det(N_0, N_1, N_2)`, which all eight such cubics share.
+const ONE_PER_FINGER: usize = 5;
+const _: () = assert!(
+    TRIPLES[ONE_PER_FINGER].0 == 0
+        && TRIPLES[ONE_PER_FINGER].1 == 2
+        && TRIPLES[ONE_PER_FINGER].2 == 4
+);
+
+/// Whether a grasp is worth asking first whether it closes from 0° (a routing choice
+/// only: every path gives the reference's answer). The grasps that do, and that the
+/// rounded signs misjudge, are those whose normal wrenches are exactly dependent (the
+/// rounded `det(N_0, N_1, N_2)` of `cubics` is 0: on the trapezoid, contacts on its two
+/// parallel sides only, Fig. 8(a)), so that the rounded signs meet exact zeros; and a
+/// grasp that closes at every half-angle however small has 0 in the convex hull of its
+/// normals (the limit of its cone edges, which positively span the plane), so two
+/// opposed normals:
+///
+/// ```text
+/// 0 = Σ λ_i n_i, λ ≥ 0 not all 0   ⇒   0 = |Σ λ_i n_i|² = Σ λ_i² + 2 Σ_{i<j} λ_i λ_j n_i·n_j
+///                                  ⇒   some n_i·n_j < 0
+/// ```
+pub(super) fn may_close_from_zero(grasp: &Grasp, c: &[[f64; 4]; 20]) -> bool {
+    let n = grasp.contacts.map(|c| c.normal);
+    c[ONE_PER_FINGER][0] == 0.0 && (0..3).any(|i| n[i].dot(&n[(i + 1) % 3]) < 0.0)
 }
 
 /// The root of `τ·(c1 + c2·τ)` (`c0`, `c3` zero: two wrenches of one finger), `−c1/c2`,
@@ -190,17 +217,23 @@ pub(super) fn guess_from_all(c: &[[f64; 4]; 20], cols: &Columns, isolation: f64)
         *r = f.0;
     }
     let roots = &roots[..n];
-    // Intervals k = 0..=n (interval k starts at root k − 1); the first that closes.
-    let first = first_closing(cols, 0..n + 1, |k| interval_probe(roots, k));
+    let mut firsts = [0; 60];
+    let firsts = clusters(roots, &mut firsts);
+    // Intervals k = 0..=clusters (interval k starts at cluster k − 1); the first that
+    // closes.
+    let first = first_closing(cols, 0..firsts.len() + 1, |k| {
+        cluster_probe(roots, firsts, k)
+    });
     match first {
         0 => Guess::FromZero,
-        k if k > n => Guess::Never,
+        k if k > firsts.len() => Guess::Never,
         k => {
             let deg = |j: usize| roots[j].atan().to_degrees();
-            let (at, reach) = (deg(k - 1), 2.0 * isolation);
+            let start = firsts[k - 1];
+            let (at, reach) = (deg(start), 2.0 * isolation);
             let (mut near, mut len, mut clear) = ([(0, 0.0); MAX_NEAR], 0, at > reach);
-            // The roots are sorted and atan is monotone: walk outwards from k − 1.
-            let (mut a, mut b) = (k - 1, k);
+            // The roots are sorted and atan is monotone: walk outwards from the start.
+            let (mut a, mut b) = (start, start + 1);
             while a > 0 && at - deg(a - 1) <= reach {
                 a -= 1;
             }
@@ -220,18 +253,48 @@ pub(super) fn guess_from_all(c: &[[f64; 4]; 20], cols: &Columns, isolation: f64)
     }
 }
 
-/// The probe of interval `k` of the positive axis cut at the sorted points `cuts`
-/// (interval `k` runs from cut `k − 1` to cut `k`):
+/// The relative gap within which sorted roots count as one cluster: ties of several
+/// cubics, often a unit in the last place apart. An interval between two of them has its
+/// middle on their own rounding noise, where the rounded signs say nothing (a zero or a
+/// wrong sign sends the binary search past the start), so the searches over intervals
+/// step over them. A cluster spans at most `1e-10·τ/(1 + τ²) ≤ 5e-11` rad, far inside
+/// the neighbourhood's reach (`2 · ISOLATION_DEG`, 1.4e-8 rad), which gathers all of it.
+const TIE_RELATIVE: f64 = 1e-10;
+
+/// The index of the first root of each cluster of the sorted positive `roots` (a root
+/// joins the cluster whose first root is within [`TIE_RELATIVE`] of it), written into
+/// `out`: the slice of them.
+pub(super) fn clusters<'a>(roots: &[f64], out: &'a mut [usize; 60]) -> &'a [usize] {
+    let mut n = 0;
+    for (k, &r) in roots.iter().enumerate() {
+        if n == 0 || r > roots[out[n - 1]] * (1.0 + TIE_RELATIVE) {
+            out[n] = k;
+            n += 1;
+        }
+    }
+    &out[..n]
+}
+
+/// The probe of interval `k` of the positive axis cut at the sorted points `cuts`, taken
+/// in clusters (`firsts` from [`clusters`]): interval `k` runs from the last cut of
+/// cluster `k − 1` to the first of cluster `k`, and is probed at
 ///
 /// ```text
-/// lo + (hi − lo)/2   between two cuts,   hi/2   the first,   2·lo + 1   the last,   1   no cut
+/// lo + (hi − lo)/2   between two clusters,   hi/2   the first,   2·lo + 1   the last,   1   no cut
 /// ```
-pub(super) fn interval_probe(cuts: &[f64], k: usize) -> f64 {
-    match (k.checked_sub(1).map(|j| cuts[j]), cuts.get(k)) {
+///
+/// With every cut its own cluster, interval `k` runs from cut `k − 1` to cut `k`.
+pub(super) fn cluster_probe(cuts: &[f64], firsts: &[usize], k: usize) -> f64 {
+    let lo = match k {
+        0 => None,
+        k if k < firsts.len() => Some(cuts[firsts[k] - 1]),
+        _ => cuts.last().copied(),
+    };
+    match (lo, firsts.get(k).map(|&i| cuts[i])) {
         (None, None) => 1.0,
-        (None, Some(&hi)) => hi / 2.0,
+        (None, Some(hi)) => hi / 2.0,
         (Some(lo), None) => 2.0 * lo + 1.0,
-        (Some(lo), Some(&hi)) => middle(lo, hi),
+        (Some(lo), Some(hi)) => middle(lo, hi),
     }
 }
 
