@@ -165,13 +165,13 @@ fn fast_path(grasp: &Grasp, cubics: &[[f64; 4]; 20]) -> Option<f64> {
         // the reference).
         Guess::Never => never_closes(grasp),
         Guess::FromZero | Guess::At { clear: false, .. } => None,
-        Guess::At { near, len, .. } => {
+        Guess::At { near, deg, len, .. } => {
             // The reference's cuts near the critical root, in its own bits: it merges
             // equal cuts, and ties of several cubics a few units in the last place apart
             // are common.
             let nt = frame_parts(grasp);
             let mut cuts = [0.0; MAX_NEAR];
-            for (cut, &(triple, tau)) in cuts.iter_mut().zip(&near[..len]) {
+            for ((cut, &(triple, tau)), &guessed) in cuts.iter_mut().zip(&near[..len]).zip(&deg) {
                 let (p, q, r) = crate::predicate::TRIPLES[triple];
                 let mut root = [0.0; 3];
                 let within = |lo: f64, hi: f64| lo <= tau && tau <= hi;
@@ -180,7 +180,7 @@ fn fast_path(grasp: &Grasp, cubics: &[[f64; 4]; 20]) -> Option<f64> {
                     return None;
                 }
                 *cut = root[0].atan().to_degrees();
-                if (*cut - tau.atan().to_degrees()).abs() > SAME_ROOT_DEG
+                if (*cut - guessed).abs() > SAME_ROOT_DEG
                     || !(*cut > 0.0 && *cut <= MAX_PROBED_HALF_ANGLE_DEG)
                 {
                     return None;

@@ -97,7 +97,8 @@ fn bracketed(c: &[[f64; 4]; 20], cols: &Columns, isolation: f64) -> Option<(Gues
     let lo = first_closing(cols, 1..starts.len(), |k| cluster_probe(taus, starts, k));
     let deg = |tau: f64| tau.atan().to_degrees();
     let (at, reach) = (deg(taus[starts[lo - 1]]), 2.0 * isolation);
-    let (mut near, mut len, mut clear) = ([(0, 0.0); MAX_NEAR], 0, at > reach);
+    let (mut near, mut degs, mut len) = ([(0, 0.0); MAX_NEAR], [0.0; MAX_NEAR], 0);
+    let mut clear = at > reach;
     let mut take = |tau: f64, t: usize| {
         let d = deg(tau);
         if at - d > reach || d - at > reach {
@@ -106,7 +107,7 @@ fn bracketed(c: &[[f64; 4]; 20], cols: &Columns, isolation: f64) -> Option<(Gues
         if len == MAX_NEAR {
             clear = false;
         } else {
-            near[len] = (t, tau);
+            (near[len], degs[len]) = ((t, tau), d);
             len += 1;
         }
     };
@@ -144,7 +145,13 @@ fn bracketed(c: &[[f64; 4]; 20], cols: &Columns, isolation: f64) -> Option<(Gues
             take(tau, t);
         }
     }
-    Some((Guess::At { near, len, clear }, at))
+    let guess = Guess::At {
+        near,
+        deg: degs,
+        len,
+        clear,
+    };
+    Some((guess, at))
 }
 
 /// The roots in `[from, to]`, as `(τ, triple)` into `out`: the cheap ones there, and
@@ -288,7 +295,10 @@ mod tests {
                 continue;
             };
             answered += 1;
-            let Guess::At { near, len, clear } = short else {
+            let Guess::At {
+                near, len, clear, ..
+            } = short
+            else {
                 panic!("{g:?}: {short:?}");
             };
             // Every root the full search has, within reach of the start.
@@ -322,6 +332,7 @@ mod tests {
                 near: f,
                 len: fl,
                 clear: fc,
+                ..
             } = full
             {
                 // The same start: the full search's neighbourhood holds it (to the roots'

@@ -23,6 +23,8 @@ pub(super) enum Guess {
     At {
         /// `(triple index, rounded root τ)`, the first `len` entries.
         near: [(usize, f64); MAX_NEAR],
+        /// Their roots in degrees, `atan(τ)` as the guess took them.
+        deg: [f64; MAX_NEAR],
         /// How many.
         len: usize,
         /// All fit, and 0° is far.
@@ -54,50 +56,81 @@ const ROOT_RELATIVE_TOLERANCE: f64 = 1e-13;
 /// one wrench per finger: D + τ·Σσ_i A_i + τ²·Σσ_iσ_j B_ij + τ³·σ_0σ_1σ_2·C
 /// ```
 pub(super) fn cubics(grasp: &Grasp) -> [[f64; 4]; 20] {
-    let (o, l) = grasp_frame(grasp);
-    let mut n = [Vector3::zeros(); 3];
-    let mut t = [Vector3::zeros(); 3];
-    for (i, c) in grasp.contacts.iter().enumerate() {
-        let (nv, r) = (c.normal, (c.point - o) / l);
-        let tv = Vector2::new(-nv.y, nv.x);
-        n[i] = Vector3::new(nv.x, nv.y, r.perp(&nv));
-        t[i] = Vector3::new(tv.x, tv.y, r.perp(&tv));
+    let p = Parts::of(grasp);
+    // One call per triple, each with its triple known when compiled: a loop over the
+    // triples decided each one's form at run time, a third of this function's
+    // instructions.
+    macro_rules! each {
+        ($($k:literal)*) => { [$(p.cubic::<$k>()),*] };
     }
-    let d = |a: Vector3<f64>, b: Vector3<f64>, c: Vector3<f64>| a.dot(&b.cross(&c));
-    let (d0, a0, a1, a2) = (
-        d(n[0], n[1], n[2]),
-        d(t[0], n[1], n[2]),
-        d(n[0], t[1], n[2]),
-        d(n[0], n[1], t[2]),
-    );
-    let (b01, b02, b12, c3) = (
-        d(t[0], t[1], n[2]),
-        d(t[0], n[1], t[2]),
-        d(n[0], t[1], t[2]),
-        d(t[0], t[1], t[2]),
-    );
-    let m = [0, 1, 2].map(|i| 2.0 * n[i].cross(&t[i]));
-    let sigma = |w: usize| if w.is_multiple_of(2) { -1.0 } else { 1.0 };
-    // A loop, not `TRIPLES.map`: the array map was not inlined (a tenth of the critical
-    // angle's instructions went to moving its elements).
-    let mut c = [[0.0; 4]; 20];
-    for (c, &(p, q, r)) in c.iter_mut().zip(&TRIPLES) {
+    each!(0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19)
+}
+
+/// What [`cubics`] builds its coefficients from: the wrench parts `N_i`, `T_i` in the
+/// grasp frame, the eight triple products of one part per finger, and `2·N_i × T_i`.
+struct Parts {
+    n: [Vector3<f64>; 3],
+    t: [Vector3<f64>; 3],
+    d0: f64,
+    a: [f64; 3],
+    b01: f64,
+    b02: f64,
+    b12: f64,
+    c3: f64,
+    m: [Vector3<f64>; 3],
+}
+
+impl Parts {
+    fn of(grasp: &Grasp) -> Self {
+        let (o, l) = grasp_frame(grasp);
+        let mut n = [Vector3::zeros(); 3];
+        let mut t = [Vector3::zeros(); 3];
+        for (i, c) in grasp.contacts.iter().enumerate() {
+            let (nv, r) = (c.normal, (c.point - o) / l);
+            let tv = Vector2::new(-nv.y, nv.x);
+            n[i] = Vector3::new(nv.x, nv.y, r.perp(&nv));
+            t[i] = Vector3::new(tv.x, tv.y, r.perp(&tv));
+        }
+        let d = |a: Vector3<f64>, b: Vector3<f64>, c: Vector3<f64>| a.dot(&b.cross(&c));
+        Self {
+            d0: d(n[0], n[1], n[2]),
+            a: [
+                d(t[0], n[1], n[2]),
+                d(n[0], t[1], n[2]),
+                d(n[0], n[1], t[2]),
+            ],
+            b01: d(t[0], t[1], n[2]),
+            b02: d(t[0], n[1], t[2]),
+            b12: d(n[0], t[1], t[2]),
+            c3: d(t[0], t[1], t[2]),
+            m: [0, 1, 2].map(|i| 2.0 * n[i].cross(&t[i])),
+            n,
+            t,
+        }
+    }
+
+    /// The coefficients of the cubic of `TRIPLES[K]`.
+    #[inline(always)]
+    fn cubic<const K: usize>(&self) -> [f64; 4] {
+        let (p, q, r) = TRIPLES[K];
+        let sigma = |w: usize| if w.is_multiple_of(2) { -1.0 } else { 1.0 };
         let (fp, fq, fr) = (p / 2, q / 2, r / 2);
-        *c = if fp == fq {
+        let (n, t, m) = (&self.n, &self.t, &self.m);
+        if fp == fq {
             [0.0, m[fp].dot(&n[fr]), sigma(r) * m[fp].dot(&t[fr]), 0.0]
         } else if fq == fr {
             [0.0, m[fq].dot(&n[fp]), sigma(p) * m[fq].dot(&t[fp]), 0.0]
         } else {
             let (s0, s1, s2) = (sigma(p), sigma(q), sigma(r));
+            let a = &self.a;
             [
-                d0,
-                s0 * a0 + s1 * a1 + s2 * a2,
-                s0 * s1 * b01 + s0 * s2 * b02 + s1 * s2 * b12,
-                s0 * s1 * s2 * c3,
+                self.d0,
+                s0 * a[0] + s1 * a[1] + s2 * a[2],
+                s0 * s1 * self.b01 + s0 * s2 * self.b02 + s1 * s2 * self.b12,
+                s0 * s1 * s2 * self.c3,
             ]
-        };
+        }
     }
-    c
 }
 
 /// The 20 cubics' coefficients as columns (`0[j][k]`: coefficient `j` of cubic `k`), so
@@ -231,7 +264,8 @@ pub(super) fn guess_from_all(c: &[[f64; 4]; 20], cols: &Columns, isolation: f64)
             let deg = |j: usize| roots[j].atan().to_degrees();
             let start = firsts[k - 1];
             let (at, reach) = (deg(start), 2.0 * isolation);
-            let (mut near, mut len, mut clear) = ([(0, 0.0); MAX_NEAR], 0, at > reach);
+            let (mut near, mut degs, mut len) = ([(0, 0.0); MAX_NEAR], [0.0; MAX_NEAR], 0);
+            let mut clear = at > reach;
             // The roots are sorted and atan is monotone: walk outwards from the start.
             let (mut a, mut b) = (start, start + 1);
             while a > 0 && at - deg(a - 1) <= reach {
@@ -240,15 +274,20 @@ pub(super) fn guess_from_all(c: &[[f64; 4]; 20], cols: &Columns, isolation: f64)
             while b < n && deg(b) - at <= reach {
                 b += 1;
             }
-            for &(tau, t) in &found[a..b] {
+            for (j, &(tau, t)) in found.iter().enumerate().take(b).skip(a) {
                 if len == MAX_NEAR {
                     clear = false;
                     break;
                 }
-                near[len] = (t, tau);
+                (near[len], degs[len]) = ((t, tau), deg(j));
                 len += 1;
             }
-            Guess::At { near, len, clear }
+            Guess::At {
+                near,
+                deg: degs,
+                len,
+                clear,
+            }
         }
     }
 }

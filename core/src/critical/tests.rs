@@ -36,7 +36,9 @@ fn bench_grasps(n: usize) -> Vec<Grasp> {
 /// there), so that the fast path can answer.
 fn guess_starts_at(g: &Grasp, critical: f64) -> bool {
     match guess(&cubics(g), ISOLATION_DEG) {
-        Guess::At { near, len, clear } => {
+        Guess::At {
+            near, len, clear, ..
+        } => {
             clear
                 && near[..len]
                     .iter()
@@ -176,4 +178,82 @@ fn from_cuts_answers_the_reference_or_nothing_from_wrong_cuts() {
         }
     }
     assert!(answered > 100, "{answered}");
+}
+
+/// [`cubics`], each triple's form decided when compiled, against the loop it replaced
+/// (kept here as the oracle), bit for bit, on trapezoid, lattice and free grasps.
+#[test]
+fn cubics_are_the_loops_coefficients() {
+    use crate::grasp_frame;
+    use crate::predicate::TRIPLES;
+    use nalgebra::Vector3;
+    fn by_loop(grasp: &Grasp) -> [[f64; 4]; 20] {
+        let (o, l) = grasp_frame(grasp);
+        let mut n = [Vector3::zeros(); 3];
+        let mut t = [Vector3::zeros(); 3];
+        for (i, c) in grasp.contacts.iter().enumerate() {
+            let (nv, r) = (c.normal, (c.point - o) / l);
+            let tv = Vector2::new(-nv.y, nv.x);
+            n[i] = Vector3::new(nv.x, nv.y, r.perp(&nv));
+            t[i] = Vector3::new(tv.x, tv.y, r.perp(&tv));
+        }
+        let d = |a: Vector3<f64>, b: Vector3<f64>, c: Vector3<f64>| a.dot(&b.cross(&c));
+        let (d0, a0, a1, a2) = (
+            d(n[0], n[1], n[2]),
+            d(t[0], n[1], n[2]),
+            d(n[0], t[1], n[2]),
+            d(n[0], n[1], t[2]),
+        );
+        let (b01, b02, b12, c3) = (
+            d(t[0], t[1], n[2]),
+            d(t[0], n[1], t[2]),
+            d(n[0], t[1], t[2]),
+            d(t[0], t[1], t[2]),
+        );
+        let m = [0, 1, 2].map(|i| 2.0 * n[i].cross(&t[i]));
+        let sigma = |w: usize| if w.is_multiple_of(2) { -1.0 } else { 1.0 };
+        let mut c = [[0.0; 4]; 20];
+        for (c, &(p, q, r)) in c.iter_mut().zip(&TRIPLES) {
+            let (fp, fq, fr) = (p / 2, q / 2, r / 2);
+            *c = if fp == fq {
+                [0.0, m[fp].dot(&n[fr]), sigma(r) * m[fp].dot(&t[fr]), 0.0]
+            } else if fq == fr {
+                [0.0, m[fq].dot(&n[fp]), sigma(p) * m[fq].dot(&t[fp]), 0.0]
+            } else {
+                let (s0, s1, s2) = (sigma(p), sigma(q), sigma(r));
+                [
+                    d0,
+                    s0 * a0 + s1 * a1 + s2 * a2,
+                    s0 * s1 * b01 + s0 * s2 * b02 + s1 * s2 * b12,
+                    s0 * s1 * s2 * c3,
+                ]
+            };
+        }
+        c
+    }
+    let mut next = crate::predicate::tests::stream(0x9e37_79b9_7f4a_7c15);
+    let mut grasps = bench_grasps(2_000);
+    for k in 0..4_000 {
+        let c = [(); 3].map(|_| {
+            let (p, a) = if k % 2 == 0 {
+                let p = Point2::new((next() * 3.0).round(), (next() * 3.0).round());
+                (
+                    p,
+                    ((next() + 1.0) * 4.0).floor() * std::f64::consts::FRAC_PI_4,
+                )
+            } else {
+                (Point2::new(next() * 1e3, next()), next() * 4.0)
+            };
+            Contact::new(p, Vector2::new(a.cos(), a.sin())).unwrap()
+        });
+        grasps.push(Grasp::new(c, Friction::from_half_angle_deg(10.0).unwrap()));
+    }
+    for g in &grasps {
+        let (a, b) = (cubics(g), by_loop(g));
+        for k in 0..20 {
+            for j in 0..4 {
+                assert_eq!(a[k][j].to_bits(), b[k][j].to_bits(), "{g:?} {k} {j}");
+            }
+        }
+    }
 }
