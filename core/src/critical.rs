@@ -7,11 +7,12 @@ mod reference;
 mod transition;
 
 use crate::{Friction, Grasp};
-use candidate::{cubics, guess, may_close_from_zero, Guess, MAX_NEAR};
+use candidate::{guess, may_close_from_zero, Guess, Parts, MAX_NEAR};
 use from_zero::closes_from_zero;
+use nalgebra::Vector3;
 pub use reference::critical_half_angle_deg_reference;
 use reference::{
-    bisect, coefficients, consistent_with_own_angle, cubic_roots_by, frame_parts, last_open_within,
+    bisect, coefficients, consistent_with_own_angle, cubic_roots_by, last_open_within,
 };
 use transition::transition_piece;
 
@@ -109,7 +110,8 @@ pub const FALLBACK_TOLERANCE_DEG: f64 = 1e-10;
 /// assert_ne!(at(a - 1e-6), Verdict::ForceClosure);
 /// ```
 pub fn critical_half_angle_deg(grasp: &Grasp) -> f64 {
-    let c = cubics(grasp);
+    let parts = Parts::of(grasp);
+    let c = parts.cubics();
     // Each path answers only with the reference's answer, so their order is a choice of
     // speed alone: grasps that may close from 0° are asked that first.
     let zero_first = may_close_from_zero(grasp, &c);
@@ -118,7 +120,7 @@ pub fn critical_half_angle_deg(grasp: &Grasp) -> f64 {
             return a;
         }
     }
-    fast_path(grasp, &c)
+    fast_path(grasp, &c, &parts.nt)
         .or_else(|| (!zero_first).then(|| closes_from_zero(grasp)).flatten())
         .unwrap_or_else(|| critical_half_angle_deg_reference(grasp))
 }
@@ -158,7 +160,11 @@ const SAME_ROOT_DEG: f64 = 1e-9;
 /// function. Rounding can make the verdict non-monotone within units in the last place
 /// of a root, which is why the cuts are the reference's own and not any nearby root.
 /// The tests compare the two on 1,000,000 grasps, bit for bit.
-fn fast_path(grasp: &Grasp, cubics: &[[f64; 4]; 20]) -> Option<f64> {
+fn fast_path(
+    grasp: &Grasp,
+    cubics: &[[f64; 4]; 20],
+    nt: &[(Vector3<f64>, Vector3<f64>); 3],
+) -> Option<f64> {
     match guess(cubics, ISOLATION_DEG) {
         // Where no interval closes by rounded arithmetic, one exact probe above all of
         // the reference's shows that none of them closes either (or sends the grasp to
@@ -169,13 +175,12 @@ fn fast_path(grasp: &Grasp, cubics: &[[f64; 4]; 20]) -> Option<f64> {
             // The reference's cuts near the critical root, in its own bits: it merges
             // equal cuts, and ties of several cubics a few units in the last place apart
             // are common.
-            let nt = frame_parts(grasp);
             let mut cuts = [0.0; MAX_NEAR];
             for ((cut, &(triple, tau)), &guessed) in cuts.iter_mut().zip(&near[..len]).zip(&deg) {
                 let (p, q, r) = crate::predicate::TRIPLES[triple];
                 let mut root = [0.0; 3];
                 let within = |lo: f64, hi: f64| lo <= tau && tau <= hi;
-                let c = coefficients(&nt, p, q, r);
+                let c = coefficients(nt, p, q, r);
                 if cubic_roots_by(c, &mut root, within, transition_piece) != 1 {
                     return None;
                 }

@@ -1,10 +1,10 @@
 //! The fast path's guess: where, by floating-point arithmetic alone, the grasp starts to
 //! close. Nothing here decides anything; the exact test confirms or rejects the guess.
 
-use nalgebra::{Vector2, Vector3};
+use nalgebra::Vector3;
 
 use super::bracket::guess_bracketed;
-use crate::grasp_frame;
+use super::reference::frame_parts;
 use crate::predicate::TRIPLES;
 use crate::Grasp;
 
@@ -55,22 +55,17 @@ const ROOT_RELATIVE_TOLERANCE: f64 = 1e-13;
 /// (N − τT) × (N + τT) = 2τ·(N × T)      so det = 2τ·(N × T)·(N_r ± τ·T_r)
 /// one wrench per finger: D + τ·Σσ_i A_i + τ²·Σσ_iσ_j B_ij + τ³·σ_0σ_1σ_2·C
 /// ```
+#[cfg(test)]
 pub(super) fn cubics(grasp: &Grasp) -> [[f64; 4]; 20] {
-    let p = Parts::of(grasp);
-    // One call per triple, each with its triple known when compiled: a loop over the
-    // triples decided each one's form at run time, a third of this function's
-    // instructions.
-    macro_rules! each {
-        ($($k:literal)*) => { [$(p.cubic::<$k>()),*] };
-    }
-    each!(0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19)
+    Parts::of(grasp).cubics()
 }
 
 /// What [`cubics`] builds its coefficients from: the wrench parts `N_i`, `T_i` in the
-/// grasp frame, the eight triple products of one part per finger, and `2·N_i × T_i`.
-struct Parts {
-    n: [Vector3<f64>; 3],
-    t: [Vector3<f64>; 3],
+/// grasp frame (the reference's own, [`frame_parts`]), the eight triple products of one
+/// part per finger, and `2·N_i × T_i`.
+pub(super) struct Parts {
+    /// `(N_i, T_i)` of each finger, as [`frame_parts`] gives them.
+    pub(super) nt: [(Vector3<f64>, Vector3<f64>); 3],
     d0: f64,
     a: [f64; 3],
     b01: f64,
@@ -81,16 +76,9 @@ struct Parts {
 }
 
 impl Parts {
-    fn of(grasp: &Grasp) -> Self {
-        let (o, l) = grasp_frame(grasp);
-        let mut n = [Vector3::zeros(); 3];
-        let mut t = [Vector3::zeros(); 3];
-        for (i, c) in grasp.contacts.iter().enumerate() {
-            let (nv, r) = (c.normal, (c.point - o) / l);
-            let tv = Vector2::new(-nv.y, nv.x);
-            n[i] = Vector3::new(nv.x, nv.y, r.perp(&nv));
-            t[i] = Vector3::new(tv.x, tv.y, r.perp(&tv));
-        }
+    pub(super) fn of(grasp: &Grasp) -> Self {
+        let nt = frame_parts(grasp);
+        let (n, t) = (nt.map(|p| p.0), nt.map(|p| p.1));
         let d = |a: Vector3<f64>, b: Vector3<f64>, c: Vector3<f64>| a.dot(&b.cross(&c));
         Self {
             d0: d(n[0], n[1], n[2]),
@@ -104,9 +92,19 @@ impl Parts {
             b12: d(n[0], t[1], t[2]),
             c3: d(t[0], t[1], t[2]),
             m: [0, 1, 2].map(|i| 2.0 * n[i].cross(&t[i])),
-            n,
-            t,
+            nt,
         }
+    }
+
+    /// The 20 cubics' coefficients, `TRIPLES`' order.
+    pub(super) fn cubics(&self) -> [[f64; 4]; 20] {
+        // One call per triple, each with its triple known when compiled: a loop over the
+        // triples decided each one's form at run time, a third of this function's
+        // instructions.
+        macro_rules! each {
+            ($($k:literal)*) => { [$(self.cubic::<$k>()),*] };
+        }
+        each!(0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19)
     }
 
     /// The coefficients of the cubic of `TRIPLES[K]`.
@@ -115,7 +113,7 @@ impl Parts {
         let (p, q, r) = TRIPLES[K];
         let sigma = |w: usize| if w.is_multiple_of(2) { -1.0 } else { 1.0 };
         let (fp, fq, fr) = (p / 2, q / 2, r / 2);
-        let (n, t, m) = (&self.n, &self.t, &self.m);
+        let (n, t, m) = (self.nt.map(|p| p.0), self.nt.map(|p| p.1), &self.m);
         if fp == fq {
             [0.0, m[fp].dot(&n[fr]), sigma(r) * m[fp].dot(&t[fr]), 0.0]
         } else if fq == fr {

@@ -264,9 +264,10 @@ pub(super) fn coefficients(
     r: usize,
 ) -> [f64; 4] {
     // Wrench k: finger k / 2, σ = −1 for k even, +1 for k odd.
+    // Negation as a product with −1, exact: a branch-free select of the sign.
     let part = |k: usize| {
-        let (n, t) = nt[k / 2];
-        (n, if k.is_multiple_of(2) { -t } else { t })
+        let (n, t) = &nt[k / 2];
+        (*n, t * if k.is_multiple_of(2) { -1.0 } else { 1.0 })
     };
     let ((np, tp), (nq, tq), (nr, tr)) = (part(p), part(q), part(r));
     let d = |a: Vector3<f64>, b: Vector3<f64>, c: Vector3<f64>| a.dot(&b.cross(&c));
