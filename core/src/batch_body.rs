@@ -42,22 +42,24 @@ impl Body {
 /// body `$body` (an `#[inline(always)]` function of the same signature without `copy`)
 /// compiled for `copy`: the AVX2 and AVX-512 copies are functions of the module that
 /// expands it, beside the body, as if written there; a copy the CPU cannot run falls
-/// back to the portable one.
+/// back to the portable one. The second form takes any signature:
+/// `compiled_copies!($run, (a: A, b: B) -> R, $body)` defines
+/// `fn $run(copy: Body, a: A, b: B) -> R`.
 macro_rules! compiled_copies {
-    ($run:ident, $input:ty, $body:path) => {
-        fn $run(copy: $crate::batch_body::Body, input: $input, out: &mut [$crate::Verdict]) {
+    ($run:ident, ($($arg:ident: $ty:ty),*) -> $ret:ty, $body:path) => {
+        fn $run(copy: $crate::batch_body::Body, $($arg: $ty),*) -> $ret {
             /// The body compiled for AVX2 (four doubles per instruction).
             #[cfg(target_arch = "x86_64")]
             #[target_feature(enable = "avx2")]
-            fn avx2(input: $input, out: &mut [$crate::Verdict]) {
-                $body(input, out)
+            fn avx2($($arg: $ty),*) -> $ret {
+                $body($($arg),*)
             }
             /// The body compiled for AVX-512 (eight doubles per instruction, mask
             /// registers for the selects).
             #[cfg(target_arch = "x86_64")]
             #[target_feature(enable = "avx512f")]
-            fn avx512(input: $input, out: &mut [$crate::Verdict]) {
-                $body(input, out)
+            fn avx512($($arg: $ty),*) -> $ret {
+                $body($($arg),*)
             }
             use $crate::batch_body::Body;
             match copy {
@@ -67,14 +69,21 @@ macro_rules! compiled_copies {
                 // requirement of calling a `#[target_feature]` function.
                 Body::Avx2 | Body::Avx512 if copy.supported() => unsafe {
                     if copy == Body::Avx512 {
-                        avx512(input, out)
+                        avx512($($arg),*)
                     } else {
-                        avx2(input, out)
+                        avx2($($arg),*)
                     }
                 },
-                _ => $body(input, out),
+                _ => $body($($arg),*),
             }
         }
+    };
+    ($run:ident, $input:ty, $body:path) => {
+        $crate::batch_body::compiled_copies!(
+            $run,
+            (input: $input, out: &mut [$crate::Verdict]) -> (),
+            $body
+        );
     };
 }
 pub(crate) use compiled_copies;

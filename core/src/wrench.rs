@@ -2,6 +2,10 @@
 
 use nalgebra::{Point2, Vector2, Vector3};
 
+mod margin;
+
+use margin::min_plane_margin;
+
 use crate::predicate::{cross_sign, ExactSigns, Sign, WrenchSigns, TRIPLES};
 use crate::{Grasp, Verdict};
 
@@ -202,13 +206,8 @@ pub fn grasp_frame(grasp: &Grasp) -> (Point2<f64>, f64) {
 /// assert!(wrench_test(&line).margin < 0.0);
 /// ```
 pub fn wrench_test(grasp: &Grasp) -> WrenchOutcome {
-    let verdict = classify(&exact_wrenches(grasp), false);
-    let w = frame_wrenches(grasp);
-    let inv = w.map(|x| 1.0 / x.norm());
-    let margin = PAIRS
-        .iter()
-        .filter_map(|&(a, b)| plane_margin(&w, &inv, a, b))
-        .fold(f64::INFINITY, f64::min);
+    let verdict = classify(&exact_wrenches(grasp));
+    let margin = min_plane_margin(&frame_wrenches(grasp));
     WrenchOutcome {
         verdict,
         margin: signed_like(margin, verdict),
@@ -236,8 +235,7 @@ fn signed_like(m: f64, verdict: Verdict) -> f64 {
     }
 }
 
-/// The exact test's verdict alone: the same answer as [`wrench_test`], without the
-/// margin, and stopping at the first plane that proves the answer `None`.
+/// The exact test's verdict alone: [`wrench_test`]'s answer, without the margin.
 ///
 /// ```
 /// use nalgebra::{Point2, Vector2};
@@ -259,7 +257,7 @@ fn signed_like(m: f64, verdict: Verdict) -> f64 {
 /// assert_eq!(wrench_verdict(&fig8a), Verdict::ForceClosure);
 /// ```
 pub fn wrench_verdict(grasp: &Grasp) -> Verdict {
-    classify(&exact_wrenches(grasp), true)
+    classify(&exact_wrenches(grasp))
 }
 
 fn frame_wrenches(grasp: &Grasp) -> [Vector3<f64>; 6] {
@@ -282,13 +280,12 @@ pub(crate) fn wrenches_of_edges(grasp: &Grasp, edges: [[Vector2<f64>; 2]; 3]) ->
     WrenchSigns::new(p, edges, o)
 }
 
-/// The verdict from the pair planes; with `early`, returns `None` at the first plane that
-/// has the other four wrenches strictly on one side.
-fn classify(w: &WrenchSigns, early: bool) -> Verdict {
+/// The verdict from the pair planes; `None` at the first plane that has the other four
+/// wrenches strictly on one side (no later plane can change that answer).
+fn classify(w: &WrenchSigns) -> Verdict {
     let mut known = ExactSigns::default();
     // No plane at all (every pair parallel: the wrenches on one line) is no force closure.
     let (mut force_closure, mut planes) = (true, false);
-    let mut strictly_supported = false;
     for (a, b) in PAIRS {
         if w.parallel(a, b) {
             continue;
@@ -310,16 +307,15 @@ fn classify(w: &WrenchSigns, early: bool) -> Verdict {
             }
         }
         if !(pos && neg) {
-            force_closure = false;
-            strictly_supported |= !zero;
-            if early && strictly_supported {
+            if !zero {
                 return Verdict::None;
             }
+            force_closure = false;
         }
     }
     if force_closure && planes {
         Verdict::ForceClosure
-    } else if !strictly_supported && w.origin_in_hull() {
+    } else if w.origin_in_hull() {
         Verdict::Marginal
     } else {
         Verdict::None
@@ -331,25 +327,4 @@ fn classify(w: &WrenchSigns, early: bool) -> Verdict {
 pub(crate) fn parallel(a: Vector3<f64>, b: Vector3<f64>) -> bool {
     let minor = |i: usize, j: usize| cross_sign(Vector2::new(a[i], a[j]), Vector2::new(b[i], b[j]));
     minor(0, 1) == Sign::Zero && minor(1, 2) == Sign::Zero && minor(0, 2) == Sign::Zero
-}
-
-/// The margin of the plane through wrenches `a` and `b`; `None` when they are within
-/// [`MARGIN_PLANE_MIN_SINE`] of parallel.
-fn plane_margin(w: &[Vector3<f64>; 6], inv_norm: &[f64; 6], a: usize, b: usize) -> Option<f64> {
-    let n = w[a].cross(&w[b]);
-    let len = n.norm();
-    let sine = len * inv_norm[a] * inv_norm[b];
-    if sine.is_nan() || sine <= MARGIN_PLANE_MIN_SINE {
-        return None;
-    }
-    let u = n / len;
-    let (mut hi, mut lo) = (f64::NEG_INFINITY, f64::INFINITY);
-    for (c, wc) in w.iter().enumerate() {
-        if c != a && c != b {
-            let v = u.dot(wc) * inv_norm[c];
-            hi = hi.max(v);
-            lo = lo.min(v);
-        }
-    }
-    Some(hi.min(-lo))
 }
