@@ -264,12 +264,16 @@ impl Evaluation<'_> {
                 }
                 let mut pieces = Vec::with_capacity(parsed.len().div_ceil(piece));
                 let mut start = first + (t * task) as u64;
-                while !parsed.is_empty() {
-                    let rest = parsed.split_off(piece.min(parsed.len()));
-                    let rows = parsed.len() as u64;
-                    pieces.push(self.piece(parsed, start));
-                    start += rows;
-                    parsed = rest;
+                // Each row moved once into its piece (`split_off` moved the rest each time).
+                let mut rows = parsed.into_iter();
+                loop {
+                    let rows: Vec<_> = rows.by_ref().take(piece).collect();
+                    if rows.is_empty() {
+                        break;
+                    }
+                    let n = rows.len() as u64;
+                    pieces.push(self.piece(rows, start));
+                    start += n;
                 }
                 Ok(pieces)
             })
