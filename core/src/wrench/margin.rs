@@ -147,21 +147,12 @@ mod tests {
             .fold(f64::INFINITY, f64::min)
     }
 
-    fn xorshift(seed: u64) -> impl FnMut() -> f64 {
-        let mut s = seed;
-        move || {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            (s >> 11) as f64 / (1u64 << 53) as f64
-        }
-    }
-
     /// Trapezoid grasps (two contacts on one edge, often), lattice grasps with axis and
     /// diagonal normals (exact zeros and parallel wrenches), grasps with two contacts at
     /// one point, free grasps far from the origin, at half-angles from 1e-15° to 89.9°.
     fn grasps(n: usize) -> Vec<Grasp> {
-        let mut r = xorshift(19);
+        let mut uniform = crate::predicate::tests::stream(19);
+        let mut r = move || (uniform() + 1.0) / 2.0;
         let t = paper_trapezoid();
         let angles = [1e-15, 1e-6, 0.5, 10.0, 30.0, 45.0, 60.0, 89.9];
         let normals = [
