@@ -292,6 +292,15 @@ const SIDE_UNDERFLOW_GUARD: f64 = 1e-200;
 /// without expansions (exact zeros and ties go on to [`side_exact`]).
 #[inline]
 fn side_dd(p: Point2<f64>, q: Point2<f64>, v: Vector2<f64>) -> Option<Sign> {
+    let (s, tail, bound) = side_dd_parts(p, q, v);
+    filtered(s + tail, bound)
+}
+
+/// [`side_dd`]'s double-double `s + tail` of `(p − q) × v` and its bound `B`:
+/// `|s + tail − exact| ≤ B / (1 + u)`, so `fl(s + tail)`, which has the sign of
+/// `s + tail`, has the exact sign where it exceeds `B`.
+#[inline(always)]
+fn side_dd_parts(p: Point2<f64>, q: Point2<f64>, v: Vector2<f64>) -> (f64, f64, f64) {
     use expansion::{two_product, two_sum};
     let (ha, la) = two_product(p.x, v.y);
     let (hb, lb) = two_product(-p.y, v.x);
@@ -302,7 +311,7 @@ fn side_dd(p: Point2<f64>, q: Point2<f64>, v: Vector2<f64>) -> Option<Sign> {
     let (s, e3) = two_sum(s1, s2);
     let tail = ((e1 + e2) + e3) + ((la + lb) + (lc + ld));
     let m = (ha.abs() + hb.abs()) + (hc.abs() + hd.abs());
-    filtered(s + tail, SIDE_DD_BOUND * m + SIDE_UNDERFLOW_GUARD)
+    (s, tail, SIDE_DD_BOUND * m + SIDE_UNDERFLOW_GUARD)
 }
 
 /// The exact sign of `(p − q) × v = (p.x·v.y − p.y·v.x) − (q.x·v.y − q.y·v.x)`: by
@@ -1022,6 +1031,56 @@ pub(crate) mod tests {
         assert!(zeros > 70_000, "{zeros}");
         // The double-double stage decides the nudged points, not only the easy ones.
         assert!(decided > 250_000, "{decided}");
+    }
+
+    /// [`SIDE_DD_BOUND`] holds: on integer points and directions up to 2^55, where every
+    /// product is exact in i128 (the oracle) and every partial sum of the double-double
+    /// stage is an integer, its `s + tail` stays within the bound of the exact value, and
+    /// a sign it decides is the exact sign. The points are near the line (`q = p + t·v`,
+    /// moved by a few units), so the four products, up to 2^110, cancel far below their
+    /// size, and the tail's terms, up to 2^58, round in units: the worst error is about
+    /// 1.3·u²·M, and with the bound at `u²·M` (or 0) the test fails.
+    #[test]
+    fn the_double_double_side_stays_within_its_bound() {
+        let mut next = stream(0x51de_dd00_b0d0_0001);
+        let big = |n: &mut dyn FnMut() -> f64| (n() * 2f64.powi(55)).round();
+        let (mut inexact, mut decided, mut worst) = (0, 0, 0.0f64);
+        for n in 0..200_000 {
+            let (p, v) = (
+                Point2::new(big(&mut next), big(&mut next)),
+                Vector2::new(big(&mut next), big(&mut next)),
+            );
+            let t = [1.0, -1.0, 2.0][n % 3];
+            let nudge = |n: &mut dyn FnMut() -> f64| (n() * 4.0).round();
+            let q = Point2::new(
+                p.x + t * v.x + nudge(&mut next),
+                p.y + t * v.y + nudge(&mut next),
+            );
+            let i = |x: f64| x as i128;
+            let exact = (i(p.x) - i(q.x)) * i(v.y) - (i(p.y) - i(q.y)) * i(v.x);
+            let (s, tail, bound) = side_dd_parts(p, q, v);
+            assert!(
+                s == s.round() && tail == tail.round(),
+                "an integer-valued stage"
+            );
+            let error = (i(s) + i(tail) - exact).abs() as f64;
+            assert!(
+                error <= bound,
+                "{p:?} {q:?} {v:?}: error {error}, bound {bound}"
+            );
+            if let Some(sign) = side_dd(p, q, v) {
+                assert_eq!(sign.as_i8(), exact.signum() as i8, "{p:?} {q:?} {v:?}");
+                decided += 1;
+            }
+            inexact += usize::from(error > 0.0);
+            worst = worst.max(error / bound);
+        }
+        // The stage rounds, and decides most of these.
+        assert!(
+            inexact > 1_000 && decided > 100_000,
+            "{inexact} inexact, {decided} decided"
+        );
+        assert!(worst > 0.05, "the worst error is {worst} of the bound");
     }
 
     /// The lane forms decide only what is exact: on random and nearly degenerate inputs
