@@ -202,3 +202,59 @@ fn huge_rows_do_not_overflow() {
     assert_ne!(want, Sign::Zero);
     assert_eq!(line_det(&i, &j, &k), want);
 }
+
+/// [`LINE_DET_BOUND`] and [`EDGE_CROSS_BOUND`] hold where the filters round: integer
+/// contacts and forces large enough that every product rounds (but every rounded value
+/// is still an integer, so `i128` is an exact oracle), some nearly degenerate (`f_k`
+/// nearly along `f_i`, `C_k` nearly on a line), stay within their bounds of the exact
+/// values. With either bound at 0, or at a tenth of its value, this fails.
+#[test]
+fn the_filters_round_within_their_bounds() {
+    let mut next = crate::predicate::tests::stream(0x0b0d_11e5);
+    let (mut rounded, mut worst_det, mut worst_cross) = (0, 0.0f64, 0.0f64);
+    for n in 0..100_000 {
+        let mut int = |bits: i32| (next() * 2f64.powi(bits)).round();
+        let (ci, cj) = ((int(40), int(40)), (int(40), int(40)));
+        let (fi, fj) = ((int(27), int(27)), (int(27), int(27)));
+        let near = n % 2 == 0;
+        // Nearly degenerate: f_k a few units off f_i, C_k a few units off C_i + f_j.
+        let fk = if near {
+            (fi.0 + int(2), fi.1 + int(2))
+        } else {
+            (int(27), int(27))
+        };
+        let ck = if near {
+            (ci.0 + fj.0 + int(2), ci.1 + fj.1 + int(2))
+        } else {
+            (int(40), int(40))
+        };
+        let (det, det_bound) =
+            line_det_filter(ci, fi, (cj.0, cj.1, fj.0, fj.1), (ck.0, ck.1, fk.0, fk.1));
+        let i = |x: f64| x as i128;
+        let moment = |c: (f64, f64), f: (f64, f64)| {
+            (i(c.0) - i(ci.0)) * i(f.1) - (i(c.1) - i(ci.1)) * i(f.0)
+        };
+        let cross = |a: (f64, f64), b: (f64, f64)| i(a.0) * i(b.1) - i(a.1) * i(b.0);
+        let exact = moment(cj, fj) * cross(fk, fi) + moment(ck, fk) * cross(fi, fj);
+        assert_eq!(det, det.round(), "an integer-valued filter");
+        let error = (i(det) - exact).abs() as f64;
+        assert!(
+            error <= det_bound,
+            "{ci:?} {fi:?} {cj:?} {fj:?} {ck:?} {fk:?}: {error} > {det_bound}"
+        );
+        let (x, x_bound) = edge_cross_filter(fk.0, fk.1, fi.0, fi.1);
+        assert_eq!(x, x.round(), "an integer-valued filter");
+        let x_error = (i(x) - cross(fk, fi)).abs() as f64;
+        assert!(x_error <= x_bound, "{fk:?} {fi:?}: {x_error} > {x_bound}");
+        rounded += usize::from(error > 0.0);
+        worst_det = worst_det.max(error / (det_bound / LINE_DET_BOUND * EPSILON));
+        worst_cross = worst_cross.max(x_error / (x_bound / EDGE_CROSS_BOUND * EPSILON));
+    }
+    // The filters round, and come within a few ε·P of their bounds (about 3ε of 12ε,
+    // 2ε of 6ε).
+    assert!(rounded > 50_000, "{rounded} rounded");
+    assert!(
+        worst_det > 1.2 && worst_cross > 0.6,
+        "{worst_det}, {worst_cross}"
+    );
+}
