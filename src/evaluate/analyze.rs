@@ -267,12 +267,12 @@ impl Evaluation<'_> {
                 // Each row moved once into its piece (`split_off` moved the rest each time).
                 let mut rows = parsed.into_iter();
                 loop {
-                    let rows: Vec<_> = rows.by_ref().take(piece).collect();
-                    if rows.is_empty() {
+                    let chunk: Vec<_> = rows.by_ref().take(piece).collect();
+                    if chunk.is_empty() {
                         break;
                     }
-                    let n = rows.len() as u64;
-                    pieces.push(self.piece(rows, start));
+                    let n = chunk.len() as u64;
+                    pieces.push(self.piece(chunk, start));
                     start += n;
                 }
                 Ok(pieces)

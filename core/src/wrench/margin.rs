@@ -211,11 +211,10 @@ mod tests {
             }
             let fast = min_plane_margin(&w);
             // `wrench_test` gives every zero the verdict's sign.
-            let verdict = wrench_test(g).verdict;
-            let margin = wrench_test(g).margin;
+            let out = wrench_test(g);
             assert_eq!(
-                margin.to_bits(),
-                signed_like(slow, verdict).to_bits(),
+                out.margin.to_bits(),
+                signed_like(slow, out.verdict).to_bits(),
                 "grasp {k}"
             );
             finite += usize::from(fast.is_finite());
