@@ -1,5 +1,7 @@
-//! The exact critical half-angle of `bench`'s 20,000 trapezoid grasps at 10° (the same
-//! xorshift stream from seed 1), repeated: a steady loop for `valgrind --tool=callgrind`
+//! The exact critical half-angle of 20,000 trapezoid grasps at 10°, drawn as `bench`
+//! draws its grasps (uniform by arc length) but from an xorshift stream from seed 1, not
+//! `bench`'s own streams (the BENCHMARKS.md figures call them "the bench's grasps"),
+//! repeated: a steady loop for `valgrind --tool=callgrind`
 //! (instruction counts, which a busy machine does not disturb) or `perf stat`. Prints
 //! the sum of the finite angles, 683277.4553096696 for every correct build.
 //!

@@ -9,7 +9,8 @@ use super::candidate::{cluster_probe, clusters, cubics, guess, may_close_from_ze
 use super::{critical_half_angle_deg_reference, from_cuts, ISOLATION_DEG};
 use crate::{paper_trapezoid, Contact, Friction, Grasp};
 
-/// `bench`'s trapezoid grasps at 10° (its xorshift stream), the first `n`.
+/// The first `n` of `critical_cycles`' trapezoid grasps at 10° (its xorshift stream,
+/// which BENCHMARKS.md calls the bench's grasps).
 fn bench_grasps(n: usize) -> Vec<Grasp> {
     let t = paper_trapezoid();
     let f = Friction::from_half_angle_deg(10.0).unwrap();
@@ -105,7 +106,7 @@ fn distinct_roots_are_probed_between_neighbours() {
 /// A regression test: on this trapezoid grasp two cubics share a root at 21.76° to a
 /// unit in the last place, and the guess, probing the interval between them at the root
 /// itself, started there instead of at the critical angle, 14.34° (the grasp then went
-/// to the reference; 227 of `bench`'s 20,000 did).
+/// to the reference; 227 of `critical_cycles`' 20,000 did).
 #[test]
 fn a_tie_of_roots_a_unit_apart_does_not_hide_the_start() {
     let c = |x, y, nx, ny| Contact::new(Point2::new(x, y), Vector2::new(nx, ny)).unwrap();
@@ -127,7 +128,7 @@ fn a_tie_of_roots_a_unit_apart_does_not_hide_the_start() {
     assert!(guess_starts_at(&g, critical));
 }
 
-/// On `bench`'s grasps the guess starts at the reference's answer for all but a few of
+/// On `critical_cycles`' grasps the guess starts at the reference's answer for all but a few of
 /// those with a critical angle in (0°, 90°) (none of 3,429 when this was written, 42
 /// without the clusters), and every grasp that closes from 0° (210) is routed to that
 /// question first:
