@@ -16,13 +16,6 @@ pub(super) const CUT_FREE_TAU: f64 = 1e-10;
 /// (1e-10° is 1.7e-12 rad, the rounding about 2e-15 rad).
 pub(super) const ZERO_PROBE_DEG: f64 = 1e-10;
 
-/// The relative error bound of a rounded Horner evaluation of a cubic, and of the bound
-/// itself: `γ_6 = 6ε/(1 − 6ε)` with room.
-const HORNER_BOUND: f64 = 8.0 * f64::EPSILON;
-
-/// An absolute term for products that underflow (each off by at most `2^-1074`).
-const UNDERFLOW_GUARD: f64 = 1e-300;
-
 /// The reference's answer, 0 (then moved to the own half-angle's decision), for a grasp
 /// that the exact test closes at [`ZERO_PROBE_DEG`] and none of whose reference cubics
 /// has a cut below `atan(CUT_FREE_TAU)`; `None` otherwise (the reference decides).
@@ -58,27 +51,36 @@ pub(super) fn closes_from_zero(grasp: &Grasp) -> Option<f64> {
 
 /// Whether the reference (`cubic_roots`: the monotone pieces of the rounded cubic
 /// `c0 + c1 τ + c2 τ² + c3 τ³` between its computed stationary points, each bisected)
-/// takes no root in `(0, tau0]` from `c`. `true` only when certain:
+/// takes no root in `(0, tau0]` from `c`. `true` only when certain, with no tolerance:
 ///
 /// ```text
-/// c0 ≠ 0:  |c0|·(1 − γ) > (|c1| τ0 + |c2| τ0² + |c3| τ0³)·(1 + γ)
-///          → the rounded value has the sign of c0 on [0, τ0]; a piece's bisection
-///            ends where it has the other sign, so beyond τ0
-/// c0 = 0:  |c1| > (4|c2| + 12|c3| τ0)·τ0·(1 + γ)
-///          → no stationary point in [0, 2τ0] (the derivative keeps c1's sign), so
-///            the computed ones (relative error far below 1/2) lie beyond τ0; the
-///            piece from 0 starts at the value 0 and is skipped; every other piece
-///            starts beyond τ0
+/// c0 ≠ 0:  |c0| > R,  R = fl(((|c3|·τ0 + |c2|)·τ0 + |c1|)·τ0)
+///          → for every double τ in [0, τ0] the reference's rounded Horner value
+///            fl(I(τ) + c0), I(τ) = fl(((c3·τ + c2)·τ + c1)·τ), has the sign of c0:
+///            rounding is monotone and odd, so |fl(a·b)| = fl(|a|·|b|) and
+///            |fl(a + b)| ≤ fl(|a| + |b|), and step by step |I(τ)| ≤ R < |c0|;
+///            then I(τ) + c0 is an exact non-zero multiple of 2^-1074 with the sign of
+///            c0, and rounds to that sign. A piece's bisection ends where the rounded
+///            value has the other sign, so beyond τ0.
+/// c0 = 0:  |c1| > B,  B = fl((4|c2| + 12|c3|·τ0)·τ0)
+///          → B ≥ (1 − 4ε)·b − 3·2^-1075 for the exact b = (4|c2| + 12|c3| τ0)·τ0
+///            (four roundings; τ0 ≤ 1), and |c1| − B ≥ 2^-1074, so |c1| > 0.51·b;
+///            and |2 c2 τ + 3 c3 τ²| ≤ 0.505·b for τ ≤ 1.01 τ0, so the derivative
+///            c1 + 2 c2 τ + 3 c3 τ² keeps c1's sign on [0, 1.01 τ0]: the computed
+///            stationary points (relative error far below 1%) lie beyond τ0; the piece
+///            from 0 starts at the value 0 and is skipped; every other piece starts
+///            beyond τ0
 /// all zero → no root
 /// ```
+///
+/// The first rule is the edge itself (a `c0` one unit in the last place above `R` is
+/// certified), so it has no room to lose; the second has a factor of two in `τ0`.
 pub(super) fn no_cut_up_to(c: &[f64; 4], tau0: f64) -> bool {
     let [c0, c1, c2, c3] = c.map(f64::abs);
-    let slack = 1.0 + HORNER_BOUND;
     if c0 != 0.0 {
-        let rest = ((c3 * tau0 + c2) * tau0 + c1) * tau0;
-        c0 * (1.0 - HORNER_BOUND) > rest * slack + UNDERFLOW_GUARD
+        c0 > ((c3 * tau0 + c2) * tau0 + c1) * tau0
     } else if c1 != 0.0 {
-        c1 > (4.0 * c2 + 12.0 * c3 * tau0) * tau0 * slack + UNDERFLOW_GUARD
+        c1 > (4.0 * c2 + 12.0 * c3 * tau0) * tau0
     } else {
         c2 == 0.0 && c3 == 0.0
     }
@@ -134,6 +136,57 @@ mod tests {
         assert!(
             certified > 50_000 && refused_with_a_small_root > 5_000,
             "{certified} {refused_with_a_small_root}"
+        );
+    }
+
+    /// On the certificate's edge: cubics whose terms pull against `c0` (but for a tiny
+    /// one that pulls with it, in a quarter of them) and whose `c0` exceeds their sum at
+    /// `τ0` by 0 to 23 times 2⁻⁵² relative, so that the rounded Horner value, which the
+    /// reference bisects, may change sign in `(0, τ0]`. Every certified one must have no
+    /// reference root there, and some uncertified ones must have one, or the edge was
+    /// not reached. Certifying `c0 = R` (`>=`), or summing `R` in another order, fails.
+    #[test]
+    fn cubics_on_the_certificates_edge_keep_their_roots_above_tau0() {
+        let mut next = crate::predicate::tests::stream(0x0bad_cafe_f00d_0002);
+        let mut unit = || (next() + 1.0) / 2.0;
+        let (mut certified, mut small_roots) = (0, 0);
+        for n in 0..200_000 {
+            let tau0 = if n % 2 == 0 {
+                CUT_FREE_TAU
+            } else {
+                10f64.powf(-12.0 + 12.0 * unit())
+            };
+            let sign = if unit() > 0.5 { 1.0 } else { -1.0 };
+            let c0 = sign * 10f64.powf(-20.0 + 40.0 * unit());
+            // Shares of c0 for the three terms at τ0 (some of them 0, one maybe tiny and
+            // of the other sign).
+            let mut w = [(); 3]
+                .map(|_| unit())
+                .map(|x| if x < 0.2 { 0.0 } else { x });
+            if n % 4 == 1 {
+                w[n / 4 % 3] = -1e-14 * unit();
+            }
+            let total = w.iter().sum::<f64>().max(f64::MIN_POSITIVE);
+            let mut c = [c0, 0.0, 0.0, 0.0];
+            for k in 0..3 {
+                c[k + 1] = -c0 * w[k] / total / tau0.powi(k as i32 + 1);
+            }
+            let rest = ((c[3].abs() * tau0 + c[2].abs()) * tau0 + c[1].abs()) * tau0;
+            let ulps = (24.0 * unit()).floor();
+            c[0] = sign * rest * (1.0 + ulps * f64::EPSILON);
+            let mut roots = [0.0; 3];
+            let found = cubic_roots(c, &mut roots);
+            let small = roots[..found].iter().any(|&t| t > 0.0 && t <= tau0);
+            if no_cut_up_to(&c, tau0) {
+                certified += 1;
+                assert!(!small, "τ0 {tau0:e}, {c:?}: {:?}", &roots[..found]);
+            } else if small {
+                small_roots += 1;
+            }
+        }
+        assert!(
+            certified > 100_000 && small_roots > 2_000,
+            "{certified} {small_roots}"
         );
     }
 }
