@@ -52,10 +52,6 @@ pub(crate) struct Facet {
     pub(crate) accurate: [bool; 2],
 }
 
-/// A bound on `‖u‖ − 1` for a candidate normal `u = n / fl(‖n‖)`: 3ε for the rounded
-/// norm and the division, with room to spare (8ε, ε = 2⁻⁵³).
-const UNIT_SLACK: f64 = 8.0 * f64::EPSILON / 2.0;
-
 /// The most candidates of either space: 30 (per finger) plus 21 in-plane ones.
 pub(crate) const MAX_FACETS: usize = 51;
 
@@ -95,8 +91,9 @@ impl Facets {
 }
 
 impl Space {
-    /// `(h(u), h(−u))` by floating-point dot products (`nu ≥ ‖u‖`, `norms` the wrenches'
-    /// norms), and whether each is within
+    /// `(h(u), h(−u))` by floating-point dot products (`nu` the norm of `u` and `norms`
+    /// the wrenches', as computed: [`crate::predicate::dot3_norm_bound`] covers their
+    /// rounding), and whether each is within
     /// [`crate::predicate::DOT_RELATIVE_ERROR`] (plus two roundings) of the support of
     /// the stored wrenches in the stored direction: whether its error bound is that small
     /// against it.
@@ -138,9 +135,8 @@ impl Space {
     /// roundings): [`Space::support_fast`] when that is accurate, else every `u·w` by
     /// [`dot3`].
     pub(crate) fn support_pair(self, w: &[Vector3<f64>; 6], u: Vector3<f64>) -> (f64, f64) {
-        // A computed norm is within 2ε of the true one.
-        let nu = u.norm() * (1.0 + UNIT_SLACK);
-        match self.support_fast(w, &w.map(|x| x.norm()), u, nu) {
+        // A computed norm is within 2ε of the true one: `dot3_norm_bound`'s room.
+        match self.support_fast(w, &w.map(|x| x.norm()), u, u.norm()) {
             (plus, minus, [true, true]) => (plus, minus),
             _ => self.support_exact(w, u),
         }
@@ -227,8 +223,8 @@ impl Space {
             let len = n.norm();
             if len.is_finite() && len > 0.0 {
                 let u = n / len;
-                // u = n / fl(‖n‖) is a unit vector within 3ε.
-                let (plus, minus, accurate) = self.support_fast(w, &norms, u, 1.0 + UNIT_SLACK);
+                // u = n / fl(‖n‖) is a unit vector within 3ε: `dot3_norm_bound`'s room.
+                let (plus, minus, accurate) = self.support_fast(w, &norms, u, 1.0);
                 out.push(Facet {
                     normal: u,
                     plus,

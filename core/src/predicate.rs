@@ -517,9 +517,11 @@ pub(crate) fn dot3_with_bound(a: Vector3<f64>, b: Vector3<f64>) -> (f64, f64) {
 /// |fl(a·b) − a·b| ≤ γ₃·Σ|a_i b_i| ≤ γ₃·‖a‖·‖b‖ ≤ DOT3_BOUND·na·nb    (na ≥ ‖a‖, nb ≥ ‖b‖)
 /// ```
 ///
-/// (Cauchy–Schwarz). `na`, `nb` are computed norms: within 2ε of the true ones, which
-/// the bound's 4ε against γ₃ ≈ 3ε covers. Infinite when `na·nb` is below
-/// [`DOT3_MIN`] (a product could underflow) or not finite.
+/// (Cauchy–Schwarz). `na`, `nb` need not be upper bounds: computed norms (within 2ε of
+/// the true ones), or the `1` of a vector normalised in floating point (within 3ε), are
+/// covered, because the bound's 4ε against γ₃ ≈ 3ε leaves room for norms up to 10%
+/// short. Infinite when `na·nb` is below [`DOT3_MIN`] (a product could underflow) or not
+/// finite.
 #[inline]
 pub(crate) fn dot3_norm_bound(na: f64, nb: f64) -> f64 {
     let size = na * nb * (1.0 + 8.0 * EPSILON);
