@@ -36,7 +36,7 @@ pub(crate) enum Space {
 
 /// A candidate normal `u` (unit up to rounding) with the support values `h(u)` and
 /// `h(−u)` as the floating-point dot products give them, and whether each is known to be
-/// within [`crate::predicate::DOT_RELATIVE_ERROR`] `+ 2ε` relative of the exact support
+/// within [`crate::predicate::dot::DOT_RELATIVE_ERROR`] `+ 2ε` relative of the exact support
 /// of the stored wrenches in the stored direction. A side that is not (its support is 0
 /// up to rounding: a plane through 0 that nearly supports `Q`) is made exact on demand
 /// ([`Space::side_support`]), so that preparing costs only floating-point dot products.
@@ -94,7 +94,7 @@ impl Space {
     /// `(h(u), h(−u))` by floating-point dot products (`nu` the norm of `u` and `norms`
     /// the wrenches', as computed: [`crate::predicate::dot3_norm_bound`] covers their
     /// rounding), and whether each is within
-    /// [`crate::predicate::DOT_RELATIVE_ERROR`] (plus two roundings) of the support of
+    /// [`crate::predicate::dot::DOT_RELATIVE_ERROR`] (plus two roundings) of the support of
     /// the stored wrenches in the stored direction: whether its error bound is that small
     /// against it.
     ///
@@ -131,7 +131,7 @@ impl Space {
         )
     }
 
-    /// `(h(u), h(−u))`, each within [`crate::predicate::DOT_RELATIVE_ERROR`] (plus two
+    /// `(h(u), h(−u))`, each within [`crate::predicate::dot::DOT_RELATIVE_ERROR`] (plus two
     /// roundings): [`Space::support_fast`] when that is accurate, else every `u·w` by
     /// [`dot3`].
     pub(crate) fn support_pair(self, w: &[Vector3<f64>; 6], u: Vector3<f64>) -> (f64, f64) {
