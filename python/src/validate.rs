@@ -7,10 +7,10 @@ use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt};
 use rayon::prelude::*;
 use trigrasp::{
-    campaign::validate::trial_fields, campaign::validate::validate_records,
-    campaign::validate::validate_total, campaign::validate::ValidateConfig,
-    campaign::validate::TRIAL_COLUMNS, input::Expect, input::ExplicitGrasp, input::Sampling,
-    input::Scenario, output::Shard, sim::SimConfig, sim::MAX_RIGS,
+    campaign::validate::sim_chunks, campaign::validate::trial_fields,
+    campaign::validate::validate_records, campaign::validate::validate_total,
+    campaign::validate::ValidateConfig, campaign::validate::TRIAL_COLUMNS, input::Expect,
+    input::ExplicitGrasp, input::Sampling, input::Scenario, output::Shard, sim::SimConfig,
 };
 use trigrasp_core::{Friction, TorqueFrame};
 
@@ -143,11 +143,9 @@ pub fn validate<'py>(
     };
     let plan = config.wrench_plan(&sc.polygon);
     let total = validate_total(sc, &config);
-    // In chunks whose grasps are simulated together (the same records as one at a time).
-    let chunks: Vec<Vec<u64>> = (0..total)
-        .step_by(MAX_RIGS)
-        .map(|c| (c..(c + MAX_RIGS as u64).min(total)).collect())
-        .collect();
+    // In chunks whose grasps are simulated together (the same records as one at a time),
+    // cut as the CLI's `validate` cuts them.
+    let chunks = sim_chunks(0..total, |j| j);
     let rows: Vec<[String; 31]> = py.detach(|| {
         chunks
             .into_par_iter()

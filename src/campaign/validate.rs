@@ -16,6 +16,7 @@ mod report;
 mod text;
 mod wrenches;
 
+use std::ops::Range;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
@@ -148,15 +149,7 @@ pub fn validate(
         // first skipped one are written and committed, and the next check ends the run.
         // Grasps go to the threads in chunks that are simulated together
         // (`simulate_many`: the same bits as one at a time, several times faster).
-        let chunk = sim_chunk(end - start);
-        let chunks: Vec<Vec<u64>> = (start..end)
-            .step_by(chunk)
-            .map(|c| {
-                (c..(c + chunk as u64).min(end))
-                    .map(|j| shard.global(j))
-                    .collect()
-            })
-            .collect();
+        let chunks = sim_chunks(start..end, |j| shard.global(j));
         let done: Vec<GraspRecord> =
             crate::campaign::stop::until_stopped(chunks.into_par_iter(), stop, |c| {
                 validate_records(scenario, config, &plan, &c)
@@ -192,12 +185,28 @@ pub fn validate(
     Ok(summary)
 }
 
-/// How many grasps of a batch of `n` go to one task: up to [`MAX_RIGS`] (the grasps one
-/// world simulates together), fewer when that leaves a thread of this machine without
-/// work. The results do not depend on it.
-fn sim_chunk(n: u64) -> usize {
-    let per_thread = n as usize / (2 * rayon::current_num_threads()).max(1);
-    per_thread.clamp(1, MAX_RIGS)
+/// The positions `range` of a batch cut into the chunks that go to the threads, each
+/// chunk's grasps simulated together in one world ([`validate_records`]), as grasp
+/// indices (`index` of each position: a shard's [`Shard::global`], or the position
+/// itself). A chunk holds up to [`MAX_RIGS`] grasps, fewer when that would leave a thread
+/// of this machine without work. The records do not depend on the cut.
+///
+/// ```
+/// use trigrasp::campaign::validate::sim_chunks;
+/// let chunks = sim_chunks(0..40, |j| 100 + j);
+/// assert_eq!(chunks.concat(), (100..140).collect::<Vec<u64>>());
+/// assert!(chunks.iter().all(|c| !c.is_empty() && c.len() <= trigrasp::sim::MAX_RIGS));
+/// assert!(sim_chunks(5..5, |j| j).is_empty());
+/// ```
+pub fn sim_chunks(range: Range<u64>, index: impl Fn(u64) -> u64) -> Vec<Vec<u64>> {
+    let per_thread = (range.end.saturating_sub(range.start)) as usize
+        / (2 * rayon::current_num_threads()).max(1);
+    let chunk = per_thread.clamp(1, MAX_RIGS) as u64;
+    let end = range.end;
+    range
+        .step_by(chunk as usize)
+        .map(|c| (c..(c + chunk).min(end)).map(&index).collect())
+        .collect()
 }
 
 /// Grasp `i` of a validation ([`validate_grasp`]), evaluated, its wrenches planned
@@ -214,8 +223,8 @@ pub fn validate_record(
 
 /// [`validate_record`] of each grasp index, in order, their grasps simulated together
 /// ([`simulate_many`], up to [`MAX_RIGS`] to a world): the same records, bit for bit,
-/// faster. For callers that keep the records (the Python module), in chunks of up to
-/// [`MAX_RIGS`] indices a task.
+/// faster. For callers that keep the records (the Python module), one chunk of
+/// [`sim_chunks`] a task.
 ///
 /// Edge cases: no indices give no records; an index past the scenario's explicit grasps
 /// is a sampled grasp, as in [`validate_grasp`].
