@@ -1,4 +1,4 @@
-use super::dot::{pow2, DOT_RELATIVE_ERROR};
+use super::dot::pow2;
 use super::*;
 
 /// A seeded xorshift stream of doubles in `[-1, 1)` for the kernel's tests.
@@ -416,9 +416,12 @@ fn det3_is_antisymmetric() {
 fn dot3_agrees_with_integer_arithmetic_even_under_cancellation() {
     // a_i = m_i·2⁻²⁰, b_i = n_i·2⁻²⁵ with integers |m| < 2⁴⁵, |n| < 2²⁰: every double is
     // exact and a·b = (Σ m_i n_i)·2⁻⁴⁵ exactly, Σ m_i n_i in i128.
+    // The documented accuracy, 2⁻⁴⁴, written out: the test must fail if the constant is
+    // loosened, so it does not read DOT_RELATIVE_ERROR.
+    let spec = 1.0 / (1u64 << 44) as f64;
     let mut next = stream(0x0dd_ba11_5eed);
     let int = |x: f64, bits: i32| (x * 2f64.powi(bits)).trunc() as i128;
-    let (mut zero, mut tiny) = (0, 0);
+    let (mut zero, mut tiny, mut moderate) = (0, 0, 0);
     for n in 0..100_000 {
         let (n1, n2) = (int(next(), 20), int(next(), 20));
         let n3 = int(next(), 20) | 1;
@@ -426,6 +429,14 @@ fn dot3_agrees_with_integer_arithmetic_even_under_cancellation() {
             // Exactly orthogonal: (k·n2, −k·n1, 0)·(n1, n2, n3) = 0.
             let k = int(next(), 24);
             (k * n2, -k * n1, 0)
+        } else if n % 4 == 1 {
+            // The third product cancels the first two to 1e-2 … 1e-7 of their size: the
+            // floating-point sum is off by more than 2⁻⁴⁴ of the result, but not by much
+            // more than 1e-9 of it.
+            let (m1, m2) = (int(next(), 45), int(next(), 45));
+            let size = (m1 * n1).abs() + (m2 * n2).abs();
+            let keep = size as f64 * 10f64.powf(-2.0 - 5.0 * (next() + 1.0) / 2.0);
+            (m1, m2, (-(m1 * n1 + m2 * n2) + keep as i128) / n3)
         } else {
             // The third product nearly cancels the first two.
             let (m1, m2) = (int(next(), 45), int(next(), 45));
@@ -443,18 +454,21 @@ fn dot3_agrees_with_integer_arithmetic_even_under_cancellation() {
             assert_eq!(sign, Sign::of(exact as f64), "{sa:?} {sb:?}");
             let want = exact as f64 * 2f64.powi(-45 + scale_a + scale_b);
             assert!(
-                (value - want).abs() <= (DOT_RELATIVE_ERROR + 4.0 * EPSILON) * want.abs(),
+                (value - want).abs() <= (spec + 4.0 * EPSILON) * want.abs(),
                 "{value:e} vs {want:e}"
             );
             let (neg, neg_value) = dot3(-sa, sb);
             assert_eq!((neg, neg_value), (sign.flip(), -value));
         }
+        let size = (m1 * n1).abs() + (m2 * n2).abs() + (m3 * n3).abs();
         zero += (exact == 0) as u32;
         tiny += (exact != 0 && exact.abs() < 1 << 30) as u32;
+        moderate +=
+            (exact != 0 && exact.abs() * 100 < size && exact.abs() * 100_000_000 > size) as u32;
     }
     assert!(
-        zero > 1_000 && tiny > 10_000,
-        "{zero} exact zeros, {tiny} cancellations"
+        zero > 1_000 && tiny > 10_000 && moderate > 10_000,
+        "{zero} exact zeros, {tiny} cancellations, {moderate} moderate ones"
     );
 }
 
