@@ -68,6 +68,12 @@ impl Perturbation {
     /// let p = Perturbation { placement_half_width: 0.0, friction_half_width_deg: 2.0 };
     /// assert_eq!(p.half_angle_deg(10.0, 0.0), 8.0);
     /// assert_eq!(p.half_angle_deg(1.0, 0.0), trigrasp_core::MIN_PERTURBED_HALF_ANGLE_DEG);
+    /// // Both ends of the clamp are valid frictions, so no draw keeps the unperturbed one.
+    /// use trigrasp_core::Friction;
+    /// let wide = Perturbation { placement_half_width: 0.0, friction_half_width_deg: 5.0 };
+    /// for (a, v) in [(89.0, 0.999_999), (1.0, 0.0)] {
+    ///     assert!(Friction::from_half_angle_deg(wide.half_angle_deg(a, v)).is_ok());
+    /// }
     /// ```
     pub fn half_angle_deg(&self, a_deg: f64, v: f64) -> f64 {
         (a_deg + self.friction_half_width_deg * (2.0 * v - 1.0))
