@@ -448,13 +448,16 @@ fn dot3_agrees_with_integer_arithmetic_even_under_cancellation() {
         }
         let a = Vector3::new(m1 as f64, m2 as f64, m3 as f64) * 2f64.powi(-20);
         let b = Vector3::new(n1 as f64, n2 as f64, n3 as f64) * 2f64.powi(-25);
-        for (scale_a, scale_b) in [(0, 0), (600, -700), (-500, -400)] {
+        // The last scale makes every product underflow (about 2⁻¹¹⁰⁰): the sign must
+        // still be exact, and the value within the spec or a few subnormal units.
+        for (scale_a, scale_b) in [(0, 0), (600, -700), (-500, -400), (-560, -560)] {
             let (sa, sb) = (a * 2f64.powi(scale_a), b * 2f64.powi(scale_b));
             let (sign, value) = dot3(sa, sb);
             assert_eq!(sign, Sign::of(exact as f64), "{sa:?} {sb:?}");
-            let want = exact as f64 * 2f64.powi(-45 + scale_a + scale_b);
+            let want = exact as f64 * 2f64.powi(-45 + scale_a) * 2f64.powi(scale_b);
+            let subnormal_units = 4.0 * f64::from_bits(1);
             assert!(
-                (value - want).abs() <= (spec + 4.0 * EPSILON) * want.abs(),
+                (value - want).abs() <= (spec + 4.0 * EPSILON) * want.abs() + subnormal_units,
                 "{value:e} vs {want:e}"
             );
             let (neg, neg_value) = dot3(-sa, sb);
