@@ -3,9 +3,10 @@
 
 use nalgebra::{Point2, Vector2};
 use trigrasp_core::{
-    check_grasp_range, critical_half_angle_deg, critical_half_angle_deg_reference, paper_test,
-    wrench_test, wrench_verdict, wrench_verdicts, Contact, Friction, Grasp, GraspRangeError,
-    Polygon, PolygonError, Verdict, MAX_PROBED_HALF_ANGLE_DEG,
+    check_grasp_range, critical_half_angle_deg, critical_half_angle_deg_reference, paper_measure,
+    paper_test, wrench_test, wrench_verdict, wrench_verdicts, CandidatePoint, Contact, Friction,
+    Grasp, GraspRangeError, Polygon, PolygonError, Verdict, MAX_CANDIDATE_COORDINATE,
+    MAX_PROBED_HALF_ANGLE_DEG,
 };
 
 const H: f64 = 2.598076211353316;
@@ -201,6 +202,38 @@ fn nearly_parallel_cone_edges_keep_the_verdict() {
             (Verdict::ForceClosure, Verdict::ForceClosure),
             "tilt {tilt}"
         );
+    }
+}
+
+#[test]
+fn crossings_beyond_the_doubles_are_drawn_at_max_candidate_coordinate() {
+    // Fig. 8(a) turned on its side, with cones of 1e-300° and 1e-305°: the upper
+    // contact's normal is tilted by 1e-10 of the cone's sine, so its edges and the lower
+    // contact's cross 1e312 and more away, beyond the doubles. The crossing is drawn on its
+    // line at MAX_CANDIDATE_COORDINATE, so the trace and α stay finite.
+    for a in [1e-300f64, 1e-305] {
+        let tilt = a.to_radians().sin() * 1e-10;
+        let g = Grasp::new(
+            [
+                c(0.0, 1.5, 1.0, 0.0),
+                c(0.0, 4.5, 1.0, tilt),
+                c(H, 3.0, -1.0, 0.0),
+            ],
+            deg(a),
+        );
+        assert!(check_grasp_range(&g).is_ok());
+        let out = paper_test(&g);
+        assert_eq!(out.verdict, Verdict::ForceClosure, "{a}°");
+        let mut far = 0.0f64;
+        for cand in out.trace.candidates.unwrap() {
+            if let CandidatePoint::At(p) = cand.point {
+                assert!(p.x.is_finite() && p.y.is_finite(), "{a}°: {p:?}");
+                far = far.max(p.coords.amax());
+            }
+        }
+        assert!((MAX_CANDIDATE_COORDINATE..=2.0 * MAX_CANDIDATE_COORDINATE).contains(&far));
+        let alpha = paper_measure(&g, &out).alpha_deg;
+        assert!(alpha.is_finite() && alpha >= 0.0, "{a}°: α {alpha}");
     }
 }
 
