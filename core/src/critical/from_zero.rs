@@ -91,6 +91,21 @@ mod tests {
     use super::super::reference::cubic_roots;
     use super::*;
 
+    /// Whether [`no_cut_up_to`] certifies `c` for `tau0`, and whether the reference's
+    /// root search takes a root in `(0, tau0]` from it; both at once fails the test.
+    fn certified_and_small(c: [f64; 4], tau0: f64) -> (bool, bool) {
+        let mut roots = [0.0; 3];
+        let found = cubic_roots(c, &mut roots);
+        let small = roots[..found].iter().any(|&t| t > 0.0 && t <= tau0);
+        let certified = no_cut_up_to(&c, tau0);
+        assert!(
+            !(certified && small),
+            "τ0 {tau0:e}, {c:?}: {:?}",
+            &roots[..found]
+        );
+        (certified, small)
+    }
+
     /// Against the reference's own root search: a certified cubic has no root it takes
     /// in `(0, τ0]`, on cubics built to have roots near and below τ0 (and noise
     /// coefficients like those of same-finger triples rounded in the grasp frame).
@@ -123,15 +138,9 @@ mod tests {
                 2 => c[3] = 1e-17 * next(),
                 _ => {}
             }
-            let mut roots = [0.0; 3];
-            let found = cubic_roots(c, &mut roots);
-            let small = roots[..found].iter().any(|&t| t > 0.0 && t <= CUT_FREE_TAU);
-            if no_cut_up_to(&c, CUT_FREE_TAU) {
-                certified += 1;
-                assert!(!small, "{c:?}: {:?}", &roots[..found]);
-            } else if small {
-                refused_with_a_small_root += 1;
-            }
+            let (ok, small) = certified_and_small(c, CUT_FREE_TAU);
+            certified += ok as u32;
+            refused_with_a_small_root += (!ok && small) as u32;
         }
         assert!(
             certified > 50_000 && refused_with_a_small_root > 5_000,
@@ -174,15 +183,9 @@ mod tests {
             let rest = ((c[3].abs() * tau0 + c[2].abs()) * tau0 + c[1].abs()) * tau0;
             let ulps = (24.0 * unit()).floor();
             c[0] = sign * rest * (1.0 + ulps * f64::EPSILON);
-            let mut roots = [0.0; 3];
-            let found = cubic_roots(c, &mut roots);
-            let small = roots[..found].iter().any(|&t| t > 0.0 && t <= tau0);
-            if no_cut_up_to(&c, tau0) {
-                certified += 1;
-                assert!(!small, "τ0 {tau0:e}, {c:?}: {:?}", &roots[..found]);
-            } else if small {
-                small_roots += 1;
-            }
+            let (ok, small) = certified_and_small(c, tau0);
+            certified += ok as u32;
+            small_roots += (!ok && small) as u32;
         }
         assert!(
             certified > 100_000 && small_roots > 2_000,
