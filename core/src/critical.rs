@@ -28,6 +28,13 @@ pub const MAX_PROBED_HALF_ANGLE_DEG: f64 = 90.0 - 1e-9;
 pub const VERIFY_STEP_DEG: f64 = 1e-7;
 
 /// The bracket width at which the bisection fallback stops, degrees.
+///
+/// A choice of speed, not of the answer: the last step moves the answer from wherever the
+/// bisection stops to the exact test's own decision, by doubling steps in units in the
+/// last place, so a wider bracket costs more of those probes and a narrower one more
+/// bisection probes. (Within the few units in the last place of a root where the exact
+/// verdict can flip, the transition found may depend on the start; see
+/// [`critical_half_angle_deg`].)
 pub const FALLBACK_TOLERANCE_DEG: f64 = 1e-10;
 
 /// The exact critical friction half-angle, degrees: the infimum half-angle in (0°, 90°)
