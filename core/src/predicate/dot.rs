@@ -39,8 +39,9 @@ const DOT3_MIN: f64 = 1e-270;
 ///
 /// Edge cases: zero when a vector is zero or the vectors are orthogonal (exactly). The
 /// exact path is exact when, after the scaling, no non-zero product is below
-/// [`TWO_PRODUCT_MIN`] (components within 1e-135 of their vector's largest, which is far
-/// beyond what the grasps of this crate produce); inputs must be finite.
+/// [`TWO_PRODUCT_MIN`](super::TWO_PRODUCT_MIN) (components within 1e-135 of their
+/// vector's largest, which is far beyond what the grasps of this crate produce); inputs
+/// must be finite.
 #[inline]
 pub(crate) fn dot3(a: Vector3<f64>, b: Vector3<f64>) -> (Sign, f64) {
     // When accurate, dot ≠ 0 and its bound is finite (at most |dot|·2⁻⁴⁵).
