@@ -96,8 +96,7 @@ pub(crate) mod tests {
     /// 100,000 grasps for the compiled copies' tests: even ones on the paper's trapezoid
     /// at 10°, odd ones free in the unit square at a half-angle uniform in `degrees`.
     pub(crate) fn grasps(seed: u64, (lo, hi): (f64, f64)) -> Vec<Grasp> {
-        let mut uniform = crate::predicate::tests::stream(seed);
-        let mut next = || (uniform() + 1.0) / 2.0;
+        let mut next = crate::predicate::tests::unit_stream(seed);
         let t = paper_trapezoid();
         (0..100_000)
             .map(|n| {

@@ -236,8 +236,7 @@ mod tests {
     /// the same answer; and the shortcut answers for most grasps.
     #[test]
     fn the_bracketed_guess_finds_the_full_searchs_roots() {
-        let mut next = crate::predicate::tests::stream(0x6a09_e667_f3bc_c909);
-        let mut u = move || (next() + 1.0) / 2.0;
+        let mut u = crate::predicate::tests::unit_stream(0x6a09_e667_f3bc_c909);
         let trapezoid = paper_trapezoid();
         let regular: Vec<(usize, Polygon)> = [3, 4, 5, 6, 8]
             .map(|n| {

@@ -156,8 +156,7 @@ mod tests {
     /// not reached. Certifying `c0 = R` (`>=`), or summing `R` in another order, fails.
     #[test]
     fn cubics_on_the_certificates_edge_keep_their_roots_above_tau0() {
-        let mut next = crate::predicate::tests::stream(0x0bad_cafe_f00d_0002);
-        let mut unit = || (next() + 1.0) / 2.0;
+        let mut unit = crate::predicate::tests::unit_stream(0x0bad_cafe_f00d_0002);
         let (mut certified, mut small_roots) = (0, 0);
         for n in 0..200_000 {
             let tau0 = if n % 2 == 0 {

@@ -280,8 +280,7 @@ pub(super) mod tests {
         seed: u64,
         n: usize,
     ) -> impl Iterator<Item = Grasp> {
-        let mut uniform = crate::predicate::tests::stream(seed);
-        let mut next = move || (uniform() + 1.0) / 2.0;
+        let mut next = crate::predicate::tests::unit_stream(seed);
         let t = paper_trapezoid();
         (0..n).map(move |n| {
             let c = [(); 3].map(|_| {

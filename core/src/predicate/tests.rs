@@ -12,6 +12,12 @@ pub(crate) fn stream(seed: u64) -> impl FnMut() -> f64 {
     }
 }
 
+/// [`stream`] mapped to `[0, 1)`: `(x + 1) / 2` of each draw.
+pub(crate) fn unit_stream(seed: u64) -> impl FnMut() -> f64 {
+    let mut next = stream(seed);
+    move || (next() + 1.0) / 2.0
+}
+
 #[test]
 fn side_matches_the_cross_product_on_easy_values() {
     let p = Point2::new(3.0, 1.0);

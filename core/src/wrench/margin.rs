@@ -151,8 +151,7 @@ mod tests {
     /// diagonal normals (exact zeros and parallel wrenches), grasps with two contacts at
     /// one point, free grasps far from the origin, at half-angles from 1e-15° to 89.9°.
     fn grasps(n: usize) -> Vec<Grasp> {
-        let mut uniform = crate::predicate::tests::stream(19);
-        let mut r = move || (uniform() + 1.0) / 2.0;
+        let mut r = crate::predicate::tests::unit_stream(19);
         let t = paper_trapezoid();
         let angles = [1e-15, 1e-6, 0.5, 10.0, 30.0, 45.0, 60.0, 89.9];
         let normals = [
