@@ -155,6 +155,12 @@ fn a_small_run_writes_a_csv_a_summary_and_a_chart_that_agree() {
         j["below_capacity_fraction"].as_f64().unwrap(),
         below as f64 / 18.0
     );
+    let above = ratios.iter().filter(|&&r| r > 1.1).count();
+    assert_eq!(j["above_capacity"], above);
+    assert_eq!(
+        j["above_capacity_fraction"].as_f64().unwrap(),
+        above as f64 / 18.0
+    );
     let caps: Vec<f64> = rows.iter().map(|r| num(r, "capacity")).collect();
     let breaks: Vec<f64> = rows.iter().map(|r| num(r, "breaking_load")).collect();
     assert_eq!(

@@ -338,3 +338,6 @@ impl CalibrateSummary {
         s
     }
 }
+
+#[cfg(test)]
+mod tests;
