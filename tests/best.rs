@@ -145,6 +145,35 @@ fn the_region_objective_is_certified_and_no_smaller_than_the_epsilon_grasps_regi
 }
 
 #[test]
+fn an_optimum_at_an_edges_end_stays_a_millionth_of_the_edge_inside_it() {
+    // On a long thin rectangle the largest regions put two fingers on a short edge as
+    // far apart as they go: the search stops at EDGE_MARGIN (1e-6 of the edge) from its
+    // ends, where a contact still has its edge's normal. At the vertex itself it would
+    // have none, and the grasp could not be read back.
+    let sc = Scenario::parse(
+        "name = \"rect\"\n[object]\nvertices = [[0.0, 0.0], [10.0, 0.0], [10.0, 1.0], [0.0, 1.0]]\n[friction]\nhalf_angle_deg = 30.0\n",
+        "rect.toml",
+    )
+    .unwrap();
+    let r = run_best(&sc, Objective::Region);
+    let g = r.grasp.as_ref().expect("a grasp");
+    let ends = g
+        .parameters
+        .iter()
+        .filter(|&&u| u == 1e-6 || u == 1.0 - 1e-6);
+    assert!(ends.count() >= 2, "{g:?}");
+    for (i, &u) in g.parameters.iter().enumerate() {
+        assert!((1e-6..=1.0 - 1e-6).contains(&u), "{g:?}");
+        let c = sc.polygon.contact_at_point(Point2::from(g.contacts[i]));
+        assert_eq!(
+            c.unwrap().normal,
+            sc.polygon.inward_normal(g.edges[i]),
+            "{g:?}"
+        );
+    }
+}
+
+#[test]
 fn the_p_fc_objective_beats_the_epsilon_grasp_on_common_noise() {
     let sc = load("paper-trapezoid");
     let noise = trigrasp::evaluate::RobustnessConfig {
