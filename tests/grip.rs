@@ -1,8 +1,9 @@
 //! The simulation's grip and the capacity tally: the squeeze balances exactly the
-//! force-closure grasps, the simulated breaking load is the bounded-force capacity, a
-//! finger that would touch a second edge is not simulated, the `--json` tally adds up,
-//! the refined time step changes no escape wrench and no preload, and bad flags are
-//! refused naming the flag.
+//! force-closure grasps (none at its critical half-angle), the simulated breaking load is
+//! the bounded-force capacity (with soft contacts too, through the force tracking), a
+//! finger that would touch a second edge is not simulated and one that slides onto it is
+//! an extra contact, the `--json` tally adds up, the refined time step changes no escape
+//! wrench and no preload, and bad flags are refused naming the flag.
 //!
 //! Sizes are bounded: the whole file runs in a few seconds in release.
 
@@ -19,7 +20,8 @@ use trigrasp::{
     campaign::validate::plan_wrenches, campaign::validate::WrenchPlan, grasps::random_grasp,
 };
 use trigrasp_core::{
-    paper_trapezoid, wrench_verdict, Friction, Grasp, Polygon, Verdict, WrenchCapacity,
+    critical_half_angle_deg, paper_trapezoid, wrench_verdict, Friction, Grasp, Polygon, Verdict,
+    WrenchCapacity,
 };
 
 fn run(args: &[&str]) -> Output {
@@ -94,6 +96,34 @@ fn the_squeeze_balances_strictly_inside_the_cones_exactly_for_force_closure() {
 }
 
 #[test]
+fn grasps_at_their_critical_half_angle_get_no_balanced_squeeze() {
+    // At its critical half-angle a grasp is at most marginal (the exact test says it
+    // does not close there): the squeeze's true margin is 0, and what the LP's
+    // tolerances make of it must not count as a balanced squeeze (MIN_SQUEEZE_MARGIN).
+    let p = paper_trapezoid();
+    let (o, rho) = (p.centroid(), characteristic_length(&p));
+    let f = Friction::from_half_angle_deg(10.0).unwrap();
+    let mut checked = 0;
+    for i in 0..300 {
+        let g = random_grasp(&p, f, 11, i);
+        let c = critical_half_angle_deg(&g);
+        if !(c.is_finite() && c > 0.0) {
+            continue;
+        }
+        let at = g.with_friction(Friction::from_half_angle_deg(c).unwrap());
+        assert_ne!(
+            wrench_verdict(&at),
+            Verdict::ForceClosure,
+            "grasp {i} at {c}°"
+        );
+        let s = ForceDistribution::squeeze(&at, o, rho);
+        assert!(!s.balanced(), "grasp {i} at {c}°: {s:?}");
+        checked += 1;
+    }
+    assert!(checked > 100, "{checked}");
+}
+
+#[test]
 fn the_balancing_forces_exist_exactly_below_the_per_finger_capacity() {
     // The grip's controller (an LP) and the capacity (ray–polytope, in the core) are
     // independent: at 0.95 of the capacity the LP balances the load inside the cones
@@ -145,9 +175,38 @@ fn breaking_ratio(p: &Polygon, g: &Grasp, dir: Vector3<f64>, cap: f64, config: &
 
 #[test]
 fn the_simulated_breaking_load_is_the_per_finger_capacity() {
+    let config = SimConfig::default();
+    let ratios = breaking_ratios(&config);
+    for &(i, r) in &ratios {
+        assert!(
+            (0.9..=1.1).contains(&r),
+            "grasp {i}: breaking load {r} x capacity"
+        );
+    }
+}
+
+/// At 30 Hz the contacts are soft, and the fingers' feed-forward alone (its contact
+/// compliance an estimate) presses less than planned: the integral trim of
+/// `FORCE_TRACKING_GAIN` corrects it. Measured on these 27 pairs: the median breaking load
+/// 0.93 of the capacity with the trim, 0.76 without it (at the default 240 Hz, 1.01 either
+/// way).
+#[test]
+fn soft_contacts_break_near_the_capacity_through_the_force_tracking() {
+    let config = SimConfig {
+        contact_frequency_hz: 30.0,
+        ..SimConfig::default()
+    };
+    let mut ratios: Vec<f64> = breaking_ratios(&config).iter().map(|p| p.1).collect();
+    ratios.sort_by(f64::total_cmp);
+    let median = ratios[ratios.len() / 2];
+    assert!(median >= 0.85, "median {median}: {ratios:?}");
+}
+
+/// Breaking loads over capacities of the trapezoid's first force-closure grasps at 10°,
+/// along three directions, where the capacity is at least 5% of the force limit.
+fn breaking_ratios(config: &SimConfig) -> Vec<(u64, f64)> {
     let p = paper_trapezoid();
     let f = Friction::from_half_angle_deg(10.0).unwrap();
-    let config = SimConfig::default();
     let frame = trigrasp_core::TorqueFrame {
         reference: p.centroid(),
         scale: characteristic_length(&p),
@@ -174,16 +233,11 @@ fn the_simulated_breaking_load_is_the_per_finger_capacity() {
             if cap < 0.05 * config.force_limit(frame.scale) {
                 continue;
             }
-            ratios.push((i, breaking_ratio(&p, &g, d, cap, &config)));
+            ratios.push((i, breaking_ratio(&p, &g, d, cap, config)));
         }
     }
     assert!(ratios.len() >= 12, "{ratios:?}");
-    for &(i, r) in &ratios {
-        assert!(
-            (0.9..=1.1).contains(&r),
-            "grasp {i}: breaking load {r} x capacity"
-        );
-    }
+    ratios
 }
 
 #[test]
@@ -512,4 +566,47 @@ fn a_scene_outside_the_simulated_size_range_is_refused_before_any_output() {
             assert!(!out.exists());
         }
     }
+}
+
+#[test]
+fn a_finger_that_slides_onto_another_edge_is_an_extra_contact_and_no_held_trial_has_one() {
+    // Grasp 10 of the triangle's stream slips while settling, and a finger ends on a
+    // second feature of the object, its solver normal far from its own edge's; its rows
+    // carry the settle phase's count. No trial that held on the triangle has one (none
+    // of the 391 held trials of its first 300 grasps).
+    let dir = TempDir::new().unwrap();
+    let out = dir.path().join("v");
+    let o = run(&[
+        "validate",
+        &scenario("triangle"),
+        "--grasps",
+        "40",
+        "--output",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let mut r = csv::Reader::from_path(out.join("trials.csv")).unwrap();
+    let h = r.headers().unwrap().clone();
+    let col = |name: &str| h.iter().position(|c| c == name).unwrap();
+    let (id, outcome, extra) = (col("grasp_id"), col("outcome"), col("extra_contacts"));
+    let (mut tenth, mut held) = (0, 0);
+    for rec in r.records() {
+        let rec = rec.unwrap();
+        let n: u32 = rec[extra].parse().unwrap();
+        if &rec[id] == "10" {
+            assert_eq!(&rec[outcome], "slipped_settling", "{rec:?}");
+            assert!(n >= 1, "{rec:?}");
+            tenth += 1;
+        }
+        if &rec[outcome] == "held" {
+            assert_eq!(n, 0, "{rec:?}");
+            held += 1;
+        }
+    }
+    assert!(tenth > 0 && held > 20, "{tenth} {held}");
 }
