@@ -69,6 +69,22 @@ impl Motion {
     }
 
     /// Whether every finger force lies in its friction cone (with [`CONE_SLACK`]).
+    ///
+    /// Edge cases: a finger with no force is in its cone; one with a tangential force and
+    /// no normal one is not.
+    ///
+    /// ```
+    /// use trigrasp::sim::{FingerForce, Motion};
+    /// let f = |normal: f64, tangent: f64| FingerForce { normal, tangent, extra_contacts: 0 };
+    /// let m = |t: f64| Motion {
+    ///     displacement: 0.0, rotation: 0.0, steps: 1,
+    ///     forces: [f(2.0, 0.5 * t), f(1.0, 0.0), f(0.0, 0.0)],
+    /// };
+    /// // mu = 0.25: the first finger's cone edge is |t| = 0.5; the slack is a millionth.
+    /// assert!(m(1.0 + 1e-7).in_cones(0.25));
+    /// assert!(!m(1.0 + 1e-5).in_cones(0.25));
+    /// assert!(!Motion { forces: [f(0.0, 1e-300), f(1.0, 0.0), f(1.0, 0.0)], ..m(0.0) }.in_cones(0.25));
+    /// ```
     pub fn in_cones(&self, mu: f64) -> bool {
         self.cone_ratio(mu) <= 1.0 + CONE_SLACK
     }
