@@ -315,6 +315,25 @@ fn the_json_tally_adds_up_and_disagreements_are_only_true_ones() {
         }
     }
     assert_eq!(wrong, n("hold_slipped") + n("slip_held"));
+    // The force-closure grasps in deciles of margin: ten bins once there are ten such
+    // grasps, a grasp apart in size, lowest margins first; the others in one bin.
+    let bins = v["by_margin"].as_array().unwrap();
+    let g = |b: &serde_json::Value, k: &str| b[k].as_u64().unwrap();
+    let sizes: Vec<u64> = bins.iter().map(|b| g(b, "grasps")).collect();
+    let fc: u64 = sizes.iter().sum();
+    assert!(fc >= 10 && bins.len() == 10, "{sizes:?}");
+    assert_eq!(fc + g(&v["nonfc"], "grasps"), 120);
+    assert_eq!(g(&v["nonfc"], "force_closure"), 0);
+    assert!(
+        sizes.iter().max().unwrap() - sizes.iter().min().unwrap() <= 1,
+        "{sizes:?}"
+    );
+    let m = |b: &serde_json::Value, k: &str| b[k].as_f64().unwrap();
+    for (k, b) in bins.iter().enumerate() {
+        assert_eq!(g(b, "force_closure"), g(b, "grasps"));
+        assert!(m(b, "lo") <= m(b, "hi"));
+        assert!(k == 0 || m(&bins[k - 1], "hi") <= m(b, "lo"));
+    }
     // One disagreement file (and its picture) per grasp with a true disagreement.
     let files = std::fs::read_dir(out.join("disagreements"))
         .map(|d| d.count())
