@@ -32,12 +32,17 @@ fn sample_with_zero_sigma_writes_the_verdict() {
     }
 }
 
-const BAD: [(&str, &str, &str); 5] = [
+/// Bad values, the last of each flag just above its documented bound: a placement σ of
+/// at most 1000 ρ, a friction σ of at most 90°, at most 2^20 samples.
+const BAD: [(&str, &str, &str); 8] = [
     ("--placement-sigma", "-1", "--placement-sigma"),
     ("--placement-sigma", "NaN", "--placement-sigma"),
+    ("--placement-sigma", "1000.001", "--placement-sigma"),
     ("--friction-sigma", "inf", "--friction-sigma"),
+    ("--friction-sigma", "90.001", "--friction-sigma"),
     ("--robust-samples", "0", "--robust-samples"),
     ("--robust-samples", "-3", "--robust-samples"),
+    ("--robust-samples", "1048577", "--robust-samples"),
 ];
 
 /// Each bad value: exit 2, a one-line error naming the flag, no output file, for
@@ -121,6 +126,23 @@ fn bad_noise_flags_exit_2_naming_the_flag_and_write_nothing() {
     );
     fails_with(&["check", s(&trapezoid), "--seed", "9"], "--seed");
     assert!(!out.exists());
+    // The bounds themselves are standard deviations.
+    ok(&[
+        "analyze",
+        "--input",
+        s(&input),
+        "--output",
+        s(&out),
+        "--scenario",
+        s(&trapezoid),
+        "--placement-sigma",
+        "1000",
+        "--friction-sigma",
+        "90",
+        "--robust-samples",
+        "4",
+    ]);
+    assert!(out.exists());
 }
 
 /// Same seed, same bytes; 1 and 2 threads identical; two shards merge to the whole run;
