@@ -38,14 +38,28 @@ fn scenario(name: &str) -> String {
         .into_owned()
 }
 
-fn json(out: &Output) -> serde_json::Value {
+fn assert_ok(out: &Output) {
     assert_eq!(
         out.status.code(),
         Some(0),
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
+}
+
+fn json(out: &Output) -> serde_json::Value {
+    assert_ok(out);
     serde_json::from_slice(&out.stdout).expect("JSON on stdout")
+}
+
+/// The rows of a CSV file, and the index of a column by its name.
+fn csv_rows(path: &Path) -> (Vec<csv::StringRecord>, impl Fn(&str) -> usize) {
+    let mut r = csv::Reader::from_path(path).unwrap();
+    let h = r.headers().unwrap().clone();
+    let rows = r.records().map(|row| row.unwrap()).collect();
+    (rows, move |name: &str| {
+        h.iter().position(|c| c == name).unwrap()
+    })
 }
 
 /// The contact forces of a distribution, summed as a wrench `(f, τ/ρ)` about `o`.
@@ -299,14 +313,11 @@ fn the_json_tally_adds_up_and_disagreements_are_only_true_ones() {
         assert!(c["per_grasp"][k].as_u64().is_some(), "{k}");
     }
     // The trials' CSV says the same, trial by trial.
-    let mut r = csv::Reader::from_path(out.join("trials.csv")).unwrap();
-    let h = r.headers().unwrap().clone();
-    let col = |name: &str| h.iter().position(|c| c == name).unwrap();
+    let (rows, col) = csv_rows(&out.join("trials.csv"));
     let (agrees, pred) = (col("capacity_agrees"), col("capacity_prediction"));
     let (old_agrees, outcome) = (col("agrees"), col("outcome"));
     let mut wrong = 0;
-    for row in r.records() {
-        let row = row.unwrap();
+    for row in &rows {
         wrong += u64::from(&row[agrees] == "false");
         assert!(["hold", "slip", "borderline"].contains(&&row[pred]));
         // A trial that was never simulated agrees or disagrees with nothing.
@@ -367,13 +378,10 @@ fn at_dt_1_960_with_16_substeps_no_escape_wrench_holds_and_no_preload_collapses(
         "--json",
     ]));
     assert_eq!(v["sim_error_grasps"].as_u64(), Some(0));
-    let mut r = csv::Reader::from_path(out.join("trials.csv")).unwrap();
-    let h = r.headers().unwrap().clone();
-    let col = |name: &str| h.iter().position(|c| c == name).unwrap();
+    let (rows, col) = csv_rows(&out.join("trials.csv"));
     let (kind, outcome) = (col("kind"), col("outcome"));
     let mut escapes = 0;
-    for row in r.records() {
-        let row = row.unwrap();
+    for row in &rows {
         if &row[kind] == "escape" {
             escapes += 1;
             assert!(!["held", "shifted"].contains(&&row[outcome]), "{row:?}");
@@ -383,12 +391,9 @@ fn at_dt_1_960_with_16_substeps_no_escape_wrench_holds_and_no_preload_collapses(
     // Every grasp that settled presses with at least half its commanded squeeze: the
     // largest commanded force is half of F, so the mean is at least F/12.
     let f = SimConfig::default().force_limit(characteristic_length(&paper_trapezoid()));
-    let mut g = csv::Reader::from_path(out.join("grasps.csv")).unwrap();
-    let h = g.headers().unwrap().clone();
-    let col = |name: &str| h.iter().position(|c| c == name).unwrap();
+    let (rows, col) = csv_rows(&out.join("grasps.csv"));
     let (sim, mean) = (col("sim"), col("mean_normal_force"));
-    for row in g.records() {
-        let row = row.unwrap();
+    for row in &rows {
         if ["held", "slipped"].contains(&&row[sim]) {
             let m: f64 = row[mean].parse().unwrap();
             assert!(m >= f / 12.0, "{row:?}");
@@ -418,28 +423,19 @@ fn trial_outcomes(
         "--wrenches",
         "16",
     ];
-    let status = run(&[
+    assert_ok(&run(&[
         &args[..],
         &["--load-ratio", "0.1", "--output", out.to_str().unwrap()],
     ]
-    .concat());
-    assert_eq!(
-        status.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&status.stderr)
-    );
-    let mut r = csv::Reader::from_path(out.join("trials.csv")).unwrap();
-    let h = r.headers().unwrap().clone();
-    let col = |name: &str| h.iter().position(|c| c == name).unwrap();
+    .concat()));
+    let (rows, col) = csv_rows(&out.join("trials.csv"));
     let (g, t, o, p) = (
         col("grasp_id"),
         col("trial"),
         col("outcome"),
         col("capacity_prediction"),
     );
-    r.records()
-        .map(|row| row.unwrap())
+    rows.into_iter()
         .filter(|row| !["slipped_settling", "sim_error"].contains(&&row[o]))
         .map(|row| {
             let held = ["held", "shifted"].contains(&&row[o]);
@@ -595,27 +591,18 @@ fn a_finger_that_slides_onto_another_edge_is_an_extra_contact_and_no_held_trial_
     // of the 391 held trials of its first 300 grasps).
     let dir = TempDir::new().unwrap();
     let out = dir.path().join("v");
-    let o = run(&[
+    assert_ok(&run(&[
         "validate",
         &scenario("triangle"),
         "--grasps",
         "40",
         "--output",
         out.to_str().unwrap(),
-    ]);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    let mut r = csv::Reader::from_path(out.join("trials.csv")).unwrap();
-    let h = r.headers().unwrap().clone();
-    let col = |name: &str| h.iter().position(|c| c == name).unwrap();
+    ]));
+    let (rows, col) = csv_rows(&out.join("trials.csv"));
     let (id, outcome, extra) = (col("grasp_id"), col("outcome"), col("extra_contacts"));
     let (mut tenth, mut held) = (0, 0);
-    for rec in r.records() {
-        let rec = rec.unwrap();
+    for rec in &rows {
         let n: u32 = rec[extra].parse().unwrap();
         if &rec[id] == "10" {
             assert_eq!(&rec[outcome], "slipped_settling", "{rec:?}");
