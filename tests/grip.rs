@@ -7,9 +7,11 @@
 //!
 //! Sizes are bounded: the whole file runs in a few seconds in release.
 
-use std::path::Path;
-use std::process::{Command, Output};
+mod common;
 
+use std::path::Path;
+
+use common::{ok, read_csv, run};
 use nalgebra::{Point2, Vector2, Vector3};
 use rapier2d_f64::prelude::PhysicsPipeline;
 use tempfile::TempDir;
@@ -24,13 +26,6 @@ use trigrasp_core::{
     WrenchCapacity,
 };
 
-fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_trigrasp"))
-        .args(args)
-        .output()
-        .expect("trigrasp runs")
-}
-
 fn scenario(name: &str) -> String {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join(format!("scenarios/{name}.toml"))
@@ -38,27 +33,16 @@ fn scenario(name: &str) -> String {
         .into_owned()
 }
 
-fn assert_ok(out: &Output) {
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+/// Runs the binary with `args`, which must succeed, and parses its standard output.
+fn json(args: &[&str]) -> serde_json::Value {
+    serde_json::from_str(&ok(args)).expect("JSON on stdout")
 }
 
-fn json(out: &Output) -> serde_json::Value {
-    assert_ok(out);
-    serde_json::from_slice(&out.stdout).expect("JSON on stdout")
-}
-
-/// The rows of a CSV file, and the index of a column by its name.
-fn csv_rows(path: &Path) -> (Vec<csv::StringRecord>, impl Fn(&str) -> usize) {
-    let mut r = csv::Reader::from_path(path).unwrap();
-    let h = r.headers().unwrap().clone();
-    let rows = r.records().map(|row| row.unwrap()).collect();
+/// The rows of a CSV file ([`read_csv`]), and the index of a column by its name.
+fn csv_rows(path: &Path) -> (Vec<Vec<String>>, impl Fn(&str) -> usize) {
+    let (header, rows) = read_csv(path);
     (rows, move |name: &str| {
-        h.iter().position(|c| c == name).unwrap()
+        header.iter().position(|h| h == name).unwrap()
     })
 }
 
@@ -279,7 +263,7 @@ fn a_finger_that_would_touch_a_second_edge_is_not_simulated() {
 fn the_json_tally_adds_up_and_disagreements_are_only_true_ones() {
     let t = TempDir::new().unwrap();
     let out = t.path().join("v");
-    let v = json(&run(&[
+    let v = json(&[
         "validate",
         &scenario("paper-trapezoid"),
         "--grasps",
@@ -291,7 +275,7 @@ fn the_json_tally_adds_up_and_disagreements_are_only_true_ones() {
         "--output",
         out.to_str().unwrap(),
         "--json",
-    ]));
+    ]);
     let c = &v["methods"]["capacity"];
     let t_ = &c["per_trial"];
     let n = |k: &str| t_[k].as_u64().unwrap();
@@ -319,10 +303,14 @@ fn the_json_tally_adds_up_and_disagreements_are_only_true_ones() {
     let mut wrong = 0;
     for row in &rows {
         wrong += u64::from(&row[agrees] == "false");
-        assert!(["hold", "slip", "borderline"].contains(&&row[pred]));
+        assert!(["hold", "slip", "borderline"].contains(&row[pred].as_str()));
         // A trial that was never simulated agrees or disagrees with nothing.
-        if ["slipped_settling", "sim_error"].contains(&&row[outcome]) {
-            assert_eq!((&row[agrees], &row[old_agrees]), ("", ""), "{row:?}");
+        if ["slipped_settling", "sim_error"].contains(&row[outcome].as_str()) {
+            assert_eq!(
+                (row[agrees].as_str(), row[old_agrees].as_str()),
+                ("", ""),
+                "{row:?}"
+            );
         }
     }
     assert_eq!(wrong, n("hold_slipped") + n("slip_held"));
@@ -366,7 +354,7 @@ fn at_dt_1_960_with_16_substeps_no_escape_wrench_holds_and_no_preload_collapses(
     );
     std::fs::write(&s, text).unwrap();
     let out = t.path().join("v");
-    let v = json(&run(&[
+    let v = json(&[
         "validate",
         s.to_str().unwrap(),
         "--grasps",
@@ -376,7 +364,7 @@ fn at_dt_1_960_with_16_substeps_no_escape_wrench_holds_and_no_preload_collapses(
         "--output",
         out.to_str().unwrap(),
         "--json",
-    ]));
+    ]);
     assert_eq!(v["sim_error_grasps"].as_u64(), Some(0));
     let (rows, col) = csv_rows(&out.join("trials.csv"));
     let (kind, outcome) = (col("kind"), col("outcome"));
@@ -384,7 +372,10 @@ fn at_dt_1_960_with_16_substeps_no_escape_wrench_holds_and_no_preload_collapses(
     for row in &rows {
         if &row[kind] == "escape" {
             escapes += 1;
-            assert!(!["held", "shifted"].contains(&&row[outcome]), "{row:?}");
+            assert!(
+                !["held", "shifted"].contains(&row[outcome].as_str()),
+                "{row:?}"
+            );
         }
     }
     assert!(escapes > 50, "{escapes}");
@@ -394,7 +385,7 @@ fn at_dt_1_960_with_16_substeps_no_escape_wrench_holds_and_no_preload_collapses(
     let (rows, col) = csv_rows(&out.join("grasps.csv"));
     let (sim, mean) = (col("sim"), col("mean_normal_force"));
     for row in &rows {
-        if ["held", "slipped"].contains(&&row[sim]) {
+        if ["held", "slipped"].contains(&row[sim].as_str()) {
             let m: f64 = row[mean].parse().unwrap();
             assert!(m >= f / 12.0, "{row:?}");
         }
@@ -423,11 +414,11 @@ fn trial_outcomes(
         "--wrenches",
         "16",
     ];
-    assert_ok(&run(&[
+    ok(&[
         &args[..],
         &["--load-ratio", "0.1", "--output", out.to_str().unwrap()],
     ]
-    .concat()));
+    .concat());
     let (rows, col) = csv_rows(&out.join("trials.csv"));
     let (g, t, o, p) = (
         col("grasp_id"),
@@ -436,9 +427,9 @@ fn trial_outcomes(
         col("capacity_prediction"),
     );
     rows.into_iter()
-        .filter(|row| !["slipped_settling", "sim_error"].contains(&&row[o]))
+        .filter(|row| !["slipped_settling", "sim_error"].contains(&row[o].as_str()))
         .map(|row| {
-            let held = ["held", "shifted"].contains(&&row[o]);
+            let held = ["held", "shifted"].contains(&row[o].as_str());
             (
                 (row[g].to_string(), row[t].to_string()),
                 (held, row[p].to_string()),
@@ -482,7 +473,7 @@ fn one_substep_changes_few_outcomes_against_four() {
 
 #[test]
 fn convergence_reports_the_flips_of_a_refined_step() {
-    let v = json(&run(&[
+    let v = json(&[
         "validate",
         &scenario("paper-trapezoid"),
         "--grasps",
@@ -491,7 +482,7 @@ fn convergence_reports_the_flips_of_a_refined_step() {
         "4",
         "--convergence",
         "--json",
-    ]));
+    ]);
     let c = &v["convergence"];
     assert_eq!(c["grasps"].as_u64(), Some(40));
     assert_eq!(c["substeps"].as_u64(), Some(8));
@@ -499,13 +490,13 @@ fn convergence_reports_the_flips_of_a_refined_step() {
     assert!(trials > 20 && flips <= trials, "{c}");
     assert!(c["decided_flips"].as_u64().unwrap() <= flips);
     // Without the flag the summary has no such key.
-    let v = json(&run(&[
+    let v = json(&[
         "validate",
         &scenario("paper-trapezoid"),
         "--grasps",
         "4",
         "--json",
-    ]));
+    ]);
     assert!(v.get("convergence").is_none());
 }
 
@@ -591,14 +582,14 @@ fn a_finger_that_slides_onto_another_edge_is_an_extra_contact_and_no_held_trial_
     // of the 391 held trials of its first 300 grasps).
     let dir = TempDir::new().unwrap();
     let out = dir.path().join("v");
-    assert_ok(&run(&[
+    ok(&[
         "validate",
         &scenario("triangle"),
         "--grasps",
         "40",
         "--output",
         out.to_str().unwrap(),
-    ]));
+    ]);
     let (rows, col) = csv_rows(&out.join("trials.csv"));
     let (id, outcome, extra) = (col("grasp_id"), col("outcome"), col("extra_contacts"));
     let (mut tenth, mut held) = (0, 0);
