@@ -576,34 +576,86 @@ fn a_scene_outside_the_simulated_size_range_is_refused_before_any_output() {
 
 #[test]
 fn a_finger_that_slides_onto_another_edge_is_an_extra_contact_and_no_held_trial_has_one() {
-    // Grasp 10 of the triangle's stream slips while settling, and a finger ends on a
-    // second feature of the object, its solver normal far from its own edge's; its rows
-    // carry the settle phase's count. No trial that held on the triangle has one (none
-    // of the 391 held trials of its first 300 grasps).
+    // Grasp 131 of the triangle's stream slips while settling, and a finger ends pushing
+    // on a second feature of the object (a normal impulse, its solver normal far from
+    // its own edge's); its rows carry the settle phase's count. Grasp 10 also slips, and
+    // its last step has a manifold with another feature 0.0008 away that pushes nothing:
+    // a speculative contact, not an extra one. No trial that held on the triangle has
+    // one (none of the 391 held trials of its first 300 grasps).
     let dir = TempDir::new().unwrap();
     let out = dir.path().join("v");
     ok(&[
         "validate",
         &scenario("triangle"),
         "--grasps",
-        "40",
+        "132",
         "--output",
         out.to_str().unwrap(),
     ]);
     let (rows, col) = csv_rows(&out.join("trials.csv"));
     let (id, outcome, extra) = (col("grasp_id"), col("outcome"), col("extra_contacts"));
-    let (mut tenth, mut held) = (0, 0);
+    let (mut slid, mut gap, mut held) = (0, 0, 0);
     for rec in &rows {
         let n: u32 = rec[extra].parse().unwrap();
-        if &rec[id] == "10" {
-            assert_eq!(&rec[outcome], "slipped_settling", "{rec:?}");
-            assert!(n >= 1, "{rec:?}");
-            tenth += 1;
+        match rec[id].as_str() {
+            "131" => {
+                assert_eq!(&rec[outcome], "slipped_settling", "{rec:?}");
+                assert!(n >= 1, "{rec:?}");
+                slid += 1;
+            }
+            "10" => {
+                assert_eq!(&rec[outcome], "slipped_settling", "{rec:?}");
+                assert_eq!(n, 0, "{rec:?}");
+                gap += 1;
+            }
+            _ => {}
         }
         if &rec[outcome] == "held" {
             assert_eq!(n, 0, "{rec:?}");
             held += 1;
         }
     }
-    assert!(tenth > 0 && held > 20, "{tenth} {held}");
+    assert!(slid > 0 && gap > 0 && held > 50, "{slid} {gap} {held}");
+}
+
+#[test]
+fn a_speculative_contact_across_a_gap_is_not_an_extra_contact() {
+    // Regression: every solver manifold far from a finger's normal was counted, also
+    // rapier's speculative ones across a gap, which push nothing. On the L all 16 trials
+    // of grasps 62, 82, 141 and 224 held with one "extra contact" each: a manifold
+    // 0.004–0.058 from the ball (the L's other edge at its reflex vertex, or a second
+    // convex piece's corner at (0, 0)) with no impulse. Their grasps.csv rows, which
+    // take the most over the settle and the trials, said 1 too.
+    let dir = TempDir::new().unwrap();
+    let out = dir.path().join("v");
+    ok(&[
+        "validate",
+        &scenario("l-shape"),
+        "--grasps",
+        "225",
+        "--no-expect",
+        "--output",
+        out.to_str().unwrap(),
+    ]);
+    let (rows, col) = csv_rows(&out.join("trials.csv"));
+    let (id, outcome, extra) = (col("grasp_id"), col("outcome"), col("extra_contacts"));
+    let mut named = 0;
+    for rec in &rows {
+        if matches!(rec[id].as_str(), "62" | "82" | "141" | "224") {
+            assert_eq!(&rec[outcome], "held", "{rec:?}");
+            named += 1;
+        }
+        if &rec[outcome] == "held" {
+            assert_eq!(&rec[extra], "0", "{rec:?}");
+        }
+    }
+    assert_eq!(named, 64);
+    let (grasps, col) = csv_rows(&out.join("grasps.csv"));
+    let (id, extra) = (col("id"), col("extra_contacts"));
+    let named: Vec<_> = grasps
+        .iter()
+        .filter(|g| matches!(g[id].as_str(), "62" | "82" | "141" | "224"))
+        .collect();
+    assert_eq!(named.len(), 4);
+    assert!(named.iter().all(|g| g[extra] == "0"), "{named:?}");
 }

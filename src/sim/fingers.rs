@@ -100,8 +100,9 @@ pub struct FingerForce {
     pub normal: f64,
     /// Tangential (friction) force, signed along the normal turned by +90°.
     pub tangent: f64,
-    /// Solver contact manifolds of this finger whose normal is more than
-    /// [`EXTRA_CONTACT_ANGLE`](super::EXTRA_CONTACT_ANGLE) from the intended one.
+    /// Touching contact manifolds of this finger whose normal is more than
+    /// [`EXTRA_CONTACT_ANGLE`](super::EXTRA_CONTACT_ANGLE) from the intended one
+    /// (speculative contacts across a gap, with no impulse, are not counted).
     pub extra_contacts: u32,
 }
 

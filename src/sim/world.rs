@@ -17,6 +17,23 @@ use super::SimConfig;
 /// Two contact normals more than this apart (radians) are different contacts: a finger
 /// whose solver contact normal differs this much from its intended normal (rotated with
 /// the object) touches another feature, an *extra contact*.
+///
+/// Only a manifold that touches counts: one of its points pushed during the step (a
+/// positive normal impulse) or penetrates (distance at most 0). rapier also keeps
+/// *speculative* contacts across a gap within its prediction distance, which push only
+/// if the gap closes within the step; such a manifold with no impulse is not a contact of
+/// the simulated grasp.
+///
+/// ```text
+/// extra contact ⇔ n·n_want < cos(EXTRA_CONTACT_ANGLE)
+///                 and some point p of the manifold has impulse(p) > 0 or dist(p) ≤ 0
+/// ```
+///
+/// Counting every solver manifold (before 2026-12-25) gave the L-shape's 64 held trials
+/// of its first 300 grasps (4 grasps, every trial of each) an extra contact: each a
+/// speculative manifold with no impulse, 0.004–0.058 (0.15–2.0% of ρ) from the ball:
+/// the L's other edge at its reflex vertex (two grasps), or a second convex piece's
+/// corner at the L's vertex (0, 0) (two).
 pub const EXTRA_CONTACT_ANGLE: f64 = 0.05;
 
 /// The integral gain of the fingers' force tracking ([`GraspWorld::track_forces`]): the
@@ -408,7 +425,11 @@ impl GraspWorld {
                     continue;
                 }
                 let n = Vector2::new(m.data.normal.x, m.data.normal.y) * sign;
-                if n.dot(&want) < EXTRA_CONTACT_ANGLE.cos() {
+                let touches = m
+                    .points
+                    .iter()
+                    .any(|p| p.data.impulse > 0.0 || p.dist <= 0.0);
+                if touches && n.dot(&want) < EXTRA_CONTACT_ANGLE.cos() {
                     out[k].extra_contacts += 1;
                 }
                 for p in &m.points {
