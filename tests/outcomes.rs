@@ -1,0 +1,126 @@
+//! The lines between a simulated trial's outcomes, and the settle's preload check, at
+//! their documented defaults (`SimConfig`: `hold_tolerance` 0.01·ρ, `slip_tolerance`
+//! 0.02·ρ, `min_finger_force_fraction` 0.5), read back from `validate`'s CSVs.
+//!
+//! The bundled scenarios never reach these lines at their stiff default contacts (no
+//! trial of their first 300 grasps ends `shifted`, no settled finger presses with less
+//! than half its command), so a wrong default went unnoticed. Softer contacts (30 Hz and
+//! 15 Hz instead of 240) move the objects and the fingers far enough to cross them.
+
+mod common;
+
+use std::fs;
+use std::path::Path;
+
+use common::{ok, read_csv, s, scenario};
+use tempfile::TempDir;
+
+/// The trapezoid's validate scenario (load 2% of the grip) with softer contacts, written
+/// into `dir`.
+fn soft_trapezoid(dir: &Path, hz: f64) -> String {
+    let text = fs::read_to_string(scenario("trapezoid-validate")).unwrap();
+    let (head, tail) = text.split_once("\n[simulation]\n").unwrap();
+    let path = dir.join(format!("soft-{hz}.toml"));
+    fs::write(
+        &path,
+        format!("{head}\n[simulation]\ncontact_frequency_hz = {hz}\n{tail}"),
+    )
+    .unwrap();
+    path.to_string_lossy().into_owned()
+}
+
+/// ρ of the paper's trapezoid, computed here: the largest distance from its centroid
+/// (3, 4h/9), h = 3·√3/2, to a vertex.
+fn trapezoid_rho() -> f64 {
+    let h = 3.0 * 3f64.sqrt() / 2.0;
+    let c = (3.0, 4.0 * h / 9.0);
+    [(0.0, 0.0), (6.0, 0.0), (4.5, h), (1.5, h)]
+        .iter()
+        .map(|&(x, y): &(f64, f64)| (x - c.0).hypot(y - c.1))
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn held_and_shifted_trials_are_split_at_the_default_hold_tolerance() {
+    // At 30 Hz and 30% of the grip, 12 of the first 100 grasps' trials came to rest
+    // between 0.0101·ρ and 0.0171·ρ from the settled pose (11 of them below 0.015·ρ),
+    // and 33 held trials moved between 0.005·ρ and 0.01·ρ: a hold tolerance off by half
+    // either way reclassifies some.
+    let dir = TempDir::new().unwrap();
+    let out = dir.path().join("v");
+    ok(&[
+        "validate",
+        &soft_trapezoid(dir.path(), 30.0),
+        "--grasps",
+        "100",
+        "--load-ratio",
+        "0.3",
+        "--no-expect",
+        "--output",
+        s(&out),
+    ]);
+    let rho = trapezoid_rho();
+    let (header, rows) = read_csv(&out.join("trials.csv"));
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let (outcome, disp, rot) = (col("outcome"), col("displacement"), col("rotation"));
+    let (mut near_held, mut near_shifted, mut shifted) = (0, 0, 0);
+    for rec in &rows {
+        let value = |i: usize| rec[i].parse::<f64>().unwrap();
+        match rec[outcome].as_str() {
+            "held" => {
+                let moved = value(disp).max(value(rot) * rho) / rho;
+                assert!(moved <= 0.01, "{moved} {rec:?}");
+                near_held += usize::from(moved > 0.005);
+            }
+            "shifted" => {
+                let moved = value(disp).max(value(rot) * rho) / rho;
+                assert!(moved > 0.01 && moved <= 0.02, "{moved} {rec:?}");
+                near_shifted += usize::from(moved <= 0.015);
+                shifted += 1;
+            }
+            _ => {}
+        }
+    }
+    assert!(
+        near_held >= 5 && near_shifted >= 5 && shifted >= near_shifted,
+        "{near_held} {near_shifted} {shifted}"
+    );
+}
+
+#[test]
+fn a_preload_below_half_its_command_is_a_sim_error_naming_the_fraction() {
+    // At 15 Hz a pressed finger sinks about 80% of its radius into the object, and the
+    // force read back at the end of the settle is 17–49% of its command: each of the 15
+    // force-closure grasps among the first 100 is a sim_error, none of them above half.
+    let dir = TempDir::new().unwrap();
+    let out = dir.path().join("v");
+    ok(&[
+        "validate",
+        &soft_trapezoid(dir.path(), 15.0),
+        "--grasps",
+        "100",
+        "--no-expect",
+        "--output",
+        s(&out),
+    ]);
+    let (header, rows) = read_csv(&out.join("grasps.csv"));
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let (sim, error) = (col("sim"), col("error"));
+    let mut collapsed = 0;
+    for rec in &rows {
+        let Some(rest) = rec[error].strip_prefix("preload collapsed while settling: finger ")
+        else {
+            continue;
+        };
+        assert_eq!(rec[sim], "sim_error", "{rec:?}");
+        // "k presses with X, below 0.5 of its commanded Y"
+        let (_, rest) = rest.split_once(" presses with ").unwrap();
+        let (x, rest) = rest.split_once(", below ").unwrap();
+        let (fraction, y) = rest.split_once(" of its commanded ").unwrap();
+        let (x, y): (f64, f64) = (x.parse().unwrap(), y.parse().unwrap());
+        assert_eq!(fraction, "0.5", "{rec:?}");
+        assert!(x >= 0.0 && x < 0.5 * y, "{rec:?}");
+        collapsed += 1;
+    }
+    assert!(collapsed >= 10, "{collapsed}");
+}
