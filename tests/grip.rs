@@ -11,7 +11,7 @@ mod common;
 
 use std::path::Path;
 
-use common::{ok, read_csv, run};
+use common::{ok, read_csv, run, validate_into};
 use nalgebra::{Point2, Vector2, Vector3};
 use rapier2d_f64::prelude::PhysicsPipeline;
 use tempfile::TempDir;
@@ -583,15 +583,7 @@ fn a_finger_that_slides_onto_another_edge_is_an_extra_contact_and_no_held_trial_
     // a speculative contact, not an extra one. No trial that held on the triangle has
     // one (none of the 391 held trials of its first 300 grasps).
     let dir = TempDir::new().unwrap();
-    let out = dir.path().join("v");
-    ok(&[
-        "validate",
-        &scenario("triangle"),
-        "--grasps",
-        "132",
-        "--output",
-        out.to_str().unwrap(),
-    ]);
+    let out = validate_into(dir.path(), &[&scenario("triangle"), "--grasps", "132"]);
     let (rows, col) = csv_rows(&out.join("trials.csv"));
     let (id, outcome, extra) = (col("grasp_id"), col("outcome"), col("extra_contacts"));
     let (mut slid, mut gap, mut held) = (0, 0, 0);
@@ -627,16 +619,8 @@ fn a_speculative_contact_across_a_gap_is_not_an_extra_contact() {
     // convex piece's corner at (0, 0)) with no impulse. Their grasps.csv rows, which
     // take the most over the settle and the trials, said 1 too.
     let dir = TempDir::new().unwrap();
-    let out = dir.path().join("v");
-    ok(&[
-        "validate",
-        &scenario("l-shape"),
-        "--grasps",
-        "225",
-        "--no-expect",
-        "--output",
-        out.to_str().unwrap(),
-    ]);
+    let args = [&scenario("l-shape"), "--grasps", "225", "--no-expect"];
+    let out = validate_into(dir.path(), &args);
     let (rows, col) = csv_rows(&out.join("trials.csv"));
     let (id, outcome, extra) = (col("grasp_id"), col("outcome"), col("extra_contacts"));
     let mut named = 0;

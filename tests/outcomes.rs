@@ -12,7 +12,7 @@ mod common;
 use std::fs;
 use std::path::Path;
 
-use common::{ok, read_csv, s, scenario};
+use common::{read_csv, scenario, validate_into};
 use tempfile::TempDir;
 
 /// The trapezoid's validate scenario (load 2% of the grip) with softer contacts, written
@@ -47,18 +47,16 @@ fn held_and_shifted_trials_are_split_at_the_default_hold_tolerance() {
     // and 33 held trials moved between 0.005·ρ and 0.01·ρ: a hold tolerance off by half
     // either way reclassifies some.
     let dir = TempDir::new().unwrap();
-    let out = dir.path().join("v");
-    ok(&[
-        "validate",
-        &soft_trapezoid(dir.path(), 30.0),
+    let soft = soft_trapezoid(dir.path(), 30.0);
+    let args = [
+        &soft,
         "--grasps",
         "100",
         "--load-ratio",
         "0.3",
         "--no-expect",
-        "--output",
-        s(&out),
-    ]);
+    ];
+    let out = validate_into(dir.path(), &args);
     let rho = trapezoid_rho();
     let (header, rows) = read_csv(&out.join("trials.csv"));
     let col = |name: &str| header.iter().position(|h| h == name).unwrap();
@@ -93,16 +91,8 @@ fn a_preload_below_half_its_command_is_a_sim_error_naming_the_fraction() {
     // force read back at the end of the settle is 17–49% of its command: each of the 15
     // force-closure grasps among the first 100 is a sim_error, none of them above half.
     let dir = TempDir::new().unwrap();
-    let out = dir.path().join("v");
-    ok(&[
-        "validate",
-        &soft_trapezoid(dir.path(), 15.0),
-        "--grasps",
-        "100",
-        "--no-expect",
-        "--output",
-        s(&out),
-    ]);
+    let soft = soft_trapezoid(dir.path(), 15.0);
+    let out = validate_into(dir.path(), &[&soft, "--grasps", "100", "--no-expect"]);
     let (header, rows) = read_csv(&out.join("grasps.csv"));
     let col = |name: &str| header.iter().position(|h| h == name).unwrap();
     let (sim, error) = (col("sim"), col("error"));

@@ -51,6 +51,17 @@ pub fn ok(args: &[&str]) -> String {
     String::from_utf8(out.stdout).expect("UTF-8 stdout")
 }
 
+/// Runs `validate` with `args` and `--output <dir>/v`, which must succeed; returns that
+/// output directory.
+pub fn validate_into(dir: &Path, args: &[&str]) -> PathBuf {
+    let out = dir.join("v");
+    let mut all = vec!["validate"];
+    all.extend_from_slice(args);
+    all.extend_from_slice(&["--output", s(&out)]);
+    ok(&all);
+    out
+}
+
 /// Asserts exit code 2 and a one-line `error: ` message containing `needle`.
 pub fn fails_with(args: &[&str], needle: &str) {
     let out = run(args);
