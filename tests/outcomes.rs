@@ -87,9 +87,10 @@ fn held_and_shifted_trials_are_split_at_the_default_hold_tolerance() {
 
 #[test]
 fn a_preload_below_half_its_command_is_a_sim_error_naming_the_fraction() {
-    // At 15 Hz a pressed finger sinks about 80% of its radius into the object, and the
-    // force read back at the end of the settle is 17–49% of its command: each of the 15
-    // force-closure grasps among the first 100 is a sim_error, none of them above half.
+    // At 15 Hz a pressed finger sinks deep into the object (grasp 3, measured at rest:
+    // 0.051 of a 0.064 radius, about 80%), and the force read back at the end of the
+    // settle is 17–49% of its command: each of the 15 force-closure grasps among the
+    // first 100 is a sim_error, none of them above half.
     let dir = TempDir::new().unwrap();
     let soft = soft_trapezoid(dir.path(), 15.0);
     let out = validate_into(dir.path(), &[&soft, "--grasps", "100", "--no-expect"]);
