@@ -186,8 +186,8 @@ fn the_simulated_breaking_load_is_the_per_finger_capacity() {
 /// At 30 Hz the contacts are soft, and the fingers' feed-forward alone (its contact
 /// compliance an estimate) presses less than planned: the integral trim of
 /// `FORCE_TRACKING_GAIN` corrects it. Measured on these 27 pairs: the median breaking load
-/// 0.93 of the capacity with the trim, 0.76 without it (at the default 240 Hz, 1.01 either
-/// way).
+/// 0.95 of the capacity with the trim (0.93 before the settle tracked its preload), 0.76
+/// without it (at the default 240 Hz, 1.01 either way).
 #[test]
 fn soft_contacts_break_near_the_capacity_through_the_force_tracking() {
     let config = SimConfig {
@@ -198,6 +198,46 @@ fn soft_contacts_break_near_the_capacity_through_the_force_tracking() {
     ratios.sort_by(f64::total_cmp);
     let median = ratios[ratios.len() / 2];
     assert!(median >= 0.85, "median {median}: {ratios:?}");
+}
+
+/// Soft contacts take their force slowly: pressing, a finger reads back its command while
+/// it still sinks in, and held in place it kept only what that depth carries (65–78% of
+/// the commanded mean force at 30 Hz, before the settle tracked its preload). Every
+/// settled grasp now ends its settle with each finger's read-back force off its command
+/// by at most 1% of the largest command (`PRELOAD_TOLERANCE`, written out here so that a
+/// looser constant fails), the commands being the squeeze LP's (not read back), at 30 Hz
+/// and at the default 240 Hz.
+#[test]
+fn a_settled_grasp_has_its_commanded_preload_also_on_soft_contacts() {
+    let p = paper_trapezoid();
+    let f = Friction::from_half_angle_deg(10.0).unwrap();
+    for hz in [30.0, 240.0] {
+        let config = SimConfig {
+            contact_frequency_hz: hz,
+            ..SimConfig::default()
+        };
+        let mut settled = 0;
+        for i in 0..60 {
+            let g = random_grasp(&p, f, 1, i);
+            if wrench_verdict(&g) != Verdict::ForceClosure {
+                continue;
+            }
+            let sim = simulate(&p, &g, &config, &[]);
+            if !sim.settled {
+                continue;
+            }
+            let largest = sim.commanded.iter().fold(0.0, |a: f64, &c| a.max(c));
+            for k in 0..3 {
+                let (read, asked) = (sim.settle.forces[k].normal, sim.commanded[k]);
+                assert!(
+                    (read - asked).abs() <= 0.01 * largest,
+                    "{hz} Hz, grasp {i}, finger {k}: {read} for {asked} (largest {largest})"
+                );
+            }
+            settled += 1;
+        }
+        assert!(settled >= 8, "{hz} Hz: {settled}");
+    }
 }
 
 /// Breaking loads over capacities of the trapezoid's first force-closure grasps at 10°,

@@ -42,10 +42,10 @@ fn trapezoid_rho() -> f64 {
 
 #[test]
 fn held_and_shifted_trials_are_split_at_the_default_hold_tolerance() {
-    // At 30 Hz and 30% of the grip, 12 of the first 100 grasps' trials came to rest
-    // between 0.0101·ρ and 0.0171·ρ from the settled pose (11 of them below 0.015·ρ),
-    // and 33 held trials moved between 0.005·ρ and 0.01·ρ: a hold tolerance off by half
-    // either way reclassifies some.
+    // At 30 Hz and 30% of the grip, 8 of the first 100 grasps' trials came to rest
+    // between 0.0101·ρ and 0.0118·ρ from the settled pose, and 39 held trials moved
+    // between 0.005·ρ and 0.01·ρ: a hold tolerance off by half either way reclassifies
+    // some.
     let dir = TempDir::new().unwrap();
     let soft = soft_trapezoid(dir.path(), 30.0);
     let args = [
@@ -87,10 +87,11 @@ fn held_and_shifted_trials_are_split_at_the_default_hold_tolerance() {
 
 #[test]
 fn a_preload_below_half_its_command_is_a_sim_error_naming_the_fraction() {
-    // At 15 Hz a pressed finger sinks deep into the object (grasp 3, measured at rest:
-    // 0.051 of a 0.064 radius, about 80%), and the force read back at the end of the
-    // settle is 17–49% of its command: each of the 15 force-closure grasps among the
-    // first 100 is a sim_error, none of them above half.
+    // At 15 Hz the settle's force tracking brings the grip to within 1% of the largest
+    // command (PRELOAD_TOLERANCE), but not every finger to half its own: grasp 91's
+    // third finger, commanded 4.12 (0.6% of the largest), presses with 1.65 (40%), so
+    // that grasp is the one sim_error among the first 100 grasps' 15 force-closure ones;
+    // with a fraction of 0.1 (or 0.3) it would settle.
     let dir = TempDir::new().unwrap();
     let soft = soft_trapezoid(dir.path(), 15.0);
     let out = validate_into(dir.path(), &[&soft, "--grasps", "100", "--no-expect"]);
@@ -113,5 +114,5 @@ fn a_preload_below_half_its_command_is_a_sim_error_naming_the_fraction() {
         assert!(x >= 0.0 && x < 0.5 * y, "{rec:?}");
         collapsed += 1;
     }
-    assert!(collapsed >= 10, "{collapsed}");
+    assert!(collapsed >= 1, "{collapsed}");
 }

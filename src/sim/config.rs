@@ -29,7 +29,10 @@ use serde::{Deserialize, Serialize};
 /// hold               then each finger is held where it is by a spring of stiffness
 ///                    k = F / (finger_deflection·ρ), damping 2·finger_damping_ratio·
 ///                    sqrt(k·finger mass), force capped at F, whose force there is
-///                    commanded (GraspWorld::track_forces)
+///                    commanded (GraspWorld::track_forces); the settle goes on until
+///                    the object is at rest and every read-back N_i is within
+///                    sim::PRELOAD_TOLERANCE · max N_i of its command (at most
+///                    hold_time), its forces tracked while they are not
 /// load               |(f, τ/ρ)| = load_ratio · F, ramped linearly over ramp_time, the
 ///                    commanded forces going from the squeeze to the most robust ones
 ///                    that balance the full load with N ≤ F (ForceDistribution::balancing)
@@ -107,7 +110,10 @@ pub struct SimConfig {
     /// four substeps let slip (3,000 trapezoid grasps, load 0.1); at 16 passes, 0.50%
     /// (README, "Stability"). Edge cases: 1..=256.
     pub friction_passes: usize,
-    /// How long the fingers squeeze before any load, s. Default 0.1.
+    /// How long the fingers squeeze (force mode) before they are held in place, s.
+    /// Default 0.1. Soft contacts are still taking their force then; held in place, the
+    /// fingers' forces are then tracked back to their commands before the settle ends
+    /// (see [`PRELOAD_TOLERANCE`](super::PRELOAD_TOLERANCE)).
     pub settle_time: f64,
     /// How long the load takes to rise from 0 to its full size, s. Default 0.1.
     pub ramp_time: f64,
@@ -139,7 +145,10 @@ pub struct SimConfig {
     /// Default 0.1.
     pub rest_acceleration: f64,
     /// The least force each finger must keep, as a fraction of its own commanded
-    /// squeeze, for the grasp to have settled. Default 0.5.
+    /// squeeze, for the grasp to have settled. Default 0.5. (The settle's force tracking
+    /// brings each finger within 1% of the largest command, so only a finger commanded
+    /// a small part of the squeeze, or one whose force the tracking could not restore by
+    /// `hold_time`, can end below it.)
     pub min_finger_force_fraction: f64,
     /// The most steps one phase (settle, or one hold trial) may take; a phase that needs
     /// more stops there and is recorded as `sim_error`. Default

@@ -28,6 +28,7 @@ pub use decompose::convex_pieces;
 pub use distribution::{ForceDistribution, MIN_SQUEEZE_MARGIN};
 pub use fingers::{characteristic_length, place_fingers, FingerForce, FingerPlacement};
 pub use outcome::{Motion, TrialOutcome};
+pub use phase::PRELOAD_TOLERANCE;
 pub use pieces_cache::{check_simulated_polygon, MAX_SIMULATED_VERTICES, SIMULATED_SIZE_RANGE};
 pub use trial::{hold, hold_load, settle, Settled, CONE_SLACK};
 pub use world::{GraspWorld, EXTRA_CONTACT_ANGLE, FORCE_TRACKING_GAIN, MAX_RIGS};

@@ -157,6 +157,31 @@ impl UntilRest {
     }
 }
 
+/// How close to their commands the fingers' read-back normal forces must come before a
+/// balanced squeeze's settle ends, relative to the largest command (the grip's scale):
+///
+/// ```text
+/// the settle ends at rest only once  max_k |N_k − N_k*| ≤ PRELOAD_TOLERANCE · max_k N_k*
+/// ```
+///
+/// Until then the fingers, held in place, have their forces tracked
+/// ([`GraspWorld::track_forces`]) towards the commands each step, for at most
+/// [`SimConfig::hold_time`]. rapier's soft contacts (`contact_frequency_hz`) need it:
+/// pressing with `N*` (force mode), a finger reads back `N*` while its penetration still
+/// creeps towards the contact spring's equilibrium, and held in place before it is there
+/// its force falls to what that penetration carries (trapezoid grasp 3 at rest: read back
+/// over penetration 17,343 at 30 Hz and 4,373 at 15 Hz, where the spring of the contact's
+/// reduced mass, `0.5·(2π·f)²`, is 17,765 and 4,441). With the 0.1 s press alone, the
+/// force-closure grasps that settle at 240 Hz among `trapezoid-validate`'s first 40 (6)
+/// ended their settle with 65–78% of their commanded mean force at 30 Hz (95–99% with a
+/// 0.3 s press, 99.7–100% with 0.6 s), and at 15 Hz with 26–35%, all `sim_error`s;
+/// tracked, with 99.0–99.2% at 30 Hz, and at 15 Hz five with 96.8–98.8% (the sixth slid
+/// beyond `settle_tolerance`). At the default 240 Hz the forces read back at their
+/// commands when the press ends: `validate` of the bundled scenarios at full size
+/// (18,000 grasps) changed 6 of them (4 distinct trapezoid grasps), each settling with a
+/// mean force within 0.4% of the untracked one, and no outcome.
+pub const PRELOAD_TOLERANCE: f64 = 0.01;
+
 #[derive(Clone, Debug)]
 enum SettleStage {
     /// Pressing in force mode: `done` of [`SimConfig::settle_steps`] steps taken.
@@ -189,6 +214,11 @@ pub(super) struct SettlePhase {
     error: Option<String>,
     within: bool,
     stage: SettleStage,
+    /// The forces read back after the last step are off their commands: track them
+    /// before the next (once, however often that step is asked for).
+    track: bool,
+    /// Whether the object was at rest after the last step.
+    rested: bool,
 }
 
 impl SettlePhase {
@@ -208,6 +238,8 @@ impl SettlePhase {
             error: None,
             within: true,
             stage: SettleStage::Press { done: 0 },
+            track: false,
+            rested: false,
         }
     }
 
@@ -249,9 +281,14 @@ impl SettlePhase {
                     };
                 }
                 SettleStage::Rest(u) => match u.next(config) {
-                    None => self.stage = SettleStage::Over(false),
+                    None => self.stage = SettleStage::Over(self.rested),
                     Some(_) => match budget(&self.m, config.step_budget) {
-                        Ok(()) => return true,
+                        Ok(()) => {
+                            if std::mem::take(&mut self.track) {
+                                world.track_forces(self.r, self.commanded);
+                            }
+                            return true;
+                        }
                         Err(e) => {
                             self.error = Some(e);
                             self.stage = SettleStage::Over(false);
@@ -263,9 +300,19 @@ impl SettlePhase {
         }
     }
 
+    /// Whether every finger's read-back normal force is within [`PRELOAD_TOLERANCE`] of
+    /// its command (relative to the largest command).
+    fn preloaded(&self, world: &GraspWorld) -> bool {
+        let scale = PRELOAD_TOLERANCE * self.commanded.iter().fold(0.0, |a: f64, &c| a.max(c));
+        let forces = world.finger_forces(self.r);
+        (0..3).all(|k| (forces[k].normal - self.commanded[k]).abs() <= scale)
+    }
+
     /// After a step the phase wanted.
     pub fn after(&mut self, world: &GraspWorld, config: &SimConfig) {
         let limit = config.settle_tolerance * self.rho;
+        let short =
+            self.balanced && matches!(self.stage, SettleStage::Rest(_)) && !self.preloaded(world);
         match &mut self.stage {
             SettleStage::Press { done } => {
                 let origin = (Vector2::zeros(), 0.0);
@@ -282,7 +329,16 @@ impl SettlePhase {
                 }
             }
             SettleStage::Rest(u) => match u.after(world, self.r, &mut self.m) {
-                None => {}
+                None => {
+                    self.rested = false;
+                    self.track = short;
+                }
+                Some(Ok(true)) if short => {
+                    // At rest, but not yet with the commanded grip: on, tracking it.
+                    u.step += 1;
+                    self.rested = true;
+                    self.track = true;
+                }
                 Some(Ok(rest)) => self.stage = SettleStage::Over(rest),
                 Some(Err(e)) => {
                     self.error = Some(e);

@@ -42,9 +42,13 @@ pub struct Settled {
 /// [`SimConfig::settle_time`], then (when `balanced`: the squeeze balances the object
 /// strictly inside the cones) are held where they are pressing with the same forces,
 /// until the object is at rest (speeds below [`SimConfig::rest_speed`] for
-/// [`SimConfig::dwell_time`]; at most [`SimConfig::hold_time`] more); it stops early once
-/// the object has moved beyond [`SimConfig::settle_tolerance`]·ρ (translation, or rotation
-/// times ρ) from its initial pose, and has not settled unless it came to rest.
+/// [`SimConfig::dwell_time`]) and every finger's read-back force is off its command by at
+/// most [`PRELOAD_TOLERANCE`](super::PRELOAD_TOLERANCE) times the largest command (while
+/// it is not, [`GraspWorld::track_forces`] moves the fingers' springs towards the
+/// commands each step), for at most [`SimConfig::hold_time`] more (at rest then, the
+/// forces it has are judged as below); it stops early once the object has moved beyond
+/// [`SimConfig::settle_tolerance`]·ρ (translation, or rotation times ρ) from its initial
+/// pose, and has not settled unless it came to rest.
 ///
 /// The grasp has settled when its squeeze is balanced, it stayed within the tolerance and
 /// came to rest, and every finger presses with at least

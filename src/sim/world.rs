@@ -42,7 +42,8 @@ pub const EXTRA_CONTACT_ANGLE: f64 = 0.05;
 /// does), with the contacts at 30 Hz: 0 left the median breaking load at 0.93 of the
 /// capacity (the contact compliance estimate is low), 0.1 gave 0.99; larger gains let
 /// the rolling mode of grasps with two contacts on one edge line grow. `tests/grip.rs`
-/// holds it on 27 other pairs at 30 Hz: median 0.93 with the gain, 0.76 with 0.
+/// holds it on 27 other pairs at 30 Hz: median 0.95 with the gain (0.93 before the settle
+/// tracked its preload, [`PRELOAD_TOLERANCE`](super::PRELOAD_TOLERANCE)), 0.76 with 0.
 pub const FORCE_TRACKING_GAIN: f64 = 0.1;
 
 /// The most grasps one [`GraspWorld`] holds: each takes two of rapier's 32 collision
