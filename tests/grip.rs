@@ -132,11 +132,7 @@ fn the_balancing_forces_exist_exactly_below_the_per_finger_capacity() {
     let (o, rho) = (p.centroid(), characteristic_length(&p));
     let limit = config.force_limit(rho);
     let mut checked = 0;
-    for i in 0..300 {
-        let g = random_grasp(&p, f, 3, i);
-        if wrench_verdict(&g) != Verdict::ForceClosure {
-            continue;
-        }
+    for (i, g) in force_closure_grasps(&p, f, 3, 300) {
         let plan = WrenchPlan::new(3, 4, &p, &config, 0.0);
         for w in plan_wrenches(&g, &i.to_string(), true, &plan) {
             let cap = w.capacity;
@@ -149,6 +145,15 @@ fn the_balancing_forces_exist_exactly_below_the_per_finger_capacity() {
         }
     }
     assert!(checked > 100, "{checked}");
+}
+
+/// The force-closure grasps (exact test) among the first `n` random grasps of `p` at
+/// friction `f` from stream `seed`, with their indices.
+fn force_closure_grasps(p: &Polygon, f: Friction, seed: u64, n: u64) -> Vec<(u64, Grasp)> {
+    (0..n)
+        .map(|i| (i, random_grasp(p, f, seed, i)))
+        .filter(|(_, g)| wrench_verdict(g) == Verdict::ForceClosure)
+        .collect()
 }
 
 /// The simulated breaking load by bisection on the load's size, in units of the capacity.
@@ -217,11 +222,7 @@ fn a_settled_grasp_has_its_commanded_preload_also_on_soft_contacts() {
             ..SimConfig::default()
         };
         let mut settled = 0;
-        for i in 0..60 {
-            let g = random_grasp(&p, f, 1, i);
-            if wrench_verdict(&g) != Verdict::ForceClosure {
-                continue;
-            }
+        for (i, g) in force_closure_grasps(&p, f, 1, 60) {
             let sim = simulate(&p, &g, &config, &[]);
             if !sim.settled {
                 continue;
@@ -258,11 +259,7 @@ fn breaking_ratios(config: &SimConfig) -> Vec<(u64, f64)> {
         Vector3::new(0.0, 0.0, 1.0),
     ];
     let mut ratios = Vec::new();
-    for i in 0..60 {
-        let g = random_grasp(&p, f, 1, i);
-        if wrench_verdict(&g) != Verdict::ForceClosure {
-            continue;
-        }
+    for (i, g) in force_closure_grasps(&p, f, 1, 60) {
         let c = WrenchCapacity::new(&g, &frame, limit).unwrap();
         for d in dirs {
             let cap = c.along(d);
